@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.25)
+project(msk_pipeline VERSION 0.1.0 LANGUAGES C CXX)
+
+# Patient-specific fibre-based muscle modelling pipeline on a DDS bus.
+# See ../shared/DESIGN.md for the architecture and README.md for the commands.
+
+option(MSK_WITH_CYCLONE "Build the Eclipse Cyclone DDS backend" ON)
+option(MSK_WITH_FASTDDS "Build the eProsima Fast DDS backend" ON)
+option(MSK_WERROR "Treat warnings as errors" OFF)
+set(MSK_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined (empty: none)")
+option(MSK_BUILD_TESTS "Build the tests" ON)
+option(MSK_BUILD_BENCH "Build the benchmarks" ON)
+
+if(NOT MSK_WITH_CYCLONE AND NOT MSK_WITH_FASTDDS)
+  message(FATAL_ERROR "enable at least one DDS backend (MSK_WITH_CYCLONE / MSK_WITH_FASTDDS)")
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+# Warnings for our own code only (generated vendor code is compiled with -w).
+add_library(msk_warnings INTERFACE)
+# Options structs are built with designated initialisers that rely on defaulted members,
+# which -Wmissing-field-initializers (part of -Wextra) would flag.
+target_compile_options(msk_warnings INTERFACE -Wall -Wextra -Wpedantic -Wno-missing-field-initializers
+  $<$<BOOL:${MSK_WERROR}>:-Werror>)
+
+if(MSK_SANITIZE)
+  add_compile_options(-fsanitize=${MSK_SANITIZE} -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${MSK_SANITIZE})
+endif()
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+find_package(Threads REQUIRED)
+if(MSK_WITH_CYCLONE)
+  find_package(CycloneDDS REQUIRED)
+  find_program(MSK_IDLC idlc REQUIRED)
+endif()
+if(MSK_WITH_FASTDDS)
+  find_package(fastcdr REQUIRED)
+  find_package(fastrtps REQUIRED)
+  find_program(MSK_FASTDDSGEN fastddsgen REQUIRED)
+endif()
+
+include(cmake/MskWire.cmake)
+
+add_subdirectory(libs/bus)
+add_subdirectory(tools)
+
+if(MSK_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(MSK_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

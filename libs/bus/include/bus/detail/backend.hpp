@@ -1,0 +1,68 @@
+#pragma once
+/// \file The interface each vendor backend implements. Application code uses the typed
+/// wrappers in writer.hpp / reader.hpp / untyped.hpp instead.
+#include <bus/qos.hpp>
+#include <bus/sample_info.hpp>
+#include <bus/type_support.hpp>
+#include <bus/vendor.hpp>
+#include <bus/detail/signal.hpp>
+
+#include <cstddef>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace bus {
+
+/// A topic seen on the domain (from any participant, local or remote).
+struct DiscoveredTopic {
+  std::string topic;
+  std::string type_name;
+  bool operator==(const DiscoveredTopic&) const = default;
+};
+
+namespace detail {
+
+/// How an endpoint exchanges samples: through the generated type (typed) or as CDR bytes.
+enum class EndpointMode { typed, serialized };
+
+class WriterBackend {
+ public:
+  virtual ~WriterBackend() = default;
+  /// Writes an application sample (its TypeSupport matches the writer).
+  virtual void write(const void* sample, int64_t source_stamp_ns) = 0;
+  /// Writes CDR bytes including the 4-byte encapsulation header (serialized mode).
+  virtual void write_serialized(std::span<const std::byte> cdr, int64_t source_stamp_ns) = 0;
+  virtual size_t matched_count() const = 0;
+};
+
+class ReaderBackend {
+ public:
+  virtual ~ReaderBackend() = default;
+  /// Takes one valid sample into `sample`; false when none is waiting. Never blocks.
+  virtual bool take(void* sample, SampleInfo& info) = 0;
+  /// Takes one sample's CDR bytes (with encapsulation header); false when none waits.
+  virtual bool take_serialized(std::vector<std::byte>& cdr, SampleInfo& info) = 0;
+  virtual size_t matched_count() const = 0;
+  /// Raised whenever data may be available.
+  const std::shared_ptr<Signal>& signal() const { return signal_; }
+
+ protected:
+  std::shared_ptr<Signal> signal_ = std::make_shared<Signal>();
+};
+
+class ParticipantBackend {
+ public:
+  virtual ~ParticipantBackend() = default;
+  virtual std::unique_ptr<WriterBackend> create_writer(const TypeSupport& type, const std::string& topic,
+                                                       const QosSettings& qos, EndpointMode mode) = 0;
+  virtual std::unique_ptr<ReaderBackend> create_reader(const TypeSupport& type, const std::string& topic,
+                                                       const QosSettings& qos, EndpointMode mode) = 0;
+  /// Topics of all writers and readers discovered so far.
+  virtual std::vector<DiscoveredTopic> discovered_topics() = 0;
+  virtual Vendor vendor() const noexcept = 0;
+};
+
+}  // namespace detail
+}  // namespace bus

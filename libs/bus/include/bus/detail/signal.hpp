@@ -1,0 +1,34 @@
+#pragma once
+/// \file A wake-up signal raised by vendor listener threads and awaited by readers.
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <memory>
+#include <mutex>
+#include <vector>
+
+namespace bus::detail {
+
+/// Counts notifications; waiters block until the count moves past what they saw.
+/// Observers (waitsets) are notified too.
+class Signal {
+ public:
+  /// Raises the signal; called from vendor threads, never blocks for long.
+  void notify();
+  /// The current notification count.
+  uint64_t generation() const;
+  /// Waits until the count differs from `seen` or `deadline` passes; true if it moved.
+  bool wait_past(uint64_t seen, std::chrono::steady_clock::time_point deadline) const;
+  /// Adds an observer that is notified whenever this signal is.
+  void add_observer(const std::shared_ptr<Signal>& observer);
+  /// Removes an observer added before (no-op when absent).
+  void remove_observer(const Signal* observer);
+
+ private:
+  mutable std::mutex mutex_;
+  mutable std::condition_variable changed_;
+  uint64_t generation_ = 0;
+  std::vector<std::weak_ptr<Signal>> observers_;
+};
+
+}  // namespace bus::detail

@@ -1,0 +1,30 @@
+#pragma once
+/// \file The QoS of every topic role, kept in one place (DESIGN.md "QoS by role").
+#include <chrono>
+#include <cstdint>
+
+namespace bus {
+
+/// The role a topic plays; each role maps to one QoS.
+enum class QosProfile {
+  model,   ///< reliable, transient-local, keep-last 1 per instance: late joiners get the model
+  stream,  ///< reliable, volatile, keep-last N: per-frame samples
+  status,  ///< best-effort, volatile, keep-last 1, automatic liveliness
+};
+
+enum class Reliability { best_effort, reliable };
+enum class Durability { volatile_, transient_local };
+
+/// The resolved policies both backends apply. Durability is always set explicitly
+/// because the vendors' defaults differ (see shared/notes/dds-interop.md).
+struct QosSettings {
+  Reliability reliability = Reliability::reliable;
+  Durability durability = Durability::volatile_;
+  int32_t history_depth = 1;  ///< keep-last depth per instance; 0 means keep-all
+  std::chrono::milliseconds liveliness_lease{0};  ///< 0: infinite
+};
+
+/// The policies for a role. `stream_depth` is the keep-last depth of stream topics.
+QosSettings qos_for(QosProfile profile, int32_t stream_depth = 8) noexcept;
+
+}  // namespace bus

@@ -1,0 +1,34 @@
+#pragma once
+/// \file The link between an application wire type and the vendors' generated code.
+/// Specialisations of type_support<T>() are generated from idl/ (tools/idlgen).
+#include <span>
+#include <string_view>
+
+namespace bus {
+
+namespace detail {
+struct CycloneTypeOps;
+struct FastddsTypeOps;
+}  // namespace detail
+
+/// Everything the bus needs to put one IDL type on the wire with either vendor.
+struct TypeSupport {
+  const char* type_name = "";      ///< the IDL scoped name, e.g. "msk::MeshPart"
+  bool keyed = false;
+  const char* idl_file = "";       ///< the idl/ file that defines the type
+  std::string_view idl_text;       ///< that file's text (the schema a recorder stores)
+  const detail::CycloneTypeOps* cyclone = nullptr;  ///< null when Cyclone is not built
+  const detail::FastddsTypeOps* fastdds = nullptr;  ///< null when Fast DDS is not built
+};
+
+/// The support of wire type T; specialised for every topic type of the contract.
+template <class T>
+const TypeSupport& type_support();
+
+/// Every topic type of the wire contract.
+std::span<const TypeSupport* const> all_type_supports();
+
+/// The support for an IDL type name, or nullptr when the contract has no such type.
+const TypeSupport* find_type_support(std::string_view type_name) noexcept;
+
+}  // namespace bus

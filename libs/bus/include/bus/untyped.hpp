@@ -1,0 +1,62 @@
+#pragma once
+/// \file Writers and readers of serialized CDR samples, for the recorder: they move
+/// payloads byte for byte without decoding them.
+#include <bus/participant.hpp>
+#include <bus/qos.hpp>
+#include <bus/sample_info.hpp>
+
+#include <chrono>
+#include <cstddef>
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace bus {
+
+/// One serialized sample as it travels: CDR bytes including the 4-byte encapsulation header.
+struct SerializedSample {
+  std::string topic;
+  std::string type_name;
+  std::vector<std::byte> cdr;
+  SampleInfo info;
+};
+
+/// Writes CDR bytes on a topic of a wire-contract type named at run time.
+class UntypedWriter {
+ public:
+  /// \throws TypeMismatchError if the type name is not in the wire contract or the topic
+  /// is known with another type; VendorError.
+  UntypedWriter(const Participant& participant, const std::string& topic, const std::string& type_name,
+                const QosSettings& qos);
+  /// Publishes the bytes unchanged. \throws SampleError when shorter than a CDR header.
+  void write(std::span<const std::byte> cdr, int64_t source_stamp_ns);
+  size_t matched() const { return impl_->matched_count(); }
+  bool wait_for_matched(size_t n, std::chrono::milliseconds timeout) const;
+
+ private:
+  std::shared_ptr<detail::ParticipantBackend> participant_;
+  std::unique_ptr<detail::WriterBackend> impl_;
+};
+
+/// Reads CDR bytes from a topic of a wire-contract type named at run time.
+class UntypedReader {
+ public:
+  /// \throws as UntypedWriter.
+  UntypedReader(const Participant& participant, const std::string& topic, const std::string& type_name,
+                const QosSettings& qos);
+  std::optional<SerializedSample> try_take();
+  std::optional<SerializedSample> take(std::chrono::milliseconds timeout);
+  size_t matched() const { return impl_->matched_count(); }
+  bool wait_for_matched(size_t n, std::chrono::milliseconds timeout) const;
+  const std::shared_ptr<detail::Signal>& signal() const noexcept { return impl_->signal(); }
+
+ private:
+  std::shared_ptr<detail::ParticipantBackend> participant_;
+  std::string topic_;
+  std::string type_name_;
+  std::unique_ptr<detail::ReaderBackend> impl_;
+};
+
+}  // namespace bus

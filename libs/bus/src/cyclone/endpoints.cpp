@@ -1,0 +1,205 @@
+#include "backend.hpp"
+
+#include <bus/errors.hpp>
+
+#include <dds/ddsi/ddsi_cdrstream.h>
+#include <dds/ddsi/ddsi_serdata.h>
+
+#include <cstring>
+#include <map>
+#include <mutex>
+
+namespace bus::cyclone {
+namespace {
+
+/// Zeroed, maximally aligned storage for one C sample.
+class CSample {
+ public:
+  explicit CSample(size_t size)
+      : storage_(std::make_unique<std::max_align_t[]>((size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t))) {}
+  void* get() const noexcept { return storage_.get(); }
+
+ private:
+  std::unique_ptr<std::max_align_t[]> storage_;
+};
+
+const detail::CycloneTypeOps& ops_of(const TypeSupport& type) {
+  if (type.cyclone == nullptr) throw ConfigError(std::string("type ") + type.type_name + " has no Cyclone support");
+  return *type.cyclone;
+}
+
+Entity make_topic(dds_entity_t participant, const TypeSupport& type, const std::string& name) {
+  return Entity(dds_create_topic(participant, ops_of(type).descriptor, name.c_str(), nullptr, nullptr),
+                "create topic '" + name + "' of type " + type.type_name);
+}
+
+class CycloneWriter final : public detail::WriterBackend {
+ public:
+  CycloneWriter(dds_entity_t participant, dds_entity_t publisher, const TypeSupport& type, const std::string& topic,
+                const QosSettings& settings)
+      : type_(type), topic_name_(topic), topic_(make_topic(participant, type, topic)) {
+    Qos qos;
+    apply_endpoint_qos(qos.get(), settings);
+    writer_ = Entity(dds_create_writer(publisher, topic_.get(), qos.get(), nullptr), "create writer on '" + topic + "'");
+  }
+
+  void write(const void* sample, int64_t stamp) override {
+    const auto& ops = ops_of(type_);
+    CSample c(ops.c_sample_size);
+    detail::CycloneArena arena;
+    ops.to_c(sample, c.get(), arena);
+    check(dds_write_ts(writer_.get(), c.get(), stamp), "write on '" + topic_name_ + "'");
+  }
+
+  void write_serialized(std::span<const std::byte> cdr, int64_t stamp) override {
+    const auto& ops = ops_of(type_);
+    const auto* head = reinterpret_cast<const unsigned char*>(cdr.data());
+    if (head[0] != 0 || head[1] > 1)
+      throw SampleError("serialized sample for '" + topic_name_ + "' has encapsulation " + std::to_string(head[0]) +
+                        "," + std::to_string(head[1]) + "; only plain CDR (XCDR1) is accepted");
+    // Cyclone 0.10 has no public way to wrap foreign bytes in a writer's serdata, so the
+    // bytes are validated and decoded with the type's own CDR program and re-encoded by
+    // dds_write; for @final types the encoding is canonical.
+    std::vector<char> body(cdr.size() - 4);
+    std::memcpy(body.data(), cdr.data() + 4, body.size());
+    const bool swap = (head[1] == 1) != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN);
+    uint32_t offset = 0;
+    if (dds_stream_normalize_data(body.data(), &offset, static_cast<uint32_t>(body.size()), swap, 1,
+                                  ops.descriptor->m_ops) == nullptr)
+      throw SampleError("serialized sample for '" + topic_name_ + "' is not valid CDR for " + type_.type_name +
+                        " (checked up to byte " + std::to_string(offset + 4) + ")");
+    CSample c(ops.c_sample_size);
+    dds_istream_t is{reinterpret_cast<const unsigned char*>(body.data()), static_cast<uint32_t>(body.size()), 0, 1};
+    dds_stream_read(&is, static_cast<char*>(c.get()), ops.descriptor->m_ops);
+    const dds_return_t rc = dds_write_ts(writer_.get(), c.get(), stamp);
+    dds_sample_free(c.get(), ops.descriptor, DDS_FREE_CONTENTS);
+    check(rc, "write serialized on '" + topic_name_ + "'");
+  }
+
+  size_t matched_count() const override {
+    dds_publication_matched_status_t st{};
+    check(dds_get_publication_matched_status(writer_.get(), &st), "publication matched status");
+    return st.current_count;
+  }
+
+ private:
+  const TypeSupport& type_;
+  std::string topic_name_;
+  Entity topic_;
+  Entity writer_;
+};
+
+class CycloneReader final : public detail::ReaderBackend {
+ public:
+  CycloneReader(dds_entity_t participant, dds_entity_t subscriber, const TypeSupport& type, const std::string& topic,
+                const QosSettings& settings)
+      : type_(type), topic_name_(topic), topic_(make_topic(participant, type, topic)) {
+    Qos qos;
+    apply_endpoint_qos(qos.get(), settings);
+    dds_listener_t* listener = dds_create_listener(signal_.get());
+    dds_lset_data_available(listener, [](dds_entity_t, void* arg) { static_cast<detail::Signal*>(arg)->notify(); });
+    const dds_entity_t r = dds_create_reader(subscriber, topic_.get(), qos.get(), listener);
+    dds_delete_listener(listener);
+    reader_ = Entity(r, "create reader on '" + topic + "'");
+  }
+
+  bool take(void* sample, SampleInfo& info) override {
+    for (;;) {
+      void* loan[1] = {nullptr};
+      dds_sample_info_t si;
+      const int n = check(dds_take(reader_.get(), loan, &si, 1, 1), "take on '" + topic_name_ + "'");
+      if (n == 0) return false;
+      const bool valid = si.valid_data;
+      if (valid) ops_of(type_).from_c(loan[0], sample);
+      dds_return_loan(reader_.get(), loan, n);
+      if (valid) {
+        fill(si, info);
+        return true;
+      }
+    }
+  }
+
+  bool take_serialized(std::vector<std::byte>& cdr, SampleInfo& info) override {
+    for (;;) {
+      ddsi_serdata* sd = nullptr;
+      dds_sample_info_t si;
+      const int n = check(dds_takecdr(reader_.get(), &sd, 1, &si, 0), "take serialized on '" + topic_name_ + "'");
+      if (n == 0) return false;
+      if (si.valid_data) {
+        cdr.resize(ddsi_serdata_size(sd));
+        ddsi_serdata_to_ser(sd, 0, cdr.size(), cdr.data());
+      }
+      ddsi_serdata_unref(sd);
+      if (si.valid_data) {
+        fill(si, info);
+        return true;
+      }
+    }
+  }
+
+  size_t matched_count() const override {
+    dds_subscription_matched_status_t st{};
+    check(dds_get_subscription_matched_status(reader_.get(), &st), "subscription matched status");
+    return st.current_count;
+  }
+
+ private:
+  void fill(const dds_sample_info_t& si, SampleInfo& info) {
+    info.source_stamp_ns = si.source_timestamp;
+    info.receive_stamp_ns = now_ns();
+    info.writer = writer_guid(si.publication_handle);
+    info.sequence_number = 0;  // Cyclone 0.10 does not expose it in the sample info
+  }
+
+  WriterGuid writer_guid(dds_instance_handle_t handle) {
+    std::lock_guard lock(guid_mutex_);
+    auto it = guids_.find(handle);
+    if (it != guids_.end()) return it->second;
+    WriterGuid g;
+    if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_.get(), handle)) {
+      std::memcpy(g.bytes.data(), ep->key.v, 16);
+      dds_builtintopic_free_endpoint(ep);
+      guids_.emplace(handle, g);
+    }
+    return g;
+  }
+
+  const TypeSupport& type_;
+  std::string topic_name_;
+  Entity topic_;
+  std::mutex guid_mutex_;
+  std::map<dds_instance_handle_t, WriterGuid> guids_;
+  Entity reader_;  // last: deleted first, so no listener call sees a half-destroyed reader
+};
+
+}  // namespace
+
+void apply_endpoint_qos(dds_qos_t* qos, const QosSettings& s) {
+  dds_qset_reliability(qos, s.reliability == Reliability::reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+                       DDS_SECS(1));
+  const bool tl = s.durability == Durability::transient_local;
+  dds_qset_durability(qos, tl ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  const dds_history_kind_t kind = s.history_depth == 0 ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST;
+  dds_qset_history(qos, kind, s.history_depth == 0 ? 1 : s.history_depth);
+  if (tl)
+    dds_qset_durability_service(qos, 0, kind, s.history_depth == 0 ? 1 : s.history_depth, DDS_LENGTH_UNLIMITED,
+                                DDS_LENGTH_UNLIMITED, DDS_LENGTH_UNLIMITED);
+  dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+  dds_qset_data_representation(qos, 1, &xcdr1);
+  if (s.liveliness_lease.count() > 0)
+    dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(s.liveliness_lease.count()));
+}
+
+std::unique_ptr<detail::WriterBackend> make_writer(dds_entity_t participant, dds_entity_t publisher,
+                                                   const TypeSupport& type, const std::string& topic_name,
+                                                   const QosSettings& qos, detail::EndpointMode) {
+  return std::make_unique<CycloneWriter>(participant, publisher, type, topic_name, qos);
+}
+
+std::unique_ptr<detail::ReaderBackend> make_reader(dds_entity_t participant, dds_entity_t subscriber,
+                                                   const TypeSupport& type, const std::string& topic_name,
+                                                   const QosSettings& qos, detail::EndpointMode) {
+  return std::make_unique<CycloneReader>(participant, subscriber, type, topic_name, qos);
+}
+
+}  // namespace bus::cyclone

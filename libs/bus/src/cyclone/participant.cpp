@@ -1,0 +1,131 @@
+#include "backend.hpp"
+
+#include "../backends.hpp"
+
+#include <bus/errors.hpp>
+
+#include <algorithm>
+#include <cstring>
+
+namespace bus::cyclone {
+namespace {
+
+// Interop tuning measured in shared/notes/dds-interop.md: large socket receive buffers
+// and a deeper writer history cache so 540 KB - 4 MB samples flow to and from Fast DDS.
+constexpr const char* kTuning =
+    "<CycloneDDS><Domain id=\"any\"><Internal>"
+    "<SocketReceiveBufferSize min=\"default\" max=\"4MB\"/>"
+    "<Watermarks><WhcHigh>8MB</WhcHigh></Watermarks>"
+    "</Internal></Domain></CycloneDDS>";
+
+std::string guid_text(const dds_guid_t& g) {
+  WriterGuid w;
+  std::memcpy(w.bytes.data(), g.v, 16);
+  return w.to_string();
+}
+
+}  // namespace
+
+class Domain {
+ public:
+  Domain(uint32_t id, const std::string& config) : config_(config) {
+    std::string uri = kTuning;
+    if (!config.empty()) uri += ",file://" + config;
+    const dds_entity_t h = dds_create_domain(id, uri.c_str());
+    if (h < 0)
+      throw ConfigError("Cyclone DDS could not create domain " + std::to_string(id) +
+                        (config.empty() ? std::string() : " with config file '" + config + "'") + ": " +
+                        dds_strretcode(h));
+    handle_ = Entity(h, "create domain");
+  }
+  const std::string& config() const noexcept { return config_; }
+
+  /// The process-wide domain for `id`, created on first use.
+  static std::shared_ptr<Domain> acquire(uint32_t id, const std::string& config) {
+    static std::mutex mutex;
+    static std::map<uint32_t, std::weak_ptr<Domain>> domains;
+    std::lock_guard lock(mutex);
+    if (auto d = domains[id].lock()) {
+      if (d->config() != config)
+        throw ConfigError("Cyclone DDS domain " + std::to_string(id) + " already runs with config '" + d->config() +
+                          "' in this process; cannot also use '" + config + "'");
+      return d;
+    }
+    auto d = std::make_shared<Domain>(id, config);
+    domains[id] = d;
+    return d;
+  }
+
+ private:
+  std::string config_;
+  Entity handle_;
+};
+
+CycloneParticipant::CycloneParticipant(const ParticipantOptions& options)
+    : domain_(Domain::acquire(options.domain, options.config_file)) {
+  Qos pqos;
+  dds_qset_liveliness(pqos.get(), DDS_LIVELINESS_AUTOMATIC, DDS_SECS(options.lease.count()));
+  participant_ = Entity(dds_create_participant(options.domain, pqos.get(), nullptr), "create participant");
+  Qos group;
+  if (!options.partition.empty()) dds_qset_partition1(group.get(), options.partition.c_str());
+  publisher_ = Entity(dds_create_publisher(participant_.get(), group.get(), nullptr), "create publisher");
+  subscriber_ = Entity(dds_create_subscriber(participant_.get(), group.get(), nullptr), "create subscriber");
+  builtin_publications_ = Entity(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+                                 "create DCPSPublication reader");
+  builtin_subscriptions_ = Entity(
+      dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
+      "create DCPSSubscription reader");
+}
+
+CycloneParticipant::~CycloneParticipant() = default;
+
+std::unique_ptr<detail::WriterBackend> CycloneParticipant::create_writer(const TypeSupport& type,
+                                                                         const std::string& topic,
+                                                                         const QosSettings& qos,
+                                                                         detail::EndpointMode mode) {
+  return make_writer(participant_.get(), publisher_.get(), type, topic, qos, mode);
+}
+
+std::unique_ptr<detail::ReaderBackend> CycloneParticipant::create_reader(const TypeSupport& type,
+                                                                         const std::string& topic,
+                                                                         const QosSettings& qos,
+                                                                         detail::EndpointMode mode) {
+  return make_reader(participant_.get(), subscriber_.get(), type, topic, qos, mode);
+}
+
+void CycloneParticipant::drain_builtin(dds_entity_t reader) {
+  constexpr int kBatch = 32;
+  for (;;) {
+    void* samples[kBatch] = {};
+    dds_sample_info_t infos[kBatch];
+    const int n = check(dds_take(reader, samples, infos, kBatch, kBatch), "read discovery data");
+    for (int i = 0; i < n; ++i) {
+      const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
+      const std::string key = guid_text(ep->key);
+      if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE)
+        endpoints_[key] = DiscoveredTopic{ep->topic_name ? ep->topic_name : "", ep->type_name ? ep->type_name : ""};
+      else if (infos[i].instance_state != DDS_IST_ALIVE)
+        endpoints_.erase(key);
+    }
+    if (n > 0) dds_return_loan(reader, samples, n);
+    if (n < kBatch) return;
+  }
+}
+
+std::vector<DiscoveredTopic> CycloneParticipant::discovered_topics() {
+  std::lock_guard lock(discovery_mutex_);
+  drain_builtin(builtin_publications_.get());
+  drain_builtin(builtin_subscriptions_.get());
+  std::vector<DiscoveredTopic> out;
+  for (const auto& [guid, t] : endpoints_)
+    if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(t);
+  return out;
+}
+
+}  // namespace bus::cyclone
+
+namespace bus::detail {
+std::shared_ptr<ParticipantBackend> make_cyclone_participant(const ParticipantOptions& options) {
+  return std::make_shared<cyclone::CycloneParticipant>(options);
+}
+}  // namespace bus::detail

@@ -1,0 +1,68 @@
+#pragma once
+// Fast DDS implementation of the backend interface.
+#include "check.hpp"
+#include "type_ops.hpp"
+
+#include <bus/detail/backend.hpp>
+#include <bus/participant.hpp>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace bus::fastdds {
+
+namespace dds = eprosima::fastdds::dds;
+
+/// Records the topics of every writer and reader discovered on the domain.
+class DiscoveryListener final : public dds::DomainParticipantListener {
+ public:
+  void on_publisher_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
+  void on_subscriber_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
+  std::vector<DiscoveredTopic> topics() const;
+  void add_local(const std::string& topic, const std::string& type);
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<std::string, DiscoveredTopic> endpoints_;  // by endpoint GUID text
+  std::vector<DiscoveredTopic> local_;
+};
+
+class FastddsParticipant final : public detail::ParticipantBackend {
+ public:
+  explicit FastddsParticipant(const ParticipantOptions& options);
+  ~FastddsParticipant() override;
+
+  std::unique_ptr<detail::WriterBackend> create_writer(const TypeSupport& type, const std::string& topic,
+                                                       const QosSettings& qos, detail::EndpointMode mode) override;
+  std::unique_ptr<detail::ReaderBackend> create_reader(const TypeSupport& type, const std::string& topic,
+                                                       const QosSettings& qos, detail::EndpointMode mode) override;
+  std::vector<DiscoveredTopic> discovered_topics() override { return listener_.topics(); }
+  Vendor vendor() const noexcept override { return Vendor::fastdds; }
+
+ private:
+  /// Registers the type (generated or raw) once and returns the topic, created once.
+  dds::Topic* topic_for(const TypeSupport& type, const std::string& name, detail::EndpointMode mode);
+
+  DiscoveryListener listener_;
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::mutex mutex_;
+  std::map<std::string, detail::EndpointMode> registered_;  // type name -> how it was registered
+};
+
+std::unique_ptr<detail::WriterBackend> make_writer(dds::Publisher* publisher, dds::Topic* topic, const TypeSupport& type,
+                                                   const QosSettings& qos, detail::EndpointMode mode);
+std::unique_ptr<detail::ReaderBackend> make_reader(dds::Subscriber* subscriber, dds::Topic* topic,
+                                                   const TypeSupport& type, const QosSettings& qos,
+                                                   detail::EndpointMode mode);
+
+}  // namespace bus::fastdds

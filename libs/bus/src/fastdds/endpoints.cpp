@@ -1,0 +1,197 @@
+#include "backend.hpp"
+#include "raw_type.hpp"
+
+#include <bus/errors.hpp>
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <cstring>
+#include <mutex>
+
+namespace bus::fastdds {
+namespace {
+
+using eprosima::fastrtps::Duration_t;
+
+const Duration_t kHeartbeatPeriod(0, 100000000);  // Cyclone acks only on heartbeats
+
+template <class Q>
+void apply_common(Q& q, const QosSettings& s) {
+  q.reliability().kind = s.reliability == Reliability::reliable ? dds::RELIABLE_RELIABILITY_QOS
+                                                                 : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = s.durability == Durability::transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
+                                                                     : dds::VOLATILE_DURABILITY_QOS;
+  if (s.history_depth == 0) {
+    q.history().kind = dds::KEEP_ALL_HISTORY_QOS;
+  } else {
+    q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = s.history_depth;
+  }
+  if (s.liveliness_lease.count() > 0) {
+    q.liveliness().kind = dds::AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = Duration_t(static_cast<double>(s.liveliness_lease.count()) / 1000.0);
+    q.liveliness().announcement_period = Duration_t(static_cast<double>(s.liveliness_lease.count()) / 3000.0);
+  }
+  q.data_sharing().off();
+  q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+
+dds::DataWriterQos writer_qos(dds::Publisher* publisher, const QosSettings& s) {
+  dds::DataWriterQos q = publisher->get_default_datawriter_qos();
+  apply_common(q, s);
+  q.reliability().max_blocking_time = Duration_t(1, 0);
+  q.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
+  q.representation().m_value = {dds::XCDR_DATA_REPRESENTATION};
+  return q;
+}
+
+dds::DataReaderQos reader_qos(dds::Subscriber* subscriber, const QosSettings& s) {
+  dds::DataReaderQos q = subscriber->get_default_datareader_qos();
+  apply_common(q, s);
+  q.reliable_reader_qos().times.heartbeatResponseDelay = Duration_t(0, 0);
+  q.type_consistency().representation.m_value = {dds::XCDR_DATA_REPRESENTATION};
+  return q;
+}
+
+eprosima::fastrtps::Time_t to_time(int64_t ns) {
+  return eprosima::fastrtps::Time_t(static_cast<int32_t>(ns / 1'000'000'000),
+                                    static_cast<uint32_t>(ns % 1'000'000'000));
+}
+
+/// A generated sample owned through the type's ops.
+class FdSample {
+ public:
+  explicit FdSample(const detail::FastddsTypeOps& ops) : ops_(ops), sample_(ops.create_sample()) {}
+  ~FdSample() { ops_.destroy_sample(sample_); }
+  FdSample(const FdSample&) = delete;
+  FdSample& operator=(const FdSample&) = delete;
+  void* get() const noexcept { return sample_; }
+
+ private:
+  const detail::FastddsTypeOps& ops_;
+  void* sample_;
+};
+
+class FastddsWriter final : public detail::WriterBackend {
+ public:
+  FastddsWriter(dds::Publisher* publisher, dds::Topic* topic, const TypeSupport& type, const QosSettings& qos,
+                detail::EndpointMode mode)
+      : publisher_(publisher), type_(type), topic_name_(topic->get_name()), scratch_(*type.fastdds) {
+    writer_ = check_created(publisher->create_datawriter(topic, writer_qos(publisher, qos)),
+                            "create writer on '" + topic_name_ + "'");
+    if (mode == detail::EndpointMode::serialized)
+      validator_ = std::make_unique<RawPubSubType>(*type.fastdds);
+  }
+  ~FastddsWriter() override { publisher_->delete_datawriter(writer_); }
+
+  void write(const void* sample, int64_t stamp) override {
+    std::lock_guard lock(mutex_);
+    type_.fastdds->to_fd(sample, scratch_.get());
+    check(writer_->write_w_timestamp(scratch_.get(), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown,
+                                     to_time(stamp)),
+          "write on '" + topic_name_ + "'");
+  }
+
+  void write_serialized(std::span<const std::byte> cdr, int64_t stamp) override {
+    RawSample raw{std::vector<std::byte>(cdr.begin(), cdr.end())};
+    if (!validator_ || !validator_->valid(raw))
+      throw SampleError("serialized sample for '" + topic_name_ + "' is not valid CDR for " + type_.type_name);
+    check(writer_->write_w_timestamp(&raw, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown, to_time(stamp)),
+          "write serialized on '" + topic_name_ + "'");
+  }
+
+  size_t matched_count() const override {
+    dds::PublicationMatchedStatus st;
+    check(writer_->get_publication_matched_status(st), "publication matched status");
+    return static_cast<size_t>(st.current_count);
+  }
+
+ private:
+  dds::Publisher* publisher_;
+  const TypeSupport& type_;
+  std::string topic_name_;
+  std::mutex mutex_;
+  FdSample scratch_;  // reused per write so vectors keep their capacity
+  std::unique_ptr<RawPubSubType> validator_;
+  dds::DataWriter* writer_ = nullptr;
+};
+
+class FastddsReader final : public detail::ReaderBackend, private dds::DataReaderListener {
+ public:
+  FastddsReader(dds::Subscriber* subscriber, dds::Topic* topic, const TypeSupport& type, const QosSettings& qos)
+      : subscriber_(subscriber), type_(type), topic_name_(topic->get_name()) {
+    reader_ = check_created(
+        subscriber->create_datareader(topic, reader_qos(subscriber, qos), this, dds::StatusMask::data_available()),
+        "create reader on '" + topic_name_ + "'");
+  }
+  ~FastddsReader() override {
+    reader_->set_listener(nullptr);
+    subscriber_->delete_datareader(reader_);
+  }
+
+  bool take(void* sample, SampleInfo& info) override {
+    FdSample fd(*type_.fastdds);
+    if (!take_into(fd.get(), info)) return false;
+    type_.fastdds->from_fd(fd.get(), sample);
+    return true;
+  }
+
+  bool take_serialized(std::vector<std::byte>& cdr, SampleInfo& info) override {
+    RawSample raw;
+    if (!take_into(&raw, info)) return false;
+    cdr = std::move(raw.cdr);
+    return true;
+  }
+
+  size_t matched_count() const override {
+    dds::SubscriptionMatchedStatus st;
+    check(reader_->get_subscription_matched_status(st), "subscription matched status");
+    return static_cast<size_t>(st.current_count);
+  }
+
+ private:
+  void on_data_available(dds::DataReader*) override { signal_->notify(); }
+
+  bool take_into(void* data, SampleInfo& info) {
+    for (;;) {
+      dds::SampleInfo si;
+      const ReturnCode_t rc = reader_->take_next_sample(data, &si);
+      if (rc == ReturnCode_t::RETCODE_NO_DATA) return false;
+      check(rc, "take on '" + topic_name_ + "'");
+      if (!si.valid_data) continue;
+      info.source_stamp_ns = static_cast<int64_t>(si.source_timestamp.seconds()) * 1000000000 +
+                             si.source_timestamp.nanosec();
+      info.receive_stamp_ns = now_ns();
+      const auto& guid = si.sample_identity.writer_guid();
+      std::memcpy(info.writer.bytes.data(), guid.guidPrefix.value, 12);
+      std::memcpy(info.writer.bytes.data() + 12, guid.entityId.value, 4);
+      info.sequence_number = static_cast<uint64_t>(si.sample_identity.sequence_number().to64long());
+      return true;
+    }
+  }
+
+  dds::Subscriber* subscriber_;
+  const TypeSupport& type_;
+  std::string topic_name_;
+  dds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<detail::WriterBackend> make_writer(dds::Publisher* publisher, dds::Topic* topic, const TypeSupport& type,
+                                                   const QosSettings& qos, detail::EndpointMode mode) {
+  return std::make_unique<FastddsWriter>(publisher, topic, type, qos, mode);
+}
+
+std::unique_ptr<detail::ReaderBackend> make_reader(dds::Subscriber* subscriber, dds::Topic* topic,
+                                                   const TypeSupport& type, const QosSettings& qos,
+                                                   detail::EndpointMode) {
+  return std::make_unique<FastddsReader>(subscriber, topic, type, qos);
+}
+
+}  // namespace bus::fastdds

@@ -1,0 +1,150 @@
+#include "backend.hpp"
+
+#include "../backends.hpp"
+#include "raw_type.hpp"
+
+#include <bus/errors.hpp>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/rtps/builtin/data/ReaderProxyData.h>
+#include <fastdds/rtps/builtin/data/WriterProxyData.h>
+
+#include <algorithm>
+#include <sstream>
+
+namespace bus::fastdds {
+namespace {
+
+using eprosima::fastrtps::Duration_t;
+
+std::string guid_text(const eprosima::fastrtps::rtps::GUID_t& g) {
+  std::ostringstream s;
+  s << g;
+  return s.str();
+}
+
+dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos = factory->get_default_participant_qos();
+  if (!options.config_file.empty()) {
+    if (factory->load_XML_profiles_file(options.config_file) != ReturnCode_t::RETCODE_OK)
+      throw ConfigError("Fast DDS could not load XML profiles file '" + options.config_file + "'");
+    if (factory->get_participant_qos_from_profile("msk_participant", qos) != ReturnCode_t::RETCODE_OK)
+      throw ConfigError("Fast DDS XML profiles file '" + options.config_file +
+                        "' has no participant profile named 'msk_participant'");
+  } else {
+    // Large samples from Cyclone overflow the default ~208 KB socket buffers.
+    qos.transport().send_socket_buffer_size = 4 << 20;
+    qos.transport().listen_socket_buffer_size = 4 << 20;
+  }
+  qos.name(options.name);
+  auto& disc = qos.wire_protocol().builtin.discovery_config;
+  disc.leaseDuration = Duration_t(static_cast<int32_t>(options.lease.count()), 0);
+  disc.leaseDuration_announcementperiod = Duration_t(0, static_cast<uint32_t>(options.lease.count()) * 250'000'000u);
+  return qos;
+}
+
+}  // namespace
+
+void DiscoveryListener::on_publisher_discovery(dds::DomainParticipant*,
+                                               eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
+  std::lock_guard lock(mutex_);
+  const std::string key = guid_text(info.info.guid());
+  if (info.status == S::REMOVED_WRITER)
+    endpoints_.erase(key);
+  else
+    endpoints_[key] = {info.info.topicName().to_string(), info.info.typeName().to_string()};
+}
+
+void DiscoveryListener::on_subscriber_discovery(dds::DomainParticipant*,
+                                                eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) {
+  using S = eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERY_STATUS;
+  std::lock_guard lock(mutex_);
+  const std::string key = guid_text(info.info.guid());
+  if (info.status == S::REMOVED_READER)
+    endpoints_.erase(key);
+  else
+    endpoints_[key] = {info.info.topicName().to_string(), info.info.typeName().to_string()};
+}
+
+void DiscoveryListener::add_local(const std::string& topic, const std::string& type) {
+  std::lock_guard lock(mutex_);
+  local_.push_back({topic, type});
+}
+
+std::vector<DiscoveredTopic> DiscoveryListener::topics() const {
+  std::lock_guard lock(mutex_);
+  std::vector<DiscoveredTopic> out = local_;
+  for (const auto& [guid, t] : endpoints_)
+    if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(t);
+  return out;
+}
+
+FastddsParticipant::FastddsParticipant(const ParticipantOptions& options) {
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  participant_ = check_created(
+      factory->create_participant(options.domain, participant_qos(options), &listener_, dds::StatusMask::none()),
+      "create participant on domain " + std::to_string(options.domain));
+  dds::PublisherQos pub = dds::PUBLISHER_QOS_DEFAULT;
+  dds::SubscriberQos sub = dds::SUBSCRIBER_QOS_DEFAULT;
+  if (!options.partition.empty()) {
+    pub.partition().push_back(options.partition.c_str());
+    sub.partition().push_back(options.partition.c_str());
+  }
+  publisher_ = check_created(participant_->create_publisher(pub), "create publisher");
+  subscriber_ = check_created(participant_->create_subscriber(sub), "create subscriber");
+}
+
+FastddsParticipant::~FastddsParticipant() {
+  participant_->delete_contained_entities();
+  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+dds::Topic* FastddsParticipant::topic_for(const TypeSupport& type, const std::string& name, detail::EndpointMode mode) {
+  if (type.fastdds == nullptr) throw ConfigError(std::string("type ") + type.type_name + " has no Fast DDS support");
+  std::lock_guard lock(mutex_);
+  auto reg = registered_.find(type.type_name);
+  if (reg == registered_.end()) {
+    dds::TypeSupport ts(mode == detail::EndpointMode::typed
+                            ? type.fastdds->make_type()
+                            : static_cast<dds::TopicDataType*>(new RawPubSubType(*type.fastdds)));
+    check(ts.register_type(participant_), std::string("register type ") + type.type_name);
+    registered_.emplace(type.type_name, mode);
+  } else if (reg->second != mode) {
+    throw ConfigError(std::string("type ") + type.type_name +
+                      " is already used by this Fast DDS participant in the other (typed/serialized) mode; use a "
+                      "separate participant");
+  }
+  if (auto* existing = participant_->lookup_topicdescription(name)) {
+    if (existing->get_type_name() != type.type_name)
+      throw TypeMismatchError("topic '" + name + "' already has type '" + existing->get_type_name() + "', not '" +
+                              type.type_name + "'");
+    return static_cast<dds::Topic*>(existing);
+  }
+  listener_.add_local(name, type.type_name);
+  return check_created(participant_->create_topic(name, type.type_name, dds::TOPIC_QOS_DEFAULT),
+                       "create topic '" + name + "'");
+}
+
+std::unique_ptr<detail::WriterBackend> FastddsParticipant::create_writer(const TypeSupport& type,
+                                                                         const std::string& topic,
+                                                                         const QosSettings& qos,
+                                                                         detail::EndpointMode mode) {
+  return make_writer(publisher_, topic_for(type, topic, mode), type, qos, mode);
+}
+
+std::unique_ptr<detail::ReaderBackend> FastddsParticipant::create_reader(const TypeSupport& type,
+                                                                         const std::string& topic,
+                                                                         const QosSettings& qos,
+                                                                         detail::EndpointMode mode) {
+  return make_reader(subscriber_, topic_for(type, topic, mode), type, qos, mode);
+}
+
+}  // namespace bus::fastdds
+
+namespace bus::detail {
+std::shared_ptr<ParticipantBackend> make_fastdds_participant(const ParticipantOptions& options) {
+  return std::make_shared<fastdds::FastddsParticipant>(options);
+}
+}  // namespace bus::detail

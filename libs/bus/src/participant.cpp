@@ -1,0 +1,90 @@
+#include "backends.hpp"
+
+#include <bus/errors.hpp>
+#include <bus/participant.hpp>
+
+#include <charconv>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+namespace bus {
+namespace {
+
+std::string config_from_environment(Vendor vendor) {
+  const char* dir = std::getenv("MSK_DDS_CONFIG_DIR");
+  if (dir == nullptr || *dir == '\0') return {};
+  return (std::filesystem::path(dir) / (std::string(to_string(vendor)) + ".xml")).string();
+}
+
+}  // namespace
+
+namespace detail {
+
+void require_readable_file(const std::string& path, const char* what) {
+  std::ifstream in(path);
+  if (!in.good()) throw ConfigError(std::string("cannot read ") + what + " '" + path + "'");
+  if (std::filesystem::is_directory(path)) throw ConfigError(std::string(what) + " '" + path + "' is a directory");
+}
+
+void check_topic_type(const Participant& participant, const std::string& topic, const std::string& type_name) {
+  for (const auto& t : participant.discovered_topics())
+    if (t.topic == topic && t.type_name != type_name)
+      throw TypeMismatchError("topic '" + topic + "' is on the domain with type '" + t.type_name + "', not '" +
+                              type_name + "'");
+}
+
+bool wait_for_count(const std::function<size_t()>& count, size_t n, std::chrono::milliseconds timeout) {
+  // Matched counts change on vendor discovery threads; a short poll is cheaper than
+  // wiring a listener per endpoint and is only used while setting up.
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (count() < n) {
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return true;
+}
+
+}  // namespace detail
+
+ParticipantOptions options_from_environment(ParticipantOptions defaults) {
+  defaults.vendor = vendor_from_environment(defaults.vendor);
+  if (const char* d = std::getenv("MSK_DDS_DOMAIN"); d != nullptr && *d != '\0') {
+    uint32_t id = 0;
+    const auto [end, ec] = std::from_chars(d, d + std::char_traits<char>::length(d), id);
+    if (ec != std::errc() || *end != '\0' || id > 232)
+      throw ConfigError(std::string("MSK_DDS_DOMAIN: '") + d + "' is not a domain id 0..232");
+    defaults.domain = id;
+  }
+  return defaults;
+}
+
+Participant::Participant(const ParticipantOptions& options) : options_(options) {
+  if (options_.domain > 232) throw ConfigError("domain id " + std::to_string(options_.domain) + " is out of 0..232");
+  if (!vendor_available(options_.vendor))
+    throw ConfigError("DDS vendor '" + std::string(to_string(options_.vendor)) + "' is not built into this binary");
+  if (options_.config_file.empty()) options_.config_file = config_from_environment(options_.vendor);
+  if (!options_.config_file.empty()) detail::require_readable_file(options_.config_file, "DDS config file");
+#ifdef MSK_BUS_WITH_CYCLONE
+  if (options_.vendor == Vendor::cyclone) backend_ = detail::make_cyclone_participant(options_);
+#endif
+#ifdef MSK_BUS_WITH_FASTDDS
+  if (options_.vendor == Vendor::fastdds) backend_ = detail::make_fastdds_participant(options_);
+#endif
+}
+
+std::vector<std::string> Participant::wait_for_topic(const std::string& topic,
+                                                     std::chrono::milliseconds timeout) const {
+  std::vector<std::string> types;
+  auto found = [&] {
+    types.clear();
+    for (const auto& t : discovered_topics())
+      if (t.topic == topic) types.push_back(t.type_name);
+    return types.empty() ? size_t{0} : size_t{1};
+  };
+  detail::wait_for_count(found, 1, timeout);
+  return types;
+}
+
+}  // namespace bus
