@@ -1,1 +1,36 @@
+# Integration tests: in-process participants (and a child process for cross-process
+# runs), every test against every vendor pair. Each test binary gets its own DDS
+# domain and every test its own partition.
+include(GoogleTest)
 
+add_library(msk_test_harness STATIC harness/src/bus_fixture.cpp harness/src/child_process.cpp)
+target_include_directories(msk_test_harness PUBLIC harness/include)
+target_link_libraries(msk_test_harness PUBLIC msk::bus GTest::gtest PRIVATE msk_warnings)
+target_compile_definitions(msk_test_harness PRIVATE MSK_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+
+add_executable(msk-wire-echo tools/wire_echo.cpp)
+target_link_libraries(msk-wire-echo PRIVATE msk::bus msk_warnings)
+
+set(MSK_TEST_DOMAIN_NEXT 110)
+function(msk_integration_test name)
+  add_executable(${name} integration/${name}.cpp)
+  target_link_libraries(${name} PRIVATE msk_test_harness GTest::gtest_main msk_warnings)
+  target_compile_definitions(${name} PRIVATE MSK_WIRE_ECHO="$<TARGET_FILE:msk-wire-echo>")
+  add_dependencies(${name} msk-wire-echo)
+  gtest_discover_tests(${name}
+    PROPERTIES ENVIRONMENT "MSK_TEST_DOMAIN=${MSK_TEST_DOMAIN_NEXT}" TIMEOUT 300
+    DISCOVERY_TIMEOUT 60)
+  math(EXPR next "${MSK_TEST_DOMAIN_NEXT} + 1")
+  set(MSK_TEST_DOMAIN_NEXT ${next} PARENT_SCOPE)
+endfunction()
+
+msk_integration_test(typed_roundtrip_test)
+msk_integration_test(large_sample_test)
+msk_integration_test(untyped_test)
+msk_integration_test(errors_test)
+msk_integration_test(api_test)
+msk_integration_test(cross_process_test)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns/CMakeLists.txt)
+  add_subdirectory(netns)
+endif()

@@ -215,7 +215,8 @@ def gen_cyclone(enums, structs, order, headers):
         out.append(f"static const CycloneTypeOps cyclone_ops_{n}_def{{")
         out.append(f"    .descriptor = &{c_name(n)}_desc, .c_sample_size = sizeof({c_name(n)}),")
         out.append(f"    .to_c = [](const void* a, void* c, CycloneArena& arena) {{ to_c(*static_cast<const msk::wire::{n}*>(a), *static_cast<{c_name(n)}*>(c), arena); }},")
-        out.append(f"    .from_c = [](const void* c, void* a) {{ from_c(*static_cast<const {c_name(n)}*>(c), *static_cast<msk::wire::{n}*>(a)); }}}};")
+        out.append(f"    .from_c = [](const void* c, void* a) {{ from_c(*static_cast<const {c_name(n)}*>(c), *static_cast<msk::wire::{n}*>(a)); }},")
+        out.append(f"    .to_c_default = [](void* c, CycloneArena& arena) {{ static const msk::wire::{n} empty{{}}; to_c(empty, *static_cast<{c_name(n)}*>(c), arena); }}}};")
         out.append(f"extern const CycloneTypeOps* const cyclone_ops_{n} = &cyclone_ops_{n}_def;")
     out.append("}  // namespace bus::detail")
     return "\n".join(out) + "\n"

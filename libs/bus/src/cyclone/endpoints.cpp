@@ -52,28 +52,24 @@ class CycloneWriter final : public detail::WriterBackend {
   }
 
   void write_serialized(std::span<const std::byte> cdr, int64_t stamp) override {
-    const auto& ops = ops_of(type_);
     const auto* head = reinterpret_cast<const unsigned char*>(cdr.data());
     if (head[0] != 0 || head[1] > 1)
       throw SampleError("serialized sample for '" + topic_name_ + "' has encapsulation " + std::to_string(head[0]) +
                         "," + std::to_string(head[1]) + "; only plain CDR (XCDR1) is accepted");
-    // Cyclone 0.10 has no public way to wrap foreign bytes in a writer's serdata, so the
-    // bytes are validated and decoded with the type's own CDR program and re-encoded by
-    // dds_write; for @final types the encoding is canonical.
-    std::vector<char> body(cdr.size() - 4);
-    std::memcpy(body.data(), cdr.data() + 4, body.size());
-    const bool swap = (head[1] == 1) != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN);
-    uint32_t offset = 0;
-    if (dds_stream_normalize_data(body.data(), &offset, static_cast<uint32_t>(body.size()), swap, 1,
-                                  ops.descriptor->m_ops) == nullptr)
-      throw SampleError("serialized sample for '" + topic_name_ + "' is not valid CDR for " + type_.type_name +
-                        " (checked up to byte " + std::to_string(offset + 4) + ")");
-    CSample c(ops.c_sample_size);
-    dds_istream_t is{reinterpret_cast<const unsigned char*>(body.data()), static_cast<uint32_t>(body.size()), 0, 1};
-    dds_stream_read(&is, static_cast<char*>(c.get()), ops.descriptor->m_ops);
-    const dds_return_t rc = dds_write_ts(writer_.get(), c.get(), stamp);
-    dds_sample_free(c.get(), ops.descriptor, DDS_FREE_CONTENTS);
-    check(rc, "write serialized on '" + topic_name_ + "'");
+    validate(cdr);
+    if (sertype_ == nullptr) sertype_ = probe_sertype();
+    ddsrt_iovec_t iov{const_cast<std::byte*>(cdr.data()), static_cast<ddsrt_iov_len_t>(cdr.size())};
+    ddsi_serdata* sd = ddsi_serdata_from_ser_iov(sertype_->type, SDK_DATA, 1, &iov, cdr.size());
+    if (sd == nullptr) throw SampleError("Cyclone DDS rejected the serialized sample for '" + topic_name_ + "'");
+    sd->statusinfo = 0;
+    sd->timestamp.v = stamp;
+    // dds_forwardcdr keeps the serdata's source timestamp (dds_writecdr stamps it now).
+    check(dds_forwardcdr(writer_.get(), sd), "write serialized on '" + topic_name_ + "'");
+  }
+
+  ~CycloneWriter() override {
+    writer_.reset();
+    if (sertype_ != nullptr) ddsi_serdata_unref(sertype_);
   }
 
   size_t matched_count() const override {
@@ -83,9 +79,47 @@ class CycloneWriter final : public detail::WriterBackend {
   }
 
  private:
+  /// Checks hostile bytes against the type's CDR program before they reach the wire.
+  void validate(std::span<const std::byte> cdr) const {
+    const auto* head = reinterpret_cast<const unsigned char*>(cdr.data());
+    std::vector<char> body(cdr.size() - 4);
+    std::memcpy(body.data(), cdr.data() + 4, body.size());
+    const bool swap = (head[1] == 1) != (DDSRT_ENDIAN == DDSRT_LITTLE_ENDIAN);
+    uint32_t offset = 0;
+    if (dds_stream_normalize_data(body.data(), &offset, static_cast<uint32_t>(body.size()), swap, 1,
+                                  ops_of(type_).descriptor->m_ops) == nullptr)
+      throw SampleError("serialized sample for '" + topic_name_ + "' is not valid CDR for " + type_.type_name +
+                        " (checked up to byte " + std::to_string(offset + 4) + ")");
+  }
+
+  /// Cyclone 0.10 has no public call returning a writer's sertype, which wrapping
+  /// foreign bytes in a serdata needs. A private probe topic of the same type (same
+  /// descriptor, so the domain shares one sertype) yields one serdata whose type is it;
+  /// holding that serdata keeps the sertype alive.
+  ddsi_serdata* probe_sertype() {
+    const std::string name = "msk_sertype_probe_" + std::to_string(reinterpret_cast<uintptr_t>(this));
+    dds_entity_t participant = dds_get_participant(writer_.get());
+    Entity topic(dds_create_topic(participant, ops_of(type_).descriptor, name.c_str(), nullptr, nullptr),
+                 "create sertype probe topic");
+    Qos qos;
+    dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
+    Entity reader(dds_create_reader(participant, topic.get(), qos.get(), nullptr), "create sertype probe reader");
+    Entity writer(dds_create_writer(participant, topic.get(), qos.get(), nullptr), "create sertype probe writer");
+    CSample empty(ops_of(type_).c_sample_size);
+    detail::CycloneArena arena;
+    ops_of(type_).to_c_default(empty.get(), arena);
+    check(dds_write(writer.get(), empty.get()), "write sertype probe");
+    ddsi_serdata* sd = nullptr;
+    dds_sample_info_t si;
+    if (check(dds_takecdr(reader.get(), &sd, 1, &si, 0), "take sertype probe") != 1 || sd == nullptr)
+      throw VendorError("Cyclone DDS: sertype probe for " + std::string(type_.type_name) + " returned no sample", -1);
+    return sd;
+  }
+
   const TypeSupport& type_;
   std::string topic_name_;
   Entity topic_;
+  ddsi_serdata* sertype_ = nullptr;  // a serdata of this type, held for its sertype
   Entity writer_;
 };
 

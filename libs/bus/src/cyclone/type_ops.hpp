@@ -34,6 +34,8 @@ struct CycloneTypeOps {
   void (*to_c)(const void* app, void* c_sample, CycloneArena& arena);
   /// Copies a C sample into the application sample.
   void (*from_c)(const void* c_sample, void* app);
+  /// Fills the zeroed C sample from a default-constructed application sample.
+  void (*to_c_default)(void* c_sample, CycloneArena& arena);
 };
 
 }  // namespace bus::detail
