@@ -37,12 +37,24 @@ struct PairParticipants {
   bus::Participant reader_side;
 };
 
-PairParticipants& participants_for(const VendorPair& pair) {
-  static std::map<std::string, std::unique_ptr<PairParticipants>> cache;
-  auto& slot = cache[pair.name()];
-  if (!slot) slot = std::make_unique<PairParticipants>(pair);
-  return *slot;
-}
+// Owns the shared participants and deletes them after the last test, before the
+// vendors' own static state is torn down at exit.
+class SharedParticipants : public ::testing::Environment {
+ public:
+  PairParticipants& get(const VendorPair& pair) {
+    auto& slot = cache_[pair.name()];
+    if (!slot) slot = std::make_unique<PairParticipants>(pair);
+    return *slot;
+  }
+  void TearDown() override { cache_.clear(); }
+
+ private:
+  std::map<std::string, std::unique_ptr<PairParticipants>> cache_;
+};
+
+auto* const g_shared = static_cast<SharedParticipants*>(::testing::AddGlobalTestEnvironment(new SharedParticipants));
+
+PairParticipants& participants_for(const VendorPair& pair) { return g_shared->get(pair); }
 
 template <class T>
 void round_trip(const VendorPair& pair) {

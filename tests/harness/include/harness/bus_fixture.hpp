@@ -9,6 +9,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,9 @@ struct VendorPair {
   /// "cyclone_to_fastdds" etc., for test names.
   std::string name() const;
 };
+
+/// gtest printer, so test names read "cyclone_to_fastdds" instead of bytes.
+inline void PrintTo(const VendorPair& pair, std::ostream* os) { *os << pair.name(); }
 
 /// Every writer/reader combination of the vendors built in (same-vendor and cross-vendor).
 std::vector<VendorPair> all_vendor_pairs();

@@ -1,0 +1,11 @@
+# "Services on different hosts", smallest form: two network namespaces joined by a veth pair,
+# unicast discovery between them, all four writer/reader vendor pairs (see two_hosts.sh).
+# Needs root (ip netns); otherwise the script exits 77 and ctest reports the test as skipped.
+# Runs serially: it creates namespaces and takes several seconds of wall time per pair.
+add_test(NAME two_hosts_netns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/two_hosts.sh $<TARGET_FILE:msk-bus-demo> ${PROJECT_SOURCE_DIR}/deploy/netns)
+set_tests_properties(two_hosts_netns PROPERTIES
+  SKIP_RETURN_CODE 77
+  TIMEOUT 180
+  RUN_SERIAL TRUE
+  LABELS "netns;interop")
