@@ -92,6 +92,16 @@ trap 'exit 143' TERM
 trap 'exit 129' HUP
 
 # --- the two hosts -------------------------------------------------------------------------
+# A run killed with SIGKILL (e.g. by a test timeout) cannot clean up: delete namespaces that an
+# earlier run of this script left behind, recognisable by their name and a dead creator pid.
+for stale in $(ip netns list 2>/dev/null | sed -nE 's/^(msk-2h-[0-9]+-[ab])( .*)?$/\1/p'); do
+  pid=${stale#msk-2h-}
+  pid=${pid%-*}
+  if ! kill -0 "$pid" 2>/dev/null; then
+    for p in $(ip netns pids "$stale" 2>/dev/null); do kill -KILL "$p" 2>/dev/null || true; done
+    ip netns del "$stale" 2>/dev/null && echo "$SELF: deleted namespace $stale left by an earlier run" >&2
+  fi
+done
 ip netns add "$NS_A" 2>"$WORK/netns.err" || skip "cannot create a network namespace: $(cat "$WORK/netns.err")"
 ip netns add "$NS_B"
 # Create the pair directly inside the namespaces: no interface ever appears in the root
@@ -139,12 +149,18 @@ link_packets() {  # link_packets NS IFACE rx|tx
   ip netns exec "$1" cat "/sys/class/net/$2/statistics/$3_packets"
 }
 
-# Fast DDS writer -> volatile Cyclone reader: Cyclone starts a volatile stream from a
-# non-Cyclone writer at the most recent sample, so a sample the writer sends before Cyclone
-# has fully matched it (the two sides finish discovery at different moments) can be skipped.
-# shared/notes/dds-interop.md measured this on loopback ("Start-up loss"). It is vendor
-# behaviour, not a network fault, so for that direction only a loss of leading frames is
-# accepted, at most ACCEPT_LEADING_LOSS of them; every other frame must arrive, in order.
+# Fast DDS writer -> volatile Cyclone reader: start-up loss of the first frame (vendor
+# behaviour, see shared/notes/dds-interop.md "Start-up loss"). The demo publisher writes as soon
+# as *its* side has matched the reader; if frame 0 reaches Cyclone before Cyclone has processed
+# the Fast DDS writer's SEDP publication, Cyclone drops it (data from an unknown writer), and
+# when it then matches the writer its volatile reader starts the stream at the next sample it
+# sees: a Cyclone trace showed it acknowledging sequence numbers 1..2 without requesting #1
+# although Fast DDS's heartbeat still offered 1..2 (the writer keeps the last 8 samples).
+# Measured here (2 vCPUs): never without CPU contention (0 of ~25 runs, including three runs of
+# this script in parallel), frame 0 lost in 6 of 37 runs with two busy loops competing for the
+# CPUs; never more than frame 0, never in the other three directions. So for this direction only, and only at its start, a loss of at most
+# ACCEPT_LEADING_LOSS frames is accepted; every later frame must arrive, in order. Such a run's
+# subscriber never gets its 20th frame and waits out its timeout, so the pair takes ~27 s.
 readonly ACCEPT_LEADING_LOSS=1
 
 passed=0
@@ -180,10 +196,15 @@ run_pair() {  # run_pair WRITER_VENDOR READER_VENDOR DOMAIN
 
   local t0 t1 pub_rc=0 sub_rc=0
   t0=$(date +%s.%N)
+  # In the background too, so that a signal to this script is handled at once (bash runs
+  # traps only between foreground commands, but interrupts `wait`).
   timeout -k 5 40 \
     ip netns exec "$NS_A" "$DEMO" publish --vendor "$writer" --domain "$domain" \
     --config "$(config_for "$writer" a)" --frames "$FRAMES" --wait-readers 1 \
-    >"$pub_log" 2>&1 || pub_rc=$?
+    >"$pub_log" 2>&1 &
+  local pub_pid=$!
+  CHILDREN+=("$pub_pid")
+  wait "$pub_pid" || pub_rc=$?
   t1=$(date +%s.%N)
   wait "$sub_pid" || sub_rc=$?
 
@@ -238,6 +259,7 @@ run_pair() {  # run_pair WRITER_VENDOR READER_VENDOR DOMAIN
 
   local note=""
   [[ -n $missing ]] && note=" (lost frames: ${missing% })"
+  ((first > 0)) && note=" (lost frames: ${missing% }; accepted: Fast DDS -> volatile Cyclone start-up loss)"
   local took
   took=$(awk -v a="$t0" -v b="$t1" 'BEGIN { printf "%.1f", b - a }')
   echo "$SELF: $writer -> $reader: received $got of $want$note [domain $domain, publisher ${took} s, veth B rx $rx / tx $tx packets]"
