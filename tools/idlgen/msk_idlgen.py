@@ -182,6 +182,22 @@ def gen_types_cpp(structs, order, idl_texts):
     return "\n".join(out) + "\n"
 
 
+def gen_converters(structs, order, to_sig, from_sig, to_field, from_field):
+    """Declarations, then definitions, of the to/from converters of every struct."""
+    out = []
+    for n in order:
+        out += [to_sig(n) + ";", from_sig(n) + ";"]
+    out.append("")
+    for n in order:
+        for sig, field in ((to_sig, to_field), (from_sig, from_field)):
+            out.append(sig(n) + " {")
+            for f in structs[n].fields:
+                out += ["  " + line for line in field(f)]
+            out.append("}")
+        out.append("")
+    return out
+
+
 # ---------------------------------------------------------------- Cyclone (C structs)
 
 def c_name(t):
@@ -193,21 +209,11 @@ def gen_cyclone(enums, structs, order, headers):
            "#include <wire/types.hpp>", "#include \"cyclone/type_ops.hpp\"", ""]
     out += [f'#include "{h}"' for h in headers]
     out += ["", "#include <cstring>", "", "namespace {", "using bus::detail::CycloneArena;", ""]
-    for n in order:
-        out.append(f"void to_c(const msk::wire::{n}& a, {c_name(n)}& c, CycloneArena& arena);")
-        out.append(f"void from_c(const {c_name(n)}& c, msk::wire::{n}& a);")
-    out.append("")
-    for n in order:
-        s = structs[n]
-        out.append(f"void to_c(const msk::wire::{n}& a, {c_name(n)}& c, [[maybe_unused]] CycloneArena& arena) {{")
-        for f in s.fields:
-            out += ["  " + l for l in c_to_field(f, enums)]
-        out.append("}")
-        out.append(f"void from_c(const {c_name(n)}& c, msk::wire::{n}& a) {{")
-        for f in s.fields:
-            out += ["  " + l for l in c_from_field(f, enums)]
-        out.append("}")
-        out.append("")
+    out += gen_converters(
+        structs, order,
+        to_sig=lambda n: f"void to_c(const msk::wire::{n}& a, {c_name(n)}& c, [[maybe_unused]] CycloneArena& arena)",
+        from_sig=lambda n: f"void from_c(const {c_name(n)}& c, msk::wire::{n}& a)",
+        to_field=lambda f: c_to_field(f, enums), from_field=lambda f: c_from_field(f, enums))
     out.append("}  // namespace")
     out.append("")
     out.append("namespace bus::detail {")
@@ -285,21 +291,11 @@ def gen_fastdds(enums, structs, order, headers):
            "#include <wire/types.hpp>", "#include \"fastdds/type_ops.hpp\"", ""]
     out += [f'#include "{h}"' for h in headers]
     out += ["", "namespace {", ""]
-    for n in order:
-        out.append(f"void to_fd(const msk::wire::{n}& a, msk::{n}& d);")
-        out.append(f"void from_fd(msk::{n}& d, msk::wire::{n}& a);")
-    out.append("")
-    for n in order:
-        s = structs[n]
-        out.append(f"void to_fd(const msk::wire::{n}& a, msk::{n}& d) {{")
-        for f in s.fields:
-            out += ["  " + l for l in fd_to_field(f, enums)]
-        out.append("}")
-        out.append(f"void from_fd(msk::{n}& d, msk::wire::{n}& a) {{")
-        for f in s.fields:
-            out += ["  " + l for l in fd_from_field(f, enums)]
-        out.append("}")
-        out.append("")
+    out += gen_converters(
+        structs, order,
+        to_sig=lambda n: f"void to_fd(const msk::wire::{n}& a, msk::{n}& d)",
+        from_sig=lambda n: f"void from_fd(msk::{n}& d, msk::wire::{n}& a)",
+        to_field=lambda f: fd_to_field(f, enums), from_field=lambda f: fd_from_field(f, enums))
     out.append("}  // namespace")
     out.append("")
     out.append("namespace bus::detail {")

@@ -50,12 +50,7 @@ std::optional<SerializedSample> UntypedReader::try_take() {
 }
 
 std::optional<SerializedSample> UntypedReader::take(std::chrono::milliseconds timeout) {
-  const auto deadline = std::chrono::steady_clock::now() + timeout;
-  for (;;) {
-    const uint64_t seen = impl_->signal()->generation();
-    if (auto s = try_take()) return s;
-    if (!impl_->signal()->wait_past(seen, deadline)) return try_take();
-  }
+  return detail::take_with_timeout(*impl_->signal(), timeout, [this] { return try_take(); });
 }
 
 bool UntypedReader::wait_for_matched(size_t n, std::chrono::milliseconds timeout) const {

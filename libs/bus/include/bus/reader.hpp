@@ -50,12 +50,7 @@ class Reader {
 
   /// Takes the next sample, waiting up to `timeout`; nullopt on timeout.
   std::optional<Received<T>> take(std::chrono::milliseconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    for (;;) {
-      const uint64_t seen = impl_->signal()->generation();
-      if (auto r = try_take()) return r;
-      if (!impl_->signal()->wait_past(seen, deadline)) return try_take();
-    }
+    return detail::take_with_timeout(*impl_->signal(), timeout, [this] { return try_take(); });
   }
 
   /// Calls `callback` on a dispatch thread of this reader for every sample, in order,

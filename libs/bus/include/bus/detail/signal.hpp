@@ -31,4 +31,17 @@ class Signal {
   std::vector<std::weak_ptr<Signal>> observers_;
 };
 
+/// Calls `try_take` (returning an optional) until it yields a value or `timeout` passes,
+/// sleeping on `signal` in between; the last attempt is made after the deadline.
+template <class TryTake>
+auto take_with_timeout(const Signal& signal, std::chrono::milliseconds timeout, TryTake&& try_take)
+    -> decltype(try_take()) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    const uint64_t seen = signal.generation();
+    if (auto r = try_take()) return r;
+    if (!signal.wait_past(seen, deadline)) return try_take();
+  }
+}
+
 }  // namespace bus::detail

@@ -1,0 +1,169 @@
+#include "suite.hpp"
+
+#include "child_process.hpp"
+#include "json_line.hpp"
+#include "stats.hpp"
+
+#include <malloc.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <exception>
+#include <map>
+#include <optional>
+
+namespace bench {
+namespace {
+
+/// The ddsperf round trips by payload size: listener mode (ddsperf's default, the pong
+/// answers on Cyclone's receive thread) for peer_value, waitset mode (an application
+/// thread is woken, as with Reader::take) for peer_waitset_value.
+struct PeerTable {
+  std::map<size_t, DdsperfRtt> listener;
+  std::map<size_t, DdsperfRtt> waitset;
+};
+
+/// The median or p99 of the ddsperf run of `size` in `table`, if there was one.
+std::optional<double> peer_stat(const std::map<size_t, DdsperfRtt>& table, size_t size, bool is_median) {
+  const auto it = table.find(size);
+  if (it == table.end()) return std::nullopt;
+  return is_median ? it->second.median_us : it->second.p99_us;
+}
+
+/// value / peer, or nothing without a peer.
+std::optional<double> ratio(double value, const std::optional<double>& peer) {
+  return peer ? std::optional<double>(value / *peer) : std::nullopt;
+}
+
+/// A partition unique to this run and sub-benchmark.
+std::string partition(const std::string& what, bus::Vendor w, bus::Vendor r) {
+  return "msk-bench-" + std::to_string(getpid()) + "-" + what + "-" + std::string(bus::to_string(w)) + "-" +
+         std::string(bus::to_string(r));
+}
+
+/// The fields every line of a vendor pair starts with.
+JsonLine pair_line(const SuiteConfig& c, const char* metric, bus::Vendor w, bus::Vendor r) {
+  JsonLine j;
+  j.add("bench", "bus").add("metric", metric);
+  j.add("writer", bus::to_string(w)).add("reader", bus::to_string(r));
+  if (c.malloc_retain) j.add("malloc", "retain");
+  return j;
+}
+
+/// Runs ddsperf for every size asked for and prints its lines; fills `peers`.
+/// Returns false when ddsperf exists but failed.
+bool ddsperf_part(const SuiteConfig& c, PeerTable& peers) {
+  if (!find_program(c.ddsperf.program)) {
+    log("'%s' not found (install cyclonedds-tools): no ddsperf reference in this run", c.ddsperf.program.c_str());
+    return true;
+  }
+  std::vector<std::pair<size_t, std::string>> runs;
+  const size_t smallest = *std::min_element(c.rtt.sizes.begin(), c.rtt.sizes.end());
+  for (size_t s : c.rtt.sizes)
+    if (s == smallest || c.ddsperf_all_sizes) runs.emplace_back(s, "listener");
+  if (c.ddsperf_waitset) runs.emplace_back(smallest, "waitset");
+  bool ok = true;
+  uint32_t domain = c.domain + 1;
+  for (const auto& [size, mode] : runs) {
+    DdsperfOptions o = c.ddsperf;
+    o.domain = domain++;  // a fresh domain per run: no stale ddsperf peer can count as a match
+    o.deploy_dir = c.deploy_dir;
+    log("ddsperf ping/pong, %zu B, %s mode, %d s", size, mode.c_str(), o.seconds);
+    const auto rtt = run_ddsperf_rtt(o, size, mode);
+    if (!rtt) {
+      ok = false;
+      continue;
+    }
+    (mode == "listener" ? peers.listener : peers.waitset)[size] = *rtt;
+    for (const char* stat : {"median", "p99"}) {
+      const double v = std::string(stat) == "median" ? rtt->median_us : rtt->p99_us;
+      JsonLine j = pair_line(c, "ddsperf_rtt_us", bus::Vendor::cyclone, bus::Vendor::cyclone);
+      j.add("stat", stat).add("size_bytes", static_cast<uint64_t>(size)).add("value", v).add("unit", "us");
+      j.add("mode", mode).add("roundtrips", rtt->count).add("intervals", rtt->intervals);
+      j.add("half_rtt_us", v / 2.0);
+      j.add("note", "ddsperf prints half the round trip; value is twice its figure (median over 1 s intervals)");
+      j.emit();
+    }
+  }
+  return ok;
+}
+
+/// Round trips of one vendor pair; prints median and p99 per size.
+void rtt_pair(const SuiteConfig& c, bus::Vendor w, bus::Vendor r, const PeerTable& peers) {
+  const std::string part = partition("rtt", w, r);
+  const Endpoint ping{w, c.domain, part, c.deploy_dir};
+  const Endpoint pong{r, c.domain, part, c.deploy_dir};
+  log("round trips %s -> %s", std::string(bus::to_string(w)).c_str(), std::string(bus::to_string(r)).c_str());
+  for (const RttResult& res : run_rtt_pair(ping, pong, c.rtt)) {
+    for (const bool is_median : {true, false}) {
+      const double v = is_median ? median(res.rtt_us) : quantile(res.rtt_us, 0.99);
+      JsonLine j = pair_line(c, "bus_rtt_us", w, r);
+      j.add("stat", is_median ? "median" : "p99").add("size_bytes", static_cast<uint64_t>(res.size_bytes));
+      j.add("value", v).add("unit", "us");
+      j.add("samples", static_cast<uint64_t>(res.rtt_us.size())).add("retries", res.retries);
+      const auto pv = peer_stat(peers.listener, res.requested_bytes, is_median);
+      j.add("peer", "ddsperf").add("peer_value", pv).add("ratio", ratio(v, pv));
+      if (const auto wv = peer_stat(peers.waitset, res.requested_bytes, is_median))
+        j.add("peer_waitset_value", wv).add("ratio_waitset", ratio(v, wv));
+      j.emit();
+    }
+  }
+}
+
+/// Throughput of one vendor pair; prints one line.
+void throughput_pair(const SuiteConfig& c, bus::Vendor w, bus::Vendor r) {
+  const std::string part = partition("tp", w, r);
+  const Endpoint source{w, c.domain, part, c.deploy_dir};
+  const Endpoint sink{r, c.domain, part, c.deploy_dir};
+  log("throughput %s -> %s", std::string(bus::to_string(w)).c_str(), std::string(bus::to_string(r)).c_str());
+  const ThroughputResult res = run_throughput_pair(source, sink, c.throughput);
+  JsonLine j = pair_line(c, "bus_throughput", w, r);
+  j.add("size_bytes", static_cast<uint64_t>(res.size_bytes)).add("vertices", static_cast<uint64_t>(c.throughput.vertices));
+  j.add("value", res.samples_per_s).add("unit", "samples/s").add("lost", res.lost);
+  j.add("received", res.received).add("sent", static_cast<int64_t>(c.throughput.count));
+  j.add("mb_per_s", res.samples_per_s * static_cast<double>(res.size_bytes) / 1e6);
+  j.add("seconds", res.seconds);
+  j.add("qos", c.throughput.depth > 0 ? "reliable, volatile, keep-last " + std::to_string(c.throughput.depth)
+                                      : std::string("reliable, volatile, keep-all"));
+  j.emit();
+}
+
+/// Runs `part`, logging and recording a failure instead of propagating it.
+template <class F>
+void guarded(const char* what, bool& ok, F&& part) {
+  try {
+    part();
+  } catch (const std::exception& e) {
+    log("%s failed: %s", what, e.what());
+    ok = false;
+  }
+}
+
+}  // namespace
+
+void retain_freed_memory() {
+  constexpr int kTrim = 1 << 30;   // never give freed heap memory back
+  constexpr int kMmap = 32 << 20;  // glibc's maximum: blocks up to 32 MB come from the heap
+  mallopt(M_TRIM_THRESHOLD, kTrim);
+  mallopt(M_MMAP_THRESHOLD, kMmap);
+  setenv("MALLOC_TRIM_THRESHOLD_", std::to_string(kTrim).c_str(), 1);
+  setenv("MALLOC_MMAP_THRESHOLD_", std::to_string(kMmap).c_str(), 1);
+}
+
+uint32_t default_domain() { return 200 + 5 * (static_cast<uint32_t>(getpid()) % 6); }
+
+int run_suite(const SuiteConfig& c) {
+  bool ok = true;
+  PeerTable peers;
+  if (c.run_ddsperf && !c.rtt.sizes.empty() && !ddsperf_part(c, peers)) ok = false;
+  if (c.run_rtt && !c.rtt.sizes.empty())
+    for (bus::Vendor w : c.vendors)
+      for (bus::Vendor r : c.vendors) guarded("round trips", ok, [&] { rtt_pair(c, w, r, peers); });
+  if (c.run_throughput)
+    for (bus::Vendor w : c.vendors)
+      for (bus::Vendor r : c.vendors) guarded("throughput", ok, [&] { throughput_pair(c, w, r); });
+  return ok ? 0 : 1;
+}
+
+}  // namespace bench
