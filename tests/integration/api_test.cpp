@@ -52,6 +52,28 @@ TEST_P(ReaderApi, CallbackSeesEverySample) {
   EXPECT_EQ(seen, (std::vector<uint64_t>{0, 1, 2, 3, 4}));
 }
 
+TEST_P(ReaderApi, InlineCallbackSeesEverySample) {
+  bus::Writer<ServiceStatus> writer(writer_side(), "status/inline", bus::qos_for(bus::QosProfile::stream, 32));
+  bus::Reader<ServiceStatus> reader(reader_side(), "status/inline", bus::qos_for(bus::QosProfile::stream, 32));
+  std::mutex mutex;
+  std::vector<uint64_t> seen;
+  reader.on_data_inline([&](bus::Received<ServiceStatus>&& r) {
+    std::lock_guard lock(mutex);
+    seen.push_back(r.data.frames_out);
+  });
+  ASSERT_TRUE(writer.wait_for_matched(1, kWait));
+  ASSERT_TRUE(reader.wait_for_matched(1, kWait));
+  for (uint64_t i = 0; i < 5; ++i) writer.write(status("svc", i));
+  ASSERT_TRUE(wait_until(
+      [&] {
+        std::lock_guard lock(mutex);
+        return seen.size() == 5;
+      },
+      kWait));
+  std::lock_guard lock(mutex);
+  EXPECT_EQ(seen, (std::vector<uint64_t>{0, 1, 2, 3, 4}));
+}
+
 TEST_P(ReaderApi, WaitSetWakesForAnyAttachedReader) {
   bus::Writer<ServiceStatus> wa(writer_side(), "status/a", bus::QosProfile::model);
   bus::Writer<ServiceStatus> wb(writer_side(), "status/b", bus::QosProfile::model);

@@ -10,6 +10,10 @@ namespace bus {
 namespace detail {
 
 void Signal::notify() {
+  {
+    std::lock_guard hook_lock(hook_mutex_);
+    if (hook_) hook_();
+  }
   std::vector<std::shared_ptr<Signal>> observers;
   {
     std::lock_guard lock(mutex_);
@@ -19,6 +23,11 @@ void Signal::notify() {
   }
   changed_.notify_all();
   for (auto& s : observers) s->notify();
+}
+
+void Signal::set_inline_hook(std::function<void()> hook) {
+  std::lock_guard hook_lock(hook_mutex_);
+  hook_ = std::move(hook);
 }
 
 uint64_t Signal::generation() const {

@@ -37,7 +37,11 @@ class Reader {
     impl_ = participant_->create_reader(type_support<T>(), topic, qos, detail::EndpointMode::typed);
   }
 
-  ~Reader() { dispatcher_.reset(); }  // stop the callback thread before the endpoint goes
+  ~Reader() {
+    // Stop callbacks (thread or inline) before the endpoint goes.
+    impl_->signal()->set_inline_hook({});
+    dispatcher_.reset();
+  }
   Reader(const Reader&) = delete;
   Reader& operator=(const Reader&) = delete;
 
@@ -56,8 +60,21 @@ class Reader {
   /// Calls `callback` on a dispatch thread of this reader for every sample, in order,
   /// until the reader is destroyed. Replaces a callback set before.
   void on_data(std::function<void(Received<T>&&)> callback) {
+    impl_->signal()->set_inline_hook({});
     dispatcher_.reset();
     dispatcher_ = std::make_unique<detail::Dispatcher>(impl_->signal(), [this, cb = std::move(callback)] {
+      while (auto r = try_take()) cb(std::move(*r));
+    });
+  }
+
+  /// Calls `callback` for every sample directly on the thread that delivers it: the
+  /// vendor's receive (listener) thread, or the writer's own thread when the writer is in
+  /// this process on the same vendor. The lowest-latency path, for callbacks that return
+  /// quickly. Replaces a callback set before; an empty function removes it.
+  void on_data_inline(std::function<void(Received<T>&&)> callback) {
+    dispatcher_.reset();
+    if (!callback) return impl_->signal()->set_inline_hook({});
+    impl_->signal()->set_inline_hook([this, cb = std::move(callback)] {
       while (auto r = try_take()) cb(std::move(*r));
     });
   }

@@ -4,9 +4,11 @@
 
 namespace bus::cyclone {
 
-dds_return_t check(dds_return_t rc, const std::string& what) {
-  if (rc < 0) throw VendorError("Cyclone DDS: " + what + ": " + dds_strretcode(rc), rc);
-  return rc;
+dds_return_t check(dds_return_t rc, std::string_view action, std::string_view subject) {
+  if (rc >= 0) return rc;
+  std::string what = "Cyclone DDS: " + std::string(action);
+  if (!subject.empty()) what += " '" + std::string(subject) + "'";
+  throw VendorError(what + ": " + dds_strretcode(rc), rc);
 }
 
 void Entity::reset() noexcept {

@@ -3,12 +3,14 @@
 #include <dds/dds.h>
 
 #include <string>
+#include <string_view>
 #include <utility>
 
 namespace bus::cyclone {
 
-/// Throws VendorError "<what>: <dds_strretcode>" when rc < 0; returns rc otherwise.
-dds_return_t check(dds_return_t rc, const std::string& what);
+/// Throws VendorError "<action> '<subject>': <dds_strretcode>" when rc < 0; returns rc
+/// otherwise. The message is only built on failure (this sits on every write and take).
+dds_return_t check(dds_return_t rc, std::string_view action, std::string_view subject = {});
 
 /// An owned Cyclone entity, deleted (with its children) on destruction.
 class Entity {

@@ -16,10 +16,14 @@ namespace {
 class CSample {
  public:
   explicit CSample(size_t size)
-      : storage_(std::make_unique<std::max_align_t[]>((size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t))) {}
+      : words_((size + sizeof(std::max_align_t) - 1) / sizeof(std::max_align_t)),
+        storage_(std::make_unique<std::max_align_t[]>(words_)) {}
   void* get() const noexcept { return storage_.get(); }
+  /// Zeroes the sample again for reuse.
+  void clear() noexcept { std::memset(storage_.get(), 0, words_ * sizeof(std::max_align_t)); }
 
  private:
+  size_t words_;
   std::unique_ptr<std::max_align_t[]> storage_;
 };
 
@@ -37,18 +41,19 @@ class CycloneWriter final : public detail::WriterBackend {
  public:
   CycloneWriter(dds_entity_t participant, dds_entity_t publisher, const TypeSupport& type, const std::string& topic,
                 const QosSettings& settings)
-      : type_(type), topic_name_(topic), topic_(make_topic(participant, type, topic)) {
+      : type_(type), topic_name_(topic), topic_(make_topic(participant, type, topic)),
+        scratch_(ops_of(type).c_sample_size) {
     Qos qos;
     apply_endpoint_qos(qos.get(), settings);
     writer_ = Entity(dds_create_writer(publisher, topic_.get(), qos.get(), nullptr), "create writer on '" + topic + "'");
   }
 
   void write(const void* sample, int64_t stamp) override {
-    const auto& ops = ops_of(type_);
-    CSample c(ops.c_sample_size);
+    std::lock_guard lock(scratch_mutex_);
+    scratch_.clear();
     detail::CycloneArena arena;
-    ops.to_c(sample, c.get(), arena);
-    check(dds_write_ts(writer_.get(), c.get(), stamp), "write on '" + topic_name_ + "'");
+    ops_of(type_).to_c(sample, scratch_.get(), arena);
+    check(dds_write_ts(writer_.get(), scratch_.get(), stamp), "write on", topic_name_);
   }
 
   void write_serialized(std::span<const std::byte> cdr, int64_t stamp) override {
@@ -64,7 +69,7 @@ class CycloneWriter final : public detail::WriterBackend {
     sd->statusinfo = 0;
     sd->timestamp.v = stamp;
     // dds_forwardcdr keeps the serdata's source timestamp (dds_writecdr stamps it now).
-    check(dds_forwardcdr(writer_.get(), sd), "write serialized on '" + topic_name_ + "'");
+    check(dds_forwardcdr(writer_.get(), sd), "write serialized on", topic_name_);
   }
 
   ~CycloneWriter() override {
@@ -119,6 +124,8 @@ class CycloneWriter final : public detail::WriterBackend {
   const TypeSupport& type_;
   std::string topic_name_;
   Entity topic_;
+  std::mutex scratch_mutex_;
+  CSample scratch_;  // the C sample of a write, reused so a write allocates nothing for it
   ddsi_serdata* sertype_ = nullptr;  // a serdata of this type, held for its sertype
   Entity writer_;
 };
@@ -141,7 +148,7 @@ class CycloneReader final : public detail::ReaderBackend {
     for (;;) {
       void* loan[1] = {nullptr};
       dds_sample_info_t si;
-      const int n = check(dds_take(reader_.get(), loan, &si, 1, 1), "take on '" + topic_name_ + "'");
+      const int n = check(dds_take(reader_.get(), loan, &si, 1, 1), "take on", topic_name_);
       if (n == 0) return false;
       const bool valid = si.valid_data;
       if (valid) ops_of(type_).from_c(loan[0], sample);
@@ -157,7 +164,7 @@ class CycloneReader final : public detail::ReaderBackend {
     for (;;) {
       ddsi_serdata* sd = nullptr;
       dds_sample_info_t si;
-      const int n = check(dds_takecdr(reader_.get(), &sd, 1, &si, 0), "take serialized on '" + topic_name_ + "'");
+      const int n = check(dds_takecdr(reader_.get(), &sd, 1, &si, 0), "take serialized on", topic_name_);
       if (n == 0) return false;
       if (si.valid_data) {
         cdr.resize(ddsi_serdata_size(sd));

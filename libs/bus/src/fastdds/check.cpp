@@ -26,9 +26,11 @@ const char* code_name(uint32_t code) {
 
 }  // namespace
 
-void check(const ReturnCode_t& rc, const std::string& what) {
+void check(const ReturnCode_t& rc, std::string_view action, std::string_view subject) {
   if (rc == ReturnCode_t::RETCODE_OK) return;
-  throw VendorError("Fast DDS: " + what + ": " + code_name(rc()), static_cast<int>(rc()));
+  std::string what = "Fast DDS: " + std::string(action);
+  if (!subject.empty()) what += " '" + std::string(subject) + "'";
+  throw VendorError(what + ": " + code_name(rc()), static_cast<int>(rc()));
 }
 
 }  // namespace bus::fastdds

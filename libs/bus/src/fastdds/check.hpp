@@ -3,17 +3,19 @@
 #include <fastrtps/types/TypesBase.h>
 
 #include <string>
+#include <string_view>
 
 namespace bus::fastdds {
 
 using eprosima::fastrtps::types::ReturnCode_t;
 
-/// Throws VendorError "<what>: <code name>" unless rc is RETCODE_OK.
-void check(const ReturnCode_t& rc, const std::string& what);
+/// Throws VendorError "<action> '<subject>': <code name>" unless rc is RETCODE_OK; the
+/// message is only built on failure.
+void check(const ReturnCode_t& rc, std::string_view action, std::string_view subject = {});
 
 /// Throws VendorError "<what>: entity not created" when `entity` is null; returns it.
 template <class T>
-T* check_created(T* entity, const std::string& what);
+T* check_created(T* entity, std::string_view action, std::string_view subject = {});
 
 }  // namespace bus::fastdds
 
@@ -21,8 +23,12 @@ T* check_created(T* entity, const std::string& what);
 
 namespace bus::fastdds {
 template <class T>
-T* check_created(T* entity, const std::string& what) {
-  if (entity == nullptr) throw VendorError("Fast DDS: " + what + ": entity not created", -1);
+T* check_created(T* entity, std::string_view action, std::string_view subject) {
+  if (entity == nullptr) {
+    std::string what = "Fast DDS: " + std::string(action);
+    if (!subject.empty()) what += " '" + std::string(subject) + "'";
+    throw VendorError(what + ": entity not created", -1);
+  }
   return entity;
 }
 }  // namespace bus::fastdds

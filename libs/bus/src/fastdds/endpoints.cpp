@@ -83,7 +83,7 @@ class FastddsWriter final : public detail::WriterBackend {
                 detail::EndpointMode mode)
       : publisher_(publisher), type_(type), topic_name_(topic->get_name()), scratch_(*type.fastdds) {
     writer_ = check_created(publisher->create_datawriter(topic, writer_qos(publisher, qos)),
-                            "create writer on '" + topic_name_ + "'");
+                            "create writer on", topic_name_);
     if (mode == detail::EndpointMode::serialized)
       validator_ = std::make_unique<RawPubSubType>(*type.fastdds);
   }
@@ -94,7 +94,7 @@ class FastddsWriter final : public detail::WriterBackend {
     type_.fastdds->to_fd(sample, scratch_.get());
     check(writer_->write_w_timestamp(scratch_.get(), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown,
                                      to_time(stamp)),
-          "write on '" + topic_name_ + "'");
+          "write on", topic_name_);
   }
 
   void write_serialized(std::span<const std::byte> cdr, int64_t stamp) override {
@@ -102,7 +102,7 @@ class FastddsWriter final : public detail::WriterBackend {
     if (!validator_ || !validator_->valid(raw))
       throw SampleError("serialized sample for '" + topic_name_ + "' is not valid CDR for " + type_.type_name);
     check(writer_->write_w_timestamp(&raw, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown, to_time(stamp)),
-          "write serialized on '" + topic_name_ + "'");
+          "write serialized on", topic_name_);
   }
 
   size_t matched_count() const override {
@@ -127,7 +127,7 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
       : subscriber_(subscriber), type_(type), topic_name_(topic->get_name()) {
     reader_ = check_created(
         subscriber->create_datareader(topic, reader_qos(subscriber, qos), this, dds::StatusMask::data_available()),
-        "create reader on '" + topic_name_ + "'");
+        "create reader on", topic_name_);
   }
   ~FastddsReader() override {
     reader_->set_listener(nullptr);
@@ -162,7 +162,7 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
       dds::SampleInfo si;
       const ReturnCode_t rc = reader_->take_next_sample(data, &si);
       if (rc == ReturnCode_t::RETCODE_NO_DATA) return false;
-      check(rc, "take on '" + topic_name_ + "'");
+      check(rc, "take on", topic_name_);
       if (!si.valid_data) continue;
       info.source_stamp_ns = static_cast<int64_t>(si.source_timestamp.seconds()) * 1000000000 +
                              si.source_timestamp.nanosec();

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -23,8 +24,13 @@ class Signal {
   void add_observer(const std::shared_ptr<Signal>& observer);
   /// Removes an observer added before (no-op when absent).
   void remove_observer(const Signal* observer);
+  /// Sets (or, with an empty function, clears) a hook that notify() runs synchronously
+  /// on the notifying (vendor listener) thread. Clearing waits for a running call.
+  void set_inline_hook(std::function<void()> hook);
 
  private:
+  std::mutex hook_mutex_;  // held while the hook runs, so clearing it waits for the call
+  std::function<void()> hook_;
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   uint64_t generation_ = 0;
