@@ -35,6 +35,13 @@ bool vendor_available(Vendor vendor) noexcept {
   return false;
 }
 
+std::string_view cyclone_interop_tuning_xml() noexcept {
+  return "<CycloneDDS><Domain id=\"any\"><Internal>"
+         "<SocketReceiveBufferSize min=\"default\" max=\"4MB\"/>"
+         "<Watermarks><WhcHigh>8MB</WhcHigh></Watermarks>"
+         "</Internal></Domain></CycloneDDS>";
+}
+
 std::vector<Vendor> available_vendors() {
   std::vector<Vendor> out;
   for (Vendor v : {Vendor::cyclone, Vendor::fastdds})

@@ -10,14 +10,6 @@
 namespace bus::cyclone {
 namespace {
 
-// Interop tuning measured in shared/notes/dds-interop.md: large socket receive buffers
-// and a deeper writer history cache so 540 KB - 4 MB samples flow to and from Fast DDS.
-constexpr const char* kTuning =
-    "<CycloneDDS><Domain id=\"any\"><Internal>"
-    "<SocketReceiveBufferSize min=\"default\" max=\"4MB\"/>"
-    "<Watermarks><WhcHigh>8MB</WhcHigh></Watermarks>"
-    "</Internal></Domain></CycloneDDS>";
-
 std::string guid_text(const dds_guid_t& g) {
   WriterGuid w;
   std::memcpy(w.bytes.data(), g.v, 16);
@@ -29,7 +21,7 @@ std::string guid_text(const dds_guid_t& g) {
 class Domain {
  public:
   Domain(uint32_t id, const std::string& config) : config_(config) {
-    std::string uri = kTuning;
+    std::string uri(cyclone_interop_tuning_xml());
     if (!config.empty()) uri += ",file://" + config;
     const dds_entity_t h = dds_create_domain(id, uri.c_str());
     if (h < 0)
