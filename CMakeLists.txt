@@ -49,6 +49,7 @@ endif()
 
 include(cmake/MskWire.cmake)
 
+add_subdirectory(libs/process)
 add_subdirectory(libs/bus)
 add_subdirectory(tools)
 

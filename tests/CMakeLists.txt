@@ -3,21 +3,13 @@
 # domain and every test its own partition.
 include(GoogleTest)
 
-add_library(msk_test_harness STATIC harness/src/bus_fixture.cpp harness/src/child_process.cpp)
+add_library(msk_test_harness STATIC harness/src/bus_fixture.cpp)
 target_include_directories(msk_test_harness PUBLIC harness/include)
-target_link_libraries(msk_test_harness PUBLIC msk::bus GTest::gtest PRIVATE msk_warnings)
+target_link_libraries(msk_test_harness PUBLIC msk::bus msk::process GTest::gtest PRIVATE msk_warnings)
 target_compile_definitions(msk_test_harness PRIVATE MSK_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 
 add_executable(msk-wire-echo tools/wire_echo.cpp)
 target_link_libraries(msk-wire-echo PRIVATE msk::bus msk_warnings)
-
-# Fast DDS 2.9.1 itself trips ASan's new-delete-type-mismatch when a DataReader is
-# deleted (RTPSReader destructor frees a StatisticsReaderImpl-allocated block); that is
-# the vendor's, not ours, so the sanitizer build turns that one check off.
-set(MSK_TEST_ENV "")
-if(MSK_SANITIZE)
-  set(MSK_TEST_ENV "ASAN_OPTIONS=new_delete_type_mismatch=0")
-endif()
 
 set(MSK_TEST_DOMAIN_NEXT 110)
 function(msk_integration_test name)
@@ -26,7 +18,7 @@ function(msk_integration_test name)
   target_compile_definitions(${name} PRIVATE MSK_WIRE_ECHO="$<TARGET_FILE:msk-wire-echo>")
   add_dependencies(${name} msk-wire-echo)
   gtest_discover_tests(${name}
-    PROPERTIES ENVIRONMENT "MSK_TEST_DOMAIN=${MSK_TEST_DOMAIN_NEXT};${MSK_TEST_ENV}" TIMEOUT 300
+    PROPERTIES ENVIRONMENT "MSK_TEST_DOMAIN=${MSK_TEST_DOMAIN_NEXT}" TIMEOUT 300
     DISCOVERY_TIMEOUT 60)
   math(EXPR next "${MSK_TEST_DOMAIN_NEXT} + 1")
   set(MSK_TEST_DOMAIN_NEXT ${next} PARENT_SCOPE)

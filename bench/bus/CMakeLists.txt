@@ -4,7 +4,6 @@ find_package(CLI11 REQUIRED)
 add_executable(msk-bench-bus
   main.cpp
   common.cpp
-  child_process.cpp
   ddsperf.cpp
   json_line.cpp
   payload.cpp
@@ -12,7 +11,7 @@ add_executable(msk-bench-bus
   stats.cpp
   suite.cpp
   throughput.cpp)
-target_link_libraries(msk-bench-bus PRIVATE msk::bus CLI11::CLI11 msk_warnings)
+target_link_libraries(msk-bench-bus PRIVATE msk::bus msk::process CLI11::CLI11 msk_warnings)
 target_compile_definitions(msk-bench-bus PRIVATE MSK_BENCH_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 
 if(BUILD_TESTING OR MSK_BUILD_TESTS)

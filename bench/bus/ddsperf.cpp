@@ -1,8 +1,9 @@
 #include "ddsperf.hpp"
 
-#include "child_process.hpp"
 #include "common.hpp"
 #include "stats.hpp"
+
+#include <process/child_process.hpp>
 
 #include <cstdio>
 #include <sstream>
@@ -10,6 +11,10 @@
 
 namespace bench {
 namespace {
+
+using msk::process::ChildProcess;
+using msk::process::ChildSpec;
+using msk::process::ChildStdout;
 
 /// Parses "12.345us" (or "ms"/"s"/"ns") into microseconds; nullopt when malformed.
 std::optional<double> parse_duration_us(const std::string& token) {

@@ -1,10 +1,10 @@
 #include "rtt.hpp"
 
-#include "child_process.hpp"
 #include "payload.hpp"
 
 #include <bus/reader.hpp>
 #include <bus/writer.hpp>
+#include <process/child_process.hpp>
 #include <wire/types.hpp>
 
 #include <algorithm>
@@ -72,7 +72,7 @@ class Pinger {
 
 /// Pings until the first echo comes back: matched is not proof of delivery (a Fast DDS
 /// writer's first samples to a volatile Cyclone reader can be lost), so lost pings are re-sent.
-void establish(Pinger& pinger, MeshPart& mesh, ChildProcess& pong, std::chrono::seconds timeout) {
+void establish(Pinger& pinger, MeshPart& mesh, msk::process::ChildProcess& pong, std::chrono::seconds timeout) {
   const auto deadline = Clock::now() + timeout;
   while (Clock::now() < deadline) {
     if (pinger.round_trip(mesh, std::chrono::milliseconds(500)) >= 0) return;
@@ -82,7 +82,7 @@ void establish(Pinger& pinger, MeshPart& mesh, ChildProcess& pong, std::chrono::
 }
 
 /// Measures one payload size: warm-up round trips, then the timed ones.
-RttResult measure_size(Pinger& pinger, ChildProcess& pong, size_t size, const RttOptions& options) {
+RttResult measure_size(Pinger& pinger, msk::process::ChildProcess& pong, size_t size, const RttOptions& options) {
   RttResult result;
   MeshPart mesh = mesh_of_size(size);
   result.requested_bytes = size;
@@ -128,7 +128,8 @@ void echo_loop(const bus::Participant& participant, size_t size, const std::atom
 /// One pong process and one ping participant, measuring `sizes` one after the other.
 std::vector<RttResult> run_session(const Endpoint& ping, const Endpoint& pong_endpoint, const std::vector<size_t>& sizes,
                                    const RttOptions& options) {
-  ChildProcess pong(ChildSpec{.program = self_executable(), .args = pong_args(pong_endpoint, sizes)});
+  msk::process::ChildProcess pong(
+      msk::process::ChildSpec{.program = msk::process::self_executable(), .args = pong_args(pong_endpoint, sizes)});
 
   bus::Participant participant(participant_options(ping, "msk-bench-ping"));
   std::vector<std::unique_ptr<Pinger>> pingers;  // all created first: discovery runs in parallel

@@ -1,8 +1,9 @@
 #include "suite.hpp"
 
-#include "child_process.hpp"
 #include "json_line.hpp"
 #include "stats.hpp"
+
+#include <process/child_process.hpp>
 
 #include <malloc.h>
 #include <unistd.h>
@@ -54,7 +55,7 @@ JsonLine pair_line(const SuiteConfig& c, const char* metric, bus::Vendor w, bus:
 /// Runs ddsperf for every size asked for and prints its lines; fills `peers`.
 /// Returns false when ddsperf exists but failed.
 bool ddsperf_part(const SuiteConfig& c, PeerTable& peers) {
-  if (!find_program(c.ddsperf.program)) {
+  if (!msk::process::find_program(c.ddsperf.program)) {
     log("'%s' not found (install cyclonedds-tools): no ddsperf reference in this run", c.ddsperf.program.c_str());
     return true;
   }

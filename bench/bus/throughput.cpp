@@ -1,11 +1,11 @@
 #include "throughput.hpp"
 
-#include "child_process.hpp"
 #include "payload.hpp"
 
 #include <bus/errors.hpp>
 #include <bus/reader.hpp>
 #include <bus/writer.hpp>
+#include <process/child_process.hpp>
 #include <wire/types.hpp>
 
 #include <stdexcept>
@@ -15,6 +15,9 @@ namespace bench {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using msk::process::ChildProcess;
+using msk::process::ChildSpec;
+using msk::process::self_executable;
 using msk::wire::MeshPart;
 
 /// Counts and times the samples of one run on the sink side.

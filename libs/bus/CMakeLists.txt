@@ -50,3 +50,10 @@ if(MSK_WITH_FASTDDS)
 else()
   target_sources(msk_bus PRIVATE ${MSK_WIRE_GEN_DIR}/wire/wire_null_fastdds.cpp)
 endif()
+
+# Fast DDS 2.9.1 itself trips ASan's new-delete-type-mismatch when a DataReader is deleted
+# (the RTPSReader destructor frees a block StatisticsReaderImpl allocated); that check is
+# turned off by default in every binary linking the bus under ASan. Nothing else is.
+if(MSK_SANITIZE MATCHES "address")
+  target_sources(msk_bus PRIVATE src/asan_defaults.cpp)
+endif()

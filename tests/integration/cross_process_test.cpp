@@ -2,10 +2,10 @@
 // writes on vendor A, msk-wire-echo (another process) on vendor B echoes, and the
 // echo is compared with what was sent (A -> B and B -> A in one test).
 #include <harness/bus_fixture.hpp>
-#include <harness/child_process.hpp>
 
 #include <bus/reader.hpp>
 #include <bus/writer.hpp>
+#include <process/child_process.hpp>
 #include <wire/testing.hpp>
 #include <wire/types.hpp>
 
@@ -18,6 +18,9 @@
 namespace {
 
 using namespace msk::testing;
+using msk::process::ChildProcess;
+using msk::process::ChildSpec;
+using msk::process::ChildStdout;
 
 template <class T>
 void echo_one(bus::Participant& participant, uint32_t seed) {
@@ -43,8 +46,10 @@ using CrossProcess = ::testing::TestWithParam<VendorPair>;
 
 TEST_P(CrossProcess, EveryTypeEchoesThroughAnotherProcess) {
   const auto partition = unique_partition();
-  ChildProcess echo({MSK_WIRE_ECHO, std::string(bus::to_string(GetParam().reader)), std::to_string(test_domain()),
-                     partition, loopback_config(GetParam().reader)});
+  ChildProcess echo(ChildSpec{.program = MSK_WIRE_ECHO,
+                              .args = {std::string(bus::to_string(GetParam().reader)), std::to_string(test_domain()),
+                                       partition, loopback_config(GetParam().reader)},
+                              .out = ChildStdout::capture});
   ASSERT_TRUE(echo.wait_for_line("echo ready", kWait));
   bus::Participant participant(test_options(GetParam().writer, partition));
   echo_all<MSK_WIRE_TOPIC_TYPES>(participant);
