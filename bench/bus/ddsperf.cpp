@@ -73,13 +73,9 @@ std::optional<DdsperfInterval> parse_line(const std::string& line) {
 }  // namespace
 
 std::string cyclone_uri(const std::string& deploy_dir) {
-  // The same tuning the bus's Cyclone backend puts before the config file
-  // (libs/bus/src/cyclone/participant.cpp), so both sides run on equal terms.
-  return "<CycloneDDS><Domain id=\"any\"><Internal>"
-         "<SocketReceiveBufferSize min=\"default\" max=\"4MB\"/>"
-         "<Watermarks><WhcHigh>8MB</WhcHigh></Watermarks>"
-         "</Internal></Domain></CycloneDDS>,file://" +
-         loopback_config(deploy_dir, bus::Vendor::cyclone);
+  // The same tuning the bus's Cyclone backend puts before the config file, so both
+  // sides run on equal terms.
+  return std::string(bus::cyclone_interop_tuning_xml()) + ",file://" + loopback_config(deploy_dir, bus::Vendor::cyclone);
 }
 
 std::vector<DdsperfInterval> parse_ddsperf_output(const std::string& text) {

@@ -9,6 +9,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <condition_variable>
+#include <mutex>
 #include <memory>
 #include <stdexcept>
 #include <thread>
@@ -36,29 +38,38 @@ using msk::wire::MeshPart;
 
 constexpr size_t kLarge = 1 << 20;  // sizes from here use the large sample counts
 
-/// The ping side's endpoints and its sequence counter.
+/// The ping side's endpoints and its sequence counter. Echoes are taken on the bus's
+/// inline (listener-thread) path and stamped there, as ddsperf's listener mode does.
 class Pinger {
  public:
   Pinger(const bus::Participant& participant, size_t size)
-      : writer_(participant, ping_topic(size), rtt_qos()), reader_(participant, pong_topic(size), rtt_qos()) {}
+      : writer_(participant, ping_topic(size), rtt_qos()), reader_(participant, pong_topic(size), rtt_qos()) {
+    reader_.on_data_inline([this](bus::Received<MeshPart>&& echo) {
+      const auto now = Clock::now();
+      std::lock_guard lock(mutex_);
+      // An echo of an earlier, timed-out ping may still arrive: only ours stops the clock.
+      if (echo.data.revision != seq_ || echo.data.vertices.size() != expected_vertices_) return;
+      arrival_ = now;
+      arrived_ = true;
+      arrived_cv_.notify_one();
+    });
+  }
+  ~Pinger() { reader_.on_data_inline({}); }
 
   /// Sends `mesh` with the next sequence number and waits up to `timeout` for its echo.
   /// Returns the round trip in microseconds, or a negative value on timeout.
   double round_trip(MeshPart& mesh, std::chrono::milliseconds timeout) {
-    const uint32_t seq = ++seq_;
-    mesh.revision = seq;
-    const auto start = Clock::now();
-    const auto deadline = start + timeout;
-    writer_.write(mesh);
-    for (;;) {
-      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
-      auto echo = reader_.take(std::max(left, std::chrono::milliseconds(0)));
-      if (!echo) return -1.0;
-      // An echo of an earlier, timed-out ping may still arrive: only ours stops the clock.
-      if (echo->data.revision == seq && echo->data.vertices.size() == mesh.vertices.size())
-        return std::chrono::duration<double, std::micro>(Clock::now() - start).count();
-      if (Clock::now() >= deadline) return -1.0;
+    {
+      std::lock_guard lock(mutex_);
+      mesh.revision = ++seq_;
+      expected_vertices_ = mesh.vertices.size();
+      arrived_ = false;
     }
+    const auto start = Clock::now();
+    writer_.write(mesh);
+    std::unique_lock lock(mutex_);
+    if (!arrived_cv_.wait_until(lock, start + timeout, [&] { return arrived_; })) return -1.0;
+    return std::chrono::duration<double, std::micro>(arrival_ - start).count();
   }
 
   bus::Writer<MeshPart>& writer() { return writer_; }
@@ -66,8 +77,13 @@ class Pinger {
 
  private:
   bus::Writer<MeshPart> writer_;
-  bus::Reader<MeshPart> reader_;
+  std::mutex mutex_;
+  std::condition_variable arrived_cv_;
   uint32_t seq_ = 0;
+  size_t expected_vertices_ = 0;
+  bool arrived_ = false;
+  Clock::time_point arrival_;
+  bus::Reader<MeshPart> reader_;  // last: its inline callback uses the members above
 };
 
 /// Pings until the first echo comes back: matched is not proof of delivery (a Fast DDS
@@ -114,12 +130,13 @@ void echo_loop(const bus::Participant& participant, size_t size, const std::atom
     bus::Writer<MeshPart> writer(participant, pong_topic(size), rtt_qos());
     // Echo only once the ping side's reader is known, so the first echoes are not lost here.
     if (!wait_matched(writer, [&] { return !stop.load(); }, std::chrono::hours(1))) return;
-    while (!stop.load()) {
-      if (auto ping = reader.take(std::chrono::milliseconds(100))) {
-        writer.write(ping->data);
-        echoed.fetch_add(1, std::memory_order_relaxed);
-      }
-    }
+    // Echo on the delivering (vendor listener) thread, as ddsperf's pong does.
+    reader.on_data_inline([&](bus::Received<MeshPart>&& ping) {
+      writer.write(ping.data);
+      echoed.fetch_add(1, std::memory_order_relaxed);
+    });
+    while (!stop.load()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    reader.on_data_inline({});
   } catch (const std::exception& e) {
     log("pong %zu B: %s", size, e.what());
   }
