@@ -1,0 +1,16 @@
+# Unit tests of the libraries: every tests/unit/<lib>/<name>_test.cpp is one test binary
+# linking msk::<lib>. Tests that read ../shared/data get MSK_DATA_ROOT in their environment.
+include(GoogleTest)
+set(MSK_DATA_ROOT "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Root of the real datasets")
+foreach(lib geometry io)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${lib}_${name} ${src})
+    target_link_libraries(${lib}_${name} PRIVATE msk::${lib} GTest::gtest_main msk_warnings)
+    target_compile_definitions(${lib}_${name} PRIVATE MSK_TEST_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/${lib}/corpus")
+    gtest_discover_tests(${lib}_${name}
+      PROPERTIES ENVIRONMENT "MSK_DATA_ROOT=${MSK_DATA_ROOT}" TIMEOUT 300
+      DISCOVERY_TIMEOUT 60)
+  endforeach()
+endforeach()
