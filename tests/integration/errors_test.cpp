@@ -83,6 +83,14 @@ TEST_P(TypeMismatch, SameTopicDifferentTypeIsReported) {
   EXPECT_TRUE(ok.wait_for_matched(1, kWait));
 }
 
+TEST_P(TypeMismatch, OverlongKeyIsRejectedBeforeTheWire) {
+  bus::Writer<msk::wire::MarkerFrame> writer(writer_side(), "motion/markers", bus::QosProfile::stream);
+  msk::wire::MarkerFrame frame{.subject = std::string(300, 's')};
+  EXPECT_THROW(writer.write(frame), bus::SampleError);
+  frame.subject = std::string(255, 's');
+  EXPECT_NO_THROW(writer.write(frame));
+}
+
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, TypeMismatch, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);
 
 }  // namespace

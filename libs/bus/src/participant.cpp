@@ -35,6 +35,14 @@ void check_topic_type(const Participant& participant, const std::string& topic, 
                               type_name + "'");
 }
 
+void check_keys(const TypeSupport& type, const void* sample, const std::string& topic) {
+  if (type.longest_key == nullptr) return;
+  const size_t longest = type.longest_key(sample);
+  if (longest > type.max_key_length)
+    throw SampleError("sample for '" + topic + "' has a key of " + std::to_string(longest) +
+                      " characters; the wire allows at most " + std::to_string(type.max_key_length));
+}
+
 bool wait_for_count(const std::function<size_t()>& count, size_t n, std::chrono::milliseconds timeout) {
   // Matched counts change on vendor discovery threads; a short poll is cheaper than
   // wiring a listener per endpoint and is only used while setting up.

@@ -57,6 +57,8 @@ class Participant {
 namespace detail {
 /// Throws TypeMismatchError if `topic` is known on the domain with a type other than `type_name`.
 void check_topic_type(const Participant& participant, const std::string& topic, const std::string& type_name);
+/// Throws SampleError naming the topic when a string key of `sample` is longer than the wire allows.
+void check_keys(const TypeSupport& type, const void* sample, const std::string& topic);
 /// Polls `count()` until it reaches `n` or the timeout passes.
 bool wait_for_count(const std::function<size_t()>& count, size_t n, std::chrono::milliseconds timeout);
 }  // namespace detail

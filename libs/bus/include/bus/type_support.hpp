@@ -1,6 +1,7 @@
 #pragma once
 /// \file The link between an application wire type and the vendors' generated code.
 /// Specialisations of type_support<T>() are generated from idl/ (tools/idlgen).
+#include <cstddef>
 #include <span>
 #include <string_view>
 
@@ -17,6 +18,9 @@ struct TypeSupport {
   bool keyed = false;
   const char* idl_file = "";       ///< the idl/ file that defines the type
   std::string_view idl_text;       ///< that file's text (the schema a recorder stores)
+  size_t max_key_length = 0;       ///< longest string key the wire allows (characters)
+  /// Length of the longest string key of a sample of this type (0 when it has none).
+  size_t (*longest_key)(const void* sample) = nullptr;
   const detail::CycloneTypeOps* cyclone = nullptr;  ///< null when Cyclone is not built
   const detail::FastddsTypeOps* fastdds = nullptr;  ///< null when Fast DDS is not built
 };

@@ -27,10 +27,14 @@ class Writer {
     impl_ = participant_->create_writer(type_support<T>(), topic, qos, detail::EndpointMode::typed);
   }
 
-  /// Publishes a sample stamped now. \throws SampleError, VendorError.
-  void write(const T& sample) { impl_->write(&sample, now_ns()); }
+  /// Publishes a sample stamped now. \throws SampleError (a key longer than the wire
+  /// allows), VendorError.
+  void write(const T& sample) { write(sample, now_ns()); }
   /// Publishes a sample with an explicit source timestamp (ns since the Unix epoch).
-  void write(const T& sample, int64_t source_stamp_ns) { impl_->write(&sample, source_stamp_ns); }
+  void write(const T& sample, int64_t source_stamp_ns) {
+    detail::check_keys(type_support<T>(), &sample, topic_);
+    impl_->write(&sample, source_stamp_ns);
+  }
 
   /// Number of matched readers now.
   size_t matched() const { return impl_->matched_count(); }

@@ -61,7 +61,13 @@ bool RawPubSubType::getKey(void* data, eprosima::fastrtps::rtps::InstanceHandle_
   std::lock_guard lock(inner_mutex_);
   void* obj = decode(*static_cast<const RawSample*>(data));
   if (obj == nullptr) return false;
-  const bool ok = inner_->getKey(obj, handle, force_md5);
+  bool ok = false;
+  try {
+    // The generated key serializer throws when a key exceeds its fixed buffer (hostile bytes).
+    ok = inner_->getKey(obj, handle, force_md5);
+  } catch (const std::exception&) {
+    ok = false;
+  }
   ops_.destroy_sample(obj);
   return ok;
 }
