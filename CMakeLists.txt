@@ -57,6 +57,7 @@ add_subdirectory(libs/process)
 add_subdirectory(libs/geometry)
 add_subdirectory(libs/io)
 add_subdirectory(libs/bus)
+add_subdirectory(libs/model)
 add_subdirectory(tools)
 
 if(MSK_BUILD_TESTS)
