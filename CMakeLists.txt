@@ -58,6 +58,7 @@ add_subdirectory(libs/geometry)
 add_subdirectory(libs/io)
 add_subdirectory(libs/bus)
 add_subdirectory(libs/model)
+add_subdirectory(libs/atlas)
 add_subdirectory(tools)
 
 if(MSK_BUILD_TESTS)
