@@ -1,3 +1,4 @@
 # Benchmarks: one JSON object per line on stdout (DESIGN.md "Performance").
 # Run them with scripts/bench <suite>; CI runs each in --quick mode as a correctness test.
 add_subdirectory(bus)
+add_subdirectory(mesh_io)

@@ -1,1 +1,2 @@
 add_subdirectory(bus_demo)
+add_subdirectory(msk_model)

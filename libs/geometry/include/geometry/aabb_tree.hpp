@@ -1,0 +1,61 @@
+#pragma once
+/// \file Closest-point and inside/outside queries against a triangle mesh (CGAL AABB tree,
+/// hidden behind a pimpl so this header needs no CGAL).
+#include <geometry/triangle_mesh.hpp>
+
+#include <Eigen/Core>
+
+#include <memory>
+
+namespace msk::geometry {
+
+/// The point of a mesh nearest to a query.
+struct ClosestPoint {
+  Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< metres
+  Eigen::Index triangle = -1;                        ///< row of the mesh's triangle matrix
+  double distance = 0;                               ///< metres, Euclidean
+};
+
+/// Where a point lies relative to a closed mesh.
+enum class Side { inside, outside, on_boundary };
+
+/// An AABB tree over the triangles of one mesh, built once; the mesh is copied, so the tree
+/// stays valid when the mesh changes or goes away. Triangles with a repeated index or collinear
+/// corners (exact test) are left out. Queries are const and may run concurrently. A moved-from
+/// tree may only be destroyed or assigned to.
+class AabbTree {
+ public:
+  /// Builds the tree (O(n log n)). Precondition: mesh.check() passes; throws
+  /// std::invalid_argument naming the bad triangle or vertex otherwise.
+  explicit AabbTree(const TriangleMesh& mesh);
+  ~AabbTree();
+  AabbTree(AabbTree&&) noexcept;
+  AabbTree& operator=(AabbTree&&) noexcept;
+  AabbTree(const AabbTree&) = delete;
+  AabbTree& operator=(const AabbTree&) = delete;
+
+  /// Triangles in the tree (proper, non-degenerate ones).
+  Eigen::Index size() const noexcept;
+  /// True when inside()/side() may be asked: every edge is shared by an even number of
+  /// triangles (a closed surface, non-manifold edges allowed) and there is at least one triangle.
+  bool closed() const noexcept;
+
+  /// The nearest point of the mesh to `p` (metres). Throws std::logic_error if the tree is
+  /// empty and std::invalid_argument if `p` is not finite.
+  ClosestPoint closest_point(const Eigen::Vector3d& p) const;
+
+  /// Whether `p` (metres) is inside, outside or exactly on the surface, by the parity of exact
+  /// ray crossings (rays that graze an edge, a vertex or a triangle's plane are re-cast in
+  /// another direction). Throws std::logic_error if !closed(), std::invalid_argument if `p` is
+  /// not finite, std::runtime_error if 64 directions in a row were degenerate.
+  Side side(const Eigen::Vector3d& p) const;
+
+  /// side(p) == Side::inside; same preconditions and exceptions.
+  bool inside(const Eigen::Vector3d& p) const { return side(p) == Side::inside; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace msk::geometry

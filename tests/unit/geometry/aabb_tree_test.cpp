@@ -1,0 +1,142 @@
+#include <geometry/aabb_tree.hpp>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "test_meshes.hpp"
+
+namespace msk::geometry {
+namespace {
+
+using test::cube;
+
+TEST(AabbTree, ClosestPointOnCube) {
+  const AabbTree tree(cube());
+  EXPECT_EQ(tree.size(), 12);
+  EXPECT_TRUE(tree.closed());
+  const ClosestPoint c = tree.closest_point({2.0, 0.25, 0.5});
+  EXPECT_NEAR(c.point.x(), 1.0, 1e-15);
+  EXPECT_NEAR(c.point.y(), 0.25, 1e-15);
+  EXPECT_NEAR(c.point.z(), 0.5, 1e-15);
+  EXPECT_NEAR(c.distance, 1.0, 1e-15);
+  EXPECT_TRUE(c.triangle == 10 || c.triangle == 11) << c.triangle;  // the x = 1 face
+  // Nearest to a corner from outside along its diagonal.
+  const ClosestPoint corner = tree.closest_point({2.0, 2.0, 2.0});
+  EXPECT_NEAR((corner.point - Eigen::Vector3d(1, 1, 1)).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(corner.distance, std::sqrt(3.0), 1e-15);
+  // From inside: the nearest face.
+  const ClosestPoint in = tree.closest_point({0.5, 0.5, 0.1});
+  EXPECT_NEAR(in.distance, 0.1, 1e-15);
+  EXPECT_TRUE(in.triangle == 0 || in.triangle == 1) << in.triangle;
+}
+
+TEST(AabbTree, InsideCube) {
+  const AabbTree tree(cube());
+  EXPECT_TRUE(tree.inside({0.5, 0.5, 0.5}));
+  EXPECT_FALSE(tree.inside({1.5, 0.5, 0.5}));
+  EXPECT_FALSE(tree.inside({-1e-9, 0.5, 0.5}));
+  EXPECT_TRUE(tree.inside({1e-9, 0.5, 0.5}));
+  EXPECT_EQ(tree.side({1.0, 0.5, 0.5}), Side::on_boundary);
+  EXPECT_EQ(tree.side({1.0, 1.0, 1.0}), Side::on_boundary);  // a corner
+  EXPECT_EQ(tree.side({0.5, 0.5, 0.0}), Side::on_boundary);  // on the face diagonal
+  EXPECT_EQ(tree.side({0.0, 0.0, 0.0}), Side::on_boundary);
+  EXPECT_EQ(tree.side({3.0, 3.0, 3.0}), Side::outside);
+}
+
+TEST(AabbTree, InsideAgreesWithTheCubeOnRandomPoints) {
+  const AabbTree tree(cube());
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> coordinate(-0.5, 1.5);
+  int inside = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const Eigen::Vector3d p(coordinate(random), coordinate(random), coordinate(random));
+    const bool expected = (p.array() > 0.0).all() && (p.array() < 1.0).all();
+    ASSERT_EQ(tree.inside(p), expected) << p.transpose();
+    inside += expected;
+  }
+  EXPECT_GT(inside, 100);
+}
+
+TEST(AabbTree, InsideTorus) {
+  const TriangleMesh torus = test::torus(2.0, 1.0, 32, 16);
+  const AabbTree tree(torus);
+  EXPECT_EQ(tree.side({0, 0, 0}), Side::outside);  // the hole
+  EXPECT_EQ(tree.side({2, 0, 0}), Side::inside);   // a tube centre
+  EXPECT_EQ(tree.side({0, -2, 0.5}), Side::inside);
+  EXPECT_EQ(tree.side({0, 0, 1.5}), Side::outside);
+  EXPECT_EQ(tree.side({3.5, 0, 0}), Side::outside);
+  EXPECT_EQ(tree.side(torus.vertices.row(5).transpose()), Side::on_boundary);
+  const ClosestPoint c = tree.closest_point({5, 0, 0});
+  EXPECT_NEAR(c.distance, 2.0, 1e-12);  // the outer equator vertex (3, 0, 0)
+}
+
+TEST(AabbTree, DegenerateTrianglesAreLeftOut) {
+  TriangleMesh m = cube();
+  m.vertices.conservativeResize(9, 3);
+  m.vertices.row(8) << 0.5, 0, 0;
+  m.triangles.conservativeResize(14, 3);
+  m.triangles.row(12) << 0, 8, 1;  // collinear
+  m.triangles.row(13) << 2, 2, 3;  // repeated index
+  const AabbTree tree(m);
+  EXPECT_EQ(tree.size(), 12);
+  EXPECT_FALSE(tree.closed());  // edges 0-8 and 8-1 have one triangle each
+}
+
+TEST(AabbTree, OpenMeshRefusesInside) {
+  TriangleMesh m = cube();
+  m.triangles.conservativeResize(11, 3);
+  const AabbTree tree(m);
+  EXPECT_FALSE(tree.closed());
+  EXPECT_THROW((void)tree.inside({0.5, 0.5, 0.5}), std::logic_error);
+  EXPECT_NO_THROW((void)tree.closest_point({0.5, 0.5, 0.5}));
+}
+
+TEST(AabbTree, NonManifoldButClosedSurfaceWorks) {
+  // Two cubes sharing an edge: every edge has an even number of triangles.
+  const TriangleMesh m = test::join(cube(), cube(1.0, {1, 1, 0}));
+  TriangleMesh merged = m;
+  // Weld the shared edge (cube 1 vertices 3 and 7 are cube 2 vertices 0 and 4).
+  for (Eigen::Index i = 0; i < merged.triangles.size(); ++i) {
+    int32_t& v = merged.triangles.data()[i];
+    if (v == 8) v = 3;
+    if (v == 12) v = 7;
+  }
+  const AabbTree tree(merged);
+  EXPECT_TRUE(tree.closed());
+  EXPECT_TRUE(tree.inside({0.5, 0.5, 0.5}));
+  EXPECT_TRUE(tree.inside({1.5, 1.5, 0.5}));
+  EXPECT_FALSE(tree.inside({1.5, 0.5, 0.5}));
+}
+
+TEST(AabbTree, BadQueriesAndEmptyTree) {
+  const AabbTree tree(cube());
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW((void)tree.closest_point({nan, 0, 0}), std::invalid_argument);
+  EXPECT_THROW((void)tree.side({0, nan, 0}), std::invalid_argument);
+  const AabbTree empty(TriangleMesh{});
+  EXPECT_EQ(empty.size(), 0);
+  EXPECT_FALSE(empty.closed());
+  EXPECT_THROW((void)empty.closest_point({0, 0, 0}), std::logic_error);
+  TriangleMesh bad = cube();
+  bad.triangles(0, 0) = 99;
+  EXPECT_THROW(AabbTree{bad}, std::invalid_argument);
+}
+
+TEST(AabbTree, SurvivesTheMeshAndMoves) {
+  AabbTree moved = [] {
+    TriangleMesh m = cube(2.0);
+    AabbTree t(m);
+    m.vertices.setZero();
+    return t;
+  }();
+  AabbTree other(test::tetrahedron());
+  other = std::move(moved);
+  EXPECT_TRUE(other.inside({1.9, 1.9, 1.9}));
+  EXPECT_NEAR(other.closest_point({3, 1, 1}).distance, 1.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace msk::geometry
