@@ -247,7 +247,11 @@ TrcReadResult parse_trc(std::string_view text, const std::string& source_name, c
   t.marker_names = names;
   t.frame_rate_hz = out.header.data_rate_hz;
   t.source = source_name;
-  t.first_frame = sink.frame_numbers.empty() ? out.header.orig_data_start_frame.value_or(1) : sink.frame_numbers[0];
+  // Without rows the header's OrigDataStartFrame is the best first frame, when plausible.
+  const int64_t header_first = out.header.orig_data_start_frame.value_or(1);
+  t.first_frame = !sink.frame_numbers.empty()                                 ? sink.frame_numbers[0]
+                  : (header_first <= kMaxFrame && header_first >= -kMaxFrame) ? header_first
+                                                                              : 1;
   t.times_s = std::move(sink.times);
   t.positions_m = Eigen::Map<const MarkerPositions>(sink.coords.data(), frames, 3 * m);
   t.valid = std::move(sink.valid);

@@ -63,6 +63,15 @@ TEST(trc_variants, WrongHeaderCountsAreWarningsUnlessStrict) {
                            Position::line, 3);
 }
 
+TEST(trc_variants, ImplausibleStartFrameWithoutRowsIsIgnored) {
+  // Found by fuzz_trc: no rows, OrigDataStartFrame 1e17; the trial must stay writable.
+  const std::string text = kHead + "60\t60\t0\t1\tmm\t60\t99996666999999999\t0\nFrame#\tTime\tA\n";
+  const TrcReadResult r = parse_trc(text, "start.trc");
+  EXPECT_EQ(r.trial.frame_count(), 0);
+  EXPECT_EQ(r.trial.first_frame, 1);
+  EXPECT_NO_THROW(format_trc(r.trial));
+}
+
 TEST(trc_variants, ShortRowsCannotInflateMemory) {
   std::string text = kHead + "60\t60\t1\t1\tmm\t60\t1\t1\nFrame#\tTime";
   for (int i = 0; i < 20000; ++i) text += "\tm" + std::to_string(i) + "\t\t";
