@@ -17,7 +17,8 @@ void check_sizes(const msk::io::PolyData& d) {
   for (const auto& a : d.point_data)
     if (a.values.size() != static_cast<size_t>(a.components) * static_cast<size_t>(d.mesh.vertex_count())) std::abort();
   for (const auto& a : d.cell_data)
-    if (a.values.size() != static_cast<size_t>(a.components) * static_cast<size_t>(d.mesh.triangle_count())) std::abort();
+    if (a.values.size() != static_cast<size_t>(a.components) * static_cast<size_t>(d.mesh.triangle_count()))
+      std::abort();
 }
 
 bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {

@@ -31,7 +31,9 @@ void base64_decode(std::string_view text, std::vector<std::byte>& out) {
   for (std::size_t i = 0; i < text.size(); ++i) {
     const uint8_t v = table[static_cast<unsigned char>(text[i])];
     if (v == blank) continue;
-    if (v == invalid) throw Base64Error(i, "invalid base64 character (code " + std::to_string(static_cast<unsigned char>(text[i])) + ")");
+    if (v == invalid)
+      throw Base64Error(i,
+                        "invalid base64 character (code " + std::to_string(static_cast<unsigned char>(text[i])) + ")");
     if (v == pad) {
       if (have < 2 || have + padding >= 4) throw Base64Error(i, "misplaced base64 padding '='");
       ++padding;

@@ -106,8 +106,8 @@ void write_file_bytes(const std::filesystem::path& path, Bytes bytes) {
 
 void ByteCursor::need(std::size_t n, std::string_view what) const {
   if (n > remaining())
-    fail("truncated: " + std::string(what) + " needs " + std::to_string(n) + " bytes, " +
-         std::to_string(remaining()) + " remain");
+    fail("truncated: " + std::string(what) + " needs " + std::to_string(n) + " bytes, " + std::to_string(remaining()) +
+         " remain");
 }
 
 }  // namespace msk::io::meshio

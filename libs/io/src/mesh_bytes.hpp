@@ -42,9 +42,7 @@ class FileBytes {
 };
 
 /// The bytes viewed as characters.
-inline std::string_view as_chars(Bytes bytes) {
-  return {reinterpret_cast<const char*>(bytes.data()), bytes.size()};
-}
+inline std::string_view as_chars(Bytes bytes) { return {reinterpret_cast<const char*>(bytes.data()), bytes.size()}; }
 
 /// Throws std::invalid_argument unless `unit` (metres per file unit) is finite and > 0.
 void check_length_unit(double unit, const char* where);
@@ -73,11 +71,24 @@ U swap_bytes(U v) {
   return out;
 }
 
-template <std::size_t N> struct UintOfSize;
-template <> struct UintOfSize<1> { using type = uint8_t; };
-template <> struct UintOfSize<2> { using type = uint16_t; };
-template <> struct UintOfSize<4> { using type = uint32_t; };
-template <> struct UintOfSize<8> { using type = uint64_t; };
+template <std::size_t N>
+struct UintOfSize;
+template <>
+struct UintOfSize<1> {
+  using type = uint8_t;
+};
+template <>
+struct UintOfSize<2> {
+  using type = uint16_t;
+};
+template <>
+struct UintOfSize<4> {
+  using type = uint32_t;
+};
+template <>
+struct UintOfSize<8> {
+  using type = uint64_t;
+};
 
 /// The T stored at p in the given byte order (p need not be aligned).
 template <class T>

@@ -83,9 +83,7 @@ bool TextCursor::at_end() {
   }
 }
 
-void TextCursor::fail(const std::string& reason) const {
-  throw ParseError(file_, Position::line, token_line_, reason);
-}
+void TextCursor::fail(const std::string& reason) const { throw ParseError(file_, Position::line, token_line_, reason); }
 
 std::string_view TextCursor::expect(std::string_view what) {
   const std::string_view tok = token();

@@ -77,7 +77,8 @@ PolyData parse_off(std::span<const std::byte> bytes, const std::string& name, co
   for (int64_t f = 0; f < nf; ++f) {
     const int64_t n = cur.next_integer("face vertex count");
     if (n < 0 || static_cast<uint64_t>(n) > (cur.remaining() + 1) / 2)
-      cur.fail("face " + std::to_string(f) + " declares " + std::to_string(n) + " vertices, more than the line can hold");
+      cur.fail("face " + std::to_string(f) + " declares " + std::to_string(n) +
+               " vertices, more than the line can hold");
     polygon.clear();
     for (int64_t k = 0; k < n; ++k) {
       const std::string_view t = cur.token_on_line();

@@ -72,10 +72,10 @@ Placement FrameTable::resolve(std::string_view path, std::string_view joint, std
   return resolve_depth(path, joint, body, at, 0);
 }
 
-Placement FrameTable::resolve_depth(std::string_view path, std::string_view joint, std::string_view body,
-                                    const XMLElement& at, int depth) const {
-  const std::string shown(path.substr(0, 200));
-  if (depth > 32) reader_.fail(at, "frame chain too long (a cycle?) at '" + shown + "'");
+namespace {
+
+// The components of a socket path, without empty, "." and ".." components.
+std::vector<std::string_view> path_parts(std::string_view path) {
   std::vector<std::string_view> parts;
   for (std::size_t i = 0; i <= path.size();) {
     const auto slash = std::min(path.find('/', i), path.size());
@@ -83,34 +83,42 @@ Placement FrameTable::resolve_depth(std::string_view path, std::string_view join
     if (!part.empty() && part != "." && part != "..") parts.push_back(part);
     i = slash + 1;
   }
+  return parts;
+}
+
+}  // namespace
+
+FrameTable::Target FrameTable::lookup(const std::vector<std::string_view>& parts, std::string_view joint,
+                                      std::string_view body) const {
+  const std::string_view leaf = parts.back();
+  const std::size_t n = parts.size();
+  if (n >= 3 && parts[n - 3] == "jointset") return {find_frame(leaf, parts[n - 2], ""), {}};
+  if (n >= 3 && parts[n - 3] == "bodyset") return {find_frame(leaf, "", parts[n - 2]), {}};
+  if (n >= 2 && parts[n - 2] == "bodyset") return {nullptr, is_body(leaf) ? std::string(leaf) : std::string()};
+  if (const OffsetFrame* frame = find_frame(leaf, joint, body)) return {frame, {}};
+  if (is_body(leaf) || leaf == ground_) return {nullptr, std::string(leaf)};
+  const auto any = std::find_if(frames_.begin(), frames_.end(), [&](const OffsetFrame& f) { return f.name == leaf; });
+  return {any != frames_.end() ? &*any : nullptr, {}};
+}
+
+Placement FrameTable::resolve_depth(std::string_view path, std::string_view joint, std::string_view body,
+                                    const XMLElement& at, int depth) const {
+  const std::string shown(path.substr(0, 200));
+  if (depth > 32) reader_.fail(at, "frame chain too long (a cycle?) at '" + shown + "'");
+  const std::vector<std::string_view> parts = path_parts(path);
   if (parts.empty()) {
     if (path.find("..") != std::string_view::npos && !body.empty()) return {std::string(body)};
     reader_.fail(at, "frame path '" + shown + "' names no frame");
   }
-  const std::string_view leaf = parts.back();
-  const OffsetFrame* frame = nullptr;
-  const std::size_t n = parts.size();
-  if (n >= 3 && parts[n - 3] == "jointset") {
-    frame = find_frame(leaf, parts[n - 2], "");
-  } else if (n >= 3 && parts[n - 3] == "bodyset") {
-    frame = find_frame(leaf, "", parts[n - 2]);
-  } else if (n >= 2 && parts[n - 2] == "bodyset") {
-    if (is_body(leaf)) return {std::string(leaf)};
-  } else {
-    frame = find_frame(leaf, joint, body);
-    if (frame == nullptr && is_body(leaf)) return {std::string(leaf)};
-    if (frame == nullptr && leaf == ground_) return {ground_};
-    if (frame == nullptr) {
-      const auto any = std::find_if(frames_.begin(), frames_.end(), [&](const OffsetFrame& f) { return f.name == leaf; });
-      if (any != frames_.end()) frame = &*any;
-    }
-  }
-  if (frame == nullptr) reader_.fail(at, "unknown frame '" + shown + "'");
-  Placement parent = resolve_depth(frame->socket_parent, frame->owner_joint, frame->owner_body, *frame->element, depth + 1);
+  const Target target = lookup(parts, joint, body);
+  if (!target.body.empty()) return {target.body};
+  if (target.frame == nullptr) reader_.fail(at, "unknown frame '" + shown + "'");
+  const OffsetFrame& frame = *target.frame;
+  Placement parent = resolve_depth(frame.socket_parent, frame.owner_joint, frame.owner_body, *frame.element, depth + 1);
   const bool direct = is_identity(parent.in_body);
-  parent.in_body = parent.in_body * make_transform(frame->orientation, frame->translation);
-  parent.orientation = direct ? frame->orientation : euler_xyz(parent.in_body.linear());
-  parent.translation = direct ? frame->translation : Vec3(parent.in_body.translation());
+  parent.in_body = parent.in_body * make_transform(frame.orientation, frame.translation);
+  parent.orientation = direct ? frame.orientation : euler_xyz(parent.in_body.linear());
+  parent.translation = direct ? frame.translation : Vec3(parent.in_body.translation());
   return parent;
 }
 

@@ -63,6 +63,12 @@ class FrameTable {
  private:
   Placement resolve_depth(std::string_view path, std::string_view joint, std::string_view body, const XMLElement& at,
                           int depth) const;
+  /// What a path names: an offset frame, or (frame null) the body or ground `body` ("" when nothing).
+  struct Target {
+    const OffsetFrame* frame = nullptr;
+    std::string body;
+  };
+  Target lookup(const std::vector<std::string_view>& parts, std::string_view joint, std::string_view body) const;
   const OffsetFrame* find_frame(std::string_view name, std::string_view joint, std::string_view body) const;
   bool is_body(std::string_view name) const;
 

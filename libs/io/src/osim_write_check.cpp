@@ -46,32 +46,45 @@ void check_point(const Model& model, const PathPoint& p, const std::string& wher
   if (!any) refuse(where + ": moving path point without coordinates");
 }
 
+void check_joint(const Model& model, const Joint& j) {
+  const std::string where = "joint '" + j.name + "'";
+  check_body(model, j.parent_body, where);
+  check_body(model, j.child_body, where);
+  if (j.child_body == model.ground.name) refuse(where + " has the ground as its child");
+  if (j.child_body == j.parent_body) refuse(where + " connects a body to itself");
+  if (j.type.empty() || j.type.find_first_of(" <>&\"'/") != std::string::npos) refuse(where + " has no valid class");
+  if (j.type != "CustomJoint") return;
+  for (const auto& axis : j.spatial_transform) {
+    check_function(axis.function, where);
+    for (const auto& c : axis.coordinates) {
+      const bool own =
+          std::any_of(j.coordinates.begin(), j.coordinates.end(), [&](const Coordinate& k) { return k.name == c; });
+      if (!own) refuse(where + ": a transform axis names coordinate '" + c + "' the joint does not have");
+    }
+  }
+}
+
+void check_muscle(const Model& model, const Muscle& m) {
+  for (const auto& p : m.path_points) check_point(model, p, "muscle '" + m.name + "' point '" + p.name + "'");
+  for (const auto& w : m.path_wraps) {
+    if (model.find_wrap_object(w.wrap_object) == nullptr) {
+      refuse("muscle '" + m.name + "' wraps over unknown wrap object '" + w.wrap_object + "'");
+    }
+  }
+}
+
 }  // namespace
 
 void check_writable(const Model& model) {
-  std::set<std::string> bodies{model.ground.name};
   if (model.ground.name.empty()) refuse("the ground has no name");
+  std::set<std::string> bodies{model.ground.name};
   for (const auto& b : model.bodies) unique(bodies, b.name, "body");
   std::set<std::string> joints;
   std::set<std::string> coordinates;
   for (const auto& j : model.joints) {
     unique(joints, j.name, "joint");
-    const std::string where = "joint '" + j.name + "'";
-    check_body(model, j.parent_body, where);
-    check_body(model, j.child_body, where);
-    if (j.child_body == model.ground.name) refuse(where + " has the ground as its child");
-    if (j.child_body == j.parent_body) refuse(where + " connects a body to itself");
-    if (j.type.empty() || j.type.find_first_of(" <>&\"'/") != std::string::npos) refuse(where + " has no valid class");
     for (const auto& c : j.coordinates) unique(coordinates, c.name, "coordinate");
-    if (j.type != "CustomJoint") continue;
-    for (const auto& axis : j.spatial_transform) {
-      check_function(axis.function, where);
-      for (const auto& c : axis.coordinates) {
-        const bool own = std::any_of(j.coordinates.begin(), j.coordinates.end(),
-                                     [&](const Coordinate& k) { return k.name == c; });
-        if (!own) refuse(where + ": a transform axis names coordinate '" + c + "' the joint does not have");
-      }
-    }
+    check_joint(model, j);
   }
   std::set<std::string> markers;
   for (const auto& m : model.markers) {
@@ -81,12 +94,7 @@ void check_writable(const Model& model) {
   std::set<std::string> muscles;
   for (const auto& m : model.muscles) {
     unique(muscles, m.name, "muscle");
-    for (const auto& p : m.path_points) check_point(model, p, "muscle '" + m.name + "' point '" + p.name + "'");
-    for (const auto& w : m.path_wraps) {
-      if (model.find_wrap_object(w.wrap_object) == nullptr) {
-        refuse("muscle '" + m.name + "' wraps over unknown wrap object '" + w.wrap_object + "'");
-      }
-    }
+    check_muscle(model, m);
   }
 }
 

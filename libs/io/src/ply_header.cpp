@@ -15,10 +15,12 @@ struct NamedType {
   PlyType type;
 };
 constexpr NamedType names[] = {
-    {"char", PlyType::int8},     {"int8", PlyType::int8},       {"uchar", PlyType::uint8},   {"uint8", PlyType::uint8},
-    {"short", PlyType::int16},   {"int16", PlyType::int16},     {"ushort", PlyType::uint16}, {"uint16", PlyType::uint16},
-    {"int", PlyType::int32},     {"int32", PlyType::int32},     {"uint", PlyType::uint32},   {"uint32", PlyType::uint32},
-    {"float", PlyType::float32}, {"float32", PlyType::float32}, {"double", PlyType::float64}, {"float64", PlyType::float64},
+    {"char", PlyType::int8},       {"int8", PlyType::int8},       {"uchar", PlyType::uint8},
+    {"uint8", PlyType::uint8},     {"short", PlyType::int16},     {"int16", PlyType::int16},
+    {"ushort", PlyType::uint16},   {"uint16", PlyType::uint16},   {"int", PlyType::int32},
+    {"int32", PlyType::int32},     {"uint", PlyType::uint32},     {"uint32", PlyType::uint32},
+    {"float", PlyType::float32},   {"float32", PlyType::float32}, {"double", PlyType::float64},
+    {"float64", PlyType::float64},
 };
 
 PlyType type_of(TextCursor& cur, std::string_view tok) {
@@ -37,10 +39,18 @@ std::string_view arg(TextCursor& cur, const char* what) {
 
 std::size_t ply_size(PlyType t) {
   switch (t) {
-    case PlyType::int8: case PlyType::uint8: return 1;
-    case PlyType::int16: case PlyType::uint16: return 2;
-    case PlyType::int32: case PlyType::uint32: case PlyType::float32: return 4;
-    case PlyType::float64: return 8;
+    case PlyType::int8:
+    case PlyType::uint8:
+      return 1;
+    case PlyType::int16:
+    case PlyType::uint16:
+      return 2;
+    case PlyType::int32:
+    case PlyType::uint32:
+    case PlyType::float32:
+      return 4;
+    case PlyType::float64:
+      return 8;
   }
   return 8;
 }
@@ -71,10 +81,14 @@ PlyHeader parse_ply_header(std::string_view text, const std::string& file) {
     }
     if (kw == "format") {
       const std::string_view f = arg(cur, "the format");
-      if (f == "ascii") h.format = PlyHeader::Format::ascii;
-      else if (f == "binary_little_endian") h.format = PlyHeader::Format::binary_little_endian;
-      else if (f == "binary_big_endian") h.format = PlyHeader::Format::binary_big_endian;
-      else cur.fail("unknown PLY format '" + std::string(f.substr(0, 40)) + "'");
+      if (f == "ascii")
+        h.format = PlyHeader::Format::ascii;
+      else if (f == "binary_little_endian")
+        h.format = PlyHeader::Format::binary_little_endian;
+      else if (f == "binary_big_endian")
+        h.format = PlyHeader::Format::binary_big_endian;
+      else
+        cur.fail("unknown PLY format '" + std::string(f.substr(0, 40)) + "'");
       arg(cur, "the format version");
       have_format = true;
     } else if (kw == "element") {

@@ -47,13 +47,21 @@ class BinarySource {
   int64_t integer(PlyType t, const char* what) {
     item_ = cur_.pos();
     switch (t) {
-      case PlyType::int8: return cur_.read<int8_t>(what);
-      case PlyType::uint8: return cur_.read<uint8_t>(what);
-      case PlyType::int16: return cur_.read<int16_t>(what);
-      case PlyType::uint16: return cur_.read<uint16_t>(what);
-      case PlyType::int32: return cur_.read<int32_t>(what);
-      case PlyType::uint32: return cur_.read<uint32_t>(what);
-      case PlyType::float32: case PlyType::float64: break;
+      case PlyType::int8:
+        return cur_.read<int8_t>(what);
+      case PlyType::uint8:
+        return cur_.read<uint8_t>(what);
+      case PlyType::int16:
+        return cur_.read<int16_t>(what);
+      case PlyType::uint16:
+        return cur_.read<uint16_t>(what);
+      case PlyType::int32:
+        return cur_.read<int32_t>(what);
+      case PlyType::uint32:
+        return cur_.read<uint32_t>(what);
+      case PlyType::float32:
+      case PlyType::float64:
+        break;
     }
     fail("non-integer value where an integer is needed");
   }
@@ -76,11 +84,12 @@ class BodyReader {
     if (e.properties.empty()) return;
     uint64_t min_item = 0;
     for (const auto& p : e.properties) min_item += src_.min_bytes(p.list ? p.count_type : p.type);
+    if (min_item == 0) return;  // not reached: every property takes at least one byte
     const bool ascii = std::is_same_v<Source, AsciiSource>;
     const uint64_t left = ascii ? src_.values_left() * 2 : src_.values_left();
     if (e.count > left / min_item)
-      src_.fail("element '" + e.name + "' declares " + std::to_string(e.count) + " items but the data left holds at most " +
-                std::to_string(left / min_item));
+      src_.fail("element '" + e.name + "' declares " + std::to_string(e.count) +
+                " items but the data left holds at most " + std::to_string(left / min_item));
     const bool vertex = e.name == "vertex";
     const bool face = e.name == "face";
     if (vertex) mesh_.reserve_vertices(static_cast<std::size_t>(e.count));
@@ -116,7 +125,8 @@ class BodyReader {
     for (int64_t k = 0; k < n; ++k) {
       const int64_t v = src_.integer(p.type, "vertex index");
       if (v < 0 || static_cast<uint64_t>(v) >= nverts_)
-        src_.fail("face vertex index " + std::to_string(v) + " out of range (" + std::to_string(nverts_) + " vertices)");
+        src_.fail("face vertex index " + std::to_string(v) + " out of range (" + std::to_string(nverts_) +
+                  " vertices)");
       polygon_.push_back(v);
     }
     mesh_.add_polygon(std::span<const int64_t>(polygon_));

@@ -19,11 +19,20 @@ std::string escape_attr(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -74,7 +83,8 @@ std::vector<PvdEntry> read_pvd(const std::filesystem::path& path) {
       const std::string_view s(ts);
       const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), e.timestep);
       if (ec != std::errc() || end != s.data() + s.size() || !std::isfinite(e.timestep))
-        throw ParseError(name, Position::line, line, "DataSet timestep \"" + std::string(s.substr(0, 40)) + "\" is not a finite number");
+        throw ParseError(name, Position::line, line,
+                         "DataSet timestep \"" + std::string(s.substr(0, 40)) + "\" is not a finite number");
     }
     if (d->QueryIntAttribute("part", &e.part) == tinyxml2::XML_WRONG_ATTRIBUTE_TYPE)
       throw ParseError(name, Position::line, line, "DataSet part is not an integer");

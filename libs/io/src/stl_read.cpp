@@ -80,7 +80,8 @@ PolyData parse_ascii(std::string_view text, const std::string& name, double unit
   meshio::TextCursor cur(text, name);
   const auto expect_word = [&cur](std::string_view word) {
     const std::string_view tok = cur.expect("'" + std::string(word) + "'");
-    if (!meshio::iequals(tok, word)) cur.fail("expected '" + std::string(word) + "', got '" + std::string(tok.substr(0, 40)) + "'");
+    if (!meshio::iequals(tok, word))
+      cur.fail("expected '" + std::string(word) + "', got '" + std::string(tok.substr(0, 40)) + "'");
   };
   expect_word("solid");
   cur.end_line();
@@ -96,7 +97,8 @@ PolyData parse_ascii(std::string_view text, const std::string& name, double unit
       cur.end_line();
       continue;
     }
-    if (!meshio::iequals(tok, "facet")) cur.fail("expected 'facet' or 'endsolid', got '" + std::string(tok.substr(0, 40)) + "'");
+    if (!meshio::iequals(tok, "facet"))
+      cur.fail("expected 'facet' or 'endsolid', got '" + std::string(tok.substr(0, 40)) + "'");
     expect_word("normal");
     for (int k = 0; k < 3; ++k) cur.next_real("facet normal component");
     expect_word("outer");
@@ -105,7 +107,8 @@ PolyData parse_ascii(std::string_view text, const std::string& name, double unit
     for (;;) {
       const std::string_view v = cur.expect("'vertex' or 'endloop'");
       if (meshio::iequals(v, "endloop")) break;
-      if (!meshio::iequals(v, "vertex")) cur.fail("expected 'vertex' or 'endloop', got '" + std::string(v.substr(0, 40)) + "'");
+      if (!meshio::iequals(v, "vertex"))
+        cur.fail("expected 'vertex' or 'endloop', got '" + std::string(v.substr(0, 40)) + "'");
       const double x = cur.next_finite("vertex x");
       const double y = cur.next_finite("vertex y");
       const double z = cur.next_finite("vertex z");
@@ -137,7 +140,8 @@ PolyData parse_stl(std::span<const std::byte> bytes, const std::string& name, co
   }
   const std::string_view text = meshio::as_chars(bytes);
   if (looks_ascii(text)) return parse_ascii(text, name, options.length_unit_m);
-  if (bytes.size() >= header_size + 4) return parse_binary(bytes, name, options.length_unit_m);  // reports the size mismatch
+  if (bytes.size() >= header_size + 4)
+    return parse_binary(bytes, name, options.length_unit_m);  // reports the size mismatch
   throw ParseError(name, Position::byte_offset, 0,
                    "neither ASCII STL (no leading 'solid') nor binary STL (" + std::to_string(bytes.size()) +
                        " bytes, less than the 84-byte header)");

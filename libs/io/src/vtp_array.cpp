@@ -15,7 +15,8 @@ namespace msk::io::meshio {
 namespace {
 
 uint64_t count_newlines(std::string_view text, std::size_t upto) {
-  return static_cast<uint64_t>(std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min(upto, text.size())), '\n'));
+  return static_cast<uint64_t>(
+      std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(std::min(upto, text.size())), '\n'));
 }
 
 const char* element_text(const tinyxml2::XMLElement& el) {
@@ -49,7 +50,8 @@ class ArrayReader {
       try {
         base64_decode(text, decoded);
       } catch (const Base64Error& e) {
-        file_.fail_line(static_cast<uint64_t>(el_.GetLineNum()) + count_newlines(text, e.offset), label_ + ": " + e.what());
+        file_.fail_line(static_cast<uint64_t>(el_.GetLineNum()) + count_newlines(text, e.offset),
+                        label_ + ": " + e.what());
       }
       data = decoded;
       mode_ = Mode::inline_text;
@@ -62,8 +64,8 @@ class ArrayReader {
       base_ = file_.appended_file_offset + offset;
       if (file_.appended_base64) {
         const auto next = std::upper_bound(file_.appended_offsets.begin(), file_.appended_offsets.end(), offset);
-        const uint64_t end =
-            next == file_.appended_offsets.end() ? file_.appended.size() : std::min<uint64_t>(*next, file_.appended.size());
+        const uint64_t end = next == file_.appended_offsets.end() ? file_.appended.size()
+                                                                  : std::min<uint64_t>(*next, file_.appended.size());
         const std::string_view text = as_chars(file_.appended.subspan(offset, end - offset));
         try {
           base64_decode(text, decoded);
@@ -91,8 +93,10 @@ class ArrayReader {
            " characters");
     TextCursor cur(text, file_.name, static_cast<uint64_t>(el_.GetLineNum()));
     const bool integer = is_integer(type);
-    if (integer) integers.reserve(static_cast<std::size_t>(count));
-    else reals.reserve(static_cast<std::size_t>(count));
+    if (integer)
+      integers.reserve(static_cast<std::size_t>(count));
+    else
+      reals.reserve(static_cast<std::size_t>(count));
     const std::string what = label_ + " value";
     for (uint64_t i = 0; i < count; ++i) {
       const std::string_view tok = cur.token();
@@ -134,12 +138,12 @@ class ArrayReader {
     }
     const std::size_t w = file_.header64 ? 8 : 4;
     if (data.size() < w) fail_local(0, "truncated: no room for the " + std::to_string(w) + "-byte size header");
-    const uint64_t n = file_.header64 ? load<uint64_t>(data.data(), file_.big_endian)
-                                      : load<uint32_t>(data.data(), file_.big_endian);
+    const uint64_t n =
+        file_.header64 ? load<uint64_t>(data.data(), file_.big_endian) : load<uint32_t>(data.data(), file_.big_endian);
     if (n != needed) fail_local(0, "header says " + std::to_string(n) + " bytes, expected " + what);
     if (n > data.size() - w)
-      fail_local(0, "truncated: " + std::to_string(n) + " bytes declared, " + std::to_string(data.size() - w) +
-                        " present");
+      fail_local(
+          0, "truncated: " + std::to_string(n) + " bytes declared, " + std::to_string(data.size() - w) + " present");
     if (decoded.empty()) {
       p.view = data.subspan(w, static_cast<std::size_t>(n));
     } else {
@@ -165,7 +169,8 @@ ArrayData open_array(const VtpFile& file, const tinyxml2::XMLElement& el, uint64
   a.count_ = count;
   a.big_endian_ = file.big_endian;
   ArrayReader reader(file, el, label);
-  if (integer_only && !is_integer(a.type_)) reader.fail("must have an integer type, not " + std::string(el.Attribute("type")));
+  if (integer_only && !is_integer(a.type_))
+    reader.fail("must have an integer type, not " + std::string(el.Attribute("type")));
   const char* format = el.Attribute("format");
   if (format != nullptr && std::string_view(format) == "ascii") {
     a.ascii_ = true;

@@ -31,8 +31,8 @@ struct VtpFile {
   std::string compressor_name;
   bool has_appended = false;
   bool appended_base64 = false;
-  Bytes appended;                   // the bytes after the '_' marker
-  uint64_t appended_file_offset = 0;  // byte offset of appended[0] in the file
+  Bytes appended;                          // the bytes after the '_' marker
+  uint64_t appended_file_offset = 0;       // byte offset of appended[0] in the file
   std::vector<uint64_t> appended_offsets;  // every appended array's offset, sorted, unique
 
   [[noreturn]] void fail_line(uint64_t line, const std::string& reason) const {
@@ -78,7 +78,7 @@ class ArrayData {
   uint64_t count_ = 0;
   bool big_endian_ = false;
   std::vector<std::byte> owned_;  // decoded base64 or inflated data
-  Bytes view_;                     // the values' bytes, in file byte order
+  Bytes view_;                    // the values' bytes, in file byte order
   std::vector<double> ascii_reals_;
   std::vector<int64_t> ascii_integers_;
   bool ascii_ = false;

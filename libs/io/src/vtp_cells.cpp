@@ -48,7 +48,8 @@ Cells read_cells(const VtpFile& file, const XMLElement& piece, const char* secti
   const XMLElement* el = piece.FirstChildElement(section);
   if (count == 0) return cells;
   const std::string s(section);
-  if (el == nullptr) file.fail_at(piece, "Piece declares " + std::to_string(count) + " " + s + " but has no <" + s + ">");
+  if (el == nullptr)
+    file.fail_at(piece, "Piece declares " + std::to_string(count) + " " + s + " but has no <" + s + ">");
   const XMLElement* conn = named_array(*el, "connectivity");
   const XMLElement* offs = named_array(*el, "offsets");
   if (conn == nullptr || offs == nullptr) file.fail_at(*el, s + " needs DataArrays named connectivity and offsets");
@@ -91,13 +92,14 @@ void triangulate(const VtpFile& file, const Cells& polys, const Cells& strips, u
   int64_t start = 0;
   for (std::size_t c = 0; c < strips.offsets.size(); ++c) {
     for (int64_t k = start; k + 2 < strips.offsets[c]; ++k, ++row) {
-      if ((k - start) % 2 == 0) tris.row(row) << conn[k], conn[k + 1], conn[k + 2];
-      else tris.row(row) << conn[k + 1], conn[k], conn[k + 2];
+      if ((k - start) % 2 == 0)
+        tris.row(row) << conn[k], conn[k + 1], conn[k + 2];
+      else
+        tris.row(row) << conn[k + 1], conn[k], conn[k + 2];
       if (source != nullptr) source->push_back(first_cell + polys.offsets.size() + c);
     }
     start = strips.offsets[c];
   }
 }
-
 
 }  // namespace msk::io::meshio

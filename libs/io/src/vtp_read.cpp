@@ -45,27 +45,29 @@ std::string split_appended(meshio::Bytes bytes, VtpFile& file) {
 void read_root(const XMLElement& root, VtpFile& file) {
   if (std::string_view(root.Name()) != "VTKFile") file.fail_at(root, "root element is not VTKFile");
   const char* type = root.Attribute("type");
-  if (type == nullptr || std::string_view(type) != "PolyData")
-    file.fail_at(root, "VTKFile type is not PolyData");
+  if (type == nullptr || std::string_view(type) != "PolyData") file.fail_at(root, "VTKFile type is not PolyData");
   const char* order = root.Attribute("byte_order");
-  if (order != nullptr && std::string_view(order) == "BigEndian") file.big_endian = true;
+  if (order != nullptr && std::string_view(order) == "BigEndian")
+    file.big_endian = true;
   else if (order != nullptr && std::string_view(order) != "LittleEndian")
     file.fail_at(root, "byte_order must be LittleEndian or BigEndian");
   const char* header = root.Attribute("header_type");
-  if (header != nullptr && std::string_view(header) == "UInt64") file.header64 = true;
+  if (header != nullptr && std::string_view(header) == "UInt64")
+    file.header64 = true;
   else if (header != nullptr && std::string_view(header) != "UInt32")
     file.fail_at(root, "header_type must be UInt32 or UInt64");
   const char* compressor = root.Attribute("compressor");
   if (compressor != nullptr && *compressor != '\0') {
     file.compressor_name = compressor;
-    file.compressor = file.compressor_name == "vtkZLibDataCompressor" ? VtpFile::Compressor::zlib
-                                                                      : VtpFile::Compressor::unsupported;
+    file.compressor =
+        file.compressor_name == "vtkZLibDataCompressor" ? VtpFile::Compressor::zlib : VtpFile::Compressor::unsupported;
   }
   if (file.has_appended) {
     const XMLElement* app = root.FirstChildElement("AppendedData");
     if (app == nullptr) file.fail_at(root, "AppendedData is not a child of VTKFile");
     const char* enc = app->Attribute("encoding");
-    if (enc != nullptr && std::string_view(enc) == "base64") file.appended_base64 = true;
+    if (enc != nullptr && std::string_view(enc) == "base64")
+      file.appended_base64 = true;
     else if (enc == nullptr || std::string_view(enc) != "raw")
       file.fail_at(*app, "AppendedData encoding must be raw or base64");
   }
@@ -118,13 +120,20 @@ void merge_arrays(const VtpFile& file, const XMLElement& piece, std::vector<Data
   }
 }
 
-// Repeats cell tuples for the triangles each cell became.
-std::vector<DataArray> expand_cells(std::vector<DataArray> cells, const std::vector<uint64_t>& source) {
+// Repeats cell tuples for the triangles each cell became. A polygon of many points with a
+// wide array could multiply a small file many times over: the result may hold at most
+// `limit` bytes.
+std::vector<DataArray> expand_cells(const VtpFile& file, const XMLElement* section, std::vector<DataArray> cells,
+                                    const std::vector<uint64_t>& source, uint64_t limit) {
   for (DataArray& d : cells) {
     const auto c = static_cast<std::size_t>(d.components);
+    if (source.size() > limit / 8 / c)
+      file.fail_at(*section, "CellData '" + d.name + "': repeating it for " + std::to_string(source.size()) +
+                                 " triangles exceeds what the file can plausibly hold");
     std::vector<double> v(source.size() * c);
     for (std::size_t t = 0; t < source.size(); ++t)
-      std::copy_n(d.values.begin() + static_cast<std::ptrdiff_t>(source[t] * c), c, v.begin() + static_cast<std::ptrdiff_t>(t * c));
+      std::copy_n(d.values.begin() + static_cast<std::ptrdiff_t>(source[t] * c), c,
+                  v.begin() + static_cast<std::ptrdiff_t>(t * c));
     d.values = std::move(v);
   }
   return cells;
@@ -139,7 +148,8 @@ PolyData parse_vtp(std::span<const std::byte> bytes, const std::string& name, co
   const std::string xml = split_appended(bytes, file);
   tinyxml2::XMLDocument doc;
   if (doc.Parse(xml.data(), xml.size()) != tinyxml2::XML_SUCCESS)
-    file.fail_line(static_cast<uint64_t>(std::max(doc.ErrorLineNum(), 1)), std::string("malformed XML: ") + doc.ErrorStr());
+    file.fail_line(static_cast<uint64_t>(std::max(doc.ErrorLineNum(), 1)),
+                   std::string("malformed XML: ") + doc.ErrorStr());
   const XMLElement* root = doc.RootElement();
   if (root == nullptr) file.fail_line(1, "no root element");
   read_root(*root, file);
@@ -150,6 +160,8 @@ PolyData parse_vtp(std::span<const std::byte> bytes, const std::string& name, co
   const XMLElement* poly = root->FirstChildElement("PolyData");
   if (poly == nullptr) file.fail_at(*root, "VTKFile has no PolyData element");
 
+  // Bound of the cell data repeated for triangles: twice zlib's largest expansion of the file.
+  const uint64_t expand_limit = uint64_t{2 * 1032} * bytes.size() + (uint64_t{1} << 20);
   PolyData out;
   std::vector<geometry::VertexMatrix> points;
   std::vector<geometry::TriangleMatrix> triangles;
@@ -170,7 +182,8 @@ PolyData parse_vtp(std::span<const std::byte> bytes, const std::string& name, co
     if (np > 0) {
       const XMLElement* pts = piece->FirstChildElement("Points");
       const XMLElement* arr = pts != nullptr ? pts->FirstChildElement("DataArray") : nullptr;
-      if (arr == nullptr) file.fail_at(*piece, "Piece declares " + std::to_string(np) + " points but has no Points DataArray");
+      if (arr == nullptr)
+        file.fail_at(*piece, "Piece declares " + std::to_string(np) + " points but has no Points DataArray");
       if (meshio::uint_attribute(file, *arr, "NumberOfComponents", 1) != 3)
         file.fail_at(*arr, "Points must have NumberOfComponents=\"3\"");
       const meshio::ArrayData xyz = meshio::open_array(file, *arr, np * 3, "Points", false);
@@ -186,12 +199,22 @@ PolyData parse_vtp(std::span<const std::byte> bytes, const std::string& name, co
     geometry::TriangleMatrix t(static_cast<Eigen::Index>(polys.triangles() + strips.triangles()), 3);
     const XMLElement* cell_data = piece->FirstChildElement("CellData");
     const bool want_source = cell_data != nullptr && cell_data->FirstChildElement("DataArray") != nullptr;
+    if (want_source)  // refuse before triangulating what expand_cells would refuse anyway
+      for (const XMLElement* a = cell_data->FirstChildElement("DataArray"); a != nullptr;
+           a = a->NextSiblingElement("DataArray"))
+        if (static_cast<uint64_t>(t.rows()) >
+            expand_limit / 8 / std::max<uint64_t>(1, meshio::uint_attribute(file, *a, "NumberOfComponents", 1)))
+          file.fail_at(*a, "CellData: repeating it for " + std::to_string(t.rows()) +
+                               " triangles exceeds what the file can plausibly hold");
     std::vector<uint64_t> source;  // cell tuple of each triangle of this piece, when there is cell data
     meshio::triangulate(file, polys, strips, np, nverts + nlines, t, want_source ? &source : nullptr);
     if (base != 0) t.array() += static_cast<int32_t>(base);
     const bool first = points.empty();
-    merge_arrays(file, *piece, out.point_data, read_data(file, piece->FirstChildElement("PointData"), "PointData", np), first);
-    merge_arrays(file, *piece, out.cell_data, expand_cells(read_data(file, cell_data, "CellData", ncells), source), first);
+    merge_arrays(file, *piece, out.point_data, read_data(file, piece->FirstChildElement("PointData"), "PointData", np),
+                 first);
+    merge_arrays(file, *piece, out.cell_data,
+                 expand_cells(file, cell_data, read_data(file, cell_data, "CellData", ncells), source, expand_limit),
+                 first);
     points.push_back(std::move(v));
     triangles.push_back(std::move(t));
     base += np;

@@ -16,9 +16,9 @@ struct NamedType {
   ScalarType type;
 };
 constexpr NamedType type_names[] = {
-    {"Int8", ScalarType::int8},       {"UInt8", ScalarType::uint8},     {"Int16", ScalarType::int16},
-    {"UInt16", ScalarType::uint16},   {"Int32", ScalarType::int32},     {"UInt32", ScalarType::uint32},
-    {"Int64", ScalarType::int64},     {"UInt64", ScalarType::uint64},   {"Float32", ScalarType::float32},
+    {"Int8", ScalarType::int8},       {"UInt8", ScalarType::uint8},   {"Int16", ScalarType::int16},
+    {"UInt16", ScalarType::uint16},   {"Int32", ScalarType::int32},   {"UInt32", ScalarType::uint32},
+    {"Int64", ScalarType::int64},     {"UInt64", ScalarType::uint64}, {"Float32", ScalarType::float32},
     {"Float64", ScalarType::float64},
 };
 
@@ -26,16 +26,36 @@ constexpr NamedType type_names[] = {
 template <class F>
 void visit_type(ScalarType type, F&& f) {
   switch (type) {
-    case ScalarType::int8: f(std::type_identity<int8_t>{}); break;
-    case ScalarType::uint8: f(std::type_identity<uint8_t>{}); break;
-    case ScalarType::int16: f(std::type_identity<int16_t>{}); break;
-    case ScalarType::uint16: f(std::type_identity<uint16_t>{}); break;
-    case ScalarType::int32: f(std::type_identity<int32_t>{}); break;
-    case ScalarType::uint32: f(std::type_identity<uint32_t>{}); break;
-    case ScalarType::int64: f(std::type_identity<int64_t>{}); break;
-    case ScalarType::uint64: f(std::type_identity<uint64_t>{}); break;
-    case ScalarType::float32: f(std::type_identity<float>{}); break;
-    case ScalarType::float64: f(std::type_identity<double>{}); break;
+    case ScalarType::int8:
+      f(std::type_identity<int8_t>{});
+      break;
+    case ScalarType::uint8:
+      f(std::type_identity<uint8_t>{});
+      break;
+    case ScalarType::int16:
+      f(std::type_identity<int16_t>{});
+      break;
+    case ScalarType::uint16:
+      f(std::type_identity<uint16_t>{});
+      break;
+    case ScalarType::int32:
+      f(std::type_identity<int32_t>{});
+      break;
+    case ScalarType::uint32:
+      f(std::type_identity<uint32_t>{});
+      break;
+    case ScalarType::int64:
+      f(std::type_identity<int64_t>{});
+      break;
+    case ScalarType::uint64:
+      f(std::type_identity<uint64_t>{});
+      break;
+    case ScalarType::float32:
+      f(std::type_identity<float>{});
+      break;
+    case ScalarType::float64:
+      f(std::type_identity<double>{});
+      break;
   }
 }
 
@@ -44,7 +64,7 @@ template <class T>
 int64_t as_int64(T v) {
   if constexpr (std::is_same_v<T, uint64_t>)
     return v > static_cast<uint64_t>(std::numeric_limits<int64_t>::max()) ? std::numeric_limits<int64_t>::max()
-                                                                           : static_cast<int64_t>(v);
+                                                                          : static_cast<int64_t>(v);
   else
     return static_cast<int64_t>(v);
 }
@@ -59,10 +79,20 @@ std::optional<ScalarType> parse_scalar_type(std::string_view name) {
 
 std::size_t scalar_size(ScalarType t) {
   switch (t) {
-    case ScalarType::int8: case ScalarType::uint8: return 1;
-    case ScalarType::int16: case ScalarType::uint16: return 2;
-    case ScalarType::int32: case ScalarType::uint32: case ScalarType::float32: return 4;
-    case ScalarType::int64: case ScalarType::uint64: case ScalarType::float64: return 8;
+    case ScalarType::int8:
+    case ScalarType::uint8:
+      return 1;
+    case ScalarType::int16:
+    case ScalarType::uint16:
+      return 2;
+    case ScalarType::int32:
+    case ScalarType::uint32:
+    case ScalarType::float32:
+      return 4;
+    case ScalarType::int64:
+    case ScalarType::uint64:
+    case ScalarType::float64:
+      return 8;
   }
   return 8;
 }
@@ -85,14 +115,18 @@ ScalarType array_type(const VtpFile& file, const tinyxml2::XMLElement& el, std::
   const char* t = el.Attribute("type");
   if (t == nullptr) file.fail_at(el, std::string(label) + ": DataArray has no type attribute");
   const auto type = parse_scalar_type(t);
-  if (!type) file.fail_at(el, std::string(label) + ": unsupported DataArray type '" + std::string(t).substr(0, 40) + "'");
+  if (!type)
+    file.fail_at(el, std::string(label) + ": unsupported DataArray type '" + std::string(t).substr(0, 40) + "'");
   return *type;
 }
 
 void ArrayData::to_reals(double* dst) const {
   if (ascii_) {
-    if (is_integer(type_)) std::transform(ascii_integers_.begin(), ascii_integers_.end(), dst, [](int64_t v) { return static_cast<double>(v); });
-    else std::copy(ascii_reals_.begin(), ascii_reals_.end(), dst);
+    if (is_integer(type_))
+      std::transform(ascii_integers_.begin(), ascii_integers_.end(), dst,
+                     [](int64_t v) { return static_cast<double>(v); });
+    else
+      std::copy(ascii_reals_.begin(), ascii_reals_.end(), dst);
     return;
   }
   visit_type(type_, [&]<class T>(std::type_identity<T>) {
@@ -102,7 +136,8 @@ void ArrayData::to_reals(double* dst) const {
         return;
       }
     }
-    for (uint64_t i = 0; i < count_; ++i) dst[i] = static_cast<double>(load<T>(view_.data() + i * sizeof(T), big_endian_));
+    for (uint64_t i = 0; i < count_; ++i)
+      dst[i] = static_cast<double>(load<T>(view_.data() + i * sizeof(T), big_endian_));
   });
 }
 

@@ -40,12 +40,23 @@ std::string escape_xml(const std::string& s) {
   std::string out;
   for (const char c : s) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&apos;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&apos;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -61,8 +72,10 @@ void emit_converted(ByteSink& sink, std::size_t n, F value) {
   for (std::size_t i = 0; i < n; i += chunk) {
     const std::size_t m = std::min(chunk, n - i);
     for (std::size_t k = 0; k < m; ++k) {
-      if constexpr (std::is_same_v<T, float>) buf[k] = meshio::narrow_float(value(i + k));
-      else buf[k] = static_cast<T>(value(i + k));
+      if constexpr (std::is_same_v<T, float>)
+        buf[k] = meshio::narrow_float(value(i + k));
+      else
+        buf[k] = static_cast<T>(value(i + k));
     }
     sink.write(buf, m * sizeof(T));
   }
@@ -74,7 +87,8 @@ void check_data(const std::vector<DataArray>& arrays, Eigen::Index tuples, const
     if (d.name.empty()) throw std::invalid_argument(std::string("write_vtp: a ") + kind + " array has no name");
     if (!names.insert(d.name).second)
       throw std::invalid_argument(std::string("write_vtp: two ") + kind + " arrays are named '" + d.name + "'");
-    if (d.components < 1 || d.values.size() != static_cast<std::size_t>(tuples) * static_cast<std::size_t>(d.components))
+    if (d.components < 1 ||
+        d.values.size() != static_cast<std::size_t>(tuples) * static_cast<std::size_t>(d.components))
       throw std::invalid_argument(std::string("write_vtp: ") + kind + " array '" + d.name + "' has " +
                                   std::to_string(d.values.size()) + " values, expected " + std::to_string(tuples) +
                                   " x " + std::to_string(d.components));
@@ -100,13 +114,15 @@ std::vector<OutArray> arrays_of(const PolyData& data, const VtpWriteOptions& o) 
   const auto nv = static_cast<std::size_t>(v.size());
   const double inv = 1.0 / o.length_unit_m;
   if (o.point_precision == PointPrecision::float32) {
-    out.push_back({"Points", "Float32", 3, nv * 4,
-                   [&v, nv, inv](ByteSink& s) { emit_converted<float>(s, nv, [&](std::size_t i) { return v.data()[i] * inv; }); }});
+    out.push_back({"Points", "Float32", 3, nv * 4, [&v, nv, inv](ByteSink& s) {
+                     emit_converted<float>(s, nv, [&](std::size_t i) { return v.data()[i] * inv; });
+                   }});
   } else if (o.length_unit_m == 1.0) {
     out.push_back({"Points", "Float64", 3, nv * 8, [&v, nv](ByteSink& s) { s.write(v.data(), nv * 8); }});
   } else {
-    out.push_back({"Points", "Float64", 3, nv * 8,
-                   [&v, nv, inv](ByteSink& s) { emit_converted<double>(s, nv, [&](std::size_t i) { return v.data()[i] * inv; }); }});
+    out.push_back({"Points", "Float64", 3, nv * 8, [&v, nv, inv](ByteSink& s) {
+                     emit_converted<double>(s, nv, [&](std::size_t i) { return v.data()[i] * inv; });
+                   }});
   }
   const auto& t = data.mesh.triangles;
   const auto nt = static_cast<std::size_t>(t.rows());
@@ -181,9 +197,12 @@ void write_all(ByteSink& sink, const PolyData& data, const VtpWriteOptions& o) {
       xml += "binary\">" + base64_of(encoded[next]) + "</DataArray>\n";
     } else {
       xml += "appended\" offset=\"" + std::to_string(offset) + "\"/>\n";
-      if (streaming) offset += w + a.bytes;
-      else if (o.encoding == VtpEncoding::appended_raw) offset += encoded[next].header.size() + encoded[next].data.size();
-      else offset += base64_size(encoded[next].header.size()) + base64_size(encoded[next].data.size());
+      if (streaming)
+        offset += w + a.bytes;
+      else if (o.encoding == VtpEncoding::appended_raw)
+        offset += encoded[next].header.size() + encoded[next].data.size();
+      else
+        offset += base64_size(encoded[next].header.size()) + base64_size(encoded[next].data.size());
     }
     ++next;
   };
@@ -208,8 +227,10 @@ void write_all(ByteSink& sink, const PolyData& data, const VtpWriteOptions& o) {
   for (std::size_t i = 0; i < arrays.size(); ++i) {
     if (streaming) {
       const auto n32 = static_cast<uint32_t>(arrays[i].bytes);
-      if (o.header_uint64) sink.write(&arrays[i].bytes, 8);
-      else sink.write(&n32, 4);
+      if (o.header_uint64)
+        sink.write(&arrays[i].bytes, 8);
+      else
+        sink.write(&n32, 4);
       arrays[i].emit(sink);
     } else if (o.encoding == VtpEncoding::appended_raw) {
       sink.write(encoded[i].header.data(), encoded[i].header.size());

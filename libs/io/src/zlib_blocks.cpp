@@ -33,7 +33,9 @@ std::vector<std::byte> inflate_blocks(Bytes data, bool header64, bool big_endian
   if (nblocks > data.size() / w || !checked_mul(3 + nblocks, w, header_bytes) || header_bytes > data.size())
     throw ZlibBlockError(0, "compressed-array header declares " + std::to_string(nblocks) + " blocks but only " +
                                 std::to_string(data.size()) + " bytes are present");
-  if (last > block) throw ZlibBlockError(2 * w, "last block size " + std::to_string(last) + " exceeds block size " + std::to_string(block));
+  if (last > block)
+    throw ZlibBlockError(2 * w,
+                         "last block size " + std::to_string(last) + " exceeds block size " + std::to_string(block));
   uint64_t total = 0;
   if (nblocks > 0) {
     uint64_t full = 0;
@@ -42,8 +44,8 @@ std::vector<std::byte> inflate_blocks(Bytes data, bool header64, bool big_endian
       throw ZlibBlockError(0, "compressed-array size overflows");
   }
   if (total != expected_bytes)
-    throw ZlibBlockError(0, "compressed array holds " + std::to_string(total) + " bytes, expected " +
-                                std::to_string(expected_bytes));
+    throw ZlibBlockError(
+        0, "compressed array holds " + std::to_string(total) + " bytes, expected " + std::to_string(expected_bytes));
   // Validate every block's compressed size and ratio before allocating the output.
   uint64_t pos = header_bytes;
   for (uint64_t b = 0; b < nblocks; ++b) {
@@ -71,7 +73,8 @@ std::vector<std::byte> inflate_blocks(Bytes data, bool header64, bool big_endian
                               reinterpret_cast<const Bytef*>(data.data() + pos), static_cast<uLong>(csize));
     if (rc != Z_OK)
       throw ZlibBlockError(pos, "block " + std::to_string(b) + " is not a valid zlib stream of " +
-                                    std::to_string(usize) + " bytes (" + (rc == Z_BUF_ERROR ? "size mismatch or truncated" : zError(rc)) + ")");
+                                    std::to_string(usize) + " bytes (" +
+                                    (rc == Z_BUF_ERROR ? "size mismatch or truncated" : zError(rc)) + ")");
     if (got != usize)
       throw ZlibBlockError(pos, "block " + std::to_string(b) + " inflates to " + std::to_string(got) +
                                     " bytes, header says " + std::to_string(usize));
@@ -116,8 +119,8 @@ void ZlibBlockWriter::compress_block(const std::byte* p, std::size_t n) {
   const std::size_t at = compressed_.size();
   uLongf bound = compressBound(static_cast<uLong>(n));
   compressed_.resize(at + bound);
-  const int rc = compress2(reinterpret_cast<Bytef*>(compressed_.data() + at), &bound,
-                           reinterpret_cast<const Bytef*>(p), static_cast<uLong>(n), level_);
+  const int rc = compress2(reinterpret_cast<Bytef*>(compressed_.data() + at), &bound, reinterpret_cast<const Bytef*>(p),
+                           static_cast<uLong>(n), level_);
   if (rc != Z_OK) throw std::runtime_error(std::string("zlib compress2 failed: ") + zError(rc));
   compressed_.resize(at + bound);
   block_sizes_.push_back(bound);
@@ -136,7 +139,8 @@ std::vector<std::byte> ZlibBlockWriter::header(bool header64) const {
       std::memcpy(out.data() + 8 * i, &words[i], 8);
     } else {
       if (words[i] > std::numeric_limits<uint32_t>::max())
-        throw std::invalid_argument("compressed-array header value " + std::to_string(words[i]) + " needs UInt64 headers");
+        throw std::invalid_argument("compressed-array header value " + std::to_string(words[i]) +
+                                    " needs UInt64 headers");
       const auto w = static_cast<uint32_t>(words[i]);
       std::memcpy(out.data() + 4 * i, &w, 4);
     }

@@ -37,7 +37,9 @@ inline std::string read_text(const std::filesystem::path& path) {
   return s.str();
 }
 
-inline std::span<const std::byte> as_bytes(const std::string& s) { return std::as_bytes(std::span(s.data(), s.size())); }
+inline std::span<const std::byte> as_bytes(const std::string& s) {
+  return std::as_bytes(std::span(s.data(), s.size()));
+}
 
 inline std::string as_string(std::span<const std::byte> b) {
   return {reinterpret_cast<const char*>(b.data()), b.size()};
@@ -119,8 +121,12 @@ inline std::string mutate(const std::string& s, std::mt19937& rng) {
   std::uniform_int_distribution<std::size_t> pos(0, s.size() - 1);
   std::string m = s;
   switch (rng() % 5) {
-    case 0: m[pos(rng)] = static_cast<char>(rng()); break;
-    case 1: m.resize(pos(rng)); break;
+    case 0:
+      m[pos(rng)] = static_cast<char>(rng());
+      break;
+    case 1:
+      m.resize(pos(rng));
+      break;
     case 2: {
       const std::size_t at = pos(rng);
       m.erase(at, std::min<std::size_t>(1 + rng() % 64, m.size() - at));
@@ -131,7 +137,9 @@ inline std::string mutate(const std::string& s, std::mt19937& rng) {
       m.insert(at, s.substr(at, 1 + rng() % 64));
       break;
     }
-    default: m.insert(pos(rng), "99999999999"); break;
+    default:
+      m.insert(pos(rng), "99999999999");
+      break;
   }
   return m;
 }

@@ -173,5 +173,29 @@ TEST(NmsLhdl, ExplicitDataDirectoriesAndParseFromMemory) {
   EXPECT_TRUE(found.root == read_nms(path, {.data_directories = {path.parent_path() / "meshes"}}).root);
 }
 
+TEST(NmsSynthetic, ComposesMatricesDownTheTreeAndPicksTheEarliestMatrix) {
+  const std::string text = R"(<MSF Version="2.2"><Root Id="-1" Name="root" Type="albaVMERoot"><Children NumberOfItems="1">
+<Node Id="1" Name="group" Type="albaVMEGroup"><Children NumberOfItems="2">
+<Node Id="2" Name="bone" Type="albaVMESurface"><MatrixVector NumberOfItems="2">
+<Matrix TimeStamp="1">1 0 0 5 0 1 0 0 0 0 1 0 0 0 0 1</Matrix><Matrix TimeStamp="0">1 0 0 1 0 1 0 2 0 0 1 3 0 0 0 1</Matrix>
+</MatrixVector></Node>
+<Node Id="3" Name="cloud" Type="albaVMELandmarkCloud"><Children NumberOfItems="1">
+<Node Id="4" Name="tip" Type="albaVMELandmark"><MatrixVector NumberOfItems="1"><Matrix>1 0 0 10 0 1 0 20 0 0 1 30 0 0 0 1</Matrix></MatrixVector></Node>
+</Children><MatrixVector NumberOfItems="0"/></Node></Children>
+<MatrixVector NumberOfItems="1"><Matrix TimeStamp="0">0 -1 0 100 1 0 0 0 0 0 1 0 0 0 0 1</Matrix></MatrixVector>
+<Transform>1 0 0 7 0 1 0 7 0 0 1 7 0 0 0 1</Transform></Node>
+</Children><Transform>1 0 0 0 0 1 0 0 0 0 1 0 0 0 0 1</Transform></Root></MSF>)";
+  const NmsProject p = parse_nms(model_test::bytes_of(text), "synthetic.nms");
+  const auto surfaces = p.surfaces();
+  ASSERT_EQ(surfaces.size(), 1U);
+  // group: Rz(90°) then +100 x (its MatrixVector wins over its Transform); bone at time 0: (1, 2, 3).
+  EXPECT_EQ(Eigen::Vector3d(surfaces[0].world_matrix.block<3, 1>(0, 3)), Eigen::Vector3d(98, 1, 3));
+  EXPECT_TRUE(surfaces[0].file.empty());
+  EXPECT_FALSE(surfaces[0].surface_mass.has_value());
+  const auto tip = p.landmarks("cloud");
+  ASSERT_EQ(tip.size(), 1U);
+  EXPECT_EQ(tip[0].position_mm, Eigen::Vector3d(80, 10, 30));
+}
+
 }  // namespace
 }  // namespace msk::io

@@ -117,7 +117,8 @@ TEST(Stl, WriterRejectsBadInput) {
 
 TEST(StlMalformed, Binary) {
   const auto good = mesh_test::as_string(msk::io::encode_stl(grid(4)));
-  for (std::size_t cut = 0; cut < good.size(); cut += 7) EXPECT_TRUE(rejects(parse, good.substr(0, cut), "cut.stl")) << cut;
+  for (std::size_t cut = 0; cut < good.size(); cut += 7)
+    EXPECT_TRUE(rejects(parse, good.substr(0, cut), "cut.stl")) << cut;
   for (const uint32_t n : {0U, 31U, 33U, 0xffffffffU}) {
     std::string m = good;
     std::memcpy(m.data() + 80, &n, 4);

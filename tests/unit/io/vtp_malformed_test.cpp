@@ -29,7 +29,9 @@ msk::io::PolyData octahedron() {
   return d;
 }
 
-std::string encoded(const msk::io::VtpWriteOptions& o) { return mesh_test::as_string(msk::io::encode_vtp(octahedron(), o)); }
+std::string encoded(const msk::io::VtpWriteOptions& o) {
+  return mesh_test::as_string(msk::io::encode_vtp(octahedron(), o));
+}
 
 // Offset of the first appended byte (after the '_' marker).
 std::size_t appended(const std::string& f) { return f.find('_', f.find("<AppendedData")) + 1; }
@@ -48,16 +50,25 @@ TEST(VtpMalformed, TruncatedAnywhere) {
 TEST(VtpMalformed, WrongAndHugeCounts) {
   const std::string a = ascii();
   for (const char* points : {"10", "8", "0", "2000000000", "4000000000", "99999999999999999999", "-1", "x"})
-    EXPECT_TRUE(rejects(parse, replace_once(a, "NumberOfPoints=\"9\"", std::string("NumberOfPoints=\"") + points + "\""), "n.vtp")) << points;
+    EXPECT_TRUE(rejects(
+        parse, replace_once(a, "NumberOfPoints=\"9\"", std::string("NumberOfPoints=\"") + points + "\""), "n.vtp"))
+        << points;
   for (const char* polys : {"4", "2", "99999999999999"})
-    EXPECT_TRUE(rejects(parse, replace_once(a, "NumberOfPolys=\"3\"", std::string("NumberOfPolys=\"") + polys + "\""), "n.vtp")) << polys;
-  EXPECT_TRUE(rejects(parse, replace_once(a, "NumberOfVerts=\"1\"", "NumberOfVerts=\"2\""), "cells.vtp"));  // cell data count
-  EXPECT_TRUE(rejects(parse, replace_once(a, "NumberOfComponents=\"3\" format=\"ascii\">\n          0.0 0.0 0.0 1.0 -1.0",
-                                          "NumberOfComponents=\"0\" format=\"ascii\">\n          0.0 0.0 0.0 1.0 -1.0"), "c.vtp"));
+    EXPECT_TRUE(
+        rejects(parse, replace_once(a, "NumberOfPolys=\"3\"", std::string("NumberOfPolys=\"") + polys + "\""), "n.vtp"))
+        << polys;
+  EXPECT_TRUE(
+      rejects(parse, replace_once(a, "NumberOfVerts=\"1\"", "NumberOfVerts=\"2\""), "cells.vtp"));  // cell data count
+  EXPECT_TRUE(rejects(parse,
+                      replace_once(a, "NumberOfComponents=\"3\" format=\"ascii\">\n          0.0 0.0 0.0 1.0 -1.0",
+                                   "NumberOfComponents=\"0\" format=\"ascii\">\n          0.0 0.0 0.0 1.0 -1.0"),
+                      "c.vtp"));
   for (const bool compress : {false, true}) {
     const std::string b = encoded({.compress = compress});
     for (const char* points : {"7", "5", "2147483647", "4000000000"})
-      EXPECT_TRUE(rejects(parse, replace_once(b, "NumberOfPoints=\"6\"", std::string("NumberOfPoints=\"") + points + "\""), "b.vtp")) << points;
+      EXPECT_TRUE(rejects(
+          parse, replace_once(b, "NumberOfPoints=\"6\"", std::string("NumberOfPoints=\"") + points + "\""), "b.vtp"))
+          << points;
     EXPECT_TRUE(rejects(parse, replace_once(b, "NumberOfPolys=\"8\"", "NumberOfPolys=\"9000000000000\""), "b.vtp"));
   }
 }
@@ -102,18 +113,25 @@ TEST(VtpMalformed, BadXmlAndWrongMagic) {
   EXPECT_TRUE(rejects(parse, replace_once(a, "</Piece>", ""), "xml.vtp"));
   EXPECT_TRUE(rejects(parse, replace_once(a, "<Points>", "<Points"), "xml.vtp"));
   EXPECT_TRUE(rejects(parse, replace_once(a, "type=\"PolyData\"", "type=\"UnstructuredGrid\""), "magic.vtp"));
-  EXPECT_TRUE(rejects(parse, replace_once(replace_once(a, "<VTKFile", "<VTKFilx"), "</VTKFile>", "</VTKFilx>"), "magic.vtp"));
+  EXPECT_TRUE(
+      rejects(parse, replace_once(replace_once(a, "<VTKFile", "<VTKFilx"), "</VTKFile>", "</VTKFilx>"), "magic.vtp"));
   EXPECT_TRUE(rejects(parse, replace_once(a, "<PolyData>", "<PolyDatx>"), "magic.vtp"));
   EXPECT_TRUE(rejects(parse, replace_once(a, "byte_order=\"LittleEndian\"", "byte_order=\"Middle\""), "order.vtp"));
   EXPECT_TRUE(rejects(parse, replace_once(a, "version=\"0.1\"", "header_type=\"UInt16\""), "hdr.vtp"));
-  EXPECT_TRUE(rejects(parse, replace_once(a, "type=\"Float32\" Name=\"Points\"", "type=\"Float16\" Name=\"Points\""), "type.vtp"));
-  EXPECT_TRUE(rejects(parse, replace_once(a, "Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\"",
-                                          "Name=\"Points\" NumberOfComponents=\"3\" format=\"hex\""), "fmt.vtp"));
+  EXPECT_TRUE(rejects(parse, replace_once(a, "type=\"Float32\" Name=\"Points\"", "type=\"Float16\" Name=\"Points\""),
+                      "type.vtp"));
+  EXPECT_TRUE(rejects(parse,
+                      replace_once(a, "Name=\"Points\" NumberOfComponents=\"3\" format=\"ascii\"",
+                                   "Name=\"Points\" NumberOfComponents=\"3\" format=\"hex\""),
+                      "fmt.vtp"));
   const std::size_t polys = a.find("<Polys>");
-  EXPECT_TRUE(rejects(parse, a.substr(0, polys) + replace_once(a.substr(polys), "Name=\"connectivity\"", "Name=\"connectivitx\""), "conn.vtp"));
+  EXPECT_TRUE(rejects(
+      parse, a.substr(0, polys) + replace_once(a.substr(polys), "Name=\"connectivity\"", "Name=\"connectivitx\""),
+      "conn.vtp"));
   const std::string b = encoded({});
   EXPECT_TRUE(rejects(parse, replace_once(b, "encoding=\"raw\"", "encoding=\"rot13\""), "enc.vtp"));
-  EXPECT_TRUE(rejects(parse, replace_once(b, "byte_order", "compressor=\"vtkLZ4DataCompressor\" byte_order"), "lz4.vtp"));
+  EXPECT_TRUE(
+      rejects(parse, replace_once(b, "byte_order", "compressor=\"vtkLZ4DataCompressor\" byte_order"), "lz4.vtp"));
   EXPECT_TRUE(rejects(parse, replace_once(b, "offset=\"0\"", "offset=\"99999\""), "off.vtp"));
   EXPECT_TRUE(rejects(parse, replace_once(b, "   _", "   x_"), "marker.vtp"));
   EXPECT_TRUE(rejects(parse, replace_once(b, "</AppendedData>", "</AppendedDatx>"), "close.vtp"));
@@ -123,7 +141,8 @@ TEST(VtpMalformed, BadXmlAndWrongMagic) {
 TEST(VtpMalformed, BadBase64) {
   for (const auto enc : {msk::io::VtpEncoding::inline_base64, msk::io::VtpEncoding::appended_base64}) {
     const std::string b = encoded({.encoding = enc});
-    const std::size_t data = enc == msk::io::VtpEncoding::inline_base64 ? b.find("format=\"binary\">") + 20 : appended(b) + 4;
+    const std::size_t data =
+        enc == msk::io::VtpEncoding::inline_base64 ? b.find("format=\"binary\">") + 20 : appended(b) + 4;
     for (const char bad : {'*', '=', '-', '\x01', '\xc3'}) {
       std::string m = b;
       m[data] = bad;
@@ -164,12 +183,23 @@ TEST(VtpMalformed, RawHeaderSizeMismatch) {
   }
 }
 
+TEST(VtpMalformed, CellDataRepeatedPastAnyPlausibleSizeIsRefused) {
+  // corpus/vtp/make_vtp_corpus.py: 11 KB whose one 4096-component cell tuple, repeated for the
+  // ~2M triangles of its fan, would take 64 GB.
+  const std::string bomb = mesh_test::read_text(mesh_test::corpus("vtp_malformed/celldata_bomb.vtp"));
+  ASSERT_FALSE(bomb.empty());
+  EXPECT_TRUE(rejects(parse, bomb, "bomb.vtp"));
+}
+
 TEST(VtpMalformed, RandomDamageNeverCrashes) {
-  std::vector<std::string> files = {ascii(), encoded({}), encoded({.compress = true, .block_size = 64}),
+  std::vector<std::string> files = {ascii(),
+                                    encoded({}),
+                                    encoded({.compress = true, .block_size = 64}),
                                     encoded({.encoding = msk::io::VtpEncoding::appended_base64}),
                                     encoded({.compress = true, .encoding = msk::io::VtpEncoding::inline_base64}),
                                     encoded({.header_uint64 = false})};
-  for (const char* c : {"vtp/shape_appended_raw_u64_zlib_be.vtp", "vtp/shape_appended_base64_zlib.vtp", "vtp/shape_two_pieces.vtp"})
+  for (const char* c :
+       {"vtp/shape_appended_raw_u64_zlib_be.vtp", "vtp/shape_appended_base64_zlib.vtp", "vtp/shape_two_pieces.vtp"})
     files.push_back(mesh_test::read_text(mesh_test::corpus(c)));
   std::mt19937 rng(2392);
   for (const std::string& f : files)

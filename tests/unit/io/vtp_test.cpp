@@ -15,11 +15,11 @@
 
 namespace {
 
+using mesh_test::read_text;
 using msk::io::DataArray;
 using msk::io::PolyData;
 using msk::io::VtpEncoding;
 using msk::io::VtpWriteOptions;
-using mesh_test::read_text;
 
 // --- Independent scan of an ASCII .vtp: attribute values and the numbers of one array ---
 
@@ -86,7 +86,8 @@ TEST(VtpGait2392, EveryGeometryFileMatchesAnIndependentScan) {
     EXPECT_DOUBLE_EQ(mm.mesh.vertices(0, 0), d.mesh.vertices(0, 0) * 0.001);
   }
   EXPECT_GT(quads, 0U) << "the README says the polygons include quads";
-  std::cout << files.size() << " gait2392 meshes: " << quads << " quads, " << larger << " polygons of more than 4 points\n";
+  std::cout << files.size() << " gait2392 meshes: " << quads << " quads, " << larger
+            << " polygons of more than 4 points\n";
 }
 
 // --- Synthetic meshes ---
@@ -100,11 +101,13 @@ PolyData torus(int nu, int nv) {
   for (int i = 0; i < nu; ++i)
     for (int j = 0; j < nv; ++j) {
       const double u = 2 * std::numbers::pi * i / nu, v = 2 * std::numbers::pi * j / nv;
-      d.mesh.vertices.row(i * nv + j) << (0.1 + 0.03 * std::cos(v)) * std::cos(u), (0.1 + 0.03 * std::cos(v)) * std::sin(u),
-          0.03 * std::sin(v);
+      d.mesh.vertices.row(i * nv + j) << (0.1 + 0.03 * std::cos(v)) * std::cos(u),
+          (0.1 + 0.03 * std::cos(v)) * std::sin(u), 0.03 * std::sin(v);
       temp.values.push_back(36.6 + std::sin(u) / 3.0);
-      for (const double c : {std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v)}) normal.values.push_back(c);
-      const int a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv, e = i * nv + (j + 1) % nv;
+      for (const double c : {std::cos(v) * std::cos(u), std::cos(v) * std::sin(u), std::sin(v)})
+        normal.values.push_back(c);
+      const int a = i * nv + j, b = ((i + 1) % nu) * nv + j, c = ((i + 1) % nu) * nv + (j + 1) % nv,
+                e = i * nv + (j + 1) % nv;
       d.mesh.triangles.row(2 * a) << a, b, c;
       d.mesh.triangles.row(2 * a + 1) << a, c, e;
       region.values.push_back(i % 7);
@@ -128,7 +131,8 @@ TEST(VtpRoundTrip, EveryEncodingHeaderAndCompressionIsExact) {
   for (const auto enc : {VtpEncoding::appended_raw, VtpEncoding::appended_base64, VtpEncoding::inline_base64})
     for (const bool compress : {false, true})
       for (const bool h64 : {false, true}) {
-        SCOPED_TRACE(std::to_string(static_cast<int>(enc)) + (compress ? " zlib" : " raw") + (h64 ? " UInt64" : " UInt32"));
+        SCOPED_TRACE(std::to_string(static_cast<int>(enc)) + (compress ? " zlib" : " raw") +
+                     (h64 ? " UInt64" : " UInt32"));
         const VtpWriteOptions o{.compress = compress, .block_size = 1000, .encoding = enc, .header_uint64 = h64};
         const auto bytes = msk::io::encode_vtp(d, o);
         expect_identical(msk::io::parse_vtp(bytes, "mem.vtp"), d);
@@ -148,7 +152,8 @@ TEST(VtpRoundTrip, FilesRawAndZlibFloat64) {
 
 TEST(VtpRoundTrip, Float32PointsAreRoundedOnce) {
   const PolyData d = torus(10, 8);
-  const PolyData r = msk::io::parse_vtp(msk::io::encode_vtp(d, {.point_precision = msk::io::PointPrecision::float32}), "f.vtp");
+  const PolyData r =
+      msk::io::parse_vtp(msk::io::encode_vtp(d, {.point_precision = msk::io::PointPrecision::float32}), "f.vtp");
   for (Eigen::Index i = 0; i < d.mesh.vertices.size(); ++i)
     EXPECT_EQ(r.mesh.vertices.data()[i], static_cast<double>(static_cast<float>(d.mesh.vertices.data()[i])));
   EXPECT_EQ(r.point_data, d.point_data);

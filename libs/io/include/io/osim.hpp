@@ -46,6 +46,7 @@ struct OsimWriteOptions {
 /// PathPoint, ConditionalPathPoint and MovingPathPoint, PathWrapSet). Path point names that repeat
 /// within a path get "_<k>" appended (k: 1-based position) since OpenSim 4 needs unique names.
 /// Numbers are written in their shortest exact form, so reading the file back gives the same values.
+/// A MovingPathPoint axis without a location function is written as a Constant of its location.
 /// Joint `reverse` flags and Function::unsupported are not representable.
 /// \throws std::invalid_argument when the model is inconsistent: a joint, marker or path point
 ///   names a body that does not exist, a conditional or moving path point names a coordinate

@@ -115,7 +115,28 @@ def write(name, lay, pts_type="Float32", idx_type="Int32", version="0.1", pieces
         f.write(out)
 
 
+def write_bomb():
+    """A malformed file: one zlib-compressed polygon of 2M points (a fan of ~2M triangles)
+    carrying one cell tuple of 4096 components, which repeated per triangle would need 64 GB.
+    Lands in ../vtp_malformed/ (not a valid shape)."""
+    lay = Layout("raw", zlib_block=1 << 20)
+    n = 2_000_000
+    s = ('    <Piece NumberOfPoints="3" NumberOfPolys="1">\n      <CellData>\n'
+         '        <DataArray type="Float32" Name="wide" NumberOfComponents="4096" format="ascii">\n'
+         + " ".join(["1"] * 4096) + "\n        </DataArray>\n      </CellData>\n      <Points>\n")
+    s += lay.array("Float32", "Points", 3, [0.0, 0, 0, 1, 0, 0, 0, 1, 0], "        ") + "      </Points>\n      <Polys>\n"
+    s += lay.array("UInt8", "connectivity", 1, [i % 3 for i in range(n)], "        ")
+    s += lay.array("Int32", "offsets", 1, [n], "        ") + "      </Polys>\n    </Piece>\n"
+    out = ('<?xml version="1.0"?>\n<VTKFile type="PolyData" version="0.1" byte_order="LittleEndian" '
+           f'compressor="vtkZLibDataCompressor">\n  <PolyData>\n{s}  </PolyData>\n').encode()
+    out += b'  <AppendedData encoding="raw">\n   _' + lay.appended + b"\n  </AppendedData>\n</VTKFile>\n"
+    os.makedirs(os.path.join(HERE, "..", "vtp_malformed"), exist_ok=True)
+    with open(os.path.join(HERE, "..", "vtp_malformed", "celldata_bomb.vtp"), "wb") as f:
+        f.write(out)
+
+
 if __name__ == "__main__":
+    write_bomb()
     write("shape_ascii.vtp", Layout("ascii"))
     write("shape_two_pieces.vtp", Layout("raw"), pieces=2)
     write("shape_binary_u32_joint.vtp", Layout("binary", separate=False))
