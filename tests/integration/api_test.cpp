@@ -29,13 +29,16 @@ TEST_P(ReaderApi, TakeTimesOutWithoutData) {
   EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(50));
 }
 
-TEST_P(ReaderApi, CallbackSeesEverySample) {
-  // One instance: DDS orders samples within an instance, not across instances.
-  bus::Writer<ServiceStatus> writer(writer_side(), "status/cb", bus::qos_for(bus::QosProfile::stream, 32));
-  bus::Reader<ServiceStatus> reader(reader_side(), "status/cb", bus::qos_for(bus::QosProfile::stream, 32));
+// Five samples of one instance (DDS orders samples within an instance, not across
+// instances) through a callback installed by `install`, which must see them in order.
+template <class Install>
+void expect_callback_sees_every_sample(bus::Participant& wp, bus::Participant& rp, const std::string& topic,
+                                       Install install) {
+  bus::Writer<ServiceStatus> writer(wp, topic, bus::qos_for(bus::QosProfile::stream, 32));
+  bus::Reader<ServiceStatus> reader(rp, topic, bus::qos_for(bus::QosProfile::stream, 32));
   std::mutex mutex;
   std::vector<uint64_t> seen;
-  reader.on_data([&](bus::Received<ServiceStatus>&& r) {
+  install(reader, [&](bus::Received<ServiceStatus>&& r) {
     std::lock_guard lock(mutex);
     seen.push_back(r.data.frames_out);
   });
@@ -52,26 +55,14 @@ TEST_P(ReaderApi, CallbackSeesEverySample) {
   EXPECT_EQ(seen, (std::vector<uint64_t>{0, 1, 2, 3, 4}));
 }
 
+TEST_P(ReaderApi, CallbackSeesEverySample) {
+  expect_callback_sees_every_sample(writer_side(), reader_side(), "status/cb",
+                                    [](auto& reader, auto cb) { reader.on_data(std::move(cb)); });
+}
+
 TEST_P(ReaderApi, InlineCallbackSeesEverySample) {
-  bus::Writer<ServiceStatus> writer(writer_side(), "status/inline", bus::qos_for(bus::QosProfile::stream, 32));
-  bus::Reader<ServiceStatus> reader(reader_side(), "status/inline", bus::qos_for(bus::QosProfile::stream, 32));
-  std::mutex mutex;
-  std::vector<uint64_t> seen;
-  reader.on_data_inline([&](bus::Received<ServiceStatus>&& r) {
-    std::lock_guard lock(mutex);
-    seen.push_back(r.data.frames_out);
-  });
-  ASSERT_TRUE(writer.wait_for_matched(1, kWait));
-  ASSERT_TRUE(reader.wait_for_matched(1, kWait));
-  for (uint64_t i = 0; i < 5; ++i) writer.write(status("svc", i));
-  ASSERT_TRUE(wait_until(
-      [&] {
-        std::lock_guard lock(mutex);
-        return seen.size() == 5;
-      },
-      kWait));
-  std::lock_guard lock(mutex);
-  EXPECT_EQ(seen, (std::vector<uint64_t>{0, 1, 2, 3, 4}));
+  expect_callback_sees_every_sample(writer_side(), reader_side(), "status/inline",
+                                    [](auto& reader, auto cb) { reader.on_data_inline(std::move(cb)); });
 }
 
 TEST_P(ReaderApi, WaitSetWakesForAnyAttachedReader) {

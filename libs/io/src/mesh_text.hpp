@@ -66,4 +66,7 @@ class TextCursor {
 /// ASCII case-insensitive equality.
 bool iequals(std::string_view a, std::string_view b);
 
+/// Text escaped for an XML attribute value or element (&, <, >, ", ').
+std::string escape_xml(const std::string& s);
+
 }  // namespace msk::io::meshio

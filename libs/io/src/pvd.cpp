@@ -1,4 +1,5 @@
 // ParaView collection files (.pvd): a VTKFile of type Collection listing DataSets.
+#include "mesh_text.hpp"
 #include <io/vtp.hpp>
 
 #include "mesh_bytes.hpp"
@@ -15,29 +16,6 @@ namespace msk::io {
 
 namespace {
 
-std::string escape_attr(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
-
 }  // namespace
 
 void write_pvd(const std::filesystem::path& path, const std::vector<PvdEntry>& entries) {
@@ -50,7 +28,7 @@ void write_pvd(const std::filesystem::path& path, const std::vector<PvdEntry>& e
     char ts[32];
     std::snprintf(ts, sizeof ts, "%.17g", e.timestep);
     xml += std::string("    <DataSet timestep=\"") + ts + "\" group=\"\" part=\"" + std::to_string(e.part) +
-           "\" file=\"" + escape_attr(e.file.generic_string()) + "\"/>\n";
+           "\" file=\"" + meshio::escape_xml(e.file.generic_string()) + "\"/>\n";
   }
   xml += "  </Collection>\n</VTKFile>\n";
   meshio::write_file_bytes(path, std::as_bytes(std::span(xml.data(), xml.size())));

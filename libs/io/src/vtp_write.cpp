@@ -4,6 +4,7 @@
 
 #include "base64.hpp"
 #include "mesh_bytes.hpp"
+#include "mesh_text.hpp"
 #include "zlib_blocks.hpp"
 
 #include <algorithm>
@@ -35,32 +36,6 @@ struct Encoded {
   std::vector<std::byte> header;
   std::vector<std::byte> data;
 };
-
-std::string escape_xml(const std::string& s) {
-  std::string out;
-  for (const char c : s) {
-    switch (c) {
-      case '&':
-        out += "&amp;";
-        break;
-      case '<':
-        out += "&lt;";
-        break;
-      case '>':
-        out += "&gt;";
-        break;
-      case '"':
-        out += "&quot;";
-        break;
-      case '\'':
-        out += "&apos;";
-        break;
-      default:
-        out += c;
-    }
-  }
-  return out;
-}
 
 std::size_t base64_size(std::size_t n) { return (n + 2) / 3 * 4; }
 
@@ -191,7 +166,7 @@ void write_all(ByteSink& sink, const PolyData& data, const VtpWriteOptions& o) {
   std::size_t next = 0;
   const auto array_xml = [&](const char* indent) {
     const OutArray& a = arrays[next];
-    xml += std::string(indent) + "<DataArray type=\"" + a.type + "\" Name=\"" + escape_xml(a.name) +
+    xml += std::string(indent) + "<DataArray type=\"" + a.type + "\" Name=\"" + meshio::escape_xml(a.name) +
            "\" NumberOfComponents=\"" + std::to_string(a.components) + "\" format=\"";
     if (o.encoding == VtpEncoding::inline_base64) {
       xml += "binary\">" + base64_of(encoded[next]) + "</DataArray>\n";
