@@ -35,3 +35,10 @@ msk_integration_test(model_bus_test msk::model)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns/CMakeLists.txt)
   add_subdirectory(netns)
 endif()
+
+# Command-line tools end to end, on the real data beside the checkout.
+set(MSK_DATA_ROOT "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Root of the real datasets")
+add_test(NAME msk_model_convert
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_model_convert.sh $<TARGET_FILE:msk-model>
+                 ${PROJECT_SOURCE_DIR} ${MSK_DATA_ROOT})
+set_tests_properties(msk_model_convert PROPERTIES TIMEOUT 300)

@@ -8,7 +8,8 @@ foreach(lib geometry io model atlas)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${lib}_${name} ${src})
     target_link_libraries(${lib}_${name} PRIVATE msk::${lib} GTest::gtest_main msk_warnings)
-    target_compile_definitions(${lib}_${name} PRIVATE MSK_TEST_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/${lib}/corpus")
+    target_compile_definitions(${lib}_${name} PRIVATE MSK_TEST_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/${lib}/corpus"
+      MSK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(${lib}_${name}
       PROPERTIES ENVIRONMENT "MSK_DATA_ROOT=${MSK_DATA_ROOT}" TIMEOUT 300
       DISCOVERY_TIMEOUT 60)

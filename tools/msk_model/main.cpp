@@ -4,26 +4,47 @@
 #include "sources.hpp"
 
 #include <atlas/bundle.hpp>
+#include <atlas/manifest.hpp>
 #include <bus/errors.hpp>
 #include <io/error.hpp>
 #include <io/mesh_file.hpp>
 
 #include <CLI/CLI.hpp>
 
+#include <fstream>
 #include <iostream>
 
 namespace {
 
-struct Source {
-  std::string path;
-  bool phantom = false;
-  double unit_m = 1.0;
-};
-
-void add_source(CLI::App* cmd, Source& s) {
-  cmd->add_option("input", s.path, "a model bundle (.mskb) or a mesh file (.vtk .vtp .stl .obj .ply .off)");
+void add_source(CLI::App* cmd, msk::cli::ModelSource& s) {
+  cmd->add_option(
+      "input", s.path,
+      "a model bundle (.mskb), an atlas manifest (.textproto) or a mesh file (.vtk .vtp .stl .obj .ply .off)");
   cmd->add_flag("--phantom", s.phantom, "use the built-in phantom instead of a file");
-  cmd->add_option("--unit-m", s.unit_m, "metres per mesh-file unit (0.001 for files in mm)")->check(CLI::PositiveNumber);
+  cmd->add_option("--unit-m", s.unit_m, "metres per mesh-file unit (0.001 for files in mm)")
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--data-root", s.data_root, "where a manifest's files are (default: $MSK_DATA_ROOT, then beside it)");
+}
+
+// convert: the output's extension says what to write.
+void convert_model(const msk::cli::ModelSource& src, const msk::model::PatientModel& model, const std::string& output) {
+  if (msk::cli::is_bundle(output)) {
+    msk::atlas::write_bundle(output, model, msk::cli::manifest_text_of(src));
+  } else if (msk::cli::is_manifest(output)) {
+    // A model built from a manifest gives that manifest back; any other is exported with its meshes.
+    const std::string text = msk::cli::manifest_text_of(src);
+    if (text.empty()) {
+      msk::atlas::export_manifest(model, output);
+    } else {
+      std::ofstream out(output, std::ios::binary);
+      out << "# proto-file: proto/msk/atlas.proto\n# proto-message: msk.atlas.Manifest\n" << text;
+      if (!out) throw msk::io::IoError("cannot write '" + output + "'");
+    }
+  } else {
+    if (model.meshes.size() != 1)
+      throw std::invalid_argument("a mesh file holds one mesh; write a .mskb bundle or a .textproto manifest");
+    msk::io::write_mesh(output, {.mesh = model.meshes[0].mesh});
+  }
 }
 
 }  // namespace
@@ -31,7 +52,7 @@ void add_source(CLI::App* cmd, Source& s) {
 int main(int argc, char** argv) {
   CLI::App app{"msk-model: inspect, validate, convert and publish patient models and meshes"};
   app.require_subcommand(1);
-  Source src;
+  msk::cli::ModelSource src;
   bool no_repair = false, no_self = false;
   auto* inspect = app.add_subcommand("inspect", "print parts, landmarks, muscles and a validation report per mesh");
   add_source(inspect, src);
@@ -41,9 +62,13 @@ int main(int argc, char** argv) {
   add_source(validate, src);
   validate->add_flag("--no-repair", no_repair, "validate the meshes as stored");
   std::string output;
-  auto* convert = app.add_subcommand("convert", "convert a mesh between formats, or a model to a bundle (.mskb)");
+  auto* convert = app.add_subcommand(
+      "convert", "convert a mesh between formats, a model to a bundle (.mskb), or a bundle to a manifest (.textproto)");
   add_source(convert, src);
-  convert->add_option("output", output, "output file: .vtp .stl (mesh) or .mskb (bundle)")->required();
+  convert
+      ->add_option("output", output,
+                   "output file: .vtp .stl .vtk .obj .ply .off (mesh), .mskb (bundle), .textproto (manifest)")
+      ->required(false);
   std::string vendor, config;
   int domain = -1;
   double seconds = 0;
@@ -54,23 +79,27 @@ int main(int argc, char** argv) {
   publish->add_option("--config", config, "vendor config file (see deploy/)");
   publish->add_option("--seconds", seconds, "how long to stay up for late joiners (0: until interrupted)");
   CLI11_PARSE(app, argc, argv);
+  // With --phantom there is no input file: `convert --phantom out.mskb` names the output only.
+  if (*convert && src.phantom && output.empty()) {
+    output = src.path.string();
+    src.path.clear();
+  }
+  if (*convert && output.empty()) {
+    std::cerr << "msk-model convert: give the output file\n";
+    return 2;
+  }
   if (src.path.empty() && !src.phantom) {
     std::cerr << "msk-model: give an input file or --phantom\n";
     return 2;
   }
   try {
-    const auto model = msk::cli::load_model(src.path, src.phantom, src.unit_m);
+    const auto model = msk::cli::load_model(src);
     if (*inspect || *validate) {
       const int bad = msk::cli::inspect(model, !no_repair, *inspect && !no_self, std::cout);
       return *validate && bad > 0 ? 1 : 0;
     }
     if (*convert) {
-      if (msk::cli::is_bundle(output)) {
-        msk::atlas::write_bundle(output, model);
-      } else {
-        if (model.meshes.size() != 1) throw std::invalid_argument("a mesh file holds one mesh; write a .mskb bundle");
-        msk::io::write_mesh(output, {.mesh = model.meshes[0].mesh});
-      }
+      convert_model(src, model, output);
       std::cout << "msk-model: wrote " << output << "\n";
       return 0;
     }

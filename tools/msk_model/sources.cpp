@@ -1,6 +1,7 @@
 #include "sources.hpp"
 
 #include <atlas/bundle.hpp>
+#include <atlas/manifest.hpp>
 #include <io/mesh_file.hpp>
 #include <model/phantom.hpp>
 
@@ -8,13 +9,26 @@ namespace msk::cli {
 
 bool is_bundle(const std::filesystem::path& path) { return path.extension() == ".mskb"; }
 
-model::PatientModel load_model(const std::filesystem::path& path, bool phantom, double unit_m) {
-  if (phantom) return model::make_phantom_model();
-  if (is_bundle(path)) return atlas::read_bundle(path);
-  io::PolyData data = io::read_mesh(path, {.length_unit_m = unit_m});
-  model::PatientModel m{.subject = path.stem().string(), .source = path.string()};
-  m.meshes.push_back({.name = path.stem().string(), .kind = model::PartKind::bone, .mesh = std::move(data.mesh)});
+bool is_manifest(const std::filesystem::path& path) {
+  return path.extension() == ".textproto" || path.extension() == ".txtpb";
+}
+
+model::PatientModel load_model(const ModelSource& source) {
+  if (source.phantom) return model::make_phantom_model();
+  if (is_bundle(source.path)) return atlas::read_bundle(source.path);
+  if (is_manifest(source.path)) return atlas::resolve_manifest(source.path, {.data_root = source.data_root});
+  io::PolyData data = io::read_mesh(source.path, {.length_unit_m = source.unit_m});
+  model::PatientModel m{.subject = source.path.stem().string(), .source = source.path.string()};
+  m.meshes.push_back(
+      {.name = source.path.stem().string(), .kind = model::PartKind::bone, .mesh = std::move(data.mesh)});
   return m;
+}
+
+std::string manifest_text_of(const ModelSource& source) {
+  if (source.phantom) return {};
+  if (is_bundle(source.path)) return atlas::bundle_manifest_text(source.path);
+  if (is_manifest(source.path)) return atlas::read_manifest_text(source.path);
+  return {};
 }
 
 }  // namespace msk::cli

@@ -7,12 +7,26 @@
 
 namespace msk::cli {
 
-/// A model from `path` (.mskb bundle, or any mesh file as a one-part model) or, when
-/// `phantom` is set, the built-in phantom. `unit_m` is metres per mesh-file unit.
-/// \throws io::IoError, io::ParseError, std::invalid_argument (unknown kind of file).
-model::PatientModel load_model(const std::filesystem::path& path, bool phantom, double unit_m);
+/// Where msk-model reads a model from.
+struct ModelSource {
+  std::filesystem::path path;       ///< .mskb bundle, atlas manifest (.textproto/.txtpb) or mesh file
+  bool phantom = false;             ///< the built-in phantom instead of a file
+  double unit_m = 1.0;              ///< metres per mesh-file unit (mesh files only)
+  std::filesystem::path data_root;  ///< where a manifest's files are (else $MSK_DATA_ROOT)
+};
+
+/// The model `source` names (a mesh file becomes a one-part model).
+/// \throws io::IoError, io::ParseError, model::ModelError, std::invalid_argument (unknown kind of file).
+model::PatientModel load_model(const ModelSource& source);
+
+/// The manifest text behind `source`: the manifest itself, or the one a bundle stores;
+/// empty for mesh files, generated bundles and the phantom.
+std::string manifest_text_of(const ModelSource& source);
 
 /// True when `path` names a model bundle.
 bool is_bundle(const std::filesystem::path& path);
+
+/// True when `path` names an atlas manifest (protobuf text format).
+bool is_manifest(const std::filesystem::path& path);
 
 }  // namespace msk::cli

@@ -41,6 +41,19 @@ model::MeshPart mesh_from_proto(const msk::atlas::MeshData& m, const std::string
   return part;
 }
 
+// proto3 enums are open: a hostile bundle may carry any number.
+void check_enums(const msk::atlas::Bundle& b, const std::string& name) {
+  for (const auto& j : b.joints())
+    if (j.joint().kind() < 0 || j.joint().kind() > 3)
+      fail(name, "joint '" + j.joint().name() + "': unknown joint kind");
+  for (const auto& m : b.muscles()) {
+    if (m.muscle().fibre_template() < 0 || m.muscle().fibre_template() > 3)
+      fail(name, "muscle '" + m.muscle().name() + "': unknown fibre template");
+    for (const auto& o : m.muscle().obstacles())
+      if (o.shape() < 0 || o.shape() > 3) fail(name, "obstacle '" + o.name() + "': unknown shape");
+  }
+}
+
 }  // namespace
 
 std::string serialize_bundle(const model::PatientModel& model, const std::string& manifest_text) {
@@ -73,9 +86,11 @@ std::string serialize_bundle(const model::PatientModel& model, const std::string
 model::PatientModel parse_bundle(const std::string& bytes, const std::string& name) {
   msk::atlas::Bundle b;
   if (!b.ParseFromString(bytes)) fail(name, "not a model bundle (protobuf msk.atlas.Bundle does not parse)");
+  check_enums(b, name);
   model::PatientModel model{.subject = b.subject(), .revision = b.revision(), .source = b.source()};
   for (const auto& r : b.regions()) {
-    model::Region region{.name = r.region().name(), .parent = r.region().parent(),
+    model::Region region{.name = r.region().name(),
+                         .parent = r.region().parent(),
                          .rest_pose = detail::from_proto(r.region().rest_pose())};
     for (const auto& l : r.landmarks()) region.landmarks.push_back(detail::from_proto(l));
     model.regions.push_back(std::move(region));
@@ -96,14 +111,17 @@ std::string read_file(const std::filesystem::path& path) {
 }
 }  // namespace
 
-void write_bundle(const std::filesystem::path& path, const model::PatientModel& model, const std::string& manifest_text) {
+void write_bundle(const std::filesystem::path& path, const model::PatientModel& model,
+                  const std::string& manifest_text) {
   const std::string bytes = serialize_bundle(model, manifest_text);
   std::ofstream out(path, std::ios::binary);
   out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   if (!out) throw io::IoError("cannot write '" + path.string() + "'");
 }
 
-model::PatientModel read_bundle(const std::filesystem::path& path) { return parse_bundle(read_file(path), path.string()); }
+model::PatientModel read_bundle(const std::filesystem::path& path) {
+  return parse_bundle(read_file(path), path.string());
+}
 
 std::string bundle_manifest_text(const std::filesystem::path& path) {
   msk::atlas::Bundle b;

@@ -56,8 +56,12 @@ void to_proto(const model::LineOfAction& l, msk::atlas::LineOfAction* out) {
 }
 
 model::Obstacle from_proto(const msk::atlas::Obstacle& o) {
-  return {.name = o.name(), .region = o.region(), .shape = static_cast<model::ObstacleShape>(o.shape()),
-          .placement = from_proto(o.placement()), .radii = from_proto(o.radii()), .quadrant = o.quadrant()};
+  return {.name = o.name(),
+          .region = o.region(),
+          .shape = static_cast<model::ObstacleShape>(o.shape()),
+          .placement = from_proto(o.placement()),
+          .radii = from_proto(o.radii()),
+          .quadrant = o.quadrant()};
 }
 
 void to_proto(const model::Obstacle& o, msk::atlas::Obstacle* out) {
@@ -70,15 +74,19 @@ void to_proto(const model::Obstacle& o, msk::atlas::Obstacle* out) {
 }
 
 model::Joint from_proto(const msk::atlas::Joint& j) {
-  model::Joint out{.name = j.name(), .parent_region = j.parent_region(), .child_region = j.child_region(),
+  model::Joint out{.name = j.name(),
+                   .kind = static_cast<model::JointKind>(j.kind()),
+                   .parent_region = j.parent_region(),
+                   .child_region = j.child_region(),
                    .centre = from_proto(j.centre())};
   for (const auto& c : j.coordinates())
-    out.coordinates.push_back({c.name(), from_proto(c.axis()), c.range_min(), c.range_max()});
+    out.coordinates.push_back({c.name(), from_proto(c.axis()), c.range_min(), c.range_max(), c.rest_value()});
   return out;
 }
 
 void to_proto(const model::Joint& j, msk::atlas::Joint* out) {
   out->set_name(j.name);
+  out->set_kind(static_cast<msk::atlas::JointKind>(j.kind));
   out->set_parent_region(j.parent_region);
   out->set_child_region(j.child_region);
   to_proto(j.centre, out->mutable_centre());
@@ -88,14 +96,18 @@ void to_proto(const model::Joint& j, msk::atlas::Joint* out) {
     to_proto(c.axis, pc->mutable_axis());
     pc->set_range_min(c.range_min);
     pc->set_range_max(c.range_max);
+    pc->set_rest_value(c.rest_value);
   }
 }
 
 model::Muscle from_proto(const msk::atlas::Muscle& m) {
-  model::Muscle out{.name = m.name(), .mesh_part = m.mesh_part(), .origin_region = m.origin_region(),
+  model::Muscle out{.name = m.name(),
+                    .mesh_part = m.mesh_part(),
+                    .origin_region = m.origin_region(),
                     .insertion_region = m.insertion_region(),
                     .fibre_template = static_cast<model::FibreTemplate>(m.fibre_template()),
-                    .fibre_count = m.fibre_count(), .fibre_segments = m.fibre_segments()};
+                    .fibre_count = m.fibre_count(),
+                    .fibre_segments = m.fibre_segments()};
   for (const auto& l : m.origin_area()) out.origin_area.push_back(from_proto(l));
   for (const auto& l : m.insertion_area()) out.insertion_area.push_back(from_proto(l));
   for (const auto& l : m.lines()) out.lines.push_back(from_proto(l));

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-namespace msk::io::osim::detail {
+namespace msk::io::osim {
 
 Eigen::Matrix3d rotation_xyz(const Vec3& angles) {
   return (Eigen::AngleAxisd(angles.x(), Eigen::Vector3d::UnitX()) *
@@ -11,6 +11,10 @@ Eigen::Matrix3d rotation_xyz(const Vec3& angles) {
           Eigen::AngleAxisd(angles.z(), Eigen::Vector3d::UnitZ()))
       .toRotationMatrix();
 }
+
+}  // namespace msk::io::osim
+
+namespace msk::io::osim::detail {
 
 Vec3 euler_xyz(const Eigen::Matrix3d& r) { return r.eulerAngles(0, 1, 2); }
 

@@ -19,8 +19,6 @@ using model_xml::Reader;
 using tinyxml2::XMLElement;
 
 // ---- rotations (osim_frames.cpp) ----
-/// Rotation of body-fixed X-Y-Z Euler angles (rad): Rx(a) * Ry(b) * Rz(c).
-Eigen::Matrix3d rotation_xyz(const Vec3& angles);
 /// Body-fixed X-Y-Z Euler angles of `r`.
 Vec3 euler_xyz(const Eigen::Matrix3d& r);
 /// The transform of an (orientation, translation) pair.
@@ -102,8 +100,8 @@ std::vector<Mesh> read_meshes_3x(const Reader& reader, const XMLElement& body_el
 /// Appends the 4.x <Mesh> elements of the <attached_geometry> of `owner` (a Body, Ground or
 /// PhysicalOffsetFrame element named `owner_name`, placed in its body by `at`) to `out`.
 /// A Mesh's socket_frame must name its owner ("..", or a path ending in the owner's name).
-void read_meshes_4x(const Reader& reader, const XMLElement& owner, const std::string& owner_name,
-                    const Placement& at, std::vector<Mesh>& out);
+void read_meshes_4x(const Reader& reader, const XMLElement& owner, const std::string& owner_name, const Placement& at,
+                    std::vector<Mesh>& out);
 
 // ---- joints (osim_joint.cpp) ----
 /// The six axes of a CustomJoint's <SpatialTransform>.

@@ -41,8 +41,11 @@ wire::ModelInfo to_wire_info(const PatientModel& m) {
 }
 
 wire::MeshPart to_wire(const MeshPart& part, const PatientModel& m) {
-  wire::MeshPart w{.subject = m.subject, .part = part.name, .revision = m.revision,
-                   .kind = static_cast<wire::PartKind>(part.kind), .region = part.region};
+  wire::MeshPart w{.subject = m.subject,
+                   .part = part.name,
+                   .revision = m.revision,
+                   .kind = static_cast<wire::PartKind>(part.kind),
+                   .region = part.region};
   const auto& v = part.mesh.vertices;
   w.vertices.resize(static_cast<size_t>(v.size()));
   for (Eigen::Index i = 0; i < v.size(); ++i) w.vertices[static_cast<size_t>(i)] = static_cast<float>(v.data()[i]);
@@ -73,25 +76,36 @@ MeshPart from_wire(const wire::MeshPart& w) {
 }
 
 wire::BodyRegion to_wire(const Region& r, const PatientModel& m) {
-  return {.subject = m.subject, .name = r.name, .revision = m.revision, .parent = r.parent,
-          .rest_pose = pose(r.rest_pose), .landmarks = landmarks(r.landmarks)};
+  return {.subject = m.subject,
+          .name = r.name,
+          .revision = m.revision,
+          .parent = r.parent,
+          .rest_pose = pose(r.rest_pose),
+          .landmarks = landmarks(r.landmarks)};
 }
 
 Region from_wire(const wire::BodyRegion& w) {
   const std::string where = "region '" + w.name + "'";
-  return {.name = w.name, .parent = w.parent, .rest_pose = pose(w.rest_pose, where),
+  return {.name = w.name,
+          .parent = w.parent,
+          .rest_pose = pose(w.rest_pose, where),
           .landmarks = landmarks(w.landmarks, where)};
 }
 
 wire::JointDefinition to_wire(const Joint& j, const PatientModel& m) {
-  wire::JointDefinition w{.subject = m.subject, .name = j.name, .revision = m.revision,
-                          .kind = static_cast<wire::JointKind>(j.kind), .parent_region = j.parent_region,
-                          .child_region = j.child_region, .centre = vec(j.centre)};
+  wire::JointDefinition w{.subject = m.subject,
+                          .name = j.name,
+                          .revision = m.revision,
+                          .kind = static_cast<wire::JointKind>(j.kind),
+                          .parent_region = j.parent_region,
+                          .child_region = j.child_region,
+                          .centre = vec(j.centre)};
   for (const auto& c : j.coordinates) {
     w.coordinates.push_back(c.name);
     w.axes.push_back(vec(c.axis));
     w.range_min.push_back(c.range_min);
     w.range_max.push_back(c.range_max);
+    w.rest_value.push_back(c.rest_value);
   }
   return w;
 }
@@ -99,14 +113,19 @@ wire::JointDefinition to_wire(const Joint& j, const PatientModel& m) {
 Joint from_wire(const wire::JointDefinition& w) {
   const std::string where = "joint '" + w.name + "'";
   const size_t n = w.coordinates.size();
-  if (w.axes.size() != n || w.range_min.size() != n || w.range_max.size() != n)
-    throw ModelError(where + ": coordinate, axis and range arrays differ in length");
-  Joint j{.name = w.name, .kind = cast_enum<wire::JointKind, JointKind>(w.kind, 4, where),
-          .parent_region = w.parent_region, .child_region = w.child_region, .centre = vec(w.centre, where)};
+  if (w.axes.size() != n || w.range_min.size() != n || w.range_max.size() != n || w.rest_value.size() != n)
+    throw ModelError(where + ": coordinate, axis, range and rest-value arrays differ in length");
+  Joint j{.name = w.name,
+          .kind = cast_enum<wire::JointKind, JointKind>(w.kind, 4, where),
+          .parent_region = w.parent_region,
+          .child_region = w.child_region,
+          .centre = vec(w.centre, where)};
   for (size_t i = 0; i < n; ++i) {
     const Eigen::Vector3d axis = vec(w.axes[i], where);
     if (axis.norm() < 1e-12) throw ModelError(where + ": coordinate " + w.coordinates[i] + " has a zero axis");
-    j.coordinates.push_back({w.coordinates[i], axis.normalized(), w.range_min[i], w.range_max[i]});
+    if (!std::isfinite(w.rest_value[i]))
+      throw ModelError(where + ": coordinate " + w.coordinates[i] + " has a non-finite rest value");
+    j.coordinates.push_back({w.coordinates[i], axis.normalized(), w.range_min[i], w.range_max[i], w.rest_value[i]});
   }
   return j;
 }

@@ -33,19 +33,19 @@ enum class FunctionType {
 /// (nested multipliers multiply). The function is stored, not evaluated.
 struct Function {
   FunctionType type = FunctionType::constant;
-  std::string class_name;         ///< The XML class for FunctionType::unsupported, else empty.
-  double value = 0.0;             ///< Constant's value.
+  std::string class_name;  ///< The XML class for FunctionType::unsupported, else empty.
+  double value = 0.0;      ///< Constant's value.
   std::vector<double> coefficients;
-  std::vector<double> x;          ///< Data points of the splines and piecewise functions.
+  std::vector<double> x;  ///< Data points of the splines and piecewise functions.
   std::vector<double> y;
-  double scale = 1.0;             ///< Product of the enclosing MultiplierFunction scales.
+  double scale = 1.0;  ///< Product of the enclosing MultiplierFunction scales.
   bool operator==(const Function&) const = default;
 };
 
 /// A mesh attached to a Body (3.x DisplayGeometry, 4.x Mesh).
 struct Mesh {
-  std::string name;               ///< 3.x meshes are named "<body>_geom_<k>" (k from 1), as OpenSim 4 does.
-  std::string mesh_file;          ///< As written, with '\\' normalised to '/'.
+  std::string name;                   ///< 3.x meshes are named "<body>_geom_<k>" (k from 1), as OpenSim 4 does.
+  std::string mesh_file;              ///< As written, with '\\' normalised to '/'.
   Vec3 scale_factors = Vec3::Ones();  ///< 3.x: VisibleObject scale times DisplayGeometry scale.
   Vec3 orientation = Vec3::Zero();    ///< Mesh frame in the body frame (rad, body-fixed XYZ).
   Vec3 translation = Vec3::Zero();    ///< Mesh frame origin in the body frame (m).
@@ -63,20 +63,20 @@ struct WrapObject {
   Vec3 translation = Vec3::Zero();        ///< m, in the body frame.
   std::string quadrant = "all";           ///< "all", "+x", "-x", "+y", "-y", "+z", "-z".
   bool active = true;
-  double radius = 0.0;                    ///< WrapSphere, WrapCylinder (m).
-  double length = 0.0;                    ///< WrapCylinder (m).
-  Vec3 dimensions = Vec3::Zero();         ///< WrapEllipsoid semi-axes (m).
-  double inner_radius = 0.0;              ///< WrapTorus (m).
-  double outer_radius = 0.0;              ///< WrapTorus (m).
+  double radius = 0.0;             ///< WrapSphere, WrapCylinder (m).
+  double length = 0.0;             ///< WrapCylinder (m).
+  Vec3 dimensions = Vec3::Zero();  ///< WrapEllipsoid semi-axes (m).
+  double inner_radius = 0.0;       ///< WrapTorus (m).
+  double outer_radius = 0.0;       ///< WrapTorus (m).
   bool operator==(const WrapObject&) const = default;
 };
 
 /// A rigid body. inertia is {xx, yy, zz, xy, xz, yz} about the mass centre, in the body frame.
 struct Body {
   std::string name;
-  double mass = 0.0;                      ///< kg
-  Vec3 mass_center = Vec3::Zero();        ///< m
-  std::array<double, 6> inertia{};        ///< kg m²
+  double mass = 0.0;                ///< kg
+  Vec3 mass_center = Vec3::Zero();  ///< m
+  std::array<double, 6> inertia{};  ///< kg m²
   std::vector<Mesh> attached_geometry;
   std::vector<WrapObject> wrap_objects;
   bool operator==(const Body&) const = default;
@@ -104,7 +104,7 @@ struct Coordinate {
 
 /// One of the six axes of a CustomJoint's SpatialTransform.
 struct TransformAxis {
-  std::vector<std::string> coordinates;   ///< Names of the coordinates driving this axis.
+  std::vector<std::string> coordinates;  ///< Names of the coordinates driving this axis.
   Vec3 axis = Vec3::UnitX();
   Function function;
   bool operator==(const TransformAxis&) const = default;
@@ -116,8 +116,8 @@ struct TransformAxis {
 /// socket_child_frame (identity when a socket names the body itself).
 struct Joint {
   std::string name;
-  std::string type = "CustomJoint";       ///< The OpenSim class: CustomJoint, PinJoint, WeldJoint, ...
-  std::string parent_body;                ///< Body name, or the ground's name.
+  std::string type = "CustomJoint";  ///< The OpenSim class: CustomJoint, PinJoint, WeldJoint, ...
+  std::string parent_body;           ///< Body name, or the ground's name.
   std::string child_body;
   Vec3 location_in_parent = Vec3::Zero();
   Vec3 orientation_in_parent = Vec3::Zero();
@@ -126,7 +126,7 @@ struct Joint {
   std::vector<Coordinate> coordinates;
   /// CustomJoint only: rotation1, rotation2, rotation3, translation1, translation2, translation3.
   std::array<TransformAxis, 6> spatial_transform{};
-  bool reverse = false;                   ///< 3.x `reverse` (kept, not written to 4.x).
+  bool reverse = false;  ///< 3.x `reverse` (kept, not written to 4.x).
   bool operator==(const Joint&) const = default;
 };
 
@@ -134,7 +134,7 @@ struct Joint {
 struct Marker {
   std::string name;
   std::string body;
-  Vec3 location = Vec3::Zero();           ///< m, in the body frame.
+  Vec3 location = Vec3::Zero();  ///< m, in the body frame.
   bool fixed = false;
   bool operator==(const Marker&) const = default;
 };
@@ -147,7 +147,7 @@ struct PathPoint {
   std::string name;
   PathPointType type = PathPointType::path_point;
   std::string body;
-  Vec3 location = Vec3::Zero();           ///< m, in the body frame (4.x MovingPathPoints have none: 0).
+  Vec3 location = Vec3::Zero();  ///< m, in the body frame (4.x MovingPathPoints have none: 0).
   /// ConditionalPathPoint: the point is active while `coordinate` is within `range`.
   std::string coordinate;
   std::array<double, 2> range{0.0, 0.0};
@@ -161,7 +161,7 @@ struct PathPoint {
 /// ({-1, -1}: the whole path).
 struct PathWrap {
   std::string wrap_object;
-  std::string method = "hybrid";          ///< "hybrid", "midpoint" or "axial".
+  std::string method = "hybrid";  ///< "hybrid", "midpoint" or "axial".
   std::array<int, 2> range{-1, -1};
   bool operator==(const PathWrap&) const = default;
 };
@@ -170,22 +170,22 @@ struct PathWrap {
 struct Muscle {
   std::string name;
   std::string type = "Millard2012EquilibriumMuscle";  ///< The OpenSim class as read.
-  double max_isometric_force = 1000.0;    ///< N (PathActuator: its optimal_force).
-  double optimal_fiber_length = 0.1;      ///< m
-  double tendon_slack_length = 0.2;       ///< m
-  double pennation_angle_at_optimal = 0.0;  ///< rad
-  std::vector<PathPoint> path_points;     ///< GeometryPath / PathPointSet, in path order.
-  std::vector<PathWrap> path_wraps;       ///< GeometryPath / PathWrapSet.
+  double max_isometric_force = 1000.0;                ///< N (PathActuator: its optimal_force).
+  double optimal_fiber_length = 0.1;                  ///< m
+  double tendon_slack_length = 0.2;                   ///< m
+  double pennation_angle_at_optimal = 0.0;            ///< rad
+  std::vector<PathPoint> path_points;                 ///< GeometryPath / PathPointSet, in path order.
+  std::vector<PathWrap> path_wraps;                   ///< GeometryPath / PathWrapSet.
   bool operator==(const Muscle&) const = default;
 };
 
 /// A whole model. The ground is kept apart from the bodies (3.x: the jointless "ground" Body).
 struct Model {
   std::string name;
-  int document_version = 40000;           ///< OpenSimDocument Version as read (30000, 40000...).
-  std::string credits;                    ///< UTF-8 (Latin-1 bytes of the file transcoded).
+  int document_version = 40000;  ///< OpenSimDocument Version as read (30000, 40000...).
+  std::string credits;           ///< UTF-8 (Latin-1 bytes of the file transcoded).
   std::string publications;
-  Vec3 gravity{0.0, -9.80665, 0.0};       ///< m/s²
+  Vec3 gravity{0.0, -9.80665, 0.0};  ///< m/s²
   Body ground{.name = "ground"};
   std::vector<Body> bodies;
   std::vector<Joint> joints;
@@ -212,6 +212,13 @@ struct Model {
   /// Number of coordinates over all joints.
   std::size_t coordinate_count() const;
 };
+
+}  // namespace msk::io::osim
+
+namespace msk::io::osim {
+
+/// The rotation of OpenSim's body-fixed X-Y-Z Euler angles (rad): Rx(a) * Ry(b) * Rz(c).
+Eigen::Matrix3d rotation_xyz(const Vec3& angles);
 
 }  // namespace msk::io::osim
 

@@ -45,12 +45,15 @@ struct Region {
 
 enum class JointKind { ball, hinge, free, weld };
 
-/// A generalised coordinate of a joint: a rotation about `axis` (parent frame).
+/// A generalised coordinate of a joint: a rotation about `axis` (model frame at rest).
 struct Coordinate {
   std::string name;
   Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
   double range_min = -3.14159265358979;
   double range_max = 3.14159265358979;
+  /// The coordinate's value (rad) in the rest pose: an OpenSim model whose zero pose is not
+  /// the imaging pose (LHDL) keeps OpenSim's coordinate values this way.
+  double rest_value = 0;
 };
 
 struct Joint {
@@ -59,7 +62,7 @@ struct Joint {
   std::string parent_region;
   std::string child_region;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< rest-pose joint centre, model frame
-  std::vector<Coordinate> coordinates;                ///< applied in order (intrinsic)
+  std::vector<Coordinate> coordinates;               ///< applied in order (intrinsic)
 };
 
 enum class PartKind { bone, muscle, skin, obstacle };
@@ -81,7 +84,7 @@ struct Obstacle {
   ObstacleShape shape = ObstacleShape::sphere;
   Pose placement;  ///< obstacle frame in the model frame at rest; cylinder axis is local z
   Eigen::Vector3d radii = Eigen::Vector3d::Zero();  ///< sphere r; cylinder r, -, half length; ellipsoid a, b, c
-  int quadrant = 0;  ///< 0 none, +-1 x, +-2 y, +-3 z: side the path must pass
+  int quadrant = 0;                                 ///< 0 none, +-1 x, +-2 y, +-3 z: side the path must pass
 };
 
 /// A point of a line of action, fixed to a region; conditional when `coordinate` is set.

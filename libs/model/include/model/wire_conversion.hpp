@@ -1,18 +1,11 @@
 #pragma once
 /// \file The patient model as keyed wire parts (idl/model.idl) and back.
+#include <model/errors.hpp>
 #include <model/patient_model.hpp>
 
 #include <wire/types.hpp>
 
-#include <stdexcept>
-
 namespace msk::model {
-
-/// A wire part that cannot become part of a model (inconsistent arrays, bad indices, NaN).
-class ModelError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 /// The ModelInfo announcing the parts of `model` at its revision.
 msk::wire::ModelInfo to_wire_info(const PatientModel& model);
