@@ -59,6 +59,7 @@ add_subdirectory(libs/io)
 add_subdirectory(libs/bus)
 add_subdirectory(libs/model)
 add_subdirectory(libs/atlas)
+add_subdirectory(services/scaling)
 add_subdirectory(tools)
 
 if(MSK_BUILD_TESTS)

@@ -1,0 +1,90 @@
+#include "scaling_node.hpp"
+
+#include <unistd.h>
+#include <chrono>
+#include <cmath>
+
+namespace msk::scaling {
+
+PatientLandmarks from_wire(const wire::LandmarkSet& set) {
+  PatientLandmarks out{.source =
+                           std::string(topics::landmarks) + " sample '" + set.set_name + "' of '" + set.subject + "'"};
+  for (const auto& l : set.landmarks) {
+    const Eigen::Vector3d p(l.position.x, l.position.y, l.position.z);
+    if (!p.allFinite()) throw std::invalid_argument(out.source + ": landmark '" + l.name + "' is not finite");
+    out.landmarks.push_back({.name = l.name, .position = p});
+  }
+  return out;
+}
+
+ScalingNode::ScalingNode(const bus::Participant& participant, model::PatientModel atlas, ScalingOptions options)
+    : atlas_(std::move(atlas)),
+      options_(std::move(options)),
+      publisher_(participant),
+      landmarks_(participant, topics::landmarks, bus::QosProfile::model),
+      requests_(participant, topics::request, bus::QosProfile::stream),
+      status_(participant, topics::status, bus::QosProfile::status),
+      revision_(atlas_.revision) {}
+
+const ScalingResult& ScalingNode::rescale(const PatientLandmarks& patient, Method method,
+                                          std::optional<bool> multi_resolution) {
+  ScalingOptions o = options_;
+  o.method = method;
+  if (multi_resolution) o.laplacian.multi_resolution = *multi_resolution;
+  ScalingResult r = scale_model(atlas_, patient, o);
+  r.model.revision = ++revision_;
+  publisher_.publish(r.model);
+  patient_ = patient;
+  last_ = std::move(r);
+  publish_status("scaled (" + to_string(method) + ") revision " + std::to_string(revision_) + ", landmark rms " +
+                     std::to_string(last_->report.landmark_rms_m * 1e3) + " mm",
+                 false);
+  return *last_;
+}
+
+int ScalingNode::poll() {
+  int done = 0;
+  auto attempt = [&](const std::string& what, auto&& run) {
+    try {
+      run();
+      ++done;
+    } catch (const std::exception& e) {
+      ++bad_samples_;
+      last_error_ = what + ": " + e.what();
+      publish_status(last_error_, true);
+    }
+  };
+  while (auto s = landmarks_.try_take()) {
+    if (s->data.subject != atlas_.subject || s->data.set_name != "patient") continue;
+    attempt(std::string(topics::landmarks), [&] { rescale(from_wire(s->data), options_.method); });
+  }
+  while (auto s = requests_.try_take()) {
+    if (s->data.subject != atlas_.subject) continue;
+    attempt(std::string(topics::request) + " " + std::to_string(s->data.request_id), [&] {
+      if (!patient_) throw std::invalid_argument("no patient landmarks yet");
+      const Method m = s->data.method.empty() ? options_.method : parse_method(s->data.method);
+      const PatientLandmarks patient = *patient_;
+      rescale(patient, m, s->data.multi_resolution);
+    });
+  }
+  return done;
+}
+
+bool ScalingNode::wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const {
+  return publisher_.wait_for_subscribers(n, timeout);
+}
+
+void ScalingNode::publish_status(const std::string& message, bool degraded) {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  const auto now = std::chrono::system_clock::now().time_since_epoch();
+  status_.write({.service = "scaling",
+                 .host = host,
+                 .state = degraded ? wire::ServiceState::SERVICE_DEGRADED : wire::ServiceState::SERVICE_RUNNING,
+                 .stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now).count(),
+                 .model_revision = revision_,
+                 .bad_samples = bad_samples_,
+                 .message = message});
+}
+
+}  // namespace msk::scaling
