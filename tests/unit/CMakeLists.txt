@@ -15,3 +15,5 @@ foreach(lib geometry io model atlas scaling)
       DISCOVERY_TIMEOUT 60)
   endforeach()
 endforeach()
+# The LHDL scaling test starts from the atlas manifest.
+target_link_libraries(scaling_scaling_lhdl_test PRIVATE msk::atlas)

@@ -69,6 +69,7 @@ std::vector<LinearConstraint> attachment_constraints(const SurfaceSet& set, cons
       for (const auto& p : area) {
         const Anchor on_muscle = set.anchor_to_mesh(mesh, p.position);
         const Anchor on_bone = set.anchor_to_meshes(bones, p.position);
+        if (on_bone.offset.norm() > o.attachment_max_distance_m) continue;
         out.push_back(offset_pair(set, on_muscle, on_bone, on_bone.nearest, on_bone.nearest, o.attachment_weight));
       }
     };

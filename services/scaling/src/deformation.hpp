@@ -20,6 +20,7 @@ struct Deformation {
   std::function<Eigen::Matrix3d(const Eigen::Vector3d&, const std::string& region)> jacobian;
   int64_t vertices = 0;
   int64_t constraints = 0;
+  double decimation_seconds = 0;
 };
 
 /// Per-vertex guide maps: bones (and skins, obstacles) take their region's affine; muscles

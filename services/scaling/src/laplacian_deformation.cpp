@@ -7,6 +7,9 @@
 
 #include <geometry/decimate.hpp>
 
+#include <chrono>
+#include <future>
+
 namespace msk::scaling::detail {
 namespace {
 
@@ -77,10 +80,14 @@ Solved solve_surfaces(const SurfaceSet& set, const Targets& targets, const std::
   return {std::move(x), std::move(refined), constraint_count};
 }
 
-// The atlas with every mesh decimated (the seed's low-resolution model).
+// The atlas with every mesh decimated (the seed's low-resolution model), one mesh per core.
 model::PatientModel decimated(const model::PatientModel& atlas, double ratio) {
   model::PatientModel low = atlas;
-  for (auto& part : low.meshes) part.mesh = geometry::decimate(part.mesh, {.triangle_ratio = ratio});
+  std::vector<std::future<geometry::TriangleMesh>> jobs;
+  for (const auto& part : atlas.meshes)
+    jobs.push_back(std::async(std::launch::async,
+                              [&part, ratio] { return geometry::decimate(part.mesh, {.triangle_ratio = ratio}); }));
+  for (size_t m = 0; m < jobs.size(); ++m) low.meshes[m].mesh = jobs[m].get();
   return low;
 }
 
@@ -101,7 +108,9 @@ Deformation laplacian_deformation(const model::PatientModel& atlas, const Target
     out.constraints = s.constraints;
   } else {
     report(o, "decimate", 0.0);
+    const auto t0 = std::chrono::steady_clock::now();
     const model::PatientModel low_model = decimated(atlas, o.laplacian.decimation_ratio);
+    out.decimation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const SurfaceSet low(low_model);
     const Solved s = solve_surfaces(low, targets, fields, o);
     // High from low: every full-resolution vertex rides on its nearest low-resolution point.

@@ -40,14 +40,24 @@ struct BoneTrees {
 
 // Attachment drift: an attachment point carried by its bone against the same point carried by
 // the muscle surface (its rest anchor on the muscle, the offset turned by the bone's map).
+// Points farther than `max_distance` from their bone are not attachments of this atlas
+// (the bone is missing): they are counted in `unattached` instead.
 void attachment_drift(const model::Muscle& atlas_m, const model::Muscle& scaled_m, int mesh, const SurfaceSet& set,
-                      const geometry::VertexMatrix& scaled, const Deformation& d, MuscleChange& out) {
+                      const geometry::VertexMatrix& scaled, const Deformation& d, double max_distance,
+                      MuscleChange& out, int& unattached) {
   double sum = 0, max = 0;
   int n = 0;
-  auto add = [&](const std::vector<model::Landmark>& a0, const std::vector<model::Landmark>& a1, const std::string& region) {
+  auto add = [&](const std::vector<model::Landmark>& a0, const std::vector<model::Landmark>& a1,
+                 const std::string& region) {
+    const auto bones = set.bones_of(region);
     for (size_t i = 0; i < a0.size() && i < a1.size(); ++i) {
+      if (bones.empty() || set.anchor_to_meshes(bones, a0[i].position).offset.norm() > max_distance) {
+        ++unattached;
+        continue;
+      }
       const Anchor on_muscle = set.anchor_to_mesh(mesh, a0[i].position);
-      const Vector3d by_muscle = set.surface_point(on_muscle, scaled) + d.jacobian(a0[i].position, region) * on_muscle.offset;
+      const Vector3d by_muscle =
+          set.surface_point(on_muscle, scaled) + d.jacobian(a0[i].position, region) * on_muscle.offset;
       const double drift = (by_muscle - a1[i].position).norm();
       sum += drift;
       max = std::max(max, drift);
@@ -69,7 +79,7 @@ double peak_rss_mb() {
 }
 
 ScalingReport measure(const model::PatientModel& atlas, const model::PatientModel& scaled, const Targets& targets,
-                      const Deformation& d, const SurfaceSet& set) {
+                      const Deformation& d, const SurfaceSet& set, double attachment_max_distance_m) {
   ScalingReport r;
   r.warnings = targets.warnings;
   r.vertices = d.vertices;
@@ -96,7 +106,13 @@ ScalingReport measure(const model::PatientModel& atlas, const model::PatientMode
     c.inside_bone_before = before.inside_count(m0->mesh);
     c.inside_bone_after = after.inside_count(m1->mesh);
     const int mesh = static_cast<int>(m0 - atlas.meshes.data());
-    attachment_drift(atlas.muscles[i], scaled.muscles[i], mesh, set, stacked, d, c);
+    int unattached = 0;
+    attachment_drift(atlas.muscles[i], scaled.muscles[i], mesh, set, stacked, d, attachment_max_distance_m, c,
+                     unattached);
+    if (unattached > 0)
+      r.warnings.push_back("muscle '" + c.name + "': " + std::to_string(unattached) +
+                           " attachment points are more than " + std::to_string(attachment_max_distance_m * 1e3) +
+                           " mm from their bone (a bone the atlas lacks?): not constrained");
     r.muscles.push_back(c);
   }
   r.peak_rss_mb = peak_rss_mb();
@@ -111,6 +127,7 @@ std::string to_text(const ScalingReport& r) {
   o << "scaling (" << to_string(r.method) << "): " << r.vertices << " vertices, " << r.constraints << " constraints, "
     << r.seconds << " s, peak " << std::setprecision(0) << r.peak_rss_mb << " MB\n"
     << std::setprecision(2);
+  if (r.decimation_seconds > 0) o << "of which decimation: " << r.decimation_seconds << " s\n";
   o << "landmark residuals: rms " << r.landmark_rms_m * 1e3 << " mm, max " << r.landmark_max_m * 1e3 << " mm\n";
   for (const auto& l : r.landmarks) o << "  " << l.name << ": " << l.distance_m * 1e3 << " mm\n";
   for (const auto& m : r.muscles)

@@ -7,9 +7,9 @@
 #include <scaling/phantom_patient.hpp>
 #include <scaling/scaling.hpp>
 
+#include <gtest/gtest.h>
 #include <Eigen/Geometry>
 #include <Eigen/SVD>
-#include <gtest/gtest.h>
 
 #include <cmath>
 
@@ -78,7 +78,8 @@ TEST(ScalingPhantom, LaplacianMeetsTheTargetsAndKeepsShapes) {
   for (size_t m = 0; m < atlas().meshes.size(); ++m) {
     const auto& part = atlas().meshes[m];
     if (part.kind != model::PartKind::bone) continue;
-    EXPECT_LE(shape_error(part.mesh.vertices, result.model.meshes[m].mesh.vertices, truth, part.region), 0.01) << part.name;
+    EXPECT_LE(shape_error(part.mesh.vertices, result.model.meshes[m].mesh.vertices, truth, part.region), 0.01)
+        << part.name;
   }
   for (const auto& mc : r.muscles) EXPECT_LE(mc.attachment_drift_max_m, 0.5e-3) << mc.name;
   EXPECT_EQ(newly_inside(atlas(), result.model), 0);
@@ -87,7 +88,8 @@ TEST(ScalingPhantom, LaplacianMeetsTheTargetsAndKeepsShapes) {
   const Vector3d hip = result.model.find_joint("hip_r")->centre;
   const auto* femur = result.model.find_region("femur_r");
   const auto* femur0 = atlas().find_region("femur_r");
-  EXPECT_NEAR((femur->landmarks[2].position - hip).norm() / (femur0->landmarks[2].position - truth.hip).norm(), 1.15, 0.02);
+  EXPECT_NEAR((femur->landmarks[2].position - hip).norm() / (femur0->landmarks[2].position - truth.hip).norm(), 1.15,
+              0.02);
   for (const auto& part : result.model.meshes) {
     const auto report = geometry::validate(part.mesh, {.self_intersections = false});
     EXPECT_TRUE(report.closed_two_manifold()) << part.name;
@@ -132,7 +134,8 @@ TEST(ScalingPhantom, MultiResolutionPathTransfersToFullResolution) {
   for (size_t m = 0; m < atlas().meshes.size(); ++m) {
     if (atlas().meshes[m].kind != model::PartKind::bone) continue;
     EXPECT_LE(shape_error(atlas().meshes[m].mesh.vertices, result.model.meshes[m].mesh.vertices, truth,
-                          atlas().meshes[m].region), 0.02);
+                          atlas().meshes[m].region),
+              0.02);
   }
 }
 

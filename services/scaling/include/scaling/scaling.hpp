@@ -30,9 +30,12 @@ struct LaplacianOptions {
   double surface_weight = 10.0;       ///< inter-surface closest-point pairs keep their gaps
   bool inter_surface = true;          ///< add the inter-surface constraints at all
   double surface_gap_m = 0.004;       ///< surfaces closer than this are neighbours
-  int surface_stride = 1;             ///< every k-th close vertex becomes a constraint
-  double prior_weight = 1e-3;         ///< weak pull towards the per-region guide (keeps it SPD)
-  int rotation_iterations = 2;        ///< local-rotation refinements (one back-substitution each)
+  /// Attachment points farther than this from their bone (e.g. on a bone the atlas lacks) are
+  /// not constrained, and are named in the report's warnings.
+  double attachment_max_distance_m = 0.01;
+  int surface_stride = 1;       ///< every k-th close vertex becomes a constraint
+  double prior_weight = 1e-3;   ///< weak pull towards the per-region guide (keeps it SPD)
+  int rotation_iterations = 2;  ///< local-rotation refinements (one back-substitution each)
   /// Solve on decimated copies and transfer to full resolution (seed 000's low/high path).
   bool multi_resolution = false;
   double decimation_ratio = 0.1;  ///< triangles kept on the low-resolution copies
@@ -93,10 +96,11 @@ struct ScalingReport {
   std::vector<std::string> warnings;  ///< named (landmark far from its bone, unused landmark...)
   double landmark_rms_m = 0;
   double landmark_max_m = 0;
-  int64_t vertices = 0;     ///< vertices solved (low-resolution count on the multi-resolution path)
-  int64_t constraints = 0;  ///< Laplacian constraint rows
-  double seconds = 0;       ///< wall time of scale_model
-  double peak_rss_mb = 0;   ///< process peak resident set after the run
+  int64_t vertices = 0;           ///< vertices solved (low-resolution count on the multi-resolution path)
+  int64_t constraints = 0;        ///< Laplacian constraint rows
+  double seconds = 0;             ///< wall time of scale_model
+  double decimation_seconds = 0;  ///< of which decimating the atlas (multi-resolution path)
+  double peak_rss_mb = 0;         ///< process peak resident set after the run
 };
 
 struct ScalingResult {
