@@ -2,3 +2,4 @@
 # Run them with scripts/bench <suite>; CI runs each in --quick mode as a correctness test.
 add_subdirectory(bus)
 add_subdirectory(mesh_io)
+add_subdirectory(scaling)

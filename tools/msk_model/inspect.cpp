@@ -10,14 +10,15 @@ namespace msk::cli {
 int inspect(const model::PatientModel& m, bool repair, bool self_intersections, std::ostream& out) {
   out << "model '" << m.subject << "' revision " << m.revision << " from " << m.source << "\n";
   for (const auto& r : m.regions) {
-    out << "region " << r.name << (r.parent.empty() ? "" : " (parent " + r.parent + ")") << ": "
-        << r.landmarks.size() << " landmarks\n";
+    out << "region " << r.name << (r.parent.empty() ? "" : " (parent " + r.parent + ")") << ": " << r.landmarks.size()
+        << " landmarks\n";
     for (const auto& l : r.landmarks)
       out << "  " << (l.motion_landmark ? "marker   " : "landmark ") << l.name << " [" << l.position.transpose()
           << "] m\n";
   }
-  for (const auto& j : m.joints) out << "joint " << j.name << ": " << j.parent_region << " -> " << j.child_region
-                                     << ", " << j.coordinates.size() << " coordinates\n";
+  for (const auto& j : m.joints)
+    out << "joint " << j.name << ": " << j.parent_region << " -> " << j.child_region << ", " << j.coordinates.size()
+        << " coordinates\n";
   for (const auto& mu : m.muscles)
     out << "muscle " << mu.name << ": origin area " << mu.origin_area.size() << " points on " << mu.origin_region
         << ", insertion area " << mu.insertion_area.size() << " points on " << mu.insertion_region << ", "

@@ -1,6 +1,7 @@
 // msk-model: inspect, validate, convert and publish patient models and meshes.
 #include "inspect.hpp"
 #include "publish.hpp"
+#include "receive.hpp"
 #include "sources.hpp"
 
 #include <atlas/bundle.hpp>
@@ -78,7 +79,32 @@ int main(int argc, char** argv) {
   publish->add_option("--domain", domain, "DDS domain id");
   publish->add_option("--config", config, "vendor config file (see deploy/)");
   publish->add_option("--seconds", seconds, "how long to stay up for late joiners (0: until interrupted)");
+  std::string subject;
+  unsigned min_revision = 0;
+  double timeout = 30;
+  auto* receive = app.add_subcommand("receive", "wait for a complete model on the bus and print it");
+  receive->add_option("--vendor", vendor, "cyclone or fastdds (default: $MSK_DDS_VENDOR or cyclone)");
+  receive->add_option("--domain", domain, "DDS domain id");
+  receive->add_option("--config", config, "vendor config file (see deploy/)");
+  receive->add_option("--subject", subject, "the subject to wait for (default: the first announced)");
+  receive->add_option("--min-revision", min_revision, "wait for at least this revision");
+  receive->add_option("--timeout", timeout, "seconds to wait");
   CLI11_PARSE(app, argc, argv);
+  auto bus_options = [&] {
+    bus::ParticipantOptions opts = bus::options_from_environment({.name = "msk-model"});
+    if (!vendor.empty()) opts.vendor = bus::parse_vendor(vendor);
+    if (domain >= 0) opts.domain = static_cast<uint32_t>(domain);
+    if (!config.empty()) opts.config_file = config;
+    return opts;
+  };
+  if (*receive) {
+    try {
+      return msk::cli::receive(bus_options(), subject, min_revision, timeout);
+    } catch (const std::exception& e) {
+      std::cerr << "msk-model: " << e.what() << "\n";
+      return 2;
+    }
+  }
   // With --phantom there is no input file: `convert --phantom out.mskb` names the output only.
   if (*convert && src.phantom && output.empty()) {
     output = src.path.string();
@@ -103,11 +129,7 @@ int main(int argc, char** argv) {
       std::cout << "msk-model: wrote " << output << "\n";
       return 0;
     }
-    bus::ParticipantOptions opts = bus::options_from_environment({.name = "msk-model"});
-    if (!vendor.empty()) opts.vendor = bus::parse_vendor(vendor);
-    if (domain >= 0) opts.domain = static_cast<uint32_t>(domain);
-    if (!config.empty()) opts.config_file = config;
-    return msk::cli::publish(model, opts, seconds);
+    return msk::cli::publish(model, bus_options(), seconds);
   } catch (const std::exception& e) {
     std::cerr << "msk-model: " << e.what() << "\n";
     return 2;

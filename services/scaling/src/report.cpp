@@ -125,7 +125,8 @@ std::string to_text(const ScalingReport& r) {
   std::ostringstream o;
   o << std::fixed << std::setprecision(2);
   o << "scaling (" << to_string(r.method) << "): " << r.vertices << " vertices, " << r.constraints << " constraints, "
-    << r.seconds << " s, peak " << std::setprecision(0) << r.peak_rss_mb << " MB\n"
+    << r.seconds << " s (+ report " << r.report_seconds << " s), peak " << std::setprecision(0) << r.peak_rss_mb
+    << " MB\n"
     << std::setprecision(2);
   if (r.decimation_seconds > 0) o << "of which decimation: " << r.decimation_seconds << " s\n";
   o << "landmark residuals: rms " << r.landmark_rms_m * 1e3 << " mm, max " << r.landmark_max_m * 1e3 << " mm\n";

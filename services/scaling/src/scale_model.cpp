@@ -107,10 +107,13 @@ ScalingResult scale_model(const model::PatientModel& atlas, const PatientLandmar
   }
   ScalingResult result{.model = detail::apply_deformation(atlas, d)};
   result.model.source = atlas.source + " scaled (" + to_string(options.method) + ") to " + patient.source;
+  const double scaling_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.report = detail::measure(atlas, result.model, targets, d, set, options.laplacian.attachment_max_distance_m);
   result.report.decimation_seconds = d.decimation_seconds;
   result.report.method = options.method;
-  result.report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.report.seconds = scaling_seconds;
+  result.report.report_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - scaling_seconds;
   return result;
 }
 

@@ -17,8 +17,13 @@ SurfaceSet::SurfaceSet(const model::PatientModel& model) : model_(model) {
   for (size_t m = 0; m < model.meshes.size(); ++m) {
     const auto& mesh = model.meshes[m].mesh;
     rest_.middleRows(offsets_[m], mesh.vertex_count()) = mesh.vertices;
-    trees_.push_back(std::make_unique<geometry::AabbTree>(mesh));
   }
+  trees_.resize(model.meshes.size());
+}
+
+const geometry::AabbTree& SurfaceSet::tree(size_t m) const {
+  if (!trees_[m]) trees_[m] = std::make_unique<geometry::AabbTree>(model_.meshes[m].mesh);
+  return *trees_[m];
 }
 
 std::vector<int> SurfaceSet::bones_of(const std::string& region) const {
@@ -45,7 +50,7 @@ Vector3d barycentric(const Vector3d& p, const Vector3d& a, const Vector3d& b, co
 
 Anchor SurfaceSet::anchor_to_mesh(int m, const Vector3d& p) const {
   const auto& mesh = model_.meshes[static_cast<size_t>(m)].mesh;
-  const auto cp = trees_[static_cast<size_t>(m)]->closest_point(p);
+  const auto cp = tree(static_cast<size_t>(m)).closest_point(p);
   Anchor a{.mesh = m};
   const auto tri = mesh.triangles.row(cp.triangle);
   for (int k = 0; k < 3; ++k) a.vertex[static_cast<size_t>(k)] = offsets_[static_cast<size_t>(m)] + tri[k];

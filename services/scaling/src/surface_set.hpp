@@ -33,8 +33,8 @@ class SurfaceSet {
   const geometry::VertexMatrix& rest() const { return rest_; }
   /// The indices of the bone meshes of `region`.
   std::vector<int> bones_of(const std::string& region) const;
-  /// The tree of mesh `m`.
-  const geometry::AabbTree& tree(size_t m) const { return *trees_[m]; }
+  /// The tree of mesh `m`, built on first use (a set used only for bones builds no muscle tree).
+  const geometry::AabbTree& tree(size_t m) const;
 
   /// `p` bound to the nearest point of mesh `m`.
   Anchor anchor_to_mesh(int m, const Eigen::Vector3d& p) const;
@@ -47,7 +47,7 @@ class SurfaceSet {
   const model::PatientModel& model_;
   geometry::VertexMatrix rest_;
   std::vector<Eigen::Index> offsets_;
-  std::vector<std::unique_ptr<geometry::AabbTree>> trees_;
+  mutable std::vector<std::unique_ptr<geometry::AabbTree>> trees_;  // lazily built; not thread-safe
 };
 
 }  // namespace msk::scaling::detail

@@ -98,7 +98,8 @@ struct ScalingReport {
   double landmark_max_m = 0;
   int64_t vertices = 0;           ///< vertices solved (low-resolution count on the multi-resolution path)
   int64_t constraints = 0;        ///< Laplacian constraint rows
-  double seconds = 0;             ///< wall time of scale_model
+  double seconds = 0;             ///< wall time of the scaling (targets to scaled model)
+  double report_seconds = 0;      ///< wall time of measuring this report (penetration tests, drift)
   double decimation_seconds = 0;  ///< of which decimating the atlas (multi-resolution path)
   double peak_rss_mb = 0;         ///< process peak resident set after the run
 };
