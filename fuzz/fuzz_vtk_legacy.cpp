@@ -13,7 +13,8 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
         msk::io::parse_vtk_legacy(std::as_bytes(std::span(data, size)), "fuzz.vtk", {.length_unit_m = 0.001});
     d.mesh.check();  // throws std::invalid_argument (reported as a crash) on a broken invariant
     for (const auto& a : d.point_data)
-      if (a.values.size() != static_cast<size_t>(a.components) * static_cast<size_t>(d.mesh.vertex_count())) std::abort();
+      if (a.values.size() != static_cast<size_t>(a.components) * static_cast<size_t>(d.mesh.vertex_count()))
+        std::abort();
     for (const auto& a : d.cell_data)
       if (a.values.size() != static_cast<size_t>(a.components) * static_cast<size_t>(d.mesh.triangle_count()))
         std::abort();

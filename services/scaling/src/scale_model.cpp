@@ -50,7 +50,7 @@ void skin_to_bone(detail::Targets& targets, const detail::SurfaceSet& set) {
   for (auto& t : targets.points) {
     const auto bones = set.bones_of(t.region);
     if (bones.empty()) continue;
-    const detail::Anchor a = set.anchor_to_meshes(bones, t.atlas);
+    const detail::Anchor a = set.anchor_exhaustive(bones, t.atlas);
     const double off_surface = a.offset.norm();
     if (off_surface > 0.03 && t.kind != LandmarkKind::derived)
       targets.warnings.push_back("landmark '" + t.name + "' is " + std::to_string(off_surface * 1e3) +

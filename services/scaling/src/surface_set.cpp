@@ -46,7 +46,53 @@ Vector3d barycentric(const Vector3d& p, const Vector3d& a, const Vector3d& b, co
   return {1.0 - v - w, v, w};
 }
 
+// The point of triangle (a, b, c) closest to p (Ericson, Real-Time Collision Detection 5.1.5).
+Vector3d closest_on_triangle(const Vector3d& p, const Vector3d& a, const Vector3d& b, const Vector3d& c) {
+  const Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return a;
+  const Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return a + d1 / (d1 - d3) * ab;
+  const Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double den = 1.0 / (va + vb + vc);
+  return a + ab * (vb * den) + ac * (vc * den);
+}
+
 }  // namespace
+
+Anchor SurfaceSet::anchor_exhaustive(const std::vector<int>& meshes, const Vector3d& p) const {
+  if (meshes.empty()) throw std::invalid_argument("no surface to anchor a point to");
+  Anchor best;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (int m : meshes) {
+    const auto& mesh = model_.meshes[static_cast<size_t>(m)].mesh;
+    for (Eigen::Index t = 0; t < mesh.triangle_count(); ++t) {
+      const auto tri = mesh.triangles.row(t);
+      const Vector3d a = mesh.vertices.row(tri[0]), b = mesh.vertices.row(tri[1]), c = mesh.vertices.row(tri[2]);
+      const Vector3d q = closest_on_triangle(p, a, b, c);
+      const double d = (p - q).squaredNorm();
+      if (d >= best_d) continue;
+      best_d = d;
+      best.mesh = m;
+      for (int k = 0; k < 3; ++k) best.vertex[static_cast<size_t>(k)] = offsets_[static_cast<size_t>(m)] + tri[k];
+      best.bary = barycentric(q, a, b, c);
+      best.offset = p - q;
+    }
+  }
+  Eigen::Index k = 0;
+  best.bary.maxCoeff(&k);
+  best.nearest = best.vertex[static_cast<size_t>(k)];
+  return best;
+}
 
 Anchor SurfaceSet::anchor_to_mesh(int m, const Vector3d& p) const {
   const auto& mesh = model_.meshes[static_cast<size_t>(m)].mesh;

@@ -40,6 +40,9 @@ class SurfaceSet {
   Anchor anchor_to_mesh(int m, const Eigen::Vector3d& p) const;
   /// `p` bound to the nearest point of the nearest of `meshes`. \throws std::invalid_argument if empty.
   Anchor anchor_to_meshes(const std::vector<int>& meshes, const Eigen::Vector3d& p) const;
+  /// As anchor_to_meshes by testing every triangle: for a handful of queries this is cheaper
+  /// than building the trees.
+  Anchor anchor_exhaustive(const std::vector<int>& meshes, const Eigen::Vector3d& p) const;
   /// Where the surface point of `a` lies in the stacked vertices `x`.
   Eigen::Vector3d surface_point(const Anchor& a, const geometry::VertexMatrix& x) const;
 

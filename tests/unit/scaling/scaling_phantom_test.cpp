@@ -101,7 +101,6 @@ TEST(ScalingPhantom, WithoutInterSurfaceConstraintsMusclesPenetrate) {
   const auto patient = patient_of(atlas(), truth);
   scaling::ScalingOptions free{.method = scaling::Method::laplacian};
   free.laplacian.inter_surface = false;
-  free.laplacian.attachment_weight = 0;
   const auto with = scaling::scale_model(atlas(), patient, {.method = scaling::Method::laplacian});
   const auto without = scaling::scale_model(atlas(), patient, free);
   EXPECT_EQ(newly_inside(atlas(), with.model), 0);
