@@ -1,7 +1,8 @@
 // msk-bench-scaling: wall time, peak memory and landmark residual of each scaling method.
 //   default  the LHDL hip atlas (both iliac bones, sacrum, femur, four muscles) scaled to the
-//            subject of vicon-walking/walking_1.c3d: Laplacian full resolution, Laplacian
-//            multi-resolution, thin-plate spline, marker pair
+//            subject of vicon-walking/walking_1.c3d: the atlas decimated once (pre-processing),
+//            Laplacian full resolution, Laplacian multi-resolution on that decimated atlas,
+//            thin-plate spline, marker pair
 //   --quick  the phantom scaled to the phantom patient (CI's correctness run)
 // Each method runs in its own forked process so its peak resident set is its own.
 #include "json_line.hpp"
@@ -16,6 +17,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -30,6 +32,7 @@ struct Case {
   std::string metric;
   msk::scaling::Method method;
   bool multi_resolution;
+  const msk::model::PatientModel* low_resolution = nullptr;
 };
 
 msk::scaling::PatientLandmarks walking_subject(const fs::path& data, const fs::path& repo) {
@@ -48,6 +51,7 @@ void run(const std::string& input, const msk::model::PatientModel& atlas, const 
          const Case& c) {
   msk::scaling::ScalingOptions o{.method = c.method};
   o.laplacian.multi_resolution = c.multi_resolution;
+  o.laplacian.low_resolution = c.low_resolution;
   const auto r = msk::scaling::scale_model(atlas, patient, o).report;
   bench::JsonLine()
       .add("bench", "scaling")
@@ -88,8 +92,18 @@ int main(int argc, char** argv) {
         quick ? msk::scaling::phantom_patient_landmarks(atlas, msk::scaling::phantom_patient_truth(atlas))
               : walking_subject(data, repo);
     const std::string input = quick ? "phantom" : "lhdl_hip to walking_1.c3d";
+    // The seed's pre-processing step, timed on its own: decimating the atlas once.
+    const auto t0 = std::chrono::steady_clock::now();
+    const auto low = msk::scaling::decimate_atlas(atlas, 0.1);
+    bench::JsonLine()
+        .add("bench", "scaling")
+        .add("metric", "decimate_atlas_s")
+        .add("value", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count())
+        .add("unit", "s")
+        .add("input", input)
+        .emit();
     const Case cases[] = {{"laplacian_s", msk::scaling::Method::laplacian, false},
-                          {"laplacian_multi_resolution_s", msk::scaling::Method::laplacian, true},
+                          {"laplacian_multi_resolution_s", msk::scaling::Method::laplacian, true, &low},
                           {"tps_s", msk::scaling::Method::thin_plate_spline, false},
                           {"marker_pair_s", msk::scaling::Method::marker_pair, false}};
     for (const auto& c : cases) {

@@ -18,6 +18,7 @@
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <optional>
 #include <thread>
 
 namespace {
@@ -102,6 +103,11 @@ int main(int argc, char** argv) {
   app.add_flag("--multi-resolution", multi, "Laplacian: solve on decimated surfaces, transfer to full resolution");
   app.add_option("--decimation", decimation, "triangles kept on the low-resolution surfaces (0-1]");
   app.add_flag("--no-inter-surface", no_inter, "Laplacian: leave out the inter-surface constraints");
+  std::string low_res, prepare_low_res;
+  app.add_option("--low-resolution", low_res,
+                 "with --multi-resolution: a prepared low-resolution atlas bundle (no decimation)");
+  app.add_option("--prepare-low-resolution", prepare_low_res,
+                 "decimate the atlas (--decimation) into this bundle for --low-resolution, then exit");
   app.add_option("--bundle", bundle, "write the scaled model as a bundle (.mskb)");
   app.add_option("--vtp-dir", vtp_dir, "write every scaled mesh as <name>.vtp into this folder");
   app.add_flag("--publish", b.publish, "publish the model and stay up as the scaling service");
@@ -115,11 +121,19 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, [](int) { g_stop = true; });
   try {
     const auto atlas = msk::scaling::cli::load_atlas(atlas_src);
+    if (!prepare_low_res.empty()) {
+      msk::atlas::write_bundle(prepare_low_res, msk::scaling::decimate_atlas(atlas, decimation));
+      std::printf("msk-scaling: wrote the low-resolution atlas %s\n", prepare_low_res.c_str());
+      return 0;
+    }
+    std::optional<msk::model::PatientModel> low;
+    if (!low_res.empty()) low = msk::atlas::read_bundle(low_res);
     const auto patient = msk::scaling::cli::load_patient(patient_src, atlas);
     msk::scaling::ScalingOptions options{.method = msk::scaling::parse_method(method)};
     options.laplacian.multi_resolution = multi;
     options.laplacian.decimation_ratio = decimation;
     options.laplacian.inter_surface = !no_inter;
+    if (low) options.laplacian.low_resolution = &*low;
     if (!quiet) options.progress = progress_bar;
     options.cancelled = [] { return g_stop.load(); };
     if (b.publish) return serve(atlas, patient, options, b);

@@ -10,7 +10,8 @@
 #include <chrono>
 #include <future>
 
-namespace msk::scaling::detail {
+namespace msk::scaling {
+namespace detail {
 namespace {
 
 using Eigen::Matrix3d;
@@ -80,18 +81,40 @@ Solved solve_surfaces(const SurfaceSet& set, const Targets& targets, const std::
   return {std::move(x), std::move(refined), constraint_count};
 }
 
-// The atlas with every mesh decimated (the seed's low-resolution model), one mesh per core.
-model::PatientModel decimated(const model::PatientModel& atlas, double ratio) {
+// A prepared low-resolution atlas must have the atlas's parts in the same order; only its
+// meshes are used (the targets and constraints come from the full atlas).
+model::PatientModel checked_low_resolution(const model::PatientModel& atlas, const model::PatientModel& low) {
+  if (low.meshes.size() != atlas.meshes.size())
+    throw std::invalid_argument("low-resolution atlas '" + low.source + "' has " + std::to_string(low.meshes.size()) +
+                                " meshes, the atlas " + std::to_string(atlas.meshes.size()));
+  model::PatientModel out = atlas;
+  for (size_t m = 0; m < atlas.meshes.size(); ++m) {
+    if (low.meshes[m].name != atlas.meshes[m].name)
+      throw std::invalid_argument("low-resolution atlas '" + low.source + "': mesh " + std::to_string(m) + " is '" +
+                                  low.meshes[m].name + "', the atlas's '" + atlas.meshes[m].name + "'");
+    out.meshes[m].mesh = low.meshes[m].mesh;
+  }
+  return out;
+}
+
+}  // namespace
+
+}  // namespace detail
+
+model::PatientModel decimate_atlas(const model::PatientModel& atlas, double triangle_ratio) {
   model::PatientModel low = atlas;
+  low.source = atlas.source + " decimated to " + std::to_string(triangle_ratio);
+  // One mesh per task: the large bones dominate, so two cores halve the time.
   std::vector<std::future<geometry::TriangleMesh>> jobs;
   for (const auto& part : atlas.meshes)
-    jobs.push_back(std::async(std::launch::async,
-                              [&part, ratio] { return geometry::decimate(part.mesh, {.triangle_ratio = ratio}); }));
+    jobs.push_back(std::async(std::launch::async, [&part, triangle_ratio] {
+      return geometry::decimate(part.mesh, {.triangle_ratio = triangle_ratio});
+    }));
   for (size_t m = 0; m < jobs.size(); ++m) low.meshes[m].mesh = jobs[m].get();
   return low;
 }
 
-}  // namespace
+namespace detail {
 
 Deformation laplacian_deformation(const model::PatientModel& atlas, const Targets& targets,
                                   const std::map<std::string, Affine>& fields, const ScalingOptions& o) {
@@ -109,7 +132,9 @@ Deformation laplacian_deformation(const model::PatientModel& atlas, const Target
   } else {
     report(o, "decimate", 0.0);
     const auto t0 = std::chrono::steady_clock::now();
-    const model::PatientModel low_model = decimated(atlas, o.laplacian.decimation_ratio);
+    const model::PatientModel low_model = o.laplacian.low_resolution != nullptr
+                                              ? checked_low_resolution(atlas, *o.laplacian.low_resolution)
+                                              : decimate_atlas(atlas, o.laplacian.decimation_ratio);
     out.decimation_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const SurfaceSet low(low_model);
     const Solved s = solve_surfaces(low, targets, fields, o);
@@ -147,4 +172,5 @@ Deformation laplacian_deformation(const model::PatientModel& atlas, const Target
   return out;
 }
 
-}  // namespace msk::scaling::detail
+}  // namespace detail
+}  // namespace msk::scaling

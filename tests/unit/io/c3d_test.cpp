@@ -32,7 +32,7 @@ class c3d_walking : public ::testing::Test {
  protected:
   void SetUp() override {
     path_ = test::data_file("vicon-walking/walking_1.c3d");
-    if (path_.empty()) GTEST_SKIP() << "MSK_DATA_ROOT not set or dataset missing";
+    if (path_.empty()) GTEST_FAIL() << "MSK_DATA_ROOT not set or dataset missing";
     raw_.bytes = test::slurp(path_);
     r_ = read_c3d(path_);
   }

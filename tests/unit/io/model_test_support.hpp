@@ -26,10 +26,10 @@ inline std::filesystem::path data_file(const std::string& relative) {
   return std::filesystem::exists(p) ? p : std::filesystem::path();
 }
 
-/// Declares `var`, the dataset file `relative`; skips the test when it is absent.
+/// Declares `var`, the dataset file `relative`; fails the test when it is absent.
 #define MSK_REQUIRE_DATA(var, relative)                                         \
   const auto var = ::msk::io::model_test::data_file(relative);                  \
-  if (var.empty()) GTEST_SKIP() << "MSK_DATA_ROOT unset or " << (relative) << " missing"
+  if (var.empty()) GTEST_FAIL() << "MSK_DATA_ROOT unset or " << (relative) << " missing"
 
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);

@@ -29,7 +29,7 @@ class mot_lhdl_sweep : public ::testing::TestWithParam<Sweep> {};
 TEST_P(mot_lhdl_sweep, RowsRadiansAndWarnings) {
   const Sweep s = GetParam();
   const auto p = test::data_file(std::string("lhdl-hip/kinematics/") + s.file);
-  if (p.empty()) GTEST_SKIP() << "MSK_DATA_ROOT not set or dataset missing";
+  if (p.empty()) GTEST_FAIL() << "MSK_DATA_ROOT not set or dataset missing";
   const CoordinateTrial t = read_mot(p);
   // 2° steps from first to last.
   ASSERT_EQ(s.rows, (s.last_deg - s.first_deg) / 2 + 1);
@@ -70,7 +70,7 @@ INSTANTIATE_TEST_SUITE_P(Lhdl, mot_lhdl_sweep,
 TEST(mot, RotationSweepIsNamedAfterAdduction) {
   // One of the "inaccurate headers": hip_rotation.mot's name line says hip_adduction.
   const auto p = test::data_file("lhdl-hip/kinematics/hip_rotation.mot");
-  if (p.empty()) GTEST_SKIP() << "MSK_DATA_ROOT not set or dataset missing";
+  if (p.empty()) GTEST_FAIL() << "MSK_DATA_ROOT not set or dataset missing";
   EXPECT_EQ(read_mot(p).name, "hip_adduction");
 }
 

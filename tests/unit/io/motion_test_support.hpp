@@ -22,7 +22,7 @@ inline std::filesystem::path data_root() {
   return root == nullptr ? std::filesystem::path() : std::filesystem::path(root);
 }
 
-/// A dataset file, or GTEST_SKIP-worthy empty path when the data is absent.
+/// A dataset file, or an empty path when the data is absent (the test then fails).
 inline std::filesystem::path data_file(const std::string& relative) {
   const auto root = data_root();
   if (root.empty()) return {};

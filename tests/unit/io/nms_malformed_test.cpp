@@ -27,7 +27,7 @@ class NmsMalformedLhdl : public ::testing::Test {
  protected:
   void SetUp() override {
     const auto path = model_test::data_file("lhdl-hip/_LHDL_hip_r_dataset.nms");
-    if (path.empty()) GTEST_SKIP() << "MSK_DATA_ROOT unset";
+    if (path.empty()) GTEST_FAIL() << "MSK_DATA_ROOT unset";
     text_ = model_test::slurp(path);
   }
   std::string text_;

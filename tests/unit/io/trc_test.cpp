@@ -42,7 +42,7 @@ void expect_row_matches(const TrcReadResult& r, const std::filesystem::path& p, 
 
 TEST(trc, Walk1MatchesReadmeAndHandDecoding) {
   const auto p = data_file("gait2392-subject01/subject01_walk1.trc");
-  if (p.empty()) GTEST_SKIP() << "MSK_DATA_ROOT not set or dataset missing";
+  if (p.empty()) GTEST_FAIL() << "MSK_DATA_ROOT not set or dataset missing";
   const TrcReadResult r = read_trc(p);
   EXPECT_EQ(r.trial.marker_count(), 41);
   EXPECT_EQ(r.trial.frame_count(), 151);
@@ -65,7 +65,7 @@ TEST(trc, Walk1MatchesReadmeAndHandDecoding) {
 
 TEST(trc, StaticMatchesReadme) {
   const auto p = data_file("gait2392-subject01/subject01_static.trc");
-  if (p.empty()) GTEST_SKIP() << "MSK_DATA_ROOT not set or dataset missing";
+  if (p.empty()) GTEST_FAIL() << "MSK_DATA_ROOT not set or dataset missing";
   const TrcReadResult r = read_trc(p);
   EXPECT_EQ(r.trial.marker_count(), 49);
   EXPECT_EQ(r.trial.frame_count(), 300);
@@ -99,7 +99,7 @@ void expect_same_trial(const MarkerTrial& a, const MarkerTrial& b, double tol) {
 
 TEST(trc, RoundTripOfRealTrialIsIdentical) {
   const auto p = data_file("gait2392-subject01/subject01_walk1.trc");
-  if (p.empty()) GTEST_SKIP() << "MSK_DATA_ROOT not set or dataset missing";
+  if (p.empty()) GTEST_FAIL() << "MSK_DATA_ROOT not set or dataset missing";
   const TrcReadResult original = read_trc(p);
   const auto dir = test::scratch_dir("trc_roundtrip");
   // Metres with shortest round-trip digits: bit-identical.

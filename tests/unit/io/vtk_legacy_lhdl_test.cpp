@@ -86,7 +86,7 @@ class Lhdl : public ::testing::TestWithParam<LhdlMesh> {};
 
 TEST_P(Lhdl, CountsTopologyVolume) {
   const auto dir = lhdl_dir();
-  if (!dir) GTEST_SKIP() << "MSK_DATA_ROOT/lhdl-hip/meshes not present";
+  if (!dir) GTEST_FAIL() << "MSK_DATA_ROOT/lhdl-hip/meshes not present";
   const LhdlMesh& e = GetParam();
   const fs::path file = *dir / "meshes" / ("_LHDL_hip_r_dataset." + std::to_string(e.id) + ".vtk");
 
@@ -158,7 +158,7 @@ TEST_P(Lhdl, CountsTopologyVolume) {
 
 TEST_P(Lhdl, BinaryAndAsciiRoundTrip) {
   const auto dir = lhdl_dir();
-  if (!dir) GTEST_SKIP() << "MSK_DATA_ROOT/lhdl-hip/meshes not present";
+  if (!dir) GTEST_FAIL() << "MSK_DATA_ROOT/lhdl-hip/meshes not present";
   const LhdlMesh& e = GetParam();
   const fs::path file = *dir / "meshes" / ("_LHDL_hip_r_dataset." + std::to_string(e.id) + ".vtk");
   const PolyData mm = read_vtk_legacy(file);  // file units: float values exactly
@@ -178,7 +178,7 @@ INSTANTIATE_TEST_SUITE_P(Meshes, Lhdl, ::testing::ValuesIn(kMeshes),
 
 TEST(LhdlNms, BonesCarrySurfaceMassMusclesDoNot) {
   const auto dir = lhdl_dir();
-  if (!dir) GTEST_SKIP() << "MSK_DATA_ROOT/lhdl-hip not present";
+  if (!dir) GTEST_FAIL() << "MSK_DATA_ROOT/lhdl-hip not present";
   const fs::path nms = *dir / "_LHDL_hip_r_dataset.nms";
   for (int id : {123, 125, 127, 187, 523, 524, 525}) EXPECT_TRUE(surface_mass(nms, id).has_value()) << id;
   for (int id : {312, 334, 365, 415}) EXPECT_FALSE(surface_mass(nms, id).has_value()) << id;

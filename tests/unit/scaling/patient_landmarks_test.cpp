@@ -26,11 +26,12 @@ namespace fs = std::filesystem;
 
 fs::path corpus(const std::string& name) { return fs::path(MSK_TEST_CORPUS_DIR) / name; }
 
-/// A dataset file under MSK_DATA_ROOT, or an empty path when absent (the test then skips).
+/// A dataset file under MSK_DATA_ROOT (else the checkout's ../shared/data), or an empty path
+/// when absent (the test then fails: the data are always present in CI).
 fs::path data_file(const std::string& relative) {
   const char* root = std::getenv("MSK_DATA_ROOT");
-  if (root == nullptr) return {};
-  const fs::path p = fs::path(root) / relative;
+  const fs::path base = root != nullptr ? fs::path(root) : fs::path(MSK_SOURCE_DIR) / ".." / "shared" / "data";
+  const fs::path p = base / relative;
   return fs::exists(p) ? p : fs::path();
 }
 
@@ -320,7 +321,7 @@ const std::vector<MarkerMapping> kPlugInGait = {{"RASI", "R_ASIS"}, {"LASI", "L_
 
 TEST(static_trial, ViconWalkingFirstFramesArePlausible) {
   const auto path = data_file("vicon-walking/walking_1.c3d");
-  if (path.empty()) GTEST_SKIP() << "MSK_DATA_ROOT not set or dataset missing";
+  ASSERT_FALSE(path.empty()) << "dataset missing under MSK_DATA_ROOT";
   const io::C3dReadResult c3d = io::read_c3d(path);
   const auto l = landmarks_from_static_trial(c3d.trial, kPlugInGait, {.frame_count = 20});
   ASSERT_EQ(l.landmarks.size(), kPlugInGait.size());
@@ -338,7 +339,7 @@ TEST(static_trial, ViconWalkingFirstFramesArePlausible) {
 
 TEST(static_trial, OpenSimStaticTrialIsPlausible) {
   const auto path = data_file("gait2392-subject01/subject01_static.trc");
-  if (path.empty()) GTEST_SKIP() << "MSK_DATA_ROOT not set or dataset missing";
+  ASSERT_FALSE(path.empty()) << "dataset missing under MSK_DATA_ROOT";
   const io::TrcReadResult trc = io::read_trc(path);
   const std::vector<MarkerMapping> mapping = {
       {"R.ASIS", "R_ASIS"}, {"L.ASIS", "L_ASIS"}, {"R.Knee.Lat", "R_Lat_Epi"}, {"R.Knee.Med", "R_Med_Epi"}};
@@ -451,7 +452,7 @@ TEST(regression_hip_centre, DegenerateMarkersThrow) {
 
 TEST(regression_hip_centre, ViconWalkingHipsAreInferiorPosteriorLateralAndMirrored) {
   const auto path = data_file("vicon-walking/walking_1.c3d");
-  if (path.empty()) GTEST_SKIP() << "MSK_DATA_ROOT not set or dataset missing";
+  ASSERT_FALSE(path.empty()) << "dataset missing under MSK_DATA_ROOT";
   const auto l = landmarks_from_static_trial(io::read_c3d(path).trial, kPlugInGait, {.frame_count = 20});
   const Eigen::Vector3d ra = l.find("R_ASIS")->position, la = l.find("L_ASIS")->position;
   const Eigen::Vector3d rp = l.find("R_PSIS")->position, lp = l.find("L_PSIS")->position;

@@ -39,6 +39,9 @@ struct LaplacianOptions {
   /// Solve on decimated copies and transfer to full resolution (seed 000's low/high path).
   bool multi_resolution = false;
   double decimation_ratio = 0.1;  ///< triangles kept on the low-resolution copies
+  /// A prepared low-resolution atlas (decimate_atlas, e.g. stored as a bundle): the seed's
+  /// pre-processing step done once, so a scaling run does not decimate. Not owned; may be null.
+  const model::PatientModel* low_resolution = nullptr;
 };
 
 /// TPS bending penalties per point class (m; seed 002 used 0.02 for bone surfaces, 0.001 for
@@ -119,6 +122,11 @@ struct ScalingResult {
 ///   ScalingCancelled.
 ScalingResult scale_model(const model::PatientModel& atlas, const PatientLandmarks& patient,
                           const ScalingOptions& options = {});
+
+/// The atlas with every mesh decimated by edge collapse to `triangle_ratio` of its triangles
+/// (the low-resolution model of the multi-resolution path; prepare it once and pass it as
+/// LaplacianOptions::low_resolution). \throws std::invalid_argument for a bad ratio or mesh.
+model::PatientModel decimate_atlas(const model::PatientModel& atlas, double triangle_ratio);
 
 /// The report as readable text (mm, %, s, MB).
 std::string to_text(const ScalingReport& report);
