@@ -6,19 +6,12 @@
 #include "patient_file.hpp"
 
 #include <cstdlib>
-#include <type_traits>
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const auto path = fuzz_scratch_file(data, size, ".csv");
   try {
-    const auto result = msk::scaling::read_landmarks_csv(path, 0.001);
-    if constexpr (std::is_same_v<std::decay_t<decltype(result)>, msk::scaling::PatientLandmarks>) {
-      for (const auto& l : result.landmarks)
-        if (!l.position.allFinite() || l.name.empty()) std::abort();
-    } else {
-      for (const auto& m : result)
-        if (m.marker.empty() || m.landmark.empty() || !(m.weight > 0)) std::abort();
-    }
+    for (const auto& l : msk::scaling::read_landmarks_csv(path, 0.001).landmarks)
+      if (!l.position.allFinite() || l.name.empty()) std::abort();
   } catch (const msk::io::ParseError& e) {
     if (e.file() != path.string()) std::abort();
   }
