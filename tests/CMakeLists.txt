@@ -43,3 +43,7 @@ add_test(NAME msk_model_convert
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_model_convert.sh $<TARGET_FILE:msk-model>
                  ${PROJECT_SOURCE_DIR} ${MSK_DATA_ROOT})
 set_tests_properties(msk_model_convert PROPERTIES TIMEOUT 300)
+add_test(NAME msk_scaling_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_scaling_cli.sh $<TARGET_FILE:msk-scaling>
+                 $<TARGET_FILE:msk-model> ${PROJECT_SOURCE_DIR})
+set_tests_properties(msk_scaling_cli PROPERTIES TIMEOUT 300)

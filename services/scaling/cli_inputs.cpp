@@ -7,6 +7,7 @@
 #include <model/phantom.hpp>
 #include <scaling/phantom_patient.hpp>
 
+#include <cstdio>
 #include <stdexcept>
 
 namespace msk::scaling::cli {
@@ -45,6 +46,21 @@ void add_hip_centre(PatientLandmarks& p, const PatientSource& s) {
   p.landmarks.push_back({.name = s.hip_centre, .position = c, .kind = LandmarkKind::derived});
 }
 
+void add_sphere_centre(PatientLandmarks& p, const std::string& spec, double unit_m) {
+  const auto eq = spec.find('=');
+  if (eq == std::string::npos || eq == 0 || eq + 1 == spec.size())
+    throw std::invalid_argument("--sphere-fit: '" + spec + "' is not NAME=points.csv");
+  const PatientLandmarks points = read_landmarks_csv(spec.substr(eq + 1), unit_m);
+  Eigen::Matrix<double, Eigen::Dynamic, 3> m(static_cast<Eigen::Index>(points.landmarks.size()), 3);
+  for (size_t i = 0; i < points.landmarks.size(); ++i)
+    m.row(static_cast<Eigen::Index>(i)) = points.landmarks[i].position.transpose();
+  const SphereFit fit = fit_sphere(m);
+  p.landmarks.push_back({.name = spec.substr(0, eq), .position = fit.centre, .kind = LandmarkKind::derived});
+  std::printf("msk-scaling: %s = centre of a sphere fitted to %zu points of %s (radius %.1f mm, rms %.2f mm)\n",
+              spec.substr(0, eq).c_str(), points.landmarks.size(), points.source.c_str(), fit.radius * 1e3,
+              fit.rms_residual * 1e3);
+}
+
 }  // namespace
 
 PatientLandmarks load_patient(const PatientSource& s, const model::PatientModel& atlas) {
@@ -63,6 +79,7 @@ PatientLandmarks load_patient(const PatientSource& s, const model::PatientModel&
         "give patient landmarks: --landmarks, --static-trial with --mapping, or --phantom-patient");
   }
   if (!s.hip_centre.empty()) add_hip_centre(p, s);
+  for (const auto& spec : s.sphere_fits) add_sphere_centre(p, spec, s.unit_m);
   return p;
 }
 

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace msk::scaling::cli {
 
@@ -28,6 +29,9 @@ struct PatientSource {
   /// When set: add this atlas landmark as the regression hip centre of the pelvis landmarks.
   std::string hip_centre;
   std::string hip_regression = "harrington";
+  /// "NAME=points.csv": add atlas landmark NAME as the centre of a sphere fitted to the
+  /// points of the CSV (e.g. the femoral head centre from points on the head), same unit_m.
+  std::vector<std::string> sphere_fits;
   bool right_hip = true;
 };
 

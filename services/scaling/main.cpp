@@ -99,6 +99,9 @@ int main(int argc, char** argv) {
   app.add_option("--hip-centre", patient_src.hip_centre,
                  "add this atlas landmark (e.g. HJC) by hip-centre regression from R/L_ASIS, R/L_PSIS");
   app.add_option("--hip-regression", patient_src.hip_regression, "harrington (default) or bell");
+  app.add_option(
+      "--sphere-fit", patient_src.sphere_fits,
+      "NAME=points.csv: add landmark NAME as the centre of a sphere fitted to the points (e.g. a femoral head)");
   app.add_option("--method", method, "laplacian (default), marker-pair or tps");
   app.add_flag("--multi-resolution", multi, "Laplacian: solve on decimated surfaces, transfer to full resolution");
   app.add_option("--decimation", decimation, "triangles kept on the low-resolution surfaces (0-1]");
