@@ -10,15 +10,19 @@ namespace msk::io::vtk_detail {
 size_t scalar_size(Scalar s) noexcept {
   switch (s) {
     case Scalar::u8:
-    case Scalar::i8: return 1;
+    case Scalar::i8:
+      return 1;
     case Scalar::u16:
-    case Scalar::i16: return 2;
+    case Scalar::i16:
+      return 2;
     case Scalar::u32:
     case Scalar::i32:
-    case Scalar::f32: return 4;
+    case Scalar::f32:
+      return 4;
     case Scalar::u64:
     case Scalar::i64:
-    case Scalar::f64: return 8;
+    case Scalar::f64:
+      return 8;
   }
   return 8;
 }
@@ -33,13 +37,13 @@ bool iequals(std::string_view a, std::string_view b) noexcept {
 std::optional<Scalar> scalar_from_name(std::string_view name) noexcept {
   // "long" is 64-bit as VTK writes it on LP64 systems; vtkIdType arrays are written as 32-bit int.
   static constexpr std::array<std::pair<std::string_view, Scalar>, 20> names{{
-      {"unsigned_char", Scalar::u8},   {"char", Scalar::i8},           {"unsigned_short", Scalar::u16},
-      {"short", Scalar::i16},          {"unsigned_int", Scalar::u32},  {"int", Scalar::i32},
-      {"unsigned_long", Scalar::u64},  {"long", Scalar::i64},          {"float", Scalar::f32},
-      {"double", Scalar::f64},         {"vtkIdType", Scalar::i32},     {"vtktypeint8", Scalar::i8},
-      {"vtktypeuint8", Scalar::u8},    {"vtktypeint16", Scalar::i16},  {"vtktypeuint16", Scalar::u16},
-      {"vtktypeint32", Scalar::i32},   {"vtktypeuint32", Scalar::u32}, {"vtktypeint64", Scalar::i64},
-      {"vtktypeuint64", Scalar::u64},  {"signed_char", Scalar::i8},
+      {"unsigned_char", Scalar::u8},  {"char", Scalar::i8},           {"unsigned_short", Scalar::u16},
+      {"short", Scalar::i16},         {"unsigned_int", Scalar::u32},  {"int", Scalar::i32},
+      {"unsigned_long", Scalar::u64}, {"long", Scalar::i64},          {"float", Scalar::f32},
+      {"double", Scalar::f64},        {"vtkIdType", Scalar::i32},     {"vtktypeint8", Scalar::i8},
+      {"vtktypeuint8", Scalar::u8},   {"vtktypeint16", Scalar::i16},  {"vtktypeuint16", Scalar::u16},
+      {"vtktypeint32", Scalar::i32},  {"vtktypeuint32", Scalar::u32}, {"vtktypeint64", Scalar::i64},
+      {"vtktypeuint64", Scalar::u64}, {"signed_char", Scalar::i8},
   }};
   for (const auto& [n, s] : names)
     if (iequals(n, name)) return s;
@@ -94,7 +98,8 @@ std::optional<std::string_view> Cursor::peek_token() {
 
 std::optional<std::string_view> Cursor::token_on_line() {
   size_t p = pos_;
-  while (p < bytes_.size() && (bytes_[p] == std::byte{' '} || bytes_[p] == std::byte{'\t'} || bytes_[p] == std::byte{'\r'}))
+  while (p < bytes_.size() &&
+         (bytes_[p] == std::byte{' '} || bytes_[p] == std::byte{'\t'} || bytes_[p] == std::byte{'\r'}))
     ++p;
   if (p >= bytes_.size() || bytes_[p] == std::byte{'\n'}) return std::nullopt;
   pos_ = p;
@@ -117,11 +122,15 @@ uint64_t Cursor::expect_count(std::string_view what) {
 }
 
 void Cursor::end_header_line() {
-  while (pos_ < bytes_.size() && (bytes_[pos_] == std::byte{' '} || bytes_[pos_] == std::byte{'\t'} ||
-                                  bytes_[pos_] == std::byte{'\r'}))
+  while (pos_ < bytes_.size() &&
+         (bytes_[pos_] == std::byte{' '} || bytes_[pos_] == std::byte{'\t'} || bytes_[pos_] == std::byte{'\r'}))
     ++pos_;
   if (pos_ >= bytes_.size()) return;  // the data check that follows reports the truncation
-  if (bytes_[pos_] != std::byte{'\n'}) fail("unexpected text before binary data: " + quoted(*peek_token()));
+  if (bytes_[pos_] != std::byte{'\n'}) {
+    // Other whitespace (\v, \f) before the end of the header line leaves no token to quote.
+    const auto token = peek_token();
+    fail(token ? "unexpected text before binary data: " + quoted(*token) : "unexpected whitespace before binary data");
+  }
   ++pos_;
 }
 
@@ -163,10 +172,14 @@ double Cursor::real(Scalar type, size_t& at) {
   need_binary(type);
   at = pos_;
   switch (type) {
-    case Scalar::f32: return static_cast<double>(std::bit_cast<float>(load<uint32_t>()));
-    case Scalar::f64: return std::bit_cast<double>(load<uint64_t>());
-    case Scalar::u64: return static_cast<double>(load<uint64_t>());
-    default: return static_cast<double>(integer(type, at));
+    case Scalar::f32:
+      return static_cast<double>(std::bit_cast<float>(load<uint32_t>()));
+    case Scalar::f64:
+      return std::bit_cast<double>(load<uint64_t>());
+    case Scalar::u64:
+      return static_cast<double>(load<uint64_t>());
+    default:
+      return static_cast<double>(integer(type, at));
   }
 }
 
@@ -185,20 +198,28 @@ int64_t Cursor::integer(Scalar type, size_t& at) {
   need_binary(type);
   at = pos_;
   switch (type) {
-    case Scalar::u8: return load<uint8_t>();
-    case Scalar::i8: return load<int8_t>();
-    case Scalar::u16: return load<uint16_t>();
-    case Scalar::i16: return load<int16_t>();
-    case Scalar::u32: return load<uint32_t>();
-    case Scalar::i32: return load<int32_t>();
-    case Scalar::i64: return load<int64_t>();
+    case Scalar::u8:
+      return load<uint8_t>();
+    case Scalar::i8:
+      return load<int8_t>();
+    case Scalar::u16:
+      return load<uint16_t>();
+    case Scalar::i16:
+      return load<int16_t>();
+    case Scalar::u32:
+      return load<uint32_t>();
+    case Scalar::i32:
+      return load<int32_t>();
+    case Scalar::i64:
+      return load<int64_t>();
     case Scalar::u64: {
       const uint64_t v = load<uint64_t>();
       if (v > static_cast<uint64_t>(std::numeric_limits<int64_t>::max())) fail(at, "unsigned value out of range");
       return static_cast<int64_t>(v);
     }
     case Scalar::f32:
-    case Scalar::f64: break;
+    case Scalar::f64:
+      break;
   }
   fail(at, "expected an integer type, the data are floating point");
 }

@@ -200,6 +200,9 @@ TEST(VtkLegacyMalformed, BadKeywordsAndTypes) {
   std::string binary = text_of(true);
   expect_byte(replaced(binary, "POINTS 5 double\n", "POINTS 5 double junk\n"), binary.find("POINTS") + 16,
               "unexpected text before binary data");
+  // Fuzzer find: a vertical tab and nothing after it left no token to quote (an empty optional).
+  const std::string vt = "# vtk DataFile Version 3.0\nx\nBINARY\nDATASET POLYDATA\nPOINTS 6 double\t\t\v\t";
+  expect_byte(vt, vt.find('\v'), "unexpected whitespace before binary data");
 }
 
 TEST(VtkLegacyMalformed, Version5Offsets) {
@@ -221,8 +224,7 @@ TEST(VtkLegacyMalformed, RandomByteFlipsNeverCrash) {
     for (int trial = 0; trial < 3000; ++trial) {
       std::string m = s;
       const int flips = 1 + trial % 4;
-      for (int f = 0; f < flips; ++f)
-        m[random() % m.size()] = static_cast<char>(random() % 256);
+      for (int f = 0; f < flips; ++f) m[random() % m.size()] = static_cast<char>(random() % 256);
       try {
         (void)parse_vtk_legacy(std::as_bytes(std::span(m.data(), m.size())), kName);
       } catch (const ParseError&) {
