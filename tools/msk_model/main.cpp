@@ -12,7 +12,6 @@
 
 #include <CLI/CLI.hpp>
 
-#include <fstream>
 #include <iostream>
 
 namespace {
@@ -34,13 +33,10 @@ void convert_model(const msk::cli::ModelSource& src, const msk::model::PatientMo
   } else if (msk::cli::is_manifest(output)) {
     // A model built from a manifest gives that manifest back; any other is exported with its meshes.
     const std::string text = msk::cli::manifest_text_of(src);
-    if (text.empty()) {
+    if (text.empty())
       msk::atlas::export_manifest(model, output);
-    } else {
-      std::ofstream out(output, std::ios::binary);
-      out << "# proto-file: proto/msk/atlas.proto\n# proto-message: msk.atlas.Manifest\n" << text;
-      if (!out) throw msk::io::IoError("cannot write '" + output + "'");
-    }
+    else
+      msk::atlas::write_manifest_text(output, text);
   } else {
     if (model.meshes.size() != 1)
       throw std::invalid_argument("a mesh file holds one mesh; write a .mskb bundle or a .textproto manifest");

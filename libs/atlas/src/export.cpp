@@ -7,7 +7,6 @@
 #include "proto_convert.hpp"
 
 #include <cctype>
-#include <fstream>
 
 namespace msk::atlas {
 namespace {
@@ -56,12 +55,9 @@ void export_manifest(const model::PatientModel& model, const std::filesystem::pa
   }
   for (const auto& j : model.joints) detail::to_proto(j, manifest.add_joints());
   for (const auto& m : model.muscles) detail::to_proto(m, manifest.add_muscles());
-  std::ofstream out(path, std::ios::binary);
-  out << "# proto-file: proto/msk/atlas.proto\n# proto-message: msk.atlas.Manifest\n"
-      << "# Exported from model '" << model.subject << "' revision " << model.revision << " (" << model.source
-      << "); meshes in " << mesh_dir_name.string() << "/.\n"
-      << detail::print_manifest(manifest);
-  if (!out) throw io::IoError("cannot write '" + path.string() + "'");
+  write_manifest_text(path, detail::print_manifest(manifest),
+                      "Exported from model '" + model.subject + "' revision " + std::to_string(model.revision) + " (" +
+                          model.source + "); meshes in " + mesh_dir_name.string() + "/.");
 }
 
 }  // namespace msk::atlas

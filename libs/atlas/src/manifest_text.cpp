@@ -61,6 +61,15 @@ std::string read_manifest_text(const std::filesystem::path& path) {
   return s.str();
 }
 
+void write_manifest_text(const std::filesystem::path& path, const std::string& text, const std::string& comment) {
+  (void)detail::parse_manifest(text, path.string());
+  std::ofstream out(path, std::ios::binary);
+  out << "# proto-file: proto/msk/atlas.proto\n# proto-message: msk.atlas.Manifest\n";
+  if (!comment.empty()) out << "# " << comment << "\n";
+  out << text;
+  if (!out) throw io::IoError("cannot write '" + path.string() + "'");
+}
+
 std::string canonical_manifest_text(const std::string& text, const std::string& name) {
   return detail::print_manifest(detail::parse_manifest(text, name));
 }

@@ -2,6 +2,7 @@
 // What each scaling method produces: new vertices for every mesh, and a map for every other
 // point of the model (landmarks, path points, obstacles, joint centres) with its Jacobian.
 #include "region_field.hpp"
+#include "surface_set.hpp"
 #include "targets.hpp"
 
 #include <scaling/scaling.hpp>
@@ -25,14 +26,15 @@ struct Deformation {
 
 /// Per-vertex guide maps: bones (and skins, obstacles) take their region's affine; muscles
 /// blend their origin and insertion regions' by inverse squared distance to those bones.
-std::vector<Affine> vertex_guides(const model::PatientModel& atlas, const std::map<std::string, Affine>& fields);
+std::vector<Affine> vertex_guides(const SurfaceSet& set, const std::map<std::string, Affine>& fields);
 
-/// seed 000 §3: all surfaces in one sparse least-squares system.
-Deformation laplacian_deformation(const model::PatientModel& atlas, const Targets& targets,
+/// seed 000 §3: all surfaces in one sparse least-squares system. `set` holds the atlas's
+/// surfaces; the returned point and jacobian maps refer to it and must not outlive it.
+Deformation laplacian_deformation(const SurfaceSet& set, const Targets& targets,
                                   const std::map<std::string, Affine>& fields, const ScalingOptions& options);
 
 /// seed 004 §3.2.4: per-region uniform scale from landmark-pair distances.
-Deformation marker_pair_deformation(const model::PatientModel& atlas, const Targets& targets);
+Deformation marker_pair_deformation(const SurfaceSet& set, const Targets& targets);
 
 /// seed 002: thin-plate splines with a bending penalty per point class.
 Deformation tps_deformation(const model::PatientModel& atlas, const Targets& targets,

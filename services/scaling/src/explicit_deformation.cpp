@@ -35,9 +35,10 @@ std::optional<double> pair_scale(const std::vector<const Target*>& points) {
   return sum / pairs;
 }
 
-Deformation from_fields(const model::PatientModel& atlas, std::map<std::string, Affine> fields) {
+Deformation from_fields(const SurfaceSet& set, std::map<std::string, Affine> fields) {
+  const model::PatientModel& atlas = set.model();
   Deformation out;
-  const auto guides = vertex_guides(atlas, fields);
+  const auto guides = vertex_guides(set, fields);
   size_t k = 0;
   for (const auto& part : atlas.meshes) {
     geometry::VertexMatrix v(part.mesh.vertex_count(), 3);
@@ -47,18 +48,15 @@ Deformation from_fields(const model::PatientModel& atlas, std::map<std::string, 
     out.vertices += part.mesh.vertex_count();
   }
   auto shared = std::make_shared<std::map<std::string, Affine>>(std::move(fields));
-  auto field = [shared](const std::string& region) {
-    const auto it = shared->find(region);
-    return it == shared->end() ? Affine{} : it->second;
-  };
-  out.point = [field](const Vector3d& p, const std::string& region) { return field(region)(p); };
-  out.jacobian = [field](const Vector3d&, const std::string& region) { return field(region).a; };
+  out.point = [shared](const Vector3d& p, const std::string& region) { return field_of(*shared, region)(p); };
+  out.jacobian = [shared](const Vector3d&, const std::string& region) { return field_of(*shared, region).a; };
   return out;
 }
 
 }  // namespace
 
-Deformation marker_pair_deformation(const model::PatientModel& atlas, const Targets& targets) {
+Deformation marker_pair_deformation(const SurfaceSet& set, const Targets& targets) {
+  const model::PatientModel& atlas = set.model();
   std::map<std::string, Affine> fields;
   std::map<std::string, double> scales;
   for (const model::Region* r : regions_parent_first(atlas)) {
@@ -84,7 +82,7 @@ Deformation marker_pair_deformation(const model::PatientModel& atlas, const Targ
     }
     fields[r->name] = f;
   }
-  return from_fields(atlas, std::move(fields));
+  return from_fields(set, std::move(fields));
 }
 
 namespace {

@@ -31,7 +31,7 @@ struct Solved {
 
 Solved solve_surfaces(const SurfaceSet& set, const Targets& targets, const std::map<std::string, Affine>& fields,
                       const ScalingOptions& o) {
-  const auto guides = vertex_guides(set.model(), fields);
+  const auto guides = vertex_guides(set, fields);
   const Eigen::Index n = set.vertex_count();
   geometry::VertexMatrix prior(n, 3);
   std::vector<Matrix3d> local(static_cast<size_t>(n));
@@ -116,10 +116,11 @@ model::PatientModel decimate_atlas(const model::PatientModel& atlas, double tria
 
 namespace detail {
 
-Deformation laplacian_deformation(const model::PatientModel& atlas, const Targets& targets,
+Deformation laplacian_deformation(const SurfaceSet& set, const Targets& targets,
                                   const std::map<std::string, Affine>& fields, const ScalingOptions& o) {
   report(o, "surfaces", 0.0);
-  auto full = std::make_shared<SurfaceSet>(atlas);
+  const model::PatientModel& atlas = set.model();
+  const SurfaceSet* full = &set;
   auto x = std::make_shared<geometry::VertexMatrix>();
   auto local = std::make_shared<std::vector<Matrix3d>>();
   Deformation out;
@@ -154,19 +155,15 @@ Deformation laplacian_deformation(const model::PatientModel& atlas, const Target
   for (size_t m = 0; m < atlas.meshes.size(); ++m)
     out.meshes.push_back(x->middleRows(full->offset(m), atlas.meshes[m].mesh.vertex_count()));
   // Any other point rides on the nearest bone of its region (else its region's guide).
-  auto field_of = [fields](const std::string& region) {
-    const auto it = fields.find(region);
-    return it == fields.end() ? Affine{} : it->second;
-  };
-  out.point = [full, x, local, field_of](const Vector3d& p, const std::string& region) -> Vector3d {
+  out.point = [full, x, local, fields](const Vector3d& p, const std::string& region) -> Vector3d {
     const auto bones = full->bones_of(region);
-    if (bones.empty()) return field_of(region)(p);
+    if (bones.empty()) return field_of(fields, region)(p);
     const Anchor a = full->anchor_to_meshes(bones, p);
     return full->surface_point(a, *x) + (*local)[static_cast<size_t>(a.nearest)] * a.offset;
   };
-  out.jacobian = [full, local, field_of](const Vector3d& p, const std::string& region) -> Matrix3d {
+  out.jacobian = [full, local, fields](const Vector3d& p, const std::string& region) -> Matrix3d {
     const auto bones = full->bones_of(region);
-    if (bones.empty()) return field_of(region).a;
+    if (bones.empty()) return field_of(fields, region).a;
     return (*local)[static_cast<size_t>(full->anchor_to_meshes(bones, p).nearest)];
   };
   return out;

@@ -26,6 +26,12 @@ Affine fit_regularised_affine(const std::vector<const Target*>& points, double r
 std::map<std::string, Affine> region_fields(const model::PatientModel& atlas, const Targets& targets,
                                             double regularisation);
 
+/// The field of `region`, or the identity when the model has no such region.
+inline Affine field_of(const std::map<std::string, Affine>& fields, const std::string& region) {
+  const auto it = fields.find(region);
+  return it == fields.end() ? Affine{} : it->second;
+}
+
 /// The closest orthonormal matrix to `m` (polar decomposition), for carrying frames along.
 Eigen::Matrix3d closest_rotation(const Eigen::Matrix3d& m);
 

@@ -96,10 +96,10 @@ ScalingResult scale_model(const model::PatientModel& atlas, const PatientLandmar
   detail::Deformation d;
   switch (options.method) {
     case Method::marker_pair:
-      d = detail::marker_pair_deformation(atlas, targets);
+      d = detail::marker_pair_deformation(set, targets);
       break;
     case Method::laplacian:
-      d = detail::laplacian_deformation(atlas, targets, fields, options);
+      d = detail::laplacian_deformation(set, targets, fields, options);
       break;
     case Method::thin_plate_spline:
       d = detail::tps_deformation(atlas, targets, options.tps);

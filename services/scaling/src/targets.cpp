@@ -1,5 +1,7 @@
 #include "targets.hpp"
 
+#include "region_field.hpp"
+
 #include <model/errors.hpp>
 
 #include <Eigen/SVD>
@@ -20,14 +22,6 @@ struct Rigid {
   Vector3d t = Vector3d::Zero();
   Vector3d operator()(const Vector3d& p) const { return r * p + t; }
 };
-
-// The proper rotation closest to H's polar factor (Kabsch).
-Matrix3d rotation_from(const Matrix3d& h) {
-  Eigen::JacobiSVD<Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Matrix3d d = Matrix3d::Identity();
-  d(2, 2) = (svd.matrixV() * svd.matrixU().transpose()).determinant() < 0 ? -1.0 : 1.0;
-  return svd.matrixV() * d * svd.matrixU().transpose();
-}
 
 // Second singular value / first of the (centred) point spread: 0 for collinear points.
 double spread_ratio(const std::vector<Vector3d>& u, const std::vector<double>& w) {
@@ -67,7 +61,7 @@ Rigid fit_rigid(const Pairs& p, const std::string& region) {
     throw std::invalid_argument("region '" + region +
                                 "': the patient landmarks are collinear (a degenerate target configuration)");
   Rigid out;
-  out.r = rotation_from(h);
+  out.r = closest_rotation(h.transpose());  // Kabsch: h = Σ patient·atlasᵀ
   out.t = ca - out.r * cp;
   return out;
 }
@@ -86,7 +80,7 @@ Rigid fit_pinned(const Pairs& p, const Vector3d& cp, const Vector3d& ca, const V
         "region '" + region +
         "': besides the joint centre, at least 2 landmarks not in line with it are needed to align it");
   Rigid out;
-  out.r = rotation_from(h);
+  out.r = closest_rotation(h.transpose());  // Kabsch: h = Σ patient·atlasᵀ
   out.t = target_centre - out.r * cp;
   return out;
 }

@@ -46,6 +46,11 @@ model::PatientModel resolve_manifest_text(const std::string& text, const std::st
                                           const std::filesystem::path& base_directory,
                                           const ResolveOptions& options = {});
 
+/// Writes manifest `text` (checked to parse) to `path` under the proto-file header, with
+/// `comment` (may be empty) as a comment line after it.
+/// \throws io::ParseError when `text` does not parse, io::IoError when the file cannot be written.
+void write_manifest_text(const std::filesystem::path& path, const std::string& text, const std::string& comment = {});
+
 /// Writes `model` as a self-contained manifest at `path`: every mesh as a binary VTP file
 /// (Float64, so the round trip is exact) in the directory `<stem>_meshes` beside it, and
 /// regions, landmarks, joints and muscles inline. Resolving the result gives `model` back
