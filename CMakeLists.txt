@@ -60,6 +60,7 @@ add_subdirectory(libs/bus)
 add_subdirectory(libs/model)
 add_subdirectory(libs/atlas)
 add_subdirectory(services/scaling)
+add_subdirectory(services/fusion)
 add_subdirectory(tools)
 
 if(MSK_BUILD_TESTS)

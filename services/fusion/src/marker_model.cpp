@@ -1,0 +1,80 @@
+#include <fusion/marker_model.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+namespace msk::fusion {
+
+const TrackedRegion* MarkerModel::find(const std::string& name) const {
+  for (const auto& r : regions)
+    if (r.region == name) return &r;
+  return nullptr;
+}
+
+TrackedRegion* MarkerModel::find(const std::string& name) {
+  for (auto& r : regions)
+    if (r.region == name) return &r;
+  return nullptr;
+}
+
+size_t MarkerModel::marker_count() const {
+  size_t n = 0;
+  for (const auto& r : regions) n += r.markers.size();
+  return n;
+}
+
+namespace {
+
+struct LandmarkRef {
+  const model::Region* region = nullptr;
+  const model::Landmark* landmark = nullptr;
+};
+
+// The landmark named `name`: motion landmarks first, then (if allowed) anatomical ones.
+LandmarkRef find_landmark(const model::PatientModel& m, const std::string& name, bool anatomical) {
+  for (int pass = 0; pass < (anatomical ? 2 : 1); ++pass)
+    for (const auto& r : m.regions)
+      for (const auto& l : r.landmarks)
+        if (l.name == name && l.motion_landmark == (pass == 0)) return {&r, &l};
+  return {};
+}
+
+}  // namespace
+
+MarkerModel make_marker_model(const model::PatientModel& model, std::span<const std::string> marker_names,
+                              const MarkerModelOptions& options) {
+  const std::set<std::string> stream(marker_names.begin(), marker_names.end());
+  std::map<std::string, const MarkerAssignment*> assigned;
+  for (const auto& a : options.assignments) {
+    if (!find_landmark(model, a.landmark, true).landmark)
+      throw std::invalid_argument("marker assignment " + a.marker + " -> " + a.landmark + ": model '" +
+                                  model.subject + "' has no landmark " + a.landmark);
+    if (!(a.weight > 0) || !std::isfinite(a.weight))
+      throw std::invalid_argument("marker assignment " + a.marker + ": weight must be positive");
+    assigned[a.marker] = &a;
+  }
+  for (const auto& [name, w] : options.weights)
+    if (!(w > 0) || !std::isfinite(w)) throw std::invalid_argument("marker weight " + name + " must be positive");
+
+  MarkerModel out;
+  for (const auto& r : model.regions) out.regions.push_back({.region = r.name});
+  std::set<std::string> taken;
+  for (const auto& marker : marker_names) {
+    const auto a = assigned.find(marker);
+    const std::string landmark = a != assigned.end() ? a->second->landmark : marker;
+    const LandmarkRef ref = find_landmark(model, landmark, options.include_anatomical || a != assigned.end());
+    if (!ref.landmark) continue;
+    if (!taken.insert(marker).second)
+      throw std::invalid_argument("marker " + marker + " appears twice in the stream");
+    double weight = a != assigned.end() ? a->second->weight : 1.0;
+    if (const auto w = options.weights.find(marker); w != options.weights.end()) weight = w->second;
+    out.find(ref.region->name)->markers.push_back({marker, ref.landmark->position, weight});
+  }
+  for (const auto& [name, w] : options.weights)
+    if (!stream.count(name)) throw std::invalid_argument("marker weight given for " + name + ", not in the stream");
+  return out;
+}
+
+}  // namespace msk::fusion
