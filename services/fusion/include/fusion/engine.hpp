@@ -1,0 +1,99 @@
+#pragma once
+/// \file The fusion pipeline of one marker stream against one patient model: registration
+/// per frame, optional cluster calibration (from a static trial or the stream's first
+/// frames), functional joint centres after a window of frames, joint coordinates, and
+/// optional Kalman retargeting onto the model's skeleton. No bus: the node drives it.
+#include <fusion/calibration.hpp>
+#include <fusion/joint_centre.hpp>
+#include <fusion/marker_model.hpp>
+#include <fusion/model_skeleton.hpp>
+#include <fusion/registration.hpp>
+#include <fusion/retargeting.hpp>
+#include <io/marker_trial.hpp>
+#include <model/patient_model.hpp>
+
+#include <memory>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace msk::fusion {
+
+/// A joint at one frame.
+struct JointState {
+  std::string joint;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< lab frame (m), placed by the parent
+  /// 0..1: the functional estimate's confidence, or, for the model's centre,
+  /// exp(-gap / 5 mm) with gap the distance between the parent's and the child's placement.
+  double confidence = 0;
+  std::vector<double> coordinates;  ///< rad, in the joint's coordinate order
+  bool functional = false;          ///< the centre is the functional (Kirk) estimate
+};
+
+/// The output of one frame.
+struct FusionFrame {
+  uint64_t frame_index = 0;
+  std::vector<RegionEstimate> regions;  ///< model region order
+  std::vector<JointState> joints;       ///< model joint order
+  bool calibrated = false;              ///< clusters calibrated (or none asked for)
+  bool retargeted = false;
+  double retarget_length_error_m = 0;
+};
+
+/// Settings of the pipeline.
+struct FusionOptions {
+  MarkerModelOptions markers;
+  RegistrationOptions registration;
+  /// Clusters to calibrate; with no static trial given, from the stream's frames
+  /// first_frame .. first_frame + frame_count (counted from the first frame processed).
+  CalibrationOptions calibration;
+  /// Frames (with parent and child solved) after which functional joint centres are fitted
+  /// and used; 0: the model's centres throughout.
+  int functional_window_frames = 0;
+  bool retarget = false;
+  ModelSkeletonOptions skeleton;
+  std::vector<std::string> foot_points;  ///< skeleton point names constrained to the floor
+  RetargetingOptions retargeting;
+  double contact_height_m = 0.1;
+  double step_length_scale = 1.0;
+};
+
+/// The fusion pipeline. Valid once constructed.
+class FusionEngine {
+ public:
+  /// \throws std::invalid_argument naming the marker, region or landmark that does not fit
+  ///   (see make_marker_model, FrameRegistrar, calibrate_clusters, make_model_skeleton).
+  FusionEngine(model::PatientModel model, std::vector<std::string> marker_names, double frame_rate_hz,
+               FusionOptions options, const io::MarkerTrial* static_trial = nullptr);
+  ~FusionEngine();
+  FusionEngine(FusionEngine&&) noexcept;
+  FusionEngine& operator=(FusionEngine&&) noexcept;
+
+  /// Fuses one frame: one position (m, lab) and one validity flag per stream marker.
+  /// \throws std::invalid_argument when the sizes do not match the stream.
+  const FusionFrame& process(uint64_t frame_index, std::span<const Eigen::Vector3d> positions,
+                             std::span<const uint8_t> valid);
+
+  /// Changes the retargeting constraints from the next frame: step-length scale, whether
+  /// footprints are kept, and (when non-empty) the target segment lengths per skeleton point.
+  /// \throws std::invalid_argument when retargeting is off or the values are invalid.
+  void set_retargeting(double step_length_scale, bool keep_foot_contacts, std::vector<double> segment_lengths = {});
+
+  const model::PatientModel& model() const;
+  const std::vector<std::string>& marker_names() const;
+  /// The stream's frame rate (Hz; 100 when the marker set gave none).
+  double frame_rate_hz() const;
+  const MarkerModel& marker_model() const;
+  /// The calibration result once clusters were calibrated.
+  const std::optional<CalibrationResult>& calibration() const;
+  /// Functional joint-centre estimates (parent rest frame), per model joint once fitted.
+  const std::vector<std::optional<JointCentreEstimate>>& functional_centres() const;
+  const ModelSkeleton* skeleton() const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+}  // namespace msk::fusion

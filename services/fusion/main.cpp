@@ -1,0 +1,171 @@
+// msk-fusion: the fusion service. Follows the patient model and a marker stream on the bus,
+// publishes region poses and joint centres for every frame; optionally writes the joint
+// coordinates of the run to an OpenSim .mot at exit.
+#include "node/fusion_node.hpp"
+
+#include <bus/errors.hpp>
+#include <io/c3d.hpp>
+#include <io/error.hpp>
+#include <io/mot.hpp>
+#include <io/trc.hpp>
+#include <scaling/patient_landmarks.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <iostream>
+#include <sstream>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+// "REGION=M1,M2,M3" → region and markers.
+std::pair<std::string, std::vector<std::string>> parse_cluster(const std::string& text) {
+  const auto eq = text.find('=');
+  if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--cluster '" + text + "': expected REGION=M1,M2,M3");
+  std::vector<std::string> markers;
+  std::stringstream ss(text.substr(eq + 1));
+  for (std::string m; std::getline(ss, m, ',');)
+    if (!m.empty()) markers.push_back(m);
+  return {text.substr(0, eq), markers};
+}
+
+msk::io::MarkerTrial read_trial(const std::string& path) {
+  if (path.ends_with(".c3d")) return msk::io::read_c3d(path).trial;
+  return msk::io::read_trc(path).trial;
+}
+
+// The joint coordinates of every fused frame, for the .mot.
+struct CoordinateLog {
+  std::vector<std::string> names;
+  std::vector<double> times;
+  std::vector<std::vector<double>> rows;
+  void add(const msk::fusion::FusionFrame& f, const msk::fusion::FusionEngine& engine, double rate_hz) {
+    if (names.empty())
+      for (const auto& j : engine.model().joints)
+        for (const auto& c : j.coordinates) names.push_back(c.name);
+    std::vector<double> row;
+    for (const auto& j : f.joints) row.insert(row.end(), j.coordinates.begin(), j.coordinates.end());
+    if (row.size() != names.size()) return;  // a model with other joints arrived mid-run
+    times.push_back(static_cast<double>(f.frame_index) / rate_hz);
+    rows.push_back(std::move(row));
+  }
+  void write(const std::string& path) const {
+    msk::io::CoordinateTrial t{.name = "msk-fusion joint coordinates", .names = names, .times_s = times};
+    t.values.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(names.size()));
+    for (size_t r = 0; r < rows.size(); ++r)
+      for (size_t c = 0; c < names.size(); ++c) t.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = rows[r][c];
+    t.translational.assign(names.size(), 0);
+    msk::io::write_mot(path, t, {.in_degrees = true});
+  }
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"msk-fusion: markers in, region poses and joint centres out (registration, calibration, "
+               "functional joint centres, Kalman retargeting)"};
+  std::string vendor, config, model_subject, stream_subject, mapping, static_trial, write_mot;
+  int domain = -1, functional_window = 0, calibration_frames = 20;
+  std::vector<std::string> clusters, weights, feet;
+  bool include_anatomical = false, retarget = false, quiet = false;
+  double seconds = 0, outlier_mm = 15, step_scale = 1;
+  uint64_t max_frames = 0;
+  app.add_option("--vendor", vendor, "DDS vendor: cyclone or fastdds (default: MSK_DDS_VENDOR or cyclone)");
+  app.add_option("--domain", domain, "DDS domain (default: MSK_DDS_DOMAIN or 0)");
+  app.add_option("--config", config, "vendor configuration file");
+  app.add_option("--model-subject", model_subject, "patient model to follow (default: the first announced)");
+  app.add_option("--stream-subject", stream_subject, "marker stream to fuse (default: any)");
+  app.add_option("--mapping", mapping, "CSV marker,landmark[,kind,offset_mm,weight]: markers named differently");
+  app.add_option("--weight", weights, "NAME=W: weight of a marker in the fit (repeatable)");
+  app.add_flag("--include-anatomical", include_anatomical, "also track anatomical landmarks that markers are named after");
+  app.add_option("--cluster", clusters, "REGION=M1,M2,M3: technical cluster calibrated onto REGION (repeatable)");
+  app.add_option("--static-trial", static_trial, "calibrate clusters from this TRC/C3D instead of the first frames");
+  app.add_option("--calibration-frames", calibration_frames, "frames used for cluster calibration");
+  app.add_option("--functional-window", functional_window, "fit functional joint centres after this many frames (0: off)");
+  app.add_flag("--retarget", retarget, "retarget the motion onto the model's skeleton (Kalman filter)");
+  app.add_option("--foot", feet, "skeleton point kept on its footprint while in contact (repeatable)");
+  app.add_option("--step-scale", step_scale, "step length scale of the retargeted motion");
+  app.add_option("--outlier-mm", outlier_mm, "marker residual above which a marker is an outlier (mm)");
+  app.add_option("--seconds", seconds, "stop after this long (0: until SIGINT/SIGTERM)");
+  app.add_option("--frames", max_frames, "stop after fusing this many frames");
+  app.add_option("--write-mot", write_mot, "write the joint coordinates of every fused frame to this .mot at exit");
+  app.add_flag("--quiet", quiet, "no per-second progress line");
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, [](int) { g_stop = true; });
+  std::signal(SIGTERM, [](int) { g_stop = true; });
+
+  try {
+    msk::fusion::FusionNodeOptions o{.model_subject = model_subject, .stream_subject = stream_subject};
+    o.fusion.registration.outlier_threshold_m = outlier_mm * 1e-3;
+    o.fusion.markers.include_anatomical = include_anatomical;
+    if (!mapping.empty())
+      for (const auto& m : msk::scaling::read_marker_mapping(mapping))
+        o.fusion.markers.assignments.push_back({m.marker, m.landmark, m.weight});
+    for (const auto& w : weights) {
+      const auto eq = w.find('=');
+      if (eq == std::string::npos) throw std::invalid_argument("--weight '" + w + "': expected NAME=W");
+      o.fusion.markers.weights[w.substr(0, eq)] = std::stod(w.substr(eq + 1));
+    }
+    for (const auto& c : clusters) o.fusion.calibration.clusters.insert(parse_cluster(c));
+    o.fusion.calibration.frame_count = calibration_frames;
+    if (!static_trial.empty()) o.static_trial = read_trial(static_trial);
+    o.fusion.functional_window_frames = functional_window;
+    o.fusion.retarget = retarget;
+    o.fusion.foot_points = feet;
+    o.fusion.step_length_scale = step_scale;
+
+    bus::ParticipantOptions po = bus::options_from_environment({.name = "msk-fusion"});
+    if (!vendor.empty()) po.vendor = bus::parse_vendor(vendor);
+    if (domain >= 0) po.domain = static_cast<uint32_t>(domain);
+    if (!config.empty()) po.config_file = config;
+    bus::Participant participant(po);
+    msk::fusion::FusionNode node(participant, std::move(o));
+    CoordinateLog log;
+    if (!write_mot.empty())
+      node.on_frame([&](const msk::fusion::FusionFrame& f, const msk::fusion::FusionEngine& e) {
+        log.add(f, e, e.frame_rate_hz());
+      });
+    std::printf("msk-fusion: waiting for a model and a marker set on domain %u\n", po.domain);
+    std::fflush(stdout);
+
+    const auto start = std::chrono::steady_clock::now();
+    auto last_print = start;
+    std::string last_error;
+    while (!g_stop) {
+      node.spin_once(std::chrono::milliseconds(100));
+      const auto now = std::chrono::steady_clock::now();
+      if (!node.last_error().empty() && node.last_error() != last_error) {
+        last_error = node.last_error();
+        std::fprintf(stderr, "msk-fusion: %s\n", last_error.c_str());
+      }
+      if (!quiet && now - last_print > std::chrono::seconds(1)) {
+        last_print = now;
+        const auto& c = node.counters();
+        std::printf("msk-fusion: %llu frames in, %llu fused, %llu bad, mean latency %.3f ms\n",
+                    static_cast<unsigned long long>(c.frames_in), static_cast<unsigned long long>(c.frames_out),
+                    static_cast<unsigned long long>(c.bad_samples), c.mean_latency_s * 1e3);
+        std::fflush(stdout);
+      }
+      if (max_frames > 0 && node.counters().frames_out >= max_frames) break;
+      if (seconds > 0 && now - start > std::chrono::duration<double>(seconds)) break;
+    }
+    node.publish_status("stopping", false);
+    const auto& c = node.counters();
+    std::printf("msk-fusion: done: %llu frames fused, %llu dropped, %llu bad samples, mean latency %.3f ms\n",
+                static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(c.frames_dropped),
+                static_cast<unsigned long long>(c.bad_samples), c.mean_latency_s * 1e3);
+    if (!write_mot.empty()) {
+      log.write(write_mot);
+      std::printf("msk-fusion: wrote %zu frames of %zu coordinates to %s\n", log.rows.size(), log.names.size(),
+                  write_mot.c_str());
+    }
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "msk-fusion: %s\n", e.what());
+    return 1;
+  }
+}

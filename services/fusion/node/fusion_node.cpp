@@ -1,0 +1,155 @@
+#include "fusion_node.hpp"
+
+#include "fusion_wire.hpp"
+
+#include <unistd.h>
+
+#include <chrono>
+
+namespace msk::fusion {
+namespace {
+
+int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+}  // namespace
+
+FusionNode::FusionNode(const bus::Participant& participant, FusionNodeOptions options)
+    : options_(std::move(options)),
+      assembler_(participant, options_.model_subject),
+      marker_set_reader_(participant, topics::marker_set, bus::QosProfile::model),
+      frames_(participant, topics::markers, bus::QosProfile::stream, options_.stream_depth),
+      requests_(participant, topics::retargeting, bus::QosProfile::stream),
+      regions_(participant, topics::regions, bus::QosProfile::stream, options_.stream_depth),
+      joints_(participant, topics::joints, bus::QosProfile::stream, options_.stream_depth),
+      status_(participant, topics::status, bus::QosProfile::status) {}
+
+bool FusionNode::wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const {
+  return regions_.wait_for_matched(n, timeout);
+}
+
+void FusionNode::fail(const std::string& what) {
+  ++counters_.bad_samples;
+  last_error_ = what;
+  publish_status(what, true);
+}
+
+void FusionNode::rebuild() {
+  engine_.reset();
+  if (!model_ || !marker_set_) return;
+  try {
+    const io::MarkerTrial* st = options_.static_trial ? &*options_.static_trial : nullptr;
+    engine_ = std::make_unique<FusionEngine>(*model_, marker_set_->names, marker_set_->frame_rate_hz,
+                                             options_.fusion, st);
+    counters_.model_revision = model_->revision;
+    publish_status("fusing '" + marker_set_->subject + "' (" + std::to_string(marker_set_->names.size()) +
+                       " markers) onto '" + model_->subject + "' revision " + std::to_string(model_->revision),
+                   false);
+  } catch (const std::exception& e) {
+    fail("model '" + model_->subject + "' revision " + std::to_string(model_->revision) + " with marker set of '" +
+         marker_set_->subject + "': " + e.what());
+  }
+}
+
+void FusionNode::take_model_and_markers() {
+  bool changed = false;
+  if (auto m = assembler_.poll()) {
+    model_ = std::move(*m);
+    changed = true;
+  }
+  while (auto s = marker_set_reader_.try_take()) {
+    if (!options_.stream_subject.empty() && s->data.subject != options_.stream_subject) continue;
+    marker_set_ = std::move(s->data);
+    changed = true;
+  }
+  if (changed) rebuild();
+}
+
+void FusionNode::take_requests() {
+  while (auto r = requests_.try_take()) {
+    const auto& q = r->data;
+    if (model_ && q.subject != model_->subject) continue;
+    const std::string what = std::string(topics::retargeting) + " request " + std::to_string(q.request_id);
+    try {
+      if (q.enabled != options_.fusion.retarget) {
+        options_.fusion.retarget = q.enabled;
+        rebuild();
+      }
+      if (q.enabled && engine_) engine_->set_retargeting(q.step_length_scale, q.keep_foot_contacts, q.segment_lengths);
+      publish_status(what + " applied", false);
+    } catch (const std::exception& e) {
+      fail(what + ": " + e.what());
+    }
+  }
+}
+
+int FusionNode::fuse(const wire::MarkerFrame& frame) {
+  size_t non_finite = 0;
+  try {
+    from_wire(frame, engine_->marker_names().size(), positions_, valid_, non_finite);
+    const FusionFrame& f = engine_->process(frame.header.frame_index, positions_, valid_);
+    regions_.write(to_wire_poses(f, engine_->model(), frame.header.source_stamp_ns));
+    joints_.write(to_wire_joints(f, engine_->model(), frame.header.source_stamp_ns));
+    if (observer_) observer_(f, *engine_);
+  } catch (const std::exception& e) {
+    fail(e.what());
+    return 0;
+  }
+  if (non_finite > 0)
+    fail("motion/markers sample " + std::to_string(frame.header.frame_index) + ": " + std::to_string(non_finite) +
+         " valid markers with non-finite coordinates treated as gaps");
+  ++counters_.frames_out;
+  if (frame.header.source_stamp_ns > 0) {
+    latency_sum_s_ += static_cast<double>(now_ns() - frame.header.source_stamp_ns) * 1e-9;
+    counters_.mean_latency_s = latency_sum_s_ / static_cast<double>(counters_.frames_out);
+  }
+  return 1;
+}
+
+int FusionNode::spin_once(std::chrono::milliseconds timeout) {
+  int fused = 0;
+  auto first = frames_.take(timeout);
+  take_model_and_markers();
+  take_requests();
+  auto handle = [&](wire::MarkerFrame&& f) {
+    ++counters_.frames_in;
+    if (!options_.stream_subject.empty() && f.subject != options_.stream_subject) return;
+    if (!engine_) {
+      pending_.push_back(std::move(f));
+      if (pending_.size() > options_.max_pending_frames) pending_.pop_front(), ++counters_.frames_dropped;
+      return;
+    }
+    fused += fuse(f);
+  };
+  if (engine_)
+    while (!pending_.empty()) {
+      fused += fuse(pending_.front());
+      pending_.pop_front();
+    }
+  if (first) handle(std::move(first->data));
+  while (auto s = frames_.try_take()) handle(std::move(s->data));
+  const auto now = std::chrono::steady_clock::now();
+  if (now - last_status_ > std::chrono::seconds(1)) publish_status(engine_ ? "running" : "waiting for model and marker set", false);
+  return fused;
+}
+
+void FusionNode::publish_status(const std::string& message, bool degraded) {
+  last_status_ = std::chrono::steady_clock::now();
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  status_.write({.service = "fusion",
+                 .host = host,
+                 .state = degraded ? wire::ServiceState::SERVICE_DEGRADED : wire::ServiceState::SERVICE_RUNNING,
+                 .stamp_ns = now_ns(),
+                 .model_revision = counters_.model_revision,
+                 .frames_in = counters_.frames_in,
+                 .frames_out = counters_.frames_out,
+                 .frames_dropped = counters_.frames_dropped,
+                 .bad_samples = counters_.bad_samples,
+                 .mean_latency_s = counters_.mean_latency_s,
+                 .message = message});
+}
+
+}  // namespace msk::fusion

@@ -1,0 +1,100 @@
+#pragma once
+// The fusion service on the bus: follows the patient model (model/*, transient-local) and the
+// marker set (motion/marker_set), fuses every frame of motion/markers and publishes
+// motion/regions and motion/joints; takes retargeting constraints on fusion/retargeting and
+// reports on status/services. A model update switches revision between two frames; frames
+// that arrive before a model and a marker set are kept (up to a bound) and fused once both
+// are there.
+#include <fusion/engine.hpp>
+
+#include <bus/participant.hpp>
+#include <bus/reader.hpp>
+#include <bus/writer.hpp>
+#include <model/model_bus.hpp>
+#include <wire/types.hpp>
+
+#include <chrono>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace msk::fusion {
+
+namespace topics {
+inline constexpr const char* marker_set = "motion/marker_set";  ///< MarkerSet, transient-local
+inline constexpr const char* markers = "motion/markers";        ///< MarkerFrame
+inline constexpr const char* regions = "motion/regions";        ///< RegionPoses
+inline constexpr const char* joints = "motion/joints";          ///< JointCentres
+inline constexpr const char* retargeting = "fusion/retargeting";  ///< RetargetingRequest
+inline constexpr const char* status = "status/services";        ///< ServiceStatus
+}  // namespace topics
+
+/// Settings of the node.
+struct FusionNodeOptions {
+  std::string model_subject;   ///< patient model to follow (empty: the first announced)
+  std::string stream_subject;  ///< marker stream to fuse (empty: any)
+  FusionOptions fusion;
+  std::optional<io::MarkerTrial> static_trial;  ///< calibration trial, if any
+  size_t max_pending_frames = 4096;  ///< frames kept while the model or marker set is missing
+  int32_t stream_depth = 1024;       ///< keep-last depth of the frame reader and writers
+};
+
+/// Counters reported on status.
+struct FusionCounters {
+  uint64_t frames_in = 0, frames_out = 0, frames_dropped = 0, bad_samples = 0;
+  uint32_t model_revision = 0;
+  double mean_latency_s = 0;  ///< source stamp → region poses written
+};
+
+class FusionNode {
+ public:
+  /// Valid once constructed: every endpoint exists, nothing is published yet.
+  FusionNode(const bus::Participant& participant, FusionNodeOptions options);
+
+  /// Waits up to `timeout` for a frame, then handles all that arrived (model parts, marker
+  /// set, requests, frames). Bad samples are counted and reported; the node keeps running.
+  /// Returns the number of frames fused.
+  int spin_once(std::chrono::milliseconds timeout);
+
+  const FusionCounters& counters() const { return counters_; }
+  const std::string& last_error() const { return last_error_; }
+  /// The engine of the current model and marker set, if both have arrived.
+  const FusionEngine* engine() const { return engine_.get(); }
+  /// Waits until `n` readers of motion/regions are matched.
+  bool wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const;
+  /// Calls `observer` after every fused frame (on the thread of spin_once).
+  void on_frame(std::function<void(const FusionFrame&, const FusionEngine&)> observer) { observer_ = std::move(observer); }
+  /// Publishes the status sample now.
+  void publish_status(const std::string& message, bool degraded);
+
+ private:
+  void take_model_and_markers();
+  void take_requests();
+  void rebuild();
+  int fuse(const wire::MarkerFrame& frame);
+  void fail(const std::string& what);
+
+  FusionNodeOptions options_;
+  model::ModelAssembler assembler_;
+  bus::Reader<wire::MarkerSet> marker_set_reader_;
+  bus::Reader<wire::MarkerFrame> frames_;
+  bus::Reader<wire::RetargetingRequest> requests_;
+  bus::Writer<wire::RegionPoses> regions_;
+  bus::Writer<wire::JointCentres> joints_;
+  bus::Writer<wire::ServiceStatus> status_;
+  std::optional<model::PatientModel> model_;
+  std::optional<wire::MarkerSet> marker_set_;
+  std::unique_ptr<FusionEngine> engine_;
+  std::deque<wire::MarkerFrame> pending_;
+  std::vector<Eigen::Vector3d> positions_;
+  std::vector<uint8_t> valid_;
+  FusionCounters counters_;
+  std::string last_error_;
+  std::chrono::steady_clock::time_point last_status_{};
+  double latency_sum_s_ = 0;
+  std::function<void(const FusionFrame&, const FusionEngine&)> observer_;
+};
+
+}  // namespace msk::fusion

@@ -1,0 +1,210 @@
+#include <fusion/engine.hpp>
+#include <fusion/joint_angles.hpp>
+
+#include <cmath>
+#include <stdexcept>
+
+namespace msk::fusion {
+
+struct FusionEngine::State {
+  model::PatientModel model;
+  std::vector<std::string> names;
+  double rate_hz;
+  FusionOptions options;
+  MarkerModel markers;
+  std::unique_ptr<FrameRegistrar> registrar;
+  std::optional<CalibrationResult> calibration;
+  io::MarkerTrial calibration_frames;  ///< stream frames buffered for calibration
+  std::vector<std::optional<JointCentreEstimate>> functional;
+  std::vector<MarkerTrajectories> window;  ///< per joint: child markers in the parent frame
+  std::vector<int> window_frames;
+  std::vector<std::pair<int, int>> joint_regions;  ///< parent, child region index
+  std::optional<ModelSkeleton> skeleton;
+  std::unique_ptr<MotionRetargeter> retargeter;
+  FusionFrame frame;
+  uint64_t processed = 0;
+
+  bool needs_calibration() const { return !options.calibration.clusters.empty() && !calibration; }
+  void calibrate(const io::MarkerTrial& trial);
+  void buffer_for_calibration(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v);
+  void collect_functional(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v);
+  void fill_joints();
+  void retarget();
+};
+
+namespace {
+
+int region_index(const model::PatientModel& m, const std::string& name) {
+  for (size_t i = 0; i < m.regions.size(); ++i)
+    if (m.regions[i].name == name) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+FusionEngine::FusionEngine(model::PatientModel model, std::vector<std::string> marker_names, double frame_rate_hz,
+                           FusionOptions options, const io::MarkerTrial* static_trial)
+    : s_(std::make_unique<State>()) {
+  State& s = *s_;
+  s.model = std::move(model);
+  s.names = std::move(marker_names);
+  s.rate_hz = frame_rate_hz > 0 ? frame_rate_hz : 100.0;
+  s.options = std::move(options);
+  s.markers = make_marker_model(s.model, s.names, s.options.markers);
+  s.registrar = std::make_unique<FrameRegistrar>(s.model, s.markers, s.names, s.options.registration);
+  for (const auto& j : s.model.joints) {
+    const int p = region_index(s.model, j.parent_region), c = region_index(s.model, j.child_region);
+    if (p < 0 || c < 0) throw std::invalid_argument("joint " + j.name + " links regions that are not in the model");
+    s.joint_regions.emplace_back(p, c);
+  }
+  s.functional.resize(s.model.joints.size());
+  s.window.resize(s.model.joints.size());
+  s.window_frames.assign(s.model.joints.size(), 0);
+  if (s.options.retarget) {
+    s.skeleton = make_model_skeleton(s.model, s.options.skeleton);
+    RetargetingConstraints c{.segment_lengths = s.skeleton->rest_lengths(),
+                             .step_length_scale = s.options.step_length_scale};
+    for (const auto& name : s.options.foot_points) {
+      const int p = s.skeleton->skeleton.index(name);
+      if (p < 0) throw std::invalid_argument("retargeting: foot point " + name + " is not a skeleton point");
+      c.feet.push_back({.point = p, .contact_height_m = s.options.contact_height_m});
+    }
+    s.retargeter = std::make_unique<MotionRetargeter>(s.skeleton->skeleton, std::move(c), s.options.retargeting);
+  }
+  if (static_trial && !s.options.calibration.clusters.empty()) s.calibrate(*static_trial);
+  if (s.needs_calibration()) {
+    s.calibration_frames.marker_names = s.names;
+    s.calibration_frames.frame_rate_hz = s.rate_hz;
+    s.calibration_frames.source = "the first frames of the stream";
+  }
+}
+
+FusionEngine::~FusionEngine() = default;
+FusionEngine::FusionEngine(FusionEngine&&) noexcept = default;
+FusionEngine& FusionEngine::operator=(FusionEngine&&) noexcept = default;
+
+void FusionEngine::State::calibrate(const io::MarkerTrial& trial) {
+  calibration = calibrate_clusters(model, markers, trial, options.calibration);
+  markers = calibration->markers;
+  registrar = std::make_unique<FrameRegistrar>(model, markers, names, options.registration);
+}
+
+void FusionEngine::State::buffer_for_calibration(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v) {
+  const auto& c = options.calibration;
+  const int64_t wanted = c.first_frame + (c.frame_count > 0 ? c.frame_count : 20);
+  io::MarkerTrial& t = calibration_frames;
+  const Eigen::Index row = t.frame_count();
+  // Grow by one row, keeping what is there.
+  io::MarkerTrial grown = t;
+  grown.resize(row + 1, static_cast<Eigen::Index>(names.size()));
+  grown.marker_names = names;
+  if (row > 0) {
+    grown.positions_m.topRows(row) = t.positions_m;
+    std::copy(t.valid.begin(), t.valid.end(), grown.valid.begin());
+    std::copy(t.times_s.begin(), t.times_s.end(), grown.times_s.begin());
+  }
+  grown.times_s[static_cast<size_t>(row)] = static_cast<double>(row) / rate_hz;
+  for (size_t m = 0; m < names.size(); ++m)
+    if (v[m] && p[m].allFinite()) grown.set_position(row, static_cast<Eigen::Index>(m), p[m]);
+  t = std::move(grown);
+  if (t.frame_count() >= wanted) calibrate(t);
+}
+
+void FusionEngine::State::collect_functional(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v) {
+  for (size_t j = 0; j < joint_regions.size(); ++j) {
+    if (functional[j]) continue;
+    const auto [pi, ci] = joint_regions[j];
+    const auto& parent = frame.regions[static_cast<size_t>(pi)];
+    const auto& child = frame.regions[static_cast<size_t>(ci)];
+    if (parent.quality == PoseQuality::unsolved || child.quality == PoseQuality::unsolved) continue;
+    const TrackedRegion* tr = markers.find(model.regions[static_cast<size_t>(ci)].name);
+    auto& w = window[j];
+    w.resize(tr->markers.size());
+    const model::Pose inv = parent.motion.inverse();
+    for (size_t k = 0; k < tr->markers.size(); ++k) {
+      size_t idx = 0;
+      while (names[idx] != tr->markers[k].marker) ++idx;
+      if (v[idx] && p[idx].allFinite()) w[k].push_back(inv * p[idx]);
+    }
+    if (++window_frames[j] < options.functional_window_frames) continue;
+    std::erase_if(w, [](const auto& traj) { return traj.size() < 2; });
+    if (w.empty()) continue;
+    const auto sphere = fit_joint_centre_sphere(w);
+    functional[j] = fit_joint_centre_kirk(w, sphere.converged ? sphere.centre : model.joints[j].centre);
+    w.clear();
+  }
+}
+
+void FusionEngine::State::fill_joints() {
+  frame.joints.resize(model.joints.size());
+  for (size_t j = 0; j < model.joints.size(); ++j) {
+    const auto& joint = model.joints[j];
+    JointState& out = frame.joints[j];
+    const auto [pi, ci] = joint_regions[j];
+    const auto& parent = frame.regions[static_cast<size_t>(pi)];
+    const auto& child = frame.regions[static_cast<size_t>(ci)];
+    out.joint = joint.name;
+    out.functional = functional[j].has_value();
+    const Eigen::Vector3d c = out.functional ? functional[j]->centre : joint.centre;
+    out.centre = parent.motion * c;
+    const bool solved = parent.quality != PoseQuality::unsolved && child.quality != PoseQuality::unsolved;
+    if (out.functional) {
+      out.confidence = solved ? functional[j]->confidence : 0.0;
+    } else {
+      const double gap = (parent.motion * joint.centre - child.motion * joint.centre).norm();
+      out.confidence = solved ? std::exp(-gap / 0.005) : 0.0;
+    }
+    const std::vector<double> previous = out.coordinates;
+    out.coordinates = joint_coordinates(joint, parent.motion.inverse() * child.motion, previous);
+  }
+}
+
+void FusionEngine::State::retarget() {
+  const auto source = skeleton_points(*skeleton, model, frame.regions);
+  const RetargetedFrame& r = retargeter->step(source, 1.0 / rate_hz);
+  const auto motions = region_motions_from_points(*skeleton, frame.regions, r.points);
+  for (size_t i = 0; i < motions.size(); ++i) frame.regions[i].motion = motions[i];
+  frame.retargeted = true;
+  frame.retarget_length_error_m = r.max_length_error_m;
+}
+
+const FusionFrame& FusionEngine::process(uint64_t frame_index, std::span<const Eigen::Vector3d> positions,
+                                         std::span<const uint8_t> valid) {
+  State& s = *s_;
+  if (positions.size() != s.names.size() || valid.size() != s.names.size())
+    throw std::invalid_argument("fusion: frame " + std::to_string(frame_index) + " has " +
+                                std::to_string(positions.size()) + " markers, the stream has " +
+                                std::to_string(s.names.size()));
+  if (s.needs_calibration()) s.buffer_for_calibration(positions, valid);
+  s.frame.frame_index = frame_index;
+  s.frame.regions = s.registrar->solve(positions, valid);
+  s.frame.calibrated = !s.needs_calibration();
+  if (s.options.functional_window_frames > 0 && s.frame.calibrated) s.collect_functional(positions, valid);
+  s.frame.retargeted = false;
+  if (s.retargeter) s.retarget();
+  s.fill_joints();
+  ++s.processed;
+  return s.frame;
+}
+
+void FusionEngine::set_retargeting(double step_length_scale, bool keep_foot_contacts,
+                                   std::vector<double> segment_lengths) {
+  if (!s_->retargeter) throw std::invalid_argument("fusion: retargeting is off");
+  RetargetingConstraints c = s_->retargeter->constraints();
+  c.step_length_scale = step_length_scale;
+  c.keep_foot_contacts = keep_foot_contacts;
+  if (!segment_lengths.empty()) c.segment_lengths = std::move(segment_lengths);
+  s_->retargeter->set_constraints(std::move(c));
+}
+
+const model::PatientModel& FusionEngine::model() const { return s_->model; }
+const std::vector<std::string>& FusionEngine::marker_names() const { return s_->names; }
+double FusionEngine::frame_rate_hz() const { return s_->rate_hz; }
+const MarkerModel& FusionEngine::marker_model() const { return s_->markers; }
+const std::optional<CalibrationResult>& FusionEngine::calibration() const { return s_->calibration; }
+const std::vector<std::optional<JointCentreEstimate>>& FusionEngine::functional_centres() const {
+  return s_->functional;
+}
+const ModelSkeleton* FusionEngine::skeleton() const { return s_->skeleton ? &*s_->skeleton : nullptr; }
+
+}  // namespace msk::fusion
