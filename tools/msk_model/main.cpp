@@ -21,6 +21,9 @@ void add_source(CLI::App* cmd, msk::cli::ModelSource& s) {
       "input", s.path,
       "a model bundle (.mskb), an atlas manifest (.textproto) or a mesh file (.vtk .vtp .stl .obj .ply .off)");
   cmd->add_flag("--phantom", s.phantom, "use the built-in phantom instead of a file");
+  cmd->add_option("--osim", s.osim, "an OpenSim model (.osim) instead of the input: bodies, markers and joints at its default pose")
+      ->check(CLI::ExistingFile);
+  cmd->add_flag("--osim-meshes", s.osim_meshes, "with --osim: load the bodies' meshes (geometry/ beside the .osim)");
   cmd->add_option("--unit-m", s.unit_m, "metres per mesh-file unit (0.001 for files in mm)")
       ->check(CLI::PositiveNumber);
   cmd->add_option("--data-root", s.data_root, "where a manifest's files are (default: $MSK_DATA_ROOT, then beside it)");
@@ -101,8 +104,8 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  // With --phantom there is no input file: `convert --phantom out.mskb` names the output only.
-  if (*convert && src.phantom && output.empty()) {
+  // With --phantom or --osim there is no input file: `convert --phantom out.mskb` names the output only.
+  if (*convert && (src.phantom || !src.osim.empty()) && output.empty()) {
     output = src.path.string();
     src.path.clear();
   }
@@ -110,12 +113,12 @@ int main(int argc, char** argv) {
     std::cerr << "msk-model convert: give the output file\n";
     return 2;
   }
-  if (src.path.empty() && !src.phantom) {
-    std::cerr << "msk-model: give an input file or --phantom\n";
+  if (src.path.empty() && !src.phantom && src.osim.empty()) {
+    std::cerr << "msk-model: give an input file, --osim or --phantom\n";
     return 2;
   }
   try {
-    const auto model = msk::cli::load_model(src);
+    const auto model = msk::cli::load_model(src, &std::cerr);
     if (*inspect || *validate) {
       const int bad = msk::cli::inspect(model, !no_repair, *inspect && !no_self, std::cout);
       return *validate && bad > 0 ? 1 : 0;

@@ -2,6 +2,7 @@
 
 #include <atlas/bundle.hpp>
 #include <atlas/manifest.hpp>
+#include <atlas/osim_patient.hpp>
 #include <io/mesh_file.hpp>
 #include <model/phantom.hpp>
 
@@ -13,8 +14,14 @@ bool is_manifest(const std::filesystem::path& path) {
   return path.extension() == ".textproto" || path.extension() == ".txtpb";
 }
 
-model::PatientModel load_model(const ModelSource& source) {
+model::PatientModel load_model(const ModelSource& source, std::ostream* warnings) {
   if (source.phantom) return model::make_phantom_model();
+  if (!source.osim.empty()) {
+    atlas::OsimPatient p = atlas::read_osim_patient(source.osim, {.load_meshes = source.osim_meshes});
+    if (warnings != nullptr)
+      for (const auto& w : p.warnings) *warnings << "msk-model: " << w << "\n";
+    return std::move(p.model);
+  }
   if (is_bundle(source.path)) return atlas::read_bundle(source.path);
   if (is_manifest(source.path)) return atlas::resolve_manifest(source.path, {.data_root = source.data_root});
   io::PolyData data = io::read_mesh(source.path, {.length_unit_m = source.unit_m});

@@ -3,6 +3,7 @@
 #include <model/patient_model.hpp>
 
 #include <filesystem>
+#include <ostream>
 #include <string>
 
 namespace msk::cli {
@@ -13,11 +14,15 @@ struct ModelSource {
   bool phantom = false;             ///< the built-in phantom instead of a file
   double unit_m = 1.0;              ///< metres per mesh-file unit (mesh files only)
   std::filesystem::path data_root;  ///< where a manifest's files are (else $MSK_DATA_ROOT)
+  std::filesystem::path osim;       ///< an OpenSim model instead (at its default pose)
+  bool osim_meshes = false;         ///< with `osim`: load the bodies' meshes as bone parts
 };
 
-/// The model `source` names (a mesh file becomes a one-part model).
+/// The model `source` names (a mesh file becomes a one-part model; an .osim model becomes
+/// regions, markers and joints at its default pose, see atlas/osim_patient.hpp, whose
+/// approximations and skipped meshes are printed to `warnings` when it is set).
 /// \throws io::IoError, io::ParseError, model::ModelError, std::invalid_argument (unknown kind of file).
-model::PatientModel load_model(const ModelSource& source);
+model::PatientModel load_model(const ModelSource& source, std::ostream* warnings = nullptr);
 
 /// The manifest text behind `source`: the manifest itself, or the one a bundle stores;
 /// empty for mesh files, generated bundles and the phantom.

@@ -6,6 +6,7 @@
 
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace msk::atlas::detail {
@@ -19,6 +20,9 @@ class OsimFrames {
   /// \throws model::ModelError when a mesh's scale factors differ from `mesh_unit_m` (the
   ///   atlas meshes would not be the .osim's surfaces at the same size).
   OsimFrames(const io::OsimModel& osim, double mesh_unit_m);
+  /// Given body frames (body name → body frame in the model frame), e.g. OpenSim's forward
+  /// kinematics at a pose (atlas/osim_patient.hpp).
+  explicit OsimFrames(std::map<std::string, model::Pose> body_to_model) : frames_(std::move(body_to_model)) {}
 
   /// Body frame → model frame. \throws model::ModelError for an unknown body.
   const model::Pose& body_to_model(const std::string& body) const;

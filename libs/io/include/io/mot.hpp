@@ -1,5 +1,6 @@
 #pragma once
-/// \file OpenSim motion (.mot) and storage (.sto) files of generalized coordinates.
+/// \file OpenSim motion (.mot) and storage (.sto) files of generalized coordinates: reading,
+/// and writing OpenSim 4 .mot files (format_mot / write_mot).
 ///
 /// Layout read: header lines up to a line `endheader` — a name line (a line without '='),
 /// `key=value` lines (version, nRows, nColumns, inDegrees, DataType, ...; the SIMM-era
@@ -74,5 +75,44 @@ CoordinateTrial read_mot(const std::filesystem::path& path, const MotReadOptions
 /// As read_mot, on text already in memory; `source_name` names it in errors. Throws
 /// ParseError only.
 CoordinateTrial parse_mot(std::string_view text, const std::string& source_name, const MotReadOptions& options = {});
+
+/// Options of write_mot / format_mot.
+struct MotWriteOptions {
+  /// Write rotational columns in degrees (header inDegrees=yes) instead of radians
+  /// (inDegrees=no). The trial's values are taken in the unit it holds: degrees when it was read
+  /// from an inDegrees=yes file without conversion (in_degrees_source && !converted_to_radians),
+  /// radians otherwise; rotational columns are converted when the two differ. Translational
+  /// columns (CoordinateTrial::translational, or the naming rule when that is empty) are never
+  /// converted.
+  bool in_degrees = false;
+  /// Significant digits of times and values; 0 (default) writes the shortest text that reads
+  /// back as exactly the same double, so an unconverted column round-trips bit-identical.
+  int significant_digits = 0;
+  /// The header's name line; empty (default): the trial's name, or "Coordinates" when that is
+  /// empty too.
+  std::string name = {};
+  /// Also write the trial's other header keys (e.g. DataType), alphabetically, after the four
+  /// that write_mot always writes (version, nRows, nColumns, inDegrees: those of the trial are
+  /// replaced).
+  bool keep_header = true;
+};
+
+/// Formats a trial as OpenSim 4 .mot text (LF endings): the name line, version=1,
+/// nRows=<rows>, nColumns=<coordinates + 1>, inDegrees=yes|no, [other header keys],
+/// endheader, the column names `time<TAB>name...`, one tab-separated row per sample.
+/// read_mot / parse_mot read the text back (convert_to_radians gives radians again).
+/// Non-finite values (NaN, inf) are written as "nan"/"inf" (read back with
+/// MotReadOptions::allow_non_finite_values).
+/// \throws std::invalid_argument naming the offence when the trial is inconsistent (times_s
+///   or translational sizes differ from the values, a non-finite time), a column name is
+///   empty, holds whitespace or a line break, or is "time", the name line is "endheader" or
+///   holds '=' or a line break, a header key or value holds a line break or '=' in the key,
+///   or significant_digits is outside 0..17.
+std::string format_mot(const CoordinateTrial& trial, const MotWriteOptions& options = {});
+
+/// Writes format_mot(trial, options) to `path`.
+/// \throws std::invalid_argument as format_mot; IoError (naming the file) when the file cannot
+///   be written.
+void write_mot(const std::filesystem::path& path, const CoordinateTrial& trial, const MotWriteOptions& options = {});
 
 }  // namespace msk::io
