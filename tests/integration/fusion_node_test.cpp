@@ -77,6 +77,7 @@ TEST_P(FusionNodeOnBus, FusesEveryFrameOntoTheModel) {
   Client client(writer_side());
   fusion::FusionNode node(reader_side(), {});
   ASSERT_TRUE(client.frames.wait_for_matched(1, kWait));
+  ASSERT_TRUE(node.wait_for_sources(1, kWait));
   // Frames first: the node keeps them until the model and the marker set arrive.
   for (size_t f = 0; f < 20; ++f) client.frames.write(marker_frame(trial, f));
   ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.counters().frames_in >= 20; }, kWait));
@@ -117,6 +118,7 @@ TEST_P(FusionNodeOnBus, SwitchesRevisionMidStreamAndSurvivesARestart) {
   {
     fusion::FusionNode node(reader_side(), {});
     ASSERT_TRUE(client.frames.wait_for_matched(1, kWait));
+    ASSERT_TRUE(node.wait_for_sources(1, kWait));
     ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.engine() != nullptr; }, kWait));
     for (size_t f = 0; f < 30; ++f) client.frames.write(marker_frame(trial, f));
     ASSERT_TRUE(spin_until(node, client, 30));
@@ -132,6 +134,7 @@ TEST_P(FusionNodeOnBus, SwitchesRevisionMidStreamAndSurvivesARestart) {
   // A new node (the service restarted) gets the model and marker set from transient-local data.
   fusion::FusionNode restarted(reader_side(), {});
   ASSERT_TRUE(client.frames.wait_for_matched(1, kWait));
+  ASSERT_TRUE(restarted.wait_for_sources(1, kWait));
   ASSERT_TRUE(wait_until([&] { return restarted.spin_once(std::chrono::milliseconds(5)), restarted.engine() != nullptr; }, kWait));
   EXPECT_EQ(restarted.counters().model_revision, 2u);
   for (size_t f = 45; f < 60; ++f) client.frames.write(marker_frame(trial, f));
@@ -147,6 +150,7 @@ TEST_P(FusionNodeOnBus, BadSamplesAreReportedAndTheStreamKeepsFlowing) {
   client.models.publish(m);
   client.sets.write(marker_set(trial));
   ASSERT_TRUE(client.frames.wait_for_matched(1, kWait));
+  ASSERT_TRUE(node.wait_for_sources(1, kWait));
   ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.engine() != nullptr; }, kWait));
   for (size_t f = 0; f < 10; ++f) {
     auto s = marker_frame(trial, f);
@@ -183,6 +187,8 @@ TEST_P(FusionNodeOnBus, RetargetingIsSwitchedOnThroughTheControlTopic) {
   client.models.publish(m);
   client.sets.write(marker_set(trial));
   ASSERT_TRUE(requests.wait_for_matched(1, kWait));
+  ASSERT_TRUE(client.frames.wait_for_matched(1, kWait));
+  ASSERT_TRUE(node.wait_for_sources(1, kWait));
   ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.engine() != nullptr; }, kWait));
   EXPECT_EQ(node.engine()->skeleton(), nullptr);
   requests.write({.subject = "phantom", .request_id = 1, .enabled = true, .step_length_scale = 1, .keep_foot_contacts = true});

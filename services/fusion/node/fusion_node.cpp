@@ -14,13 +14,19 @@ int64_t now_ns() {
       .count();
 }
 
+// Frames are never overwritten unread: a source streaming as fast as possible waits instead.
+bus::QosSettings keep_all(bus::QosSettings q) {
+  q.history_depth = 0;
+  return q;
+}
+
 }  // namespace
 
 FusionNode::FusionNode(const bus::Participant& participant, FusionNodeOptions options)
     : options_(std::move(options)),
       assembler_(participant, options_.model_subject),
       marker_set_reader_(participant, topics::marker_set, bus::QosProfile::model),
-      frames_(participant, topics::markers, bus::QosProfile::stream, options_.stream_depth),
+      frames_(participant, topics::markers, keep_all(bus::qos_for(bus::QosProfile::stream))),
       requests_(participant, topics::retargeting, bus::QosProfile::stream),
       regions_(participant, topics::regions, bus::QosProfile::stream, options_.stream_depth),
       joints_(participant, topics::joints, bus::QosProfile::stream, options_.stream_depth),

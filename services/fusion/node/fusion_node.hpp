@@ -38,7 +38,7 @@ struct FusionNodeOptions {
   FusionOptions fusion;
   std::optional<io::MarkerTrial> static_trial;  ///< calibration trial, if any
   size_t max_pending_frames = 4096;  ///< frames kept while the model or marker set is missing
-  int32_t stream_depth = 1024;       ///< keep-last depth of the frame reader and writers
+  int32_t stream_depth = 1024;       ///< keep-last depth of the writers (the frame reader keeps all)
 };
 
 /// Counters reported on status.
@@ -62,6 +62,9 @@ class FusionNode {
   const std::string& last_error() const { return last_error_; }
   /// The engine of the current model and marker set, if both have arrived.
   const FusionEngine* engine() const { return engine_.get(); }
+  /// Waits until `n` writers of motion/markers are matched (a volatile reader drops what is
+  /// sent before it has matched the writer).
+  bool wait_for_sources(size_t n, std::chrono::milliseconds timeout) const { return frames_.wait_for_matched(n, timeout); }
   /// Waits until `n` readers of motion/regions are matched.
   bool wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const;
   /// Calls `observer` after every fused frame (on the thread of spin_once).
