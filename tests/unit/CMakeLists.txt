@@ -17,3 +17,5 @@ foreach(lib geometry io model atlas scaling fusion)
 endforeach()
 # The LHDL scaling test starts from the atlas manifest.
 target_link_libraries(scaling_scaling_lhdl_test PRIVATE msk::atlas)
+# The real-data fusion test builds its models from the atlas manifest, an .osim and scaling.
+target_link_libraries(fusion_fusion_real_data_test PRIVATE msk::atlas msk::scaling)

@@ -15,7 +15,7 @@ struct FusionEngine::State {
   std::unique_ptr<FrameRegistrar> registrar;
   std::optional<CalibrationResult> calibration;
   io::MarkerTrial calibration_frames;  ///< stream frames buffered for calibration
-  std::vector<std::optional<JointCentreEstimate>> functional;
+  std::vector<std::optional<JointCentreEstimate>> functional, functional_sphere;
   std::vector<MarkerTrajectories> window;  ///< per joint: child markers in the parent frame
   std::vector<int> window_frames;
   std::vector<std::pair<int, int>> joint_regions;  ///< parent, child region index
@@ -54,10 +54,16 @@ FusionEngine::FusionEngine(model::PatientModel model, std::vector<std::string> m
   s.registrar = std::make_unique<FrameRegistrar>(s.model, s.markers, s.names, s.options.registration);
   for (const auto& j : s.model.joints) {
     const int p = region_index(s.model, j.parent_region), c = region_index(s.model, j.child_region);
+    // A joint to the ground (an OpenSim free joint) has no parent region: not a joint of the output.
+    if (j.parent_region.empty()) {
+      s.joint_regions.emplace_back(-1, c);
+      continue;
+    }
     if (p < 0 || c < 0) throw std::invalid_argument("joint " + j.name + " links regions that are not in the model");
     s.joint_regions.emplace_back(p, c);
   }
   s.functional.resize(s.model.joints.size());
+  s.functional_sphere.resize(s.model.joints.size());
   s.window.resize(s.model.joints.size());
   s.window_frames.assign(s.model.joints.size(), 0);
   if (s.options.retarget) {
@@ -112,7 +118,7 @@ void FusionEngine::State::buffer_for_calibration(std::span<const Eigen::Vector3d
 
 void FusionEngine::State::collect_functional(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v) {
   for (size_t j = 0; j < joint_regions.size(); ++j) {
-    if (functional[j]) continue;
+    if (functional[j] || joint_regions[j].first < 0) continue;
     const auto [pi, ci] = joint_regions[j];
     const auto& parent = frame.regions[static_cast<size_t>(pi)];
     const auto& child = frame.regions[static_cast<size_t>(ci)];
@@ -131,20 +137,25 @@ void FusionEngine::State::collect_functional(std::span<const Eigen::Vector3d> p,
     if (w.empty()) continue;
     const auto sphere = fit_joint_centre_sphere(w);
     functional[j] = fit_joint_centre_kirk(w, sphere.converged ? sphere.centre : model.joints[j].centre);
+    functional_sphere[j] = sphere;
     w.clear();
   }
 }
 
 void FusionEngine::State::fill_joints() {
-  frame.joints.resize(model.joints.size());
+  size_t n = 0;
+  for (const auto& [pi, ci] : joint_regions) n += pi >= 0 ? 1 : 0;
+  frame.joints.resize(n);
+  size_t k = 0;
   for (size_t j = 0; j < model.joints.size(); ++j) {
     const auto& joint = model.joints[j];
-    JointState& out = frame.joints[j];
     const auto [pi, ci] = joint_regions[j];
+    if (pi < 0) continue;
+    JointState& out = frame.joints[k++];
     const auto& parent = frame.regions[static_cast<size_t>(pi)];
     const auto& child = frame.regions[static_cast<size_t>(ci)];
     out.joint = joint.name;
-    out.functional = functional[j].has_value();
+    out.functional = functional[j] && functional[j]->confidence >= options.functional_min_confidence;
     const Eigen::Vector3d c = out.functional ? functional[j]->centre : joint.centre;
     out.centre = parent.motion * c;
     const bool solved = parent.quality != PoseQuality::unsolved && child.quality != PoseQuality::unsolved;
@@ -204,6 +215,9 @@ const MarkerModel& FusionEngine::marker_model() const { return s_->markers; }
 const std::optional<CalibrationResult>& FusionEngine::calibration() const { return s_->calibration; }
 const std::vector<std::optional<JointCentreEstimate>>& FusionEngine::functional_centres() const {
   return s_->functional;
+}
+const std::vector<std::optional<JointCentreEstimate>>& FusionEngine::functional_sphere_centres() const {
+  return s_->functional_sphere;
 }
 const ModelSkeleton* FusionEngine::skeleton() const { return s_->skeleton ? &*s_->skeleton : nullptr; }
 

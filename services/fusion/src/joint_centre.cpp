@@ -97,7 +97,11 @@ void fill_statistics(const MarkerTrajectories& markers, JointCentreEstimate& e) 
   const Eigen::Vector3d lambda = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(jtj).eigenvalues();
   e.standard_error_m = lambda(0) > 1e-300 ? std::sqrt(s2 / lambda(0)) : std::numeric_limits<double>::infinity();
   if (s2 == 0 && lambda(0) <= 1e-300) e.standard_error_m = std::numeric_limits<double>::infinity();
+  // Motion close to one plane leaves the centre along the rotation axis undetermined: the
+  // conditioning (smallest over largest curvature, square root) scales the confidence down.
+  e.conditioning = lambda(2) > 0 ? std::sqrt(std::max(0.0, lambda(0)) / lambda(2)) : 0.0;
   e.confidence = std::isfinite(e.standard_error_m) ? std::exp(-e.standard_error_m / 0.002) : 0.0;
+  e.confidence *= std::min(1.0, e.conditioning / 0.2);
 }
 
 }  // namespace

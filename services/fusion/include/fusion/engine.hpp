@@ -35,7 +35,7 @@ struct JointState {
 struct FusionFrame {
   uint64_t frame_index = 0;
   std::vector<RegionEstimate> regions;  ///< model region order
-  std::vector<JointState> joints;       ///< model joint order
+  std::vector<JointState> joints;       ///< the model's joints between two regions, in model order
   bool calibrated = false;              ///< clusters calibrated (or none asked for)
   bool retargeted = false;
   double retarget_length_error_m = 0;
@@ -51,6 +51,10 @@ struct FusionOptions {
   /// Frames (with parent and child solved) after which functional joint centres are fitted
   /// and used; 0: the model's centres throughout.
   int functional_window_frames = 0;
+  /// A functional centre replaces the model's only with at least this confidence (a walk
+  /// alone hardly moves the hip out of one plane: the centre along the flexion axis is then
+  /// not determined and is reported but not used).
+  double functional_min_confidence = 0.5;
   bool retarget = false;
   ModelSkeletonOptions skeleton;
   std::vector<std::string> foot_points;  ///< skeleton point names constrained to the floor
@@ -89,6 +93,8 @@ class FusionEngine {
   const std::optional<CalibrationResult>& calibration() const;
   /// Functional joint-centre estimates (parent rest frame), per model joint once fitted.
   const std::vector<std::optional<JointCentreEstimate>>& functional_centres() const;
+  /// The sphere-fit estimates of the same windows, for comparison.
+  const std::vector<std::optional<JointCentreEstimate>>& functional_sphere_centres() const;
   const ModelSkeleton* skeleton() const;
 
  private:

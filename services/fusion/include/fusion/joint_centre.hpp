@@ -21,7 +21,11 @@ struct JointCentreEstimate {
   /// Standard error of the centre (m): the largest axis of its covariance, from the residual
   /// variance and the curvature of the objective. Large when the motion is planar or small.
   double standard_error_m = 0;
-  /// 0..1: exp(-standard_error / 2 mm); 1 for noiseless multi-axis motion.
+  /// sqrt(smallest / largest curvature of the objective): near 0 when the motion stays in
+  /// one plane (the centre along the axis is then not determined), ~0.3–0.6 for a star arc.
+  double conditioning = 0;
+  /// 0..1: exp(-standard_error / 2 mm) × min(1, conditioning / 0.2); 1 for noiseless
+  /// multi-axis motion.
   double confidence = 0;
   int iterations = 0;
   bool converged = false;
