@@ -45,8 +45,8 @@ struct CoordinateLog {
   std::vector<std::vector<double>> rows;
   void add(const msk::fusion::FusionFrame& f, const msk::fusion::FusionEngine& engine, double rate_hz) {
     if (names.empty())
-      for (const auto& j : engine.model().joints)
-        for (const auto& c : j.coordinates) names.push_back(c.name);
+      for (const auto& j : f.joints)
+        for (const auto& c : engine.model().find_joint(j.joint)->coordinates) names.push_back(c.name);
     std::vector<double> row;
     for (const auto& j : f.joints) row.insert(row.end(), j.coordinates.begin(), j.coordinates.end());
     if (row.size() != names.size()) return;  // a model with other joints arrived mid-run
@@ -63,6 +63,43 @@ struct CoordinateLog {
   }
 };
 
+// Per-region residuals and solve counts over the run, printed at exit.
+struct RegionSummary {
+  std::vector<std::string> names;
+  std::vector<uint64_t> solved, frames;
+  std::vector<double> residual_sum;
+  void add(const msk::fusion::FusionFrame& f) {
+    if (names.size() != f.regions.size()) {
+      names.clear();
+      for (const auto& r : f.regions) names.push_back(r.region);
+      solved.assign(names.size(), 0), frames.assign(names.size(), 0), residual_sum.assign(names.size(), 0);
+    }
+    for (size_t i = 0; i < f.regions.size(); ++i) {
+      ++frames[i];
+      if (f.regions[i].quality == msk::fusion::PoseQuality::unsolved) continue;
+      ++solved[i];
+      residual_sum[i] += f.regions[i].residual_rms;
+    }
+  }
+  void print(const msk::fusion::FusionEngine* engine) const {
+    for (size_t i = 0; i < names.size(); ++i)
+      std::printf("msk-fusion: region %-12s solved %llu/%llu frames, residual RMS mean %.2f mm\n", names[i].c_str(),
+                  static_cast<unsigned long long>(solved[i]), static_cast<unsigned long long>(frames[i]),
+                  solved[i] ? residual_sum[i] / static_cast<double>(solved[i]) * 1e3 : 0.0);
+    if (!engine) return;
+    const auto& joints = engine->model().joints;
+    for (size_t j = 0; j < joints.size(); ++j) {
+      const auto& k = engine->functional_centres()[j];
+      const auto& s = engine->functional_sphere_centres()[j];
+      if (!k || !s) continue;
+      std::printf("msk-fusion: functional centre of %s: Kirk %.1f mm from the model's (confidence %.2f, conditioning "
+                  "%.3f), sphere fit %.1f mm\n",
+                  joints[j].name.c_str(), (k->centre - joints[j].centre).norm() * 1e3, k->confidence, k->conditioning,
+                  (s->centre - joints[j].centre).norm() * 1e3);
+    }
+  }
+};
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -72,7 +109,7 @@ int main(int argc, char** argv) {
   int domain = -1, functional_window = 0, calibration_frames = 20;
   std::vector<std::string> clusters, weights, feet;
   bool include_anatomical = false, retarget = false, quiet = false;
-  double seconds = 0, outlier_mm = 15, step_scale = 1;
+  double seconds = 0, outlier_mm = 15, step_scale = 1, functional_min_confidence = 0.5;
   uint64_t max_frames = 0;
   app.add_option("--vendor", vendor, "DDS vendor: cyclone or fastdds (default: MSK_DDS_VENDOR or cyclone)");
   app.add_option("--domain", domain, "DDS domain (default: MSK_DDS_DOMAIN or 0)");
@@ -86,6 +123,8 @@ int main(int argc, char** argv) {
   app.add_option("--static-trial", static_trial, "calibrate clusters from this TRC/C3D instead of the first frames");
   app.add_option("--calibration-frames", calibration_frames, "frames used for cluster calibration");
   app.add_option("--functional-window", functional_window, "fit functional joint centres after this many frames (0: off)");
+  app.add_option("--functional-min-confidence", functional_min_confidence,
+                 "use a functional centre instead of the model's only above this confidence");
   app.add_flag("--retarget", retarget, "retarget the motion onto the model's skeleton (Kalman filter)");
   app.add_option("--foot", feet, "skeleton point kept on its footprint while in contact (repeatable)");
   app.add_option("--step-scale", step_scale, "step length scale of the retargeted motion");
@@ -114,6 +153,7 @@ int main(int argc, char** argv) {
     o.fusion.calibration.frame_count = calibration_frames;
     if (!static_trial.empty()) o.static_trial = read_trial(static_trial);
     o.fusion.functional_window_frames = functional_window;
+    o.fusion.functional_min_confidence = functional_min_confidence;
     o.fusion.retarget = retarget;
     o.fusion.foot_points = feet;
     o.fusion.step_length_scale = step_scale;
@@ -125,10 +165,11 @@ int main(int argc, char** argv) {
     bus::Participant participant(po);
     msk::fusion::FusionNode node(participant, std::move(o));
     CoordinateLog log;
-    if (!write_mot.empty())
-      node.on_frame([&](const msk::fusion::FusionFrame& f, const msk::fusion::FusionEngine& e) {
-        log.add(f, e, e.frame_rate_hz());
-      });
+    RegionSummary summary;
+    node.on_frame([&](const msk::fusion::FusionFrame& f, const msk::fusion::FusionEngine& e) {
+      summary.add(f);
+      if (!write_mot.empty()) log.add(f, e, e.frame_rate_hz());
+    });
     std::printf("msk-fusion: waiting for a model and a marker set on domain %u\n", po.domain);
     std::fflush(stdout);
 
@@ -158,6 +199,7 @@ int main(int argc, char** argv) {
     std::printf("msk-fusion: done: %llu frames fused, %llu dropped, %llu bad samples, mean latency %.3f ms\n",
                 static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(c.frames_dropped),
                 static_cast<unsigned long long>(c.bad_samples), c.mean_latency_s * 1e3);
+    summary.print(node.engine());
     if (!write_mot.empty()) {
       log.write(write_mot);
       std::printf("msk-fusion: wrote %zu frames of %zu coordinates to %s\n", log.rows.size(), log.names.size(),

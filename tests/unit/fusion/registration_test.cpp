@@ -161,6 +161,30 @@ TEST_F(PhantomRegistration, NoiseGapsAndASwappedMarkerStayWithinTheDerivedBounds
   EXPECT_GT(degraded, 50);
 }
 
+TEST_F(PhantomRegistration, ASwapWithinTheFemurAndAGhostAreRejected) {
+  auto trial = msk::model::make_phantom_trial(model, {.frames = 60});
+  // RTHU and RTHD (both on the femur) swap labels; RPSI becomes a ghost 8 cm away.
+  for (size_t f = 0; f < 60; ++f) {
+    std::swap(trial.positions[f][4], trial.positions[f][5]);
+    trial.positions[f][2] += Eigen::Vector3d(0.05, -0.04, 0.05);
+  }
+  FrameRegistrar reg(model, markers, trial.marker_names);
+  for (size_t f = 0; f < 60; ++f) {
+    const Frame fr = frame_of(trial, f);
+    const auto& est = reg.solve(fr.positions, fr.valid);
+    // Pelvis: three good markers outvote the ghost.
+    EXPECT_EQ(est[0].quality, PoseQuality::degraded);
+    EXPECT_EQ(est[0].markers_rejected, 1u);
+    EXPECT_LT(pose_error(est[0].motion, trial.region_motion[f][0], centroid(0)).position_m, 1e-9);
+    // Femur: two of four markers are wrong; the condyles and the hip centre placed by the
+    // pelvis agree, so the swapped pair is rejected.
+    EXPECT_EQ(est[1].quality, PoseQuality::degraded) << "frame " << f;
+    EXPECT_EQ(est[1].markers_rejected, 2u) << "frame " << f;
+    EXPECT_TRUE(est[1].used_joint_centre);
+    EXPECT_LT(pose_error(est[1].motion, trial.region_motion[f][1], centroid(1)).position_m, 1e-9) << "frame " << f;
+  }
+}
+
 TEST_F(PhantomRegistration, TooFewMarkersAreFlaggedAndTheRegionFollowsItsParent) {
   auto trial = msk::model::make_phantom_trial(model, {.frames = 3});
   FrameRegistrar reg(model, markers, trial.marker_names, {.joint_centre_fallback = false});
