@@ -1,5 +1,6 @@
 // OpenSim 4 .mot writer (see io/mot.hpp).
 #include <io/error.hpp>
+#include "file_write.hpp"
 #include <io/mot.hpp>
 
 #include "motion_text.hpp"
@@ -119,11 +120,7 @@ std::string format_mot(const CoordinateTrial& trial, const MotWriteOptions& opti
 
 void write_mot(const std::filesystem::path& path, const CoordinateTrial& trial, const MotWriteOptions& options) {
   const std::string text = format_mot(trial, options);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw IoError(path.string() + ": cannot open for writing");
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) throw IoError(path.string() + ": write failed");
+  detail::write_file(path, text);
 }
 
 }  // namespace msk::io

@@ -1,5 +1,6 @@
 // The .osim writer (OpenSim 4.x layout): document, ground, bodies, joints.
 #include "osim_write_internal.hpp"
+#include "file_write.hpp"
 
 #include <array>
 #include <charconv>
@@ -179,11 +180,7 @@ std::string format_osim(const OsimModel& model, const OsimWriteOptions& options)
 
 void write_osim(const std::filesystem::path& path, const OsimModel& model, const OsimWriteOptions& options) {
   const std::string text = format_osim(model, options);
-  std::ofstream file(path, std::ios::binary | std::ios::trunc);
-  if (!file) throw IoError(path.string() + ": cannot open for writing");
-  file.write(text.data(), static_cast<std::streamsize>(text.size()));
-  file.close();
-  if (!file) throw IoError(path.string() + ": write failed");
+  detail::write_file(path, text);
 }
 
 }  // namespace msk::io

@@ -1,5 +1,6 @@
 // TRC writer (see io/trc.hpp).
 #include <io/error.hpp>
+#include "file_write.hpp"
 #include <io/trc.hpp>
 
 #include "motion_text.hpp"
@@ -84,11 +85,7 @@ std::string format_trc(const MarkerTrial& trial, const TrcWriteOptions& options)
 
 void write_trc(const std::filesystem::path& path, const MarkerTrial& trial, const TrcWriteOptions& options) {
   const std::string text = format_trc_named(trial, options, path.filename().string());
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw IoError(path.string() + ": cannot open for writing");
-  out.write(text.data(), static_cast<std::streamsize>(text.size()));
-  out.close();
-  if (!out) throw IoError(path.string() + ": write failed");
+  detail::write_file(path, text);
 }
 
 }  // namespace msk::io

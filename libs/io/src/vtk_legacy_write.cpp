@@ -1,5 +1,6 @@
 // Legacy VTK 3.0 PolyData writer (ASCII or big-endian BINARY).
 #include <io/vtk_legacy.hpp>
+#include "file_write.hpp"
 
 #include <bit>
 #include <charconv>
@@ -140,11 +141,7 @@ std::vector<std::byte> format_vtk_legacy(const PolyData& data, const VtkWriteOpt
 
 void write_vtk_legacy(const std::filesystem::path& path, const PolyData& data, const VtkWriteOptions& options) {
   const std::vector<std::byte> bytes = format_vtk_legacy(data, options);
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out) throw IoError(path.string() + ": cannot open for writing");
-  out.write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
-  out.close();
-  if (!out) throw IoError(path.string() + ": write failed");
+  detail::write_file(path, {reinterpret_cast<const char*>(bytes.data()), bytes.size()});
 }
 
 }  // namespace msk::io

@@ -1,10 +1,14 @@
 #include <fusion/engine.hpp>
 #include <fusion/joint_angles.hpp>
 
+#include "model_index.hpp"
+
 #include <cmath>
 #include <stdexcept>
 
 namespace msk::fusion {
+
+using detail::region_index;
 
 struct FusionEngine::State {
   model::PatientModel model;
@@ -31,16 +35,6 @@ struct FusionEngine::State {
   void fill_joints();
   void retarget();
 };
-
-namespace {
-
-int region_index(const model::PatientModel& m, const std::string& name) {
-  for (size_t i = 0; i < m.regions.size(); ++i)
-    if (m.regions[i].name == name) return static_cast<int>(i);
-  return -1;
-}
-
-}  // namespace
 
 FusionEngine::FusionEngine(model::PatientModel model, std::vector<std::string> marker_names, double frame_rate_hz,
                            FusionOptions options, const io::MarkerTrial* static_trial)

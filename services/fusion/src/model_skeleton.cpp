@@ -1,5 +1,7 @@
 #include <fusion/model_skeleton.hpp>
 
+#include "model_index.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -8,15 +10,11 @@
 
 namespace msk::fusion {
 
+using detail::region_index;
+
 std::vector<double> ModelSkeleton::rest_lengths() const { return segment_lengths(skeleton, rest); }
 
 namespace {
-
-int region_index(const model::PatientModel& m, const std::string& name) {
-  for (size_t i = 0; i < m.regions.size(); ++i)
-    if (m.regions[i].name == name) return static_cast<int>(i);
-  return -1;
-}
 
 int add_point(ModelSkeleton& s, std::string name, int parent, const Eigen::Vector3d& rest, int owner, int joint) {
   s.skeleton.points.push_back(std::move(name));

@@ -1,10 +1,14 @@
 #include <fusion/registration.hpp>
 
+#include "model_index.hpp"
+
 #include <array>
 #include <cmath>
 #include <stdexcept>
 
 namespace msk::fusion {
+
+using detail::region_index;
 
 const char* to_string(PoseQuality q) {
   switch (q) {
@@ -14,16 +18,6 @@ const char* to_string(PoseQuality q) {
   }
   return "?";
 }
-
-namespace {
-
-int region_index(const model::PatientModel& m, const std::string& name) {
-  for (size_t i = 0; i < m.regions.size(); ++i)
-    if (m.regions[i].name == name) return static_cast<int>(i);
-  return -1;
-}
-
-}  // namespace
 
 FrameRegistrar::FrameRegistrar(const model::PatientModel& model, const MarkerModel& markers,
                                std::span<const std::string> stream_markers, const RegistrationOptions& options)
