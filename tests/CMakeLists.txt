@@ -49,3 +49,9 @@ add_test(NAME msk_scaling_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_scaling_cli.sh $<TARGET_FILE:msk-scaling>
                  $<TARGET_FILE:msk-model> ${PROJECT_SOURCE_DIR})
 set_tests_properties(msk_scaling_cli PROPERTIES TIMEOUT 300)
+# The fusion pipeline as processes (model publisher, motion source, msk-fusion) across vendors,
+# on a domain of its own outside the integration tests' (MSK_TEST_DOMAIN_NEXT, 110 up).
+add_test(NAME msk_fusion_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_fusion_cli.sh $<TARGET_FILE:msk-fusion>
+                 $<TARGET_FILE:msk-motion-source> $<TARGET_FILE:msk-model> ${PROJECT_SOURCE_DIR} ${MSK_DATA_ROOT} 150)
+set_tests_properties(msk_fusion_cli PROPERTIES TIMEOUT 300)

@@ -91,7 +91,7 @@ void FusionNode::take_requests() {
   }
 }
 
-int FusionNode::fuse(const wire::MarkerFrame& frame) {
+int FusionNode::fuse(const wire::MarkerFrame& frame, bool held) {
   size_t non_finite = 0;
   try {
     from_wire(frame, engine_->marker_names().size(), positions_, valid_, non_finite);
@@ -107,9 +107,11 @@ int FusionNode::fuse(const wire::MarkerFrame& frame) {
     fail("motion/markers sample " + std::to_string(frame.header.frame_index) + ": " + std::to_string(non_finite) +
          " valid markers with non-finite coordinates treated as gaps");
   ++counters_.frames_out;
-  if (frame.header.source_stamp_ns > 0) {
+  // Frames held while the model was missing would measure the wait, not the service.
+  if (frame.header.source_stamp_ns > 0 && !held) {
     latency_sum_s_ += static_cast<double>(now_ns() - frame.header.source_stamp_ns) * 1e-9;
-    counters_.mean_latency_s = latency_sum_s_ / static_cast<double>(counters_.frames_out);
+    ++latency_frames_;
+    counters_.mean_latency_s = latency_sum_s_ / static_cast<double>(latency_frames_);
   }
   return 1;
 }
@@ -127,11 +129,11 @@ int FusionNode::spin_once(std::chrono::milliseconds timeout) {
       if (pending_.size() > options_.max_pending_frames) pending_.pop_front(), ++counters_.frames_dropped;
       return;
     }
-    fused += fuse(f);
+    fused += fuse(f, false);
   };
   if (engine_)
     while (!pending_.empty()) {
-      fused += fuse(pending_.front());
+      fused += fuse(pending_.front(), true);
       pending_.pop_front();
     }
   if (first) handle(std::move(first->data));

@@ -45,7 +45,7 @@ struct FusionNodeOptions {
 struct FusionCounters {
   uint64_t frames_in = 0, frames_out = 0, frames_dropped = 0, bad_samples = 0;
   uint32_t model_revision = 0;
-  double mean_latency_s = 0;  ///< source stamp → region poses written
+  double mean_latency_s = 0;  ///< source stamp → region poses written (frames not held back)
 };
 
 class FusionNode {
@@ -76,7 +76,7 @@ class FusionNode {
   void take_model_and_markers();
   void take_requests();
   void rebuild();
-  int fuse(const wire::MarkerFrame& frame);
+  int fuse(const wire::MarkerFrame& frame, bool held);
   void fail(const std::string& what);
 
   FusionNodeOptions options_;
@@ -97,6 +97,7 @@ class FusionNode {
   std::string last_error_;
   std::chrono::steady_clock::time_point last_status_{};
   double latency_sum_s_ = 0;
+  uint64_t latency_frames_ = 0;
   std::function<void(const FusionFrame&, const FusionEngine&)> observer_;
 };
 

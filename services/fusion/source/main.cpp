@@ -99,6 +99,7 @@ int main(int argc, char** argv) {
       std::printf("msk-motion-source: '%s' %zu markers at %g Hz, %lld frames from %s on domain %u\n",
                   set.subject.c_str(), set.names.size(), set.frame_rate_hz,
                   static_cast<long long>(motion.trial().frame_count()), set.source.c_str(), po.domain);
+    std::fflush(stdout);  // readers of a piped log need the frame count before streaming starts
     if (wait_subscribers > 0 &&
         !motion.wait_for_subscribers(wait_subscribers,
                                      std::chrono::milliseconds(static_cast<int64_t>(wait_timeout_s * 1000)))) {
