@@ -3,3 +3,4 @@
 add_subdirectory(bus)
 add_subdirectory(mesh_io)
 add_subdirectory(scaling)
+add_subdirectory(fusion)

@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
     o.fusion.markers.include_anatomical = include_anatomical;
     if (!mapping.empty())
       for (const auto& m : msk::scaling::read_marker_mapping(mapping))
-        o.fusion.markers.assignments.push_back({m.marker, m.landmark, m.weight});
+        o.fusion.markers.assignments.push_back({m.marker, m.landmark, m.weight, m.skin_offset_m});
     for (const auto& w : weights) {
       const auto eq = w.find('=');
       if (eq == std::string::npos) throw std::invalid_argument("--weight '" + w + "': expected NAME=W");

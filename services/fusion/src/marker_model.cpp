@@ -1,6 +1,9 @@
 #include <fusion/marker_model.hpp>
 
+#include <geometry/aabb_tree.hpp>
+
 #include <algorithm>
+#include <limits>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -41,6 +44,30 @@ LandmarkRef find_landmark(const model::PatientModel& m, const std::string& name,
   return {};
 }
 
+// The landmark moved `offset` outward from the nearest bone surface of its region.
+Eigen::Vector3d skin_position(const model::PatientModel& m, const model::Region& region, const model::Landmark& l,
+                              double offset) {
+  geometry::ClosestPoint best{.distance = std::numeric_limits<double>::infinity()};
+  const model::MeshPart* part = nullptr;
+  for (const auto& mesh : m.meshes) {
+    if (mesh.kind != model::PartKind::bone || mesh.region != region.name) continue;
+    const auto c = geometry::AabbTree(mesh.mesh).closest_point(l.position);
+    if (c.distance < best.distance) best = c, part = &mesh;
+  }
+  if (!part) throw std::invalid_argument("skin offset of " + l.name + ": region " + region.name + " has no bone surface");
+  Eigen::Vector3d n;
+  if (best.distance > 1e-3) {
+    n = (l.position - best.point) / best.distance;
+  } else {
+    // On the surface: the triangle's outward normal (the meshes are outward oriented).
+    const auto& v = part->mesh.vertices;
+    const auto t = part->mesh.triangles.row(best.triangle);
+    const Eigen::Vector3d p0 = v.row(t(0)), p1 = v.row(t(1)), p2 = v.row(t(2));
+    n = (p1 - p0).cross(p2 - p0).normalized();
+  }
+  return l.position + offset * n;
+}
+
 }  // namespace
 
 MarkerModel make_marker_model(const model::PatientModel& model, std::span<const std::string> marker_names,
@@ -53,6 +80,8 @@ MarkerModel make_marker_model(const model::PatientModel& model, std::span<const 
                                   model.subject + "' has no landmark " + a.landmark);
     if (!(a.weight > 0) || !std::isfinite(a.weight))
       throw std::invalid_argument("marker assignment " + a.marker + ": weight must be positive");
+    if (!(a.skin_offset_m >= 0) || !std::isfinite(a.skin_offset_m))
+      throw std::invalid_argument("marker assignment " + a.marker + ": skin offset must be finite and >= 0");
     assigned[a.marker] = &a;
   }
   for (const auto& [name, w] : options.weights)
@@ -70,7 +99,10 @@ MarkerModel make_marker_model(const model::PatientModel& model, std::span<const 
       throw std::invalid_argument("marker " + marker + " appears twice in the stream");
     double weight = a != assigned.end() ? a->second->weight : 1.0;
     if (const auto w = options.weights.find(marker); w != options.weights.end()) weight = w->second;
-    out.find(ref.region->name)->markers.push_back({marker, ref.landmark->position, weight});
+    const double offset = a != assigned.end() ? a->second->skin_offset_m : 0.0;
+    const Eigen::Vector3d at =
+        offset > 0 ? skin_position(model, *ref.region, *ref.landmark, offset) : ref.landmark->position;
+    out.find(ref.region->name)->markers.push_back({marker, at, weight});
   }
   for (const auto& [name, w] : options.weights)
     if (!stream.count(name)) throw std::invalid_argument("marker weight given for " + name + ", not in the stream");

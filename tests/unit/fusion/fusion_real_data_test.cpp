@@ -153,7 +153,7 @@ TEST(FusionRealData, ViconWalkOnTheScaledLhdlModel) {
   const auto scaled = scaling::scale_model(atlas_model, patient, {.method = scaling::Method::thin_plate_spline}).model;
 
   fusion::FusionOptions o{.functional_window_frames = static_cast<int>(trial.frame_count()) - 20};
-  for (const auto& m : mapping) o.markers.assignments.push_back({m.marker, m.landmark, m.weight});
+  for (const auto& m : mapping) o.markers.assignments.push_back({m.marker, m.landmark, m.weight, m.skin_offset_m});
   o.calibration.clusters["femur_r"] = {"RTHU", "RTHD", "RTHL", "RTHC"};
   o.calibration.frame_count = 20;
   fusion::FusionEngine engine(scaled, trial.marker_names, trial.frame_rate_hz, o);

@@ -42,6 +42,9 @@ struct MarkerAssignment {
   std::string marker;
   std::string landmark;
   double weight = 1.0;
+  /// A skin marker sits this far outside its bony landmark (marker radius + soft tissue, m):
+  /// the tracked position is moved out along the normal of the region's nearest bone surface.
+  double skin_offset_m = 0.0;
 };
 
 /// How landmarks become tracked markers.
@@ -57,8 +60,8 @@ struct MarkerModelOptions {
 /// The markers of `marker_names` (the stream's names) that stand for landmarks of `model`,
 /// per region. Markers matching no landmark are left out (calibration may add them).
 /// \throws std::invalid_argument when an assignment or weight names a landmark or marker
-///   that does not exist, a weight is not positive and finite, or one marker would track
-///   two regions.
+///   that does not exist, a weight is not positive and finite, a skin offset is negative or
+///   not finite or its region has no bone surface, or one marker would track two regions.
 MarkerModel make_marker_model(const model::PatientModel& model, std::span<const std::string> marker_names,
                               const MarkerModelOptions& options = {});
 
