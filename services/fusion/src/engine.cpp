@@ -1,5 +1,5 @@
 #include <fusion/engine.hpp>
-#include <fusion/joint_angles.hpp>
+#include <model/joint_angles.hpp>
 
 #include "model_index.hpp"
 
@@ -160,7 +160,7 @@ void FusionEngine::State::fill_joints() {
       out.confidence = solved ? std::exp(-gap / 0.005) : 0.0;
     }
     const std::vector<double> previous = out.coordinates;
-    out.coordinates = joint_coordinates(joint, parent.motion.inverse() * child.motion, previous);
+    out.coordinates = model::joint_coordinates(joint, parent.motion.inverse() * child.motion, previous);
   }
 }
 

@@ -1,6 +1,4 @@
-// Functional hip centre of the phantom from a ±30° multi-axis hip motion; joint angles back
-// from poses.
-#include <fusion/joint_angles.hpp>
+// Functional hip centre of the phantom from a ±30° multi-axis hip motion.
 #include <fusion/joint_centre.hpp>
 #include <model/kinematics.hpp>
 #include <model/phantom.hpp>
@@ -93,21 +91,6 @@ TEST(JointCentre, BadInputThrows) {
   msk::fusion::MarkerTrajectories one{{Eigen::Vector3d::Zero()}};
   EXPECT_THROW(msk::fusion::fit_joint_centre_kirk(one, Eigen::Vector3d::Zero()), std::invalid_argument);
   EXPECT_THROW(msk::fusion::fit_joint_centre_sphere(one), std::invalid_argument);
-}
-
-TEST(JointAngles, CoordinatesComeBackFromTheJointMotion) {
-  const auto model = msk::model::make_phantom_model();
-  msk::model::Joint hip = *model.find_joint("hip_r");
-  for (const double rest : {0.0, 0.3}) {
-    hip.coordinates[0].rest_value = rest;
-    const std::vector<double> q{50 * kDeg, -20 * kDeg, 35 * kDeg};
-    const auto m = msk::model::joint_motion(hip, q);
-    const auto back = msk::fusion::joint_coordinates(hip, m);
-    for (size_t i = 0; i < 3; ++i) EXPECT_NEAR(back[i], q[i], 1e-9) << "rest " << rest;
-    EXPECT_LT(msk::fusion::joint_rotation_error(hip, m, back), 1e-9);
-  }
-  const std::vector<double> wrong(2);
-  EXPECT_THROW(msk::fusion::joint_coordinates(hip, {}, wrong), std::invalid_argument);
 }
 
 }  // namespace

@@ -1,4 +1,6 @@
-#include <fusion/joint_angles.hpp>
+#include <model/joint_angles.hpp>
+
+#include <model/errors.hpp>
 
 #include <model/kinematics.hpp>
 
@@ -6,15 +8,15 @@
 
 #include <stdexcept>
 
-namespace msk::fusion {
+namespace msk::model {
 
-double joint_rotation_error(const model::Joint& joint, const model::Pose& relative_motion,
+double joint_rotation_error(const Joint& joint, const Pose& relative_motion,
                             std::span<const double> q) {
-  const model::Pose m = model::joint_motion(joint, q);
+  const Pose m = joint_motion(joint, q);
   return Eigen::AngleAxisd(m.rotation.conjugate() * relative_motion.rotation).angle();
 }
 
-std::vector<double> joint_coordinates(const model::Joint& joint, const model::Pose& relative_motion,
+std::vector<double> joint_coordinates(const Joint& joint, const Pose& relative_motion,
                                       std::span<const double> initial) {
   const size_t n = joint.coordinates.size();
   if (!initial.empty() && initial.size() != n)
@@ -46,4 +48,30 @@ std::vector<double> joint_coordinates(const model::Joint& joint, const model::Po
   return q;
 }
 
-}  // namespace msk::fusion
+std::map<std::string, double> coordinate_values(const PatientModel& model, const std::vector<Pose>& region_motions,
+                                                const std::map<std::string, double>& previous) {
+  if (region_motions.size() != model.regions.size())
+    throw std::invalid_argument("coordinate_values: " + std::to_string(region_motions.size()) + " motions for " +
+                                std::to_string(model.regions.size()) + " regions");
+  auto index = [&](const std::string& name, const Joint& j) {
+    for (size_t i = 0; i < model.regions.size(); ++i)
+      if (model.regions[i].name == name) return i;
+    throw ModelError("joint " + j.name + ": region " + name + " is not in model '" + model.subject + "'");
+  };
+  std::map<std::string, double> out;
+  std::vector<double> start;
+  for (const auto& j : model.joints) {
+    if (j.parent_region.empty() || j.coordinates.empty()) continue;
+    const Pose relative = region_motions[index(j.parent_region, j)].inverse() * region_motions[index(j.child_region, j)];
+    start.clear();
+    for (const auto& c : j.coordinates) {
+      const auto it = previous.find(c.name);
+      start.push_back(it != previous.end() ? it->second : c.rest_value);
+    }
+    const auto q = joint_coordinates(j, relative, start);
+    for (size_t k = 0; k < q.size(); ++k) out[j.coordinates[k].name] = q[k];
+  }
+  return out;
+}
+
+}  // namespace msk::model

@@ -1,0 +1,62 @@
+#pragma once
+/// \file Lines of action per frame: each muscle's lines from origin to insertion through its
+/// via points and the conditional via points active at the current coordinates, every point
+/// moving with its region, each segment wrapped over the line's obstacles (in their current
+/// pose). The solver keeps each segment's winding from frame to frame, so a path stays on its
+/// side of an obstacle. A muscle that cannot be solved at a frame gets a named error; the
+/// others are unaffected.
+#include <wrapping/wrap.hpp>
+
+#include <model/patient_model.hpp>
+
+#include <map>
+#include <tuple>
+#include <string>
+#include <vector>
+
+namespace msk::wrapping {
+
+/// One line of action at one frame.
+struct LinePath {
+  std::string name;
+  std::vector<Eigen::Vector3d> points;  ///< lab frame (m), including points on obstacles
+  double length = 0;                    ///< m
+  bool wrapped = false;                 ///< an obstacle is touched
+};
+
+/// One muscle's lines at one frame, or the reason they could not be computed.
+struct MuscleLines {
+  std::string muscle;
+  std::vector<LinePath> lines;
+  std::string error;  ///< empty when solved
+};
+
+/// The per-frame solver of one model revision.
+class LineOfActionSolver {
+ public:
+  /// \throws std::invalid_argument naming the muscle when a path point or obstacle refers to
+  ///   a region that is not in the model, or a line names an obstacle the muscle lacks.
+  explicit LineOfActionSolver(const model::PatientModel& model, const WrapOptions& options = {});
+
+  /// Solves every muscle. `region_motions`: one per model region (rest → current), in model
+  /// order; `coordinates`: coordinate name → value (rad) for the conditional points (a
+  /// conditional point whose coordinate is missing is inactive).
+  /// \throws std::invalid_argument when region_motions does not have one pose per region.
+  const std::vector<MuscleLines>& solve(const std::vector<model::Pose>& region_motions,
+                                        const std::map<std::string, double>& coordinates);
+
+  const std::vector<MuscleLines>& last() const { return out_; }
+
+ private:
+  MuscleLines solve_muscle(size_t m, const std::vector<model::Pose>& motions,
+                           const std::map<std::string, double>& coordinates);
+
+  const model::PatientModel* model_;
+  WrapOptions options_;
+  std::map<std::string, size_t> region_;
+  /// Winding of each wrapped segment, keyed by muscle, line, segment and obstacle index.
+  std::map<std::tuple<size_t, size_t, size_t, size_t>, Eigen::Vector3d> winding_;
+  std::vector<MuscleLines> out_;
+};
+
+}  // namespace msk::wrapping
