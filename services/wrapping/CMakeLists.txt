@@ -5,3 +5,7 @@ add_library(msk_wrapping ${MSK_WRAPPING_SOURCES})
 add_library(msk::wrapping ALIAS msk_wrapping)
 target_include_directories(msk_wrapping PUBLIC include PRIVATE src)
 target_link_libraries(msk_wrapping PUBLIC msk::model PRIVATE msk_warnings)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/CMakeLists.txt)
+  add_subdirectory(node)
+endif()

@@ -172,6 +172,14 @@ class Resolver {
         if (std::none_of(out.obstacles.begin(), out.obstacles.end(), [&](const auto& x) { return x.name == o.name; }))
           out.obstacles.push_back(std::move(o));
     }
+    for (const auto& name : mu.line_obstacles()) {
+      if (std::none_of(out.obstacles.begin(), out.obstacles.end(), [&](const auto& x) { return x.name == name; }))
+        throw ModelError(user + ": line obstacle '" + name + "' is not one of its obstacles");
+      for (auto& line : out.lines)
+        if (std::find(line.obstacles.begin(), line.obstacles.end(), name) == line.obstacles.end())
+          line.obstacles.push_back(name);
+    }
+    for (const auto& o : out.obstacles) (void)region(m, o.region, user + " obstacle '" + o.name + "'");
     for (const auto& line : out.lines)
       for (const auto& p : line.points) (void)region(m, p.region, user + " line '" + line.name + "'");
     return out;

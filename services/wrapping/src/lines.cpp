@@ -48,7 +48,8 @@ MuscleLines LineOfActionSolver::solve_muscle(size_t m, const std::vector<model::
       for (const auto& p : line.points) {
         if (!p.coordinate.empty()) {
           const auto q = coordinates.find(p.coordinate);
-          if (q == coordinates.end() || q->second < p.range_min || q->second > p.range_max) continue;
+          // A coordinate that is unknown or not finite leaves its conditional point inactive.
+          if (q == coordinates.end() || !(q->second >= p.range_min && q->second <= p.range_max)) continue;
         }
         const model::Pose& motion = motions[region_.at(p.region)];
         if (!motion.translation.allFinite() || !motion.rotation.coeffs().allFinite())

@@ -1,0 +1,102 @@
+#include "muscle_worker.hpp"
+
+#include <chrono>
+
+namespace msk::wrapping {
+namespace {
+
+size_t region_index(const model::PatientModel& m, const std::string& name) {
+  for (size_t i = 0; i < m.regions.size(); ++i)
+    if (m.regions[i].name == name) return i;
+  throw std::invalid_argument("region " + name + " is not in the model");
+}
+
+}  // namespace
+
+MuscleWorker::MuscleWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle,
+                           std::vector<std::vector<Eigen::Vector3d>> rest_lines, DeformationOptions options,
+                           std::function<void(MuscleResult&&)> done)
+    : model_(std::move(model)),
+      muscle_(muscle),
+      rest_lines_(std::move(rest_lines)),
+      options_(options),
+      done_(std::move(done)),
+      thread_([this] { run(); }) {}
+
+MuscleWorker::~MuscleWorker() {
+  {
+    std::lock_guard lock(mutex_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  thread_.join();
+}
+
+void MuscleWorker::post(MuscleJob job) {
+  {
+    std::lock_guard lock(mutex_);
+    if (slot_) ++dropped_;
+    slot_ = std::move(job);
+  }
+  wake_.notify_one();
+}
+
+bool MuscleWorker::wait_idle(std::chrono::milliseconds timeout) {
+  std::unique_lock lock(mutex_);
+  return idle_.wait_for(lock, timeout, [this] { return !slot_ && !busy_; });
+}
+
+void MuscleWorker::run() {
+  const auto& m = model_->muscles[muscle_];
+  try {
+    const model::MeshPart* part = model_->find_mesh(m.mesh_part);
+    if (!part) throw std::invalid_argument("mesh part " + m.mesh_part + " is not in the model");
+    origin_ = region_index(*model_, m.origin_region);
+    insertion_ = region_index(*model_, m.insertion_region);
+    deformer_ = std::make_unique<MuscleDeformer>(part->mesh, rest_lines_, m.origin_area, m.insertion_area, options_);
+    if (options_.bone_impenetrability)
+      for (const auto& b : model_->meshes)
+        if (b.kind == model::PartKind::bone && (b.region == m.origin_region || b.region == m.insertion_region))
+          bones_.emplace_back(std::make_unique<geometry::AabbTree>(b.mesh), region_index(*model_, b.region));
+  } catch (const std::exception& e) {
+    setup_error_ = "muscle " + m.name + ": " + e.what();
+  }
+  while (true) {
+    MuscleJob job;
+    {
+      std::unique_lock lock(mutex_);
+      wake_.wait(lock, [this] { return stop_ || slot_; });
+      if (stop_) return;
+      job = std::move(*slot_);
+      slot_.reset();
+      busy_ = true;
+    }
+    MuscleResult r = deform(job);
+    done_(std::move(r));
+    ++completed_;
+    {
+      std::lock_guard lock(mutex_);
+      busy_ = false;
+    }
+    idle_.notify_all();
+  }
+}
+
+MuscleResult MuscleWorker::deform(const MuscleJob& job) {
+  MuscleResult r{.muscle = model_->muscles[muscle_].name, .frame_index = job.frame_index,
+                 .source_stamp_ns = job.source_stamp_ns};
+  if (!setup_error_.empty()) {
+    r.error = setup_error_;
+    return r;
+  }
+  try {
+    std::vector<BoneObstacle> bones;
+    for (const auto& [tree, region] : bones_) bones.push_back({tree.get(), job.motions[region]});
+    r.frame = deformer_->deform(job.lines, job.motions[origin_], job.motions[insertion_], bones);
+  } catch (const std::exception& e) {
+    r.error = "muscle " + r.muscle + " frame " + std::to_string(job.frame_index) + ": " + e.what();
+  }
+  return r;
+}
+
+}  // namespace msk::wrapping

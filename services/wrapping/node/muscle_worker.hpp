@@ -1,0 +1,78 @@
+#pragma once
+// One muscle's deformation on its own thread. The node posts the newest frame into a
+// one-slot mailbox; a frame the worker has not started yet is replaced (and counted as
+// dropped), so a slow muscle never delays another one and never falls behind the stream.
+#include <wrapping/deformation.hpp>
+
+#include <geometry/aabb_tree.hpp>
+#include <model/patient_model.hpp>
+
+#include <atomic>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace msk::wrapping {
+
+/// What a worker needs of one frame.
+struct MuscleJob {
+  uint64_t frame_index = 0;
+  int64_t source_stamp_ns = 0;
+  std::vector<model::Pose> motions;                   ///< per model region
+  std::vector<std::vector<Eigen::Vector3d>> lines;    ///< the muscle's current lines
+};
+
+/// A finished frame of one muscle: the deformation, or the error that stopped it.
+struct MuscleResult {
+  std::string muscle;
+  uint64_t frame_index = 0;
+  int64_t source_stamp_ns = 0;
+  std::optional<DeformationFrame> frame;
+  std::string error;
+};
+
+class MuscleWorker {
+ public:
+  /// Starts the thread, which first builds (and factorises) the muscle's deformer from its
+  /// rest surface and rest lines. `done` is called on the worker thread for every frame.
+  MuscleWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle,
+               std::vector<std::vector<Eigen::Vector3d>> rest_lines, DeformationOptions options,
+               std::function<void(MuscleResult&&)> done);
+  ~MuscleWorker();
+  MuscleWorker(const MuscleWorker&) = delete;
+  MuscleWorker& operator=(const MuscleWorker&) = delete;
+
+  /// Hands over the newest frame (replacing one not started yet).
+  void post(MuscleJob job);
+  uint64_t dropped() const { return dropped_; }
+  uint64_t completed() const { return completed_; }
+  /// Waits until no frame is waiting or running (for tests and orderly shutdown).
+  bool wait_idle(std::chrono::milliseconds timeout);
+
+ private:
+  void run();
+  MuscleResult deform(const MuscleJob& job);
+
+  std::shared_ptr<const model::PatientModel> model_;
+  size_t muscle_;
+  std::vector<std::vector<Eigen::Vector3d>> rest_lines_;
+  DeformationOptions options_;
+  std::function<void(MuscleResult&&)> done_;
+  std::unique_ptr<MuscleDeformer> deformer_;
+  std::string setup_error_;
+  std::vector<std::pair<std::unique_ptr<geometry::AabbTree>, size_t>> bones_;  ///< tree, region index
+  size_t origin_ = 0, insertion_ = 0;
+  std::mutex mutex_;
+  std::condition_variable wake_, idle_;
+  std::optional<MuscleJob> slot_;
+  bool busy_ = false, stop_ = false;
+  std::atomic<uint64_t> dropped_{0}, completed_{0};
+  std::thread thread_;
+};
+
+}  // namespace msk::wrapping

@@ -1,0 +1,210 @@
+#include "wrapping_node.hpp"
+
+#include <model/joint_angles.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <limits>
+
+namespace msk::wrapping {
+namespace {
+
+int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+model::Pose pose_of(const wire::Pose& p) {
+  return {Eigen::Quaterniond(p.q[0], p.q[1], p.q[2], p.q[3]).normalized(), Eigen::Vector3d(p.t[0], p.t[1], p.t[2])};
+}
+
+wire::LineOfActionPaths to_wire(const MuscleLines& m, const std::string& subject, const wire::FrameHeader& h) {
+  wire::LineOfActionPaths out{.subject = subject, .muscle = m.muscle, .header = h};
+  for (const auto& l : m.lines) {
+    wire::WrappedLine w{.name = l.name, .length = l.length, .wrapped = l.wrapped};
+    for (const auto& p : l.points) w.points.push_back({p.x(), p.y(), p.z()});
+    out.lines.push_back(std::move(w));
+  }
+  return out;
+}
+
+}  // namespace
+
+WrappingNode::WrappingNode(const bus::Participant& participant, WrappingNodeOptions options)
+    : options_(std::move(options)),
+      assembler_(participant, options_.model_subject),
+      poses_(participant, topics::regions, bus::QosProfile::stream, options_.stream_depth),
+      lines_(participant, topics::lines, bus::QosProfile::stream, options_.stream_depth),
+      meshes_(participant, topics::meshes, bus::QosProfile::stream, options_.stream_depth),
+      status_(participant, topics::status, bus::QosProfile::status) {}
+
+WrappingNode::~WrappingNode() { workers_.clear(); }
+
+WrappingCounters WrappingNode::counters() const {
+  std::lock_guard lock(mutex_);
+  WrappingCounters c = counters_;
+  c.meshes_dropped = 0;
+  for (const auto& w : workers_) c.meshes_dropped += w->dropped();
+  return c;
+}
+
+std::string WrappingNode::last_error() const {
+  std::lock_guard lock(mutex_);
+  return last_error_;
+}
+
+void WrappingNode::fail(const std::string& what, bool muscle) {
+  // Called from worker threads too: only record; the node thread reports on status.
+  std::lock_guard lock(mutex_);
+  ++(muscle ? counters_.muscle_errors : counters_.bad_samples);
+  last_error_ = what;
+  error_pending_ = true;
+}
+
+void WrappingNode::rebuild(model::PatientModel m) {
+  workers_.clear();
+  solver_.reset();
+  model_ = std::make_shared<const model::PatientModel>(std::move(m));
+  {
+    std::lock_guard lock(mutex_);
+    counters_.model_revision = model_->revision;
+  }
+  coordinates_.clear();
+  try {
+    solver_ = std::make_unique<LineOfActionSolver>(*model_, options_.wrap);
+  } catch (const std::exception& e) {
+    fail("model '" + model_->subject + "' revision " + std::to_string(model_->revision) + ": " + e.what(), false);
+    solver_.reset();
+    return;
+  }
+  if (!options_.deform) return;
+  // The rest lines: the lines with every region at rest.
+  LineOfActionSolver rest(*model_, options_.wrap);
+  const auto& at_rest = rest.solve(std::vector<model::Pose>(model_->regions.size()), {});
+  for (size_t k = 0; k < model_->muscles.size(); ++k) {
+    std::vector<std::vector<Eigen::Vector3d>> lines;
+    for (const auto& l : at_rest[k].lines) lines.push_back(l.points);
+    workers_.push_back(std::make_unique<MuscleWorker>(model_, k, std::move(lines), options_.deformation,
+                                                      [this](MuscleResult&& r) { finished(std::move(r)); }));
+  }
+}
+
+void WrappingNode::finished(MuscleResult&& r) {
+  if (observer_) observer_(r);
+  if (!r.error.empty()) return fail(r.error, true);
+  const auto& f = *r.frame;
+  wire::DeformedMesh out{.subject = model_->subject,
+                         .muscle = r.muscle,
+                         .header = {.frame_index = r.frame_index,
+                                    .source_stamp_ns = r.source_stamp_ns,
+                                    .model_revision = model_->revision}};
+  out.vertices.reserve(static_cast<size_t>(f.vertices.size()));
+  for (Eigen::Index i = 0; i < f.vertices.rows(); ++i)
+    for (int k = 0; k < 3; ++k) out.vertices.push_back(static_cast<float>(f.vertices(i, k)));
+  out.diagnostics = {.volume_error_percent = f.volume_error_percent,
+                     .penetrating_vertices = static_cast<uint32_t>(std::max(0, f.penetrating_vertices)),
+                     .attachment_drift = f.attachment_drift_m,
+                     .solve_time_s = f.solve_time_s,
+                     .iterations = static_cast<uint32_t>(f.iterations)};
+  std::lock_guard lock(mutex_);
+  meshes_.write(out);
+  ++counters_.meshes_out;
+}
+
+void WrappingNode::handle(const wire::RegionPoses& sample) {
+  {
+    std::lock_guard lock(mutex_);
+    ++counters_.frames_in;
+  }
+  if (!model_ || !solver_) return;
+  if (sample.subject != model_->subject) return;
+  // Regions missing from the sample get a NaN pose: the muscles that need them report it.
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  std::vector<model::Pose> motions(model_->regions.size(), model::Pose{.translation = Eigen::Vector3d::Constant(nan)});
+  std::string missing;
+  for (size_t i = 0; i < model_->regions.size(); ++i) {
+    bool found = false;
+    for (const auto& p : sample.poses)
+      if (p.region == model_->regions[i].name) motions[i] = pose_of(p.transform), found = true;
+    if (!found) missing += (missing.empty() ? "" : ", ") + model_->regions[i].name;
+  }
+  const std::string frame = "motion/regions sample " + std::to_string(sample.header.frame_index);
+  if (!missing.empty()) fail(frame + ": no pose for region(s) " + missing, false);
+  coordinates_ = model::coordinate_values(*model_, motions, coordinates_);
+  const auto& all = solver_->solve(motions, coordinates_);
+  const wire::FrameHeader header{.frame_index = sample.header.frame_index,
+                                 .source_stamp_ns = sample.header.source_stamp_ns,
+                                 .model_revision = model_->revision};
+  for (size_t k = 0; k < all.size(); ++k) {
+    if (!all[k].error.empty()) {
+      fail(frame + ": " + all[k].error, true);
+      continue;
+    }
+    {
+      std::lock_guard lock(mutex_);
+      lines_.write(to_wire(all[k], model_->subject, header));
+      ++counters_.line_sets_out;
+    }
+    if (k < workers_.size()) {
+      MuscleJob job{.frame_index = header.frame_index, .source_stamp_ns = header.source_stamp_ns, .motions = motions};
+      for (const auto& l : all[k].lines) job.lines.push_back(l.points);
+      workers_[k]->post(std::move(job));
+    }
+  }
+}
+
+int WrappingNode::spin_once(std::chrono::milliseconds timeout) {
+  auto first = poses_.take(timeout);
+  if (auto m = assembler_.poll()) rebuild(std::move(*m));
+  int n = 0;
+  auto process = [&](const wire::RegionPoses& s) {
+    try {
+      handle(s);
+      ++n;
+    } catch (const std::exception& e) {
+      fail("motion/regions sample " + std::to_string(s.header.frame_index) + ": " + e.what(), false);
+    }
+  };
+  if (first) process(first->data);
+  while (auto s = poses_.try_take()) process(s->data);
+  bool error = false;
+  std::string message;
+  {
+    std::lock_guard lock(mutex_);
+    error = error_pending_;
+    error_pending_ = false;
+    message = last_error_;
+  }
+  if (error)
+    publish_status(message, true);
+  else if (std::chrono::steady_clock::now() - last_status_ > std::chrono::seconds(1))
+    publish_status(model_ ? "running" : "waiting for a model", false);
+  return n;
+}
+
+bool WrappingNode::wait_idle(std::chrono::milliseconds timeout) {
+  for (auto& w : workers_)
+    if (!w->wait_idle(timeout)) return false;
+  return true;
+}
+
+void WrappingNode::publish_status(const std::string& message, bool degraded) {
+  const WrappingCounters c = counters();
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  std::lock_guard lock(mutex_);
+  last_status_ = std::chrono::steady_clock::now();
+  status_.write({.service = "wrapping",
+                 .host = host,
+                 .state = degraded ? wire::ServiceState::SERVICE_DEGRADED : wire::ServiceState::SERVICE_RUNNING,
+                 .stamp_ns = now_ns(),
+                 .model_revision = c.model_revision,
+                 .frames_in = c.frames_in,
+                 .frames_out = c.meshes_out,
+                 .frames_dropped = c.meshes_dropped,
+                 .bad_samples = c.bad_samples + c.muscle_errors,
+                 .message = message});
+}
+
+}  // namespace msk::wrapping

@@ -1,0 +1,95 @@
+#pragma once
+// The wrapping service on the bus: follows the patient model (model/*) and the region poses
+// (motion/regions); for every frame publishes each muscle's wrapped lines of action
+// (muscle/lines) and, from one worker thread per muscle, its deformed surface with
+// diagnostics (muscle/mesh). A muscle's error is reported for that muscle and frame; the
+// others keep flowing. Status on status/services carries the drop and error counters.
+#include "muscle_worker.hpp"
+
+#include <wrapping/lines.hpp>
+
+#include <bus/participant.hpp>
+#include <bus/reader.hpp>
+#include <bus/writer.hpp>
+#include <model/model_bus.hpp>
+#include <wire/types.hpp>
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace msk::wrapping {
+
+namespace topics {
+inline constexpr const char* regions = "motion/regions";  ///< RegionPoses
+inline constexpr const char* lines = "muscle/lines";      ///< LineOfActionPaths
+inline constexpr const char* meshes = "muscle/mesh";      ///< DeformedMesh
+inline constexpr const char* status = "status/services";  ///< ServiceStatus
+}  // namespace topics
+
+/// Settings of the node.
+struct WrappingNodeOptions {
+  std::string model_subject;  ///< patient model to follow (empty: the first announced)
+  bool deform = true;         ///< also deform the muscle surfaces
+  DeformationOptions deformation;
+  WrapOptions wrap;
+  int32_t stream_depth = 64;
+};
+
+/// Counters reported on status.
+struct WrappingCounters {
+  uint64_t frames_in = 0, line_sets_out = 0, meshes_out = 0, meshes_dropped = 0, muscle_errors = 0, bad_samples = 0;
+  uint32_t model_revision = 0;
+};
+
+class WrappingNode {
+ public:
+  /// Valid once constructed: every endpoint exists, nothing is published yet.
+  WrappingNode(const bus::Participant& participant, WrappingNodeOptions options);
+  ~WrappingNode();
+
+  /// Waits up to `timeout` for region poses, then handles all that arrived. Returns the
+  /// number of frames whose lines were published.
+  int spin_once(std::chrono::milliseconds timeout);
+  /// Waits until every muscle worker is idle (all posted frames deformed or dropped).
+  bool wait_idle(std::chrono::milliseconds timeout);
+
+  /// The counters (call from the thread that spins the node).
+  WrappingCounters counters() const;
+  std::string last_error() const;
+  bool has_model() const { return model_ != nullptr; }
+  /// The model being followed (stable while frames of it are being deformed), or null.
+  const std::shared_ptr<const model::PatientModel>& model() const { return model_; }
+  /// Calls `observer` (on a worker thread) with every finished muscle frame.
+  void on_mesh(std::function<void(const MuscleResult&)> observer) { observer_ = std::move(observer); }
+  bool wait_for_sources(size_t n, std::chrono::milliseconds timeout) const { return poses_.wait_for_matched(n, timeout); }
+  void publish_status(const std::string& message, bool degraded);
+
+ private:
+  void rebuild(model::PatientModel model);
+  void handle(const wire::RegionPoses& poses);
+  void finished(MuscleResult&& r);
+  void fail(const std::string& what, bool muscle);
+
+  WrappingNodeOptions options_;
+  model::ModelAssembler assembler_;
+  bus::Reader<wire::RegionPoses> poses_;
+  bus::Writer<wire::LineOfActionPaths> lines_;
+  bus::Writer<wire::DeformedMesh> meshes_;
+  bus::Writer<wire::ServiceStatus> status_;
+  std::shared_ptr<const model::PatientModel> model_;
+  std::unique_ptr<LineOfActionSolver> solver_;
+  std::vector<std::unique_ptr<MuscleWorker>> workers_;
+  std::map<std::string, double> coordinates_;
+  mutable std::mutex mutex_;  ///< guards counters, last error and the writers used by workers
+  WrappingCounters counters_;
+  std::string last_error_;
+  bool error_pending_ = false;
+  std::chrono::steady_clock::time_point last_status_{};
+  std::function<void(const MuscleResult&)> observer_;
+};
+
+}  // namespace msk::wrapping
