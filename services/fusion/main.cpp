@@ -17,6 +17,7 @@
 #include <cstdio>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 namespace {
 
@@ -133,6 +134,9 @@ int main(int argc, char** argv) {
   app.add_option("--frames", max_frames, "stop after fusing this many frames");
   app.add_option("--write-mot", write_mot, "write the joint coordinates of every fused frame to this .mot at exit");
   app.add_flag("--quiet", quiet, "no per-second progress line");
+  size_t wait_subscribers = 0;
+  app.add_option("--wait-subscribers", wait_subscribers,
+                 "before fusing, wait (up to 60 s) for this many readers of motion/regions; frames queue meanwhile");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, [](int) { g_stop = true; });
   std::signal(SIGTERM, [](int) { g_stop = true; });
@@ -172,6 +176,12 @@ int main(int argc, char** argv) {
     });
     std::printf("msk-fusion: waiting for a model and a marker set on domain %u\n", po.domain);
     std::fflush(stdout);
+    if (wait_subscribers > 0) {
+      if (!node.wait_for_subscribers(wait_subscribers, std::chrono::seconds(60)))
+        throw std::runtime_error("fewer than " + std::to_string(wait_subscribers) + " readers of motion/regions after 60 s");
+      // A volatile reader drops what arrives before it has matched this writer in turn.
+      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    }
 
     const auto start = std::chrono::steady_clock::now();
     auto last_print = start;

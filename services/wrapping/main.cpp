@@ -102,8 +102,15 @@ int main(int argc, char** argv) {
     auto last_print = start;
     uint64_t frames = 0;
     std::string last_error;
+    std::shared_ptr<const msk::model::PatientModel> announced;
     while (!g_stop) {
       frames += static_cast<uint64_t>(node.spin_once(std::chrono::milliseconds(100)));
+      if (node.model() && node.model() != announced) {
+        announced = node.model();
+        std::printf("msk-wrapping: following '%s' revision %u (%zu muscles)\n", announced->subject.c_str(),
+                    announced->revision, announced->muscles.size());
+        std::fflush(stdout);
+      }
       const auto now = std::chrono::steady_clock::now();
       if (const auto e = node.last_error(); e != last_error) last_error = e, std::fprintf(stderr, "msk-wrapping: %s\n", e.c_str());
       if (!quiet && now - last_print > std::chrono::seconds(1)) {

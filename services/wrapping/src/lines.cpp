@@ -72,6 +72,7 @@ MuscleLines LineOfActionSolver::solve_muscle(size_t m, const std::vector<model::
           WrapOptions o = options_;
           if (const auto w = winding_.find(key); w != winding_.end()) o.previous_winding = w->second;
           WrapPath wrapped = wrap_segment(points[s], points[s + 1], surfaces[k], o);
+          if (wrapped.endpoint_inside) path.endpoint_inside.push_back(line.obstacles[k]);
           if (!wrapped.wrapped) {
             winding_.erase(key);
             continue;

@@ -117,7 +117,9 @@ TEST(WrapString, CappedCylinderOverTheCapIsShorterThanAroundTheSide) {
 
 TEST(Wrap, BadInputIsRefused) {
   const auto s = sphere(0.03);
-  EXPECT_THROW(wrap_segment({0.01, 0, 0}, {0.1, 0, 0}, s), std::invalid_argument);
+  const auto inside = wrap_segment({0.01, 0, 0}, {0.1, 0, 0}, s);
+  EXPECT_TRUE(inside.endpoint_inside);
+  EXPECT_FALSE(inside.wrapped);
   EXPECT_THROW(wrap_segment({std::nan(""), 0, 0}, {0.1, 0, 0}, s), std::invalid_argument);
   msk::model::Obstacle zero{.name = "head", .shape = msk::model::ObstacleShape::sphere};
   EXPECT_THROW(WrapSurface::from_obstacle(zero, {}), std::invalid_argument);

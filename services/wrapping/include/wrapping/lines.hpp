@@ -22,6 +22,8 @@ struct LinePath {
   std::vector<Eigen::Vector3d> points;  ///< lab frame (m), including points on obstacles
   double length = 0;                    ///< m
   bool wrapped = false;                 ///< an obstacle is touched
+  /// Obstacles skipped because a segment endpoint lay inside them (the segment stays straight).
+  std::vector<std::string> endpoint_inside;
 };
 
 /// One muscle's lines at one frame, or the reason they could not be computed.

@@ -27,6 +27,8 @@ struct WrapPath {
   /// so the path stays on its side. Zero when straight.
   Eigen::Vector3d winding = Eigen::Vector3d::Zero();
   int iterations = 0;  ///< search or relaxation steps taken
+  /// An endpoint lies inside the surface: no wrap is defined, the segment is left straight.
+  bool endpoint_inside = false;
 };
 
 /// Settings of a wrap.
@@ -37,9 +39,9 @@ struct WrapOptions {
   double tolerance_m = 1e-10;  ///< of the golden-section search and the string relaxation
 };
 
-/// Wraps the segment p → q around `s`.
-/// \throws std::invalid_argument when an endpoint lies inside the surface (the path is
-///   undefined there) or is not finite.
+/// Wraps the segment p → q around `s`. An endpoint inside the surface gives the straight
+/// segment with `endpoint_inside` set (the wrap is undefined there).
+/// \throws std::invalid_argument when an endpoint is not finite.
 WrapPath wrap_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const WrapSurface& s,
                       const WrapOptions& options = {});
 
