@@ -67,6 +67,8 @@ int main(int argc, char** argv) {
   app.add_option("--frames", max_frames, "stop after publishing the lines of this many frames");
   app.add_option("--seconds", seconds, "stop after this long (0: until SIGINT/SIGTERM)");
   app.add_flag("--quiet", quiet, "no per-second progress line");
+  int parallel = 0;
+  app.add_option("--parallel", parallel, "muscles deformed at once (0: hardware threads - 1)");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, [](int) { g_stop = true; });
   std::signal(SIGTERM, [](int) { g_stop = true; });
@@ -78,6 +80,7 @@ int main(int argc, char** argv) {
     bus::Participant participant(po);
     msk::wrapping::WrappingNodeOptions o{.model_subject = subject, .deform = !no_deform};
     o.deformation.bone_impenetrability = impenetrable;
+    o.parallel_muscles = parallel;
     msk::wrapping::WrappingNode node(participant, o);
     std::optional<SeriesWriter> series;
     if (!vtp_dir.empty()) series.emplace(vtp_dir);

@@ -15,12 +15,14 @@ size_t region_index(const model::PatientModel& m, const std::string& name) {
 
 MuscleWorker::MuscleWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle,
                            std::vector<std::vector<Eigen::Vector3d>> rest_lines, DeformationOptions options,
-                           std::function<void(MuscleResult&&)> done)
+                           std::function<void(MuscleResult&&)> done,
+                           std::shared_ptr<std::counting_semaphore<>> slots)
     : model_(std::move(model)),
       muscle_(muscle),
       rest_lines_(std::move(rest_lines)),
       options_(options),
       done_(std::move(done)),
+      slots_(std::move(slots)),
       thread_([this] { run(); }) {}
 
 MuscleWorker::~MuscleWorker() {
@@ -71,7 +73,9 @@ void MuscleWorker::run() {
       slot_.reset();
       busy_ = true;
     }
+    slots_->acquire();
     MuscleResult r = deform(job);
+    slots_->release();
     done_(std::move(r));
     ++completed_;
     {

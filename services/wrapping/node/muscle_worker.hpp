@@ -13,6 +13,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <semaphore>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,9 +41,11 @@ class MuscleWorker {
  public:
   /// Starts the thread, which first builds (and factorises) the muscle's deformer from its
   /// rest surface and rest lines. `done` is called on the worker thread for every frame.
+  /// `slots` bounds how many workers deform at once (shared by the node's workers), so the
+  /// muscles leave CPU for the rest of the pipeline on the same host.
   MuscleWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle,
                std::vector<std::vector<Eigen::Vector3d>> rest_lines, DeformationOptions options,
-               std::function<void(MuscleResult&&)> done);
+               std::function<void(MuscleResult&&)> done, std::shared_ptr<std::counting_semaphore<>> slots);
   ~MuscleWorker();
   MuscleWorker(const MuscleWorker&) = delete;
   MuscleWorker& operator=(const MuscleWorker&) = delete;
@@ -63,6 +66,7 @@ class MuscleWorker {
   std::vector<std::vector<Eigen::Vector3d>> rest_lines_;
   DeformationOptions options_;
   std::function<void(MuscleResult&&)> done_;
+  std::shared_ptr<std::counting_semaphore<>> slots_;
   std::unique_ptr<MuscleDeformer> deformer_;
   std::string setup_error_;
   std::vector<std::pair<std::unique_ptr<geometry::AabbTree>, size_t>> bones_;  ///< tree, region index

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <thread>
 
 namespace msk::wrapping {
 namespace {
@@ -79,6 +80,9 @@ void WrappingNode::rebuild(model::PatientModel m) {
     return;
   }
   if (!options_.deform) return;
+  const int hw = static_cast<int>(std::thread::hardware_concurrency());
+  const int parallel = options_.parallel_muscles > 0 ? options_.parallel_muscles : std::max(1, hw - 1);
+  auto slots = std::make_shared<std::counting_semaphore<>>(parallel);
   // The rest lines: the lines with every region at rest.
   LineOfActionSolver rest(*model_, options_.wrap);
   const auto& at_rest = rest.solve(std::vector<model::Pose>(model_->regions.size()), {});
@@ -86,7 +90,7 @@ void WrappingNode::rebuild(model::PatientModel m) {
     std::vector<std::vector<Eigen::Vector3d>> lines;
     for (const auto& l : at_rest[k].lines) lines.push_back(l.points);
     workers_.push_back(std::make_unique<MuscleWorker>(model_, k, std::move(lines), options_.deformation,
-                                                      [this](MuscleResult&& r) { finished(std::move(r)); }));
+                                                      [this](MuscleResult&& r) { finished(std::move(r)); }, slots));
   }
 }
 

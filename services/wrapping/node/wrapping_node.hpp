@@ -37,6 +37,8 @@ struct WrappingNodeOptions {
   DeformationOptions deformation;
   WrapOptions wrap;
   int32_t stream_depth = 64;
+  /// Muscles deformed at the same time; 0: one less than the hardware threads (at least 1).
+  int parallel_muscles = 0;
 };
 
 /// Counters reported on status.
