@@ -8,6 +8,7 @@ foreach(lib geometry io model atlas scaling fusion wrapping)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${lib}_${name} ${src})
     target_link_libraries(${lib}_${name} PRIVATE msk::${lib} GTest::gtest_main msk_warnings)
+    target_include_directories(${lib}_${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${lib}_${name} PRIVATE MSK_TEST_CORPUS_DIR="${CMAKE_CURRENT_SOURCE_DIR}/${lib}/corpus"
       MSK_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     gtest_discover_tests(${lib}_${name}

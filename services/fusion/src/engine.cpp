@@ -4,6 +4,7 @@
 #include "model_index.hpp"
 
 #include <cmath>
+#include <map>
 #include <stdexcept>
 
 namespace msk::fusion {
@@ -18,7 +19,9 @@ struct FusionEngine::State {
   MarkerModel markers;
   std::unique_ptr<FrameRegistrar> registrar;
   std::optional<CalibrationResult> calibration;
-  io::MarkerTrial calibration_frames;  ///< stream frames buffered for calibration
+  io::MarkerTrial calibration_frames;  ///< stream frames buffered for calibration, sized once
+  Eigen::Index calibration_rows = 0;   ///< rows of calibration_frames filled so far
+  std::map<std::string, size_t> stream_index;  ///< marker name -> position in the stream
   std::vector<std::optional<JointCentreEstimate>> functional, functional_sphere;
   std::vector<MarkerTrajectories> window;  ///< per joint: child markers in the parent frame
   std::vector<int> window_frames;
@@ -45,6 +48,7 @@ FusionEngine::FusionEngine(model::PatientModel model, std::vector<std::string> m
   s.rate_hz = frame_rate_hz > 0 ? frame_rate_hz : 100.0;
   s.options = std::move(options);
   s.markers = make_marker_model(s.model, s.names, s.options.markers);
+  for (size_t i = 0; i < s.names.size(); ++i) s.stream_index.emplace(s.names[i], i);
   s.registrar = std::make_unique<FrameRegistrar>(s.model, s.markers, s.names, s.options.registration);
   for (const auto& j : s.model.joints) {
     const int p = region_index(s.model, j.parent_region), c = region_index(s.model, j.child_region);
@@ -73,6 +77,9 @@ FusionEngine::FusionEngine(model::PatientModel model, std::vector<std::string> m
   }
   if (static_trial && !s.options.calibration.clusters.empty()) s.calibrate(*static_trial);
   if (s.needs_calibration()) {
+    const auto& c = s.options.calibration;
+    s.calibration_frames.resize(c.first_frame + (c.frame_count > 0 ? c.frame_count : 20),
+                                static_cast<Eigen::Index>(s.names.size()));
     s.calibration_frames.marker_names = s.names;
     s.calibration_frames.frame_rate_hz = s.rate_hz;
     s.calibration_frames.source = "the first frames of the stream";
@@ -90,24 +97,12 @@ void FusionEngine::State::calibrate(const io::MarkerTrial& trial) {
 }
 
 void FusionEngine::State::buffer_for_calibration(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v) {
-  const auto& c = options.calibration;
-  const int64_t wanted = c.first_frame + (c.frame_count > 0 ? c.frame_count : 20);
   io::MarkerTrial& t = calibration_frames;
-  const Eigen::Index row = t.frame_count();
-  // Grow by one row, keeping what is there.
-  io::MarkerTrial grown = t;
-  grown.resize(row + 1, static_cast<Eigen::Index>(names.size()));
-  grown.marker_names = names;
-  if (row > 0) {
-    grown.positions_m.topRows(row) = t.positions_m;
-    std::copy(t.valid.begin(), t.valid.end(), grown.valid.begin());
-    std::copy(t.times_s.begin(), t.times_s.end(), grown.times_s.begin());
-  }
-  grown.times_s[static_cast<size_t>(row)] = static_cast<double>(row) / rate_hz;
+  const Eigen::Index row = calibration_rows++;
+  t.times_s[static_cast<size_t>(row)] = static_cast<double>(row) / rate_hz;
   for (size_t m = 0; m < names.size(); ++m)
-    if (v[m] && p[m].allFinite()) grown.set_position(row, static_cast<Eigen::Index>(m), p[m]);
-  t = std::move(grown);
-  if (t.frame_count() >= wanted) calibrate(t);
+    if (v[m] && p[m].allFinite()) t.set_position(row, static_cast<Eigen::Index>(m), p[m]);
+  if (calibration_rows == t.frame_count()) calibrate(t);
 }
 
 void FusionEngine::State::collect_functional(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v) {
@@ -122,8 +117,7 @@ void FusionEngine::State::collect_functional(std::span<const Eigen::Vector3d> p,
     w.resize(tr->markers.size());
     const model::Pose inv = parent.motion.inverse();
     for (size_t k = 0; k < tr->markers.size(); ++k) {
-      size_t idx = 0;
-      while (names[idx] != tr->markers[k].marker) ++idx;
+      const size_t idx = stream_index.at(tr->markers[k].marker);
       if (v[idx] && p[idx].allFinite()) w[k].push_back(inv * p[idx]);
     }
     if (++window_frames[j] < options.functional_window_frames) continue;
@@ -165,7 +159,7 @@ void FusionEngine::State::fill_joints() {
 }
 
 void FusionEngine::State::retarget() {
-  const auto source = skeleton_points(*skeleton, model, frame.regions);
+  const auto source = skeleton_points(*skeleton, frame.regions);
   const RetargetedFrame& r = retargeter->step(source, 1.0 / rate_hz);
   const auto motions = region_motions_from_points(*skeleton, frame.regions, r.points);
   for (size_t i = 0; i < motions.size(); ++i) frame.regions[i].motion = motions[i];

@@ -16,12 +16,14 @@ std::vector<double> ModelSkeleton::rest_lengths() const { return segment_lengths
 
 namespace {
 
-int add_point(ModelSkeleton& s, std::string name, int parent, const Eigen::Vector3d& rest, int owner, int joint) {
+int add_point(ModelSkeleton& s, std::string name, int parent, const Eigen::Vector3d& rest, int owner, int joint,
+              int joint_parent = -1) {
   s.skeleton.points.push_back(std::move(name));
   s.skeleton.parent.push_back(parent);
   s.rest.push_back(rest);
   s.owner.push_back(owner);
   s.joint.push_back(joint);
+  s.joint_parent.push_back(joint_parent);
   return static_cast<int>(s.rest.size()) - 1;
 }
 
@@ -54,7 +56,7 @@ void add_region(ModelSkeleton& s, const model::PatientModel& m, int ri, int prox
     if (joint.parent_region != region.name) continue;
     const int child = region_index(m, joint.child_region);
     if (child < 0) throw std::invalid_argument("skeleton: joint " + joint.name + " child " + joint.child_region + " missing");
-    const int p = add_point(s, joint.name, prox, joint.centre, child, static_cast<int>(j));
+    const int p = add_point(s, joint.name, prox, joint.centre, child, static_cast<int>(j), ri);
     if (!has_child) s.distal[static_cast<size_t>(ri)] = p;
     has_child = true;
     add_region(s, m, child, p, o);
@@ -84,7 +86,7 @@ ModelSkeleton make_model_skeleton(const model::PatientModel& model, const ModelS
   return s;
 }
 
-std::vector<Eigen::Vector3d> skeleton_points(const ModelSkeleton& s, const model::PatientModel& model,
+std::vector<Eigen::Vector3d> skeleton_points(const ModelSkeleton& s,
                                              const std::vector<RegionEstimate>& regions) {
   std::vector<Eigen::Vector3d> out(s.rest.size());
   for (size_t i = 0; i < s.rest.size(); ++i) {
@@ -93,8 +95,7 @@ std::vector<Eigen::Vector3d> skeleton_points(const ModelSkeleton& s, const model
       out[i] = own;
       continue;
     }
-    const int parent = region_index(model, model.joints[static_cast<size_t>(s.joint[i])].parent_region);
-    out[i] = 0.5 * (own + regions[static_cast<size_t>(parent)].motion * s.rest[i]);
+    out[i] = 0.5 * (own + regions[static_cast<size_t>(s.joint_parent[i])].motion * s.rest[i]);
   }
   return out;
 }

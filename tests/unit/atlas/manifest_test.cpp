@@ -15,6 +15,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/data_root.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -28,10 +30,7 @@ namespace fs = std::filesystem;
 const fs::path kManifest = fs::path(MSK_SOURCE_DIR) / "atlas" / "lhdl_hip.textproto";
 
 // ctest sets MSK_DATA_ROOT; a bare run of the binary uses the checkout's neighbour.
-fs::path data_root() {
-  const char* env = std::getenv("MSK_DATA_ROOT");
-  return env != nullptr ? fs::path(env) : fs::path(MSK_SOURCE_DIR) / ".." / "shared" / "data";
-}
+using msk::test_data::data_root;
 
 const model::PatientModel& lhdl() {
   static const model::PatientModel m = atlas::resolve_manifest(kManifest, {.data_root = data_root()});

@@ -14,6 +14,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/data_root.hpp"
+
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -23,10 +25,7 @@ namespace {
 using namespace msk;
 namespace fs = std::filesystem;
 
-fs::path data_root() {
-  const char* env = std::getenv("MSK_DATA_ROOT");
-  return env != nullptr ? fs::path(env) : fs::path(MSK_SOURCE_DIR) / ".." / "shared" / "data";
-}
+using msk::test_data::data_root;
 
 // Per-region figures over a trial.
 struct RegionFigures {

@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/data_root.hpp"
+
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
@@ -18,10 +20,7 @@ namespace {
 using namespace msk;
 namespace fs = std::filesystem;
 
-fs::path data_root() {
-  const char* env = std::getenv("MSK_DATA_ROOT");
-  return env != nullptr ? fs::path(env) : fs::path(MSK_SOURCE_DIR) / ".." / "shared" / "data";
-}
+using msk::test_data::data_root;
 
 const model::PatientModel& atlas() {
   static const model::PatientModel m =

@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/data_root.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -27,10 +29,7 @@ namespace fs = std::filesystem;
 using Lines = std::vector<std::vector<Eigen::Vector3d>>;
 constexpr double kDeg = std::numbers::pi / 180;
 
-fs::path data_root() {
-  const char* env = std::getenv("MSK_DATA_ROOT");
-  return env != nullptr ? fs::path(env) : fs::path(MSK_SOURCE_DIR) / ".." / "shared" / "data";
-}
+using msk::test_data::data_root;
 
 size_t region_index(const model::PatientModel& m, const std::string& name) {
   for (size_t i = 0; i < m.regions.size(); ++i)

@@ -17,6 +17,7 @@ struct ModelSkeleton {
   std::vector<Eigen::Vector3d> rest;  ///< per point, rest-pose model frame (m)
   std::vector<int> owner;             ///< per point: the region index carrying it (the child for joints)
   std::vector<int> joint;             ///< per point: the model joint index, or -1
+  std::vector<int> joint_parent;      ///< per point: the joint's parent region index, or -1
   /// Per region: its proximal point and the point its direction is taken to (-1: none).
   std::vector<int> proximal, distal;
   /// Rest distances: the target segment lengths of the patient model.
@@ -37,7 +38,7 @@ ModelSkeleton make_model_skeleton(const model::PatientModel& model, const ModelS
 
 /// The source skeleton at a frame from the registered regions: owned points moved by their
 /// region, joint points averaged between parent and child placements.
-std::vector<Eigen::Vector3d> skeleton_points(const ModelSkeleton& s, const model::PatientModel& model,
+std::vector<Eigen::Vector3d> skeleton_points(const ModelSkeleton& s,
                                              const std::vector<RegionEstimate>& regions);
 
 /// Region motions that carry the rest skeleton onto `points` (retargeted): each region keeps
