@@ -1,6 +1,7 @@
 #include <geometry/aabb_tree.hpp>
 
 #include "mesh_topology.hpp"
+#include "pseudo_normals.hpp"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -8,6 +9,7 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -38,7 +40,12 @@ struct AabbTree::Impl {
   Tree tree;
   bool closed = false;
   Point centre{0, 0, 0};
+  Eigen::AlignedBox3d bounds;
   double half_diagonal = 0;
+  /// For the pseudo-normal sign: the mesh and its normals (absent when not a closed,
+  /// outward-oriented 2-manifold).
+  TriangleMesh mesh;
+  std::optional<detail::PseudoNormals> normals;
 };
 
 AabbTree::AabbTree(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
@@ -60,7 +67,11 @@ AabbTree::AabbTree(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
   m.tree.build();
   m.tree.accelerate_distance_queries();
   m.closed = detail::every_edge_even(mesh);
+  if (m.closed) m.normals = detail::pseudo_normals(mesh);
+  if (m.normals) m.mesh = mesh;
   const CGAL::Bbox_3 box = m.tree.bbox();
+  m.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(box.xmin(), box.ymin(), box.zmin()),
+                                 Eigen::Vector3d(box.xmax(), box.ymax(), box.zmax()));
   m.centre = Point((box.xmin() + box.xmax()) / 2, (box.ymin() + box.ymax()) / 2, (box.zmin() + box.zmax()) / 2);
   m.half_diagonal = std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) +
                               CGAL::square(box.zmax() - box.zmin())) /
@@ -70,6 +81,8 @@ AabbTree::AabbTree(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
 AabbTree::~AabbTree() = default;
 AabbTree::AabbTree(AabbTree&&) noexcept = default;
 AabbTree& AabbTree::operator=(AabbTree&&) noexcept = default;
+
+const Eigen::AlignedBox3d& AabbTree::bounds() const noexcept { return impl_->bounds; }
 
 Eigen::Index AabbTree::size() const noexcept { return static_cast<Eigen::Index>(impl_->triangles.size()); }
 
@@ -84,6 +97,19 @@ ClosestPoint AabbTree::closest_point(const Eigen::Vector3d& p) const {
   result.triangle = impl_->source[static_cast<size_t>(id - impl_->triangles.cbegin())];
   result.distance = std::sqrt(CGAL::squared_distance(query, nearest));
   return result;
+}
+
+SignedDistance AabbTree::signed_distance(const Eigen::Vector3d& p) const {
+  SignedDistance out{closest_point(p), 0};
+  const Impl& m = *impl_;
+  if (out.closest.distance == 0) return out;
+  if (!m.normals) {
+    out.value = side(p) == Side::inside ? -out.closest.distance : out.closest.distance;
+    return out;
+  }
+  const Eigen::Vector3d n = detail::pseudo_normal_at(*m.normals, m.mesh, out.closest.triangle, out.closest.point);
+  out.value = (p - out.closest.point).dot(n) < 0 ? -out.closest.distance : out.closest.distance;
+  return out;
 }
 
 Side AabbTree::side(const Eigen::Vector3d& p) const {

@@ -58,8 +58,11 @@ void MuscleWorker::run() {
     deformer_ = std::make_unique<MuscleDeformer>(part->mesh, rest_lines_, m.origin_area, m.insertion_area, options_);
     if (options_.bone_impenetrability)
       for (const auto& b : model_->meshes)
-        if (b.kind == model::PartKind::bone && (b.region == m.origin_region || b.region == m.insertion_region))
-          bones_.emplace_back(std::make_unique<geometry::AabbTree>(b.mesh), region_index(*model_, b.region));
+        if (b.kind == model::PartKind::bone && (b.region == m.origin_region || b.region == m.insertion_region)) {
+          auto tree = std::make_unique<geometry::AabbTree>(b.mesh);
+          auto clearance = deformer_->clearance(*tree);  // throws for an open bone: a setup error
+          bones_.push_back({std::move(tree), region_index(*model_, b.region), std::move(clearance)});
+        }
   } catch (const std::exception& e) {
     setup_error_ = "muscle " + m.name + ": " + e.what();
   }
@@ -95,7 +98,7 @@ MuscleResult MuscleWorker::deform(const MuscleJob& job) {
   }
   try {
     std::vector<BoneObstacle> bones;
-    for (const auto& [tree, region] : bones_) bones.push_back({tree.get(), job.motions[region]});
+    for (const auto& b : bones_) bones.push_back({b.tree.get(), job.motions[b.region], b.clearance});
     r.frame = deformer_->deform(job.lines, job.motions[origin_], job.motions[insertion_], bones);
   } catch (const std::exception& e) {
     r.error = "muscle " + r.muscle + " frame " + std::to_string(job.frame_index) + ": " + e.what();

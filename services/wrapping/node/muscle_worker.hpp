@@ -69,7 +69,13 @@ class MuscleWorker {
   std::shared_ptr<std::counting_semaphore<>> slots_;
   std::unique_ptr<MuscleDeformer> deformer_;
   std::string setup_error_;
-  std::vector<std::pair<std::unique_ptr<geometry::AabbTree>, size_t>> bones_;  ///< tree, region index
+  /// The bones the muscle must not enter: tree, region index, the muscle's rest clearance.
+  struct Bone {
+    std::unique_ptr<geometry::AabbTree> tree;
+    size_t region = 0;
+    std::vector<double> clearance;
+  };
+  std::vector<Bone> bones_;
   size_t origin_ = 0, insertion_ = 0;
   std::mutex mutex_;
   std::condition_variable wake_, idle_;

@@ -45,7 +45,7 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
   const auto& o = options;
   if (!(o.attachment_radius_m >= 0) || !(o.attachment_weight > 0) || !(o.guidance_weight > 0) ||
       !(o.collision_weight > 0) || !(o.collision_margin_m >= 0) || o.line_points < 2 || o.volume_iterations < 0 ||
-      o.collision_passes < 0 || !(o.volume_tolerance_percent >= 0))
+      o.collision_passes < 0 || o.collision_rings < 0 || !(o.volume_tolerance_percent >= 0))
     throw std::invalid_argument("MuscleDeformer: options out of range (weights must be positive, radius, margin "
                                 "and tolerance non-negative, line_points >= 2, counts non-negative)");
   rest.check();
@@ -120,6 +120,11 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
       if (seen.emplace(std::make_pair(a, b), 0).second) m.edges.push_back({a, b});
     }
   m.rest_normals = detail::triangle_normals(m.rest, m.triangles);
+  m.neighbours.resize(nv);
+  for (const auto& [a, b] : m.edges) {
+    m.neighbours[static_cast<size_t>(a)].push_back(b);
+    m.neighbours[static_cast<size_t>(b)].push_back(a);
+  }
 
   std::vector<Eigen::Triplet<double>> t;
   t.reserve(m.edges.size() * 4 + nv);
@@ -144,6 +149,14 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
 MuscleDeformer::~MuscleDeformer() = default;
 MuscleDeformer::MuscleDeformer(MuscleDeformer&&) noexcept = default;
 MuscleDeformer& MuscleDeformer::operator=(MuscleDeformer&&) noexcept = default;
+std::vector<double> MuscleDeformer::clearance(const geometry::AabbTree& bone) const {
+  if (!bone.closed()) throw std::invalid_argument("MuscleDeformer::clearance: the bone is not a closed surface");
+  std::vector<double> c(static_cast<size_t>(impl_->n()));
+  for (Eigen::Index i = 0; i < impl_->n(); ++i)
+    c[static_cast<size_t>(i)] = std::max(0.0, bone.signed_distance(impl_->rest.row(i).transpose()).value);
+  return c;
+}
+
 const DeformationOptions& MuscleDeformer::options() const noexcept { return impl_->options; }
 double MuscleDeformer::rest_volume_m3() const noexcept { return impl_->rest_volume; }
 const std::vector<int>& MuscleDeformer::attachment() const noexcept { return impl_->attachment; }

@@ -2,6 +2,7 @@
 // back-substitution, the exact volume line search, bone push-out passes and the diagnostics.
 #include "deformation_impl.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
@@ -13,20 +14,42 @@ using geometry::VertexMatrix;
 
 namespace {
 
-/// The bone containing x (its index) and the pushed-out target, or -1.
-int inside_bone(const Eigen::Vector3d& x, std::span<const BoneObstacle> bones, double margin,
-                Eigen::Vector3d* target) {
+/// The bone containing vertex `vertex` at x (its index) and the pushed-out target, or -1;
+/// what each query finds is remembered.
+int inside_bone(const Eigen::Vector3d& x, size_t vertex, std::span<const BoneObstacle> bones,
+                std::vector<detail::BoneMemory>& memory, double margin, Eigen::Vector3d* target) {
   for (size_t b = 0; b < bones.size(); ++b) {
     const Eigen::Vector3d p = bones[b].motion.inverse() * x;
-    if (!bones[b].tree->inside(p)) continue;
+    if (!bones[b].tree->bounds().contains(p)) continue;
+    auto& known = memory[b];
+    if ((p - known.point[vertex]).norm() < known.clearance[vertex]) continue;
+    const auto d = bones[b].tree->signed_distance(p);
+    known.point[vertex] = p;
+    known.clearance[vertex] = std::max(d.value, 0.0);
+    if (!(d.value < 0)) continue;
     if (target != nullptr) {
-      const auto c = bones[b].tree->closest_point(p);
-      const Eigen::Vector3d out = c.distance > 0 ? Eigen::Vector3d((c.point - p) / c.distance) : Eigen::Vector3d::Zero();
-      *target = bones[b].motion * Eigen::Vector3d(c.point + margin * out);
+      const Eigen::Vector3d out = (d.closest.point - p) / d.closest.distance;
+      *target = bones[b].motion * Eigen::Vector3d(d.closest.point + margin * out);
     }
     return static_cast<int>(b);
   }
   return -1;
+}
+
+/// Seeds the memory of bones it does not hold from the rest clearances (or nothing known).
+void seed_memory(std::vector<detail::BoneMemory>& memory, std::span<const BoneObstacle> bones,
+                 const geometry::VertexMatrix& rest) {
+  const auto nv = static_cast<size_t>(rest.rows());
+  memory.resize(bones.size());
+  for (size_t b = 0; b < bones.size(); ++b) {
+    auto& known = memory[b];
+    if (known.tree == bones[b].tree && known.point.size() == nv) continue;
+    known.tree = bones[b].tree;
+    known.point.resize(nv);
+    for (size_t i = 0; i < nv; ++i) known.point[i] = rest.row(static_cast<Eigen::Index>(i)).transpose();
+    known.clearance.assign(nv, 0.0);
+    if (!bones[b].clearance_m.empty()) known.clearance.assign(bones[b].clearance_m.begin(), bones[b].clearance_m.end());
+  }
 }
 
 }  // namespace
@@ -47,7 +70,13 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
     if (bones[b].tree == nullptr || !bones[b].tree->closed())
       throw std::invalid_argument(std::string(kWhere) + ": bone " + std::to_string(b) +
                                   (bones[b].tree == nullptr ? " has no tree" : " is not a closed surface"));
-  for (size_t b = 0; b < bones.size(); ++b) detail::check_pose(bones[b].motion, "bone");
+  for (size_t b = 0; b < bones.size(); ++b) {
+    detail::check_pose(bones[b].motion, "bone");
+    if (!bones[b].clearance_m.empty() && bones[b].clearance_m.size() != static_cast<size_t>(m.n()))
+      throw std::invalid_argument(std::string(kWhere) + ": bone " + std::to_string(b) + " has " +
+                                  std::to_string(bones[b].clearance_m.size()) + " clearances for " +
+                                  std::to_string(m.n()) + " vertices");
+  }
   std::vector<detail::FramedLine> lines;
   std::vector<double> stretch;
   for (size_t l = 0; l < current_lines.size(); ++l) {
@@ -90,47 +119,45 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
   }
 
   DeformationFrame out;
-  VertexMatrix x = m.solve(rhs, nullptr);
+  VertexMatrix x = m.ldlt.solve(rhs);
   if (o.preserve_volume) out.iterations += m.restore_volume(x, nullptr);
-  const auto count_inside = [&](const VertexMatrix& v) {
-    int count = 0;
-    for (size_t i = 0; i < nv; ++i)
-      if (m.attachment[i] < 0 &&
-          inside_bone(v.row(static_cast<Eigen::Index>(i)).transpose(), bones, 0, nullptr) >= 0)
-        ++count;
-    return count;
-  };
-  if (!bones.empty()) out.penetrating_before = count_inside(x);
-  if (!bones.empty() && o.bone_impenetrability && out.penetrating_before > 0) {
-    Impl::LowRank lr;
-    std::vector<int> slot(nv, -1);
-    for (int pass = 0; pass < o.collision_passes; ++pass) {
-      bool grew = false, moved = false;
-      for (size_t i = 0; i < nv; ++i) {
-        Eigen::Vector3d t;
-        if (m.attachment[i] >= 0 || inside_bone(x.row(static_cast<Eigen::Index>(i)).transpose(), bones,
-                                                o.collision_margin_m, &t) < 0)
-          continue;
-        if (slot[i] < 0) {
-          slot[i] = static_cast<int>(lr.vertex.size());
-          lr.vertex.push_back(static_cast<Eigen::Index>(i));
-          lr.target.push_back(t);
-          grew = true;
-        } else {
-          lr.target[static_cast<size_t>(slot[i])] = t;  // still inside: push from where it is now
-          moved = true;
-        }
-      }
-      if (!grew && !moved) break;
-      if (grew) m.rebuild(lr);
-      Eigen::MatrixXd b = rhs;
-      for (size_t k = 0; k < lr.vertex.size(); ++k) b.row(lr.vertex[k]) += o.collision_weight * lr.target[k].transpose();
-      x = m.solve(b, &lr);
-      if (o.preserve_volume) out.iterations += m.restore_volume(x, &lr);
-      ++out.iterations;
-    }
+  // Detection and push-out passes: each pass finds the vertices inside a bone (their count is
+  // penetrating_before on the first pass, penetrating_vertices on the last) and, when pushing
+  // out, re-solves their neighbourhood with them pulled to targets outside.
+  Impl::PushOut push;
+  std::unique_lock memory_lock(m.memory_mutex, std::try_to_lock);
+  std::vector<detail::BoneMemory> own_memory;
+  auto& memory = memory_lock.owns_lock() ? m.memory : own_memory;
+  if (!bones.empty()) {
+    push.slot.assign(nv, -1);
+    seed_memory(memory, bones, m.rest);
   }
-  if (!bones.empty()) out.penetrating_vertices = count_inside(x);
+  for (int pass = 0; !bones.empty(); ++pass) {
+    const bool resolve = o.bone_impenetrability && pass < o.collision_passes;
+    int inside = 0;
+    for (size_t i = 0; i < nv; ++i) {
+      Eigen::Vector3d t;
+      const auto row = static_cast<Eigen::Index>(i);
+      if (m.attachment[i] >= 0 ||
+          inside_bone(x.row(row).transpose(), i, bones, memory, o.collision_margin_m, resolve ? &t : nullptr) < 0)
+        continue;
+      ++inside;
+      if (!resolve) continue;
+      if (push.slot[i] < 0) {
+        push.slot[i] = static_cast<int>(push.vertex.size());
+        push.vertex.push_back(row);
+        push.target.push_back(t);
+      } else {
+        push.target[static_cast<size_t>(push.slot[i])] = t;  // still inside: push from where it is now
+      }
+    }
+    if (pass == 0) out.penetrating_before = inside;
+    out.penetrating_vertices = inside;
+    if (!resolve || inside == 0) break;
+    m.solve_local(x, rhs, push);
+    if (o.preserve_volume) out.iterations += m.restore_volume(x, &push);
+    ++out.iterations;
+  }
 
   out.volume_m3 = detail::volume(x, m.triangles, x.colwise().mean().transpose());
   out.volume_error_percent = 100 * (out.volume_m3 - m.rest_volume) / m.rest_volume;

@@ -5,13 +5,13 @@
 
 #include <wrapping/deformation.hpp>
 
-#include <Eigen/Cholesky>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
 #include <array>
 #include <cmath>
 #include <memory>
+#include <mutex>
 #include <vector>
 
 namespace msk::wrapping {
@@ -22,6 +22,14 @@ void check_pose(const model::Pose& p, const char* what);
 /// resample_polyline with the error prefixed by `where` and the line index.
 std::vector<Eigen::Vector3d> resampled(const std::vector<Eigen::Vector3d>& line, int n, size_t index,
                                        const char* where);
+/// What is known of each vertex's distance from one bone: at `point` (bone rest frame) it
+/// was `clearance` outside (0: unknown or inside). A vertex now less than its clearance
+/// from that point is outside without a query (the distance is 1-Lipschitz).
+struct BoneMemory {
+  const geometry::AabbTree* tree = nullptr;
+  std::vector<Eigen::Vector3d> point;
+  std::vector<double> clearance;
+};
 }  // namespace detail
 
 using geometry::VertexMatrix;
@@ -41,48 +49,45 @@ struct MuscleDeformer::Impl {
   std::vector<Eigen::Vector3d> rest_normals;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
 
-  /// The soft push-out constraints: vertices, their targets, Z = M⁻¹U and the Woodbury core.
-  struct LowRank {
+  std::vector<std::vector<Eigen::Index>> neighbours;  ///< one-ring per vertex
+
+  /// The soft push-out constraints of a frame: vertices and their targets outside the bones.
+  struct PushOut {
     std::vector<Eigen::Index> vertex;
     std::vector<Eigen::Vector3d> target;
-    Eigen::MatrixXd z;
-    Eigen::LDLT<Eigen::MatrixXd> core;
+    std::vector<int> slot;  ///< per mesh vertex: index into vertex/target, or -1
   };
+
+  /// Re-solves the energy with the push-out constraints added, over the pushed vertices and
+  /// those within options.collision_rings rings of them (attachments excluded); every other
+  /// vertex is held where x has it. A small sparse system factorised per call: the influence
+  /// of a constraint decays within a few rings, and the pushed regions are a small part of
+  /// the surface. `rhs` is the full system's right-hand side of the frame.
+  void solve_local(VertexMatrix& x, const Eigen::MatrixXd& rhs, const PushOut& push) const;
 
   Eigen::Index n() const { return rest.rows(); }
 
-  Eigen::MatrixXd solve(const Eigen::MatrixXd& b, const LowRank* lr) const {
-    Eigen::MatrixXd y = ldlt.solve(b);
-    if (lr != nullptr && !lr->vertex.empty()) {
-      Eigen::MatrixXd uy(static_cast<Eigen::Index>(lr->vertex.size()), b.cols());
-      for (size_t k = 0; k < lr->vertex.size(); ++k) uy.row(static_cast<Eigen::Index>(k)) = y.row(lr->vertex[k]);
-      y -= lr->z * lr->core.solve(uy);
-    }
-    return y;
-  }
+  /// The last frame's memory, reused by the next frame whose call gets the lock (a concurrent
+  /// call works from the rest clearances instead; the results are the same either way).
+  mutable std::mutex memory_mutex;
+  mutable std::vector<detail::BoneMemory> memory;
 
-  void rebuild(LowRank& lr) const {
-    const auto k = static_cast<Eigen::Index>(lr.vertex.size());
-    Eigen::MatrixXd u = Eigen::MatrixXd::Zero(n(), k);
-    for (Eigen::Index c = 0; c < k; ++c) u(lr.vertex[static_cast<size_t>(c)], c) = 1;
-    lr.z = ldlt.solve(u);
-    Eigen::MatrixXd s = Eigen::MatrixXd::Identity(k, k) / options.collision_weight;
-    for (Eigen::Index c = 0; c < k; ++c) s.row(c) += lr.z.row(lr.vertex[static_cast<size_t>(c)]);
-    lr.core.compute(0.5 * (s + s.transpose()));
-  }
-
-  /// Moves x along M⁻¹∂V/∂x (zero at attachments) to the rest volume; returns the searches.
-  int restore_volume(VertexMatrix& x, const LowRank* lr) const {
+  /// Moves x along M⁻¹∂V/∂x (zero at attachments and at pushed-out vertices) to the rest
+  /// volume; returns the searches.
+  int restore_volume(VertexMatrix& x, const PushOut* push) const {
+    const auto held = [&](Eigen::Index i) {
+      return attachment[static_cast<size_t>(i)] >= 0 || (push != nullptr && push->slot[static_cast<size_t>(i)] >= 0);
+    };
     int searches = 0;
     for (; searches < options.volume_iterations; ++searches) {
       const double v = detail::volume(x, triangles, x.colwise().mean().transpose());
       if (std::abs(100 * (v - rest_volume) / rest_volume) <= options.volume_tolerance_percent) break;
       VertexMatrix g = detail::volume_gradient(x, triangles);
       for (Eigen::Index i = 0; i < n(); ++i)
-        if (attachment[static_cast<size_t>(i)] >= 0) g.row(i).setZero();
-      VertexMatrix d = solve(g, lr);
+        if (held(i)) g.row(i).setZero();
+      VertexMatrix d = ldlt.solve(g);
       for (Eigen::Index i = 0; i < n(); ++i)
-        if (attachment[static_cast<size_t>(i)] >= 0) d.row(i).setZero();
+        if (held(i)) d.row(i).setZero();
       auto c = detail::volume_cubic(x, d, triangles);
       c[0] -= rest_volume;
       const double lambda = detail::cubic_root_nearest_zero(c);

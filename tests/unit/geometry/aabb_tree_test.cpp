@@ -23,6 +23,8 @@ TEST(AabbTree, ClosestPointOnCube) {
   EXPECT_NEAR(c.point.z(), 0.5, 1e-15);
   EXPECT_NEAR(c.distance, 1.0, 1e-15);
   EXPECT_TRUE(c.triangle == 10 || c.triangle == 11) << c.triangle;  // the x = 1 face
+  EXPECT_TRUE(tree.bounds().min().isApprox(Eigen::Vector3d::Zero()));
+  EXPECT_TRUE(tree.bounds().max().isApprox(Eigen::Vector3d::Ones()));
   // Nearest to a corner from outside along its diagonal.
   const ClosestPoint corner = tree.closest_point({2.0, 2.0, 2.0});
   EXPECT_NEAR((corner.point - Eigen::Vector3d(1, 1, 1)).norm(), 0.0, 1e-15);
@@ -71,6 +73,38 @@ TEST(AabbTree, InsideTorus) {
   EXPECT_EQ(tree.side(torus.vertices.row(5).transpose()), Side::on_boundary);
   const ClosestPoint c = tree.closest_point({5, 0, 0});
   EXPECT_NEAR(c.distance, 2.0, 1e-12);  // the outer equator vertex (3, 0, 0)
+}
+
+// The pseudo-normal sign agrees with exact ray parity, near the surface (where closest points
+// fall on edges and vertices) and far from it, on a convex and a non-convex genus-1 surface;
+// with the orientation flipped the mesh is not outward and the sign falls back to parity.
+TEST(AabbTree, SignedDistanceAgreesWithRayParity) {
+  std::mt19937 random(11);
+  for (const TriangleMesh& mesh : {cube(), test::torus(2.0, 1.0, 32, 16)}) {
+    TriangleMesh flipped = mesh;
+    flipped.triangles.col(1).swap(flipped.triangles.col(2));
+    for (const TriangleMesh* m : std::initializer_list<const TriangleMesh*>{&mesh, &flipped}) {
+      const AabbTree tree(*m);
+      const Eigen::Vector3d lo = m->vertices.colwise().minCoeff(), hi = m->vertices.colwise().maxCoeff();
+      std::uniform_real_distribution<double> unit(-0.2, 1.2);
+      int inside = 0;
+      for (int i = 0; i < 3000; ++i) {
+        Eigen::Vector3d p;
+        for (int k = 0; k < 3; ++k) p(k) = lo(k) + unit(random) * (hi(k) - lo(k));
+        if (i % 3 == 0) {  // just off the surface, beside a vertex or an edge
+          const Eigen::Index v = static_cast<Eigen::Index>(i) % m->vertex_count();
+          p = m->vertices.row(v).transpose() + 1e-4 * Eigen::Vector3d(unit(random), unit(random), unit(random));
+        }
+        const Side side = tree.side(p);
+        if (side == Side::on_boundary) continue;
+        const SignedDistance d = tree.signed_distance(p);
+        ASSERT_EQ(d.value < 0, side == Side::inside) << p.transpose();
+        EXPECT_NEAR(std::abs(d.value), tree.closest_point(p).distance, 1e-15);
+        inside += side == Side::inside;
+      }
+      EXPECT_GT(inside, 100);
+    }
+  }
 }
 
 TEST(AabbTree, DegenerateTrianglesAreLeftOut) {

@@ -104,6 +104,7 @@ TEST(MuscleDeformation, PhantomIdentityAndHipFlexion) {
     for (double deg = 0; deg <= 60 + 1e-9; deg += 5) {
       const std::map<std::string, double> q{{"hip_flexion_r", deg * kDeg}};
       const auto motions = model::region_motions(model, q);
+      // Without clearances: every vertex tested (the push-out run below uses them).
       const wrapping::BoneObstacle bones[] = {{&pelvis, motions[region_index(model, "pelvis")]},
                                               {&femur, motions[region_index(model, "femur_r")]}};
       const auto f = deformer.deform(current_lines(model, muscle, motions, q), motions[o], motions[in], bones);
@@ -116,11 +117,12 @@ TEST(MuscleDeformation, PhantomIdentityAndHipFlexion) {
     wrapping::DeformationOptions on;
     on.bone_impenetrability = true;
     const wrapping::MuscleDeformer pushing(mesh, rest_lines, muscle.origin_area, muscle.insertion_area, on);
+    const auto clear_pelvis = pushing.clearance(pelvis), clear_femur = pushing.clearance(femur);
     for (double deg = 0; deg <= 60 + 1e-9; deg += 5) {
       const std::map<std::string, double> q{{"hip_flexion_r", deg * kDeg}};
       const auto motions = model::region_motions(model, q);
-      const wrapping::BoneObstacle bones[] = {{&pelvis, motions[region_index(model, "pelvis")]},
-                                              {&femur, motions[region_index(model, "femur_r")]}};
+      const wrapping::BoneObstacle bones[] = {{&pelvis, motions[region_index(model, "pelvis")], clear_pelvis},
+                                              {&femur, motions[region_index(model, "femur_r")], clear_femur}};
       const auto f = pushing.deform(current_lines(model, muscle, motions, q), motions[o], motions[in], bones);
       pen_on = std::max(pen_on, f.penetrating_vertices);
       EXPECT_LE(std::abs(f.volume_error_percent), 0.05) << muscle.name << " at " << deg << " deg (push-out)";
@@ -154,6 +156,7 @@ TEST(MuscleDeformation, LhdlHipFlexionSweep) {
     on.bone_impenetrability = true;
     const wrapping::MuscleDeformer off_deformer(mesh, rest_lines, muscle->origin_area, muscle->insertion_area);
     const wrapping::MuscleDeformer on_deformer(mesh, rest_lines, muscle->origin_area, muscle->insertion_area, on);
+    const auto clear_pelvis = off_deformer.clearance(pelvis), clear_femur = off_deformer.clearance(femur);
     const auto id = off_deformer.deform(rest_lines, {}, {});
     EXPECT_LE((id.vertices - mesh.vertices).cwiseAbs().maxCoeff(), 1e-9) << name;
     const size_t o = region_index(model, muscle->origin_region), in = region_index(model, muscle->insertion_region);
@@ -165,8 +168,8 @@ TEST(MuscleDeformation, LhdlHipFlexionSweep) {
       for (size_t c = 0; c < trial.names.size(); ++c)
         if (!trial.translational[c]) q[trial.names[c]] = trial.values(r, static_cast<Eigen::Index>(c));
       const auto motions = model::region_motions(model, q);
-      const wrapping::BoneObstacle bones[] = {{&pelvis, motions[region_index(model, "pelvis")]},
-                                              {&femur, motions[region_index(model, "femur_r")]}};
+      const wrapping::BoneObstacle bones[] = {{&pelvis, motions[region_index(model, "pelvis")], clear_pelvis},
+                                              {&femur, motions[region_index(model, "femur_r")], clear_femur}};
       const auto lines = current_lines(model, *muscle, motions, q);
       const double deg = q.at("hip_flexion_r") / kDeg;
       const auto f = off_deformer.deform(lines, motions[o], motions[in], bones);

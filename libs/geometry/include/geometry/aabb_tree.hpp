@@ -4,6 +4,7 @@
 #include <geometry/triangle_mesh.hpp>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <memory>
 
@@ -14,6 +15,12 @@ struct ClosestPoint {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< metres
   Eigen::Index triangle = -1;                        ///< row of the mesh's triangle matrix
   double distance = 0;                               ///< metres, Euclidean
+};
+
+/// The nearest point of a closed mesh and the signed distance to it.
+struct SignedDistance {
+  ClosestPoint closest;
+  double value = 0;  ///< metres: −distance inside, +distance outside (0 on the surface)
 };
 
 /// Where a point lies relative to a closed mesh.
@@ -34,6 +41,9 @@ class AabbTree {
   AabbTree(const AabbTree&) = delete;
   AabbTree& operator=(const AabbTree&) = delete;
 
+  /// The axis-aligned bounding box of the tree's triangles (metres; empty for no triangles):
+  /// a point outside it is outside the mesh, without a query.
+  const Eigen::AlignedBox3d& bounds() const noexcept;
   /// Triangles in the tree (proper, non-degenerate ones).
   Eigen::Index size() const noexcept;
   /// True when inside()/side() may be asked: every edge is shared by an even number of
@@ -50,6 +60,12 @@ class AabbTree {
   /// not finite, std::runtime_error if 64 directions in a row were degenerate.
   Side side(const Eigen::Vector3d& p) const;
 
+  /// The nearest point and the signed distance, in one closest-point query: the sign is that
+  /// of (p − c)·n with n the angle-weighted pseudo-normal where the closest point c lies
+  /// (Bærentzen & Aanæs 2005), exact for a closed, consistently oriented 2-manifold enclosing
+  /// a positive volume; for any other closed mesh the sign comes from side() (slower).
+  /// Throws as closest_point() and, for the fallback, as side().
+  SignedDistance signed_distance(const Eigen::Vector3d& p) const;
   /// side(p) == Side::inside; same preconditions and exceptions.
   bool inside(const Eigen::Vector3d& p) const { return side(p) == Side::inside; }
 

@@ -13,9 +13,11 @@
 /// whose matrix (graph Laplacian + weights) is factorised once per muscle at construction, so a
 /// frame costs back-substitutions. The rest volume is then restored exactly: x moves along
 /// d = M⁻¹ ∂V/∂x (zero at attachment vertices), V(x + λd) is a cubic in λ solved in closed form
-/// (the real root nearest 0). Optionally vertices found inside bones are pushed to the bone
-/// surface (plus a margin) by soft constraints added to the factorised matrix as a low-rank
-/// (Woodbury) update, and the solve is repeated.
+/// (the real root nearest 0). Optionally vertices found inside bones (a signed-distance query
+/// on the bone's AABB tree, skipped for vertices that have not moved as far as their rest
+/// clearance) are pulled to the bone surface plus a margin by soft constraints, and the
+/// energy is solved again over their neighbourhood (the rest of the surface held), passes
+/// repeating while vertices are still inside.
 #include <geometry/aabb_tree.hpp>
 #include <geometry/triangle_mesh.hpp>
 #include <model/patient_model.hpp>
@@ -47,14 +49,19 @@ struct DeformationOptions {
   int collision_passes = 3;            ///< detect-and-resolve passes when impenetrable
   double collision_margin_m = 0.0005;  ///< targets lie this far outside the bone surface
   double collision_weight = 1e3;       ///< of |x_c − pushed-out target|²
+  int collision_rings = 4;             ///< rings around pushed vertices re-solved with them
   int line_points = 32;                ///< rest and current lines are resampled to this count
 };
 
 /// A bone the muscle must not enter: an AABB tree of its closed rest-pose mesh (not owned:
-/// it must outlive the deform() call) and the bone's motion rest → current.
+/// it must outlive the deform() call), the bone's motion rest → current and, optionally, the
+/// muscle's rest clearance from it (MuscleDeformer::clearance; not owned). A vertex that has
+/// moved, relative to the bone, less than its clearance cannot have entered it and is not
+/// tested, which leaves few queries per frame.
 struct BoneObstacle {
   const geometry::AabbTree* tree = nullptr;
   model::Pose motion;
+  std::span<const double> clearance_m{};  ///< per vertex (m), or empty: test every vertex
 };
 
 /// One deformed frame and its diagnostics.
@@ -108,6 +115,12 @@ class MuscleDeformer {
   DeformationFrame deform(const std::vector<std::vector<Eigen::Vector3d>>& current_lines,
                           const model::Pose& origin_motion, const model::Pose& insertion_motion,
                           std::span<const BoneObstacle> bones = {}) const;
+
+  /// Per rest vertex, its distance from `bone` (the rest-pose tree, same frame as the muscle),
+  /// 0 for a vertex inside it: the clearance of a BoneObstacle. One closest-point query per
+  /// vertex; compute it once per muscle and bone.
+  /// \throws std::invalid_argument when the tree is not closed().
+  std::vector<double> clearance(const geometry::AabbTree& bone) const;
 
   const DeformationOptions& options() const noexcept;
   double rest_volume_m3() const noexcept;
