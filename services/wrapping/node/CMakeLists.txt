@@ -1,5 +1,5 @@
 # The wrapping node (the library on the bus, one worker thread per muscle) and the thin main.
-add_library(msk_wrapping_node wrapping_node.cpp muscle_worker.cpp)
+add_library(msk_wrapping_node wrapping_node.cpp muscle_worker.cpp fair_slots.hpp)
 target_include_directories(msk_wrapping_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(msk_wrapping_node PUBLIC msk::wrapping msk::bus msk::model Threads::Threads PRIVATE msk_warnings)
 

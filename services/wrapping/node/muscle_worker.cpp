@@ -15,22 +15,19 @@ size_t region_index(const model::PatientModel& m, const std::string& name) {
 
 MuscleWorker::MuscleWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle,
                            std::vector<std::vector<Eigen::Vector3d>> rest_lines, DeformationOptions options,
-                           std::function<void(MuscleResult&&)> done,
-                           std::shared_ptr<std::counting_semaphore<>> slots)
+                           std::function<void(MuscleResult&&)> done, std::shared_ptr<FairSlots> slots)
     : model_(std::move(model)),
       muscle_(muscle),
       rest_lines_(std::move(rest_lines)),
       options_(options),
       done_(std::move(done)),
       slots_(std::move(slots)),
-      thread_([this] { run(); }) {}
+      thread_([this](std::stop_token stop) { run(stop); }) {}
 
 MuscleWorker::~MuscleWorker() {
-  {
-    std::lock_guard lock(mutex_);
-    stop_ = true;
-  }
-  wake_.notify_all();
+  // The stop token wakes both waits (frame and CPU slot); the join must come before any
+  // member the thread uses goes away.
+  thread_.request_stop();
   thread_.join();
 }
 
@@ -48,7 +45,18 @@ bool MuscleWorker::wait_idle(std::chrono::milliseconds timeout) {
   return idle_.wait_for(lock, timeout, [this] { return !slot_ && !busy_; });
 }
 
-void MuscleWorker::run() {
+void MuscleWorker::run(std::stop_token stop) {
+  setup();
+  while (wait_for_job(stop)) {
+    std::optional<MuscleResult> r = deform_newest(stop);
+    if (!r) return;
+    done_(std::move(*r));
+    ++completed_;
+    finish_job();
+  }
+}
+
+void MuscleWorker::setup() {
   const auto& m = model_->muscles[muscle_];
   try {
     const model::MeshPart* part = model_->find_mesh(m.mesh_part);
@@ -66,27 +74,38 @@ void MuscleWorker::run() {
   } catch (const std::exception& e) {
     setup_error_ = "muscle " + m.name + ": " + e.what();
   }
-  while (true) {
-    MuscleJob job;
-    {
-      std::unique_lock lock(mutex_);
-      wake_.wait(lock, [this] { return stop_ || slot_; });
-      if (stop_) return;
-      job = std::move(*slot_);
-      slot_.reset();
-      busy_ = true;
-    }
-    slots_->acquire();
-    MuscleResult r = deform(job);
-    slots_->release();
-    done_(std::move(r));
-    ++completed_;
-    {
-      std::lock_guard lock(mutex_);
-      busy_ = false;
-    }
-    idle_.notify_all();
+}
+
+bool MuscleWorker::wait_for_job(std::stop_token stop) {
+  std::unique_lock lock(mutex_);
+  // The frame stays in the slot: only once a CPU slot is granted is the newest one taken.
+  return wake_.wait(lock, stop, [this] { return slot_.has_value(); }) && !stop.stop_requested();
+}
+
+std::optional<MuscleResult> MuscleWorker::deform_newest(std::stop_token stop) {
+  // Frames posted while this worker queues for the CPU replace the waiting one (and count
+  // as dropped), so the frame deformed is the newest at the moment the slot is granted.
+  FairSlots::Lease cpu(*slots_, stop);
+  if (!cpu || stop.stop_requested()) return std::nullopt;
+  return deform(take_job());
+}
+
+MuscleJob MuscleWorker::take_job() {
+  std::lock_guard lock(mutex_);
+  // Only this thread empties the slot, so the frame wait_for_job saw (or a newer one) is
+  // still there; marking busy in the same section keeps wait_idle from seeing a gap.
+  MuscleJob job = std::move(*slot_);
+  slot_.reset();
+  busy_ = true;
+  return job;
+}
+
+void MuscleWorker::finish_job() {
+  {
+    std::lock_guard lock(mutex_);
+    busy_ = false;
   }
+  idle_.notify_all();
 }
 
 MuscleResult MuscleWorker::deform(const MuscleJob& job) {

@@ -2,6 +2,8 @@
 // One muscle's deformation on its own thread. The node posts the newest frame into a
 // one-slot mailbox; a frame the worker has not started yet is replaced (and counted as
 // dropped), so a slow muscle never delays another one and never falls behind the stream.
+#include "fair_slots.hpp"
+
 #include <wrapping/deformation.hpp>
 
 #include <geometry/aabb_tree.hpp>
@@ -13,7 +15,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <semaphore>
+#include <stop_token>
 #include <string>
 #include <thread>
 #include <vector>
@@ -42,15 +44,18 @@ class MuscleWorker {
   /// Starts the thread, which first builds (and factorises) the muscle's deformer from its
   /// rest surface and rest lines. `done` is called on the worker thread for every frame.
   /// `slots` bounds how many workers deform at once (shared by the node's workers), so the
-  /// muscles leave CPU for the rest of the pipeline on the same host.
+  /// muscles leave CPU for the rest of the pipeline on the same host; they take turns.
+  /// Precondition: `slots` is not null.
   MuscleWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle,
                std::vector<std::vector<Eigen::Vector3d>> rest_lines, DeformationOptions options,
-               std::function<void(MuscleResult&&)> done, std::shared_ptr<std::counting_semaphore<>> slots);
+               std::function<void(MuscleResult&&)> done, std::shared_ptr<FairSlots> slots);
+  /// Stops the thread: a worker waiting for a frame or a CPU slot leaves at once, one
+  /// deforming finishes that frame first.
   ~MuscleWorker();
   MuscleWorker(const MuscleWorker&) = delete;
   MuscleWorker& operator=(const MuscleWorker&) = delete;
 
-  /// Hands over the newest frame (replacing one not started yet).
+  /// Hands over the newest frame (replacing one not started yet, counted as dropped).
   void post(MuscleJob job);
   uint64_t dropped() const { return dropped_; }
   uint64_t completed() const { return completed_; }
@@ -58,7 +63,17 @@ class MuscleWorker {
   bool wait_idle(std::chrono::milliseconds timeout);
 
  private:
-  void run();
+  void run(std::stop_token stop);
+  /// Builds the deformer and the bone trees; a failure is kept in setup_error_.
+  void setup();
+  /// Waits for a posted frame; false when stopped first.
+  bool wait_for_job(std::stop_token stop);
+  /// Waits for a CPU slot, then deforms the newest posted frame; nullopt when stopped first.
+  std::optional<MuscleResult> deform_newest(std::stop_token stop);
+  /// Takes the posted frame and marks the worker busy. Precondition: a frame is posted.
+  MuscleJob take_job();
+  /// Marks the worker idle after a frame's result was handed over.
+  void finish_job();
   MuscleResult deform(const MuscleJob& job);
 
   std::shared_ptr<const model::PatientModel> model_;
@@ -66,7 +81,7 @@ class MuscleWorker {
   std::vector<std::vector<Eigen::Vector3d>> rest_lines_;
   DeformationOptions options_;
   std::function<void(MuscleResult&&)> done_;
-  std::shared_ptr<std::counting_semaphore<>> slots_;
+  std::shared_ptr<FairSlots> slots_;
   std::unique_ptr<MuscleDeformer> deformer_;
   std::string setup_error_;
   /// The bones the muscle must not enter: tree, region index, the muscle's rest clearance.
@@ -78,11 +93,12 @@ class MuscleWorker {
   std::vector<Bone> bones_;
   size_t origin_ = 0, insertion_ = 0;
   std::mutex mutex_;
-  std::condition_variable wake_, idle_;
-  std::optional<MuscleJob> slot_;
-  bool busy_ = false, stop_ = false;
+  std::condition_variable_any wake_;  // _any: waits on the thread's stop token
+  std::condition_variable idle_;
+  std::optional<MuscleJob> slot_;  ///< the posted frame not taken yet
+  bool busy_ = false;              ///< a frame was taken and its result is not handed over yet
   std::atomic<uint64_t> dropped_{0}, completed_{0};
-  std::thread thread_;
+  std::jthread thread_;  // last: starts once every other member exists
 };
 
 }  // namespace msk::wrapping

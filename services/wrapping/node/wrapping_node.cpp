@@ -82,7 +82,8 @@ void WrappingNode::rebuild(model::PatientModel m) {
   if (!options_.deform) return;
   const int hw = static_cast<int>(std::thread::hardware_concurrency());
   const int parallel = options_.parallel_muscles > 0 ? options_.parallel_muscles : std::max(1, hw - 1);
-  auto slots = std::make_shared<std::counting_semaphore<>>(parallel);
+  // FIFO-fair: with fewer slots than muscles every muscle still gets its turn.
+  auto slots = std::make_shared<FairSlots>(parallel);
   // The rest lines: the lines with every region at rest.
   LineOfActionSolver rest(*model_, options_.wrap);
   const auto& at_rest = rest.solve(std::vector<model::Pose>(model_->regions.size()), {});
@@ -111,8 +112,11 @@ void WrappingNode::finished(MuscleResult&& r) {
                      .attachment_drift = f.attachment_drift_m,
                      .solve_time_s = f.solve_time_s,
                      .iterations = static_cast<uint32_t>(f.iterations)};
-  std::lock_guard lock(mutex_);
+  // Outside the node lock: the mesh writer is used only by the workers and each bus writer
+  // serialises its own writes, so one muscle's (large) mesh write does not hold up the
+  // node thread's lines writes and counters, nor the other muscles. Counted once written.
   meshes_.write(out);
+  std::lock_guard lock(mutex_);
   ++counters_.meshes_out;
 }
 

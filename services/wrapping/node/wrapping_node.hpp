@@ -86,7 +86,9 @@ class WrappingNode {
   std::unique_ptr<LineOfActionSolver> solver_;
   std::vector<std::unique_ptr<MuscleWorker>> workers_;
   std::map<std::string, double> coordinates_;
-  mutable std::mutex mutex_;  ///< guards counters, last error and the writers used by workers
+  /// Guards counters, last error and the lines and status writers. Not meshes_: only the
+  /// workers write it, and a bus writer serialises its own writes.
+  mutable std::mutex mutex_;
   WrappingCounters counters_;
   std::string last_error_;
   bool error_pending_ = false;

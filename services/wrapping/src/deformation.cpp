@@ -44,7 +44,7 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
   m.options = options;
   const auto& o = options;
   if (!(o.attachment_radius_m >= 0) || !(o.attachment_weight > 0) || !(o.guidance_weight > 0) ||
-      !(o.collision_weight > 0) || !(o.collision_margin_m >= 0) || o.line_points < 2 || o.volume_iterations < 0 ||
+      !(o.collision_weight > 0) || !(o.collision_margin_m >= 0) || !(o.attachment_band_m >= 0) || o.line_points < 2 || o.volume_iterations < 0 ||
       o.collision_passes < 0 || o.collision_rings < 0 || !(o.volume_tolerance_percent >= 0))
     throw std::invalid_argument("MuscleDeformer: options out of range (weights must be positive, radius, margin "
                                 "and tolerance non-negative, line_points >= 2, counts non-negative)");
@@ -76,6 +76,8 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
   m.rest_frame.resize(nv);
   m.offset.resize(nv);
   m.attachment.assign(nv, -1);
+  m.near_bone.assign(nv, 0);
+  m.bone_blend.assign(nv, 0.0);
   std::vector<double> best_o(origin_area.size(), std::numeric_limits<double>::infinity()), best_i = best_o;
   best_i.resize(insertion_area.size(), std::numeric_limits<double>::infinity());
   std::vector<Eigen::Index> near_o(origin_area.size(), -1), near_i(insertion_area.size(), -1);
@@ -104,7 +106,12 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
       d_i = std::min(d_i, d);
       if (d < best_i[a]) best_i[a] = d, near_i[a] = static_cast<Eigen::Index>(i);
     }
-    if (std::min(d_o, d_i) <= o.attachment_radius_m) m.attachment[i] = d_o <= d_i ? 0 : 1;
+    m.near_bone[i] = d_o <= d_i ? 0 : 1;
+    const double d = std::min(d_o, d_i);
+    if (d <= o.attachment_radius_m) m.attachment[i] = m.near_bone[i];
+    const double t = o.attachment_band_m > 0 ? std::clamp(1 - (d - o.attachment_radius_m) / o.attachment_band_m, 0.0, 1.0)
+                                             : 0.0;
+    m.bone_blend[i] = t * t * (3 - 2 * t);  // smoothstep: no kink at either edge of the band
   }
   for (const Eigen::Index v : near_o)
     if (m.attachment[static_cast<size_t>(v)] < 0) m.attachment[static_cast<size_t>(v)] = 0;

@@ -109,6 +109,13 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
     local[i] = f * scale.asDiagonal() * m.rest_frame[i].transpose();
     guide.row(r) = (p + f * scale.cwiseProduct(m.offset[i])).transpose();
     target.row(r).setZero();
+    if (const double w = m.bone_blend[i]; w > 0) {
+      const model::Pose& bone = m.near_bone[i] == 0 ? origin_motion : insertion_motion;
+      const Eigen::Matrix3d rb = bone.rotation.toRotationMatrix();
+      rotation[i] = (1 - w) * rotation[i] + w * rb;
+      local[i] = (1 - w) * local[i] + w * rb;
+      guide.row(r) = (1 - w) * guide.row(r) + w * (bone * Eigen::Vector3d(m.rest.row(r).transpose())).transpose();
+    }
   }
   Eigen::MatrixXd rhs = o.guidance_weight * Eigen::MatrixXd(guide) + o.attachment_weight * Eigen::MatrixXd(target);
   for (const auto& [a, b] : m.edges) {

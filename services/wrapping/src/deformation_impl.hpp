@@ -45,6 +45,8 @@ struct MuscleDeformer::Impl {
   std::vector<Eigen::Matrix3d> rest_frame;
   std::vector<Eigen::Vector3d> offset;  ///< in the rest frame's coordinates
   std::vector<int> attachment;          ///< -1 free, 0 origin, 1 insertion
+  std::vector<int> near_bone;           ///< per vertex: nearer attachment bone (0, 1)
+  std::vector<double> bone_blend;       ///< per free vertex: weight of that bone's motion
   std::vector<std::array<Eigen::Index, 2>> edges;
   std::vector<Eigen::Vector3d> rest_normals;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;

@@ -41,6 +41,10 @@ std::vector<Eigen::Vector3d> resample_polyline(const std::vector<Eigen::Vector3d
 struct DeformationOptions {
   double attachment_radius_m = 0.005;  ///< vertices this close to an area point are attached
   double attachment_weight = 1e3;      ///< of |x_a − bone target|²
+  /// Free vertices within this distance beyond attachment_radius_m blend their guidance from
+  /// the bone's rigid motion (at the attachment) to their line's (at the band's edge), so the
+  /// surface does not crease where the two meet.
+  double attachment_band_m = 0.02;
   double guidance_weight = 1e-3;       ///< of |x − guidance position|² (keeps the system definite)
   bool preserve_volume = true;         ///< restore the rest volume after each solve
   int volume_iterations = 3;           ///< at most this many cubic line searches
