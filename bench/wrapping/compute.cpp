@@ -10,6 +10,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <string>
 #include <vector>
 
 namespace bench {
@@ -34,7 +36,7 @@ struct Worst {
 };
 
 void emit(const Sweep& s, const std::string& muscle, const char* metric, const Worst& w, Eigen::Index vertices,
-          double target_ms, const ArapFigures* peer) {
+          double target_ms, const ArapFigures* peer, const std::string& peer_error = {}) {
   const std::vector<double>& sorted = w.ms;
   double mean = 0;
   for (const double v : w.ms) mean += v / double(w.ms.size());
@@ -61,6 +63,7 @@ void emit(const Sweep& s, const std::string& muscle, const char* metric, const W
         .add("peer_iterations", peer->iterations)
         .add("peer_preprocess_ms", peer->preprocess_ms)
         .add("peer_max_volume_error_percent", peer->max_volume_error_percent);
+  if (!peer_error.empty()) j.add("peer", "CGAL Surface_mesh_deformation ARAP").add("peer_error", peer_error);
   j.emit();
 }
 
@@ -105,8 +108,14 @@ void run_deformation_bench(const Sweep& s, bool peer, int frame_stride) {
       targets.push_back(std::move(t));
     }
     ArapFigures arap;
-    if (peer) arap = run_arap_peer(mesh, handles, targets, 5);
-    emit(s, muscle.name, "deform_ms_per_frame", w_off, mesh.vertex_count(), 5.0, peer ? &arap : nullptr);
+    std::string peer_error;
+    if (peer) try {
+        arap = run_arap_peer(mesh, handles, targets, 5);
+      } catch (const std::exception& e) {
+        peer_error = e.what();  // CGAL's Surface_mesh refuses some meshes ours takes (non-manifold vertices)
+      }
+    emit(s, muscle.name, "deform_ms_per_frame", w_off, mesh.vertex_count(), 5.0,
+         peer && peer_error.empty() ? &arap : nullptr, peer_error);
     emit(s, muscle.name, "deform_impenetrable_ms_per_frame", w_on, mesh.vertex_count(), 50.0, nullptr);
   }
 }
