@@ -45,7 +45,7 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
   const auto& o = options;
   if (!(o.attachment_radius_m >= 0) || !(o.attachment_weight > 0) || !(o.guidance_weight > 0) ||
       !(o.collision_weight > 0) || !(o.collision_margin_m >= 0) || !(o.attachment_band_m >= 0) || o.line_points < 2 || o.volume_iterations < 0 ||
-      o.collision_passes < 0 || o.collision_rings < 0 || !(o.volume_tolerance_percent >= 0))
+      o.collision_passes < 0 || o.collision_rings < 0 || o.untangle_iterations < 0 || !(o.volume_tolerance_percent >= 0))
     throw std::invalid_argument("MuscleDeformer: options out of range (weights must be positive, radius, margin "
                                 "and tolerance non-negative, line_points >= 2, counts non-negative)");
   rest.check();
@@ -106,17 +106,13 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
       d_i = std::min(d_i, d);
       if (d < best_i[a]) best_i[a] = d, near_i[a] = static_cast<Eigen::Index>(i);
     }
-    m.near_bone[i] = d_o <= d_i ? 0 : 1;
-    const double d = std::min(d_o, d_i);
-    if (d <= o.attachment_radius_m) m.attachment[i] = m.near_bone[i];
-    const double t = o.attachment_band_m > 0 ? std::clamp(1 - (d - o.attachment_radius_m) / o.attachment_band_m, 0.0, 1.0)
-                                             : 0.0;
-    m.bone_blend[i] = t * t * (3 - 2 * t);  // smoothstep: no kink at either edge of the band
+    if (std::min(d_o, d_i) <= o.attachment_radius_m) m.attachment[i] = d_o <= d_i ? 0 : 1;
   }
   for (const Eigen::Index v : near_o)
     if (m.attachment[static_cast<size_t>(v)] < 0) m.attachment[static_cast<size_t>(v)] = 0;
   for (const Eigen::Index v : near_i)
     if (m.attachment[static_cast<size_t>(v)] < 0) m.attachment[static_cast<size_t>(v)] = 1;
+  m.blend_band();
 
   std::map<std::pair<Eigen::Index, Eigen::Index>, int> seen;
   for (Eigen::Index f = 0; f < m.triangles.rows(); ++f)
@@ -152,6 +148,28 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
     throw std::runtime_error("MuscleDeformer: the factorisation of the " + std::to_string(m.n()) +
                              "-vertex system failed");
 }
+
+void MuscleDeformer::Impl::blend_band() {
+  Impl& m = *this;
+  std::vector<Eigen::Index> attached;
+  for (size_t i = 0; i < m.attachment.size(); ++i)
+    if (m.attachment[i] >= 0) attached.push_back(static_cast<Eigen::Index>(i));
+  const double band = m.options.attachment_band_m;
+  for (size_t i = 0; i < m.attachment.size(); ++i) {
+    if (m.attachment[i] >= 0 || !(band > 0)) continue;
+    double best = std::numeric_limits<double>::infinity();
+    for (const Eigen::Index a : attached) {
+      const double d = (m.rest.row(a) - m.rest.row(static_cast<Eigen::Index>(i))).norm();
+      if (d < best) {
+        best = d;
+        m.near_bone[i] = m.attachment[static_cast<size_t>(a)];
+      }
+    }
+    const double t = std::clamp(1 - best / band, 0.0, 1.0);
+    m.bone_blend[i] = t * t * (3 - 2 * t);  // no kink at either edge of the band
+  }
+}
+
 
 MuscleDeformer::~MuscleDeformer() = default;
 MuscleDeformer::MuscleDeformer(MuscleDeformer&&) noexcept = default;

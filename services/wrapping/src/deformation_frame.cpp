@@ -139,6 +139,14 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
     push.slot.assign(nv, -1);
     seed_memory(memory, bones, m.rest);
   }
+  const auto count_inside = [&](const VertexMatrix& v) {
+    int count = 0;
+    for (size_t i = 0; i < nv; ++i)
+      if (m.attachment[i] < 0 &&
+          inside_bone(v.row(static_cast<Eigen::Index>(i)).transpose(), i, bones, memory, 0, nullptr) >= 0)
+        ++count;
+    return count;
+  };
   for (int pass = 0; !bones.empty(); ++pass) {
     const bool resolve = o.bone_impenetrability && pass < o.collision_passes;
     int inside = 0;
@@ -163,7 +171,24 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
     if (!resolve || inside == 0) break;
     m.solve_local(x, rhs, push);
     if (o.preserve_volume) out.iterations += m.restore_volume(x, &push);
+    // Unfold what the push-out folded before the next pass pushes out what that moved back in.
+    if (m.untangle(x, rotation, {}) && o.preserve_volume) out.iterations += m.restore_volume(x, &push);
     ++out.iterations;
+  }
+
+  out.inverted_triangles_before = static_cast<int>(m.inverted(x, rotation).size());
+  if (out.inverted_triangles_before > 0) {
+    // With impenetrability asked for, an untangling that moves vertices back into a bone is
+    // undone: the push-out has priority over the folds.
+    const VertexMatrix folded = x;
+    if (m.untangle(x, rotation, {})) {
+      if (o.preserve_volume) out.iterations += m.restore_volume(x, &push);
+      const int inside = bones.empty() ? -1 : count_inside(x);
+      if (o.bone_impenetrability && inside > out.penetrating_vertices)
+        x = folded;
+      else
+        out.penetrating_vertices = inside;
+    }
   }
 
   out.volume_m3 = detail::volume(x, m.triangles, x.colwise().mean().transpose());
@@ -173,13 +198,7 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
       const auto r = static_cast<Eigen::Index>(i);
       out.attachment_drift_m = std::max(out.attachment_drift_m, (x.row(r) - target.row(r)).norm());
     }
-  const auto normals = detail::triangle_normals(x, m.triangles);
-  for (Eigen::Index f = 0; f < m.triangles.rows(); ++f) {
-    const auto tri = m.triangles.row(f);
-    const Eigen::Matrix3d r = rotation[static_cast<size_t>(tri(0))] + rotation[static_cast<size_t>(tri(1))] +
-                              rotation[static_cast<size_t>(tri(2))];
-    if (normals[static_cast<size_t>(f)].dot(r * m.rest_normals[static_cast<size_t>(f)]) < 0) ++out.inverted_triangles;
-  }
+  out.inverted_triangles = static_cast<int>(m.inverted(x, rotation).size());
   out.vertices = std::move(x);
   out.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

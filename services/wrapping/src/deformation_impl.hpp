@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cmath>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -69,6 +70,22 @@ struct MuscleDeformer::Impl {
 
   Eigen::Index n() const { return rest.rows(); }
 
+  /// Fills near_bone and bone_blend of the free vertices: the bone of the nearest attached
+  /// vertex and a smoothstep weight from 1 there to 0 at options.attachment_band_m.
+  void blend_band();
+
+  /// The triangles whose normal turned more than 90° from their guidance rotation applied to
+  /// the rest normal (rotation: per vertex).
+  std::vector<Eigen::Index> inverted(const VertexMatrix& x, const std::vector<Eigen::Matrix3d>& rotation) const;
+
+  /// Moves the listed vertices of x that are inside a bone back out of it.
+  using KeepOut = std::function<void(VertexMatrix& x, const std::vector<Eigen::Index>& vertices)>;
+
+  /// Up to options.untangle_iterations umbrella steps on the free vertices around inverted
+  /// triangles, each followed by keep_out (when set) on the moved vertices; returns whether
+  /// any vertex moved.
+  bool untangle(VertexMatrix& x, const std::vector<Eigen::Matrix3d>& rotation, const KeepOut& keep_out) const;
+
   /// The last frame's memory, reused by the next frame whose call gets the lock (a concurrent
   /// call works from the rest clearances instead; the results are the same either way).
   mutable std::mutex memory_mutex;
@@ -78,7 +95,7 @@ struct MuscleDeformer::Impl {
   /// volume; returns the searches.
   int restore_volume(VertexMatrix& x, const PushOut* push) const {
     const auto held = [&](Eigen::Index i) {
-      return attachment[static_cast<size_t>(i)] >= 0 || (push != nullptr && push->slot[static_cast<size_t>(i)] >= 0);
+      return attachment[static_cast<size_t>(i)] >= 0 || (push != nullptr && !push->slot.empty() && push->slot[static_cast<size_t>(i)] >= 0);
     };
     int searches = 0;
     for (; searches < options.volume_iterations; ++searches) {

@@ -182,10 +182,11 @@ TEST(MuscleDeformation, LhdlHipFlexionSweep) {
         const char* mode = x == &f ? "off" : "on";
         EXPECT_LE(std::abs(x->volume_error_percent), 0.05) << name << " at " << deg << " deg, impenetrability " << mode;
         EXPECT_LE(x->attachment_drift_m, 1e-4) << name << " at " << deg << " deg, impenetrability " << mode;
-        // Inverted triangles are not asserted on LHDL (issue 6 states it): without push-out
-        // 0-3 per frame remain near the attachment boundaries; with it, up to ~30 where
-        // vertices deep inside the bone (the atlas overlaps it at rest) are pulled to nearest
-        // points independently. The counts are printed below; the phantom test asserts none.
+        // Inverted triangles are not asserted on LHDL (issue 6 states it): after untangling,
+        // one triangle next to an attached vertex stays turned just past 90° (91-93°) in a
+        // few frames of gluteus maximus and medius without push-out; with it up to ~5, where
+        // vertices deep inside the bone (the atlas overlaps it at rest) are pulled to their
+        // nearest bone points. The counts are printed below; the phantom test asserts none.
       }
       EXPECT_LE(double(g.penetrating_vertices), 0.005 * double(mesh.vertex_count()))
           << name << " at " << deg << " deg: " << g.penetrating_vertices << " penetrating with impenetrability ("

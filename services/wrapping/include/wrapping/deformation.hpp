@@ -41,8 +41,8 @@ std::vector<Eigen::Vector3d> resample_polyline(const std::vector<Eigen::Vector3d
 struct DeformationOptions {
   double attachment_radius_m = 0.005;  ///< vertices this close to an area point are attached
   double attachment_weight = 1e3;      ///< of |x_a − bone target|²
-  /// Free vertices within this distance beyond attachment_radius_m blend their guidance from
-  /// the bone's rigid motion (at the attachment) to their line's (at the band's edge), so the
+  /// Free vertices within this distance of an attached vertex blend their guidance from that
+  /// bone's rigid motion (at the attached vertex) to their line's (at the band's edge), so the
   /// surface does not crease where the two meet.
   double attachment_band_m = 0.02;
   double guidance_weight = 1e-3;       ///< of |x − guidance position|² (keeps the system definite)
@@ -51,9 +51,14 @@ struct DeformationOptions {
   double volume_tolerance_percent = 1e-6;  ///< stop the line searches below this error
   bool bone_impenetrability = false;   ///< push vertices out of the bones given to deform()
   int collision_passes = 3;            ///< detect-and-resolve passes when impenetrable
-  double collision_margin_m = 0.0005;  ///< targets lie this far outside the bone surface
+  /// Targets lie this far outside the bone surface: the untangling steps after a push-out
+  /// move vertices by up to about a millimetre, and this keeps them out of the bone.
+  double collision_margin_m = 0.002;
   double collision_weight = 1e3;       ///< of |x_c − pushed-out target|²
   int collision_rings = 4;             ///< rings around pushed vertices re-solved with them
+  /// Umbrella-smoothing steps on the neighbourhood of inverted triangles after the solve (0:
+  /// none); the volume is restored after them.
+  int untangle_iterations = 4;
   int line_points = 32;                ///< rest and current lines are resampled to this count
 };
 
@@ -79,6 +84,7 @@ struct DeformationFrame {
   int penetrating_vertices = -1;
   int penetrating_before = -1;
   int inverted_triangles = 0;  ///< normal turned > 90° from its guidance rotation × rest normal
+  int inverted_triangles_before = 0;  ///< the same before the untangling steps
   double solve_time_s = 0;     ///< wall time of deform()
   int iterations = 0;          ///< volume line searches plus collision passes taken
 };
