@@ -33,7 +33,7 @@ msk_integration_test(cross_process_test)
 msk_integration_test(model_bus_test msk::model)
 msk_integration_test(scaling_node_test msk_scaling_node msk::model)
 msk_integration_test(fusion_node_test msk_fusion_node msk::model)
-msk_integration_test(wrapping_node_test msk_wrapping_node msk::model)
+msk_integration_test(wrapping_node_test msk_wrapping_node msk::model msk::atlas)
 msk_integration_test(motion_source_test msk_motion_source)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns/CMakeLists.txt)

@@ -53,7 +53,7 @@ int main(int argc, char** argv) {
   CLI::App app{"msk-wrapping: region poses in, wrapped lines of action and volume-preserving deformed muscles out"};
   std::string vendor, config, subject, vtp_dir;
   int domain = -1;
-  bool no_deform = false, impenetrable = false, quiet = false;
+  bool no_deform = false, impenetrable = false, impenetrable_muscles = false, quiet = false;
   double seconds = 0, rate_hz = 100;
   uint64_t max_frames = 0;
   app.add_option("--vendor", vendor, "DDS vendor: cyclone or fastdds");
@@ -62,6 +62,8 @@ int main(int argc, char** argv) {
   app.add_option("--model-subject", subject, "patient model to follow (default: the first announced)");
   app.add_flag("--no-deform", no_deform, "publish lines of action only");
   app.add_flag("--impenetrable", impenetrable, "push muscle vertices out of the origin and insertion bones");
+  app.add_flag("--impenetrable-muscles", impenetrable_muscles,
+               "push muscle vertices out of neighbouring muscles (their latest deformed surfaces)");
   app.add_option("--vtp-dir", vtp_dir, "write the deformed surfaces as a VTP series with one .pvd per muscle");
   app.add_option("--rate", rate_hz, "frame rate used for the .pvd time steps (Hz)");
   app.add_option("--frames", max_frames, "stop after publishing the lines of this many frames");
@@ -80,6 +82,7 @@ int main(int argc, char** argv) {
     bus::Participant participant(po);
     msk::wrapping::WrappingNodeOptions o{.model_subject = subject, .deform = !no_deform};
     o.deformation.bone_impenetrability = impenetrable;
+    o.muscle_impenetrability = impenetrable_muscles;
     o.parallel_muscles = parallel;
     msk::wrapping::WrappingNode node(participant, o);
     std::optional<SeriesWriter> series;

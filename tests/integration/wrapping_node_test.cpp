@@ -1,9 +1,11 @@
 // The wrapping service's bus node in-process, across vendors: a client publishes the phantom
 // model and region poses of a hip sweep; the node publishes every muscle's lines of action
 // and deformed surface per frame. A frame with a bad pose gives named errors and the next
-// frames flow again.
+// frames flow again. On the LHDL hip, muscle–muscle impenetrability keeps the iliacus and the
+// psoas out of each other's latest surfaces.
 #include <harness/bus_fixture.hpp>
 
+#include <atlas/manifest.hpp>
 #include <model/kinematics.hpp>
 #include <model/model_bus.hpp>
 #include <model/phantom.hpp>
@@ -12,6 +14,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
 #include <map>
 #include <numbers>
 
@@ -110,6 +115,48 @@ TEST_P(WrappingNodeOnBus, ABadPoseIsNamedAndTheNextFramesFlow) {
   }
   EXPECT_GE(node.counters().muscle_errors, 2 * m.muscles.size());
   EXPECT_NE(node.last_error().find("femur_r"), std::string::npos) << node.last_error();
+}
+
+std::filesystem::path data_root() {
+  if (const char* d = std::getenv("MSK_DATA_ROOT")) return d;
+  return std::filesystem::path(__FILE__).parent_path() / "../../../shared/data";
+}
+
+// Two frames at 60° flexion: at the second every muscle keeps out of its neighbours' surfaces
+// (of the first frame, or of the second when the neighbour finished it first). The psoas, which its own solve puts
+// inside the iliacus, ends with at most 0.5 % of its vertices in a neighbour.
+TEST_P(WrappingNodeOnBus, NeighbouringMusclesKeepOutOfEachOther) {
+  const auto m = atlas::resolve_manifest(std::filesystem::path(__FILE__).parent_path() / "../../atlas/lhdl_hip.textproto",
+                                         {.data_root = data_root()});
+  Client client(writer_side());
+  wrapping::WrappingNode node(reader_side(), {.muscle_impenetrability = true});
+  std::mutex mutex;
+  std::map<std::pair<std::string, uint64_t>, wrapping::MuscleResult> results;
+  node.on_mesh([&](const wrapping::MuscleResult& r) {
+    std::lock_guard lock(mutex);
+    results[{r.muscle, r.frame_index}] = r;
+  });
+  client.models.publish(m);
+  ASSERT_TRUE(client.poses.wait_for_matched(1, kWait));
+  ASSERT_TRUE(node.wait_for_sources(1, kWait));
+  ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.has_model(); }, kWait));
+  for (uint64_t f = 0; f < 2; ++f) {
+    client.poses.write(poses_at(m, f, 60));
+    ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)) > 0; }, kWait));
+    ASSERT_TRUE(node.wait_idle(kWait));
+  }
+  std::lock_guard lock(mutex);
+  for (const char* name : {"psoas_r", "iliacus_r"}) {
+    const auto& first = results.at({name, 0}), second = results.at({name, 1});
+    ASSERT_TRUE(first.error.empty() && second.error.empty()) << first.error << second.error;
+    const double n = double(second.frame->vertices.rows());
+    EXPECT_LE(second.frame->penetrating_vertices, 0.005 * n) << name;
+    EXPECT_LT(std::abs(second.frame->volume_error_percent), 0.05) << name;
+    if (std::string(name) == "psoas_r") {
+      EXPECT_GT(second.frame->penetrating_before, 0) << "the psoas must enter first";
+    }
+  }
+  EXPECT_EQ(node.counters().muscle_errors, 0u) << node.last_error();
 }
 
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, WrappingNodeOnBus, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);

@@ -11,17 +11,25 @@ size_t region_index(const model::PatientModel& m, const std::string& name) {
   throw std::invalid_argument("region " + name + " is not in the model");
 }
 
+/// The options with push-out on exactly when the muscle keeps out of something.
+DeformationOptions with_push_out(DeformationOptions o, const Impenetrability& keep_out) {
+  o.bone_impenetrability = keep_out.bones || !keep_out.neighbours.empty();
+  return o;
+}
+
 }  // namespace
 
 MuscleWorker::MuscleWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle,
                            std::vector<std::vector<Eigen::Vector3d>> rest_lines, DeformationOptions options,
-                           std::function<void(MuscleResult&&)> done, std::shared_ptr<FairSlots> slots)
+                           std::function<void(MuscleResult&&)> done, std::shared_ptr<FairSlots> slots,
+                           Impenetrability keep_out)
     : model_(std::move(model)),
       muscle_(muscle),
       rest_lines_(std::move(rest_lines)),
-      options_(options),
+      options_(with_push_out(options, keep_out)),
       done_(std::move(done)),
       slots_(std::move(slots)),
+      keep_out_(std::move(keep_out)),
       thread_([this](std::stop_token stop) { run(stop); }) {}
 
 MuscleWorker::~MuscleWorker() {
@@ -64,7 +72,7 @@ void MuscleWorker::setup() {
     origin_ = region_index(*model_, m.origin_region);
     insertion_ = region_index(*model_, m.insertion_region);
     deformer_ = std::make_unique<MuscleDeformer>(part->mesh, rest_lines_, m.origin_area, m.insertion_area, options_);
-    if (options_.bone_impenetrability)
+    if (keep_out_.bones)
       for (const auto& b : model_->meshes)
         if (b.kind == model::PartKind::bone && (b.region == m.origin_region || b.region == m.insertion_region)) {
           auto tree = std::make_unique<geometry::AabbTree>(b.mesh);
@@ -116,9 +124,20 @@ MuscleResult MuscleWorker::deform(const MuscleJob& job) {
     return r;
   }
   try {
-    std::vector<BoneObstacle> bones;
-    for (const auto& b : bones_) bones.push_back({b.tree.get(), job.motions[b.region], b.clearance});
-    r.frame = deformer_->deform(job.lines, job.motions[origin_], job.motions[insertion_], bones);
+    std::vector<BoneObstacle> obstacles;
+    for (const auto& b : bones_) obstacles.push_back({b.tree.get(), job.motions[b.region], b.clearance});
+    std::vector<std::shared_ptr<const geometry::AabbTree>> neighbours;  // alive for the call
+    for (const size_t k : keep_out_.neighbours)
+      if (auto tree = keep_out_.surfaces->latest(k)) {
+        obstacles.push_back({tree.get(), {}});
+        neighbours.push_back(std::move(tree));
+      }
+    r.frame = deformer_->deform(job.lines, job.motions[origin_], job.motions[insertion_], obstacles);
+    if (keep_out_.surfaces) {
+      geometry::TriangleMesh now = model_->find_mesh(model_->muscles[muscle_].mesh_part)->mesh;
+      now.vertices = r.frame->vertices;
+      keep_out_.surfaces->store(muscle_, std::make_shared<const geometry::AabbTree>(now));
+    }
   } catch (const std::exception& e) {
     r.error = "muscle " + r.muscle + " frame " + std::to_string(job.frame_index) + ": " + e.what();
   }

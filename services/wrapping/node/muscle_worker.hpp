@@ -3,6 +3,7 @@
 // one-slot mailbox; a frame the worker has not started yet is replaced (and counted as
 // dropped), so a slow muscle never delays another one and never falls behind the stream.
 #include "fair_slots.hpp"
+#include "latest_surfaces.hpp"
 
 #include <wrapping/deformation.hpp>
 
@@ -45,10 +46,13 @@ class MuscleWorker {
   /// rest surface and rest lines. `done` is called on the worker thread for every frame.
   /// `slots` bounds how many workers deform at once (shared by the node's workers), so the
   /// muscles leave CPU for the rest of the pipeline on the same host; they take turns.
-  /// Precondition: `slots` is not null.
+  /// `keep_out` names what the muscle is pushed out of (options.bone_impenetrability is set
+  /// from it); with neighbours, every finished surface is also stored for them.
+  /// Precondition: `slots` is not null; with neighbours, keep_out.surfaces is not null.
   MuscleWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle,
                std::vector<std::vector<Eigen::Vector3d>> rest_lines, DeformationOptions options,
-               std::function<void(MuscleResult&&)> done, std::shared_ptr<FairSlots> slots);
+               std::function<void(MuscleResult&&)> done, std::shared_ptr<FairSlots> slots,
+               Impenetrability keep_out = {});
   /// Stops the thread: a worker waiting for a frame or a CPU slot leaves at once, one
   /// deforming finishes that frame first.
   ~MuscleWorker();
@@ -82,6 +86,7 @@ class MuscleWorker {
   DeformationOptions options_;
   std::function<void(MuscleResult&&)> done_;
   std::shared_ptr<FairSlots> slots_;
+  Impenetrability keep_out_;
   std::unique_ptr<MuscleDeformer> deformer_;
   std::string setup_error_;
   /// The bones the muscle must not enter: tree, region index, the muscle's rest clearance.

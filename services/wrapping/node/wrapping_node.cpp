@@ -1,5 +1,7 @@
 #include "wrapping_node.hpp"
 
+#include <wrapping/neighbours.hpp>
+
 #include <model/joint_angles.hpp>
 
 #include <unistd.h>
@@ -87,12 +89,34 @@ void WrappingNode::rebuild(model::PatientModel m) {
   // The rest lines: the lines with every region at rest.
   LineOfActionSolver rest(*model_, options_.wrap);
   const auto& at_rest = rest.solve(std::vector<model::Pose>(model_->regions.size()), {});
+  const auto keep_out = impenetrability();
   for (size_t k = 0; k < model_->muscles.size(); ++k) {
     std::vector<std::vector<Eigen::Vector3d>> lines;
     for (const auto& l : at_rest[k].lines) lines.push_back(l.points);
     workers_.push_back(std::make_unique<MuscleWorker>(model_, k, std::move(lines), options_.deformation,
-                                                      [this](MuscleResult&& r) { finished(std::move(r)); }, slots));
+                                                      [this](MuscleResult&& r) { finished(std::move(r)); }, slots,
+                                                      keep_out[k]));
   }
+}
+
+std::vector<Impenetrability> WrappingNode::impenetrability() {
+  std::vector<Impenetrability> out(model_->muscles.size());
+  for (auto& k : out) k.bones = options_.deformation.bone_impenetrability;
+  if (!options_.muscle_impenetrability) return out;
+  std::vector<std::pair<size_t, size_t>> pairs;
+  try {
+    pairs = neighbouring_muscles(*model_);
+  } catch (const std::exception& e) {
+    fail("model '" + model_->subject + "': no muscle-muscle impenetrability: " + e.what(), false);
+    return out;
+  }
+  const auto surfaces = std::make_shared<LatestSurfaces>(model_->muscles.size());
+  for (auto& k : out) k.surfaces = surfaces;
+  for (const auto& [a, b] : pairs) {
+    out[a].neighbours.push_back(b);
+    out[b].neighbours.push_back(a);
+  }
+  return out;
 }
 
 void WrappingNode::finished(MuscleResult&& r) {

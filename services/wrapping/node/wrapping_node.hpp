@@ -37,6 +37,9 @@ struct WrappingNodeOptions {
   DeformationOptions deformation;
   WrapOptions wrap;
   int32_t stream_depth = 64;
+  /// Keep each muscle out of its neighbours' latest deformed surfaces (neighbouring_muscles:
+  /// rest surfaces within 3 mm); deformation.bone_impenetrability keeps them out of bones.
+  bool muscle_impenetrability = false;
   /// Muscles deformed at the same time; 0: one less than the hardware threads (at least 1).
   int parallel_muscles = 0;
 };
@@ -72,6 +75,8 @@ class WrappingNode {
 
  private:
   void rebuild(model::PatientModel model);
+  /// Per muscle what it keeps out of, from the options (neighbours found once per revision).
+  std::vector<Impenetrability> impenetrability();
   void handle(const wire::RegionPoses& poses);
   void finished(MuscleResult&& r);
   void fail(const std::string& what, bool muscle);

@@ -7,6 +7,7 @@
 #include <model/kinematics.hpp>
 #include <model/phantom.hpp>
 #include <wrapping/deformation.hpp>
+#include <wrapping/neighbours.hpp>
 
 #include <gtest/gtest.h>
 
@@ -200,6 +201,48 @@ TEST(MuscleDeformation, LhdlHipFlexionSweep) {
                 100 * off.penetrating_fraction, pen_on, 100 * with.penetrating_fraction, off.ms / off.frames,
                 with.ms / with.frames);
   }
+}
+
+// Muscle–muscle impenetrability: at the sweep's deepest flexion the psoas, deformed on its own,
+// enters the iliacus's deformed surface; with that surface as an obstacle it stays out.
+TEST(MuscleDeformation, LhdlNeighbouringMusclesKeepOutOfEachOther) {
+  const auto& model = lhdl();
+  const auto pairs = wrapping::neighbouring_muscles(model);
+  const auto index = [&](const char* name) {
+    for (size_t i = 0; i < model.muscles.size(); ++i)
+      if (model.muscles[i].name == name) return i;
+    throw std::invalid_argument(name);
+  };
+  const std::pair<size_t, size_t> iliopsoas = std::minmax(index("iliacus_r"), index("psoas_r"));
+  EXPECT_NE(std::find(pairs.begin(), pairs.end(), iliopsoas), pairs.end()) << "iliacus and psoas are neighbours";
+  for (const auto& [a, b] : pairs) std::printf("neighbours: %s - %s\n", model.muscles[a].name.c_str(), model.muscles[b].name.c_str());
+
+  const std::map<std::string, double> q{{"hip_flexion_r", 60 * kDeg}};
+  const auto rest_motions = model::region_motions(model, {}), motions = model::region_motions(model, q);
+  const auto deformed = [&](const model::Muscle& muscle, const wrapping::DeformationOptions& options,
+                            std::span<const wrapping::BoneObstacle> obstacles) {
+    const auto& mesh = model.find_mesh(muscle.mesh_part)->mesh;
+    const wrapping::MuscleDeformer d(mesh, current_lines(model, muscle, rest_motions, {}), muscle.origin_area,
+                                     muscle.insertion_area, options);
+    return d.deform(current_lines(model, muscle, motions, q), motions[region_index(model, muscle.origin_region)],
+                    motions[region_index(model, muscle.insertion_region)], obstacles);
+  };
+  const auto& iliacus = *model.find_muscle("iliacus_r");
+  const auto& psoas = *model.find_muscle("psoas_r");
+  geometry::TriangleMesh iliacus_now = model.find_mesh(iliacus.mesh_part)->mesh;
+  iliacus_now.vertices = deformed(iliacus, {}, {}).vertices;
+  const geometry::AabbTree iliacus_tree(iliacus_now);
+  const wrapping::BoneObstacle neighbour[] = {{&iliacus_tree, {}}};
+  const auto off = deformed(psoas, {}, neighbour);
+  const auto on = deformed(psoas, {.bone_impenetrability = true}, neighbour);
+  const auto n = double(model.find_mesh(psoas.mesh_part)->mesh.vertex_count());
+  std::printf("psoas vertices inside the deformed iliacus at 60 deg: %d (%.2f %%) alone, %d (%.2f %%) with it as an "
+              "obstacle; inverted %d, volume error %.1e %%\n",
+              off.penetrating_vertices, 100 * off.penetrating_vertices / n, on.penetrating_vertices,
+              100 * on.penetrating_vertices / n, on.inverted_triangles, on.volume_error_percent);
+  EXPECT_GT(off.penetrating_vertices, 0) << "the case must have an overlap to remove";
+  EXPECT_LE(on.penetrating_vertices, 0.005 * n);
+  EXPECT_LE(std::abs(on.volume_error_percent), 0.05);
 }
 
 template <typename F>

@@ -62,8 +62,10 @@ struct DeformationOptions {
   int line_points = 32;                ///< rest and current lines are resampled to this count
 };
 
-/// A bone the muscle must not enter: an AABB tree of its closed rest-pose mesh (not owned:
-/// it must outlive the deform() call), the bone's motion rest → current and, optionally, the
+/// A surface the muscle must not enter: a bone, as an AABB tree of its closed rest-pose mesh
+/// (not owned: it must outlive the deform() call) with the bone's motion rest → current, or a
+/// neighbouring muscle, as a tree of its current deformed surface with the identity motion
+/// (muscle–muscle impenetrability, see neighbours.hpp); optionally the
 /// muscle's rest clearance from it (MuscleDeformer::clearance; not owned). A vertex that has
 /// moved, relative to the bone, less than its clearance cannot have entered it and is not
 /// tested, which leaves few queries per frame.
