@@ -46,8 +46,8 @@ void check_inputs(const msk::geometry::TriangleMesh& rest, const std::vector<Eig
   for (size_t f = 0; f < targets.size(); ++f)
     if (targets[f].size() != handles.size())
       throw std::invalid_argument("arap peer: frame " + std::to_string(f) + " has " +
-                                  std::to_string(targets[f].size()) + " targets for " +
-                                  std::to_string(handles.size()) + " handles");
+                                  std::to_string(targets[f].size()) + " targets for " + std::to_string(handles.size()) +
+                                  " handles");
 }
 
 /// Copies `rest` into a Surface_mesh. Vertices are added in order, so Vertex(i) is row i of

@@ -13,8 +13,8 @@ namespace bench {
 
 /// What the peer measured over a sweep.
 struct ArapFigures {
-  double preprocess_ms = 0;        ///< building the mesh, the ROI and the factorisation
-  double ms_per_frame = 0;         ///< mean wall time of one frame's deform() (all iterations)
+  double preprocess_ms = 0;  ///< building the mesh, the ROI and the factorisation
+  double ms_per_frame = 0;   ///< mean wall time of one frame's deform() (all iterations)
   double median_ms_per_frame = 0;
   double max_volume_error_percent = 0;  ///< |V − V_rest| / V_rest over the frames
   int frames = 0;

@@ -45,7 +45,8 @@ int main(int argc, char** argv) {
   std::vector<std::string> vendors{"cyclonedds", "fastdds"};
   app.add_flag("--quick", quick, "the phantom, few frames");
   app.add_option("--data-root", data_root, "the shared data folder")->capture_default_str();
-  app.add_option("--stride", stride, "use every n-th frame of the sweep for the per-frame timings")->capture_default_str();
+  app.add_option("--stride", stride, "use every n-th frame of the sweep for the per-frame timings")
+      ->capture_default_str();
   app.add_flag("--no-peer", no_peer, "skip CGAL's ARAP");
   app.add_flag("--no-deform", no_deform, "skip the per-frame timings");
   app.add_flag("--no-service", no_service, "skip the service on the bus");

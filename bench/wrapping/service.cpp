@@ -47,8 +47,12 @@ struct Done {
 class Results {
  public:
   void add(const msk::wrapping::MuscleResult& r) {
-    Done d{.muscle = r.muscle, .frame = r.frame_index, .latency_ms = 1e-6 * double(bus::now_ns() - r.source_stamp_ns),
-           .solve_ms = r.frame ? 1e3 * r.frame->solve_time_s : 0.0, .at = Clock::now(), .ok = r.frame.has_value()};
+    Done d{.muscle = r.muscle,
+           .frame = r.frame_index,
+           .latency_ms = 1e-6 * double(bus::now_ns() - r.source_stamp_ns),
+           .solve_ms = r.frame ? 1e3 * r.frame->solve_time_s : 0.0,
+           .at = Clock::now(),
+           .ok = r.frame.has_value()};
     {
       std::lock_guard lock(mutex_);
       done_.push_back(std::move(d));
@@ -132,8 +136,9 @@ void send(Rig& r, const Sweep& s, uint64_t index) {
   }
   out.header.source_stamp_ns = bus::now_ns();
   r.poses.write(out, out.header.source_stamp_ns);
-  spin_until(r, [&] { return r.node.spin_once(std::chrono::milliseconds(5)) > 0; },
-             "the node did not take region-pose frame " + std::to_string(index));
+  spin_until(
+      r, [&] { return r.node.spin_once(std::chrono::milliseconds(5)) > 0; },
+      "the node did not take region-pose frame " + std::to_string(index));
 }
 
 /// What one phase sent and what the node did with it.
@@ -147,8 +152,9 @@ struct Phase {
 
 /// Waits until a muscle has finished a frame beyond the first `seen` (or every worker is idle).
 void wait_for_mesh(Rig& r, size_t seen, uint64_t index) {
-  spin_until(r, [&] { return r.results.wait_beyond(seen, std::chrono::milliseconds(1)) || r.node.wait_idle({}); },
-             "no muscle finished a frame after region-pose frame " + std::to_string(index));
+  spin_until(
+      r, [&] { return r.results.wait_beyond(seen, std::chrono::milliseconds(1)) || r.node.wait_idle({}); },
+      "no muscle finished a frame after region-pose frame " + std::to_string(index));
 }
 
 /// How a phase feeds the node, frame after frame once it has taken the one before: at once
@@ -227,9 +233,10 @@ void emit_sustained(const Sweep& s, const ServiceBenchOptions& o, const Phase& p
   top.add("frames_sent", p.frames()).add("dropped", dropped).add("send_s", p.send_s);
   for (const auto& [name, m] : stats) top.add("meshes_" + name, m.meshes);
   top.add("muscle_errors", p.after.muscle_errors - p.before.muscle_errors).add("parallel_muscles", parallel_muscles());
-  top.add("note", "saturated: each frame sent once a muscle finished one since the last send; rate = (meshes - 1) / "
-                  "(first to last finished mesh) of the slowest muscle, seen by WrappingNode::on_mesh before the "
-                  "mesh is written");
+  top.add("note",
+          "saturated: each frame sent once a muscle finished one since the last send; rate = (meshes - 1) / "
+          "(first to last finished mesh) of the slowest muscle, seen by WrappingNode::on_mesh before the "
+          "mesh is written");
   top.emit();
   for (const auto& [name, m] : stats) {
     JsonLine j = line(s, o, "service_muscle_frames_per_s");
@@ -248,8 +255,9 @@ void emit_lines(const Sweep& s, const ServiceBenchOptions& o, const Phase& p) {
   j.add("value", p.send_s > 0 ? double(sets) / p.send_s : 0.0).add("unit", "Hz").add("line_sets", sets);
   j.add("frames_per_s", p.send_s > 0 ? double(p.frames()) / p.send_s : 0.0).add("frames_sent", p.frames());
   j.add("dropped", p.after.meshes_dropped - p.before.meshes_dropped);
-  j.add("note", "muscle/lines samples (one per muscle per frame), each frame sent once the node took the one "
-                "before, over first send to last frame taken; the muscle workers run meanwhile");
+  j.add("note",
+        "muscle/lines samples (one per muscle per frame), each frame sent once the node took the one "
+        "before, over first send to last frame taken; the muscle workers run meanwhile");
   j.emit();
 }
 
@@ -279,8 +287,9 @@ void run_service_bench(const Sweep& sweep, const ServiceBenchOptions& options) {
       !r.node.wait_for_sources(1, kWait))
     throw std::runtime_error("wrapping service bench: the client and the node did not match on " + options.vendor);
   r.models.publish(sweep.model);
-  spin_until(r, [&] { return r.node.spin_once(std::chrono::milliseconds(5)), r.node.has_model(); },
-             "the node never assembled the model");
+  spin_until(
+      r, [&] { return r.node.spin_once(std::chrono::milliseconds(5)), r.node.has_model(); },
+      "the node never assembled the model");
   // Frame 0 warms up: the workers factorise their deformers before their first frame.
   const Phase warm = run_phase(r, sweep, 0, 1, Feed::burst);
   const Phase saturated = run_phase(r, sweep, warm.last + 1, options.frames, Feed::saturate);

@@ -89,7 +89,8 @@ Sweep phantom_sweep(int frames) {
   }
   solve_lines(s);
   for (const auto& part : s.model.meshes)
-    if (part.kind == msk::model::PartKind::bone) s.bones[part.region] = std::make_unique<msk::geometry::AabbTree>(part.mesh);
+    if (part.kind == msk::model::PartKind::bone)
+      s.bones[part.region] = std::make_unique<msk::geometry::AabbTree>(part.mesh);
   return s;
 }
 

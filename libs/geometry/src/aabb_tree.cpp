@@ -27,8 +27,7 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 constexpr int kMaxRayAttempts = 64;
 
 Point to_point(const Eigen::Vector3d& p, const char* what) {
-  if (!p.allFinite())
-    throw std::invalid_argument(std::string("AabbTree::") + what + ": query point is not finite");
+  if (!p.allFinite()) throw std::invalid_argument(std::string("AabbTree::") + what + ": query point is not finite");
   return {p.x(), p.y(), p.z()};
 }
 

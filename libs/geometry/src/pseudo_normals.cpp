@@ -18,7 +18,8 @@ Eigen::Vector3d corner(const TriangleMesh& m, Eigen::Index row, int k) {
 
 double signed_volume(const TriangleMesh& m) {
   double v = 0;
-  for (Eigen::Index f = 0; f < m.triangle_count(); ++f) v += corner(m, f, 0).dot(corner(m, f, 1).cross(corner(m, f, 2)));
+  for (Eigen::Index f = 0; f < m.triangle_count(); ++f)
+    v += corner(m, f, 0).dot(corner(m, f, 1).cross(corner(m, f, 2)));
   return v / 6;
 }
 

@@ -15,9 +15,9 @@
 namespace msk::geometry::detail {
 
 struct PseudoNormals {
-  std::vector<Eigen::Vector3d> face;                  ///< unit, per triangle row
-  std::vector<Eigen::Vector3d> vertex;                ///< angle-weighted, per vertex
-  std::vector<std::array<Eigen::Vector3d, 3>> edge;   ///< per triangle row; edge k = corners k, k+1
+  std::vector<Eigen::Vector3d> face;                 ///< unit, per triangle row
+  std::vector<Eigen::Vector3d> vertex;               ///< angle-weighted, per vertex
+  std::vector<std::array<Eigen::Vector3d, 3>> edge;  ///< per triangle row; edge k = corners k, k+1
 };
 
 /// The pseudo-normals, or nothing when the mesh is not a closed, consistently oriented

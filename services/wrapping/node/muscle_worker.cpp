@@ -117,8 +117,8 @@ void MuscleWorker::finish_job() {
 }
 
 MuscleResult MuscleWorker::deform(const MuscleJob& job) {
-  MuscleResult r{.muscle = model_->muscles[muscle_].name, .frame_index = job.frame_index,
-                 .source_stamp_ns = job.source_stamp_ns};
+  MuscleResult r{
+      .muscle = model_->muscles[muscle_].name, .frame_index = job.frame_index, .source_stamp_ns = job.source_stamp_ns};
   if (!setup_error_.empty()) {
     r.error = setup_error_;
     return r;

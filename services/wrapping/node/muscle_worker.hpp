@@ -27,8 +27,8 @@ namespace msk::wrapping {
 struct MuscleJob {
   uint64_t frame_index = 0;
   int64_t source_stamp_ns = 0;
-  std::vector<model::Pose> motions;                   ///< per model region
-  std::vector<std::vector<Eigen::Vector3d>> lines;    ///< the muscle's current lines
+  std::vector<model::Pose> motions;                 ///< per model region
+  std::vector<std::vector<Eigen::Vector3d>> lines;  ///< the muscle's current lines
 };
 
 /// A finished frame of one muscle: the deformation, or the error that stopped it.

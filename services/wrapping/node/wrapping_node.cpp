@@ -93,9 +93,9 @@ void WrappingNode::rebuild(model::PatientModel m) {
   for (size_t k = 0; k < model_->muscles.size(); ++k) {
     std::vector<std::vector<Eigen::Vector3d>> lines;
     for (const auto& l : at_rest[k].lines) lines.push_back(l.points);
-    workers_.push_back(std::make_unique<MuscleWorker>(model_, k, std::move(lines), options_.deformation,
-                                                      [this](MuscleResult&& r) { finished(std::move(r)); }, slots,
-                                                      keep_out[k]));
+    workers_.push_back(std::make_unique<MuscleWorker>(
+        model_, k, std::move(lines), options_.deformation, [this](MuscleResult&& r) { finished(std::move(r)); }, slots,
+        keep_out[k]));
   }
 }
 
@@ -123,11 +123,11 @@ void WrappingNode::finished(MuscleResult&& r) {
   if (observer_) observer_(r);
   if (!r.error.empty()) return fail(r.error, true);
   const auto& f = *r.frame;
-  wire::DeformedMesh out{.subject = model_->subject,
-                         .muscle = r.muscle,
-                         .header = {.frame_index = r.frame_index,
-                                    .source_stamp_ns = r.source_stamp_ns,
-                                    .model_revision = model_->revision}};
+  wire::DeformedMesh out{
+      .subject = model_->subject,
+      .muscle = r.muscle,
+      .header = {
+          .frame_index = r.frame_index, .source_stamp_ns = r.source_stamp_ns, .model_revision = model_->revision}};
   out.vertices.reserve(static_cast<size_t>(f.vertices.size()));
   for (Eigen::Index i = 0; i < f.vertices.rows(); ++i)
     for (int k = 0; k < 3; ++k) out.vertices.push_back(static_cast<float>(f.vertices(i, k)));

@@ -70,7 +70,9 @@ class WrappingNode {
   const std::shared_ptr<const model::PatientModel>& model() const { return model_; }
   /// Calls `observer` (on a worker thread) with every finished muscle frame.
   void on_mesh(std::function<void(const MuscleResult&)> observer) { observer_ = std::move(observer); }
-  bool wait_for_sources(size_t n, std::chrono::milliseconds timeout) const { return poses_.wait_for_matched(n, timeout); }
+  bool wait_for_sources(size_t n, std::chrono::milliseconds timeout) const {
+    return poses_.wait_for_matched(n, timeout);
+  }
   void publish_status(const std::string& message, bool degraded);
 
  private:

@@ -44,10 +44,12 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
   m.options = options;
   const auto& o = options;
   if (!(o.attachment_radius_m >= 0) || !(o.attachment_weight > 0) || !(o.guidance_weight > 0) ||
-      !(o.collision_weight > 0) || !(o.collision_margin_m >= 0) || !(o.attachment_band_m >= 0) || o.line_points < 2 || o.volume_iterations < 0 ||
-      o.collision_passes < 0 || o.collision_rings < 0 || o.untangle_iterations < 0 || !(o.volume_tolerance_percent >= 0))
-    throw std::invalid_argument("MuscleDeformer: options out of range (weights must be positive, radius, margin "
-                                "and tolerance non-negative, line_points >= 2, counts non-negative)");
+      !(o.collision_weight > 0) || !(o.collision_margin_m >= 0) || !(o.attachment_band_m >= 0) || o.line_points < 2 ||
+      o.volume_iterations < 0 || o.collision_passes < 0 || o.collision_rings < 0 || o.untangle_iterations < 0 ||
+      !(o.volume_tolerance_percent >= 0))
+    throw std::invalid_argument(
+        "MuscleDeformer: options out of range (weights must be positive, radius, margin "
+        "and tolerance non-negative, line_points >= 2, counts non-negative)");
   rest.check();
   const auto report = geometry::validate(rest, {.self_intersections = false});
   if (!report.closed || report.boundary_edge_count > 0)
@@ -169,7 +171,6 @@ void MuscleDeformer::Impl::blend_band() {
     m.bone_blend[i] = t * t * (3 - 2 * t);  // no kink at either edge of the band
   }
 }
-
 
 MuscleDeformer::~MuscleDeformer() = default;
 MuscleDeformer::MuscleDeformer(MuscleDeformer&&) noexcept = default;

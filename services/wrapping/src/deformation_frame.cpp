@@ -52,78 +52,40 @@ void seed_memory(std::vector<detail::BoneMemory>& memory, std::span<const BoneOb
   }
 }
 
+/// \throws std::invalid_argument for a line count mismatch, a bad pose, tree or clearance.
+void check_frame_inputs(size_t line_count, Eigen::Index vertices,
+                        const std::vector<std::vector<Eigen::Vector3d>>& current_lines,
+                        const model::Pose& origin_motion, const model::Pose& insertion_motion,
+                        std::span<const BoneObstacle> bones) {
+  if (current_lines.size() != line_count)
+    throw std::invalid_argument(std::string("MuscleDeformer::deform: ") + std::to_string(current_lines.size()) +
+                                " current lines for " + std::to_string(line_count) + " rest lines");
+  detail::check_pose(origin_motion, "origin");
+  detail::check_pose(insertion_motion, "insertion");
+  for (size_t b = 0; b < bones.size(); ++b)
+    if (bones[b].tree == nullptr || !bones[b].tree->closed())
+      throw std::invalid_argument(std::string("MuscleDeformer::deform") + ": bone " + std::to_string(b) +
+                                  (bones[b].tree == nullptr ? " has no tree" : " is not a closed surface"));
+  for (size_t b = 0; b < bones.size(); ++b) {
+    detail::check_pose(bones[b].motion, "bone");
+    if (!bones[b].clearance_m.empty() && bones[b].clearance_m.size() != static_cast<size_t>(vertices))
+      throw std::invalid_argument(std::string("MuscleDeformer::deform") + ": bone " + std::to_string(b) + " has " +
+                                  std::to_string(bones[b].clearance_m.size()) + " clearances for " +
+                                  std::to_string(vertices) + " vertices");
+  }
+}
+
 }  // namespace
 
 DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vector3d>>& current_lines,
                                         const model::Pose& origin_motion, const model::Pose& insertion_motion,
                                         std::span<const BoneObstacle> bones) const {
-  constexpr const char* kWhere = "MuscleDeformer::deform";
   const auto start = std::chrono::steady_clock::now();
   const Impl& m = *impl_;
   const auto& o = m.options;
-  if (current_lines.size() != m.lines.size())
-    throw std::invalid_argument(std::string(kWhere) + ": " + std::to_string(current_lines.size()) +
-                                " current lines for " + std::to_string(m.lines.size()) + " rest lines");
-  detail::check_pose(origin_motion, "origin");
-  detail::check_pose(insertion_motion, "insertion");
-  for (size_t b = 0; b < bones.size(); ++b)
-    if (bones[b].tree == nullptr || !bones[b].tree->closed())
-      throw std::invalid_argument(std::string(kWhere) + ": bone " + std::to_string(b) +
-                                  (bones[b].tree == nullptr ? " has no tree" : " is not a closed surface"));
-  for (size_t b = 0; b < bones.size(); ++b) {
-    detail::check_pose(bones[b].motion, "bone");
-    if (!bones[b].clearance_m.empty() && bones[b].clearance_m.size() != static_cast<size_t>(m.n()))
-      throw std::invalid_argument(std::string(kWhere) + ": bone " + std::to_string(b) + " has " +
-                                  std::to_string(bones[b].clearance_m.size()) + " clearances for " +
-                                  std::to_string(m.n()) + " vertices");
-  }
-  std::vector<detail::FramedLine> lines;
-  std::vector<double> stretch;
-  for (size_t l = 0; l < current_lines.size(); ++l) {
-    lines.push_back(detail::current_line(detail::resampled(current_lines[l], o.line_points, l, kWhere), m.lines[l],
-                                         origin_motion.rotation, insertion_motion.rotation));
-    stretch.push_back(lines.back().length / m.lines[l].length);
-  }
-
-  // Guidance: per vertex the local map A, the rotation R and the guidance position.
-  const Eigen::Index n = m.n();
-  const auto nv = static_cast<size_t>(n);
-  std::vector<Eigen::Matrix3d> local(nv), rotation(nv);
-  VertexMatrix guide(n, 3), target(n, 3);
-  for (size_t i = 0; i < nv; ++i) {
-    const auto r = static_cast<Eigen::Index>(i);
-    if (m.attachment[i] >= 0) {
-      const model::Pose& bone = m.attachment[i] == 0 ? origin_motion : insertion_motion;
-      rotation[i] = local[i] = bone.rotation.toRotationMatrix();
-      target.row(r) = (bone * Eigen::Vector3d(m.rest.row(r).transpose())).transpose();
-      guide.row(r) = target.row(r);
-      continue;
-    }
-    const auto l = static_cast<size_t>(m.line_of[i]);
-    Eigen::Vector3d p;
-    Eigen::Matrix3d f;
-    detail::evaluate(lines[l], m.u[i], p, f);
-    const double s = stretch[l];
-    const Eigen::Vector3d scale(s, 1 / std::sqrt(s), 1 / std::sqrt(s));
-    rotation[i] = f * m.rest_frame[i].transpose();
-    local[i] = f * scale.asDiagonal() * m.rest_frame[i].transpose();
-    guide.row(r) = (p + f * scale.cwiseProduct(m.offset[i])).transpose();
-    target.row(r).setZero();
-    if (const double w = m.bone_blend[i]; w > 0) {
-      const model::Pose& bone = m.near_bone[i] == 0 ? origin_motion : insertion_motion;
-      const Eigen::Matrix3d rb = bone.rotation.toRotationMatrix();
-      rotation[i] = (1 - w) * rotation[i] + w * rb;
-      local[i] = (1 - w) * local[i] + w * rb;
-      guide.row(r) = (1 - w) * guide.row(r) + w * (bone * Eigen::Vector3d(m.rest.row(r).transpose())).transpose();
-    }
-  }
-  Eigen::MatrixXd rhs = o.guidance_weight * Eigen::MatrixXd(guide) + o.attachment_weight * Eigen::MatrixXd(target);
-  for (const auto& [a, b] : m.edges) {
-    const Eigen::Vector3d e = 0.5 * (local[static_cast<size_t>(a)] + local[static_cast<size_t>(b)]) *
-                              Eigen::Vector3d((m.rest.row(a) - m.rest.row(b)).transpose());
-    rhs.row(a) += e.transpose();
-    rhs.row(b) -= e.transpose();
-  }
+  check_frame_inputs(m.lines.size(), m.n(), current_lines, origin_motion, insertion_motion, bones);
+  const auto [rotation, target, rhs] = m.guidance(current_lines, origin_motion, insertion_motion);
+  const auto nv = static_cast<size_t>(m.n());
 
   DeformationFrame out;
   VertexMatrix x = m.ldlt.solve(rhs);

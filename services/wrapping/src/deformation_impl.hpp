@@ -41,8 +41,8 @@ struct MuscleDeformer::Impl {
   VertexMatrix rest;
   double rest_volume = 0;
   std::vector<detail::FramedLine> lines;
-  std::vector<int> line_of;           ///< per vertex: bound line
-  std::vector<double> u;              ///< per vertex: arc-length fraction on it
+  std::vector<int> line_of;  ///< per vertex: bound line
+  std::vector<double> u;     ///< per vertex: arc-length fraction on it
   std::vector<Eigen::Matrix3d> rest_frame;
   std::vector<Eigen::Vector3d> offset;  ///< in the rest frame's coordinates
   std::vector<int> attachment;          ///< -1 free, 0 origin, 1 insertion
@@ -70,6 +70,18 @@ struct MuscleDeformer::Impl {
 
   Eigen::Index n() const { return rest.rows(); }
 
+  /// A frame's guidance: per vertex the rotation of its local map, the attachment targets
+  /// (zero rows for free vertices) and the system's right-hand side.
+  struct Guidance {
+    std::vector<Eigen::Matrix3d> rotation;
+    VertexMatrix target;
+    Eigen::MatrixXd rhs;
+  };
+  /// The guidance of the current lines (resampled, framed with the bones' twist) and bone
+  /// motions. \throws std::invalid_argument for a degenerate or non-finite line.
+  Guidance guidance(const std::vector<std::vector<Eigen::Vector3d>>& current_lines, const model::Pose& origin_motion,
+                    const model::Pose& insertion_motion) const;
+
   /// Fills near_bone and bone_blend of the free vertices: the bone of the nearest attached
   /// vertex and a smoothstep weight from 1 there to 0 at options.attachment_band_m.
   void blend_band();
@@ -95,7 +107,8 @@ struct MuscleDeformer::Impl {
   /// volume; returns the searches.
   int restore_volume(VertexMatrix& x, const PushOut* push) const {
     const auto held = [&](Eigen::Index i) {
-      return attachment[static_cast<size_t>(i)] >= 0 || (push != nullptr && !push->slot.empty() && push->slot[static_cast<size_t>(i)] >= 0);
+      return attachment[static_cast<size_t>(i)] >= 0 ||
+             (push != nullptr && !push->slot.empty() && push->slot[static_cast<size_t>(i)] >= 0);
     };
     int searches = 0;
     for (; searches < options.volume_iterations; ++searches) {

@@ -15,7 +15,7 @@ namespace msk::wrapping::detail {
 /// each point and the arc-length fraction of each point.
 struct FramedLine {
   std::vector<Eigen::Vector3d> points;
-  std::vector<double> u;                 ///< arc-length fraction in [0, 1]
+  std::vector<double> u;  ///< arc-length fraction in [0, 1]
   std::vector<Eigen::Quaterniond> frames;
   double length = 0;
 };

@@ -27,8 +27,14 @@ std::vector<Eigen::Vector3d> resample_polyline(const std::vector<Eigen::Vector3d
   out.reserve(static_cast<size_t>(n));
   size_t seg = 0;
   for (int k = 0; k < n; ++k) {
-    if (k == 0) { out.push_back(points.front()); continue; }
-    if (k == n - 1) { out.push_back(points.back()); continue; }
+    if (k == 0) {
+      out.push_back(points.front());
+      continue;
+    }
+    if (k == n - 1) {
+      out.push_back(points.back());
+      continue;
+    }
     const double target = total * k / (n - 1);
     while (seg + 2 < points.size() && s[seg + 1] < target) ++seg;
     const double len = s[seg + 1] - s[seg];

@@ -16,7 +16,8 @@ LineOfActionSolver::LineOfActionSolver(const model::PatientModel& model, const W
           throw std::invalid_argument("muscle " + m.name + " line " + line.name + ": region " + p.region +
                                       " is not in the model");
       for (const auto& name : line.obstacles) {
-        const auto it = std::find_if(m.obstacles.begin(), m.obstacles.end(), [&](const auto& o) { return o.name == name; });
+        const auto it =
+            std::find_if(m.obstacles.begin(), m.obstacles.end(), [&](const auto& o) { return o.name == name; });
         if (it == m.obstacles.end())
           throw std::invalid_argument("muscle " + m.name + " line " + line.name + ": no obstacle " + name);
         if (!region_.count(it->region))

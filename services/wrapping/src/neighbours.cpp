@@ -41,7 +41,8 @@ std::vector<std::pair<size_t, size_t>> neighbouring_muscles(const model::Patient
   std::vector<std::pair<size_t, size_t>> out;
   for (size_t i = 0; i < meshes.size(); ++i)
     for (size_t j = i + 1; j < meshes.size(); ++j)
-      if (touches(*meshes[i], *trees[j], distance_m) || touches(*meshes[j], *trees[i], distance_m)) out.emplace_back(i, j);
+      if (touches(*meshes[i], *trees[j], distance_m) || touches(*meshes[j], *trees[i], distance_m))
+        out.emplace_back(i, j);
   return out;
 }
 

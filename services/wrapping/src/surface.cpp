@@ -37,10 +37,18 @@ Eigen::Vector3d ellipsoid_closest(const Eigen::Vector3d& p, const Eigen::Vector3
 WrapSurface WrapSurface::from_obstacle(const model::Obstacle& o, const model::Pose& region_motion) {
   WrapSurface s;
   switch (o.shape) {
-    case model::ObstacleShape::sphere: s.shape = SurfaceShape::sphere; break;
-    case model::ObstacleShape::cylinder: s.shape = SurfaceShape::cylinder; break;
-    case model::ObstacleShape::capped_cylinder: s.shape = SurfaceShape::capped_cylinder; break;
-    case model::ObstacleShape::ellipsoid: s.shape = SurfaceShape::ellipsoid; break;
+    case model::ObstacleShape::sphere:
+      s.shape = SurfaceShape::sphere;
+      break;
+    case model::ObstacleShape::cylinder:
+      s.shape = SurfaceShape::cylinder;
+      break;
+    case model::ObstacleShape::capped_cylinder:
+      s.shape = SurfaceShape::capped_cylinder;
+      break;
+    case model::ObstacleShape::ellipsoid:
+      s.shape = SurfaceShape::ellipsoid;
+      break;
   }
   s.frame = region_motion * o.placement;
   s.radii = o.radii;
@@ -49,10 +57,14 @@ WrapSurface WrapSurface::from_obstacle(const model::Obstacle& o, const model::Po
     throw std::invalid_argument("obstacle " + o.name + ": pose is not finite");
   const bool ok = [&] {
     switch (s.shape) {
-      case SurfaceShape::sphere: return s.radii.x() > 0 && std::isfinite(s.radii.x());
-      case SurfaceShape::cylinder: return s.radii.x() > 0 && std::isfinite(s.radii.x()) && s.radii.z() >= 0;
-      case SurfaceShape::capped_cylinder: return s.radii.x() > 0 && s.radii.z() > 0 && s.radii.allFinite();
-      case SurfaceShape::ellipsoid: return (s.radii.array() > 0).all() && s.radii.allFinite();
+      case SurfaceShape::sphere:
+        return s.radii.x() > 0 && std::isfinite(s.radii.x());
+      case SurfaceShape::cylinder:
+        return s.radii.x() > 0 && std::isfinite(s.radii.x()) && s.radii.z() >= 0;
+      case SurfaceShape::capped_cylinder:
+        return s.radii.x() > 0 && s.radii.z() > 0 && s.radii.allFinite();
+      case SurfaceShape::ellipsoid:
+        return (s.radii.array() > 0).all() && s.radii.allFinite();
     }
     return false;
   }();
@@ -64,8 +76,10 @@ WrapSurface WrapSurface::from_obstacle(const model::Obstacle& o, const model::Po
 double WrapSurface::signed_distance(const Eigen::Vector3d& lab) const {
   const Eigen::Vector3d p = frame.inverse() * lab;
   switch (shape) {
-    case SurfaceShape::sphere: return p.norm() - radii.x();
-    case SurfaceShape::cylinder: return std::hypot(p.x(), p.y()) - radii.x();
+    case SurfaceShape::sphere:
+      return p.norm() - radii.x();
+    case SurfaceShape::cylinder:
+      return std::hypot(p.x(), p.y()) - radii.x();
     case SurfaceShape::capped_cylinder: {
       const double h = radii.z();
       const Eigen::Vector3d axis_point(0, 0, std::clamp(p.z(), -h, h));
@@ -84,7 +98,9 @@ Eigen::Vector3d WrapSurface::project(const Eigen::Vector3d& lab) const {
   const Eigen::Vector3d p = frame.inverse() * lab;
   Eigen::Vector3d x;
   switch (shape) {
-    case SurfaceShape::sphere: x = p.norm() > 0 ? Eigen::Vector3d(p * (radii.x() / p.norm())) : Eigen::Vector3d(radii.x(), 0, 0); break;
+    case SurfaceShape::sphere:
+      x = p.norm() > 0 ? Eigen::Vector3d(p * (radii.x() / p.norm())) : Eigen::Vector3d(radii.x(), 0, 0);
+      break;
     case SurfaceShape::cylinder: {
       const double rho = std::hypot(p.x(), p.y());
       x = rho > 0 ? Eigen::Vector3d(p.x() * radii.x() / rho, p.y() * radii.x() / rho, p.z())
@@ -95,10 +111,13 @@ Eigen::Vector3d WrapSurface::project(const Eigen::Vector3d& lab) const {
       const double h = radii.z();
       const Eigen::Vector3d a(0, 0, std::clamp(p.z(), -h, h));
       const Eigen::Vector3d d = p - a;
-      x = d.norm() > 0 ? Eigen::Vector3d(a + d * (radii.x() / d.norm())) : Eigen::Vector3d(a + Eigen::Vector3d(radii.x(), 0, 0));
+      x = d.norm() > 0 ? Eigen::Vector3d(a + d * (radii.x() / d.norm()))
+                       : Eigen::Vector3d(a + Eigen::Vector3d(radii.x(), 0, 0));
       break;
     }
-    case SurfaceShape::ellipsoid: x = ellipsoid_closest(p, radii); break;
+    case SurfaceShape::ellipsoid:
+      x = ellipsoid_closest(p, radii);
+      break;
   }
   return frame * x;
 }

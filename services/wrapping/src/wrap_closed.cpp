@@ -115,7 +115,7 @@ WrapPath wrap_cylinder(const Eigen::Vector3d& P, const Eigen::Vector3d& Q, const
   if (o.previous_winding && s.quadrant == 0) side = o.previous_winding->dot(axis_lab) >= 0 ? 1 : -1;
   const double ap = std::acos(r / p2.norm()), bq = std::acos(r / q2.norm());
   auto arc_for = [&](int sd, double& start, double& span) {
-    start = std::atan2(p2.y(), p2.x()) + sd * ap;  // tangent point T from P
+    start = std::atan2(p2.y(), p2.x()) + sd * ap;              // tangent point T from P
     const double exit = std::atan2(q2.y(), q2.x()) - sd * bq;  // exit point I towards Q
     span = positive_angle(sd * (exit - start));
   };
@@ -146,7 +146,8 @@ WrapPath wrap_cylinder(const Eigen::Vector3d& P, const Eigen::Vector3d& Q, const
   path.points.push_back(P);
   for (int k = 0; k <= o.arc_samples; ++k) {
     const double a = start + side * span * k / o.arc_samples;
-    path.points.push_back(s.frame * Eigen::Vector3d(r * std::cos(a), r * std::sin(a), zt + (zi - zt) * k / o.arc_samples));
+    path.points.push_back(s.frame *
+                          Eigen::Vector3d(r * std::cos(a), r * std::sin(a), zt + (zi - zt) * k / o.arc_samples));
   }
   path.points.push_back(Q);
   return path;

@@ -97,19 +97,20 @@ WrapPath wrap_string(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const W
 
 }  // namespace detail
 
-WrapPath wrap_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const WrapSurface& s,
-                      const WrapOptions& o) {
+WrapPath wrap_segment(const Eigen::Vector3d& p, const Eigen::Vector3d& q, const WrapSurface& s, const WrapOptions& o) {
   if (!p.allFinite() || !q.allFinite()) throw std::invalid_argument("wrap: an endpoint is not finite");
   // An endpoint inside the surface leaves no wrapped path: the segment stays straight (as
   // OpenSim does), flagged so the caller can report it.
   for (const auto* e : {&p, &q})
-    if (s.signed_distance(*e) < -1e-9)
-      return {.points = {p, q}, .length = (q - p).norm(), .endpoint_inside = true};
+    if (s.signed_distance(*e) < -1e-9) return {.points = {p, q}, .length = (q - p).norm(), .endpoint_inside = true};
   switch (s.shape) {
-    case SurfaceShape::sphere: return detail::wrap_sphere(p, q, s, o);
-    case SurfaceShape::cylinder: return detail::wrap_cylinder(p, q, s, o);
+    case SurfaceShape::sphere:
+      return detail::wrap_sphere(p, q, s, o);
+    case SurfaceShape::cylinder:
+      return detail::wrap_cylinder(p, q, s, o);
     case SurfaceShape::capped_cylinder:
-    case SurfaceShape::ellipsoid: return detail::wrap_string(p, q, s, o);
+    case SurfaceShape::ellipsoid:
+      return detail::wrap_string(p, q, s, o);
   }
   return {};
 }

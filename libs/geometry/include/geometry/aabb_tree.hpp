@@ -13,8 +13,8 @@ namespace msk::geometry {
 /// The point of a mesh nearest to a query.
 struct ClosestPoint {
   Eigen::Vector3d point = Eigen::Vector3d::Zero();  ///< metres
-  Eigen::Index triangle = -1;                        ///< row of the mesh's triangle matrix
-  double distance = 0;                               ///< metres, Euclidean
+  Eigen::Index triangle = -1;                       ///< row of the mesh's triangle matrix
+  double distance = 0;                              ///< metres, Euclidean
 };
 
 /// The nearest point of a closed mesh and the signed distance to it.

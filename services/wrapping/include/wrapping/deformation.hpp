@@ -45,21 +45,21 @@ struct DeformationOptions {
   /// bone's rigid motion (at the attached vertex) to their line's (at the band's edge), so the
   /// surface does not crease where the two meet.
   double attachment_band_m = 0.02;
-  double guidance_weight = 1e-3;       ///< of |x − guidance position|² (keeps the system definite)
-  bool preserve_volume = true;         ///< restore the rest volume after each solve
-  int volume_iterations = 3;           ///< at most this many cubic line searches
+  double guidance_weight = 1e-3;           ///< of |x − guidance position|² (keeps the system definite)
+  bool preserve_volume = true;             ///< restore the rest volume after each solve
+  int volume_iterations = 3;               ///< at most this many cubic line searches
   double volume_tolerance_percent = 1e-6;  ///< stop the line searches below this error
-  bool bone_impenetrability = false;   ///< push vertices out of the bones given to deform()
-  int collision_passes = 3;            ///< detect-and-resolve passes when impenetrable
+  bool bone_impenetrability = false;       ///< push vertices out of the bones given to deform()
+  int collision_passes = 3;                ///< detect-and-resolve passes when impenetrable
   /// Targets lie this far outside the bone surface: the untangling steps after a push-out
   /// move vertices by up to about a millimetre, and this keeps them out of the bone.
   double collision_margin_m = 0.002;
-  double collision_weight = 1e3;       ///< of |x_c − pushed-out target|²
-  int collision_rings = 4;             ///< rings around pushed vertices re-solved with them
+  double collision_weight = 1e3;  ///< of |x_c − pushed-out target|²
+  int collision_rings = 4;        ///< rings around pushed vertices re-solved with them
   /// Umbrella-smoothing steps on the neighbourhood of inverted triangles after the solve (0:
   /// none); the volume is restored after them.
   int untangle_iterations = 4;
-  int line_points = 32;                ///< rest and current lines are resampled to this count
+  int line_points = 32;  ///< rest and current lines are resampled to this count
 };
 
 /// A surface the muscle must not enter: a bone, as an AABB tree of its closed rest-pose mesh
@@ -77,18 +77,18 @@ struct BoneObstacle {
 
 /// One deformed frame and its diagnostics.
 struct DeformationFrame {
-  geometry::VertexMatrix vertices;   ///< current positions (m), rest vertex order
-  double volume_m3 = 0;              ///< enclosed volume of `vertices`
-  double volume_error_percent = 0;   ///< 100 (V − V_rest) / V_rest
-  double attachment_drift_m = 0;     ///< largest |x_a − bone motion · r_a| over attachment vertices
+  geometry::VertexMatrix vertices;  ///< current positions (m), rest vertex order
+  double volume_m3 = 0;             ///< enclosed volume of `vertices`
+  double volume_error_percent = 0;  ///< 100 (V − V_rest) / V_rest
+  double attachment_drift_m = 0;    ///< largest |x_a − bone motion · r_a| over attachment vertices
   /// Non-attachment vertices inside a bone after the solve (−1 when no bones were given);
   /// `penetrating_before` counts them after the first solve, before any push-out pass.
   int penetrating_vertices = -1;
   int penetrating_before = -1;
-  int inverted_triangles = 0;  ///< normal turned > 90° from its guidance rotation × rest normal
+  int inverted_triangles = 0;         ///< normal turned > 90° from its guidance rotation × rest normal
   int inverted_triangles_before = 0;  ///< the same before the untangling steps
-  double solve_time_s = 0;     ///< wall time of deform()
-  int iterations = 0;          ///< volume line searches plus collision passes taken
+  double solve_time_s = 0;            ///< wall time of deform()
+  int iterations = 0;                 ///< volume line searches plus collision passes taken
 };
 
 /// The deformation of one muscle surface, factorised once; deform() is const and may run

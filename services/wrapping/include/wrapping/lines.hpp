@@ -10,8 +10,8 @@
 #include <model/patient_model.hpp>
 
 #include <map>
-#include <tuple>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace msk::wrapping {

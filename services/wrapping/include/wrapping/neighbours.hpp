@@ -13,6 +13,7 @@ namespace msk::wrapping {
 /// of each other or overlap (a vertex of one inside the other).
 /// \throws std::invalid_argument when a muscle's mesh part is missing or fails check(), or
 ///   distance_m is negative or not finite.
-std::vector<std::pair<size_t, size_t>> neighbouring_muscles(const model::PatientModel& model, double distance_m = 0.003);
+std::vector<std::pair<size_t, size_t>> neighbouring_muscles(const model::PatientModel& model,
+                                                            double distance_m = 0.003);
 
 }  // namespace msk::wrapping
