@@ -62,6 +62,7 @@ add_subdirectory(libs/atlas)
 add_subdirectory(services/scaling)
 add_subdirectory(services/fusion)
 add_subdirectory(services/wrapping)
+add_subdirectory(services/fibres)
 add_subdirectory(tools)
 
 if(MSK_BUILD_TESTS)

@@ -2,7 +2,7 @@
 # linking msk::<lib>. Tests that read ../shared/data get MSK_DATA_ROOT in their environment.
 include(GoogleTest)
 set(MSK_DATA_ROOT "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Root of the real datasets")
-foreach(lib geometry io model atlas scaling fusion wrapping)
+foreach(lib geometry io model atlas scaling fusion wrapping fibres)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
   foreach(src ${tests})
     get_filename_component(name ${src} NAME_WE)
@@ -24,3 +24,6 @@ target_link_libraries(fusion_fusion_real_data_test PRIVATE msk::atlas msk::scali
 target_link_libraries(wrapping_lines_lhdl_test PRIVATE msk::atlas)
 # The LHDL deformation test starts from the atlas manifest.
 target_link_libraries(wrapping_deformation_test PRIVATE msk::atlas)
+# The LHDL harmonic-field test starts from the atlas manifest.
+target_link_libraries(fibres_field_lhdl_test PRIVATE msk::atlas)
+target_link_libraries(fibres_decomposition_lhdl_test PRIVATE msk::atlas)

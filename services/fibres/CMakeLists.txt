@@ -1,0 +1,7 @@
+# The fibres service: muscle surfaces with their attachment areas -> fibres (seed 001, seed
+# 003, seed 000 §5). The algorithm library (msk::fibres, no DDS).
+file(GLOB MSK_FIBRES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+add_library(msk_fibres ${MSK_FIBRES_SOURCES})
+add_library(msk::fibres ALIAS msk_fibres)
+target_include_directories(msk_fibres PUBLIC include PRIVATE src)
+target_link_libraries(msk_fibres PUBLIC msk::model msk::geometry PRIVATE msk_warnings)
