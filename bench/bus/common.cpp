@@ -6,6 +6,7 @@
 #include <cerrno>
 #include <cstdarg>
 #include <cstdio>
+#include <cstdlib>
 #include <ctime>
 
 namespace bench {
@@ -38,9 +39,9 @@ bus::ParticipantOptions participant_options(const Endpoint& endpoint, const std:
 }
 
 std::vector<std::string> endpoint_args(const Endpoint& endpoint) {
-  return {"--vendor",    std::string(bus::to_string(endpoint.vendor)),
-          "--domain",    std::to_string(endpoint.domain),
-          "--partition", endpoint.partition,
+  return {"--vendor",     std::string(bus::to_string(endpoint.vendor)),
+          "--domain",     std::to_string(endpoint.domain),
+          "--partition",  endpoint.partition,
           "--deploy-dir", endpoint.deploy_dir};
 }
 
@@ -69,6 +70,11 @@ bool stop_requested(std::chrono::milliseconds wait) {
   while (rc < 0 && errno == EINTR);
   stopped = rc > 0;
   return stopped;
+}
+
+std::filesystem::path default_data_root(const std::filesystem::path& repo) {
+  const char* env = std::getenv("MSK_DATA_ROOT");
+  return env != nullptr && *env != '\0' ? std::filesystem::path(env) : repo / ".." / "shared" / "data";
 }
 
 }  // namespace bench

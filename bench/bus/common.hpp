@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -44,6 +45,9 @@ void log(const char* format, ...) __attribute__((format(printf, 1, 2)));
 /// Blocks SIGTERM and SIGINT in the calling thread and every thread it creates afterwards,
 /// so that stop_requested() can collect them. Call first thing in a child role.
 void block_stop_signals();
+
+/// The real datasets: $MSK_DATA_ROOT when set and not empty, else <repo>/../shared/data.
+std::filesystem::path default_data_root(const std::filesystem::path& repo);
 
 /// Waits up to `wait` for SIGTERM/SIGINT (blocked by block_stop_signals); true once one came.
 bool stop_requested(std::chrono::milliseconds wait = std::chrono::milliseconds(0));

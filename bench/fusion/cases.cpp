@@ -11,7 +11,6 @@
 #include <scaling/scaling.hpp>
 
 #include <algorithm>
-#include <cstdlib>
 #include <stdexcept>
 
 namespace bench {
@@ -34,11 +33,6 @@ FrameData frame_data(const msk::io::MarkerTrial& trial) {
     out.valid.push_back(std::move(v));
   }
   return out;
-}
-
-fs::path default_data_root(const fs::path& repo) {
-  const char* env = std::getenv("MSK_DATA_ROOT");
-  return env != nullptr && *env != '\0' ? fs::path(env) : repo / ".." / "shared" / "data";
 }
 
 FusionCase lhdl_case(const fs::path& data, const fs::path& repo) {

@@ -42,8 +42,6 @@ struct FrameData {
 };
 FrameData frame_data(const msk::io::MarkerTrial& trial);
 
-/// The data root: $MSK_DATA_ROOT, else <repo>/../shared/data.
-std::filesystem::path default_data_root(const std::filesystem::path& repo);
 
 /// The LHDL hip atlas (2 regions) scaled to the subject of vicon-walking/walking_1.c3d.
 /// \throws what the manifest, C3D and mapping readers and the scaling throw.

@@ -9,6 +9,7 @@
 //   --quick  the phantom only, few frames, same-vendor pairs (CI's correctness run)
 // Results are JSON lines on stdout; diagnostics go to stderr. The node role is this binary
 // re-executed (`msk-bench-fusion node ...`).
+#include "common.hpp"
 #include "compute.hpp"
 #include "pipeline.hpp"
 

@@ -7,6 +7,7 @@
 //            (target ≥ 60 Hz on 2 cores)
 //   --quick  the phantom, few frames (CI's correctness run)
 // Results are JSON lines on stdout; diagnostics go to stderr.
+#include "common.hpp"
 #include "compute.hpp"
 #include "service.hpp"
 

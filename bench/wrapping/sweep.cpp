@@ -8,7 +8,6 @@
 #include <model/phantom.hpp>
 #include <wrapping/lines.hpp>
 
-#include <cstdlib>
 #include <numbers>
 #include <stdexcept>
 
@@ -49,11 +48,6 @@ size_t Sweep::region(const std::string& name) const {
   for (size_t i = 0; i < model.regions.size(); ++i)
     if (model.regions[i].name == name) return i;
   throw std::invalid_argument("bench: no region " + name);
-}
-
-fs::path default_data_root(const fs::path& repo) {
-  const char* env = std::getenv("MSK_DATA_ROOT");
-  return env != nullptr ? fs::path(env) : repo / ".." / "shared" / "data";
 }
 
 Sweep lhdl_sweep(const fs::path& data, const fs::path& repo) {

@@ -40,8 +40,6 @@ struct Sweep {
   size_t region(const std::string& name) const;
 };
 
-/// The data root: $MSK_DATA_ROOT, else <repo>/../shared/data.
-std::filesystem::path default_data_root(const std::filesystem::path& repo);
 
 /// The LHDL hip atlas over hip_flexion.mot. \throws what the manifest and .mot readers throw.
 Sweep lhdl_sweep(const std::filesystem::path& data, const std::filesystem::path& repo);

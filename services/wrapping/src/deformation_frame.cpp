@@ -139,6 +139,7 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
   }
 
   out.inverted_triangles_before = static_cast<int>(m.inverted(x, rotation).size());
+  out.inverted_triangles = out.inverted_triangles_before;
   if (out.inverted_triangles_before > 0) {
     // With impenetrability asked for, an untangling that moves vertices back into a bone is
     // undone: the push-out has priority over the folds.
@@ -146,10 +147,12 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
     if (m.untangle(x, rotation, {})) {
       if (o.preserve_volume) out.iterations += m.restore_volume(x, &push);
       const int inside = bones.empty() ? -1 : count_inside(x);
-      if (o.bone_impenetrability && inside > out.penetrating_vertices)
+      if (o.bone_impenetrability && inside > out.penetrating_vertices) {
         x = folded;
-      else
+      } else {
         out.penetrating_vertices = inside;
+        out.inverted_triangles = static_cast<int>(m.inverted(x, rotation).size());
+      }
     }
   }
 
@@ -160,7 +163,6 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
       const auto r = static_cast<Eigen::Index>(i);
       out.attachment_drift_m = std::max(out.attachment_drift_m, (x.row(r) - target.row(r)).norm());
     }
-  out.inverted_triangles = static_cast<int>(m.inverted(x, rotation).size());
   out.vertices = std::move(x);
   out.solve_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

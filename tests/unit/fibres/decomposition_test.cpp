@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "cylinder_phantom.hpp"
+#include "support/expect_invalid.hpp"
 
 #include <cmath>
 #include <string>
@@ -54,15 +55,7 @@ TEST(Decomposition, CylinderParallelFibresAreStraightEvenAndFullLength) {
   EXPECT_LT(max_reach, kRadius);
 }
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "accepted; expected an error mentioning '" << needle << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using msk::test_data::expect_invalid;
 
 TEST(Decomposition, RejectsBadInput) {
   const auto cylinder = test_data::make_cylinder(kRadius, kLength, 24, 40, false);

@@ -12,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include "support/data_root.hpp"
+#include "support/expect_invalid.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -245,15 +246,7 @@ TEST(MuscleDeformation, LhdlNeighbouringMusclesKeepOutOfEachOther) {
   EXPECT_LE(std::abs(on.volume_error_percent), 0.05);
 }
 
-template <typename F>
-void expect_invalid(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "accepted; expected an error mentioning '" << needle << "'";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using msk::test_data::expect_invalid;
 
 TEST(MuscleDeformation, RejectsBadInput) {
   const auto model = model::make_phantom_model();
