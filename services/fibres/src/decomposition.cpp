@@ -8,7 +8,10 @@
 #include <fibres/mean_value.hpp>
 #include <geometry/aabb_tree.hpp>
 
+#include "binding_builder.hpp"
+
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCore>
 
 #include <algorithm>
 #include <chrono>
@@ -19,9 +22,13 @@
 namespace msk::fibres {
 namespace {
 
-/// A contour ready for mapping: its points, centroid and the index where mapping starts.
+/// A contour ready for mapping: its samples as combinations of mesh vertices (K × vertices, in
+/// the loop's order), their positions, the row of `samples` each position came from (the loop
+/// may be reversed), the centroid and the index where mapping starts.
 struct Section {
+  Eigen::SparseMatrix<double, Eigen::RowMajor> samples;
   std::vector<Eigen::Vector3d> points;
+  std::vector<int> rows;
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   size_t start = 0;
 };
@@ -40,19 +47,70 @@ Eigen::Vector3d principal_direction(const std::vector<Eigen::Vector3d>& p, const
   return eig.eigenvectors().col(2);
 }
 
+/// The loop resampled to `samples` points equally spaced by arc length from its first point,
+/// each as its combination of (up to four) mesh vertices.
+Eigen::SparseMatrix<double, Eigen::RowMajor> resampling(const Contour& loop, int samples, Eigen::Index vertices) {
+  const size_t n = loop.points.size();
+  std::vector<double> cumulative(n + 1, 0.0);
+  for (size_t e = 0; e < n; ++e) cumulative[e + 1] = cumulative[e] + (loop.points[(e + 1) % n] - loop.points[e]).norm();
+  std::vector<Eigen::Triplet<double>> triplets;
+  const auto add = [&](int row, const EdgePoint& p, double weight) {
+    triplets.emplace_back(row, static_cast<int>(p.below), weight * (1 - p.t));
+    triplets.emplace_back(row, static_cast<int>(p.above), weight * p.t);
+  };
+  size_t e = 0;
+  for (int j = 0; j < samples; ++j) {
+    const double target = cumulative[n] * j / samples;
+    while (e + 1 < n && cumulative[e + 1] <= target) ++e;
+    const double span = cumulative[e + 1] - cumulative[e];
+    const double f = span > 0 ? (target - cumulative[e]) / span : 0.0;
+    add(j, loop.edges[e], 1 - f);
+    add(j, loop.edges[(e + 1) % n], f);
+  }
+  Eigen::SparseMatrix<double, Eigen::RowMajor> out(samples, vertices);
+  out.setFromTriplets(triplets.begin(), triplets.end());
+  return out;
+}
+
+std::vector<Eigen::Vector3d> positions(const Eigen::SparseMatrix<double, Eigen::RowMajor>& samples,
+                                       const geometry::VertexMatrix& vertices) {
+  const Eigen::Matrix<double, Eigen::Dynamic, 3> p = samples * vertices;
+  std::vector<Eigen::Vector3d> out(static_cast<size_t>(p.rows()));
+  for (Eigen::Index i = 0; i < p.rows(); ++i) out[static_cast<size_t>(i)] = p.row(i).transpose();
+  return out;
+}
+
 /// The longest isoline at every level (several loops are counted), resampled evenly.
 std::vector<Section> contours(const geometry::TriangleMesh& mesh, const Eigen::VectorXd& field,
                               const std::vector<double>& levels, int samples, int& multi_loop) {
+  if (samples < 4 || samples % 4 != 0 || samples > max_polygon_samples)
+    throw std::invalid_argument("decompose: contour_samples = " + std::to_string(samples) +
+                                " must be a positive multiple of 4 up to " + std::to_string(max_polygon_samples));
   std::vector<Section> out;
   for (const double level : levels) {
     const auto loops = isolines(mesh, field, level);
     if (loops.empty()) throw std::invalid_argument("decompose: no contour at field level " + std::to_string(level));
     multi_loop += loops.size() > 1;
     Section s;
-    s.points = resample_closed(loops.front().points, samples);
+    s.samples = resampling(loops.front(), samples, mesh.vertex_count());
+    s.points = positions(s.samples, mesh.vertices);
+    for (int j = 0; j < samples; ++j) s.rows.push_back(j);
     s.centre = centroid(s.points);
     out.push_back(std::move(s));
   }
+  return out;
+}
+
+/// The section's samples in mapping order: from its start, in its (possibly reversed) order.
+Eigen::SparseMatrix<double, Eigen::RowMajor> mapping_samples(const Section& s) {
+  using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
+  const size_t k = s.rows.size();
+  std::vector<Eigen::Triplet<double>> triplets;
+  for (size_t j = 0; j < k; ++j)
+    for (Matrix::InnerIterator it(s.samples, s.rows[(s.start + j) % k]); it; ++it)
+      triplets.emplace_back(static_cast<int>(j), static_cast<int>(it.col()), it.value());
+  Matrix out(s.samples.rows(), s.samples.cols());
+  out.setFromTriplets(triplets.begin(), triplets.end());
   return out;
 }
 
@@ -71,7 +129,10 @@ void align(std::vector<Section>& sections) {
     Eigen::Vector3d area = Eigen::Vector3d::Zero();
     for (size_t k = 0; k < s.points.size(); ++k)
       area += (s.points[k] - s.centre).cross(s.points[(k + 1) % s.points.size()] - s.centre);
-    if (area.dot(a) < 0) std::reverse(s.points.begin(), s.points.end());
+    if (area.dot(a) < 0) {
+      std::reverse(s.points.begin(), s.points.end());
+      std::reverse(s.rows.begin(), s.rows.end());
+    }
     reference = (reference - reference.dot(a) * a).normalized();
     double best = -std::numeric_limits<double>::infinity();
     for (size_t k = 0; k < s.points.size(); ++k)
@@ -87,23 +148,129 @@ Eigen::Vector3d nearest(const std::vector<model::Landmark>& area, const Eigen::V
   return best->position;
 }
 
+/// The triangles around each attachment vertex (empty for the others).
+using Rings = std::vector<std::vector<Eigen::Vector3i>>;
+Rings attachment_rings(const geometry::TriangleMesh& mesh, const std::vector<Eigen::Index>& origin,
+                       const std::vector<Eigen::Index>& insertion) {
+  std::vector<char> wanted(static_cast<size_t>(mesh.vertex_count()), 0);
+  for (const auto v : origin) wanted[static_cast<size_t>(v)] = 1;
+  for (const auto v : insertion) wanted[static_cast<size_t>(v)] = 1;
+  Rings rings(wanted.size());
+  for (Eigen::Index t = 0; t < mesh.triangle_count(); ++t)
+    for (int c = 0; c < 3; ++c)
+      if (wanted[static_cast<size_t>(mesh.triangles(t, c))] != 0)
+        rings[static_cast<size_t>(mesh.triangles(t, c))].emplace_back(mesh.triangles.row(t).transpose());
+  return rings;
+}
+
+/// Binds the fibre end `end` to the attachment vertex nearest to it, in that vertex's frame.
+EndBinding bind_end(const geometry::TriangleMesh& mesh, const std::vector<Eigen::Index>& area_vertices,
+                    const Rings& rings, const Eigen::Vector3d& end) {
+  EndBinding b;
+  double best = std::numeric_limits<double>::infinity();
+  for (const auto v : area_vertices)
+    if (const double d = (mesh.vertices.row(v).transpose() - end).squaredNorm(); d < best) best = d, b.vertex = v;
+  b.ring = rings[static_cast<size_t>(b.vertex)];
+  const auto& t = b.ring.front();
+  b.neighbour = t(0) == b.vertex ? t(1) : t(0);
+  b.offset = vertex_frame(mesh.vertices, b).transpose() * (end - mesh.vertices.row(b.vertex).transpose());
+  return b;
+}
+
+/// The fibre ends on the areas: each end contour point moved to its nearest area point (the end
+/// contours hug the attachment patches; the ends go onto the areas themselves) and bound there.
+void bind_ends(const geometry::TriangleMesh& mesh, const std::vector<Eigen::Index>& origin,
+               const std::vector<Eigen::Index>& insertion, const std::vector<model::Landmark>& origin_area,
+               const std::vector<model::Landmark>& insertion_area, const std::vector<Eigen::Vector3d>& first,
+               const std::vector<Eigen::Vector3d>& last, BindingBuilder& builder) {
+  const Rings rings = attachment_rings(mesh, origin, insertion);
+  std::vector<EndBinding> o, i;
+  for (size_t f = 0; f < first.size(); ++f) {
+    o.push_back(bind_end(mesh, origin, rings, nearest(origin_area, first[f])));
+    i.push_back(bind_end(mesh, insertion, rings, nearest(insertion_area, last[f])));
+  }
+  builder.set_ends(std::move(o), std::move(i));
+}
+
+/// The barycentric coordinates of x (in the triangle's plane) in triangle (a, b, c).
+Eigen::Vector3d barycentric(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                            const Eigen::Vector3d& x) {
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double area2 = n.squaredNorm();
+  if (!(area2 > 0)) return Eigen::Vector3d(1, 0, 0);
+  const double u = (c - b).cross(x - b).dot(n) / area2, v = (a - c).cross(x - c).dot(n) / area2;
+  return {u, v, 1 - u - v};
+}
+
+/// Anchors every interior fibre point the mapping left outside the muscle (thin, curved
+/// contours put mean value images of the square on chords that leave the section) just inside
+/// the surface at its nearest point: the largest of 1, 0.5, 0.25, 0.1 mm along the inward
+/// normal that is inside.
+std::vector<SurfaceAnchor> contain(const geometry::TriangleMesh& mesh, const FibreFrame& frame,
+                                   const geometry::AabbTree& tree) {
+  std::vector<SurfaceAnchor> out;
+  for (int f = 0; f < frame.fibres; ++f)
+    for (int k = 1; k < frame.segments; ++k) {
+      const auto d = tree.signed_distance(frame.point(f, k));
+      if (d.value <= 0) continue;
+      SurfaceAnchor a{.column = static_cast<Eigen::Index>(f) * (frame.segments + 1) + k,
+                      .triangle = mesh.triangles.row(d.closest.triangle).transpose()};
+      const Eigen::Vector3d p0 = mesh.vertices.row(a.triangle(0)).transpose(),
+                            p1 = mesh.vertices.row(a.triangle(1)).transpose(),
+                            p2 = mesh.vertices.row(a.triangle(2)).transpose();
+      a.barycentric = barycentric(p0, p1, p2, d.closest.point);
+      const Eigen::Vector3d inward = -(p1 - p0).cross(p2 - p0).normalized();
+      for (const double depth : {1e-3, 5e-4, 2.5e-4, 1e-4})
+        if (tree.signed_distance(d.closest.point + depth * inward).value < 0) {
+          a.depth = depth;
+          break;
+        }
+      out.push_back(a);
+    }
+  return out;
+}
+
 /// (¼, ½, ¼) passes over the points between the first and last contour points (the ends lie on
 /// the bones, and averaging towards them would pull the next points out of the muscle); a
-/// point that smoothing would move out of the muscle stays where it was.
-void smooth(std::vector<Eigen::Vector3d>& p, int iterations, const geometry::AabbTree& muscle) {
+/// point that smoothing would move out of the muscle stays where it was. Each pass's choices
+/// are recorded in the binding so a deformed frame replays them.
+void smooth(FibreFrame& frame, int iterations, const geometry::AabbTree& muscle, BindingBuilder& builder) {
+  const int m = frame.segments;
   for (int it = 0; it < iterations; ++it) {
-    const std::vector<Eigen::Vector3d> q = p;
-    for (size_t k = 2; k + 2 < p.size(); ++k) {
-      p[k] = 0.25 * q[k - 1] + 0.5 * q[k] + 0.25 * q[k + 1];
-      if (muscle.signed_distance(p[k]).value > 0 && muscle.signed_distance(q[k]).value <= 0) p[k] = q[k];
-    }
+    std::vector<char> kept(static_cast<size_t>(frame.fibres) * static_cast<size_t>(m + 1), 0);
+    for (int f = 0; f < frame.fibres; ++f)
+      for (int k = 2; k + 2 <= m; ++k) {
+        const Eigen::Vector3d q = frame.point(f, k);
+        const Eigen::Vector3d p = 0.25 * frame.point(f, k - 1) + 0.5 * q + 0.25 * frame.point(f, k + 1);
+        kept[static_cast<size_t>(f) * static_cast<size_t>(m + 1) + static_cast<size_t>(k)] =
+            muscle.signed_distance(p).value > 0 && muscle.signed_distance(q).value <= 0;
+      }
+    replay_smoothing(frame, kept);
+    builder.add_smoothing_pass(std::move(kept));
   }
 }
 
-double length(const std::vector<Eigen::Vector3d>& p) {
-  double l = 0;
-  for (size_t k = 1; k < p.size(); ++k) l += (p[k] - p[k - 1]).norm();
-  return l;
+/// Builds each section's samples and mean value weights, and returns the fibres' first and last
+/// mapped points (for binding the ends).
+std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3d>> map_sections(
+    const std::vector<Section>& sections, const TemplateSections& template_sections, int samples,
+    const geometry::VertexMatrix& vertices, BindingBuilder& builder) {
+  const auto polygon = unit_square_polygon(samples);
+  std::vector<Eigen::Vector3d> first, last;
+  for (size_t i = 0; i < sections.size(); ++i) {
+    const auto& points = template_sections.section(static_cast<int>(i));
+    Eigen::MatrixXd weights(static_cast<Eigen::Index>(points.size()), samples);
+    for (size_t f = 0; f < points.size(); ++f)
+      weights.row(static_cast<Eigen::Index>(f)) = mean_value_coordinates(polygon, points[f]).transpose();
+    auto rows = mapping_samples(sections[i]);
+    if (i == 0 || i + 1 == sections.size()) {
+      const Eigen::Matrix<double, Eigen::Dynamic, 3> mapped = weights * (rows * vertices);
+      auto& out = i == 0 ? first : last;
+      for (Eigen::Index f = 0; f < mapped.rows(); ++f) out.emplace_back(mapped.row(f).transpose());
+    }
+    builder.add_section(std::move(rows), std::move(weights));
+  }
+  return {first, last};
 }
 
 }  // namespace
@@ -126,19 +293,23 @@ FibreSet decompose(const geometry::TriangleMesh& muscle, const std::vector<model
   auto sections =
       contours(muscle, field, isoline_levels(options.segments), options.contour_samples, out.multi_loop_levels);
   align(sections);
-  out.fibres.assign(static_cast<size_t>(options.fibres), Fibre{});
-  for (size_t i = 0; i < sections.size(); ++i) {
-    const auto mapped = map_section(template_sections.section(static_cast<int>(i)), sections[i].points,
-                                    options.contour_samples, sections[i].start);
-    for (size_t k = 0; k < mapped.size(); ++k) out.fibres[k].points.push_back(mapped[k]);
-  }
+  BindingBuilder builder(muscle.vertex_count(), options.fibres, options.segments);
+  const auto [first, last] =
+      map_sections(sections, template_sections, options.contour_samples, muscle.vertices, builder);
+  bind_ends(muscle, origin, insertion, origin_area, insertion_area, first, last, builder);
+  FibreFrame frame;
+  builder.binding().evaluate(muscle.vertices, frame);
   const geometry::AabbTree tree(muscle);
-  for (auto& f : out.fibres) {
-    // The end contours hug the attachment patches; the fibre ends go onto the areas themselves.
-    f.points.front() = nearest(origin_area, f.points.front());
-    f.points.back() = nearest(insertion_area, f.points.back());
-    smooth(f.points, options.smoothing_iterations, tree);
-    f.length_m = length(f.points);
+  builder.set_anchors(contain(muscle, frame, tree));
+  builder.binding().evaluate(muscle.vertices, frame);
+  smooth(frame, options.smoothing_iterations, tree, builder);
+  out.binding = builder.take();
+  out.binding.evaluate(muscle.vertices, frame);  // the same arithmetic as above: the fibres are the binding's
+  out.fibres.resize(static_cast<size_t>(options.fibres));
+  for (int f = 0; f < options.fibres; ++f) {
+    auto& fibre = out.fibres[static_cast<size_t>(f)];
+    for (int k = 0; k <= options.segments; ++k) fibre.points.emplace_back(frame.point(f, k));
+    fibre.length_m = frame.lengths[static_cast<size_t>(f)];
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;

@@ -20,6 +20,7 @@ using Index = Eigen::Index;
 struct Segment {
   Index enter_a = 0, enter_b = 0, leave_a = 0, leave_b = 0;
   Eigen::Vector3d point = Eigen::Vector3d::Zero();
+  EdgePoint where;
 };
 
 uint64_t edge_key(Index a, Index b) {
@@ -28,11 +29,15 @@ uint64_t edge_key(Index a, Index b) {
 
 /// Where the field reaches `value` on the edge from `below` to `above` (exactly `above` when
 /// its value equals the level).
-Eigen::Vector3d crossing(const geometry::TriangleMesh& mesh, const Eigen::VectorXd& field, double value, Index below,
-                         Index above) {
-  if (field(above) == value) return mesh.vertices.row(above).transpose();
-  const double t = (value - field(below)) / (field(above) - field(below));
-  return mesh.vertices.row(below).transpose() + t * (mesh.vertices.row(above) - mesh.vertices.row(below)).transpose();
+EdgePoint crossing(const Eigen::VectorXd& field, double value, Index below, Index above) {
+  if (field(above) == value) return {below, above, 1.0};
+  return {below, above, (value - field(below)) / (field(above) - field(below))};
+}
+
+Eigen::Vector3d position(const geometry::TriangleMesh& mesh, const EdgePoint& e) {
+  if (e.t == 1.0) return mesh.vertices.row(e.above).transpose();
+  return mesh.vertices.row(e.below).transpose() +
+         e.t * (mesh.vertices.row(e.above) - mesh.vertices.row(e.below)).transpose();
 }
 
 void check_inputs(const geometry::TriangleMesh& mesh, const Eigen::VectorXd& field, double value) {
@@ -57,7 +62,11 @@ std::vector<Segment> segments(const geometry::TriangleMesh& mesh, const Eigen::V
     Segment s;
     for (int k = 0; k < 3; ++k) {
       const Index a = t(k), b = t((k + 1) % 3);
-      if (up[k] && !up[(k + 1) % 3]) s.enter_a = a, s.enter_b = b, s.point = crossing(mesh, field, value, b, a);
+      if (up[k] && !up[(k + 1) % 3]) {
+        s.enter_a = a, s.enter_b = b;
+        s.where = crossing(field, value, b, a);
+        s.point = position(mesh, s.where);
+      }
       if (!up[k] && up[(k + 1) % 3]) s.leave_a = a, s.leave_b = b;
     }
     out.push_back(s);
@@ -66,12 +75,12 @@ std::vector<Segment> segments(const geometry::TriangleMesh& mesh, const Eigen::V
 }
 
 /// Drops repeated consecutive points (the loop's end included) and measures the perimeter.
-Contour finish(std::vector<Eigen::Vector3d> points) {
-  points.erase(std::unique(points.begin(), points.end()), points.end());
-  while (points.size() > 1 && points.back() == points.front()) points.pop_back();
+Contour finish(const std::vector<Eigen::Vector3d>& points, const std::vector<EdgePoint>& edges) {
   Contour c;
-  for (size_t i = 0; i < points.size(); ++i) c.length_m += (points[(i + 1) % points.size()] - points[i]).norm();
-  c.points = std::move(points);
+  for (size_t i = 0; i < points.size(); ++i)
+    if (c.points.empty() || points[i] != c.points.back()) c.points.push_back(points[i]), c.edges.push_back(edges[i]);
+  while (c.points.size() > 1 && c.points.back() == c.points.front()) c.points.pop_back(), c.edges.pop_back();
+  for (size_t i = 0; i < c.points.size(); ++i) c.length_m += (c.points[(i + 1) % c.points.size()] - c.points[i]).norm();
   return c;
 }
 
@@ -96,16 +105,18 @@ std::vector<Contour> isolines(const geometry::TriangleMesh& mesh, const Eigen::V
   for (size_t first = 0; first < segs.size(); ++first) {
     if (used[first] != 0) continue;
     std::vector<Eigen::Vector3d> points;
+    std::vector<EdgePoint> edges;
     for (size_t cur = first;;) {
       used[cur] = 1;
       points.push_back(segs[cur].point);
+      edges.push_back(segs[cur].where);
       const auto next = entered_by.find(edge_key(segs[cur].leave_a, segs[cur].leave_b));
       if (next == entered_by.end()) unclosed(segs[cur].leave_a, segs[cur].leave_b, value);
       if (next->second == first) break;
       if (used[next->second] != 0) unclosed(segs[cur].leave_a, segs[cur].leave_b, value);
       cur = next->second;
     }
-    auto contour = finish(std::move(points));
+    auto contour = finish(points, edges);
     if (contour.points.size() >= 3) out.push_back(std::move(contour));
   }
   std::stable_sort(out.begin(), out.end(), [](const Contour& a, const Contour& b) { return a.length_m > b.length_m; });

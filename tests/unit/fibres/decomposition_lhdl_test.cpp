@@ -1,6 +1,6 @@
 // The decomposition of the LHDL hip's four muscles at 100 fibres x 15 segments: ends on the
-// attachment areas, fibres apart on every section and >= 99.5 % of the interior fibre points
-// inside their muscle (except the gluteus medius, printed); every template on the gluteus
+// attachment areas, no two fibres crossing (apart on every section and between sections) and
+// >= 99.5 % of the interior fibre points inside their muscle; every template on the gluteus
 // maximus.
 #include <atlas/manifest.hpp>
 #include <fibres/decomposition.hpp>
@@ -32,6 +32,35 @@ double distance_to(const std::vector<model::Landmark>& area, const Eigen::Vector
   return best;
 }
 
+/// The distance between segments [p0, p1] and [q0, q1] (clamped closest parameters).
+double segment_distance(const Eigen::Vector3d& p0, const Eigen::Vector3d& p1, const Eigen::Vector3d& q0,
+                        const Eigen::Vector3d& q1) {
+  const Eigen::Vector3d d1 = p1 - p0, d2 = q1 - q0, r = p0 - q0;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r), c = d1.dot(r), b = d1.dot(d2);
+  const double denom = a * e - b * b;
+  double s = denom > 1e-30 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+  double t = e > 0 ? (b * s + f) / e : 0.0;
+  if (t < 0 || t > 1) {
+    t = std::clamp(t, 0.0, 1.0);
+    s = a > 0 ? std::clamp((b * t - c) / a, 0.0, 1.0) : 0.0;
+  }
+  return ((p0 + s * d1) - (q0 + t * d2)).norm();
+}
+
+/// The closest approach of two different fibres' interior segments (the first and last segments
+/// are left out: fibres share attachment points there by design).
+double closest_approach(const fibres::FibreSet& set) {
+  double best = std::numeric_limits<double>::infinity();
+  for (int k = 1; k + 1 < set.segments; ++k)
+    for (size_t a = 0; a < set.fibres.size(); ++a)
+      for (size_t b = a + 1; b < set.fibres.size(); ++b) {
+        const auto& p = set.fibres[a].points;
+        const auto& q = set.fibres[b].points;
+        best = std::min(best, segment_distance(p[size_t(k)], p[size_t(k) + 1], q[size_t(k)], q[size_t(k) + 1]));
+      }
+  return best;
+}
+
 /// Checks one decomposition and prints its figures.
 void check(const model::Muscle& muscle, const fibres::FibreSet& set, const char* label) {
   const auto& mesh = lhdl().find_mesh(muscle.mesh_part)->mesh;
@@ -49,19 +78,16 @@ void check(const model::Muscle& muscle, const fibres::FibreSet& set, const char*
       for (size_t b = a + 1; b < set.fibres.size(); ++b)
         min_gap = std::min(min_gap, (set.fibres[a].points[size_t(k)] - set.fibres[b].points[size_t(k)]).norm());
   const double fraction = double(inside) / interior;
+  const double approach = closest_approach(set);
   std::printf(
       "LHDL %-18s %-9s %zu x %d: %.2f %% of interior points inside, ends within %.2f mm of their areas, "
-      "closest fibres %.3f mm apart, %d multi-loop levels, %.1f ms\n",
+      "closest fibres %.3f mm apart (segments %.3f mm), %d multi-loop levels, %zu points anchored inside, %.1f ms\n",
       muscle.name.c_str(), label, set.fibres.size(), set.segments, 100 * fraction, 1e3 * worst_end, 1e3 * min_gap,
-      set.multi_loop_levels, 1e3 * set.seconds);
-  // The gluteus medius is the known gap (issue 7 is open on it, ~80 % inside): the mean value
-  // mapping of a square section onto its thin, curved contours puts points on chords that
-  // leave the muscle. Asserted for the others.
-  if (muscle.name != "gluteus_medius_r") {
-    EXPECT_GE(fraction, 0.995) << muscle.name << " " << label;
-  }
+      1e3 * approach, set.multi_loop_levels, set.binding.anchored_points(), 1e3 * set.seconds);
+  EXPECT_GE(fraction, 0.995) << muscle.name << " " << label;
   EXPECT_LE(worst_end, 0.002) << muscle.name << " " << label;
   EXPECT_GT(min_gap, 0.0) << muscle.name << " " << label;
+  EXPECT_GT(approach, 0.0) << muscle.name << " " << label << ": two fibres cross";
 }
 
 TEST(DecompositionLhdl, FourMusclesAtOneHundredByFifteen) {

@@ -5,6 +5,7 @@
 /// sections each mapped onto its contour with mean value coordinates, the fibre ends moved
 /// onto the attachment areas, and a smoothing pass.
 #include <fibres/fibre_template.hpp>
+#include <fibres/surface_binding.hpp>
 
 #include <geometry/triangle_mesh.hpp>
 #include <model/patient_model.hpp>
@@ -40,6 +41,9 @@ struct FibreSet {
   /// Levels whose isoline had several loops (the longest is used).
   int multi_loop_levels = 0;
   double seconds = 0;  ///< wall time of decompose()
+  /// The fibres' binding to the surface, for the embedded mode (re-evaluation on a deformed
+  /// copy of the surface); binding.evaluate(muscle.vertices) reproduces `fibres`.
+  SurfaceBinding binding;
 };
 
 /// Decomposes `muscle` (closed, outward oriented, m) with its origin and insertion attachment

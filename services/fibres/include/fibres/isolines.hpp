@@ -9,13 +9,21 @@
 
 namespace msk::fibres {
 
+/// A point on a mesh edge: below + t · (above − below), t ∈ (0, 1] (t = 1 when the level
+/// passes through `above`).
+struct EdgePoint {
+  Eigen::Index below = 0, above = 0;
+  double t = 0;
+};
+
 /// One closed isoline loop.
 struct Contour {
   /// The loop's points in order (m), on mesh edges; closed, the first point not repeated. Seen
   /// from outside an outward-oriented mesh, the loop runs with the higher field values on its
   /// left, so all loops of one field turn the same way about the field's gradient.
   std::vector<Eigen::Vector3d> points;
-  double length_m = 0;  ///< perimeter (m), closing segment included
+  std::vector<EdgePoint> edges;  ///< where each point lies on the mesh, parallel to `points`
+  double length_m = 0;           ///< perimeter (m), closing segment included
 };
 
 /// The loops where the linear interpolation of `field` over each triangle equals `value`,
