@@ -4,4 +4,11 @@ file(GLOB MSK_FIBRES_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*
 add_library(msk_fibres ${MSK_FIBRES_SOURCES})
 add_library(msk::fibres ALIAS msk_fibres)
 target_include_directories(msk_fibres PUBLIC include PRIVATE src)
-target_link_libraries(msk_fibres PUBLIC msk::model msk::geometry PRIVATE msk_warnings)
+# The exports (VTP polylines, .osim path actuators) use the file formats and tinyxml2.
+find_package(tinyxml2 REQUIRED)
+target_link_libraries(msk_fibres PUBLIC msk::model msk::geometry msk::io PRIVATE tinyxml2::tinyxml2 msk_warnings)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/node/CMakeLists.txt)
+  add_subdirectory(node)
+endif()
+add_subdirectory(sweep)

@@ -27,3 +27,10 @@ target_link_libraries(wrapping_deformation_test PRIVATE msk::atlas)
 # The LHDL harmonic-field test starts from the atlas manifest.
 target_link_libraries(fibres_field_lhdl_test PRIVATE msk::atlas)
 target_link_libraries(fibres_decomposition_lhdl_test PRIVATE msk::atlas)
+# The fibre export tests read the written .osim back with tinyxml2, the .osim reader and the
+# atlas's OpenSim kinematics; the LHDL one starts from the atlas manifest.
+find_package(tinyxml2 REQUIRED)
+target_link_libraries(fibres_export_test PRIVATE msk::atlas tinyxml2::tinyxml2)
+target_link_libraries(fibres_export_lhdl_test PRIVATE msk::atlas tinyxml2::tinyxml2)
+# The LHDL joint sweeps read the .mot sweeps and start from the atlas manifest.
+target_link_libraries(fibres_joint_sweep_lhdl_test PRIVATE msk::atlas msk::io)

@@ -1,0 +1,108 @@
+// msk-fibres-sweep: decomposes a model's muscles into fibres and drives them through a joint sweep
+// (an OpenSim .mot) in kinematic mode; writes every fibre's length and moment arm as CSV, a plot
+// of moment arm against angle as SVG, and prints each muscle's min / max / mean (sd) moment arm
+// next to seed 001 Table 2 where the seed has the muscle and task.
+#include <atlas/bundle.hpp>
+#include <atlas/manifest.hpp>
+#include <fibres/decomposition.hpp>
+#include <fibres/joint_sweep.hpp>
+#include <io/mot.hpp>
+#include <model/phantom.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <exception>
+#include <filesystem>
+
+namespace {
+
+using namespace msk;
+namespace fs = std::filesystem;
+
+struct Inputs {
+  std::string manifest, bundle, data_root, mot, coordinate, out_dir = ".";
+  bool phantom = false;
+  std::vector<std::string> muscles;
+  int fibres = 100, segments = 15;
+  std::string kind = "parallel";
+};
+
+model::PatientModel load_model(const Inputs& in) {
+  if (in.phantom) return model::make_phantom_model();
+  if (!in.bundle.empty()) return atlas::read_bundle(in.bundle);
+  if (in.manifest.empty()) throw std::invalid_argument("give --manifest, --bundle or --phantom");
+  return atlas::resolve_manifest(in.manifest, {.data_root = in.data_root});
+}
+
+fibres::SweepPoses read_poses(const std::string& path) {
+  const auto trial = io::read_mot(path);
+  fibres::SweepPoses out(trial.times_s.size());
+  for (size_t r = 0; r < out.size(); ++r)
+    for (size_t c = 0; c < trial.names.size(); ++c)
+      out[r][trial.names[c]] = trial.values(Eigen::Index(r), Eigen::Index(c));
+  return out;
+}
+
+void print_summary(const fibres::MuscleSweep& s) {
+  const auto ours = fibres::summarise(s);
+  std::printf("%-20s %-18s %6.1f %6.1f %6.1f (%.1f)", s.coordinate.c_str(), s.muscle.c_str(), 100 * ours.min,
+              100 * ours.max, 100 * ours.mean, 100 * ours.sd);
+  if (const auto seed = fibres::seed_table2(s.muscle, s.coordinate))
+    std::printf("   | seed 001: %6.1f %6.1f %6.1f (%.1f)", 100 * seed->min, 100 * seed->max, 100 * seed->mean,
+                100 * seed->sd);
+  std::printf("\n");
+}
+
+int run(const Inputs& in) {
+  const auto model = load_model(in);
+  const auto poses = read_poses(in.mot);
+  const auto kind = fibres::parse_template_kind(in.kind);
+  std::vector<fibres::MuscleSweep> sweeps;
+  std::printf("%-20s %-18s moment arm (cm): min, max, mean (sd over fibres)\n", "coordinate", "muscle");
+  for (const auto& muscle : model.muscles) {
+    if (!in.muscles.empty() && std::find(in.muscles.begin(), in.muscles.end(), muscle.name) == in.muscles.end())
+      continue;
+    const auto* part = model.find_mesh(muscle.mesh_part);
+    if (part == nullptr)
+      throw std::invalid_argument("muscle " + muscle.name + " has no mesh '" + muscle.mesh_part + "'");
+    const auto set = fibres::decompose(part->mesh, muscle.origin_area, muscle.insertion_area,
+                                       {.fibres = in.fibres, .segments = in.segments, .kind = kind});
+    sweeps.push_back(fibres::sweep_muscle(model, muscle, fibres::rest_frame(set),
+                                          fibres::seed_blending_parameter(muscle.name), poses, in.coordinate));
+    print_summary(sweeps.back());
+  }
+  if (sweeps.empty()) throw std::invalid_argument("no muscle to sweep");
+  fs::create_directories(in.out_dir);
+  const std::string stem = fs::path(in.mot).stem().string();
+  fibres::write_sweep_csv(fs::path(in.out_dir) / (stem + ".csv"), sweeps);
+  fibres::write_moment_arm_svg(fs::path(in.out_dir) / (stem + ".svg"), sweeps, stem + ": fibre moment arms");
+  std::printf("wrote %s/%s.csv and %s.svg\n", in.out_dir.c_str(), stem.c_str(), stem.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Inputs in;
+  CLI::App app{"msk-fibres-sweep: fibre lengths and moment arms over a joint sweep (kinematic mode)"};
+  app.add_option("--manifest", in.manifest, "atlas manifest (.textproto) of the model");
+  app.add_option("--data-root", in.data_root, "the manifest's data root (default $MSK_DATA_ROOT)");
+  app.add_option("--bundle", in.bundle, "model bundle (.mskb)");
+  app.add_flag("--phantom", in.phantom, "the built-in phantom model");
+  app.add_option("--mot", in.mot, "OpenSim .mot of the sweep")->required();
+  app.add_option("--coordinate", in.coordinate, "coordinate the moment arms are about, e.g. hip_flexion_r")->required();
+  app.add_option("--muscle", in.muscles, "muscles to sweep (default: all)");
+  app.add_option("--fibres", in.fibres, "fibres per muscle");
+  app.add_option("--segments", in.segments, "segments per fibre");
+  app.add_option("--template", in.kind, "fibre template: parallel, pennate, curved or fanned");
+  app.add_option("--out-dir", in.out_dir, "where <mot stem>.csv and .svg go");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    return run(in);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "msk-fibres-sweep: %s\n", e.what());
+    return 1;
+  }
+}
