@@ -65,8 +65,10 @@ AabbTree::AabbTree(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
   m.tree.insert(m.triangles.cbegin(), m.triangles.cend());
   m.tree.build();
   m.tree.accelerate_distance_queries();
-  m.closed = detail::every_edge_even(mesh);
-  if (m.closed) m.normals = detail::pseudo_normals(mesh);
+  // A mesh with pseudo-normals is closed and 2-manifold, so its edges are all even; only the
+  // others need the parity check for the ray-casting fallback.
+  m.normals = detail::pseudo_normals(mesh);
+  m.closed = m.normals.has_value() || detail::every_edge_even(mesh);
   if (m.normals) m.mesh = mesh;
   const CGAL::Bbox_3 box = m.tree.bbox();
   m.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(box.xmin(), box.ymin(), box.zmin()),

@@ -6,8 +6,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <map>
+#include <cstdint>
 #include <utility>
+#include <vector>
 
 namespace msk::geometry::detail {
 namespace {
@@ -47,18 +48,24 @@ std::optional<PseudoNormals> pseudo_normals(const TriangleMesh& mesh) {
       n.vertex[static_cast<size_t>(mesh.triangles(f, k))] += angle * n.face[static_cast<size_t>(f)];
     }
   }
-  // Edge pseudo-normal: the sum of its two faces' normals (a 2-manifold has exactly two).
-  std::map<std::pair<Eigen::Index, Eigen::Index>, Eigen::Vector3d> edge_sum;
+  // Edge pseudo-normal: the sum of its two faces' normals (a 2-manifold has exactly two). The
+  // half-edges sorted by undirected edge pair up the two sides (a sort of 64-bit keys: several
+  // times faster than a map from edges for the 10⁴–10⁵ edges of a muscle).
+  std::vector<std::pair<uint64_t, uint32_t>> sides;  // (edge key, 3 · face + k)
+  sides.reserve(3 * nf);
   for (Eigen::Index f = 0; f < mesh.triangle_count(); ++f)
     for (int k = 0; k < 3; ++k) {
-      const auto u = mesh.triangles(f, k), v = mesh.triangles(f, (k + 1) % 3);
-      auto [it, fresh] = edge_sum.try_emplace(std::minmax(u, v), Eigen::Vector3d::Zero());
-      it->second += n.face[static_cast<size_t>(f)];
+      const auto [lo, hi] = std::minmax(mesh.triangles(f, k), mesh.triangles(f, (k + 1) % 3));
+      sides.emplace_back((static_cast<uint64_t>(lo) << 32) | static_cast<uint32_t>(hi),
+                         static_cast<uint32_t>(3 * f + k));
     }
-  for (Eigen::Index f = 0; f < mesh.triangle_count(); ++f)
-    for (int k = 0; k < 3; ++k)
-      n.edge[static_cast<size_t>(f)][static_cast<size_t>(k)] =
-          edge_sum.at(std::minmax(mesh.triangles(f, k), mesh.triangles(f, (k + 1) % 3)));
+  std::sort(sides.begin(), sides.end());
+  for (size_t i = 0; i + 1 < sides.size(); i += 2) {
+    const uint32_t a = sides[i].second, b = sides[i + 1].second;
+    const Eigen::Vector3d sum = n.face[a / 3] + n.face[b / 3];
+    n.edge[a / 3][a % 3] = sum;
+    n.edge[b / 3][b % 3] = sum;
+  }
   return n;
 }
 

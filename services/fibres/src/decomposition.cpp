@@ -205,16 +205,21 @@ Eigen::Vector3d barycentric(const Eigen::Vector3d& a, const Eigen::Vector3d& b, 
 /// Anchors every interior fibre point the mapping left outside the muscle (thin, curved
 /// contours put mean value images of the square on chords that leave the section) just inside
 /// the surface at its nearest point: the largest of 1, 0.5, 0.25, 0.1 mm along the inward
-/// normal that is inside.
+/// normal that is inside. `clearance` gets each point's known distance inside the muscle (0
+/// for the anchored ones and the ends), for the smoothing's inside tests.
 std::vector<SurfaceAnchor> contain(const geometry::TriangleMesh& mesh, const FibreFrame& frame,
-                                   const geometry::AabbTree& tree) {
+                                   const geometry::AabbTree& tree, std::vector<double>& clearance) {
   std::vector<SurfaceAnchor> out;
+  clearance.assign(static_cast<size_t>(frame.points.cols()), 0.0);
   for (int f = 0; f < frame.fibres; ++f)
     for (int k = 1; k < frame.segments; ++k) {
-      const auto d = tree.signed_distance(frame.point(f, k));
-      if (d.value <= 0) continue;
-      SurfaceAnchor a{.column = static_cast<Eigen::Index>(f) * (frame.segments + 1) + k,
-                      .triangle = mesh.triangles.row(d.closest.triangle).transpose()};
+      const Eigen::Index column = static_cast<Eigen::Index>(f) * (frame.segments + 1) + k;
+      const auto d = tree.signed_distance(frame.points.col(column));
+      if (d.value <= 0) {
+        clearance[static_cast<size_t>(column)] = -d.value;
+        continue;
+      }
+      SurfaceAnchor a{.column = column, .triangle = mesh.triangles.row(d.closest.triangle).transpose()};
       const Eigen::Vector3d p0 = mesh.vertices.row(a.triangle(0)).transpose(),
                             p1 = mesh.vertices.row(a.triangle(1)).transpose(),
                             p2 = mesh.vertices.row(a.triangle(2)).transpose();
@@ -232,18 +237,28 @@ std::vector<SurfaceAnchor> contain(const geometry::TriangleMesh& mesh, const Fib
 
 /// (¼, ½, ¼) passes over the points between the first and last contour points (the ends lie on
 /// the bones, and averaging towards them would pull the next points out of the muscle); a
-/// point that smoothing would move out of the muscle stays where it was. Each pass's choices
-/// are recorded in the binding so a deformed frame replays them.
-void smooth(FibreFrame& frame, int iterations, const geometry::AabbTree& muscle, BindingBuilder& builder) {
+/// point that smoothing would move out of the muscle stays where it was. A move shorter than
+/// the point's known clearance cannot leave the muscle (the distance is 1-Lipschitz), so only
+/// longer moves are queried. Each pass's choices are recorded in the binding so a deformed
+/// frame replays them.
+void smooth(FibreFrame& frame, int iterations, const geometry::AabbTree& muscle, std::vector<double> clearance,
+            BindingBuilder& builder) {
   const int m = frame.segments;
   for (int it = 0; it < iterations; ++it) {
-    std::vector<char> kept(static_cast<size_t>(frame.fibres) * static_cast<size_t>(m + 1), 0);
+    std::vector<char> kept(static_cast<size_t>(frame.points.cols()), 0);
     for (int f = 0; f < frame.fibres; ++f)
       for (int k = 2; k + 2 <= m; ++k) {
+        const auto column = static_cast<size_t>(f) * static_cast<size_t>(m + 1) + static_cast<size_t>(k);
         const Eigen::Vector3d q = frame.point(f, k);
         const Eigen::Vector3d p = 0.25 * frame.point(f, k - 1) + 0.5 * q + 0.25 * frame.point(f, k + 1);
-        kept[static_cast<size_t>(f) * static_cast<size_t>(m + 1) + static_cast<size_t>(k)] =
-            muscle.signed_distance(p).value > 0 && muscle.signed_distance(q).value <= 0;
+        const double move = (p - q).norm();
+        if (move < clearance[column]) {
+          clearance[column] -= move;
+          continue;
+        }
+        const double d = muscle.signed_distance(p).value;
+        kept[column] = d > 0;
+        if (d <= 0) clearance[column] = -d;
       }
     replay_smoothing(frame, kept);
     builder.add_smoothing_pass(std::move(kept));
@@ -300,9 +315,10 @@ FibreSet decompose(const geometry::TriangleMesh& muscle, const std::vector<model
   FibreFrame frame;
   builder.binding().evaluate(muscle.vertices, frame);
   const geometry::AabbTree tree(muscle);
-  builder.set_anchors(contain(muscle, frame, tree));
+  std::vector<double> clearance;
+  builder.set_anchors(contain(muscle, frame, tree, clearance));
   builder.binding().evaluate(muscle.vertices, frame);
-  smooth(frame, options.smoothing_iterations, tree, builder);
+  smooth(frame, options.smoothing_iterations, tree, std::move(clearance), builder);
   out.binding = builder.take();
   out.binding.evaluate(muscle.vertices, frame);  // the same arithmetic as above: the fibres are the binding's
   out.fibres.resize(static_cast<size_t>(options.fibres));
