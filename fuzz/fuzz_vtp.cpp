@@ -1,6 +1,6 @@
-// libFuzzer target of the VTP reader: any input either parses or throws ParseError; a parsed
-// mesh satisfies its invariants and survives an encode → parse round trip (raw and zlib)
-// unchanged.
+// libFuzzer target of the VTP readers: any input either parses or throws ParseError, as
+// triangles (parse_vtp) and as polylines (parse_vtp_lines); a parsed mesh or set of lines
+// satisfies its invariants and survives an encode → parse round trip (raw and zlib) unchanged.
 #include <io/vtp.hpp>
 
 #include <cstddef>
@@ -32,9 +32,41 @@ bool writable_names(const std::vector<msk::io::DataArray>& arrays) {
   return true;
 }
 
+bool same_arrays(const std::vector<msk::io::DataArray>& a, const std::vector<msk::io::DataArray>& b) {
+  if (a.size() != b.size()) return false;
+  for (size_t i = 0; i < a.size(); ++i)
+    if (!same_bits(a[i].values, b[i].values)) return false;
+  return true;
+}
+
+// The polylines of the input: indices within the points, array sizes matching, and the round trip.
+void check_lines(std::span<const std::byte> bytes) {
+  msk::io::PolyLines d;
+  try {
+    d = msk::io::parse_vtp_lines(bytes, "fuzz.vtp");
+  } catch (const msk::io::ParseError&) {
+    return;
+  }
+  for (const auto& line : d.lines)
+    for (const int64_t i : line)
+      if (i < 0 || i >= d.points.rows()) std::abort();
+  for (const auto& a : d.point_data)
+    if (a.values.size() != static_cast<size_t>(a.components) * static_cast<size_t>(d.points.rows())) std::abort();
+  for (const auto& a : d.cell_data)
+    if (a.values.size() != static_cast<size_t>(a.components) * d.lines.size()) std::abort();
+  if (!writable_names(d.point_data) || !writable_names(d.cell_data)) return;
+  for (const bool compress : {false, true}) {
+    const auto out = msk::io::encode_vtp_lines(d, {.compress = compress, .block_size = 256});
+    const msk::io::PolyLines back = msk::io::parse_vtp_lines(out, "fuzz-roundtrip.vtp");
+    if (back.points != d.points || back.lines != d.lines) std::abort();
+    if (!same_arrays(back.point_data, d.point_data) || !same_arrays(back.cell_data, d.cell_data)) std::abort();
+  }
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  check_lines(std::as_bytes(std::span(data, size)));
   msk::io::PolyData d;
   try {
     d = msk::io::parse_vtp(std::as_bytes(std::span(data, size)), "fuzz.vtp");

@@ -34,3 +34,5 @@ target_link_libraries(fibres_export_test PRIVATE msk::atlas tinyxml2::tinyxml2)
 target_link_libraries(fibres_export_lhdl_test PRIVATE msk::atlas tinyxml2::tinyxml2)
 # The LHDL joint sweeps read the .mot sweeps and start from the atlas manifest.
 target_link_libraries(fibres_joint_sweep_lhdl_test PRIVATE msk::atlas msk::io)
+# The LHDL embedded-mode test deforms the muscles with the wrapping service's deformer.
+target_link_libraries(fibres_embedded_lhdl_test PRIVATE msk::atlas msk::io msk::wrapping)

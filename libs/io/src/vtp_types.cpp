@@ -132,7 +132,7 @@ void ArrayData::to_reals(double* dst) const {
   visit_type(type_, [&]<class T>(std::type_identity<T>) {
     if constexpr (std::is_same_v<T, double>) {
       if (big_endian_ == (std::endian::native == std::endian::big)) {
-        std::memcpy(dst, view_.data(), count_ * sizeof(double));
+        if (count_ > 0) std::memcpy(dst, view_.data(), count_ * sizeof(double));  // dst may be null when empty
         return;
       }
     }

@@ -1,7 +1,9 @@
 #pragma once
-/// \file A mesh with named per-point and per-cell data arrays, as mesh files carry it.
+/// \file A mesh, or a set of polylines, with named per-point and per-cell data arrays, as mesh
+/// files carry them.
 #include <geometry/triangle_mesh.hpp>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -18,6 +20,16 @@ struct DataArray {
 /// A triangle mesh with its point and cell data.
 struct PolyData {
   geometry::TriangleMesh mesh;
+  std::vector<DataArray> point_data;
+  std::vector<DataArray> cell_data;
+};
+
+/// Polylines (VTK "Lines" cells) with their point and cell data: each line lists the indices of
+/// its points in order (any number of them, points may be shared); cell data has one tuple per
+/// line.
+struct PolyLines {
+  geometry::VertexMatrix points;  ///< one row per point (m)
+  std::vector<std::vector<int64_t>> lines;
   std::vector<DataArray> point_data;
   std::vector<DataArray> cell_data;
 };

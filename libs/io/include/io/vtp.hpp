@@ -9,6 +9,9 @@
 /// Lines are skipped. Cell data of a polygon or strip is repeated for each of its triangles
 /// (polys first, then strips, as the triangles are ordered). Several Pieces are concatenated.
 /// Point and cell data arrays of type String or Bit are skipped.
+///
+/// Polylines (read_vtp_lines, write_vtp_lines) are the Lines cells of the same files, in the
+/// same encodings; there Verts, Polys and Strips are skipped (and their cell data tuples).
 #include <io/error.hpp>
 #include <io/poly_data.hpp>
 
@@ -70,6 +73,34 @@ std::vector<std::byte> encode_vtp(const PolyData& data, const VtpWriteOptions& o
 /// without an intermediate copy). Throws IoError when the file cannot be written (a partial
 /// file may remain), std::invalid_argument as encode_vtp.
 void write_vtp(const std::filesystem::path& path, const PolyData& data, const VtpWriteOptions& options = {});
+
+/// Reads the points and Lines cells (with their point and cell data) of a .vtp file.
+/// Coordinates are multiplied by options.length_unit_m. Several Pieces are concatenated (line
+/// indices shifted to the concatenated points).
+/// Throws IoError when the file cannot be read, ParseError (naming the file and the line or
+/// byte offset) for malformed content, std::invalid_argument when length_unit_m is not finite
+/// and positive.
+PolyLines read_vtp_lines(const std::filesystem::path& path, const MeshReadOptions& options = {});
+
+/// Parses the polylines of a .vtp file held in memory; `name` is the file name errors carry.
+/// Throws ParseError for malformed content (hostile input is safe: every size is checked
+/// against the bytes present before anything is allocated), std::invalid_argument for a bad
+/// length_unit_m.
+PolyLines parse_vtp_lines(std::span<const std::byte> bytes, const std::string& name,
+                          const MeshReadOptions& options = {});
+
+/// The bytes of a .vtp file holding the polylines `data` as Lines cells (coordinates in metres,
+/// divided by options.length_unit_m; connectivity and offsets Int32 while they fit, else Int64).
+/// Point data arrays must hold points.rows() × components values and cell data arrays
+/// lines.size() × components; all are written as Float64.
+/// Throws std::invalid_argument for a non-finite coordinate, a line index outside the points,
+/// bad array sizes, empty or duplicate names, or bad options.
+std::vector<std::byte> encode_vtp_lines(const PolyLines& data, const VtpWriteOptions& options = {});
+
+/// Writes the polylines `data` to `path` as encode_vtp_lines does, streaming. Throws IoError
+/// when the file cannot be written (a partial file may remain), std::invalid_argument as
+/// encode_vtp_lines (before the file is created).
+void write_vtp_lines(const std::filesystem::path& path, const PolyLines& data, const VtpWriteOptions& options = {});
 
 /// One dataset of a .pvd collection: the file (relative to the .pvd's folder, or absolute)
 /// shown at `timestep` (seconds, or any unit the series uses).
