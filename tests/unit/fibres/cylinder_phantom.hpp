@@ -19,14 +19,18 @@ struct Cylinder {
   Eigen::Index ring_vertex(int ring, int j) const { return ring * segments + (j % segments); }
 };
 
-inline Cylinder make_cylinder(double radius, double length, int segments, int rings, bool staggered) {
+/// `profile(angle)` scales the radius around the axis (1 everywhere: a circular cylinder; a
+/// star-shaped profile gives a concave cross-section whose caps still fan from the centre).
+inline Cylinder make_cylinder(double radius, double length, int segments, int rings, bool staggered,
+                              double (*profile)(double) = nullptr) {
   Cylinder c{.radius = radius, .length = length, .segments = segments, .rings = rings};
   const Eigen::Index n = Eigen::Index(segments) * rings;
   c.mesh.vertices.resize(n + 2, 3);
   for (int k = 0; k < rings; ++k)
     for (int j = 0; j < segments; ++j) {
       const double a = 2 * std::numbers::pi * (j + (staggered && k % 2 == 1 ? 0.5 : 0.0)) / segments;
-      c.mesh.vertices.row(c.ring_vertex(k, j)) << radius * std::cos(a), radius * std::sin(a), length * k / (rings - 1);
+      const double r = radius * (profile != nullptr ? profile(a) : 1.0);
+      c.mesh.vertices.row(c.ring_vertex(k, j)) << r * std::cos(a), r * std::sin(a), length * k / (rings - 1);
     }
   const Eigen::Index c0 = n, c1 = n + 1;
   c.mesh.vertices.row(c0) << 0, 0, 0;

@@ -1,6 +1,7 @@
 // The decomposition on a cylinder phantom with the parallel template: fibres straight and
 // parallel to the axis, spread over the cross-section, as long as the cylinder; bad input.
 #include <fibres/decomposition.hpp>
+#include <geometry/aabb_tree.hpp>
 
 #include <gtest/gtest.h>
 
@@ -53,6 +54,27 @@ TEST(Decomposition, CylinderParallelFibresAreStraightEvenAndFullLength) {
   EXPECT_GE(min_gap, 0.4 * ideal);
   EXPECT_GE(max_reach, 0.6 * kRadius);
   EXPECT_LT(max_reach, kRadius);
+}
+
+TEST(Decomposition, ConcaveThreeLobedSectionKeepsTheFibresInside) {
+  // r(θ) = R (1 + 0.45 cos 3θ): three lobes with concave waists between them, where the mean
+  // value image of the square's interior reaches outside the section.
+  const auto lobed =
+      test_data::make_cylinder(kRadius, kLength, 96, 30, false, [](double a) { return 1 + 0.45 * std::cos(3 * a); });
+  const std::vector<model::Landmark> bottom = cap_area(0), top = cap_area(kLength);
+  const auto set = fibres::decompose(lobed.mesh, bottom, top, {.fibres = 100, .segments = 15});
+  const geometry::AabbTree tree(lobed.mesh);
+  int inside = 0, interior = 0;
+  double worst_length = 0;
+  for (const auto& f : set.fibres) {
+    for (size_t k = 1; k + 1 < f.points.size(); ++k, ++interior)
+      inside += tree.side(f.points[k]) != geometry::Side::outside;
+    worst_length = std::max(worst_length, std::abs(f.length_m - kLength) / kLength);
+  }
+  std::printf("three-lobed 100 x 15: %.2f %% of interior points inside (%zu anchored), worst length error %.2f %%\n",
+              100.0 * inside / interior, set.binding.anchored_points(), 100 * worst_length);
+  EXPECT_GE(double(inside) / interior, 0.995);
+  EXPECT_LE(worst_length, 0.05);
 }
 
 using msk::test_data::expect_invalid;
