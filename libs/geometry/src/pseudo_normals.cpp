@@ -24,13 +24,66 @@ double signed_volume(const TriangleMesh& m) {
   return v / 6;
 }
 
+/// Each side (3 · triangle + k: the edge from corner k to k + 1) paired with the other side of
+/// its edge, or nothing unless every edge has exactly two sides running in opposite directions
+/// (closed, no non-manifold edge, consistently oriented) and no triangle repeats an index. A
+/// sort of 64-bit edge keys: linear passes otherwise.
+std::optional<std::vector<uint32_t>> side_partners(const TriangleMesh& mesh) {
+  const auto& t = mesh.triangles;
+  std::vector<std::pair<uint64_t, uint32_t>> sides;
+  sides.reserve(3 * static_cast<size_t>(t.rows()));
+  for (Eigen::Index f = 0; f < t.rows(); ++f) {
+    if (t(f, 0) == t(f, 1) || t(f, 1) == t(f, 2) || t(f, 0) == t(f, 2)) return std::nullopt;
+    for (int k = 0; k < 3; ++k) {
+      const auto [lo, hi] = std::minmax(t(f, k), t(f, (k + 1) % 3));
+      sides.emplace_back((static_cast<uint64_t>(lo) << 32) | static_cast<uint32_t>(hi),
+                         static_cast<uint32_t>(3 * f + k));
+    }
+  }
+  std::sort(sides.begin(), sides.end());
+  const auto forward = [&](uint32_t side) { return t(side / 3, side % 3) < t(side / 3, (side % 3 + 1) % 3); };
+  std::vector<uint32_t> partner(sides.size());
+  for (size_t i = 0; i < sides.size(); i += 2) {
+    const bool paired = i + 1 < sides.size() && sides[i + 1].first == sides[i].first &&
+                        (i + 2 == sides.size() || sides[i + 2].first != sides[i].first);
+    if (!paired || forward(sides[i].second) == forward(sides[i + 1].second)) return std::nullopt;
+    partner[sides[i].second] = sides[i + 1].second;
+    partner[sides[i + 1].second] = sides[i].second;
+  }
+  return partner;
+}
+
+/// Whether every vertex's triangles form one fan: walking across the edges around the vertex
+/// from one of its triangles comes back after visiting all of them (two cones touching at a
+/// vertex would not).
+bool single_fans(const TriangleMesh& mesh, const std::vector<uint32_t>& partner) {
+  const auto& t = mesh.triangles;
+  std::vector<int> corners(static_cast<size_t>(mesh.vertex_count()), 0);
+  std::vector<uint32_t> first(corners.size(), 0);
+  for (Eigen::Index f = 0; f < t.rows(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (corners[static_cast<size_t>(t(f, k))]++ == 0)
+        first[static_cast<size_t>(t(f, k))] = static_cast<uint32_t>(3 * f + k);
+  for (size_t v = 0; v < corners.size(); ++v) {
+    if (corners[v] == 0) continue;
+    int visited = 0;
+    uint32_t corner = first[v];
+    do {
+      ++visited;
+      // Across the edge entering v in this triangle (from corner k + 2 to k) to the next one.
+      const uint32_t across = partner[3 * (corner / 3) + (corner % 3 + 2) % 3];
+      corner = across;  // that side starts at v: its corner is v's corner in the next triangle
+    } while (corner != first[v] && visited <= corners[v]);
+    if (visited != corners[v]) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::optional<PseudoNormals> pseudo_normals(const TriangleMesh& mesh) {
-  MeshReport report;
-  analyse_topology(mesh, report);
-  if (!report.closed || !report.two_manifold || !report.consistently_oriented || !(signed_volume(mesh) > 0))
-    return std::nullopt;
+  const auto partner = side_partners(mesh);
+  if (!partner || !single_fans(mesh, *partner) || !(signed_volume(mesh) > 0)) return std::nullopt;
   const auto nf = static_cast<size_t>(mesh.triangle_count());
   PseudoNormals n;
   n.face.resize(nf);
@@ -48,24 +101,9 @@ std::optional<PseudoNormals> pseudo_normals(const TriangleMesh& mesh) {
       n.vertex[static_cast<size_t>(mesh.triangles(f, k))] += angle * n.face[static_cast<size_t>(f)];
     }
   }
-  // Edge pseudo-normal: the sum of its two faces' normals (a 2-manifold has exactly two). The
-  // half-edges sorted by undirected edge pair up the two sides (a sort of 64-bit keys: several
-  // times faster than a map from edges for the 10⁴–10⁵ edges of a muscle).
-  std::vector<std::pair<uint64_t, uint32_t>> sides;  // (edge key, 3 · face + k)
-  sides.reserve(3 * nf);
-  for (Eigen::Index f = 0; f < mesh.triangle_count(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const auto [lo, hi] = std::minmax(mesh.triangles(f, k), mesh.triangles(f, (k + 1) % 3));
-      sides.emplace_back((static_cast<uint64_t>(lo) << 32) | static_cast<uint32_t>(hi),
-                         static_cast<uint32_t>(3 * f + k));
-    }
-  std::sort(sides.begin(), sides.end());
-  for (size_t i = 0; i + 1 < sides.size(); i += 2) {
-    const uint32_t a = sides[i].second, b = sides[i + 1].second;
-    const Eigen::Vector3d sum = n.face[a / 3] + n.face[b / 3];
-    n.edge[a / 3][a % 3] = sum;
-    n.edge[b / 3][b % 3] = sum;
-  }
+  // Edge pseudo-normal: the sum of its two faces' normals.
+  for (uint32_t side = 0; side < partner->size(); ++side)
+    n.edge[side / 3][side % 3] = n.face[side / 3] + n.face[(*partner)[side] / 3];
   return n;
 }
 

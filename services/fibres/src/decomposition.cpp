@@ -202,6 +202,23 @@ Eigen::Vector3d barycentric(const Eigen::Vector3d& a, const Eigen::Vector3d& b, 
   return {u, v, 1 - u - v};
 }
 
+/// The anchor of the point in `column`, outside the muscle with nearest surface point `closest`.
+SurfaceAnchor anchor(const geometry::TriangleMesh& mesh, const geometry::AabbTree& tree, Eigen::Index column,
+                     const geometry::ClosestPoint& closest) {
+  SurfaceAnchor a{.column = column, .triangle = mesh.triangles.row(closest.triangle).transpose()};
+  const Eigen::Vector3d p0 = mesh.vertices.row(a.triangle(0)).transpose(),
+                        p1 = mesh.vertices.row(a.triangle(1)).transpose(),
+                        p2 = mesh.vertices.row(a.triangle(2)).transpose();
+  a.barycentric = barycentric(p0, p1, p2, closest.point);
+  const Eigen::Vector3d inward = -(p1 - p0).cross(p2 - p0).normalized();
+  for (const double depth : {1e-3, 5e-4, 2.5e-4, 1e-4})
+    if (tree.signed_distance(closest.point + depth * inward).value < 0) {
+      a.depth = depth;
+      break;
+    }
+  return a;
+}
+
 /// Anchors every interior fibre point the mapping left outside the muscle (thin, curved
 /// contours put mean value images of the square on chords that leave the section) just inside
 /// the surface at its nearest point: the largest of 1, 0.5, 0.25, 0.1 mm along the inward
@@ -209,28 +226,33 @@ Eigen::Vector3d barycentric(const Eigen::Vector3d& a, const Eigen::Vector3d& b, 
 /// for the anchored ones and the ends), for the smoothing's inside tests.
 std::vector<SurfaceAnchor> contain(const geometry::TriangleMesh& mesh, const FibreFrame& frame,
                                    const geometry::AabbTree& tree, std::vector<double>& clearance) {
+  struct Known {
+    Eigen::Vector3d point;
+    double clearance;
+  };
   std::vector<SurfaceAnchor> out;
   clearance.assign(static_cast<size_t>(frame.points.cols()), 0.0);
-  for (int f = 0; f < frame.fibres; ++f)
-    for (int k = 1; k < frame.segments; ++k) {
+  // Section by section, a point within a queried neighbour's clearance is inside without a
+  // query (the distance is 1-Lipschitz); the neighbours are this and the previous section's.
+  std::vector<Known> previous, current;
+  for (int k = 1; k < frame.segments; ++k, previous = std::move(current), current.clear())
+    for (int f = 0; f < frame.fibres; ++f) {
       const Eigen::Index column = static_cast<Eigen::Index>(f) * (frame.segments + 1) + k;
-      const auto d = tree.signed_distance(frame.points.col(column));
-      if (d.value <= 0) {
-        clearance[static_cast<size_t>(column)] = -d.value;
+      const Eigen::Vector3d p = frame.points.col(column);
+      double bound = 0;
+      for (const auto* known : {&previous, &current})
+        for (const auto& q : *known) bound = std::max(bound, q.clearance - (p - q.point).norm());
+      if (bound > 0) {
+        clearance[static_cast<size_t>(column)] = bound;
         continue;
       }
-      SurfaceAnchor a{.column = column, .triangle = mesh.triangles.row(d.closest.triangle).transpose()};
-      const Eigen::Vector3d p0 = mesh.vertices.row(a.triangle(0)).transpose(),
-                            p1 = mesh.vertices.row(a.triangle(1)).transpose(),
-                            p2 = mesh.vertices.row(a.triangle(2)).transpose();
-      a.barycentric = barycentric(p0, p1, p2, d.closest.point);
-      const Eigen::Vector3d inward = -(p1 - p0).cross(p2 - p0).normalized();
-      for (const double depth : {1e-3, 5e-4, 2.5e-4, 1e-4})
-        if (tree.signed_distance(d.closest.point + depth * inward).value < 0) {
-          a.depth = depth;
-          break;
-        }
-      out.push_back(a);
+      const auto d = tree.signed_distance(p);
+      if (d.value <= 0) {
+        clearance[static_cast<size_t>(column)] = -d.value;
+        current.push_back({p, -d.value});
+        continue;
+      }
+      out.push_back(anchor(mesh, tree, column, d.closest));
     }
   return out;
 }

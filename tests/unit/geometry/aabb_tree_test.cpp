@@ -145,6 +145,21 @@ TEST(AabbTree, NonManifoldButClosedSurfaceWorks) {
   EXPECT_FALSE(tree.inside({1.5, 0.5, 0.5}));
 }
 
+TEST(AabbTree, CubesTouchingAtACornerGetTheRightSign) {
+  // Every edge has two sides in opposite directions, but the shared corner has two fans: the
+  // pseudo-normals are refused there and the sign falls back to ray parity.
+  TriangleMesh merged = test::join(cube(), cube(1.0, {1, 1, 1}));
+  for (Eigen::Index i = 0; i < merged.triangles.size(); ++i)
+    if (int32_t& v = merged.triangles.data()[i]; v == 8) v = 7;  // cube 2's (0,0,0) is cube 1's (1,1,1)
+  const AabbTree tree(merged);
+  EXPECT_TRUE(tree.closed());
+  EXPECT_LT(tree.signed_distance({0.5, 0.5, 0.5}).value, 0);
+  EXPECT_LT(tree.signed_distance({1.5, 1.5, 1.5}).value, 0);
+  EXPECT_LT(tree.signed_distance({0.9, 0.9, 0.9}).value, 0);
+  EXPECT_GT(tree.signed_distance({1.1, 0.9, 1.1}).value, 0);
+  EXPECT_GT(tree.signed_distance({0.9, 1.1, 0.9}).value, 0);
+}
+
 TEST(AabbTree, BadQueriesAndEmptyTree) {
   const AabbTree tree(cube());
   const double nan = std::numeric_limits<double>::quiet_NaN();
