@@ -5,6 +5,7 @@
 #include <atlas/bundle.hpp>
 #include <atlas/manifest.hpp>
 #include <fibres/decomposition.hpp>
+#include <fibres/export.hpp>
 #include <fibres/joint_sweep.hpp>
 #include <io/mot.hpp>
 #include <model/phantom.hpp>
@@ -22,7 +23,7 @@ using namespace msk;
 namespace fs = std::filesystem;
 
 struct Inputs {
-  std::string manifest, bundle, data_root, mot, coordinate, out_dir = ".";
+  std::string manifest, bundle, data_root, mot, coordinate, out_dir = ".", osim, osim_base;
   bool phantom = false;
   std::vector<std::string> muscles;
   int fibres = 100, segments = 15;
@@ -60,6 +61,7 @@ int run(const Inputs& in) {
   const auto poses = read_poses(in.mot);
   const auto kind = fibres::parse_template_kind(in.kind);
   std::vector<fibres::MuscleSweep> sweeps;
+  std::vector<fibres::MuscleFibres> exported;
   std::printf("%-20s %-18s moment arm (cm): min, max, mean (sd over fibres)\n", "coordinate", "muscle");
   for (const auto& muscle : model.muscles) {
     if (!in.muscles.empty() && std::find(in.muscles.begin(), in.muscles.end(), muscle.name) == in.muscles.end())
@@ -69,8 +71,9 @@ int run(const Inputs& in) {
       throw std::invalid_argument("muscle " + muscle.name + " has no mesh '" + muscle.mesh_part + "'");
     const auto set = fibres::decompose(part->mesh, muscle.origin_area, muscle.insertion_area,
                                        {.fibres = in.fibres, .segments = in.segments, .kind = kind});
-    sweeps.push_back(fibres::sweep_muscle(model, muscle, fibres::rest_frame(set),
-                                          fibres::seed_blending_parameter(muscle.name), poses, in.coordinate));
+    const double a = fibres::seed_blending_parameter(muscle.name);
+    exported.push_back({.muscle = muscle.name, .rest = fibres::rest_frame(set), .blending_parameter = a});
+    sweeps.push_back(fibres::sweep_muscle(model, muscle, exported.back().rest, a, poses, in.coordinate));
     print_summary(sweeps.back());
   }
   if (sweeps.empty()) throw std::invalid_argument("no muscle to sweep");
@@ -79,6 +82,10 @@ int run(const Inputs& in) {
   fibres::write_sweep_csv(fs::path(in.out_dir) / (stem + ".csv"), sweeps);
   fibres::write_moment_arm_svg(fs::path(in.out_dir) / (stem + ".svg"), sweeps, stem + ": fibre moment arms");
   std::printf("wrote %s/%s.csv and %s.svg\n", in.out_dir.c_str(), stem.c_str(), stem.c_str());
+  if (!in.osim.empty()) {
+    fibres::write_fibres_osim(in.osim, model, exported, {.base_document = in.osim_base});
+    std::printf("wrote %s: one path actuator per fibre\n", in.osim.c_str());
+  }
   return 0;
 }
 
@@ -98,6 +105,8 @@ int main(int argc, char** argv) {
   app.add_option("--segments", in.segments, "segments per fibre");
   app.add_option("--template", in.kind, "fibre template: parallel, pennate, curved or fanned");
   app.add_option("--out-dir", in.out_dir, "where <mot stem>.csv and .svg go");
+  app.add_option("--osim", in.osim, "also write the fibres as an OpenSim model (one PathActuator per fibre)");
+  app.add_option("--osim-base", in.osim_base, "the .osim the actuators are added to (default: a minimal model)");
   CLI11_PARSE(app, argc, argv);
   try {
     return run(in);
