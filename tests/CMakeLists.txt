@@ -35,6 +35,7 @@ msk_integration_test(scaling_node_test msk_scaling_node msk::model)
 msk_integration_test(fusion_node_test msk_fusion_node msk::model)
 msk_integration_test(wrapping_node_test msk_wrapping_node msk::model msk::atlas)
 msk_integration_test(motion_source_test msk_motion_source)
+msk_integration_test(fibres_node_test msk_fibres_node msk::model)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns/CMakeLists.txt)
   add_subdirectory(netns)
@@ -56,3 +57,8 @@ add_test(NAME msk_fusion_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_fusion_cli.sh $<TARGET_FILE:msk-fusion>
                  $<TARGET_FILE:msk-motion-source> $<TARGET_FILE:msk-model> ${PROJECT_SOURCE_DIR} ${MSK_DATA_ROOT} 150)
 set_tests_properties(msk_fusion_cli PROPERTIES TIMEOUT 300)
+# The fibres' joint sweep tool on the LHDL hip (CSV, SVG, seed 001 comparison, .osim).
+add_test(NAME msk_fibres_sweep_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_fibres_sweep_cli.sh $<TARGET_FILE:msk-fibres-sweep>
+                 ${PROJECT_SOURCE_DIR} ${MSK_DATA_ROOT})
+set_tests_properties(msk_fibres_sweep_cli PROPERTIES TIMEOUT 300)

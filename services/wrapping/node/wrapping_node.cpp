@@ -3,11 +3,11 @@
 #include <wrapping/neighbours.hpp>
 
 #include <model/joint_angles.hpp>
+#include <model/region_poses.hpp>
 
 #include <unistd.h>
 
 #include <cmath>
-#include <limits>
 #include <thread>
 
 namespace msk::wrapping {
@@ -16,10 +16,6 @@ namespace {
 int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
-}
-
-model::Pose pose_of(const wire::Pose& p) {
-  return {Eigen::Quaterniond(p.q[0], p.q[1], p.q[2], p.q[3]).normalized(), Eigen::Vector3d(p.t[0], p.t[1], p.t[2])};
 }
 
 wire::LineOfActionPaths to_wire(const MuscleLines& m, const std::string& subject, const wire::FrameHeader& h) {
@@ -152,17 +148,9 @@ void WrappingNode::handle(const wire::RegionPoses& sample) {
   if (!model_ || !solver_) return;
   if (sample.subject != model_->subject) return;
   // Regions missing from the sample get a NaN pose: the muscles that need them report it.
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  std::vector<model::Pose> motions(model_->regions.size(), model::Pose{.translation = Eigen::Vector3d::Constant(nan)});
-  std::string missing;
-  for (size_t i = 0; i < model_->regions.size(); ++i) {
-    bool found = false;
-    for (const auto& p : sample.poses)
-      if (p.region == model_->regions[i].name) motions[i] = pose_of(p.transform), found = true;
-    if (!found) missing += (missing.empty() ? "" : ", ") + model_->regions[i].name;
-  }
+  auto [motions, missing] = model::sample_motions(*model_, sample);
   const std::string frame = "motion/regions sample " + std::to_string(sample.header.frame_index);
-  if (!missing.empty()) fail(frame + ": no pose for region(s) " + missing, false);
+  if (!missing.empty()) fail(frame + ": no pose for region(s) " + model::join_names(missing), false);
   coordinates_ = model::coordinate_values(*model_, motions, coordinates_);
   const auto& all = solver_->solve(motions, coordinates_);
   const wire::FrameHeader header{.frame_index = sample.header.frame_index,

@@ -1,0 +1,194 @@
+// msk-fibres: the fibres service. Follows the patient model on the bus, decomposes each muscle
+// into fibres once per model revision, and publishes every muscle's fibres (points, lengths,
+// rest lengths) per frame on muscle/fibres: embedded in the deformed surfaces of muscle/mesh,
+// or (--mode kinematic) blended between the bones of motion/regions.
+#include "node/fibres_node.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <algorithm>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <numeric>
+#include <set>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+struct BusOptions {
+  std::string vendor, config;
+  int domain = -1;
+};
+
+struct RunOptions {
+  double seconds = 0;
+  uint64_t max_frames = 0;
+  bool quiet = false;
+};
+
+using ull = unsigned long long;
+
+/// Per muscle over the run: fibre sets, and the range of the frame's mean fibre length (m).
+class LengthRanges {
+ public:
+  void add(const msk::fibres::FibreResult& r) {
+    if (!r.frame || r.frame->lengths.empty()) return;
+    const auto& l = r.frame->lengths;
+    const double mean = std::accumulate(l.begin(), l.end(), 0.0) / static_cast<double>(l.size());
+    std::lock_guard lock(mutex_);
+    auto& m = muscles_[r.muscle];
+    ++m.sets;
+    m.shortest = std::min(m.shortest, mean);
+    m.longest = std::max(m.longest, mean);
+  }
+  void print(const msk::fibres::FibresNode& node) const {
+    std::lock_guard lock(mutex_);
+    for (const auto& [name, m] : muscles_) {
+      std::printf("msk-fibres: %-20s %llu fibre sets, mean fibre length %.1f .. %.1f mm", name.c_str(), ull(m.sets),
+                  m.shortest * 1e3, m.longest * 1e3);
+      if (const auto d = node.decomposition(name)) {
+        const auto& rest = d->rest().lengths;
+        std::printf(" (rest %.1f mm)", std::accumulate(rest.begin(), rest.end(), 0.0) / double(rest.size()) * 1e3);
+      }
+      std::printf("\n");
+    }
+  }
+
+ private:
+  struct Muscle {
+    uint64_t sets = 0;
+    double shortest = std::numeric_limits<double>::infinity(), longest = 0;
+  };
+  mutable std::mutex mutex_;
+  std::map<std::string, Muscle> muscles_;
+};
+
+void print_counters(const char* what, const msk::fibres::FibresCounters& c) {
+  std::printf(
+      "msk-fibres: %s%llu frames in, %llu fibre sets, %llu dropped, %llu decompositions, %llu bad samples, "
+      "%llu muscle errors, mean latency %.2f ms\n",
+      what, ull(c.frames_in), ull(c.fibre_sets_out), ull(c.dropped), ull(c.decompositions), ull(c.bad_samples),
+      ull(c.muscle_errors), c.mean_latency_s * 1e3);
+  std::fflush(stdout);
+}
+
+/// Prints the model once it is followed and each muscle's decomposition once it is done.
+class Announcer {
+ public:
+  void update(const msk::fibres::FibresNode& node, msk::fibres::FibreMode mode) {
+    const auto& m = node.model();
+    if (!m) return;
+    if (m != model_) {
+      model_ = m;
+      done_.clear();
+      std::printf("msk-fibres: following '%s' revision %u (%zu muscles, %s mode)\n", m->subject.c_str(), m->revision,
+                  m->muscles.size(), msk::fibres::to_string(mode));
+    }
+    for (const auto& muscle : m->muscles) {
+      const auto d = done_.count(muscle.name) ? nullptr : node.decomposition(muscle.name);
+      if (!d) continue;
+      done_.insert(muscle.name);
+      std::printf("msk-fibres: decomposed %s: %d fibres x %d segments in %.1f ms\n", muscle.name.c_str(),
+                  d->rest().fibres, d->rest().segments, d->seconds() * 1e3);
+    }
+    std::fflush(stdout);
+  }
+
+ private:
+  std::shared_ptr<const msk::model::PatientModel> model_;
+  std::set<std::string> done_;
+};
+
+void add_options(CLI::App& app, BusOptions& b, msk::fibres::FibresNodeOptions& o, RunOptions& r, std::string& mode,
+                 std::string& kind) {
+  app.add_option("--vendor", b.vendor, "DDS vendor: cyclone or fastdds");
+  app.add_option("--domain", b.domain, "DDS domain");
+  app.add_option("--config", b.config, "vendor configuration file");
+  app.add_option("--model-subject", o.model_subject, "patient model to follow (default: the first announced)");
+  app.add_option("--mode", mode, "embedded (deformed surfaces of muscle/mesh) or kinematic (motion/regions)");
+  app.add_option("--fibres", o.fibres, "fibres per muscle (0: the model's per-muscle count)")
+      ->check(CLI::Range(0, 100000));
+  app.add_option("--segments", o.segments, "segments per fibre (0: the model's per-muscle count)")
+      ->check(CLI::Range(0, 10000));
+  app.add_option("--template", kind,
+                 "fibre template of every muscle: parallel, pennate, curved or fanned "
+                 "(default: each muscle's)");
+  app.add_option("--vtp-dir", o.vtp_dir, "write the fibres as a VTP polyline series with one .pvd per muscle");
+  app.add_option("--rate", o.series_rate_hz, "frame rate used for the .pvd time steps (Hz)")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--frames", r.max_frames, "stop after this many input samples");
+  app.add_option("--seconds", r.seconds, "stop after this long (0: until SIGINT/SIGTERM)");
+  app.add_flag("--quiet", r.quiet, "no per-second progress line");
+}
+
+int run(msk::fibres::FibresNode& node, const msk::fibres::FibresNodeOptions& o, const RunOptions& r,
+        LengthRanges& ranges) {
+  Announcer announcer;
+  const auto start = std::chrono::steady_clock::now();
+  auto last_print = start;
+  uint64_t frames = 0;
+  std::string last_error;
+  while (!g_stop) {
+    frames += static_cast<uint64_t>(node.spin_once(std::chrono::milliseconds(100)));
+    announcer.update(node, o.mode);
+    if (const auto e = node.last_error(); e != last_error) {
+      last_error = e;
+      std::fprintf(stderr, "msk-fibres: %s\n", e.c_str());
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (!r.quiet && now - last_print > std::chrono::seconds(1)) {
+      last_print = now;
+      print_counters("", node.counters());
+    }
+    if (r.max_frames > 0 && frames >= r.max_frames) break;
+    if (r.seconds > 0 && now - start > std::chrono::duration<double>(r.seconds)) break;
+  }
+  node.wait_idle(std::chrono::seconds(30));
+  announcer.update(node, o.mode);
+  print_counters("done: ", node.counters());
+  ranges.print(node);
+  if (o.vtp_dir) {
+    const auto written = node.finish_series();
+    std::printf("msk-fibres: %zu fibre series (.pvd) in %s\n", written.size(), o.vtp_dir->c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"msk-fibres: muscle surfaces or region poses in, fibres (points, lengths) per muscle per frame out"};
+  BusOptions b;
+  msk::fibres::FibresNodeOptions o;
+  RunOptions r;
+  std::string mode = "embedded", kind;
+  add_options(app, b, o, r, mode, kind);
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, [](int) { g_stop = true; });
+  std::signal(SIGTERM, [](int) { g_stop = true; });
+  try {
+    o.mode = msk::fibres::parse_fibre_mode(mode);
+    if (!kind.empty()) o.template_kind = msk::fibres::parse_template_kind(kind);
+    bus::ParticipantOptions po = bus::options_from_environment({.name = "msk-fibres"});
+    if (!b.vendor.empty()) po.vendor = bus::parse_vendor(b.vendor);
+    if (b.domain >= 0) po.domain = static_cast<uint32_t>(b.domain);
+    if (!b.config.empty()) po.config_file = b.config;
+    bus::Participant participant(po);
+    msk::fibres::FibresNode node(participant, o);
+    LengthRanges ranges;
+    node.on_fibres([&](const msk::fibres::FibreResult& result) { ranges.add(result); });
+    std::printf("msk-fibres: waiting for a model and %s on domain %u\n",
+                o.mode == msk::fibres::FibreMode::embedded ? msk::fibres::topics::meshes : msk::fibres::topics::regions,
+                po.domain);
+    std::fflush(stdout);
+    return run(node, o, r, ranges);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "msk-fibres: %s\n", e.what());
+    return 1;
+  }
+}

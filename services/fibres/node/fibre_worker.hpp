@@ -1,0 +1,100 @@
+#pragma once
+// One muscle's fibres on its own thread: the thread first decomposes the muscle (once per model
+// revision, since a worker lives for one revision), then evaluates the frames the node posts
+// into a one-slot mailbox. A frame the worker has not started yet is replaced by a newer one
+// (counted as dropped), so a slow muscle never delays another and never queues up.
+#include "muscle_decomposition.hpp"
+
+#include <model/patient_model.hpp>
+#include <wire/types.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <stop_token>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace msk::fibres {
+
+/// What a worker needs of one frame (one of the two inputs, by the node's mode).
+struct FibreJob {
+  msk::wire::FrameHeader header;     ///< the input sample's header, carried to the output
+  std::vector<float> vertices;       ///< embedded: the deformed surface, x y z per vertex (m)
+  std::vector<model::Pose> motions;  ///< kinematic: one motion per model region
+};
+
+/// A finished frame of one muscle: its fibres, or the error that stopped it. The pointers are
+/// valid during the callback only.
+struct FibreResult {
+  std::string subject, muscle;
+  msk::wire::FrameHeader header;
+  const FibreFrame* frame = nullptr;                   ///< null on error
+  const MuscleDecomposition* decomposition = nullptr;  ///< null when the decomposition failed
+  std::string error;                                   ///< empty on success
+};
+
+class FibreWorker {
+ public:
+  using Done = std::function<void(const FibreResult&)>;
+
+  /// Starts the thread, which decomposes muscle `muscle` of `model` first; a decomposition
+  /// failure is kept and reported with every frame posted. `done` is called on the worker
+  /// thread for every frame. Precondition: muscle < model->muscles.size(), model not null.
+  FibreWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle, FibresNodeOptions options, Done done);
+  /// Stops the thread (see stop()).
+  ~FibreWorker();
+  FibreWorker(const FibreWorker&) = delete;
+  FibreWorker& operator=(const FibreWorker&) = delete;
+
+  /// Stops the thread and waits for it: a worker waiting for a frame leaves at once, one
+  /// decomposing or evaluating finishes that first; a frame still posted is left undone.
+  /// Idempotent; frames posted afterwards are never evaluated.
+  void stop();
+  /// Hands over the newest frame (replacing one not started yet, counted as dropped).
+  void post(FibreJob job);
+  /// Frames replaced before they were started.
+  uint64_t dropped() const { return dropped_; }
+  /// Frames finished (fibres or error).
+  uint64_t completed() const { return completed_; }
+  /// Waits until the decomposition is over and no frame is waiting or running.
+  bool wait_idle(std::chrono::milliseconds timeout);
+  /// The decomposition once it succeeded; null while it runs or when it failed.
+  std::shared_ptr<const MuscleDecomposition> decomposition() const;
+  /// Why the decomposition failed (empty while it runs or when it succeeded).
+  std::string decomposition_error() const;
+
+ private:
+  void run(std::stop_token stop);
+  /// Decomposes the muscle; keeps the result or the error.
+  void decompose();
+  /// Waits for a posted frame and takes it (marking the worker busy); nullopt when stopped.
+  std::optional<FibreJob> take_job(std::stop_token stop);
+  /// Evaluates one frame and hands the result to `done_`.
+  void evaluate(const FibreJob& job);
+  /// Marks the worker idle after a frame's result was handed over.
+  void finish_job();
+
+  std::shared_ptr<const model::PatientModel> model_;
+  size_t muscle_;
+  FibresNodeOptions options_;
+  Done done_;
+  std::shared_ptr<MuscleDecomposition> decomposition_;  ///< written once by the thread, under mutex_
+  std::string error_;                                   ///< the decomposition's failure, under mutex_
+  FibreFrame frame_;                                    ///< the thread's output buffer (allocated once)
+  mutable std::mutex mutex_;
+  std::condition_variable_any wake_;  // _any: waits on the thread's stop token
+  std::condition_variable idle_;
+  std::optional<FibreJob> slot_;  ///< the posted frame not taken yet
+  bool ready_ = false;            ///< the decomposition is over (succeeded or failed)
+  bool busy_ = false;             ///< a frame was taken and its result is not handed over yet
+  std::atomic<uint64_t> dropped_{0}, completed_{0};
+  std::jthread thread_;  // last: starts once every other member exists
+};
+
+}  // namespace msk::fibres

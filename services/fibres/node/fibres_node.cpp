@@ -1,0 +1,246 @@
+#include "fibres_node.hpp"
+
+#include "fibres_wire.hpp"
+
+#include <model/region_poses.hpp>
+
+#include <unistd.h>
+
+#include <exception>
+
+namespace msk::fibres {
+namespace {
+
+int64_t now_ns() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+std::string host_name() {
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
+  return host;
+}
+
+std::string describe(const msk::wire::RegionPoses& sample) {
+  return "motion/regions sample " + std::to_string(sample.header.frame_index);
+}
+
+}  // namespace
+
+FibresNode::FibresNode(const bus::Participant& participant, FibresNodeOptions options)
+    : options_(std::move(options)),
+      assembler_(participant, options_.model_subject),
+      fibres_(participant, topics::fibres, bus::QosProfile::stream, options_.stream_depth),
+      status_(participant, topics::status, bus::QosProfile::status) {
+  if (options_.mode == FibreMode::embedded)
+    meshes_.emplace(participant, topics::meshes, bus::QosProfile::stream, options_.stream_depth);
+  else
+    poses_.emplace(participant, topics::regions, bus::QosProfile::stream, options_.stream_depth);
+  if (options_.vtp_dir) series_.emplace(*options_.vtp_dir, options_.series_rate_hz);
+}
+
+FibresNode::~FibresNode() { workers_.clear(); }
+
+FibresCounters FibresNode::counters() const {
+  std::lock_guard lock(mutex_);
+  FibresCounters c = counters_;
+  c.decompositions = retired_decompositions_;
+  c.dropped = retired_dropped_;
+  for (const auto& w : workers_) {
+    c.decompositions += w->decomposition() ? 1 : 0;
+    c.dropped += w->dropped();
+  }
+  return c;
+}
+
+std::string FibresNode::last_error() const {
+  std::lock_guard lock(mutex_);
+  return last_error_;
+}
+
+std::shared_ptr<const MuscleDecomposition> FibresNode::decomposition(const std::string& muscle) const {
+  const auto it = muscle_index_.find(muscle);
+  return it == muscle_index_.end() ? nullptr : workers_[it->second]->decomposition();
+}
+
+bool FibresNode::wait_for_sources(size_t n, std::chrono::milliseconds timeout) const {
+  return meshes_ ? meshes_->wait_for_matched(n, timeout) : poses_->wait_for_matched(n, timeout);
+}
+
+void FibresNode::fail(const std::string& what, bool muscle) {
+  // Called from worker threads too: only record; the spinning thread reports on status.
+  std::lock_guard lock(mutex_);
+  ++(muscle ? counters_.muscle_errors : counters_.bad_samples);
+  last_error_ = what;
+  error_pending_ = true;
+}
+
+void FibresNode::rebuild(model::PatientModel m) {
+  if (model_ && m.subject == model_->subject && m.revision == model_->revision) return;  // decomposed already
+  std::vector<std::unique_ptr<FibreWorker>> retired;
+  {
+    std::lock_guard lock(mutex_);
+    retired.swap(workers_);
+  }
+  // Stopped outside the lock (a finishing frame takes it): one still decomposing finishes first.
+  for (auto& w : retired) {
+    w->stop();
+    std::lock_guard lock(mutex_);
+    retired_decompositions_ += w->decomposition() ? 1 : 0;
+    retired_dropped_ += w->dropped();
+  }
+  retired.clear();
+  model_ = std::make_shared<const model::PatientModel>(std::move(m));
+  muscle_index_.clear();
+  std::vector<std::unique_ptr<FibreWorker>> workers;
+  for (size_t k = 0; k < model_->muscles.size(); ++k) {
+    muscle_index_[model_->muscles[k].name] = k;
+    workers.push_back(
+        std::make_unique<FibreWorker>(model_, k, options_, [this](const FibreResult& r) { finished(r); }));
+  }
+  std::lock_guard lock(mutex_);
+  workers_ = std::move(workers);
+  counters_.model_revision = model_->revision;
+}
+
+FibreWorker* FibresNode::worker_for(const std::string& muscle, const std::string& sample) {
+  const auto it = muscle_index_.find(muscle);
+  if (it != muscle_index_.end()) return workers_[it->second].get();
+  fail(sample + ": muscle " + muscle + " is not in model '" + model_->subject + "'", false);
+  return nullptr;
+}
+
+bool FibresNode::same_revision(const msk::wire::FrameHeader& header, const std::string& sample) {
+  if (header.model_revision == model_->revision) return true;
+  fail(sample + ": computed against model revision " + std::to_string(header.model_revision) + ", following " +
+           std::to_string(model_->revision),
+       false);
+  return false;
+}
+
+void FibresNode::handle(msk::wire::DeformedMesh&& sample) {
+  if (sample.subject != model_->subject) return;  // another subject's muscles
+  const std::string name = describe(sample);
+  FibreWorker* worker = worker_for(sample.muscle, name);
+  if (!worker || !same_revision(sample.header, name)) return;
+  // Without its mesh part the muscle has no decomposition, which its worker reports.
+  if (const auto* part = model_->find_mesh(model_->find_muscle(sample.muscle)->mesh_part)) {
+    try {
+      check_mesh_sample(sample, part->mesh.vertices.rows());
+    } catch (const std::invalid_argument& e) {
+      return fail(e.what(), false);
+    }
+  }
+  worker->post({.header = sample.header, .vertices = std::move(sample.vertices)});
+}
+
+void FibresNode::handle(const msk::wire::RegionPoses& sample) {
+  if (sample.subject != model_->subject) return;
+  const std::string name = describe(sample);
+  if (!same_revision(sample.header, name)) return;
+  auto motions = model::sample_motions(*model_, sample);
+  // A muscle whose region has no pose reports it (naming the region) from its worker.
+  if (!motions.missing.empty()) fail(name + ": no pose for region(s) " + model::join_names(motions.missing), false);
+  for (auto& w : workers_) w->post({.header = sample.header, .motions = motions.motions});
+}
+
+template <class T>
+int FibresNode::drain(std::optional<bus::Reader<T>>& reader, std::chrono::milliseconds timeout) {
+  int n = 0;
+  auto process = [&](T&& s) {
+    {
+      std::lock_guard lock(mutex_);
+      ++counters_.frames_in;
+    }
+    if (!model_) return;
+    const uint64_t frame = s.header.frame_index;
+    try {
+      handle(std::move(s));
+      ++n;
+    } catch (const std::exception& e) {
+      fail(reader->topic() + " sample " + std::to_string(frame) + ": " + e.what(), false);
+    }
+  };
+  if (auto first = reader->take(timeout)) process(std::move(first->data));
+  while (auto s = reader->try_take()) process(std::move(s->data));
+  return n;
+}
+
+int FibresNode::spin_once(std::chrono::milliseconds timeout) {
+  if (auto m = assembler_.poll()) rebuild(std::move(*m));
+  const int n = meshes_ ? drain(meshes_, timeout) : drain(poses_, timeout);
+  report_status();
+  return n;
+}
+
+void FibresNode::report_status() {
+  bool error = false;
+  std::string message;
+  {
+    std::lock_guard lock(mutex_);
+    error = error_pending_;
+    error_pending_ = false;
+    message = last_error_;
+  }
+  if (error) return publish_status(message, true);
+  if (std::chrono::steady_clock::now() - last_status_ < std::chrono::seconds(1)) return;
+  const auto c = counters();
+  publish_status(model_ ? std::string(to_string(options_.mode)) + " mode, " + std::to_string(c.decompositions) +
+                              " muscles decomposed"
+                        : "waiting for a model",
+                 false);
+}
+
+void FibresNode::finished(const FibreResult& r) {
+  // On a worker thread: nothing may escape (it would end the process).
+  try {
+    if (observer_) observer_(r);
+    if (!r.frame) return fail(r.error, true);
+    publish(r);
+    if (series_) series_->add(r);  // after publishing: a file that cannot be written holds nothing up
+  } catch (const std::exception& e) {
+    fail("muscle " + r.muscle + " frame " + std::to_string(r.header.frame_index) + ": " + e.what(), true);
+  }
+}
+
+void FibresNode::publish(const FibreResult& r) {
+  fibres_.write(to_wire(*r.frame, r.decomposition->rest_lengths(), r.subject, r.muscle, r.header));
+  std::lock_guard lock(mutex_);
+  ++counters_.fibre_sets_out;
+  latency_sum_s_ += static_cast<double>(now_ns() - r.header.source_stamp_ns) * 1e-9;
+  counters_.mean_latency_s = latency_sum_s_ / static_cast<double>(counters_.fibre_sets_out);
+}
+
+std::vector<std::filesystem::path> FibresNode::finish_series() const {
+  return series_ ? series_->finish() : std::vector<std::filesystem::path>{};
+}
+
+bool FibresNode::wait_idle(std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  for (auto& w : workers_)
+    if (!w->wait_idle(std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now())))
+      return false;
+  return true;
+}
+
+void FibresNode::publish_status(const std::string& message, bool degraded) {
+  const FibresCounters c = counters();
+  static const std::string host = host_name();
+  std::lock_guard lock(mutex_);
+  last_status_ = std::chrono::steady_clock::now();
+  status_.write(
+      {.service = "fibres",
+       .host = host,
+       .state = degraded ? msk::wire::ServiceState::SERVICE_DEGRADED : msk::wire::ServiceState::SERVICE_RUNNING,
+       .stamp_ns = now_ns(),
+       .model_revision = c.model_revision,
+       .frames_in = c.frames_in,
+       .frames_out = c.fibre_sets_out,
+       .frames_dropped = c.dropped,
+       .bad_samples = c.bad_samples + c.muscle_errors,
+       .mean_latency_s = c.mean_latency_s,
+       .message = message});
+}
+
+}  // namespace msk::fibres

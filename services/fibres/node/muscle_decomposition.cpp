@@ -1,0 +1,70 @@
+#include "muscle_decomposition.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace msk::fibres {
+namespace {
+
+size_t region_index(const model::PatientModel& m, const std::string& name, const std::string& muscle) {
+  for (size_t i = 0; i < m.regions.size(); ++i)
+    if (m.regions[i].name == name) return i;
+  throw std::invalid_argument("muscle " + muscle + ": region " + name + " is not in the model");
+}
+
+FibreSet decompose_muscle(const model::PatientModel& m, const model::Muscle& muscle, const FibresNodeOptions& o) {
+  const model::MeshPart* part = m.find_mesh(muscle.mesh_part);
+  if (!part)
+    throw std::invalid_argument("muscle " + muscle.name + ": mesh part " + muscle.mesh_part + " is not in the model");
+  const DecompositionOptions options = decomposition_options(muscle, o);
+  try {
+    return decompose(part->mesh, muscle.origin_area, muscle.insertion_area, options);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("muscle " + muscle.name + ": decomposition into " + std::to_string(options.fibres) +
+                                " x " + std::to_string(options.segments) + " failed: " + e.what());
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("muscle " + muscle.name + ": decomposition failed: " + e.what());
+  }
+}
+
+std::vector<float> as_floats(const std::vector<double>& values) { return {values.begin(), values.end()}; }
+
+bool finite(const model::Pose& p) { return p.rotation.coeffs().allFinite() && p.translation.allFinite(); }
+
+}  // namespace
+
+MuscleDecomposition::MuscleDecomposition(const model::PatientModel& model, size_t muscle,
+                                         const FibresNodeOptions& options)
+    : name_(model.muscles.at(muscle).name),
+      origin_name_(model.muscles[muscle].origin_region),
+      insertion_name_(model.muscles[muscle].insertion_region),
+      origin_(region_index(model, origin_name_, name_)),
+      insertion_(region_index(model, insertion_name_, name_)),
+      set_(decompose_muscle(model, model.muscles[muscle], options)),
+      rest_(rest_frame(set_)),
+      rest_lengths_(as_floats(rest_.lengths)),
+      blending_(rest_, seed_blending_parameter(name_)) {}
+
+void MuscleDecomposition::embedded(std::span<const float> vertices, FibreFrame& out) {
+  const Eigen::Index n = set_.binding.vertex_count();
+  if (static_cast<Eigen::Index>(vertices.size()) != 3 * n)
+    throw std::invalid_argument(std::to_string(vertices.size()) + " coordinates for the " + std::to_string(n) +
+                                " vertices of the rest mesh");
+  surface_.resize(n, 3);
+  for (Eigen::Index v = 0; v < n; ++v)
+    for (int k = 0; k < 3; ++k) surface_(v, k) = vertices[static_cast<size_t>(3 * v + k)];
+  if (!surface_.allFinite()) throw std::invalid_argument("a vertex coordinate is not finite");
+  set_.binding.evaluate(surface_, out);
+  if (!out.points.allFinite()) throw std::invalid_argument("a fibre point is not finite on this surface");
+}
+
+void MuscleDecomposition::kinematic(const std::vector<model::Pose>& motions, FibreFrame& out) const {
+  if (motions.size() <= std::max(origin_, insertion_))
+    throw std::invalid_argument(std::to_string(motions.size()) + " region motions for the model's regions");
+  for (const auto& [index, region] : {std::pair{origin_, &origin_name_}, std::pair{insertion_, &insertion_name_}})
+    if (!finite(motions[index])) throw std::invalid_argument("the motion of region " + *region + " is not finite");
+  blending_.evaluate(motions[origin_], motions[insertion_], out);
+}
+
+}  // namespace msk::fibres

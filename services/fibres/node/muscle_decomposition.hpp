@@ -1,0 +1,66 @@
+#pragma once
+// One muscle of one model revision decomposed into fibres once, and its fibres at any frame in
+// either mode: embedded in the deformed surface, or by two-bone blending of the region motions.
+#include "fibres_options.hpp"
+
+#include <fibres/decomposition.hpp>
+#include <fibres/fibre_frame.hpp>
+#include <fibres/kinematic.hpp>
+
+#include <model/patient_model.hpp>
+
+#include <span>
+#include <string>
+#include <vector>
+
+namespace msk::fibres {
+
+class MuscleDecomposition {
+ public:
+  /// Decomposes muscle `muscle` (index into model.muscles) with decomposition_options(its
+  /// muscle, options); takes ~10–40 ms for a phantom or LHDL muscle, so call it off the bus
+  /// threads. Precondition: muscle < model.muscles.size().
+  /// \throws std::invalid_argument naming the muscle when its mesh part or a region is not in
+  ///   the model, a count is out of range, or decompose() refuses the surface or the areas;
+  ///   std::runtime_error (named) when the harmonic field cannot be solved.
+  MuscleDecomposition(const model::PatientModel& model, size_t muscle, const FibresNodeOptions& options);
+
+  /// Embedded mode: the fibres on the deformed surface `vertices` (x y z per vertex of the
+  /// rest mesh, m, model frame, as muscle/mesh carries them), lengths measured. `out` is
+  /// resized as needed, so a caller that keeps it allocates once.
+  /// \throws std::invalid_argument when the vertex count differs from the rest mesh's, or a
+  ///   coordinate or a resulting fibre point is not finite.
+  void embedded(std::span<const float> vertices, FibreFrame& out);
+
+  /// Kinematic mode: the rest fibres blended between the origin and insertion region motions
+  /// (`motions`: one per model region, rest → current, as model::sample_motions gives them),
+  /// lengths measured. `out` is resized as needed.
+  /// \throws std::invalid_argument when motions has fewer entries than the model's regions,
+  ///   or the origin or insertion motion is not finite (naming the region).
+  void kinematic(const std::vector<model::Pose>& motions, FibreFrame& out) const;
+
+  /// The muscle's name.
+  const std::string& name() const { return name_; }
+  /// The rest-pose fibres, lengths included.
+  const FibreFrame& rest() const { return rest_; }
+  /// The rest lengths as muscle/fibres carries them (m, float).
+  const std::vector<float>& rest_lengths() const { return rest_lengths_; }
+  /// Wall time of the decomposition (s).
+  double seconds() const { return set_.seconds; }
+  /// Levels whose isoline had several loops (the decomposition's own diagnostic).
+  int multi_loop_levels() const { return set_.multi_loop_levels; }
+  /// Vertices of the rest mesh (what an embedded-mode surface must have).
+  Eigen::Index vertex_count() const { return set_.binding.vertex_count(); }
+
+ private:
+  std::string name_;
+  std::string origin_name_, insertion_name_;
+  size_t origin_ = 0, insertion_ = 0;  ///< region indices
+  FibreSet set_;
+  FibreFrame rest_;
+  std::vector<float> rest_lengths_;
+  KinematicFibres blending_;
+  geometry::VertexMatrix surface_;  ///< the embedded mode's deformed surface in double
+};
+
+}  // namespace msk::fibres
