@@ -190,7 +190,8 @@ void check_rest_and_rigid(bus::Participant& writer, bus::Participant& reader, fi
       EXPECT_LT(worst_offset(s, rest, motions[f]), 1e-6) << mu.name << " frame " << f;
       const auto& exact = rig.lengths.at({mu.name, f});
       for (size_t i = 0; i < n; ++i) {
-        EXPECT_NEAR(exact[i] / rest.lengths[i], 1.0, 1e-9) << mu.name << " frame " << f << " fibre " << i;
+        // 1e-7: the embedded binding applies its mean value weights in single precision.
+        EXPECT_NEAR(exact[i] / rest.lengths[i], 1.0, 1e-7) << mu.name << " frame " << f << " fibre " << i;
         EXPECT_NEAR(s.lengths[i] / rest.lengths[i], 1.0, 1e-6) << mu.name << " frame " << f << " fibre " << i;
         EXPECT_NEAR(s.rest_lengths[i] / rest.lengths[i], 1.0, 1e-6) << mu.name << " fibre " << i;
       }

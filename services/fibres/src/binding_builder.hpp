@@ -24,7 +24,7 @@ class BindingBuilder {
   /// The next section: samples (K × vertices) and fibre weights (fibres × K).
   void add_section(Eigen::SparseMatrix<double, Eigen::RowMajor> samples, Eigen::MatrixXd weights) {
     b_.samples_.push_back(std::move(samples));
-    b_.weights_.push_back(std::move(weights));
+    b_.weights_.push_back(weights.cast<float>());
   }
   void set_ends(std::vector<EndBinding> origin, std::vector<EndBinding> insertion) {
     b_.origin_ends_ = std::move(origin);

@@ -39,11 +39,16 @@ void SurfaceBinding::evaluate(const geometry::VertexMatrix& vertices, FibreFrame
   out.fibres = fibres_;
   out.segments = segments_;
   out.points.resize(3, static_cast<Eigen::Index>(fibres_) * (segments_ + 1));
-  Eigen::Matrix<double, Eigen::Dynamic, 3> contour, mapped;
+  Eigen::Matrix<double, Eigen::Dynamic, 3> contour;
+  Eigen::Matrix<float, Eigen::Dynamic, 3> mapped;
   for (int k = 0; k <= segments_; ++k) {
     contour.noalias() = samples_[static_cast<size_t>(k)] * vertices;
-    mapped.noalias() = weights_[static_cast<size_t>(k)] * contour;
-    for (int f = 0; f < fibres_; ++f) out.point(f, k) = mapped.row(f).transpose();
+    // A coefficient-wise product (a blocked GEMM would repack the constant weights every
+    // frame), in single precision about the section's first sample so that the rounding is
+    // relative to the section's size, not to the distance from the origin (the weights sum to 1).
+    const Eigen::RowVector3d centre = contour.row(0);
+    mapped.noalias() = weights_[static_cast<size_t>(k)].lazyProduct((contour.rowwise() - centre).cast<float>());
+    for (int f = 0; f < fibres_; ++f) out.point(f, k) = (mapped.row(f).cast<double>() + centre).transpose();
   }
   for (int f = 0; f < fibres_; ++f) {
     const auto& o = origin_ends_[static_cast<size_t>(f)];

@@ -66,9 +66,10 @@ TEST(Embedding, RigidMotionMovesTheFibresRigidly) {
   for (int f = 0; f < frame.fibres; ++f) {
     for (int k = 0; k <= frame.segments; ++k)
       worst = std::max(worst, (frame.point(f, k) - (r * set.fibres[size_t(f)].points[size_t(k)] + t)).norm());
-    EXPECT_NEAR(frame.lengths[size_t(f)], set.fibres[size_t(f)].length_m, 1e-12);
+    EXPECT_NEAR(frame.lengths[size_t(f)], set.fibres[size_t(f)].length_m, 1e-7);
   }
-  EXPECT_LT(worst, 1e-12);
+  // 0.1 µm: the mean value weights are applied in single precision.
+  EXPECT_LT(worst, 1e-7);
 }
 
 TEST(Embedding, FibresFollowAStretchedCylinder) {
@@ -85,8 +86,8 @@ TEST(Embedding, FibresFollowAStretchedCylinder) {
     EXPECT_NEAR(frame.lengths[size_t(f)] / set.fibres[size_t(f)].length_m, 1.1, 5e-3) << "fibre " << f;
     const auto& rest = set.fibres[size_t(f)].points;
     for (int k = 1; k < frame.segments; ++k) {
-      EXPECT_NEAR(frame.point(f, k).x(), rest[size_t(k)].x(), 1e-12);
-      EXPECT_NEAR(frame.point(f, k).z(), 1.1 * rest[size_t(k)].z(), 1e-12);
+      EXPECT_NEAR(frame.point(f, k).x(), rest[size_t(k)].x(), 1e-7);
+      EXPECT_NEAR(frame.point(f, k).z(), 1.1 * rest[size_t(k)].z(), 1e-7);
     }
   }
 }

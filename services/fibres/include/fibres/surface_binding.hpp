@@ -66,7 +66,10 @@ class SurfaceBinding {
   /// Per section k (0..M): contour samples as combinations of vertices, and fibre points as
   /// combinations of samples (fibres × samples).
   std::vector<Eigen::SparseMatrix<double, Eigen::RowMajor>> samples_;
-  std::vector<Eigen::MatrixXd> weights_;
+  /// Row-major so that each fibre point's weights are contiguous for the lazy product per frame;
+  /// single precision, which halves its cost (a point moves by under 0.1 µm; the wire carries
+  /// floats anyway).
+  std::vector<Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> weights_;
   std::vector<EndBinding> origin_ends_, insertion_ends_;  ///< one per fibre
   std::vector<SurfaceAnchor> anchors_;                    ///< applied after the mapping
   /// smoothing_kept_[pass][f·(M+1)+k] != 0: the pass left that point where it was.
