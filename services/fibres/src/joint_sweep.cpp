@@ -18,6 +18,14 @@ size_t region_index(const model::PatientModel& model, const std::string& name, c
 
 }  // namespace
 
+SweepPoses sweep_poses(const io::CoordinateTrial& trial) {
+  SweepPoses out(trial.times_s.size());
+  for (size_t r = 0; r < out.size(); ++r)
+    for (size_t c = 0; c < trial.names.size(); ++c)
+      out[r][trial.names[c]] = trial.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c));
+  return out;
+}
+
 MuscleSweep sweep_muscle(const model::PatientModel& model, const model::Muscle& muscle, const FibreFrame& fibres,
                          double a, const SweepPoses& poses, const std::string& coordinate) {
   const size_t origin = region_index(model, muscle.origin_region, muscle.name);

@@ -37,15 +37,6 @@ model::PatientModel load_model(const Inputs& in) {
   return atlas::resolve_manifest(in.manifest, {.data_root = in.data_root});
 }
 
-fibres::SweepPoses read_poses(const std::string& path) {
-  const auto trial = io::read_mot(path);
-  fibres::SweepPoses out(trial.times_s.size());
-  for (size_t r = 0; r < out.size(); ++r)
-    for (size_t c = 0; c < trial.names.size(); ++c)
-      out[r][trial.names[c]] = trial.values(Eigen::Index(r), Eigen::Index(c));
-  return out;
-}
-
 void print_summary(const fibres::MuscleSweep& s) {
   const auto ours = fibres::summarise(s);
   std::printf("%-20s %-18s %6.1f %6.1f %6.1f (%.1f)", s.coordinate.c_str(), s.muscle.c_str(), 100 * ours.min,
@@ -58,7 +49,7 @@ void print_summary(const fibres::MuscleSweep& s) {
 
 int run(const Inputs& in) {
   const auto model = load_model(in);
-  const auto poses = read_poses(in.mot);
+  const auto poses = fibres::sweep_poses(io::read_mot(in.mot));
   const auto kind = fibres::parse_template_kind(in.kind);
   std::vector<fibres::MuscleSweep> sweeps;
   std::vector<fibres::MuscleFibres> exported;

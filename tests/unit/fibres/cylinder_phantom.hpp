@@ -3,6 +3,7 @@
 // fibres unit tests: `rings` rings of `segments` vertices (optionally every other ring turned by
 // half a segment) and a centre vertex on each cap.
 #include <geometry/triangle_mesh.hpp>
+#include <model/patient_model.hpp>
 
 #include <algorithm>
 #include <cmath>
@@ -59,6 +60,16 @@ inline Cylinder make_cylinder(double radius, double length, int segments, int ri
   c.mesh.triangles.resize(Eigen::Index(t.size()), 3);
   for (size_t i = 0; i < t.size(); ++i) c.mesh.triangles.row(Eigen::Index(i)) = t[i].transpose().cast<int32_t>();
   return c;
+}
+
+/// A dense cloud of points on the cap z = `z` of a cylinder of `radius` about the z axis (a 1 mm
+/// grid inside the radius), as an attachment area.
+inline std::vector<model::Landmark> cap_area(double radius, double z) {
+  std::vector<model::Landmark> area;
+  for (double x = -radius; x <= radius; x += 0.001)
+    for (double y = -radius; y <= radius; y += 0.001)
+      if (x * x + y * y < radius * radius) area.push_back({.name = "cap", .position = {x, y, z}});
+  return area;
 }
 
 /// The distinct neighbours of every vertex through the triangles' edges.

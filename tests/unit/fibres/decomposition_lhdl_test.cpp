@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "support/data_root.hpp"
+#include "support/lhdl_model.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -19,12 +20,6 @@ namespace {
 
 using namespace msk;
 namespace fs = std::filesystem;
-
-const model::PatientModel& lhdl() {
-  static const model::PatientModel m = atlas::resolve_manifest(
-      fs::path(MSK_SOURCE_DIR) / "atlas" / "lhdl_hip.textproto", {.data_root = test_data::data_root()});
-  return m;
-}
 
 double distance_to(const std::vector<model::Landmark>& area, const Eigen::Vector3d& x) {
   double best = std::numeric_limits<double>::infinity();
@@ -63,7 +58,7 @@ double closest_approach(const fibres::FibreSet& set) {
 
 /// Checks one decomposition and prints its figures.
 void check(const model::Muscle& muscle, const fibres::FibreSet& set, const char* label) {
-  const auto& mesh = lhdl().find_mesh(muscle.mesh_part)->mesh;
+  const auto& mesh = test_data::lhdl_model().find_mesh(muscle.mesh_part)->mesh;
   const geometry::AabbTree tree(mesh);
   int interior = 0, inside = 0;
   double worst_end = 0, min_gap = std::numeric_limits<double>::infinity();
@@ -91,17 +86,17 @@ void check(const model::Muscle& muscle, const fibres::FibreSet& set, const char*
 }
 
 TEST(DecompositionLhdl, FourMusclesAtOneHundredByFifteen) {
-  for (const auto& muscle : lhdl().muscles) {
-    const auto set = fibres::decompose(lhdl().find_mesh(muscle.mesh_part)->mesh, muscle.origin_area,
+  for (const auto& muscle : test_data::lhdl_model().muscles) {
+    const auto set = fibres::decompose(test_data::lhdl_model().find_mesh(muscle.mesh_part)->mesh, muscle.origin_area,
                                        muscle.insertion_area, {.fibres = 100, .segments = 15});
     check(muscle, set, "parallel");
   }
 }
 
 TEST(DecompositionLhdl, EveryTemplateOnTheGluteusMaximus) {
-  const auto& muscle = *lhdl().find_muscle("gluteus_maximus_r");
+  const auto& muscle = *test_data::lhdl_model().find_muscle("gluteus_maximus_r");
   for (const auto kind : {fibres::TemplateKind::pennate, fibres::TemplateKind::curved, fibres::TemplateKind::fanned}) {
-    const auto set = fibres::decompose(lhdl().find_mesh(muscle.mesh_part)->mesh, muscle.origin_area,
+    const auto set = fibres::decompose(test_data::lhdl_model().find_mesh(muscle.mesh_part)->mesh, muscle.origin_area,
                                        muscle.insertion_area, {.fibres = 100, .segments = 15, .kind = kind});
     check(muscle, set, fibres::to_string(kind));
   }

@@ -1,7 +1,7 @@
 // The embedded mode on the LHDL hip: the four muscles deformed by the wrapping service's
 // MuscleDeformer over hip_flexion.mot, their fibres re-evaluated on each deformed surface; the
-// tendon-excursion moment arms from the embedded fibres are printed next to seed 001 Table 2. The fibre points stay inside their deformed
-// muscle at >= 90 % in the worst frame (94-97 % measured: the binding is linear in the surface
+// tendon-excursion moment arms from the embedded fibres are printed next to seed 001 Table 2. The fibre points stay
+// inside their deformed muscle at >= 90 % in the worst frame (94-97 % measured: the binding is linear in the surface
 // vertices, so a contour that bends away from its rest plane carries interior points with it
 // only approximately); the moment arms have the seed's sign.
 #include <atlas/manifest.hpp>
@@ -17,6 +17,7 @@
 #include <gtest/gtest.h>
 
 #include "support/data_root.hpp"
+#include "support/lhdl_model.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -27,15 +28,9 @@ using namespace msk;
 namespace fs = std::filesystem;
 using Lines = std::vector<std::vector<Eigen::Vector3d>>;
 
-const model::PatientModel& lhdl() {
-  static const model::PatientModel m = atlas::resolve_manifest(
-      fs::path(MSK_SOURCE_DIR) / "atlas" / "lhdl_hip.textproto", {.data_root = test_data::data_root()});
-  return m;
-}
-
 size_t region_index(const std::string& name) {
-  for (size_t i = 0; i < lhdl().regions.size(); ++i)
-    if (lhdl().regions[i].name == name) return i;
+  for (size_t i = 0; i < test_data::lhdl_model().regions.size(); ++i)
+    if (test_data::lhdl_model().regions[i].name == name) return i;
   throw std::invalid_argument("no region " + name);
 }
 
@@ -49,14 +44,14 @@ TEST(EmbeddedLhdl, FibresFollowTheDeformedMusclesOverHipFlexion) {
   const auto trial = io::read_mot(test_data::data_root() / "lhdl-hip" / "kinematics" / "hip_flexion.mot");
   const auto column = trial.column_index("hip_flexion_r");
   ASSERT_TRUE(column.has_value());
-  wrapping::LineOfActionSolver lines(lhdl());
-  const auto& rest_lines = lines.solve(model::region_motions(lhdl(), {}), {});
-  const size_t n = lhdl().muscles.size();
+  wrapping::LineOfActionSolver lines(test_data::lhdl_model());
+  const auto& rest_lines = lines.solve(model::region_motions(test_data::lhdl_model(), {}), {});
+  const size_t n = test_data::lhdl_model().muscles.size();
   std::vector<fibres::FibreSet> sets;
   std::vector<wrapping::MuscleDeformer> deformers;
   for (size_t i = 0; i < n; ++i) {
-    const auto& muscle = lhdl().muscles[i];
-    const auto& mesh = lhdl().find_mesh(muscle.mesh_part)->mesh;
+    const auto& muscle = test_data::lhdl_model().muscles[i];
+    const auto& mesh = test_data::lhdl_model().find_mesh(muscle.mesh_part)->mesh;
     sets.push_back(fibres::decompose(mesh, muscle.origin_area, muscle.insertion_area, {.fibres = 100, .segments = 15}));
     deformers.emplace_back(mesh, polylines(rest_lines[i]), muscle.origin_area, muscle.insertion_area);
   }
@@ -64,18 +59,18 @@ TEST(EmbeddedLhdl, FibresFollowTheDeformedMusclesOverHipFlexion) {
   std::vector<Eigen::MatrixXd> lengths(n, Eigen::MatrixXd(trial.times_s.size(), 100));
   std::vector<double> worst_inside(n, 1.0);
   fibres::FibreFrame frame;
-  for (size_t r = 0; r < trial.times_s.size(); ++r) {
-    std::map<std::string, double> q;
-    for (size_t c = 0; c < trial.names.size(); ++c) q[trial.names[c]] = trial.values(Eigen::Index(r), Eigen::Index(c));
+  const auto poses = fibres::sweep_poses(trial);
+  for (size_t r = 0; r < poses.size(); ++r) {
+    const auto& q = poses[r];
     angles.push_back(q.at("hip_flexion_r"));
-    const auto motions = model::region_motions(lhdl(), q);
+    const auto motions = model::region_motions(test_data::lhdl_model(), q);
     const auto& current = lines.solve(motions, q);
     for (size_t i = 0; i < n; ++i) {
-      const auto& muscle = lhdl().muscles[i];
+      const auto& muscle = test_data::lhdl_model().muscles[i];
       const auto deformed = deformers[i].deform(polylines(current[i]), motions[region_index(muscle.origin_region)],
                                                 motions[region_index(muscle.insertion_region)]);
       sets[i].binding.evaluate(deformed.vertices, frame);
-      geometry::TriangleMesh surface = lhdl().find_mesh(muscle.mesh_part)->mesh;
+      geometry::TriangleMesh surface = test_data::lhdl_model().find_mesh(muscle.mesh_part)->mesh;
       surface.vertices = deformed.vertices;
       const geometry::AabbTree tree(surface);
       int inside = 0, interior = 0;
@@ -87,7 +82,7 @@ TEST(EmbeddedLhdl, FibresFollowTheDeformedMusclesOverHipFlexion) {
     }
   }
   for (size_t i = 0; i < n; ++i) {
-    const auto& muscle = lhdl().muscles[i];
+    const auto& muscle = test_data::lhdl_model().muscles[i];
     fibres::MuscleSweep embedded{
         .muscle = muscle.name, .coordinate = "hip_flexion_r", .angles_rad = angles, .lengths_m = lengths[i]};
     embedded.moment_arms_m.resize(lengths[i].rows(), lengths[i].cols());

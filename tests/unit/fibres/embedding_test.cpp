@@ -18,13 +18,7 @@ using namespace msk;
 
 constexpr double kRadius = 0.02, kLength = 0.2;
 
-std::vector<model::Landmark> cap_area(double z) {
-  std::vector<model::Landmark> area;
-  for (double x = -kRadius; x <= kRadius; x += 0.001)
-    for (double y = -kRadius; y <= kRadius; y += 0.001)
-      if (x * x + y * y < kRadius * kRadius) area.push_back({.name = "cap", .position = {x, y, z}});
-  return area;
-}
+std::vector<model::Landmark> cap_area(double z) { return test_data::cap_area(kRadius, z); }
 
 const test_data::Cylinder& cylinder() {
   static const auto c = test_data::make_cylinder(kRadius, kLength, 32, 21, true);

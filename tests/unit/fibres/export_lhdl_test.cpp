@@ -12,6 +12,7 @@
 
 #include "export_support.hpp"
 #include "support/data_root.hpp"
+#include "support/lhdl_model.hpp"
 
 #include <cstdint>
 #include <cstdio>
@@ -21,12 +22,6 @@ namespace {
 
 using namespace msk;
 namespace fs = std::filesystem;
-
-const model::PatientModel& lhdl() {
-  static const model::PatientModel m = atlas::resolve_manifest(
-      fs::path(MSK_SOURCE_DIR) / "atlas" / "lhdl_hip.textproto", {.data_root = test_data::data_root()});
-  return m;
-}
 
 fs::path lhdl_osim() { return test_data::data_root() / "lhdl-hip" / "LHDL_hip_r.osim"; }
 
@@ -38,7 +33,7 @@ Eigen::Vector3d centroid(const std::vector<model::Landmark>& area) {
 
 // Three straight fibres from the origin area's centroid to the insertion area's, 5 mm apart.
 fibres::MuscleFibres synthetic(const std::string& name) {
-  const model::Muscle& m = *lhdl().find_muscle(name);
+  const model::Muscle& m = *test_data::lhdl_model().find_muscle(name);
   return {name, export_test::straight_fibres(3, 4, centroid(m.origin_area), centroid(m.insertion_area), {0.005, 0, 0}),
           fibres::seed_blending_parameter(name)};
 }
@@ -48,7 +43,7 @@ TEST(FibreOsimLhdl, RegionFramesAreTheOsimBodyFrames) {
   // region's frame, are the .osim path points' locations in their bodies.
   const io::OsimModel osim = io::read_osim(lhdl_osim());
   int checked = 0;
-  for (const auto& muscle : lhdl().muscles)
+  for (const auto& muscle : test_data::lhdl_model().muscles)
     for (const auto& line : muscle.lines) {
       const io::osim::Muscle* source = osim.find_muscle(line.name);
       ASSERT_NE(source, nullptr) << line.name;
@@ -56,7 +51,7 @@ TEST(FibreOsimLhdl, RegionFramesAreTheOsimBodyFrames) {
       for (std::size_t i = 0; i < line.points.size(); ++i, ++checked) {
         const auto& p = line.points[i];
         EXPECT_EQ(p.region, source->path_points[i].body);
-        const Eigen::Vector3d local = lhdl().find_region(p.region)->rest_pose.inverse() * p.position;
+        const Eigen::Vector3d local = test_data::lhdl_model().find_region(p.region)->rest_pose.inverse() * p.position;
         EXPECT_LT((local - source->path_points[i].location).norm(), 1e-9) << line.name << " point " << i;
       }
     }
@@ -67,7 +62,7 @@ TEST(FibreOsimLhdl, ActuatorsAppendedToThe3xDocument) {
   export_test::TempDir tmp;
   const std::vector<fibres::MuscleFibres> muscles = {synthetic("gluteus_maximus_r"), synthetic("iliacus_r")};
   const fs::path out = tmp / "lhdl_fibres.osim";
-  fibres::write_fibres_osim(out, lhdl(), muscles, {.base_document = lhdl_osim()});
+  fibres::write_fibres_osim(out, test_data::lhdl_model(), muscles, {.base_document = lhdl_osim()});
 
   tinyxml2::XMLDocument doc;
   ASSERT_EQ(doc.LoadFile(out.string().c_str()), tinyxml2::XML_SUCCESS);
@@ -91,7 +86,8 @@ TEST(FibreOsimLhdl, ActuatorsAppendedToThe3xDocument) {
     for (int f = 0; f < 3; ++f) {
       SCOPED_TRACE(fibres::fibre_actuator_name(mf.muscle, f));
       export_test::expect_fibre(actuators.at(fibres::fibre_actuator_name(mf.muscle, f)), mf.rest, f,
-                                mf.blending_parameter, *lhdl().find_region("pelvis"), *lhdl().find_region("femur_r"));
+                                mf.blending_parameter, *test_data::lhdl_model().find_region("pelvis"),
+                                *test_data::lhdl_model().find_region("femur_r"));
     }
 
   // The product's readers still take the file: the .osim reader (the original muscles first,
@@ -115,7 +111,7 @@ TEST(FibreOsimLhdl, ActuatorsAppendedToThe3xDocument) {
 TEST(FibreOsimLhdl, WithoutABaseTheModelIsMinimal) {
   // The manifest is the model's source, not an .osim: the minimal model is written.
   export_test::TempDir tmp;
-  fibres::write_fibres_osim(tmp / "min.osim", lhdl(), {synthetic("psoas_r")});
+  fibres::write_fibres_osim(tmp / "min.osim", test_data::lhdl_model(), {synthetic("psoas_r")});
   const io::OsimModel osim = io::read_osim(tmp / "min.osim");
   EXPECT_EQ(osim.document_version, 40000);
   ASSERT_EQ(osim.bodies.size(), 2U);

@@ -10,6 +10,7 @@
 
 #include "fibres/cylinder_phantom.hpp"
 #include "support/data_root.hpp"
+#include "support/lhdl_model.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -25,19 +26,13 @@ using Clock = std::chrono::steady_clock;
 
 double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
 
-const model::PatientModel& lhdl() {
-  static const model::PatientModel m = atlas::resolve_manifest(
-      fs::path(MSK_SOURCE_DIR) / "atlas" / "lhdl_hip.textproto", {.data_root = test_data::data_root()});
-  return m;
-}
-
 TEST(HarmonicFieldLhdl, FieldAndContoursOfTheHipMuscles) {
   if (!fs::exists(test_data::data_root() / "lhdl-hip")) GTEST_SKIP() << "no LHDL data under " << test_data::data_root();
   for (const char* name : {"gluteus_maximus_r", "gluteus_medius_r", "iliacus_r", "psoas_r"}) {
     SCOPED_TRACE(name);
-    const auto* muscle = lhdl().find_muscle(name);
+    const auto* muscle = test_data::lhdl_model().find_muscle(name);
     ASSERT_NE(muscle, nullptr);
-    const auto& mesh = lhdl().find_mesh(muscle->mesh_part)->mesh;
+    const auto& mesh = test_data::lhdl_model().find_mesh(muscle->mesh_part)->mesh;
     auto t0 = Clock::now();
     const auto origin = fibres::attachment_vertices(mesh, muscle->origin_area);
     const auto insertion = fibres::attachment_vertices(mesh, muscle->insertion_area);

@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "support/data_root.hpp"
+#include "support/lhdl_model.hpp"
 
 #include <cstdio>
 #include <filesystem>
@@ -18,35 +19,25 @@ namespace {
 using namespace msk;
 namespace fs = std::filesystem;
 
-const model::PatientModel& lhdl() {
-  static const model::PatientModel m = atlas::resolve_manifest(
-      fs::path(MSK_SOURCE_DIR) / "atlas" / "lhdl_hip.textproto", {.data_root = test_data::data_root()});
-  return m;
-}
-
 fibres::SweepPoses poses(const std::string& task) {
-  const auto trial = io::read_mot(test_data::data_root() / "lhdl-hip" / "kinematics" / (task + ".mot"));
-  fibres::SweepPoses out(trial.times_s.size());
-  for (size_t r = 0; r < out.size(); ++r)
-    for (size_t c = 0; c < trial.names.size(); ++c)
-      out[r][trial.names[c]] = trial.values(Eigen::Index(r), Eigen::Index(c));
-  return out;
+  return fibres::sweep_poses(io::read_mot(test_data::data_root() / "lhdl-hip" / "kinematics" / (task + ".mot")));
 }
 
 TEST(JointSweepLhdl, MomentArmsNextToSeedTable2) {
   std::vector<fibres::FibreFrame> rest;
-  for (const auto& muscle : lhdl().muscles)
-    rest.push_back(fibres::rest_frame(fibres::decompose(lhdl().find_mesh(muscle.mesh_part)->mesh, muscle.origin_area,
-                                                        muscle.insertion_area, {.fibres = 100, .segments = 15})));
+  for (const auto& muscle : test_data::lhdl_model().muscles)
+    rest.push_back(fibres::rest_frame(fibres::decompose(test_data::lhdl_model().find_mesh(muscle.mesh_part)->mesh,
+                                                        muscle.origin_area, muscle.insertion_area,
+                                                        {.fibres = 100, .segments = 15})));
   std::printf("%-14s %-18s | %-28s | %-28s\n", "task", "muscle", "ours min / max / mean (sd) cm",
               "seed 001 min / max / mean (sd)");
   for (const std::string task : {"hip_flexion", "hip_adduction", "hip_rotation"}) {
     const auto sweep_poses = poses(task);
     std::vector<fibres::MuscleSweep> sweeps;
-    for (size_t i = 0; i < lhdl().muscles.size(); ++i) {
-      const auto& muscle = lhdl().muscles[i];
-      sweeps.push_back(fibres::sweep_muscle(lhdl(), muscle, rest[i], fibres::seed_blending_parameter(muscle.name),
-                                            sweep_poses, task + "_r"));
+    for (size_t i = 0; i < test_data::lhdl_model().muscles.size(); ++i) {
+      const auto& muscle = test_data::lhdl_model().muscles[i];
+      sweeps.push_back(fibres::sweep_muscle(test_data::lhdl_model(), muscle, rest[i],
+                                            fibres::seed_blending_parameter(muscle.name), sweep_poses, task + "_r"));
       const auto ours = fibres::summarise(sweeps.back());
       const auto seed = fibres::seed_table2(muscle.name, task);
       ASSERT_TRUE(seed.has_value()) << muscle.name;

@@ -5,6 +5,7 @@
 /// excursion; with its reports (CSV, an SVG plot, seed 001 Table 2's summary).
 #include <fibres/kinematic.hpp>
 
+#include <io/mot.hpp>
 #include <model/patient_model.hpp>
 
 #include <Eigen/Core>
@@ -20,6 +21,10 @@ namespace msk::fibres {
 
 /// The poses of a sweep: coordinate values (rad or m) by name, one map per pose.
 using SweepPoses = std::vector<std::map<std::string, double>>;
+
+/// The poses of a coordinate trial (an OpenSim .mot as io::read_mot gives it): one map of every
+/// column's value per row.
+SweepPoses sweep_poses(const io::CoordinateTrial& trial);
 
 /// One muscle over a sweep.
 struct MuscleSweep {
