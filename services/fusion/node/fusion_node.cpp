@@ -14,19 +14,14 @@ int64_t now_ns() {
       .count();
 }
 
-// Frames are never overwritten unread: a source streaming as fast as possible waits instead.
-bus::QosSettings keep_all(bus::QosSettings q) {
-  q.history_depth = 0;
-  return q;
-}
-
 }  // namespace
 
 FusionNode::FusionNode(const bus::Participant& participant, FusionNodeOptions options)
     : options_(std::move(options)),
       assembler_(participant, options_.model_subject),
       marker_set_reader_(participant, topics::marker_set, bus::QosProfile::model),
-      frames_(participant, topics::markers, keep_all(bus::qos_for(bus::QosProfile::stream))),
+      // Frames are never overwritten unread: a source streaming as fast as possible waits instead.
+      frames_(participant, topics::markers, bus::keep_all(bus::qos_for(bus::QosProfile::stream))),
       requests_(participant, topics::retargeting, bus::QosProfile::stream),
       regions_(participant, topics::regions, bus::QosProfile::stream, options_.stream_depth),
       joints_(participant, topics::joints, bus::QosProfile::stream, options_.stream_depth),
@@ -47,8 +42,8 @@ void FusionNode::rebuild() {
   if (!model_ || !marker_set_) return;
   try {
     const io::MarkerTrial* st = options_.static_trial ? &*options_.static_trial : nullptr;
-    engine_ = std::make_unique<FusionEngine>(*model_, marker_set_->names, marker_set_->frame_rate_hz,
-                                             options_.fusion, st);
+    engine_ =
+        std::make_unique<FusionEngine>(*model_, marker_set_->names, marker_set_->frame_rate_hz, options_.fusion, st);
     counters_.model_revision = model_->revision;
     publish_status("fusing '" + marker_set_->subject + "' (" + std::to_string(marker_set_->names.size()) +
                        " markers) onto '" + model_->subject + "' revision " + std::to_string(model_->revision),
@@ -139,7 +134,8 @@ int FusionNode::spin_once(std::chrono::milliseconds timeout) {
   if (first) handle(std::move(first->data));
   while (auto s = frames_.try_take()) handle(std::move(s->data));
   const auto now = std::chrono::steady_clock::now();
-  if (now - last_status_ > std::chrono::seconds(1)) publish_status(engine_ ? "running" : "waiting for model and marker set", false);
+  if (now - last_status_ > std::chrono::seconds(1))
+    publish_status(engine_ ? "running" : "waiting for model and marker set", false);
   return fused;
 }
 

@@ -13,13 +13,6 @@
 namespace msk::wrapping {
 namespace {
 
-/// Every frame's lines are published, so the pose reader keeps every sample: a keep-last
-/// history would lose poses when fusion delivers a burst while the listener is busy.
-bus::QosSettings keep_all(bus::QosSettings q) {
-  q.history_depth = 0;
-  return q;
-}
-
 int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
@@ -40,7 +33,8 @@ wire::LineOfActionPaths to_wire(const MuscleLines& m, const std::string& subject
 WrappingNode::WrappingNode(const bus::Participant& participant, WrappingNodeOptions options)
     : options_(std::move(options)),
       assembler_(participant, options_.model_subject),
-      poses_(participant, topics::regions, keep_all(bus::qos_for(bus::QosProfile::stream))),
+      // Every frame's lines are published: the pose reader keeps every sample.
+      poses_(participant, topics::regions, bus::keep_all(bus::qos_for(bus::QosProfile::stream))),
       lines_(participant, topics::lines, bus::QosProfile::stream, options_.stream_depth),
       meshes_(participant, topics::meshes, bus::QosProfile::stream, options_.stream_depth),
       status_(participant, topics::status, bus::QosProfile::status) {}

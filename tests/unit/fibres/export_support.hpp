@@ -5,7 +5,9 @@
 #include <model/patient_model.hpp>
 
 #include <gtest/gtest.h>
+
 #include <tinyxml2.h>
+#include "support/temp_dir.hpp"
 
 #include <Eigen/Core>
 
@@ -89,25 +91,6 @@ inline void expect_fibre(const std::vector<FilePoint>& points, const msk::fibres
   }
 }
 
-/// A fresh folder under the system temp folder, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ =
-        std::filesystem::temp_directory_path() / ("msk-fibre-export-" + std::to_string(rd()) + std::to_string(rd()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
-};
+using TempDir = msk::test_data::TempDir;
 
 }  // namespace export_test

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "support/temp_dir.hpp"
+
 #include <array>
 #include <cstddef>
 #include <cstdlib>
@@ -53,25 +55,7 @@ inline std::string replace_once(std::string s, const std::string& from, const st
   return s;
 }
 
-/// A fresh folder under the system temp folder, removed at the end of the test.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = std::filesystem::temp_directory_path() / ("msk-mesh-test-" + std::to_string(rd()) + std::to_string(rd()));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  std::filesystem::path path_;
-};
+using TempDir = msk::test_data::TempDir;
 
 /// Whether `what` reads "<name>:line N: …" or "<name>:byte N: …".
 inline bool names_position(const std::string& what, const std::string& name) {

@@ -20,11 +20,18 @@ enum class Durability { volatile_, transient_local };
 struct QosSettings {
   Reliability reliability = Reliability::reliable;
   Durability durability = Durability::volatile_;
-  int32_t history_depth = 1;  ///< keep-last depth per instance; 0 means keep-all
+  int32_t history_depth = 1;                      ///< keep-last depth per instance; 0 means keep-all
   std::chrono::milliseconds liveliness_lease{0};  ///< 0: infinite
 };
 
 /// The policies for a role. `stream_depth` is the keep-last depth of stream topics.
 QosSettings qos_for(QosProfile profile, int32_t stream_depth = 8) noexcept;
+
+/// `q` with a keep-all history, for a reader that must see every sample of a stream (a
+/// keep-last history drops the oldest when a burst arrives while the reader is busy).
+inline QosSettings keep_all(QosSettings q) noexcept {
+  q.history_depth = 0;
+  return q;
+}
 
 }  // namespace bus
