@@ -36,6 +36,8 @@ msk_integration_test(fusion_node_test msk_fusion_node msk::model)
 msk_integration_test(wrapping_node_test msk_wrapping_node msk::model msk::atlas)
 msk_integration_test(motion_source_test msk_motion_source)
 msk_integration_test(fibres_node_test msk_fibres_node msk::model)
+msk_integration_test(recorder_test msk_recorder_node)
+target_include_directories(recorder_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns/CMakeLists.txt)
   add_subdirectory(netns)
@@ -62,3 +64,18 @@ add_test(NAME msk_fibres_sweep_cli
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_fibres_sweep_cli.sh $<TARGET_FILE:msk-fibres-sweep>
                  ${PROJECT_SOURCE_DIR} ${MSK_DATA_ROOT})
 set_tests_properties(msk_fibres_sweep_cli PROPERTIES TIMEOUT 300)
+
+# msk-bag as processes: SIGKILL and recover, control, a full disk, play and filter; then the
+# whole pipeline at 200 Hz recorded without loss. Domains of their own (outside 110 up).
+find_program(MSK_NODE node)
+set(MSK_MCAP_VALIDATE "")
+if(MSK_NODE)
+  set(MSK_MCAP_VALIDATE ${PROJECT_SOURCE_DIR}/tests/tools/mcap-validate/validate.mjs)
+endif()
+add_test(NAME msk_bag_cli
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_bag_cli.sh $<TARGET_FILE:msk-bag>
+                 $<TARGET_FILE:msk-motion-source> ${PROJECT_SOURCE_DIR} 151 "${MSK_MCAP_VALIDATE}")
+set_tests_properties(msk_bag_cli PROPERTIES TIMEOUT 300)
+add_test(NAME msk_bag_pipeline_zero_loss
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_bag_pipeline.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 152 60)
+set_tests_properties(msk_bag_pipeline_zero_loss PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

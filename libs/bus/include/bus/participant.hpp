@@ -4,8 +4,8 @@
 #include <bus/vendor.hpp>
 
 #include <chrono>
-#include <functional>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -15,14 +15,14 @@ namespace bus {
 /// How to create a participant. Built with designated initialisers.
 struct ParticipantOptions {
   Vendor vendor = Vendor::cyclone;
-  uint32_t domain = 0;              ///< DDS domain id, 0..232
-  std::string name = "msk";         ///< participant name shown in discovery tools
+  uint32_t domain = 0;       ///< DDS domain id, 0..232
+  std::string name = "msk";  ///< participant name shown in discovery tools
   /// Vendor config file: a Cyclone XML config, or a Fast DDS XML profiles file whose
   /// participant profile is named "msk_participant". Empty: the environment variable
   /// MSK_DDS_CONFIG_DIR/<vendor>.xml when set, else built-in defaults.
   std::string config_file;
-  std::string partition;            ///< every endpoint of the participant joins it; empty: default
-  std::chrono::seconds lease{2};    ///< participant lease: how fast peers notice a departure
+  std::string partition;          ///< every endpoint of the participant joins it; empty: default
+  std::chrono::seconds lease{2};  ///< participant lease: how fast peers notice a departure
 };
 
 /// Options from the environment: MSK_DDS_VENDOR, MSK_DDS_DOMAIN, MSK_DDS_CONFIG_DIR.
@@ -41,6 +41,9 @@ class Participant {
 
   /// Topics (with type names) of every endpoint discovered on the domain so far.
   std::vector<DiscoveredTopic> discovered_topics() const { return backend_->discovered_topics(); }
+
+  /// Data writers of other participants discovered so far, with their announced QoS.
+  std::vector<DiscoveredWriter> discovered_writers() const { return backend_->discovered_writers(); }
 
   /// Waits until a topic named `topic` has been discovered; returns its type names
   /// (empty on timeout).

@@ -1,10 +1,10 @@
 #pragma once
 /// \file A typed data reader: blocking take with timeout, non-blocking take, callback.
+#include <bus/detail/dispatcher.hpp>
 #include <bus/participant.hpp>
 #include <bus/qos.hpp>
 #include <bus/sample_info.hpp>
 #include <bus/type_support.hpp>
-#include <bus/detail/dispatcher.hpp>
 
 #include <chrono>
 #include <functional>

@@ -14,11 +14,11 @@ struct FastddsTypeOps;
 
 /// Everything the bus needs to put one IDL type on the wire with either vendor.
 struct TypeSupport {
-  const char* type_name = "";      ///< the IDL scoped name, e.g. "msk::MeshPart"
+  const char* type_name = "";  ///< the IDL scoped name, e.g. "msk::MeshPart"
   bool keyed = false;
-  const char* idl_file = "";       ///< the idl/ file that defines the type
-  std::string_view idl_text;       ///< that file's text (the schema a recorder stores)
-  size_t max_key_length = 0;       ///< longest string key the wire allows (characters)
+  const char* idl_file = "";  ///< the idl/ file that defines the type
+  std::string_view idl_text;  ///< that file's text (the schema a recorder stores)
+  size_t max_key_length = 0;  ///< longest string key the wire allows (characters)
   /// Length of the longest string key of a sample of this type (0 when it has none).
   size_t (*longest_key)(const void* sample) = nullptr;
   const detail::CycloneTypeOps* cyclone = nullptr;  ///< null when Cyclone is not built

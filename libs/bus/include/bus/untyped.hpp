@@ -34,6 +34,8 @@ class UntypedWriter {
   void write(std::span<const std::byte> cdr, int64_t source_stamp_ns);
   size_t matched() const { return impl_->matched_count(); }
   bool wait_for_matched(size_t n, std::chrono::milliseconds timeout) const;
+  /// As Writer::wait_for_acknowledgments.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) { return impl_->wait_for_acknowledgments(timeout); }
 
  private:
   std::shared_ptr<detail::ParticipantBackend> participant_;

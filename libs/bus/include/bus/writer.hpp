@@ -42,6 +42,9 @@ class Writer {
   bool wait_for_matched(size_t n, std::chrono::milliseconds timeout) const {
     return detail::wait_for_count([this] { return impl_->matched_count(); }, n, timeout);
   }
+  /// Waits until every matched reliable reader acknowledged every sample written (before a
+  /// short-lived writer goes away); false on timeout. \throws VendorError.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) { return impl_->wait_for_acknowledgments(timeout); }
   const std::string& topic() const noexcept { return topic_; }
 
  private:

@@ -27,19 +27,23 @@ class CycloneParticipant final : public detail::ParticipantBackend {
   std::unique_ptr<detail::ReaderBackend> create_reader(const TypeSupport& type, const std::string& topic,
                                                        const QosSettings& qos, detail::EndpointMode mode) override;
   std::vector<DiscoveredTopic> discovered_topics() override;
+  std::vector<DiscoveredWriter> discovered_writers() override;
   Vendor vendor() const noexcept override { return Vendor::cyclone; }
 
  private:
-  void drain_builtin(dds_entity_t reader);
+  /// Takes the pending discovery samples of `reader`; `writers` is true for DCPSPublication.
+  void drain_builtin(dds_entity_t reader, bool writers);
 
   std::shared_ptr<Domain> domain_;
   Entity participant_;
   Entity publisher_;
   Entity subscriber_;
+  dds_guid_t own_guid_{};
   Entity builtin_publications_;
   Entity builtin_subscriptions_;
   std::mutex discovery_mutex_;
   std::map<std::string, DiscoveredTopic> endpoints_;  // by endpoint GUID text
+  std::map<std::string, DiscoveredWriter> writers_;   // remote writers, by GUID text
 };
 
 /// The endpoint QoS for a role, with XCDR1 pinned and durability explicit.

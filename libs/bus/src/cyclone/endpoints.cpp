@@ -41,11 +41,14 @@ class CycloneWriter final : public detail::WriterBackend {
  public:
   CycloneWriter(dds_entity_t participant, dds_entity_t publisher, const TypeSupport& type, const std::string& topic,
                 const QosSettings& settings)
-      : type_(type), topic_name_(topic), topic_(make_topic(participant, type, topic)),
+      : type_(type),
+        topic_name_(topic),
+        topic_(make_topic(participant, type, topic)),
         scratch_(ops_of(type).c_sample_size) {
     Qos qos;
     apply_endpoint_qos(qos.get(), settings);
-    writer_ = Entity(dds_create_writer(publisher, topic_.get(), qos.get(), nullptr), "create writer on '" + topic + "'");
+    writer_ =
+        Entity(dds_create_writer(publisher, topic_.get(), qos.get(), nullptr), "create writer on '" + topic + "'");
   }
 
   void write(const void* sample, int64_t stamp) override {
@@ -81,6 +84,13 @@ class CycloneWriter final : public detail::WriterBackend {
     dds_publication_matched_status_t st{};
     check(dds_get_publication_matched_status(writer_.get(), &st), "publication matched status");
     return st.current_count;
+  }
+
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
+    const dds_return_t rc = dds_wait_for_acks(writer_.get(), DDS_MSECS(timeout.count()));
+    if (rc == DDS_RETCODE_TIMEOUT) return false;
+    check(rc, "wait for acknowledgments");
+    return true;
   }
 
  private:
@@ -125,7 +135,7 @@ class CycloneWriter final : public detail::WriterBackend {
   std::string topic_name_;
   Entity topic_;
   std::mutex scratch_mutex_;
-  CSample scratch_;  // the C sample of a write, reused so a write allocates nothing for it
+  CSample scratch_;                  // the C sample of a write, reused so a write allocates nothing for it
   ddsi_serdata* sertype_ = nullptr;  // a serdata of this type, held for its sertype
   Entity writer_;
 };
@@ -216,7 +226,8 @@ class CycloneReader final : public detail::ReaderBackend {
 }  // namespace
 
 void apply_endpoint_qos(dds_qos_t* qos, const QosSettings& s) {
-  dds_qset_reliability(qos, s.reliability == Reliability::reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
+  dds_qset_reliability(qos,
+                       s.reliability == Reliability::reliable ? DDS_RELIABILITY_RELIABLE : DDS_RELIABILITY_BEST_EFFORT,
                        DDS_SECS(1));
   const bool tl = s.durability == Durability::transient_local;
   dds_qset_durability(qos, tl ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);

@@ -62,11 +62,13 @@ CycloneParticipant::CycloneParticipant(const ParticipantOptions& options)
   if (!options.partition.empty()) dds_qset_partition1(group.get(), options.partition.c_str());
   publisher_ = Entity(dds_create_publisher(participant_.get(), group.get(), nullptr), "create publisher");
   subscriber_ = Entity(dds_create_subscriber(participant_.get(), group.get(), nullptr), "create subscriber");
-  builtin_publications_ = Entity(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
-                                 "create DCPSPublication reader");
-  builtin_subscriptions_ = Entity(
-      dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
-      "create DCPSSubscription reader");
+  check(dds_get_guid(participant_.get(), &own_guid_), "participant GUID");
+  builtin_publications_ =
+      Entity(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+             "create DCPSPublication reader");
+  builtin_subscriptions_ =
+      Entity(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
+             "create DCPSSubscription reader");
 }
 
 CycloneParticipant::~CycloneParticipant() = default;
@@ -85,7 +87,28 @@ std::unique_ptr<detail::ReaderBackend> CycloneParticipant::create_reader(const T
   return make_reader(participant_.get(), subscriber_.get(), type, topic, qos, mode);
 }
 
-void CycloneParticipant::drain_builtin(dds_entity_t reader) {
+namespace {
+
+/// The announced QoS of a discovered writer.
+DiscoveredWriter discovered_writer(const dds_builtintopic_endpoint_t& ep) {
+  DiscoveredWriter w{.topic = ep.topic_name ? ep.topic_name : "", .type_name = ep.type_name ? ep.type_name : ""};
+  std::memcpy(w.guid.bytes.data(), ep.key.v, 16);
+  dds_reliability_kind_t rel{};
+  dds_duration_t blocking = 0;
+  if (dds_qget_reliability(ep.qos, &rel, &blocking))
+    w.reliability = rel == DDS_RELIABILITY_RELIABLE ? Reliability::reliable : Reliability::best_effort;
+  dds_durability_kind_t dur{};
+  if (dds_qget_durability(ep.qos, &dur))
+    w.durability = dur == DDS_DURABILITY_VOLATILE ? Durability::volatile_ : Durability::transient_local;
+  dds_history_kind_t hist{};
+  int32_t depth = 0;
+  if (dds_qget_history(ep.qos, &hist, &depth)) w.history_depth = hist == DDS_HISTORY_KEEP_ALL ? 0 : depth;
+  return w;
+}
+
+}  // namespace
+
+void CycloneParticipant::drain_builtin(dds_entity_t reader, bool writers) {
   constexpr int kBatch = 32;
   for (;;) {
     void* samples[kBatch] = {};
@@ -94,10 +117,14 @@ void CycloneParticipant::drain_builtin(dds_entity_t reader) {
     for (int i = 0; i < n; ++i) {
       const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
       const std::string key = guid_text(ep->key);
-      if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE)
+      const bool own = std::memcmp(ep->participant_key.v, own_guid_.v, 12) == 0;
+      if (infos[i].valid_data && infos[i].instance_state == DDS_IST_ALIVE) {
         endpoints_[key] = DiscoveredTopic{ep->topic_name ? ep->topic_name : "", ep->type_name ? ep->type_name : ""};
-      else if (infos[i].instance_state != DDS_IST_ALIVE)
+        if (writers && !own) writers_[key] = discovered_writer(*ep);
+      } else if (infos[i].instance_state != DDS_IST_ALIVE) {
         endpoints_.erase(key);
+        writers_.erase(key);
+      }
     }
     if (n > 0) dds_return_loan(reader, samples, n);
     if (n < kBatch) return;
@@ -106,11 +133,21 @@ void CycloneParticipant::drain_builtin(dds_entity_t reader) {
 
 std::vector<DiscoveredTopic> CycloneParticipant::discovered_topics() {
   std::lock_guard lock(discovery_mutex_);
-  drain_builtin(builtin_publications_.get());
-  drain_builtin(builtin_subscriptions_.get());
+  drain_builtin(builtin_publications_.get(), true);
+  drain_builtin(builtin_subscriptions_.get(), false);
   std::vector<DiscoveredTopic> out;
   for (const auto& [guid, t] : endpoints_)
     if (std::find(out.begin(), out.end(), t) == out.end()) out.push_back(t);
+  return out;
+}
+
+std::vector<DiscoveredWriter> CycloneParticipant::discovered_writers() {
+  std::lock_guard lock(discovery_mutex_);
+  drain_builtin(builtin_publications_.get(), true);
+  drain_builtin(builtin_subscriptions_.get(), false);
+  std::vector<DiscoveredWriter> out;
+  out.reserve(writers_.size());
+  for (const auto& [guid, w] : writers_) out.push_back(w);
   return out;
 }
 

@@ -27,12 +27,17 @@ class DiscoveryListener final : public dds::DomainParticipantListener {
   void on_publisher_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
   void on_subscriber_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
   std::vector<DiscoveredTopic> topics() const;
+  std::vector<DiscoveredWriter> writers() const;
+  /// The participant whose own writers writers() leaves out.
+  void set_own_prefix(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix);
   void add_local(const std::string& topic, const std::string& type);
 
  private:
   mutable std::mutex mutex_;
   std::map<std::string, DiscoveredTopic> endpoints_;  // by endpoint GUID text
   std::vector<DiscoveredTopic> local_;
+  std::map<std::string, DiscoveredWriter> writers_;  // remote writers, by GUID text
+  eprosima::fastrtps::rtps::GuidPrefix_t own_prefix_;
 };
 
 class FastddsParticipant final : public detail::ParticipantBackend {
@@ -45,6 +50,7 @@ class FastddsParticipant final : public detail::ParticipantBackend {
   std::unique_ptr<detail::ReaderBackend> create_reader(const TypeSupport& type, const std::string& topic,
                                                        const QosSettings& qos, detail::EndpointMode mode) override;
   std::vector<DiscoveredTopic> discovered_topics() override { return listener_.topics(); }
+  std::vector<DiscoveredWriter> discovered_writers() override { return listener_.writers(); }
   Vendor vendor() const noexcept override { return Vendor::fastdds; }
 
  private:
@@ -59,8 +65,9 @@ class FastddsParticipant final : public detail::ParticipantBackend {
   std::map<std::string, detail::EndpointMode> registered_;  // type name -> how it was registered
 };
 
-std::unique_ptr<detail::WriterBackend> make_writer(dds::Publisher* publisher, dds::Topic* topic, const TypeSupport& type,
-                                                   const QosSettings& qos, detail::EndpointMode mode);
+std::unique_ptr<detail::WriterBackend> make_writer(dds::Publisher* publisher, dds::Topic* topic,
+                                                   const TypeSupport& type, const QosSettings& qos,
+                                                   detail::EndpointMode mode);
 std::unique_ptr<detail::ReaderBackend> make_reader(dds::Subscriber* subscriber, dds::Topic* topic,
                                                    const TypeSupport& type, const QosSettings& qos,
                                                    detail::EndpointMode mode);

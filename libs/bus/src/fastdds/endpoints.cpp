@@ -22,10 +22,10 @@ const Duration_t kHeartbeatPeriod(0, 100000000);  // Cyclone acks only on heartb
 
 template <class Q>
 void apply_common(Q& q, const QosSettings& s) {
-  q.reliability().kind = s.reliability == Reliability::reliable ? dds::RELIABLE_RELIABILITY_QOS
-                                                                 : dds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = s.durability == Durability::transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS
-                                                                     : dds::VOLATILE_DURABILITY_QOS;
+  q.reliability().kind =
+      s.reliability == Reliability::reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind =
+      s.durability == Durability::transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
   if (s.history_depth == 0) {
     q.history().kind = dds::KEEP_ALL_HISTORY_QOS;
   } else {
@@ -37,6 +37,11 @@ void apply_common(Q& q, const QosSettings& s) {
     q.liveliness().lease_duration = Duration_t(static_cast<double>(s.liveliness_lease.count()) / 1000.0);
     q.liveliness().announcement_period = Duration_t(static_cast<double>(s.liveliness_lease.count()) / 3000.0);
   }
+  // Fast DDS limits a keyed topic to 10 instances by default; a model has a part per muscle
+  // and bone, and a recorder replays every instance it saw. Fast DDS 2.9 takes no "unlimited"
+  // here and wants max_samples >= max_instances * max_samples_per_instance.
+  q.resource_limits().max_instances = 4096;
+  q.resource_limits().max_samples = 4096 * q.resource_limits().max_samples_per_instance;
   q.data_sharing().off();
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
@@ -82,19 +87,18 @@ class FastddsWriter final : public detail::WriterBackend {
   FastddsWriter(dds::Publisher* publisher, dds::Topic* topic, const TypeSupport& type, const QosSettings& qos,
                 detail::EndpointMode mode)
       : publisher_(publisher), type_(type), topic_name_(topic->get_name()), scratch_(*type.fastdds) {
-    writer_ = check_created(publisher->create_datawriter(topic, writer_qos(publisher, qos)),
-                            "create writer on", topic_name_);
-    if (mode == detail::EndpointMode::serialized)
-      validator_ = std::make_unique<RawPubSubType>(*type.fastdds);
+    writer_ =
+        check_created(publisher->create_datawriter(topic, writer_qos(publisher, qos)), "create writer on", topic_name_);
+    if (mode == detail::EndpointMode::serialized) validator_ = std::make_unique<RawPubSubType>(*type.fastdds);
   }
   ~FastddsWriter() override { publisher_->delete_datawriter(writer_); }
 
   void write(const void* sample, int64_t stamp) override {
     std::lock_guard lock(mutex_);
     type_.fastdds->to_fd(sample, scratch_.get());
-    check(writer_->write_w_timestamp(scratch_.get(), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown,
-                                     to_time(stamp)),
-          "write on", topic_name_);
+    check(
+        writer_->write_w_timestamp(scratch_.get(), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown, to_time(stamp)),
+        "write on", topic_name_);
   }
 
   void write_serialized(std::span<const std::byte> cdr, int64_t stamp) override {
@@ -109,6 +113,15 @@ class FastddsWriter final : public detail::WriterBackend {
     dds::PublicationMatchedStatus st;
     check(writer_->get_publication_matched_status(st), "publication matched status");
     return static_cast<size_t>(st.current_count);
+  }
+
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
+    const auto ms = timeout.count();
+    const ReturnCode_t rc = writer_->wait_for_acknowledgments(
+        eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms / 1000), static_cast<uint32_t>(ms % 1000) * 1'000'000u));
+    if (rc == ReturnCode_t::RETCODE_TIMEOUT) return false;
+    check(rc, "wait for acknowledgments");
+    return true;
   }
 
  private:
@@ -164,8 +177,8 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
       if (rc == ReturnCode_t::RETCODE_NO_DATA) return false;
       check(rc, "take on", topic_name_);
       if (!si.valid_data) continue;
-      info.source_stamp_ns = static_cast<int64_t>(si.source_timestamp.seconds()) * 1000000000 +
-                             si.source_timestamp.nanosec();
+      info.source_stamp_ns =
+          static_cast<int64_t>(si.source_timestamp.seconds()) * 1000000000 + si.source_timestamp.nanosec();
       info.receive_stamp_ns = now_ns();
       const auto& guid = si.sample_identity.writer_guid();
       std::memcpy(info.writer.bytes.data(), guid.guidPrefix.value, 12);
@@ -183,8 +196,9 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
 
 }  // namespace
 
-std::unique_ptr<detail::WriterBackend> make_writer(dds::Publisher* publisher, dds::Topic* topic, const TypeSupport& type,
-                                                   const QosSettings& qos, detail::EndpointMode mode) {
+std::unique_ptr<detail::WriterBackend> make_writer(dds::Publisher* publisher, dds::Topic* topic,
+                                                   const TypeSupport& type, const QosSettings& qos,
+                                                   detail::EndpointMode mode) {
   return std::make_unique<FastddsWriter>(publisher, topic, type, qos, mode);
 }
 

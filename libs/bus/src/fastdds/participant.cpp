@@ -5,11 +5,12 @@
 
 #include <bus/errors.hpp>
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/rtps/builtin/data/ReaderProxyData.h>
 #include <fastdds/rtps/builtin/data/WriterProxyData.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 #include <algorithm>
+#include <cstring>
 #include <sstream>
 
 namespace bus::fastdds {
@@ -51,10 +52,36 @@ void DiscoveryListener::on_publisher_discovery(dds::DomainParticipant*,
   using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
   std::lock_guard lock(mutex_);
   const std::string key = guid_text(info.info.guid());
-  if (info.status == S::REMOVED_WRITER)
+  if (info.status == S::REMOVED_WRITER) {
     endpoints_.erase(key);
-  else
-    endpoints_[key] = {info.info.topicName().to_string(), info.info.typeName().to_string()};
+    writers_.erase(key);
+    return;
+  }
+  endpoints_[key] = {info.info.topicName().to_string(), info.info.typeName().to_string()};
+  const auto& guid = info.info.guid();
+  if (guid.guidPrefix == own_prefix_) return;
+  DiscoveredWriter w{.topic = info.info.topicName().to_string(), .type_name = info.info.typeName().to_string()};
+  std::memcpy(w.guid.bytes.data(), guid.guidPrefix.value, 12);
+  std::memcpy(w.guid.bytes.data() + 12, guid.entityId.value, 4);
+  const auto& qos = info.info.m_qos;
+  w.reliability =
+      qos.m_reliability.kind == dds::RELIABLE_RELIABILITY_QOS ? Reliability::reliable : Reliability::best_effort;
+  w.durability =
+      qos.m_durability.kind == dds::VOLATILE_DURABILITY_QOS ? Durability::volatile_ : Durability::transient_local;
+  writers_[key] = w;  // history_depth stays -1: SEDP does not carry it
+}
+
+void DiscoveryListener::set_own_prefix(const eprosima::fastrtps::rtps::GuidPrefix_t& prefix) {
+  std::lock_guard lock(mutex_);
+  own_prefix_ = prefix;
+}
+
+std::vector<DiscoveredWriter> DiscoveryListener::writers() const {
+  std::lock_guard lock(mutex_);
+  std::vector<DiscoveredWriter> out;
+  out.reserve(writers_.size());
+  for (const auto& [guid, w] : writers_) out.push_back(w);
+  return out;
 }
 
 void DiscoveryListener::on_subscriber_discovery(dds::DomainParticipant*,
@@ -86,6 +113,7 @@ FastddsParticipant::FastddsParticipant(const ParticipantOptions& options) {
   participant_ = check_created(
       factory->create_participant(options.domain, participant_qos(options), &listener_, dds::StatusMask::none()),
       "create participant on domain " + std::to_string(options.domain));
+  listener_.set_own_prefix(participant_->guid().guidPrefix);
   dds::PublisherQos pub = dds::PUBLISHER_QOS_DEFAULT;
   dds::SubscriberQos sub = dds::SUBSCRIBER_QOS_DEFAULT;
   if (!options.partition.empty()) {

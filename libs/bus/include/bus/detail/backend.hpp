@@ -1,12 +1,13 @@
 #pragma once
 /// \file The interface each vendor backend implements. Application code uses the typed
 /// wrappers in writer.hpp / reader.hpp / untyped.hpp instead.
+#include <bus/detail/signal.hpp>
 #include <bus/qos.hpp>
 #include <bus/sample_info.hpp>
 #include <bus/type_support.hpp>
 #include <bus/vendor.hpp>
-#include <bus/detail/signal.hpp>
 
+#include <chrono>
 #include <cstddef>
 #include <memory>
 #include <span>
@@ -22,6 +23,19 @@ struct DiscoveredTopic {
   bool operator==(const DiscoveredTopic&) const = default;
 };
 
+/// A data writer seen on the domain, with the QoS it announced (what a recorder stores and
+/// a player reproduces).
+struct DiscoveredWriter {
+  std::string topic;
+  std::string type_name;
+  WriterGuid guid;
+  Reliability reliability = Reliability::reliable;
+  Durability durability = Durability::volatile_;
+  /// Keep-last depth the writer announced; 0 keep-all; -1 when discovery does not carry it
+  /// (Fast DDS never announces history, Cyclone does).
+  int32_t history_depth = -1;
+};
+
 namespace detail {
 
 /// How an endpoint exchanges samples: through the generated type (typed) or as CDR bytes.
@@ -35,6 +49,8 @@ class WriterBackend {
   /// Writes CDR bytes including the 4-byte encapsulation header (serialized mode).
   virtual void write_serialized(std::span<const std::byte> cdr, int64_t source_stamp_ns) = 0;
   virtual size_t matched_count() const = 0;
+  /// Waits until every matched reliable reader acknowledged every sample; false on timeout.
+  virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) = 0;
 };
 
 class ReaderBackend {
@@ -61,6 +77,8 @@ class ParticipantBackend {
                                                        const QosSettings& qos, EndpointMode mode) = 0;
   /// Topics of all writers and readers discovered so far.
   virtual std::vector<DiscoveredTopic> discovered_topics() = 0;
+  /// Remote data writers discovered so far and still alive (this participant's own excluded).
+  virtual std::vector<DiscoveredWriter> discovered_writers() = 0;
   virtual Vendor vendor() const noexcept = 0;
 };
 

@@ -1,0 +1,27 @@
+// msk-bag: record any topics of a domain to MCAP, play recordings back, and inspect, recover
+// and filter recording files. `msk-bag <verb> --help` lists each verb's options.
+#include "verbs.hpp"
+
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <vector>
+
+int main(int argc, char** argv) {
+  using namespace msk::recorder::cli;
+  CLI::App app{"msk-bag: record topics to MCAP and play them back"};
+  app.require_subcommand(1);
+  const std::vector<Verb> verbs{add_record(app),  add_play(app),   add_info(app),   add_verify(app),
+                                add_recover(app), add_filter(app), add_control(app)};
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, [](int) { g_stop = true; });
+  std::signal(SIGTERM, [](int) { g_stop = true; });
+  try {
+    for (const Verb& v : verbs)
+      if (v.command->parsed()) return v.run();
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "msk-bag: error: %s\n", e.what());
+    return 1;
+  }
+  return 2;
+}

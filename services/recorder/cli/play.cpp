@@ -1,0 +1,85 @@
+// msk-bag play: a recording back onto a domain.
+#include "verbs.hpp"
+
+#include "node/player.hpp"
+
+#include <recorder/recording.hpp>
+
+#include <cstdio>
+#include <memory>
+
+namespace msk::recorder::cli {
+namespace {
+
+struct PlayFlags {
+  BusFlags bus;
+  TopicFlags topics;
+  std::string input;
+  std::vector<std::string> remap;
+  double rate = 1, start = 0, end = -1, wait_readers = 0;
+  size_t readers = 1;
+  bool fast = false, loop = false;
+};
+
+std::map<std::string, std::string> parse_remaps(const std::vector<std::string>& remaps) {
+  std::map<std::string, std::string> out;
+  for (const auto& r : remaps) {
+    const auto sep = r.find(":=");
+    if (sep == std::string::npos || sep == 0 || sep + 2 == r.size())
+      throw RecorderError("--remap '" + r + "': expected FROM:=TO");
+    out[r.substr(0, sep)] = r.substr(sep + 2);
+  }
+  return out;
+}
+
+int run_play(const PlayFlags& f) {
+  bus::Participant participant(f.bus.participant("msk-bag-play"));
+  PlayOptions options{
+      .rate = f.rate,
+      .as_fast_as_possible = f.fast,
+      .loop = f.loop,
+      .start_offset = std::chrono::nanoseconds(static_cast<int64_t>(f.start * 1e9)),
+      .topics = f.topics.selection,
+      .remap = parse_remaps(f.remap),
+      .wait_for_readers = std::chrono::milliseconds(static_cast<int64_t>(f.wait_readers * 1e3)),
+      .readers = f.readers,
+  };
+  if (f.end >= 0) options.end_offset = std::chrono::nanoseconds(static_cast<int64_t>(f.end * 1e9));
+  Player player(participant, recording_files(f.input), options);
+  std::printf("msk-bag: playing %s on domain %u (%s)\n", f.input.c_str(), participant.options().domain,
+              std::string(bus::to_string(participant.vendor())).c_str());
+  std::fflush(stdout);
+  const PlayReport r = player.play(&g_stop);
+  std::printf(
+      "msk-bag: published %llu samples (%llu transient-local first) through %llu writers in %.3f s, %llu "
+      "pass(es); timing error p50 %.3f ms, p99 %.3f ms, max %.3f ms\n",
+      static_cast<unsigned long long>(r.published), static_cast<unsigned long long>(r.transient_local_first),
+      static_cast<unsigned long long>(r.writers), r.seconds, static_cast<unsigned long long>(r.loops),
+      r.timing_error_p50_ns * 1e-6, r.timing_error_p99_ns * 1e-6, r.timing_error_max_ns * 1e-6);
+  if (r.unmatched_writers > 0)
+    std::printf("msk-bag: %llu writers had no reader when playing began\n",
+                static_cast<unsigned long long>(r.unmatched_writers));
+  return 0;
+}
+
+}  // namespace
+
+Verb add_play(CLI::App& app) {
+  auto flags = std::make_shared<PlayFlags>();
+  CLI::App* sub = app.add_subcommand("play", "publish a recording back onto a domain");
+  flags->bus.add_to(*sub);
+  flags->topics.add_to(*sub);
+  sub->add_option("input", flags->input, "the recording's (first) file")->required();
+  sub->add_option("--rate", flags->rate, "playback rate (2: twice as fast)")->check(CLI::PositiveNumber);
+  sub->add_flag("--fast", flags->fast, "as fast as possible, no waiting between samples");
+  sub->add_flag("--loop", flags->loop, "play again from the start until SIGINT");
+  sub->add_option("--start", flags->start, "skip the first S seconds")->check(CLI::NonNegativeNumber);
+  sub->add_option("--end", flags->end, "stop S seconds after the recording's start");
+  sub->add_option("--remap", flags->remap, "publish topic FROM on TO: FROM:=TO (repeatable)");
+  sub->add_option("--wait-readers", flags->wait_readers,
+                  "wait up to S seconds for every writer to match --readers readers before playing");
+  sub->add_option("--readers", flags->readers, "readers each writer waits for (with --wait-readers)");
+  return {sub, [flags] { return run_play(*flags); }};
+}
+
+}  // namespace msk::recorder::cli

@@ -1,0 +1,45 @@
+#pragma once
+/// \file The verbs of msk-bag, each a CLI11 subcommand with its own options.
+#include <bus/participant.hpp>
+#include <recorder/topic_selection.hpp>
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <functional>
+#include <string>
+
+namespace msk::recorder::cli {
+
+/// Set by SIGINT / SIGTERM: the running verb ends cleanly (files closed).
+extern std::atomic<bool> g_stop;
+
+/// The bus options every bus verb takes.
+struct BusFlags {
+  std::string vendor, config, partition;
+  int domain = -1;
+  void add_to(CLI::App& app);
+  /// \throws bus::ConfigError for a bad vendor.
+  bus::ParticipantOptions participant(const std::string& name) const;
+};
+
+/// The topic options of record, play and filter.
+struct TopicFlags {
+  TopicSelectionOptions selection;
+  void add_to(CLI::App& app);
+};
+
+/// A verb: its subcommand, and what runs when it was chosen (returns the exit code).
+struct Verb {
+  CLI::App* command = nullptr;
+  std::function<int()> run;
+};
+Verb add_record(CLI::App& app);
+Verb add_play(CLI::App& app);
+Verb add_info(CLI::App& app);
+Verb add_verify(CLI::App& app);
+Verb add_recover(CLI::App& app);
+Verb add_filter(CLI::App& app);
+Verb add_control(CLI::App& app);
+
+}  // namespace msk::recorder::cli

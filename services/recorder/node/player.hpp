@@ -1,0 +1,64 @@
+#pragma once
+/// \file Playing a recording back onto a domain: one untyped writer per recorded stream
+/// (so every original writer's samples keep their count and order), the recorded QoS, the
+/// payloads byte for byte, on the recorded timing scaled by a rate, or as fast as possible.
+#include <recorder/topic_selection.hpp>
+
+#include <bus/participant.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace msk::recorder {
+
+/// How a recording is played. Built with designated initialisers.
+struct PlayOptions {
+  double rate = 1.0;                                   ///< 2: twice as fast; must be > 0
+  bool as_fast_as_possible = false;                    ///< no waiting between samples
+  bool loop = false;                                   ///< play again from the window start until stopped
+  std::chrono::nanoseconds start_offset{0};            ///< skip this much of the recording's start
+  std::optional<std::chrono::nanoseconds> end_offset;  ///< stop this far from the recording's start
+  TopicSelectionOptions topics;                        ///< which recorded topics to play (default: all)
+  std::map<std::string, std::string> remap;            ///< recorded topic -> topic to publish on
+  /// Before playing, wait up to this long until every writer has matched `readers` readers.
+  std::chrono::milliseconds wait_for_readers{0};
+  size_t readers = 1;
+};
+
+/// What a playback did. Timing errors are (actual write time - scheduled time) of the timed
+/// samples, in nanoseconds.
+struct PlayReport {
+  uint64_t published = 0;
+  uint64_t transient_local_first = 0;  ///< model samples published before the timed part
+  uint64_t loops = 0;
+  uint64_t writers = 0;
+  uint64_t unmatched_writers = 0;  ///< writers that had no reader when playing began
+  double timing_error_p50_ns = 0, timing_error_p99_ns = 0, timing_error_max_ns = 0;
+  double seconds = 0;  ///< wall time of the timed part
+};
+
+/// Plays the recording made of `files` (see recording_files()).
+class Player {
+ public:
+  /// Reads the recording's streams and creates a writer for each selected one.
+  /// \throws RecorderError (bad option, nothing to play), mcap::IoError, mcap::FormatError, bus errors.
+  Player(const bus::Participant& participant, std::vector<std::filesystem::path> files, PlayOptions options);
+  ~Player();
+  Player(const Player&) = delete;
+  Player& operator=(const Player&) = delete;
+
+  /// Plays until the end (or, looping, until `stop` becomes true). Blocks.
+  PlayReport play(const std::atomic<bool>* stop = nullptr);
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+}  // namespace msk::recorder

@@ -1,0 +1,95 @@
+#include "recorder_state.hpp"
+
+#include <spdlog/spdlog.h>
+
+#include <unistd.h>
+
+namespace msk::recorder {
+namespace {
+
+std::string host_name() {
+  char buf[256] = {};
+  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
+  return buf;
+}
+
+std::optional<DiskCommand::Kind> command_kind(const std::string& c) {
+  using K = DiskCommand::Kind;
+  if (c == "start" || c == "resume") return K::resume;
+  if (c == "pause") return K::pause;
+  if (c == "split") return K::split;
+  if (c == "snapshot") return K::snapshot;
+  if (c == "stop") return K::stop;
+  return std::nullopt;
+}
+
+}  // namespace
+
+void Recorder::State::bus_loop() {
+  auto next_discovery = std::chrono::steady_clock::now();
+  auto next_status = next_discovery;
+  const auto note = [](const std::string& n) { spdlog::warn("msk-bag: {}", n); };
+  while (!stopping) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= next_discovery) {
+      readers.discover(note);
+      next_discovery = now + options.discovery_period;
+    }
+    readers.wait(std::chrono::milliseconds(20));
+    readers.take_all([&](uint32_t stream, uint32_t seq, bus::SerializedSample&& s) {
+      ++received;
+      RecordedSample r{.stream = stream,
+                       .receive_ns = s.info.receive_stamp_ns,
+                       .source_ns = s.info.source_stamp_ns,
+                       .sequence = seq,
+                       .cdr = std::move(s.cdr)};
+      if (!queue.push(std::move(r))) ++dropped;
+    });
+    if (control) handle_commands();
+    if (status && std::chrono::steady_clock::now() >= next_status) {
+      publish_status();
+      next_status = std::chrono::steady_clock::now() + std::chrono::seconds(1);
+    }
+  }
+}
+
+void Recorder::State::handle_commands() {
+  while (auto c = control->try_take()) {
+    if (!c->data.recorder.empty() && c->data.recorder != options.name) continue;
+    const auto kind = command_kind(c->data.command);
+    if (!kind) {
+      spdlog::warn(
+          "msk-bag: recorder/control request {}: unknown command '{}' (start, pause, resume, split, "
+          "snapshot, stop)",
+          c->data.request_id, c->data.command);
+      continue;
+    }
+    ++commands;
+    queue.push(DiskCommand{.kind = *kind, .argument = c->data.argument});
+  }
+}
+
+void Recorder::State::publish_status() {
+  static const std::string host = host_name();
+  std::optional<std::string> err;
+  {
+    std::lock_guard lock(mutex);
+    err = error;
+  }
+  const bool degraded = err.has_value() || dropped > 0;
+  status->write({.service = "recorder",
+                 .host = host,
+                 .state = degraded ? wire::ServiceState::SERVICE_DEGRADED : wire::ServiceState::SERVICE_RUNNING,
+                 .stamp_ns = bus::now_ns(),
+                 .model_revision = 0,
+                 .frames_in = received,
+                 .frames_out = written,
+                 .frames_dropped = dropped,
+                 .bad_samples = 0,
+                 .mean_latency_s = 0,
+                 .message = err ? *err
+                                : std::to_string(readers.topics()) + " topics" + (paused ? ", paused" : "") +
+                                      (window ? ", snapshot mode" : "")});
+}
+
+}  // namespace msk::recorder

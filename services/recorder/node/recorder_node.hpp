@@ -1,0 +1,92 @@
+#pragma once
+/// \file The recorder on the bus: discovers topics as they appear, takes their samples as
+/// serialized CDR (untyped readers, keep-all), and writes them to MCAP on its own thread.
+#include <recorder/bag_writer.hpp>
+#include <recorder/topic_selection.hpp>
+
+#include <bus/participant.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace msk::recorder {
+
+namespace topics {
+inline constexpr const char* control = "recorder/control";  ///< RecorderCommand (in)
+inline constexpr const char* status = "status/services";    ///< ServiceStatus (out)
+}  // namespace topics
+
+/// How a recorder runs. Built with designated initialisers.
+struct RecorderOptions {
+  std::string name = "msk-bag";  ///< the key of the commands it obeys on recorder/control
+  TopicSelectionOptions topics;  ///< which topics (default: all); the control topic is never recorded
+  BagOptions bag;
+  /// > 0: snapshot mode: keep this much of the newest samples in memory and write a file only
+  /// on a "snapshot" command (or snapshot()).
+  std::chrono::nanoseconds snapshot_window{0};
+  bool start_paused = false;  ///< record nothing until "start"/"resume"
+  std::chrono::milliseconds discovery_period{100};
+  std::chrono::milliseconds flush_period{1000};  ///< the open chunk reaches the disk at least this often
+  uint64_t max_queue_bytes = 4ull << 30;  ///< samples waiting for the disk; beyond it samples are dropped (counted)
+  bool control = true;                    ///< obey recorder/control
+  bool publish_status = true;             ///< publish status/services once a second
+};
+
+/// What a recorder has done so far.
+struct RecorderCounters {
+  uint64_t topics = 0;           ///< topics with a reader
+  uint64_t streams = 0;          ///< (topic, writer) pairs seen
+  uint64_t matched_writers = 0;  ///< writers the readers are matched with, over all topics
+  uint64_t received = 0;         ///< samples taken from the bus
+  uint64_t written = 0;          ///< samples handed to the file (or the snapshot window)
+  uint64_t skipped_paused = 0;
+  uint64_t dropped = 0;  ///< queue full (disk too slow): samples not recorded
+  uint64_t queue_bytes = 0;
+  uint64_t bytes_on_disk = 0;
+  uint64_t snapshots = 0;
+  uint64_t commands = 0;
+  bool paused = false;
+  bool stopped = false;
+};
+
+/// A running recorder. Valid once constructed (its threads run until stop() or destruction).
+class Recorder {
+ public:
+  /// Opens the first file (unless in snapshot mode) and starts discovering.
+  /// \throws RecorderError, mcap::IoError, bus errors.
+  Recorder(const bus::Participant& participant, RecorderOptions options);
+  ~Recorder();  ///< stop()
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  void pause();
+  void resume();
+  /// Closes the current file and goes on in the next (takes effect after the samples already taken).
+  void split();
+  /// Snapshot mode: writes the window to `path` (empty: `<stem>_snapshot_<k>.mcap`).
+  void snapshot(const std::string& path = {});
+  /// Writes every sample taken so far, closes the file and ends the threads. Idempotent.
+  /// \throws nothing; a write error is kept in error().
+  void stop();
+
+  RecorderCounters counters() const;
+  /// The files written so far (snapshots included).
+  std::vector<std::filesystem::path> files() const;
+  /// The error that ended the recording (e.g. disk full), if one did.
+  std::optional<std::string> error() const;
+  /// Waits until `n` samples were handed to the file; false on timeout or when stopped short.
+  bool wait_for_written(uint64_t n, std::chrono::milliseconds timeout) const;
+  /// Waits until readers exist for `n` topics; false on timeout.
+  bool wait_for_topics(uint64_t n, std::chrono::milliseconds timeout) const;
+
+ private:
+  struct State;
+  std::unique_ptr<State> s_;
+};
+
+}  // namespace msk::recorder

@@ -1,0 +1,80 @@
+#pragma once
+/// \file The recorder's private state: the bus thread (discovery, taking, control, status)
+/// and the disk thread (file or snapshot window), joined by the sample queue.
+#include "recorder_node.hpp"
+#include "sample_queue.hpp"
+#include "topic_readers.hpp"
+
+#include <recorder/snapshot_buffer.hpp>
+
+#include <bus/reader.hpp>
+#include <bus/writer.hpp>
+#include <wire/types.hpp>
+
+#include <atomic>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+
+namespace msk::recorder {
+
+struct Recorder::State {
+  State(const bus::Participant& p, RecorderOptions o)
+      : participant(p),
+        options(std::move(o)),
+        queue(options.max_queue_bytes),
+        readers(p, TopicSelection(options.topics), {topics::control}),
+        paused(options.start_paused) {
+    if (options.snapshot_window.count() > 0)
+      window = std::make_unique<SnapshotBuffer>(options.snapshot_window);
+    else
+      bag = std::make_unique<BagWriter>(options.bag);
+    // Control and status go through a participant of their own: a Fast DDS participant
+    // handles a type either typed or serialized, and the recorder records those types too.
+    if (options.control || options.publish_status) {
+      bus::ParticipantOptions own = p.options();
+      own.name += "-control";
+      control_participant = std::make_unique<bus::Participant>(own);
+    }
+    if (options.control)
+      control = std::make_unique<bus::Reader<wire::RecorderCommand>>(
+          *control_participant, topics::control, bus::keep_all(bus::qos_for(bus::QosProfile::stream)));
+    if (options.publish_status)
+      status = std::make_unique<bus::Writer<wire::ServiceStatus>>(*control_participant, topics::status,
+                                                                  bus::QosProfile::status);
+  }
+
+  // ---- bus thread ----
+  void bus_loop();
+  void handle_commands();
+  void publish_status();
+  // ---- disk thread ----
+  void disk_loop();
+  void write_sample(RecordedSample&& s);
+  void act(const DiskCommand& c);
+  void add_new_streams(BagWriter& b);
+  void fail(const std::string& message);
+
+  const bus::Participant& participant;
+  RecorderOptions options;
+  SampleQueue queue;
+  TopicReaders readers;
+  std::unique_ptr<bus::Participant> control_participant;
+  std::unique_ptr<bus::Reader<wire::RecorderCommand>> control;
+  std::unique_ptr<bus::Writer<wire::ServiceStatus>> status;
+  std::unique_ptr<BagWriter> bag;          // disk thread (after construction)
+  std::unique_ptr<SnapshotBuffer> window;  // disk thread
+  size_t snapshot_count = 0;               // disk thread
+
+  std::atomic<bool> stopping{false};
+  std::atomic<bool> disk_done{false};
+  std::atomic<bool> paused;
+  std::atomic<uint64_t> received{0}, written{0}, skipped{0}, dropped{0}, commands{0}, snapshots{0}, disk_bytes{0};
+  mutable std::mutex mutex;  // error, files; and the condition below
+  mutable std::condition_variable progress;
+  std::optional<std::string> error;
+  std::vector<std::filesystem::path> files;
+  std::thread bus_thread, disk_thread;
+};
+
+}  // namespace msk::recorder

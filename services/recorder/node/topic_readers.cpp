@@ -1,0 +1,118 @@
+#include "topic_readers.hpp"
+
+#include <bus/errors.hpp>
+#include <bus/type_support.hpp>
+
+#include <algorithm>
+
+namespace msk::recorder {
+
+TopicReaders::TopicReaders(const bus::Participant& participant, TopicSelection selection, std::set<std::string> never)
+    : participant_(participant), selection_(std::move(selection)), never_(std::move(never)) {}
+
+void TopicReaders::discover(const std::function<void(const std::string&)>& on_note) {
+  std::map<std::string, std::vector<bus::DiscoveredWriter>> by_topic;
+  for (auto& w : participant_.discovered_writers()) {
+    writers_[w.guid.to_string()] = w;
+    by_topic[w.topic].push_back(std::move(w));
+  }
+  for (const auto& [topic, writers] : by_topic) {
+    if (handled_.contains(topic) || never_.contains(topic) || !selection_.matches(topic)) continue;
+    handled_.insert(topic);
+    const std::string& type = writers.front().type_name;
+    if (bus::find_type_support(type) == nullptr) {
+      if (on_note)
+        on_note("topic '" + topic + "' has type '" + type + "', which is not in the wire contract: not recorded");
+      continue;
+    }
+    // The reader must match every writer: reliable only if all are, transient-local only if
+    // all are; keep-all so a burst is never overwritten before it is taken.
+    bus::QosSettings qos{
+        .reliability = bus::Reliability::reliable, .durability = bus::Durability::transient_local, .history_depth = 0};
+    for (const auto& w : writers) {
+      if (w.reliability == bus::Reliability::best_effort) qos.reliability = bus::Reliability::best_effort;
+      if (w.durability == bus::Durability::volatile_) qos.durability = bus::Durability::volatile_;
+    }
+    try {
+      auto r = std::make_unique<TopicReader>(TopicReader{.topic = topic, .type_name = type, .qos = qos});
+      r->reader = std::make_unique<bus::UntypedReader>(participant_, topic, type, qos);
+      waitset_.attach(*r->reader);
+      std::lock_guard lock(readers_mutex_);
+      readers_.push_back(std::move(r));
+      topic_count_ = readers_.size();
+    } catch (const bus::BusError& e) {
+      if (on_note) on_note("topic '" + topic + "': no reader: " + e.what());
+    }
+  }
+}
+
+uint32_t TopicReaders::stream_of(const TopicReader& r, const bus::SampleInfo& info) {
+  const auto key = std::make_tuple(r.topic, info.writer.bytes);
+  std::lock_guard lock(streams_mutex_);
+  if (const auto it = stream_ids_.find(key); it != stream_ids_.end()) return it->second;
+  StreamInfo s{.topic = r.topic,
+               .type_name = r.type_name,
+               .writer = info.writer,
+               .qos = r.qos,
+               .dds_sequence = info.sequence_number != 0};
+  s.qos.history_depth = -1;
+  auto w = writers_.find(info.writer.to_string());
+  if (w == writers_.end()) {
+    for (auto& d : participant_.discovered_writers()) writers_[d.guid.to_string()] = d;
+    w = writers_.find(info.writer.to_string());
+  }
+  if (w != writers_.end()) {
+    s.qos.reliability = w->second.reliability;
+    s.qos.durability = w->second.durability;
+    s.qos.history_depth = w->second.history_depth;
+  }
+  const auto id = static_cast<uint32_t>(streams_.size());
+  streams_.push_back(std::move(s));
+  counts_.push_back(0);
+  stream_ids_.emplace(key, id);
+  return id;
+}
+
+size_t TopicReaders::take_all(const std::function<void(uint32_t, uint32_t, bus::SerializedSample&&)>& on_sample) {
+  size_t n = 0;
+  std::vector<bus::SerializedSample> batch;
+  for (auto& r : readers_) {
+    batch.clear();
+    while (auto s = r->reader->try_take()) batch.push_back(std::move(*s));
+    // A take hands out a keyed topic's samples instance by instance; each writer's own order
+    // is its sequence numbers (or, where the vendor does not tell them, its source stamps).
+    std::stable_sort(batch.begin(), batch.end(), [](const bus::SerializedSample& a, const bus::SerializedSample& b) {
+      if (a.info.writer.bytes != b.info.writer.bytes) return a.info.writer.bytes < b.info.writer.bytes;
+      if (a.info.sequence_number != 0 && b.info.sequence_number != 0)
+        return a.info.sequence_number < b.info.sequence_number;
+      return a.info.source_stamp_ns < b.info.source_stamp_ns;
+    });
+    for (auto& s : batch) {
+      const uint32_t id = stream_of(*r, s.info);
+      const uint32_t count = ++counts_[id];
+      const uint32_t seq = s.info.sequence_number != 0 ? static_cast<uint32_t>(s.info.sequence_number) : count;
+      on_sample(id, seq, std::move(s));
+      ++n;
+    }
+  }
+  return n;
+}
+
+size_t TopicReaders::matched_writers() const {
+  std::lock_guard lock(readers_mutex_);
+  size_t n = 0;
+  for (const auto& r : readers_) n += r->reader->matched();
+  return n;
+}
+
+StreamInfo TopicReaders::stream(uint32_t id) const {
+  std::lock_guard lock(streams_mutex_);
+  return streams_.at(id);
+}
+
+size_t TopicReaders::streams() const {
+  std::lock_guard lock(streams_mutex_);
+  return streams_.size();
+}
+
+}  // namespace msk::recorder

@@ -1,0 +1,71 @@
+#pragma once
+/// \file The recorder's side of the bus: one untyped keep-all reader per selected topic,
+/// created as the topic's writers are discovered, and the streams (topic, writer) seen.
+#include <recorder/stream.hpp>
+#include <recorder/topic_selection.hpp>
+
+#include <bus/participant.hpp>
+#include <bus/untyped.hpp>
+#include <bus/waitset.hpp>
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <string>
+#include <tuple>
+#include <vector>
+
+namespace msk::recorder {
+
+/// Readers of the selected topics. Used from one thread (the recorder's bus thread),
+/// except for the stream table, which is shared with the disk thread.
+class TopicReaders {
+ public:
+  /// `never` lists topics that are not recorded whatever the selection says (the control topic).
+  TopicReaders(const bus::Participant& participant, TopicSelection selection, std::set<std::string> never);
+
+  /// Creates readers for selected topics whose writers appeared since the last call. A
+  /// topic whose type is not in the wire contract is reported once through `on_note`.
+  void discover(const std::function<void(const std::string&)>& on_note);
+  /// Takes every waiting sample of every reader; returns how many.
+  /// `sequence` is the writer's DDS sequence number when the vendor tells it, else the
+  /// stream's own count from 1.
+  size_t take_all(const std::function<void(uint32_t stream, uint32_t sequence, bus::SerializedSample&&)>& on_sample);
+  /// Waits until a reader may have data or `timeout` passes.
+  bool wait(std::chrono::milliseconds timeout) { return waitset_.wait(timeout); }
+
+  /// Topics with a reader (thread-safe).
+  size_t topics() const noexcept { return topic_count_; }
+  /// Writers matched by the readers, summed over topics (thread-safe: polled by other threads).
+  size_t matched_writers() const;
+  /// The streams seen so far (thread-safe copy of one).
+  StreamInfo stream(uint32_t id) const;
+  size_t streams() const;
+
+ private:
+  struct TopicReader {
+    std::string topic, type_name;
+    bus::QosSettings qos;
+    std::unique_ptr<bus::UntypedReader> reader;
+  };
+  uint32_t stream_of(const TopicReader& reader, const bus::SampleInfo& info);
+
+  const bus::Participant& participant_;
+  TopicSelection selection_;
+  std::set<std::string> never_;
+  mutable std::mutex readers_mutex_;  // readers_ is appended by the bus thread, polled by others
+  std::vector<std::unique_ptr<TopicReader>> readers_;
+  std::atomic<size_t> topic_count_{0};
+  std::set<std::string> handled_;                         // topics with a reader or reported unrecordable
+  std::map<std::string, bus::DiscoveredWriter> writers_;  // by GUID text, as last discovered
+  bus::WaitSet waitset_;
+  mutable std::mutex streams_mutex_;
+  std::vector<StreamInfo> streams_;
+  std::vector<uint32_t> counts_;  // samples per stream (bus thread only)
+  std::map<std::tuple<std::string, std::array<uint8_t, 16>>, uint32_t> stream_ids_;
+};
+
+}  // namespace msk::recorder
