@@ -16,6 +16,8 @@ foreach(lib geometry io model atlas scaling fusion wrapping fibres)
       DISCOVERY_TIMEOUT 60)
   endforeach()
 endforeach()
+# The MCAP library's tests are one binary, mcap_test, with helpers beside it (see mcap/).
+add_subdirectory(mcap)
 # The LHDL scaling test starts from the atlas manifest.
 target_link_libraries(scaling_scaling_lhdl_test PRIVATE msk::atlas)
 # The real-data fusion test builds its models from the atlas manifest, an .osim and scaling.

@@ -1,0 +1,32 @@
+#pragma once
+// CRC32 (zlib's) and the chunk compressions: LZ4 frame format (liblz4's LZ4F API) and zstd.
+#include "wire.hpp"
+
+#include <mcap/records.hpp>
+
+#include <cstdint>
+#include <string>
+
+namespace mcap::detail {
+
+/// zlib's crc32 continued from `crc` (0 to start) over `data` of any size.
+uint32_t crc32_update(uint32_t crc, ByteSpan data) noexcept;
+inline uint32_t crc32(ByteSpan data) noexcept { return crc32_update(0, data); }
+
+/// The compression named `name`. \throws Malformed for an unknown name.
+Compression compression_named(const std::string& name);
+
+/// `data` compressed as `c` (level as in WriterOptions). \throws std::runtime_error when the
+/// compressor fails (it does not for valid arguments).
+Bytes compress(Compression c, int level, ByteSpan data);
+
+/// The largest uncompressed size a chunk of `compressed_size` bytes may claim under `c`:
+/// the codec's maximum expansion, never more than kMaxRecordBytes.
+uint64_t max_uncompressed_size(Compression c, uint64_t compressed_size) noexcept;
+
+/// Decompresses `data` (compressed as `c`), which must yield exactly `uncompressed_size`
+/// bytes. \throws Malformed for a size beyond max_uncompressed_size, a corrupt stream or
+/// a different length.
+Buffer decompress(Compression c, ByteSpan data, uint64_t uncompressed_size);
+
+}  // namespace mcap::detail
