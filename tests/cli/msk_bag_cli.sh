@@ -11,6 +11,11 @@
 # Usage: msk_bag_cli.sh <msk-bag> <msk-motion-source> <repo> <domain> <node-validate-script|"">
 set -euo pipefail
 bag="$1" source="$2" repo="$3" domain="$4" validate="${5:-}"
+# The files must pass a reader that is not ours: without node that check cannot run.
+[ -n "$validate" ] || { echo "msk-bag cli: node not found: the @mcap/core validation cannot run" >&2; exit 1; }
+if [ ! -d "$(dirname "$validate")/node_modules/@mcap/core" ]; then
+  npm ci --prefix "$(dirname "$validate")" --no-audit --no-fund
+fi
 work="$(mktemp -d)"
 pids=()
 cleanup() {
@@ -30,6 +35,7 @@ bus=(--vendor cyclone --domain "$domain" --config "$cfg")
 wait_for() { for _ in $(seq 600); do "$@" && return 0; sleep 0.1; done; return 1; }
 messages_of() { sed -n 's/^messages: *\([0-9]*\) in.*/\1/p' "$1"; }
 file_size() { stat -c %s "$1" 2>/dev/null || echo 0; }
+larger_than() { [ "$(file_size "$1")" -gt "$2" ]; }
 
 # 1. SIGKILL mid-recording.
 "$bag" record "${bus[@]}" -o "$work/killed.mcap" --chunk-size 4096 --quiet > "$work/killed-record.out" 2>&1 &
@@ -39,7 +45,7 @@ pids+=("$recorder")
   > "$work/source.out" 2>&1 &
 src=$!
 pids+=("$src")
-wait_for test "$(file_size "$work/killed.mcap")" -gt 60000 || fail "the recording did not grow"
+wait_for larger_than "$work/killed.mcap" 60000 || fail "the recording did not grow"
 kill -9 "$recorder"
 wait "$recorder" 2>/dev/null || true
 kill "$src"; wait "$src" 2>/dev/null || true
@@ -68,7 +74,7 @@ pids+=("$recorder")
 src=$!
 pids+=("$src")
 "$bag" control start --recorder ctl "${bus[@]}" --wait 30 > "$work/ctl-start.out" 2>&1 || fail "control start failed"
-wait_for test "$(file_size "$work/controlled.mcap")" -gt 8000 || fail "nothing recorded after 'start'"
+wait_for larger_than "$work/controlled.mcap" 8000 || fail "nothing recorded after 'start'"
 "$bag" control stop --recorder ctl "${bus[@]}" --wait 30 > "$work/ctl-stop.out" 2>&1 || fail "control stop failed"
 wait "$recorder" || fail "the recorder exited $? after 'stop'"
 kill "$src"; wait "$src" 2>/dev/null || true
@@ -93,7 +99,11 @@ kill "$src"; wait "$src" 2>/dev/null || true
 grep -q "disk full" "$work/full-record.out" || fail "no 'disk full' error"
 "$bag" info "$work/full.mcap" > "$work/full-info.out" 2>&1 || fail "the file of the full disk does not read"
 [ "$(messages_of "$work/full-info.out")" -gt 0 ] || fail "the file of the full disk is empty"
-[ -n "$validate" ] && { node "$validate" "$work/full.mcap" > "$work/full-validate.out" 2>&1 || fail "@mcap/core rejected the full-disk file"; }
+if [ -n "$validate" ]; then
+  node "$validate" "$work/full.mcap" --allow-unindexed > "$work/full-validate.out" 2>&1 ||
+    fail "@mcap/core rejected the full-disk file"
+  cat "$work/full-validate.out"
+fi
 echo "msk-bag cli: disk full: $(grep -o 'disk full.*' "$work/full-record.out" | head -1 | cut -c1-100)"
 echo "msk-bag cli: disk full: $(messages_of "$work/full-info.out") messages readable"
 

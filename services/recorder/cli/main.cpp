@@ -16,6 +16,9 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, [](int) { g_stop = true; });
   std::signal(SIGTERM, [](int) { g_stop = true; });
+  // Past a file-size limit (ulimit -f) writes fail with EFBIG, which ends the recording like
+  // a full disk, instead of the signal killing the process mid-chunk.
+  std::signal(SIGXFSZ, SIG_IGN);
   try {
     for (const Verb& v : verbs)
       if (v.command->parsed()) return v.run();

@@ -145,10 +145,11 @@ uint64_t Player::State::play_window(const std::atomic<bool>* stop, uint64_t skip
 PlayReport Player::play(const std::atomic<bool>* stop) {
   auto& s = *s_;
   PlayReport report{.writers = s.writers.size()};
+  // The model first, so the services can start on it while the player waits for them.
+  const uint64_t skip_before = s.publish_transient_local_first(report.transient_local_first);
   if (s.options.wait_for_readers.count() > 0)
     for (const auto& w : s.writers)
       if (!w->wait_for_matched(s.options.readers, s.options.wait_for_readers)) ++report.unmatched_writers;
-  const uint64_t skip_before = s.publish_transient_local_first(report.transient_local_first);
   report.published = report.transient_local_first;
   std::vector<double> errors;
   const auto begin = Clock::now();

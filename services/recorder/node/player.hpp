@@ -26,7 +26,8 @@ struct PlayOptions {
   std::optional<std::chrono::nanoseconds> end_offset;  ///< stop this far from the recording's start
   TopicSelectionOptions topics;                        ///< which recorded topics to play (default: all)
   std::map<std::string, std::string> remap;            ///< recorded topic -> topic to publish on
-  /// Before playing, wait up to this long until every writer has matched `readers` readers.
+  /// After publishing the transient-local samples and before the timed part, wait up to this
+  /// long until every writer has matched `readers` readers.
   std::chrono::milliseconds wait_for_readers{0};
   size_t readers = 1;
 };

@@ -131,15 +131,24 @@ async function main() {
   const file = args[0];
   const expectAt = args.indexOf("--expect");
   if (!file || file.startsWith("--") || (expectAt >= 0 && !args[expectAt + 1])) {
-    console.error("usage: node validate.mjs FILE [--expect JSON]");
+    console.error("usage: node validate.mjs FILE [--expect JSON] [--allow-unindexed]");
     process.exit(2);
   }
   try {
-    const a = await indexed(file);
+    // --allow-unindexed: a file whose footer has no summary (a full disk left no room for
+    // one) is valid MCAP; it is then checked by the stream reader alone.
     const b = await streamed(file);
+    let a = b;
+    let isIndexed = true;
+    try {
+      a = await indexed(file);
+    } catch (error) {
+      if (!args.includes("--allow-unindexed") || !String(error).includes("not indexed")) throw error;
+      isIndexed = false;
+    }
     const same = (x, y) => JSON.stringify(x) === JSON.stringify(y);
     if (!same(a, b)) throw new Error(`indexed and streamed readers disagree: ${JSON.stringify(a)} vs ${JSON.stringify(b)}`);
-    const result = { file, messages: a.messages, per_topic: a.perTopic, chunks: a.chunks, indexed: true };
+    const result = { file, messages: a.messages, per_topic: a.perTopic, chunks: a.chunks, indexed: isIndexed };
     if (expectAt >= 0) {
       const want = JSON.parse(args[expectAt + 1]);
       const got = { messages: result.messages, per_topic: result.per_topic, chunks: result.chunks };
