@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <thread>
 
 namespace msk::recorder::cli {
 namespace {
@@ -16,7 +17,7 @@ struct PlayFlags {
   TopicFlags topics;
   std::string input;
   std::vector<std::string> remap;
-  double rate = 1, start = 0, end = -1, wait_readers = 0;
+  double rate = 1, start = 0, end = -1, wait_readers = 0, hold = 0;
   size_t readers = 1;
   bool fast = false, loop = false;
 };
@@ -59,6 +60,11 @@ int run_play(const PlayFlags& f) {
   if (r.unmatched_writers > 0)
     std::printf("msk-bag: %llu writers had no reader when playing began\n",
                 static_cast<unsigned long long>(r.unmatched_writers));
+  std::fflush(stdout);
+  // Transient-local samples reach late joiners only while their writer lives.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(f.hold);
+  while (!g_stop && std::chrono::steady_clock::now() < until)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
   return 0;
 }
 
@@ -79,6 +85,8 @@ Verb add_play(CLI::App& app) {
   sub->add_option("--wait-readers", flags->wait_readers,
                   "wait up to S seconds for every writer to match --readers readers before playing");
   sub->add_option("--readers", flags->readers, "readers each writer waits for (with --wait-readers)");
+  sub->add_option("--hold", flags->hold,
+                  "stay on the bus S seconds after the end, so late joiners still get the transient-local samples");
   return {sub, [flags] { return run_play(*flags); }};
 }
 
