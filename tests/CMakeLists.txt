@@ -38,6 +38,8 @@ msk_integration_test(motion_source_test msk_motion_source)
 msk_integration_test(fibres_node_test msk_fibres_node msk::model)
 msk_integration_test(recorder_test msk_recorder_node)
 target_include_directories(recorder_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+msk_integration_test(recorder_features_test msk_recorder_node)
+target_include_directories(recorder_features_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns/CMakeLists.txt)
   add_subdirectory(netns)

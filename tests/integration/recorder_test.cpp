@@ -108,9 +108,10 @@ TEST_P(RecorderOnBus, EveryTypeRecordedAndReplayedByteForByte) {
   const double p50 = sorted[sorted.size() / 2], p90 = sorted[sorted.size() * 9 / 10];
   std::printf("replay gap error over %zu gaps: p50 %.3f ms, p90 %.3f ms, max %.3f ms; player p99 %.3f ms\n",
               sorted.size(), p50 * 1e-6, p90 * 1e-6, sorted.back() * 1e-6, report.timing_error_p99_ns * 1e-6);
-  // The median is asserted; the tail depends on the machine's load (scripts/bench recorder
+  // 90 % are asserted; the far tail depends on the machine's load (scripts/bench recorder
   // reports the p99 on a quiet machine).
-  EXPECT_LT(p50, 1e6) << "the replayed inter-sample gaps within 1 ms of the recorded ones";
+  EXPECT_LT(p90, 1e6) << "the replayed inter-sample gaps within 1 ms of the recorded ones (p50 " << p50 * 1e-6
+                      << " ms)";
 }
 
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, RecorderOnBus, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);

@@ -18,6 +18,14 @@ foreach(lib geometry io model atlas scaling fusion wrapping fibres)
 endforeach()
 # The MCAP library's tests are one binary, mcap_test, with helpers beside it (see mcap/).
 add_subdirectory(mcap)
+# The recorder library's tests: one binary of every *_test.cpp in recorder/ (no DDS
+# participants: streams, topic selection, split files, reading back, snapshot window). The
+# target is recorder_unit_test because tests/ has the on-bus recorder_test.
+file(GLOB MSK_RECORDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/recorder/*_test.cpp)
+add_executable(recorder_unit_test ${MSK_RECORDER_TESTS})
+target_link_libraries(recorder_unit_test PRIVATE msk::recorder GTest::gtest_main msk_warnings)
+target_include_directories(recorder_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(recorder_unit_test PROPERTIES TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 # The LHDL scaling test starts from the atlas manifest.
 target_link_libraries(scaling_scaling_lhdl_test PRIVATE msk::atlas)
 # The real-data fusion test builds its models from the atlas manifest, an .osim and scaling.

@@ -112,7 +112,9 @@ void Writer::close() {
   s.write_chunk();
   const detail::Bytes tail = s.tail();
   if (const int err = detail::write_all(s.fd, tail)) s.fail(err, "the summary");
-  if (s.options.fsync_chunks && ::fdatasync(s.fd.get()) != 0) s.fail(errno, "the summary (fdatasync)");
+  // A closed recording is on the disk, not only in the page cache (one sync per file).
+  if ((s.options.fsync_chunks || s.options.sync_on_close) && ::fdatasync(s.fd.get()) != 0)
+    s.fail(errno, "the summary (fdatasync)");
   s.open = false;
   s.offset += tail.size();
   if (const int err = s.fd.close()) throw IoError(detail::errno_text(s.path, "cannot close", err));

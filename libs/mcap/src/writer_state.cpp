@@ -41,12 +41,20 @@ void Writer::State::append(const Bytes& bytes, const std::string& what) {
 void Writer::State::write_chunk() {
   if (chunk_messages.empty()) return;
   const Bytes& records = chunk.bytes();
-  const Bytes compressed = detail::compress(options.compression, options.compression_level, records);
+  // Uncompressed chunks go out without an intermediate copy, and the output is sized once
+  // (a chunk is megabytes: every copy and regrowth shows in the record throughput).
+  Bytes compressed;
+  if (options.compression != Compression::none)
+    compressed = detail::compress(options.compression, options.compression_level, records);
+  const detail::ByteSpan body = options.compression == Compression::none ? detail::ByteSpan(records) : compressed;
+  size_t index_bytes = 0;
+  for (const auto& [channel, entries] : chunk_messages) index_bytes += 15 + 16 * entries.size();
   Builder out;
+  out.bytes().reserve(body.size() + 64 + index_bytes);
   detail::put_chunk(out, {chunk_start_time, chunk_end_time, records.size(), detail::crc32(records),
-                          compression_name(options.compression), compressed});
-  ChunkIndex index{chunk_start_time,  chunk_end_time, offset, out.size(), {}, 0, compression_name(options.compression),
-                   compressed.size(), records.size()};
+                          compression_name(options.compression), body});
+  ChunkIndex index{chunk_start_time, chunk_end_time, offset, out.size(), {}, 0, compression_name(options.compression),
+                   body.size(),      records.size()};
   for (const auto& [channel, entries] : chunk_messages) {
     index.message_index_offsets[channel] = offset + out.size();
     detail::put_message_index(out, channel, entries);

@@ -65,7 +65,7 @@ class CycloneWriter final : public detail::WriterBackend {
       throw SampleError("serialized sample for '" + topic_name_ + "' has encapsulation " + std::to_string(head[0]) +
                         "," + std::to_string(head[1]) + "; only plain CDR (XCDR1) is accepted");
     validate(cdr);
-    if (sertype_ == nullptr) sertype_ = probe_sertype();
+    prepare_serialized();
     ddsrt_iovec_t iov{const_cast<std::byte*>(cdr.data()), static_cast<ddsrt_iov_len_t>(cdr.size())};
     ddsi_serdata* sd = ddsi_serdata_from_ser_iov(sertype_->type, SDK_DATA, 1, &iov, cdr.size());
     if (sd == nullptr) throw SampleError("Cyclone DDS rejected the serialized sample for '" + topic_name_ + "'");
@@ -84,6 +84,11 @@ class CycloneWriter final : public detail::WriterBackend {
     dds_publication_matched_status_t st{};
     check(dds_get_publication_matched_status(writer_.get(), &st), "publication matched status");
     return st.current_count;
+  }
+
+  /// Finds the sertype serialized writes wrap their bytes in (once).
+  void prepare_serialized() {
+    if (sertype_ == nullptr) sertype_ = probe_sertype();
   }
 
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
@@ -244,8 +249,11 @@ void apply_endpoint_qos(dds_qos_t* qos, const QosSettings& s) {
 
 std::unique_ptr<detail::WriterBackend> make_writer(dds_entity_t participant, dds_entity_t publisher,
                                                    const TypeSupport& type, const std::string& topic_name,
-                                                   const QosSettings& qos, detail::EndpointMode) {
-  return std::make_unique<CycloneWriter>(participant, publisher, type, topic_name, qos);
+                                                   const QosSettings& qos, detail::EndpointMode mode) {
+  auto w = std::make_unique<CycloneWriter>(participant, publisher, type, topic_name, qos);
+  // The sertype probe creates endpoints (milliseconds): here, not in a player's first timed write.
+  if (mode == detail::EndpointMode::serialized) w->prepare_serialized();
+  return w;
 }
 
 std::unique_ptr<detail::ReaderBackend> make_reader(dds_entity_t participant, dds_entity_t subscriber,

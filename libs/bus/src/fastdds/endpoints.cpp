@@ -10,6 +10,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include <algorithm>
 #include <cstring>
 #include <mutex>
 
@@ -40,8 +41,13 @@ void apply_common(Q& q, const QosSettings& s) {
   // Fast DDS limits a keyed topic to 10 instances by default; a model has a part per muscle
   // and bone, and a recorder replays every instance it saw. Fast DDS 2.9 takes no "unlimited"
   // here and wants max_samples >= max_instances * max_samples_per_instance.
-  q.resource_limits().max_instances = 4096;
-  q.resource_limits().max_samples = 4096 * q.resource_limits().max_samples_per_instance;
+  // Keep-all must hold what a busy reader has not taken yet (the default 400 per instance
+  // is 2 s of a 200 Hz stream), and keep-last N needs N per instance. Limits, not allocations.
+  auto& limits = q.resource_limits();
+  limits.max_instances = 4096;
+  limits.max_samples_per_instance =
+      s.history_depth == 0 ? 65536 : std::max(limits.max_samples_per_instance, s.history_depth);
+  limits.max_samples = limits.max_instances * limits.max_samples_per_instance;
   q.data_sharing().off();
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }

@@ -27,6 +27,7 @@ struct WriterOptions {
   int compression_level = 1;       ///< zstd level (1 fast .. 19); lz4: 0 default, >0 HC level
   uint64_t chunk_size = 4u << 20;  ///< a chunk is closed once its uncompressed records reach this (bytes)
   bool fsync_chunks = false;       ///< fdatasync after every chunk (survives power loss, not just a crash)
+  bool sync_on_close = true;       ///< fdatasync once when the file is closed (a closed recording is on the disk)
   bool data_section_crc = true;    ///< compute the Data End record's CRC of the data section
 };
 

@@ -1,0 +1,202 @@
+// The recorder's controls and the player's options on the bus: topic allow/deny lists,
+// pause/resume/split/stop over recorder/control, the snapshot window, and playback windows,
+// topic filters, remapping and looping. Every vendor pair.
+#include "recorder_test_support.hpp"
+
+#include <recorder/bag_writer.hpp>
+#include <recorder/recording.hpp>
+
+#include <node/player.hpp>
+#include <node/recorder_node.hpp>
+
+#include <support/temp_dir.hpp>
+
+#include <bus/untyped.hpp>
+#include <bus/writer.hpp>
+
+#include <gtest/gtest.h>
+
+#include <thread>
+
+namespace {
+
+using namespace msk::testing;
+using namespace msk::recorder;
+using msk::recorder::testing::Tap;
+using msk::recorder::testing::TestTopic;
+using msk::wire::MarkerFrame;
+using msk::wire::RecorderCommand;
+
+using RecorderFeatures = BusPairTest;
+
+const bus::QosSettings kStream = bus::keep_all(bus::qos_for(bus::QosProfile::stream));
+
+/// Messages per topic in a recording.
+std::map<std::string, size_t> counts(const std::vector<std::filesystem::path>& files) {
+  std::map<std::string, size_t> out;
+  read_recording(files, [&](const PlaybackSample& s) {
+    ++out[s.stream->topic];
+    return true;
+  });
+  return out;
+}
+
+void write_frames(bus::Writer<MarkerFrame>& w, int n, uint32_t seed) {
+  for (int i = 0; i < n; ++i) w.write(msk::wire::testing::make_sample<MarkerFrame>(seed + static_cast<uint32_t>(i), 2));
+}
+
+TEST_P(RecorderFeatures, SelectionAndControlTopic) {
+  msk::test_data::TempDir dir("recorder-control");
+  bus::Writer<MarkerFrame> a(writer_side(), "rec/a", kStream), b(writer_side(), "rec/b", kStream),
+      c(writer_side(), "other/c", kStream);
+  bus::Participant recorder_side(test_options(GetParam().reader, partition()));
+  Recorder recorder(recorder_side, RecorderOptions{.name = "ctl",
+                                                   .topics = {.regexes = {"rec/.*"}, .exclude_topics = {"rec/b"}},
+                                                   .bag = {.path = dir / "ctl.mcap"},
+                                                   .discovery_period = std::chrono::milliseconds(20),
+                                                   .publish_status = false});
+  ASSERT_TRUE(a.wait_for_matched(1, kWait));
+  ASSERT_TRUE(wait_until([&] { return recorder.counters().matched_writers >= 1; }, kWait));
+  bus::Writer<RecorderCommand> control(writer_side(), topics::control, kStream);
+  ASSERT_TRUE(control.wait_for_matched(1, kWait));
+  const auto command = [&](const char* what, uint32_t id) {
+    control.write({.recorder = "ctl", .request_id = id, .command = what, .argument = ""});
+  };
+  const auto counters = [&] { return recorder.counters(); };
+
+  write_frames(a, 5, 1);
+  write_frames(b, 5, 100);  // denied
+  write_frames(c, 5, 200);  // not allowed
+  ASSERT_TRUE(recorder.wait_for_written(5, kWait));
+  command("pause", 1);
+  ASSERT_TRUE(wait_until([&] { return counters().paused; }, kWait));
+  write_frames(a, 3, 10);
+  ASSERT_TRUE(wait_until([&] { return counters().skipped_paused == 3; }, kWait)) << counters().skipped_paused;
+  command("resume", 2);
+  ASSERT_TRUE(wait_until([&] { return !counters().paused; }, kWait));
+  write_frames(a, 4, 20);
+  ASSERT_TRUE(recorder.wait_for_written(9, kWait));
+  command("split", 3);
+  ASSERT_TRUE(wait_until([&] { return recorder.files().size() == 2; }, kWait));
+  write_frames(a, 6, 30);
+  ASSERT_TRUE(recorder.wait_for_written(15, kWait));
+  control.write({.recorder = "someone-else", .request_id = 4, .command = "stop", .argument = ""});  // not ours
+  command("stop", 5);
+  ASSERT_TRUE(wait_until([&] { return counters().stopped; }, kWait));
+  EXPECT_EQ(counters().commands, 4u);
+  EXPECT_EQ(counters().topics, 1u);
+
+  const auto files = recorder.files();
+  ASSERT_EQ(files.size(), 2u);
+  EXPECT_EQ(files[1], split_file_path(dir / "ctl.mcap", 1));
+  EXPECT_EQ(counts({files[0]}), (std::map<std::string, size_t>{{"rec/a", 9}}));
+  EXPECT_EQ(counts({files[1]}), (std::map<std::string, size_t>{{"rec/a", 6}}));
+  EXPECT_EQ(recording_files(files[0]), files);
+}
+
+TEST_P(RecorderFeatures, SnapshotKeepsTheNewestWindow) {
+  msk::test_data::TempDir dir("recorder-snapshot");
+  bus::Writer<MarkerFrame> w(writer_side(), "rec/snap", kStream);
+  bus::Participant recorder_side(test_options(GetParam().reader, partition()));
+  Recorder recorder(recorder_side, RecorderOptions{.bag = {.path = dir / "snap.mcap"},
+                                                   .snapshot_window = std::chrono::milliseconds(300),
+                                                   .discovery_period = std::chrono::milliseconds(20),
+                                                   .control = false,
+                                                   .publish_status = false});
+  ASSERT_TRUE(w.wait_for_matched(1, kWait));
+  ASSERT_TRUE(wait_until([&] { return recorder.counters().matched_writers >= 1; }, kWait));
+  write_frames(w, 4, 1);
+  ASSERT_TRUE(recorder.wait_for_written(4, kWait));
+  EXPECT_TRUE(recorder.files().empty());                        // nothing on disk until asked
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // the first batch ages out of the window
+  write_frames(w, 7, 50);
+  ASSERT_TRUE(recorder.wait_for_written(11, kWait));
+  recorder.snapshot((dir / "window.mcap").string());
+  ASSERT_TRUE(wait_until([&] { return recorder.counters().snapshots == 1; }, kWait));
+  EXPECT_EQ(counts({dir / "window.mcap"}), (std::map<std::string, size_t>{{"rec/snap", 7}}));
+}
+
+/// The CDR of `n` MarkerFrame samples, as a vendor puts them on the wire.
+std::vector<std::vector<std::byte>> serialized_frames(bus::Vendor vendor, int n) {
+  const auto partition = unique_partition();
+  bus::Participant pub(test_options(vendor, partition)), sub(test_options(vendor, partition));
+  bus::Writer<MarkerFrame> w(pub, "rec/serialize", kStream);
+  bus::UntypedReader r(sub, "rec/serialize", "msk::MarkerFrame", kStream);
+  EXPECT_TRUE(w.wait_for_matched(1, kWait) && r.wait_for_matched(1, kWait));
+  write_frames(w, n, 1);
+  std::vector<std::vector<std::byte>> out;
+  while (out.size() < static_cast<size_t>(n)) {
+    auto s = r.take(kWait);
+    if (!s) break;
+    out.push_back(std::move(s->cdr));
+  }
+  EXPECT_EQ(out.size(), static_cast<size_t>(n));
+  return out;
+}
+
+/// A 40-sample recording, 5 ms apart, every 4th sample on rec/y, the others on rec/x
+/// (written with a BagWriter, no recorder).
+std::filesystem::path make_recording(const msk::test_data::TempDir& dir, bus::Vendor vendor) {
+  const auto path = dir / "play.mcap";
+  const auto cdr = serialized_frames(vendor, 40);
+  BagWriter bag(BagOptions{.path = path});
+  StreamInfo s{.topic = "rec/x", .type_name = "msk::MarkerFrame", .qos = kStream};
+  s.writer.bytes[0] = 1;
+  const uint32_t x = bag.add_stream(s);
+  s.topic = "rec/y";
+  s.writer.bytes[0] = 2;
+  const uint32_t y = bag.add_stream(s);
+  const int64_t t0 = bus::now_ns();
+  for (uint32_t i = 0; i < cdr.size(); ++i)
+    bag.write({.stream = i % 4 == 0 ? y : x,
+               .receive_ns = t0 + static_cast<int64_t>(i) * 5'000'000,
+               .source_ns = t0,
+               .sequence = i + 1,
+               .cdr = cdr[i]});
+  bag.close();
+  return path;
+}
+
+TEST_P(RecorderFeatures, PlayerWindowFilterRemapAndLoop) {
+  msk::test_data::TempDir dir("recorder-play");
+  const auto file = make_recording(dir, GetParam().writer);
+  bus::Participant consumer_side(test_options(GetParam().reader, partition()));
+  // rec/x remapped to replay/x; rec/y filtered out; the window is [50 ms, 150 ms] of 195 ms.
+  Tap tap(consumer_side, {TestTopic{"replay/x", "msk::MarkerFrame"}, TestTopic{"rec/y", "msk::MarkerFrame"}});
+  Player windowed(writer_side(), {file},
+                  PlayOptions{.as_fast_as_possible = true,
+                              .start_offset = std::chrono::milliseconds(50),
+                              .end_offset = std::chrono::milliseconds(150),
+                              .topics = {.exclude_topics = {"rec/y"}},
+                              .remap = {{"rec/x", "replay/x"}},
+                              .wait_for_readers = kWait});
+  const PlayReport once = windowed.play();
+  // Samples 10..30 lie in the window; 12, 16, .., 28 are rec/y: 21 - 5 = 16 on rec/x.
+  EXPECT_EQ(once.published, 16u);
+  EXPECT_EQ(once.writers, 1u);
+  ASSERT_TRUE(tap.wait_for(16, kWait)) << tap.count();
+  EXPECT_EQ(tap.log().by_topic().count("rec/y"), 0u);
+
+  std::atomic<bool> stop{false};
+  Player looping(writer_side(), {file},
+                 PlayOptions{.as_fast_as_possible = true,
+                             .loop = true,
+                             .topics = {.topics = {"rec/x"}},
+                             .remap = {{"rec/x", "replay/x"}},
+                             .wait_for_readers = kWait});
+  std::thread stopper([&] {
+    wait_until([&] { return tap.count() >= 16 + 2 * 30; }, kWait);
+    stop = true;
+  });
+  const PlayReport looped = looping.play(&stop);
+  stopper.join();
+  EXPECT_GE(looped.loops, 2u);
+  EXPECT_GE(looped.published, 60u);
+
+  EXPECT_THROW(Player(writer_side(), {file}, PlayOptions{.rate = 0}), RecorderError);
+  EXPECT_THROW(Player(writer_side(), {file}, PlayOptions{.topics = {.topics = {"nothing/here"}}}), RecorderError);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllVendorPairs, RecorderFeatures, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);
+
+}  // namespace
