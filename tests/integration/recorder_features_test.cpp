@@ -134,8 +134,8 @@ std::vector<std::vector<std::byte>> serialized_frames(bus::Vendor vendor, int n)
   return out;
 }
 
-/// A 40-sample recording, 5 ms apart, every 4th sample on rec/y, the others on rec/x
-/// (written with a BagWriter, no recorder).
+/// A 40-sample recording, 5 ms apart, every 4th sample on rec/y, the others on rec/x, after
+/// two samples of a transient-local stream (written with a BagWriter, no recorder).
 std::filesystem::path make_recording(const msk::test_data::TempDir& dir, bus::Vendor vendor) {
   const auto path = dir / "play.mcap";
   const auto cdr = serialized_frames(vendor, 40);
@@ -146,7 +146,13 @@ std::filesystem::path make_recording(const msk::test_data::TempDir& dir, bus::Ve
   s.topic = "rec/y";
   s.writer.bytes[0] = 2;
   const uint32_t y = bag.add_stream(s);
+  s.topic = "rec/ModelInfo";  // a transient-local stream (the tap reads it so)
+  s.writer.bytes[0] = 3;
+  s.qos.durability = bus::Durability::transient_local;
+  const uint32_t model = bag.add_stream(s);
   const int64_t t0 = bus::now_ns();
+  for (uint32_t i = 0; i < 2; ++i)
+    bag.write({.stream = model, .receive_ns = t0, .source_ns = t0, .cdr = cdr[i]});
   for (uint32_t i = 0; i < cdr.size(); ++i)
     bag.write({.stream = i % 4 == 0 ? y : x,
                .receive_ns = t0 + static_cast<int64_t>(i) * 5'000'000,
@@ -162,7 +168,8 @@ TEST_P(RecorderFeatures, PlayerWindowFilterRemapAndLoop) {
   const auto file = make_recording(dir, GetParam().writer);
   bus::Participant consumer_side(test_options(GetParam().reader, partition()));
   // rec/x remapped to replay/x; rec/y filtered out; the window is [50 ms, 150 ms] of 195 ms.
-  Tap tap(consumer_side, {TestTopic{"replay/x", "msk::MarkerFrame"}, TestTopic{"rec/y", "msk::MarkerFrame"}});
+  Tap tap(consumer_side, {TestTopic{"replay/x", "msk::MarkerFrame"}, TestTopic{"rec/y", "msk::MarkerFrame"},
+                          TestTopic{"rec/ModelInfo", "msk::MarkerFrame"}});
   Player windowed(writer_side(), {file},
                   PlayOptions{.as_fast_as_possible = true,
                               .start_offset = std::chrono::milliseconds(50),
@@ -171,11 +178,14 @@ TEST_P(RecorderFeatures, PlayerWindowFilterRemapAndLoop) {
                               .remap = {{"rec/x", "replay/x"}},
                               .wait_for_readers = kWait});
   const PlayReport once = windowed.play();
-  // Samples 10..30 lie in the window; 12, 16, .., 28 are rec/y: 21 - 5 = 16 on rec/x.
-  EXPECT_EQ(once.published, 16u);
-  EXPECT_EQ(once.writers, 1u);
-  ASSERT_TRUE(tap.wait_for(16, kWait)) << tap.count();
+  // The two model samples recorded before the window go first; then samples 10..30 lie in
+  // the window, of which 12, 16, .., 28 are rec/y: 21 - 5 = 16 on rec/x.
+  EXPECT_EQ(once.transient_local_first, 2u);
+  EXPECT_EQ(once.published, 18u);
+  EXPECT_EQ(once.writers, 2u);
+  ASSERT_TRUE(tap.wait_for(18, kWait)) << tap.count();
   EXPECT_EQ(tap.log().by_topic().count("rec/y"), 0u);
+  EXPECT_EQ(tap.log().by_topic().at("rec/ModelInfo").begin()->size(), 2u);
 
   std::atomic<bool> stop{false};
   Player looping(writer_side(), {file},
@@ -185,7 +195,7 @@ TEST_P(RecorderFeatures, PlayerWindowFilterRemapAndLoop) {
                              .remap = {{"rec/x", "replay/x"}},
                              .wait_for_readers = kWait});
   std::thread stopper([&] {
-    wait_until([&] { return tap.count() >= 16 + 2 * 30; }, kWait);
+    wait_until([&] { return tap.count() >= 18 + 2 * 30; }, kWait);
     stop = true;
   });
   const PlayReport looped = looping.play(&stop);

@@ -186,6 +186,13 @@ def gen_types_cpp(structs, order, idl_texts):
     out.append("  };")
     out.append("  return all;")
     out.append("}")
+    out.append("")
+    out.append("std::string_view idl_file_text(std::string_view file) noexcept {")
+    for fname in idl_texts:
+        ident = re.sub(r"\W", "_", fname)
+        out.append(f"  if (file == \"{fname}\") return idl_{ident};")
+    out.append("  return {};")
+    out.append("}")
     out.append("}  // namespace bus")
     return "\n".join(out) + "\n"
 

@@ -1,5 +1,7 @@
 #include <recorder/snapshot_buffer.hpp>
 
+#include <algorithm>
+
 namespace msk::recorder {
 
 SnapshotBuffer::SnapshotBuffer(std::chrono::nanoseconds window, uint64_t max_bytes)
@@ -8,10 +10,12 @@ SnapshotBuffer::SnapshotBuffer(std::chrono::nanoseconds window, uint64_t max_byt
 }
 
 void SnapshotBuffer::push(RecordedSample sample) {
-  const int64_t newest = sample.receive_ns;
+  // Receive times from several readers may come slightly out of order: the window ends at
+  // the newest one seen.
+  newest_ns_ = samples_.empty() ? sample.receive_ns : std::max(newest_ns_, sample.receive_ns);
   bytes_ += sample.cdr.size();
   samples_.push_back(std::move(sample));
-  evict(newest);
+  evict(newest_ns_);
 }
 
 void SnapshotBuffer::evict(int64_t newest_ns) {

@@ -65,11 +65,9 @@ int32_t parse_history(const mcap::Channel& c, const std::string& text) {
 /// Appends `file`'s text with its includes inlined first (each file once).
 void inline_file(const std::string& file, std::set<std::string>& done, std::string& out) {
   if (!done.insert(file).second) return;
-  const bus::TypeSupport* owner = nullptr;
-  for (const bus::TypeSupport* t : bus::all_type_supports())
-    if (file == t->idl_file) owner = t;
-  if (owner == nullptr) return;
-  std::istringstream in{std::string(owner->idl_text)};
+  const std::string_view text = bus::idl_file_text(file);
+  if (text.empty()) return;
+  std::istringstream in{std::string(text)};
   std::string line, body;
   while (std::getline(in, line)) {
     const auto inc = line.find("#include \"");

@@ -32,6 +32,9 @@ const TypeSupport& type_support();
 /// Every topic type of the wire contract.
 std::span<const TypeSupport* const> all_type_supports();
 
+/// The text of the idl/ file named `file` (e.g. "common.idl"), or empty when there is none.
+std::string_view idl_file_text(std::string_view file) noexcept;
+
 /// The support for an IDL type name, or nullptr when the contract has no such type.
 const TypeSupport* find_type_support(std::string_view type_name) noexcept;
 

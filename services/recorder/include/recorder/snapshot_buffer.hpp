@@ -32,6 +32,7 @@ class SnapshotBuffer {
   std::deque<RecordedSample> samples_;
   uint64_t bytes_ = 0;
   uint64_t evicted_ = 0;
+  int64_t newest_ns_ = 0;
 };
 
 }  // namespace msk::recorder
