@@ -29,6 +29,13 @@ fail() {
   for f in "$work"/*.out "$work"/*.err; do [ -s "$f" ] && { echo "--- $(basename "$f")" >&2; tail -30 "$f" >&2; }; done
   exit 1
 }
+# validate FILE [ARGS]: @mcap/core on FILE (a node hang, seen once in CI, is retried once).
+validate_file() {
+  local status=0
+  timeout 60 node "$validate" "$@" || status=$?
+  if [ "$status" -eq 124 ]; then status=0; timeout 60 node "$validate" "$@" || status=$?; fi
+  return "$status"
+}
 cfg="$repo/deploy/cyclonedds/loopback.xml"
 bus=(--vendor cyclone --domain "$domain" --config "$cfg")
 # wait_for COMMAND...: polls the condition for up to 60 s.
@@ -60,7 +67,7 @@ recovered="$(messages_of "$work/recovered-info.out")"
 [ "$recovered" = "$scanned" ] || fail "recovered $recovered messages, the killed file's complete chunks hold $scanned"
 echo "msk-bag cli: SIGKILL: $scanned messages in the complete chunks, $recovered after recover"
 if [ -n "$validate" ]; then
-  node "$validate" "$work/recovered.mcap" > "$work/validate.out" 2>&1 || fail "@mcap/core rejected the recovered file"
+  validate_file "$work/recovered.mcap" > "$work/validate.out" 2>&1 || fail "@mcap/core rejected the recovered file"
   grep -q "\"messages\":$recovered[,}]" "$work/validate.out" || fail "@mcap/core counted other than $recovered messages"
   cat "$work/validate.out"
 fi
@@ -100,7 +107,7 @@ grep -q "disk full" "$work/full-record.out" || fail "no 'disk full' error"
 "$bag" info "$work/full.mcap" > "$work/full-info.out" 2>&1 || fail "the file of the full disk does not read"
 [ "$(messages_of "$work/full-info.out")" -gt 0 ] || fail "the file of the full disk is empty"
 if [ -n "$validate" ]; then
-  node "$validate" "$work/full.mcap" --allow-unindexed > "$work/full-validate.out" 2>&1 ||
+  validate_file "$work/full.mcap" --allow-unindexed > "$work/full-validate.out" 2>&1 ||
     fail "@mcap/core rejected the full-disk file"
   cat "$work/full-validate.out"
 fi

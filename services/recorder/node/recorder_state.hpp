@@ -23,25 +23,33 @@ struct Recorder::State {
       : participant(p),
         options(std::move(o)),
         queue(options.max_queue_bytes),
-        readers(p, TopicSelection(options.topics), {topics::control}),
+        control_participant(own_participant(p, options)),
+        readers(p, TopicSelection(options.topics), {topics::control}, own_prefixes()),
         paused(options.start_paused) {
     if (options.snapshot_window.count() > 0)
       window = std::make_unique<SnapshotBuffer>(options.snapshot_window);
     else
       bag = std::make_unique<BagWriter>(options.bag);
-    // Control and status go through a participant of their own: a Fast DDS participant
-    // handles a type either typed or serialized, and the recorder records those types too.
-    if (options.control || options.publish_status) {
-      bus::ParticipantOptions own = p.options();
-      own.name += "-control";
-      control_participant = std::make_unique<bus::Participant>(own);
-    }
     if (options.control)
       control = std::make_unique<bus::Reader<wire::RecorderCommand>>(
           *control_participant, topics::control, bus::keep_all(bus::qos_for(bus::QosProfile::stream)));
     if (options.publish_status)
       status = std::make_unique<bus::Writer<wire::ServiceStatus>>(*control_participant, topics::status,
                                                                   bus::QosProfile::status);
+  }
+
+  /// Control and status go through a participant of their own: a Fast DDS participant
+  /// handles a type either typed or serialized, and the recorder records those types too.
+  static std::unique_ptr<bus::Participant> own_participant(const bus::Participant& p, const RecorderOptions& o) {
+    if (!o.control && !o.publish_status) return nullptr;
+    bus::ParticipantOptions own = p.options();
+    own.name += "-control";
+    return std::make_unique<bus::Participant>(own);
+  }
+  /// The recorder does not record its own status.
+  std::set<std::array<uint8_t, 12>> own_prefixes() const {
+    if (!control_participant) return {};
+    return {control_participant->guid_prefix()};
   }
 
   // ---- bus thread ----
@@ -58,8 +66,8 @@ struct Recorder::State {
   const bus::Participant& participant;
   RecorderOptions options;
   SampleQueue queue;
+  std::unique_ptr<bus::Participant> control_participant;  // before readers: they leave its writers out
   TopicReaders readers;
-  std::unique_ptr<bus::Participant> control_participant;
   std::unique_ptr<bus::Reader<wire::RecorderCommand>> control;
   std::unique_ptr<bus::Writer<wire::ServiceStatus>> status;
   std::unique_ptr<BagWriter> bag;          // disk thread (after construction)

@@ -7,12 +7,20 @@
 
 namespace msk::recorder {
 
-TopicReaders::TopicReaders(const bus::Participant& participant, TopicSelection selection, std::set<std::string> never)
-    : participant_(participant), selection_(std::move(selection)), never_(std::move(never)) {}
+TopicReaders::TopicReaders(const bus::Participant& participant, TopicSelection selection, std::set<std::string> never,
+                           std::set<std::array<uint8_t, 12>> own)
+    : participant_(participant), selection_(std::move(selection)), never_(std::move(never)), own_(std::move(own)) {}
+
+bool TopicReaders::is_own(const bus::WriterGuid& w) const {
+  std::array<uint8_t, 12> prefix{};
+  std::copy(w.bytes.begin(), w.bytes.begin() + 12, prefix.begin());
+  return own_.contains(prefix);
+}
 
 void TopicReaders::discover(const std::function<void(const std::string&)>& on_note) {
   std::map<std::string, std::vector<bus::DiscoveredWriter>> by_topic;
   for (auto& w : participant_.discovered_writers()) {
+    if (is_own(w.guid)) continue;
     writers_[w.guid.to_string()] = w;
     by_topic[w.topic].push_back(std::move(w));
   }
@@ -78,7 +86,8 @@ size_t TopicReaders::take_all(const std::function<void(uint32_t, uint32_t, bus::
   std::vector<bus::SerializedSample> batch;
   for (auto& r : readers_) {
     batch.clear();
-    while (auto s = r->reader->try_take()) batch.push_back(std::move(*s));
+    while (auto s = r->reader->try_take())
+      if (!is_own(s->info.writer)) batch.push_back(std::move(*s));
     // A take hands out a keyed topic's samples instance by instance; each writer's own order
     // is its sequence numbers (or, where the vendor does not tell them, its source stamps).
     std::stable_sort(batch.begin(), batch.end(), [](const bus::SerializedSample& a, const bus::SerializedSample& b) {

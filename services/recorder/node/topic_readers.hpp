@@ -24,8 +24,10 @@ namespace msk::recorder {
 /// except for the stream table, which is shared with the disk thread.
 class TopicReaders {
  public:
-  /// `never` lists topics that are not recorded whatever the selection says (the control topic).
-  TopicReaders(const bus::Participant& participant, TopicSelection selection, std::set<std::string> never);
+  /// `never` lists topics that are not recorded whatever the selection says (the control topic);
+  /// `own` the GUID prefixes of participants whose writers are not recorded (the recorder's own).
+  TopicReaders(const bus::Participant& participant, TopicSelection selection, std::set<std::string> never,
+               std::set<std::array<uint8_t, 12>> own = {});
 
   /// Creates readers for selected topics whose writers appeared since the last call. A
   /// topic whose type is not in the wire contract is reported once through `on_note`.
@@ -56,6 +58,8 @@ class TopicReaders {
   const bus::Participant& participant_;
   TopicSelection selection_;
   std::set<std::string> never_;
+  std::set<std::array<uint8_t, 12>> own_;
+  bool is_own(const bus::WriterGuid& w) const;
   mutable std::mutex readers_mutex_;  // readers_ is appended by the bus thread, polled by others
   std::vector<std::unique_ptr<TopicReader>> readers_;
   std::atomic<size_t> topic_count_{0};

@@ -15,5 +15,13 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 for compression in zstd lz4 none; do
   expect="$("$writer" "$work/sample-$compression.mcap" "$compression")"
-  "$node" "$tool/validate.mjs" "$work/sample-$compression.mcap" --expect "$expect"
+  # Node has once hung here at 0 % CPU in CI (never reproduced): a hang is retried once.
+  status=0
+  timeout 60 "$node" "$tool/validate.mjs" "$work/sample-$compression.mcap" --expect "$expect" || status=$?
+  if [ "$status" -eq 124 ]; then
+    echo "mcap_validate_node: node hung on $compression; once more" >&2
+    status=0
+    timeout 60 "$node" "$tool/validate.mjs" "$work/sample-$compression.mcap" --expect "$expect" || status=$?
+  fi
+  [ "$status" -eq 0 ] || exit "$status"
 done

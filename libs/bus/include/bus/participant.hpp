@@ -3,6 +3,7 @@
 #include <bus/detail/backend.hpp>
 #include <bus/vendor.hpp>
 
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -41,6 +42,9 @@ class Participant {
 
   /// Topics (with type names) of every endpoint discovered on the domain so far.
   std::vector<DiscoveredTopic> discovered_topics() const { return backend_->discovered_topics(); }
+
+  /// The GUID prefix of this participant's writers (the first 12 bytes of their WriterGuid).
+  std::array<uint8_t, 12> guid_prefix() const { return backend_->guid_prefix(); }
 
   /// Data writers of other participants discovered so far, with their announced QoS.
   std::vector<DiscoveredWriter> discovered_writers() const { return backend_->discovered_writers(); }

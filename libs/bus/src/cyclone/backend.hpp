@@ -29,6 +29,11 @@ class CycloneParticipant final : public detail::ParticipantBackend {
   std::vector<DiscoveredTopic> discovered_topics() override;
   std::vector<DiscoveredWriter> discovered_writers() override;
   Vendor vendor() const noexcept override { return Vendor::cyclone; }
+  std::array<uint8_t, 12> guid_prefix() const override {
+    std::array<uint8_t, 12> p{};
+    std::copy(own_guid_.v, own_guid_.v + 12, p.begin());
+    return p;
+  }
 
  private:
   /// Takes the pending discovery samples of `reader`; `writers` is true for DCPSPublication.

@@ -52,6 +52,7 @@ class FastddsParticipant final : public detail::ParticipantBackend {
   std::vector<DiscoveredTopic> discovered_topics() override { return listener_.topics(); }
   std::vector<DiscoveredWriter> discovered_writers() override { return listener_.writers(); }
   Vendor vendor() const noexcept override { return Vendor::fastdds; }
+  std::array<uint8_t, 12> guid_prefix() const override;
 
  private:
   /// Registers the type (generated or raw) once and returns the topic, created once.

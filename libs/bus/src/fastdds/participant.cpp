@@ -124,6 +124,13 @@ FastddsParticipant::FastddsParticipant(const ParticipantOptions& options) {
   subscriber_ = check_created(participant_->create_subscriber(sub), "create subscriber");
 }
 
+std::array<uint8_t, 12> FastddsParticipant::guid_prefix() const {
+  std::array<uint8_t, 12> p{};
+  const auto& prefix = participant_->guid().guidPrefix;
+  std::copy(prefix.value, prefix.value + 12, p.begin());
+  return p;
+}
+
 FastddsParticipant::~FastddsParticipant() {
   participant_->delete_contained_entities();
   dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);

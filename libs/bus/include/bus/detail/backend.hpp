@@ -7,6 +7,7 @@
 #include <bus/type_support.hpp>
 #include <bus/vendor.hpp>
 
+#include <array>
 #include <chrono>
 #include <cstddef>
 #include <memory>
@@ -80,6 +81,8 @@ class ParticipantBackend {
   /// Remote data writers discovered so far and still alive (this participant's own excluded).
   virtual std::vector<DiscoveredWriter> discovered_writers() = 0;
   virtual Vendor vendor() const noexcept = 0;
+  /// The 12-byte GUID prefix every entity of this participant shares.
+  virtual std::array<uint8_t, 12> guid_prefix() const = 0;
 };
 
 }  // namespace detail
