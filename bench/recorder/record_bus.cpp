@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
+#include <thread>
 
 namespace bench {
 namespace {
@@ -48,6 +49,13 @@ RecordFigures record_through_bus(Rig& rig, const Workload<T>& w, const std::stri
   bus::Writer<T> writer(rig.source, topic, bench_qos());
   if (!recorder.wait_for_topics(1, match_timeout) || !writer.wait_for_matched(1, match_timeout))
     throw std::runtime_error(topic + ": the recorder did not match the writer");
+  // Matched on the reader's side too: a volatile reader drops samples from a writer it has not
+  // matched yet, even when the writer already counts it.
+  const auto until = Clock::now() + match_timeout;
+  while (recorder.counters().matched_writers < 1) {
+    if (Clock::now() > until) throw std::runtime_error(topic + ": the recorder's reader did not match the writer");
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
   std::vector<T> samples = w.samples;
   RecordFigures f;
   const auto start = Clock::now();
