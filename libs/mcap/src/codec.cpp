@@ -87,6 +87,10 @@ void decompress_zstd(ByteSpan data, Buffer& out) {
 
 }  // namespace
 
+uint32_t crc32_combine(uint32_t crc_a, uint32_t crc_b, uint64_t length_b) noexcept {
+  return static_cast<uint32_t>(::crc32_combine(crc_a, crc_b, static_cast<z_off_t>(length_b)));  // a chunk is < 2 GiB
+}
+
 uint32_t crc32_update(uint32_t crc, ByteSpan data) noexcept {
   uLong c = crc;
   const auto* p = reinterpret_cast<const Bytef*>(data.data());

@@ -12,6 +12,9 @@ namespace mcap::detail {
 /// zlib's crc32 continued from `crc` (0 to start) over `data` of any size.
 uint32_t crc32_update(uint32_t crc, ByteSpan data) noexcept;
 inline uint32_t crc32(ByteSpan data) noexcept { return crc32_update(0, data); }
+/// The crc32 of A followed by B, from crc32(A), crc32(B) and B's length (zlib's crc32_combine):
+/// a CRC already computed over a block need not be computed again.
+uint32_t crc32_combine(uint32_t crc_a, uint32_t crc_b, uint64_t length_b) noexcept;
 
 /// The compression named `name`. \throws Malformed for an unknown name.
 Compression compression_named(const std::string& name);

@@ -32,10 +32,14 @@ void Writer::State::start() {
   open = true;
 }
 
-void Writer::State::append(const Bytes& bytes, const std::string& what) {
+void Writer::State::write_out(const Bytes& bytes, const std::string& what) {
   if (const int err = detail::write_all(fd, bytes)) fail(err, what);
-  if (options.data_section_crc) data_crc = detail::crc32_update(data_crc, bytes);
   offset += bytes.size();
+}
+
+void Writer::State::append(const Bytes& bytes, const std::string& what) {
+  write_out(bytes, what);
+  if (options.data_section_crc) data_crc = detail::crc32_update(data_crc, bytes);
 }
 
 void Writer::State::write_chunk() {
@@ -51,7 +55,8 @@ void Writer::State::write_chunk() {
   for (const auto& [channel, entries] : chunk_messages) index_bytes += 15 + 16 * entries.size();
   Builder out;
   out.bytes().reserve(body.size() + 64 + index_bytes);
-  detail::put_chunk(out, {chunk_start_time, chunk_end_time, records.size(), detail::crc32(records),
+  const uint32_t records_crc = detail::crc32(records);
+  detail::put_chunk(out, {chunk_start_time, chunk_end_time, records.size(), records_crc,
                           compression_name(options.compression), body});
   ChunkIndex index{chunk_start_time, chunk_end_time, offset, out.size(), {}, 0, compression_name(options.compression),
                    body.size(),      records.size()};
@@ -60,7 +65,18 @@ void Writer::State::write_chunk() {
     detail::put_message_index(out, channel, entries);
   }
   index.message_index_length = out.size() - index.chunk_length;
-  append(out.bytes(), "a chunk");
+  if (options.compression == Compression::none && options.data_section_crc) {
+    // The data-section CRC reuses the records' CRC instead of reading them a second time.
+    const detail::ByteSpan all = out.bytes();
+    const size_t head = index.chunk_length - records.size();
+    uint32_t crc = detail::crc32_update(data_crc, all.first(head));
+    crc = detail::crc32_combine(crc, records_crc, records.size());
+    crc = detail::crc32_update(crc, all.subspan(index.chunk_length));
+    write_out(out.bytes(), "a chunk");
+    data_crc = crc;
+  } else {
+    append(out.bytes(), "a chunk");
+  }
 
   chunk_indexes.push_back(std::move(index));
   ++live.chunk_count;

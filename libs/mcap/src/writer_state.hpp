@@ -40,6 +40,8 @@ struct Writer::State {
   /// Writes `bytes` (complete records of the data section) with one write; on failure
   /// finishes the file as well as it can and throws (see fail()).
   void append(const detail::Bytes& bytes, const std::string& what);
+  /// Writes `bytes` without updating data_crc (the caller does).
+  void write_out(const detail::Bytes& bytes, const std::string& what);
   /// Writes the open chunk and its message indexes, if it holds any message.
   void write_chunk();
   /// The Data End record, summary, summary offsets, footer and magic for the committed state
