@@ -53,7 +53,8 @@ void Writer::State::write_chunk() {
   const detail::ByteSpan body = options.compression == Compression::none ? detail::ByteSpan(records) : compressed;
   size_t index_bytes = 0;
   for (const auto& [channel, entries] : chunk_messages) index_bytes += 15 + 16 * entries.size();
-  Builder out;
+  Builder& out = chunk_out;
+  out.bytes().clear();
   out.bytes().reserve(body.size() + 64 + index_bytes);
   const uint32_t records_crc = detail::crc32(records);
   detail::put_chunk(out, {chunk_start_time, chunk_end_time, records.size(), records_crc,

@@ -31,6 +31,7 @@ struct Writer::State {
 
   // The open chunk: its uncompressed records and per-channel message indexes.
   detail::Builder chunk;
+  detail::Builder chunk_out;  ///< the chunk record and its indexes as written; kept so its pages are reused
   std::map<uint16_t, detail::MessageIndexEntries> chunk_messages;
   uint64_t chunk_start_time = 0;
   uint64_t chunk_end_time = 0;
