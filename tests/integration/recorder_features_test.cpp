@@ -151,14 +151,14 @@ std::filesystem::path make_recording(const msk::test_data::TempDir& dir, bus::Ve
   s.qos.durability = bus::Durability::transient_local;
   const uint32_t model = bag.add_stream(s);
   const int64_t t0 = bus::now_ns();
-  for (uint32_t i = 0; i < 2; ++i)
-    bag.write({.stream = model, .receive_ns = t0, .source_ns = t0, .cdr = cdr[i]});
+  for (uint32_t i = 0; i < 2; ++i) bag.write({.stream = model, .receive_ns = t0, .source_ns = t0, .cdr = cdr[i]});
   for (uint32_t i = 0; i < cdr.size(); ++i)
     bag.write({.stream = i % 4 == 0 ? y : x,
                .receive_ns = t0 + static_cast<int64_t>(i) * 5'000'000,
                .source_ns = t0,
                .sequence = i + 1,
-               .cdr = cdr[i]});
+               // Sample 7 is damaged: a CDR header and 2 bytes, not a MarkerFrame.
+               .cdr = i == 7 ? std::vector<std::byte>(cdr[i].begin(), cdr[i].begin() + 6) : cdr[i]});
   bag.close();
   return path;
 }
@@ -186,6 +186,18 @@ TEST_P(RecorderFeatures, PlayerWindowFilterRemapAndLoop) {
   ASSERT_TRUE(tap.wait_for(18, kWait)) << tap.count();
   EXPECT_EQ(tap.log().by_topic().count("rec/y"), 0u);
   EXPECT_EQ(tap.log().by_topic().at("rec/ModelInfo").begin()->size(), 2u);
+
+  // The damaged sample 7: Cyclone checks serialized samples against the type and refuses it
+  // (counted, named, the rest played); Fast DDS passes bytes on unchecked.
+  Player damaged(
+      writer_side(), {file},
+      PlayOptions{.as_fast_as_possible = true, .topics = {.topics = {"rec/x"}}, .remap = {{"rec/x", "unread/x"}}});
+  const PlayReport bad = damaged.play();
+  EXPECT_EQ(bad.published + bad.bad_samples, 30u);
+  if (GetParam().writer == bus::Vendor::cyclone) {
+    EXPECT_EQ(bad.bad_samples, 1u);
+    EXPECT_NE(bad.first_bad_sample.find("rec/x"), std::string::npos) << bad.first_bad_sample;
+  }
 
   std::atomic<bool> stop{false};
   Player looping(writer_side(), {file},

@@ -60,6 +60,9 @@ int run_play(const PlayFlags& f) {
   if (r.unmatched_writers > 0)
     std::printf("msk-bag: %llu writers had no reader when playing began\n",
                 static_cast<unsigned long long>(r.unmatched_writers));
+  if (r.bad_samples > 0)
+    std::fprintf(stderr, "msk-bag: %llu recorded samples refused by the bus and skipped; the first: %s\n",
+                 static_cast<unsigned long long>(r.bad_samples), r.first_bad_sample.c_str());
   std::fflush(stdout);
   // Transient-local samples reach late joiners only while their writer lives.
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(f.hold);

@@ -2,6 +2,7 @@
 
 #include <recorder/recording.hpp>
 
+#include <bus/errors.hpp>
 #include <bus/untyped.hpp>
 
 #include <algorithm>
@@ -63,6 +64,21 @@ struct Player::State {
   /// Publishes the model first; returns the index (in reading order) of the first timed sample
   /// and counts the samples published in `published`.
   uint64_t publish_transient_local_first(uint64_t& published);
+  /// Writes one recorded sample; a sample the bus refuses (not valid CDR for its type) is
+  /// counted and named, and the playback goes on.
+  bool publish(size_t writer, const PlaybackSample& s) {
+    try {
+      writers[writer]->write(s.message->data, bus::now_ns());
+      return true;
+    } catch (const bus::SampleError& e) {
+      if (bad_samples++ == 0)
+        first_bad = "topic '" + s.stream->topic + "', sample at log time " + std::to_string(s.message->log_time) +
+                    " ns (sequence " + std::to_string(s.message->sequence) + "): " + e.what();
+      return false;
+    }
+  }
+  uint64_t bad_samples = 0;
+  std::string first_bad;
   uint64_t play_window(const std::atomic<bool>* stop, uint64_t skip_before, std::vector<double>& errors);
 };
 
@@ -101,8 +117,7 @@ uint64_t Player::State::publish_transient_local_first(uint64_t& published) {
     const long w = writer_for(s, cache);
     const auto t = static_cast<int64_t>(s.message->log_time);
     if (w >= 0 && transient_local[static_cast<size_t>(w)] && t <= window_end()) {
-      writers[static_cast<size_t>(w)]->write(s.message->data, bus::now_ns());
-      ++published;
+      if (publish(static_cast<size_t>(w), s)) ++published;
     } else if (w >= 0 && t >= window_start()) {
       first_timed = index;
       return false;
@@ -134,7 +149,7 @@ uint64_t Player::State::play_window(const std::atomic<bool>* stop, uint64_t skip
       wait_until(due);
     }
     const auto sent = Clock::now();
-    writers[static_cast<size_t>(w)]->write(s.message->data, bus::now_ns());
+    if (!publish(static_cast<size_t>(w), s)) return true;
     if (!options.as_fast_as_possible) errors.push_back(static_cast<double>((sent - due).count()));
     ++published;
     return true;
@@ -160,6 +175,8 @@ PlayReport Player::play(const std::atomic<bool>* stop) {
   report.seconds = std::chrono::duration<double>(Clock::now() - begin).count();
   // The last samples reach every reliable reader before the writers go away.
   for (const auto& w : s.writers) w->wait_for_acknowledgments(std::chrono::seconds(2));
+  report.bad_samples = s.bad_samples;
+  report.first_bad_sample = s.first_bad;
   report.timing_error_p50_ns = percentile(errors, 0.5);
   report.timing_error_p99_ns = percentile(errors, 0.99);
   report.timing_error_max_ns = errors.empty() ? 0 : *std::max_element(errors.begin(), errors.end());

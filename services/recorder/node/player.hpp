@@ -40,6 +40,8 @@ struct PlayReport {
   uint64_t loops = 0;
   uint64_t writers = 0;
   uint64_t unmatched_writers = 0;  ///< writers that had no reader when playing began
+  uint64_t bad_samples = 0;        ///< recorded samples the bus refused (skipped; the others were played)
+  std::string first_bad_sample;    ///< which one was refused first, and why
   double timing_error_p50_ns = 0, timing_error_p99_ns = 0, timing_error_max_ns = 0;
   double seconds = 0;  ///< wall time of the timed part
 };
