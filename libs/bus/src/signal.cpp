@@ -3,6 +3,8 @@
 #include <bus/sample_info.hpp>
 #include <bus/waitset.hpp>
 
+#include <unistd.h>
+
 #include <algorithm>
 #include <cstdio>
 
@@ -98,6 +100,12 @@ std::string WriterGuid::to_string() const {
     out += buf;
   }
   return out;
+}
+
+std::string host_name() {
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) return "unknown";
+  return host;
 }
 
 int64_t now_ns() noexcept {

@@ -4,8 +4,6 @@
 
 #include <model/region_poses.hpp>
 
-#include <unistd.h>
-
 #include <exception>
 
 namespace msk::fibres {
@@ -14,12 +12,6 @@ namespace {
 int64_t now_ns() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
       .count();
-}
-
-std::string host_name() {
-  char host[256] = {};
-  gethostname(host, sizeof host - 1);
-  return host;
 }
 
 std::string describe(const msk::wire::RegionPoses& sample) {
@@ -226,7 +218,7 @@ bool FibresNode::wait_idle(std::chrono::milliseconds timeout) {
 
 void FibresNode::publish_status(const std::string& message, bool degraded) {
   const FibresCounters c = counters();
-  static const std::string host = host_name();
+  static const std::string host = bus::host_name();
   std::lock_guard lock(mutex_);
   last_status_ = std::chrono::steady_clock::now();
   status_.write(

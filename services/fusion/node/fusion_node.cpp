@@ -2,8 +2,6 @@
 
 #include "fusion_wire.hpp"
 
-#include <unistd.h>
-
 #include <chrono>
 
 namespace msk::fusion {
@@ -141,8 +139,7 @@ int FusionNode::spin_once(std::chrono::milliseconds timeout) {
 
 void FusionNode::publish_status(const std::string& message, bool degraded) {
   last_status_ = std::chrono::steady_clock::now();
-  char host[256] = {};
-  gethostname(host, sizeof host - 1);
+  static const std::string host = bus::host_name();
   status_.write({.service = "fusion",
                  .host = host,
                  .state = degraded ? wire::ServiceState::SERVICE_DEGRADED : wire::ServiceState::SERVICE_RUNNING,

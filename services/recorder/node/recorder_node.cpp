@@ -2,16 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include <unistd.h>
-
 namespace msk::recorder {
 namespace {
-
-std::string host_name() {
-  char buf[256] = {};
-  if (gethostname(buf, sizeof buf - 1) != 0) return "unknown";
-  return buf;
-}
 
 std::optional<DiskCommand::Kind> command_kind(const std::string& c) {
   using K = DiskCommand::Kind;
@@ -70,7 +62,7 @@ void Recorder::State::handle_commands() {
 }
 
 void Recorder::State::publish_status() {
-  static const std::string host = host_name();
+  static const std::string host = bus::host_name();
   std::optional<std::string> err;
   {
     std::lock_guard lock(mutex);

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <tuple>
 
 namespace msk::recorder {
@@ -37,12 +38,13 @@ class StreamTable {
   std::map<std::tuple<std::string, std::string, std::array<uint8_t, 16>>, uint32_t> ids_;
 };
 
-bool has_summary(const std::filesystem::path& file) {
+/// The file opened through its summary, or nothing when it has none (a file a crash left):
+/// the caller then scans it. Each file's summary is read once.
+std::optional<mcap::Reader> open_indexed(const std::filesystem::path& file) {
   try {
-    mcap::Reader r(file);
-    return true;
+    return std::optional<mcap::Reader>(std::in_place, file);
   } catch (const mcap::FormatError&) {
-    return false;
+    return std::nullopt;
   }
 }
 
@@ -56,11 +58,10 @@ RecordingIndex read_recording(const std::vector<std::filesystem::path>& files,
   try {
     for (const auto& file : files) {
       table.start_file();
-      if (has_summary(file)) {
-        mcap::Reader reader(file);
-        const auto& schemas = reader.summary().schemas;
-        index.chunks += reader.summary().chunk_indexes.size();
-        reader.for_each_message([&](const mcap::Channel& c, const mcap::Message& m) {
+      if (auto reader = open_indexed(file)) {
+        const auto& schemas = reader->summary().schemas;
+        index.chunks += reader->summary().chunk_indexes.size();
+        reader->for_each_message([&](const mcap::Channel& c, const mcap::Message& m) {
           const uint32_t id = table.stream_of(c, schemas);
           if (!on_sample(PlaybackSample{.stream = &index.streams[id], .stream_id = id, .message = &m}))
             throw StopReading{};
@@ -98,9 +99,8 @@ RecordingExtent describe_recording(const std::vector<std::filesystem::path>& fil
   };
   for (const auto& file : files) {
     table.start_file();
-    if (has_summary(file)) {
-      mcap::Reader reader(file);
-      const auto& sum = reader.summary();
+    if (const auto reader = open_indexed(file)) {
+      const auto& sum = reader->summary();
       for (const auto& [id, c] : sum.channels) table.stream_of(c, sum.schemas);
       if (sum.statistics && sum.statistics->message_count > 0) {
         span(sum.statistics->message_start_time, sum.statistics->message_end_time);

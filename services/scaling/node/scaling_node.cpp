@@ -1,6 +1,5 @@
 #include "scaling_node.hpp"
 
-#include <unistd.h>
 #include <chrono>
 #include <cmath>
 
@@ -75,8 +74,7 @@ bool ScalingNode::wait_for_subscribers(size_t n, std::chrono::milliseconds timeo
 }
 
 void ScalingNode::publish_status(const std::string& message, bool degraded) {
-  char host[256] = {};
-  gethostname(host, sizeof host - 1);
+  static const std::string host = bus::host_name();
   const auto now = std::chrono::system_clock::now().time_since_epoch();
   status_.write({.service = "scaling",
                  .host = host,

@@ -5,8 +5,6 @@
 #include <model/joint_angles.hpp>
 #include <model/region_poses.hpp>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <thread>
 
@@ -212,8 +210,7 @@ bool WrappingNode::wait_idle(std::chrono::milliseconds timeout) {
 
 void WrappingNode::publish_status(const std::string& message, bool degraded) {
   const WrappingCounters c = counters();
-  char host[256] = {};
-  gethostname(host, sizeof host - 1);
+  static const std::string host = bus::host_name();
   std::lock_guard lock(mutex_);
   last_status_ = std::chrono::steady_clock::now();
   status_.write({.service = "wrapping",

@@ -25,4 +25,7 @@ struct SampleInfo {
 /// Nanoseconds since the Unix epoch on the system clock (the clock source stamps use).
 int64_t now_ns() noexcept;
 
+/// This machine's host name, as services report it on their status ("unknown" if it cannot be read).
+std::string host_name();
+
 }  // namespace bus
