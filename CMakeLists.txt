@@ -65,6 +65,7 @@ add_subdirectory(services/fusion)
 add_subdirectory(services/wrapping)
 add_subdirectory(services/fibres)
 add_subdirectory(services/recorder)
+add_subdirectory(services/viewer)
 add_subdirectory(tools)
 
 if(MSK_BUILD_TESTS)

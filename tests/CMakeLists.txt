@@ -40,6 +40,7 @@ msk_integration_test(recorder_test msk_recorder_node)
 target_include_directories(recorder_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 msk_integration_test(recorder_features_test msk_recorder_node)
 target_include_directories(recorder_features_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
+msk_integration_test(viewer_bridge_test msk_viewer_node msk::model)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns/CMakeLists.txt)
   add_subdirectory(netns)

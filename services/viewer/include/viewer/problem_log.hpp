@@ -1,0 +1,44 @@
+#pragma once
+/// \file Bad input the bridge ignored, for its log: every problem is counted by kind, and its
+/// message kept for printing, at most `burst` lines of a kind per second so that a stream of
+/// bad samples cannot flood the log. Thread-safe.
+#include <chrono>
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+namespace msk::viewer {
+
+class ProblemLog {
+ public:
+  /// `burst`: lines of one kind kept per second (the rest are only counted).
+  explicit ProblemLog(size_t burst = 5) : burst_(burst) {}
+
+  /// Counts a problem of `kind` and keeps `message` unless the kind's burst is spent.
+  void report(const std::string& kind, const std::string& message);
+  /// The lines kept since the previous call, oldest first (with a line saying how many of
+  /// each kind were only counted).
+  std::vector<std::string> take();
+  /// Problems of each kind so far.
+  std::map<std::string, uint64_t> counts() const;
+  /// The newest message; empty when none.
+  std::string last() const;
+
+ private:
+  struct Kind {
+    uint64_t count = 0;
+    uint64_t unlogged = 0;  ///< counted but not kept since the last take()
+    size_t in_window = 0;
+    std::chrono::steady_clock::time_point window{};
+  };
+  mutable std::mutex mutex_;
+  size_t burst_;
+  std::map<std::string, Kind> kinds_;
+  std::deque<std::string> lines_;
+  std::string last_;
+};
+
+}  // namespace msk::viewer

@@ -1,0 +1,108 @@
+// msk-viewer: the viewer bridge. Follows the patient model and the pipeline's per-frame topics
+// on the bus and serves the muscle view to browsers: the page over HTTP, the scene over a
+// WebSocket (PROTOCOL.md). Prints the page's address, then a progress line per second; bad
+// input is logged to stderr and ignored.
+#include "node/viewer_bridge.hpp"
+#include "node/viewer_server.hpp"
+
+#include <CLI/CLI.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+#ifdef MSK_VIEWER_DEFAULT_WEB_ROOT
+constexpr const char* default_web_root = MSK_VIEWER_DEFAULT_WEB_ROOT;
+#else
+constexpr const char* default_web_root = "";
+#endif
+
+struct Options {
+  std::string vendor, config;
+  int domain = -1;
+  double seconds = 0;
+  bool quiet = false;
+};
+
+using ull = unsigned long long;
+
+void print_progress(const char* what, const msk::viewer::ViewerBridge& bridge, const msk::viewer::ViewerServer& server) {
+  const auto b = bridge.counters();
+  const auto s = server.counters();
+  std::printf(
+      "msk-viewer: %s%llu samples in, %llu refused, %llu browsers, %llu messages (%llu models) sent, %.1f MB, "
+      "%llu bad browser messages, mean bus latency %.2f ms\n",
+      what, ull(b.samples_in), ull(b.refused), ull(s.browsers), ull(s.messages_sent), ull(s.models_sent),
+      double(s.bytes_sent) / 1e6, ull(s.bad_browser_messages), b.mean_bus_latency_s * 1e3);
+  std::fflush(stdout);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"msk-viewer: the pipeline in a browser (HTTP + WebSocket bridge of the bus)"};
+  Options o;
+  msk::viewer::ViewerBridgeOptions bo;
+  msk::viewer::ServerOptions so{.web_root = default_web_root};
+  std::string web_root = default_web_root;
+  app.add_option("--vendor", o.vendor, "DDS vendor: cyclone or fastdds");
+  app.add_option("--domain", o.domain, "DDS domain");
+  app.add_option("--config", o.config, "vendor configuration file");
+  app.add_option("--model-subject", bo.model_subject, "patient model to follow (default: the first announced)");
+  app.add_option("--address", so.address, "address to listen on (default loopback; 0.0.0.0 for every interface)");
+  app.add_option("--port", so.port, "port to listen on (0: any free port)");
+  app.add_option("--web-root", web_root, "folder of the page's files")->check(CLI::ExistingDirectory);
+  app.add_option("--seconds", o.seconds, "stop after this long (0: until SIGINT/SIGTERM)");
+  app.add_flag("--quiet", o.quiet, "no per-second progress line");
+  CLI11_PARSE(app, argc, argv);
+  std::signal(SIGINT, [](int) { g_stop = true; });
+  std::signal(SIGTERM, [](int) { g_stop = true; });
+  try {
+    if (web_root.empty() || !std::filesystem::is_regular_file(std::filesystem::path(web_root) / "index.html"))
+      throw std::runtime_error("no page at '" + web_root + "' (index.html); build the msk_viewer_web target or pass --web-root");
+    so.web_root = web_root;
+    bus::ParticipantOptions po = bus::options_from_environment({.name = "msk-viewer"});
+    if (!o.vendor.empty()) po.vendor = bus::parse_vendor(o.vendor);
+    if (o.domain >= 0) po.domain = static_cast<uint32_t>(o.domain);
+    if (!o.config.empty()) po.config_file = o.config;
+    bus::Participant participant(po);
+    msk::viewer::Scene scene;
+    msk::viewer::ProblemLog problems;
+    msk::viewer::ViewerBridge bridge(participant, scene, problems, bo);
+    so.status = [&bridge] {
+      const auto c = bridge.counters();
+      return nlohmann::json{{"samples_in", c.samples_in}, {"refused", c.refused},
+                            {"rejected_parts", c.rejected_parts}, {"mean_latency_ms", c.mean_bus_latency_s * 1e3}};
+    };
+    msk::viewer::ViewerServer server(scene, problems, so);
+    bridge.on_change([&server] { server.notify(); });
+    std::printf("msk-viewer: serving %s on domain %u (web root %s)\n", server.url().c_str(), po.domain, web_root.c_str());
+    std::fflush(stdout);
+    const auto start = std::chrono::steady_clock::now();
+    auto last_print = start;
+    uint32_t revision = 0;
+    while (!g_stop) {
+      bridge.spin_once(std::chrono::milliseconds(100));
+      for (const auto& line : problems.take()) std::fprintf(stderr, "msk-viewer: %s\n", line.c_str());
+      if (scene.revision() != revision) {
+        revision = scene.revision();
+        std::printf("msk-viewer: following model revision %u\n", revision);
+      }
+      const auto now = std::chrono::steady_clock::now();
+      if (!o.quiet && now - last_print > std::chrono::seconds(1)) {
+        last_print = now;
+        print_progress("", bridge, server);
+      }
+      if (o.seconds > 0 && now - start > std::chrono::duration<double>(o.seconds)) break;
+    }
+    print_progress("done: ", bridge, server);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "msk-viewer: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,107 @@
+// The bridge's bus side: model, marker set and per-frame topics into the scene.
+#include "viewer_bridge.hpp"
+
+#include <bus/sample_info.hpp>
+
+namespace msk::viewer {
+
+namespace {
+
+bus::QosSettings stream_qos(int32_t depth) { return bus::qos_for(bus::QosProfile::stream, depth); }
+
+}  // namespace
+
+ViewerBridge::ViewerBridge(const bus::Participant& participant, Scene& scene, ProblemLog& problems,
+                           ViewerBridgeOptions options)
+    : scene_(scene),
+      problems_(problems),
+      options_(std::move(options)),
+      assembler_(participant, options_.model_subject),
+      marker_set_(participant, topics::marker_set, bus::QosProfile::model),
+      markers_(participant, topics::markers, stream_qos(options_.stream_depth)),
+      regions_(participant, topics::regions, stream_qos(options_.stream_depth)),
+      joints_(participant, topics::joints, stream_qos(options_.stream_depth)),
+      lines_(participant, topics::lines, stream_qos(options_.stream_depth)),
+      meshes_(participant, topics::meshes, stream_qos(options_.stream_depth)),
+      fibres_(participant, topics::fibres, stream_qos(options_.stream_depth)),
+      status_(participant, topics::status, bus::QosProfile::status) {
+  waitset_.attach(marker_set_);
+  waitset_.attach(markers_);
+  waitset_.attach(regions_);
+  waitset_.attach(joints_);
+  waitset_.attach(lines_);
+  waitset_.attach(meshes_);
+  waitset_.attach(fibres_);
+}
+
+void ViewerBridge::take_model() {
+  if (auto m = assembler_.poll()) scene_.set_model(*m);
+  const auto& rejected = assembler_.rejected();
+  for (; rejected_seen_ < rejected.size(); ++rejected_seen_) {
+    ++counters_.rejected_parts;
+    problems_.report("model part rejected", "model part rejected, the previous model stays: " + rejected[rejected_seen_]);
+  }
+  while (auto s = marker_set_.try_take()) {
+    if (scene_.revision() != 0 && !options_.model_subject.empty() && s->data.subject != options_.model_subject) continue;
+    scene_.set_marker_names(std::move(s->data.names));
+  }
+}
+
+template <class T>
+int ViewerBridge::drain(bus::Reader<T>& reader) {
+  int n = 0;
+  while (auto r = reader.try_take()) {
+    ++n;
+    ++counters_.samples_in;
+    latency_sum_s_ += static_cast<double>(bus::now_ns() - r->data.header.source_stamp_ns) * 1e-9;
+    try {
+      scene_.apply(r->data);
+    } catch (const InputError& e) {
+      ++counters_.refused;
+      scene_.count_refused(e.problem());
+      // Frames that come before the model are expected while a pipeline starts: counted only.
+      if (e.problem() != InputProblem::no_model) problems_.report(to_string(e.problem()), e.what());
+    }
+  }
+  return n;
+}
+
+int ViewerBridge::spin_once(std::chrono::milliseconds timeout) {
+  waitset_.wait(timeout);
+  take_model();
+  const int n = drain(regions_) + drain(joints_) + drain(markers_) + drain(lines_) + drain(meshes_) + drain(fibres_);
+  if (counters_.samples_in > 0) counters_.mean_bus_latency_s = latency_sum_s_ / static_cast<double>(counters_.samples_in);
+  if (n > 0 && on_change_) on_change_();
+  report_status();
+  return n;
+}
+
+bool ViewerBridge::wait_for_model(std::chrono::milliseconds timeout) {
+  const auto end = std::chrono::steady_clock::now() + timeout;
+  while (scene_.revision() == 0) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    spin_once(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+void ViewerBridge::report_status() {
+  if (std::chrono::steady_clock::now() - last_status_ < std::chrono::seconds(1)) return;
+  last_status_ = std::chrono::steady_clock::now();
+  static const std::string host = bus::host_name();
+  const auto last = problems_.last();
+  status_.write({.service = "viewer",
+                 .host = host,
+                 .state = last.empty() ? msk::wire::ServiceState::SERVICE_RUNNING
+                                       : msk::wire::ServiceState::SERVICE_DEGRADED,
+                 .stamp_ns = bus::now_ns(),
+                 .model_revision = scene_.revision(),
+                 .frames_in = counters_.samples_in,
+                 .frames_out = counters_.samples_in - counters_.refused,
+                 .frames_dropped = 0,
+                 .bad_samples = counters_.refused + counters_.rejected_parts,
+                 .mean_latency_s = counters_.mean_bus_latency_s,
+                 .message = last.empty() ? "serving" : last});
+}
+
+}  // namespace msk::viewer

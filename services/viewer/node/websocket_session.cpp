@@ -1,0 +1,134 @@
+// One browser's WebSocket session (Boost.Beast): back-pressure by one write in flight.
+#include "websocket_session.hpp"
+
+#include <boost/asio/buffer.hpp>
+#include <boost/asio/post.hpp>
+#include <boost/beast/core/buffers_to_string.hpp>
+#include <boost/beast/websocket/rfc6455.hpp>
+
+namespace msk::viewer {
+
+namespace beast = boost::beast;
+namespace websocket = beast::websocket;
+
+namespace {
+
+/// A browser's text as it can be put in a log line: at most 60 printable characters.
+std::string printable(const std::string& text) {
+  std::string out;
+  for (const char c : text.substr(0, 60)) out += (c >= 0x20 && c < 0x7f) ? c : '?';
+  return text.size() > 60 ? out + "..." : out;
+}
+
+}  // namespace
+
+WebSocketSession::WebSocketSession(ViewerServer::State& state, boost::asio::ip::tcp::socket socket)
+    : state_(state), ws_(std::move(socket)) {
+  beast::error_code ec;
+  const auto remote = beast::get_lowest_layer(ws_).socket().remote_endpoint(ec);
+  peer_ = ec ? "browser" : "browser " + remote.address().to_string() + ":" + std::to_string(remote.port());
+  if (const int bytes = state_.options.send_buffer_bytes; bytes > 0)
+    beast::get_lowest_layer(ws_).socket().set_option(boost::asio::socket_base::send_buffer_size(bytes), ec);
+  beast::get_lowest_layer(ws_).socket().set_option(boost::asio::ip::tcp::no_delay(true), ec);
+}
+
+void WebSocketSession::start(Request request) {
+  // The HTTP session's timeout is for requests; a viewer may stay connected for hours.
+  beast::get_lowest_layer(ws_).expires_never();
+  ws_.set_option(websocket::stream_base::timeout::suggested(beast::role_type::server));
+  ws_.read_message_max(state_.options.max_browser_message_bytes);
+  ws_.async_accept(request, [self = shared_from_this()](beast::error_code ec) { self->on_accept(ec); });
+}
+
+void WebSocketSession::on_accept(beast::error_code ec) {
+  if (ec) return end(ec, "the WebSocket handshake");
+  open_ = true;
+  state_.count([](ServerCounters& c) {
+    ++c.connections;
+    ++c.browsers;
+  });
+  state_.add_session(shared_from_this());
+  send();
+  read();
+}
+
+void WebSocketSession::notify() {
+  boost::asio::post(ws_.get_executor(), [self = shared_from_this()] { self->send(); });
+}
+
+void WebSocketSession::read() {
+  ws_.async_read(in_, [self = shared_from_this()](beast::error_code ec, size_t n) { self->on_read(ec, n); });
+}
+
+void WebSocketSession::on_read(beast::error_code ec, size_t bytes) {
+  if (ec) return end(ec, "reading");
+  state_.count([](ServerCounters& c) { ++c.browser_messages; });
+  if (ws_.got_text()) {
+    handle_command(beast::buffers_to_string(in_.data()));
+  } else {
+    state_.count([](ServerCounters& c) { ++c.bad_browser_messages; });
+    state_.problems.report("browser message", peer_ + " sent a binary message of " + std::to_string(bytes) +
+                                                   " bytes; ignored (the bridge takes text commands only)");
+  }
+  in_.consume(in_.size());
+  send();
+  read();
+}
+
+void WebSocketSession::handle_command(const std::string& text) {
+  if (text == "pause") {
+    cursor_.paused = true;
+  } else if (text == "resume") {
+    cursor_.paused = false;
+  } else if (text == "model") {
+    cursor_.model_generation = 0;
+  } else {
+    state_.count([](ServerCounters& c) { ++c.bad_browser_messages; });
+    state_.problems.report("browser message", peer_ + " sent '" + printable(text) +
+                                                   "', which is not a command (pause, resume, model); ignored");
+  }
+}
+
+void WebSocketSession::send() {
+  if (!open_ || writing_) return;
+  std::optional<OutgoingMessage> next;
+  try {
+    next = state_.scene.next_message(cursor_);
+  } catch (const std::exception& e) {
+    state_.problems.report("compose", peer_ + ": a message could not be composed: " + e.what());
+    return;
+  }
+  if (!next) return;
+  out_ = std::move(*next);
+  writing_ = true;
+  ws_.binary(true);
+  ws_.async_write(boost::asio::buffer(*out_.bytes),
+                  [self = shared_from_this()](beast::error_code ec, size_t n) { self->on_write(ec, n); });
+}
+
+void WebSocketSession::on_write(beast::error_code ec, size_t bytes) {
+  writing_ = false;
+  if (ec) return end(ec, "writing");
+  const bool model = out_.model;
+  state_.count([&](ServerCounters& c) {
+    ++c.messages_sent;
+    c.bytes_sent += bytes;
+    if (model) ++c.models_sent;
+  });
+  out_ = {};
+  send();
+}
+
+void WebSocketSession::end(beast::error_code ec, const char* during) {
+  if (ended_) return;
+  ended_ = true;
+  const bool closed = ec == websocket::error::closed || ec == boost::asio::error::eof ||
+                      ec == boost::asio::error::connection_reset || ec == boost::asio::error::operation_aborted;
+  if (!closed)
+    state_.problems.report("browser connection", peer_ + ": connection closed after an error " + during + ": " +
+                                                      ec.message());
+  if (open_) state_.count([](ServerCounters& c) { --c.browsers; });
+  open_ = false;
+}
+
+}  // namespace msk::viewer
