@@ -9,3 +9,6 @@ add_subdirectory(fibres)
 if(TARGET msk_recorder_node)  # services/recorder/node: the Recorder and Player
   add_subdirectory(recorder)
 endif()
+if(TARGET msk_viewer_node)  # services/viewer/node: the bridge and its server
+  add_subdirectory(viewer)
+endif()

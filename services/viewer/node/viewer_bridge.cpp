@@ -56,6 +56,8 @@ int ViewerBridge::drain(bus::Reader<T>& reader) {
     latency_sum_s_ += static_cast<double>(bus::now_ns() - r->data.header.source_stamp_ns) * 1e-9;
     try {
       scene_.apply(r->data);
+      // At once, not after the batch: the server composes while the next samples are taken.
+      if (on_change_) on_change_();
     } catch (const InputError& e) {
       ++counters_.refused;
       scene_.count_refused(e.problem());
@@ -71,7 +73,6 @@ int ViewerBridge::spin_once(std::chrono::milliseconds timeout) {
   take_model();
   const int n = drain(regions_) + drain(joints_) + drain(markers_) + drain(lines_) + drain(meshes_) + drain(fibres_);
   if (counters_.samples_in > 0) counters_.mean_bus_latency_s = latency_sum_s_ / static_cast<double>(counters_.samples_in);
-  if (n > 0 && on_change_) on_change_();
   report_status();
   return n;
 }
