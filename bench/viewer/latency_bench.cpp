@@ -42,7 +42,7 @@ struct Bridge {
   }
   static msk::viewer::ServerOptions options(uint16_t port, const std::string& web_root) {
     // Without the page the bench measures the protocol only.
-    return {.port = port, .web_root = web_root.empty() ? std::filesystem::temp_directory_path() : web_root};
+    return {.port = port, .web_root = web_root.empty() ? std::filesystem::temp_directory_path() : std::filesystem::path(web_root)};
   }
   msk::viewer::Scene scene;
   msk::viewer::ProblemLog problems;
