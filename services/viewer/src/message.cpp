@@ -88,7 +88,7 @@ std::string MessageBuilder::finish(const nlohmann::json& header) {
   for (;;) {
     nlohmann::json resolved = header;
     resolve(resolved, arrays_, offsets_, prefix_size + header_size);
-    text = resolved.dump();
+    text = resolved.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
     if (text.size() <= header_size) break;
     header_size = round_up4(text.size());
   }
@@ -121,6 +121,9 @@ ParsedMessage parse_message(std::span<const std::byte> bytes) {
     throw MessageError("byte 8: header length " + std::to_string(length) + " in a message of " +
                        std::to_string(bytes.size()) + " bytes");
   const auto* text = reinterpret_cast<const char*>(bytes.data() + prefix_size);
+  if (const auto* nul = static_cast<const char*>(std::memchr(text, 0, length)))
+    throw MessageError("byte " + std::to_string(prefix_size + static_cast<size_t>(nul - text)) +
+                       ": a NUL in the header");
   ParsedMessage m{.header = nlohmann::json::parse(text, text + length, nullptr, false), .bytes = bytes};
   if (m.header.is_discarded() || !m.header.is_object())
     throw MessageError("byte 12: the header is not a JSON object");

@@ -23,8 +23,10 @@ std::vector<std::string> ProblemLog::take() {
   std::lock_guard lock(mutex_);
   std::vector<std::string> out(lines_.begin(), lines_.end());
   lines_.clear();
+  const auto now = std::chrono::steady_clock::now();
   for (auto& [name, k] : kinds_) {
-    if (k.unlogged == 0) continue;
+    // Once per window of the kind, so a steady stream of bad samples gives a line a second.
+    if (k.unlogged == 0 || now - k.window < std::chrono::seconds(1)) continue;
     out.push_back("... and " + std::to_string(k.unlogged) + " more of kind '" + name + "' (" +
                   std::to_string(k.count) + " in all)");
     k.unlogged = 0;

@@ -50,7 +50,8 @@ void Scene::store(const std::string& key, Item item) {
 
 void Scene::check_header(const char* topic, const std::string& subject, const std::string& what,
                          const msk::wire::FrameHeader& header) const {
-  const auto name = std::string(topic) + " sample " + what + " of frame " + std::to_string(header.frame_index);
+  const auto name = std::string(topic) + " sample " + (what.empty() ? "" : what + " ") + "of frame " +
+                    std::to_string(header.frame_index);
   if (!model_) throw InputError(InputProblem::no_model, name + ": no model yet");
   if (subject != model_->subject)
     throw InputError(InputProblem::stale_revision,

@@ -81,8 +81,10 @@ void Scene::apply(const msk::wire::JointCentres& joints) {
 void Scene::apply(const msk::wire::MarkerFrame& markers) {
   std::lock_guard lock(mutex_);
   const char* topic = "motion/markers";
-  check_header(topic, markers.subject, "", markers.header);
   const auto name = std::string(topic) + " sample of frame " + std::to_string(markers.header.frame_index);
+  // Raw mocap: it knows no model (revision 0, a subject of its own), so only its count is
+  // checked, against the trial's marker set.
+  if (!model_) throw InputError(InputProblem::no_model, name + ": no model yet");
   if (markers.positions.size() != 3 * markers.valid.size())
     throw bad(name, std::to_string(markers.positions.size()) + " position values for " +
                         std::to_string(markers.valid.size()) + " markers");

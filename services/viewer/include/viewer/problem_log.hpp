@@ -19,8 +19,8 @@ class ProblemLog {
 
   /// Counts a problem of `kind` and keeps `message` unless the kind's burst is spent.
   void report(const std::string& kind, const std::string& message);
-  /// The lines kept since the previous call, oldest first (with a line saying how many of
-  /// each kind were only counted).
+  /// The lines kept since the previous call, oldest first; for a kind whose burst was spent,
+  /// once its one-second window is over, a line saying how many were only counted.
   std::vector<std::string> take();
   /// Problems of each kind so far.
   std::map<std::string, uint64_t> counts() const;
