@@ -82,3 +82,18 @@ set_tests_properties(msk_bag_cli PROPERTIES TIMEOUT 300)
 add_test(NAME msk_bag_pipeline_zero_loss
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_bag_pipeline.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 152 60)
 set_tests_properties(msk_bag_pipeline_zero_loss PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+# The muscle view in headless Chromium (playwright-core from the page's npm lock), on the live
+# phantom pipeline and on a replay; domains 153 and 154.
+if(TARGET msk_viewer_web)
+  add_test(NAME msk_viewer_browser
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_viewer_browser.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 153)
+  set_tests_properties(msk_viewer_browser PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+  # The page alone: its protocol reader (node --test), and the page in Chromium against a
+  # scripted bridge (pause/resume, a new revision, reconnecting) served from the built web root.
+  find_program(MSK_NODE node REQUIRED)
+  set(web ${PROJECT_SOURCE_DIR}/services/viewer/web)
+  add_test(NAME viewer_page_protocol COMMAND ${MSK_NODE} --test ${web}/test/protocol.test.mjs)
+  add_test(NAME viewer_page_mock_bridge
+           COMMAND ${MSK_NODE} ${web}/test/viewer_e2e.mjs --mock --www ${PROJECT_BINARY_DIR}/services/viewer/www)
+  set_tests_properties(viewer_page_protocol viewer_page_mock_bridge PROPERTIES TIMEOUT 300)
+endif()
