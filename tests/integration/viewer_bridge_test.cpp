@@ -168,6 +168,26 @@ TEST_P(ViewerOnBus, BadInputIsLoggedAndIgnored) {
   EXPECT_EQ(m->header["revision"], model.revision);
 }
 
+TEST_P(ViewerOnBus, ServesThePageAndItsStatus) {
+  const auto model = model::make_phantom_model();
+  start_bridge();
+  publish_model(model);
+  ASSERT_TRUE(wait_until([&] { return scene.revision() == model.revision; }, kWait));
+  const auto port = server->port();
+  const auto page = viewer::http_get("127.0.0.1", port, "/?render=always");
+  EXPECT_EQ(page.status, 200);
+  EXPECT_EQ(page.content_type, "text/html; charset=utf-8");
+  EXPECT_NE(page.body.find("<title>test</title>"), std::string::npos);
+  // Outside the web root, or not there: 404, and the server goes on.
+  EXPECT_EQ(viewer::http_get("127.0.0.1", port, "/../../etc/passwd").status, 404);
+  EXPECT_EQ(viewer::http_get("127.0.0.1", port, "/missing.js").status, 404);
+  const auto status = viewer::http_get("127.0.0.1", port, "/status.json");
+  ASSERT_EQ(status.status, 200);
+  const auto json = nlohmann::json::parse(status.body);
+  EXPECT_EQ(json["scene"]["revision"], model.revision);
+  EXPECT_EQ(json["server"]["http_errors"], 2);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, ViewerOnBus, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);
 
 }  // namespace

@@ -93,8 +93,9 @@ void ViewerBridge::report_status() {
   const auto last = problems_.last();
   status_.write({.service = "viewer",
                  .host = host,
-                 .state = last.empty() ? msk::wire::ServiceState::SERVICE_RUNNING
-                                       : msk::wire::ServiceState::SERVICE_DEGRADED,
+                 // Bad input is ignored, not a fault of the bridge: it keeps serving.
+                 .state = scene_.revision() == 0 ? msk::wire::ServiceState::SERVICE_STARTING
+                                                 : msk::wire::ServiceState::SERVICE_RUNNING,
                  .stamp_ns = bus::now_ns(),
                  .model_revision = scene_.revision(),
                  .frames_in = counters_.samples_in,
@@ -102,7 +103,7 @@ void ViewerBridge::report_status() {
                  .frames_dropped = 0,
                  .bad_samples = counters_.refused + counters_.rejected_parts,
                  .mean_latency_s = counters_.mean_bus_latency_s,
-                 .message = last.empty() ? "serving" : last});
+                 .message = last.empty() ? "serving" : "serving; last bad input: " + last});
 }
 
 }  // namespace msk::viewer

@@ -10,6 +10,9 @@
 #include <boost/asio/write.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
+#include <boost/beast/http/read.hpp>
+#include <boost/beast/http/string_body.hpp>
+#include <boost/beast/http/write.hpp>
 #include <boost/beast/websocket/stream.hpp>
 
 #include <boost/beast/core/buffers_to_string.hpp>
@@ -149,6 +152,28 @@ void ViewerClient::send_binary(const std::string& bytes) {
 
 void ViewerClient::send_raw(const std::string& bytes) {
   on_io_thread(impl_->io, [&] { asio::write(beast::get_lowest_layer(impl_->ws).socket(), asio::buffer(bytes)); });
+}
+
+HttpResponse http_get(const std::string& host, uint16_t port, const std::string& target) {
+  namespace http = beast::http;
+  try {
+    asio::io_context io;
+    beast::tcp_stream stream(io);
+    stream.connect(tcp::endpoint(asio::ip::make_address(host), port));
+    http::request<http::string_body> request{http::verb::get, target, 11};
+    request.set(http::field::host, host + ":" + std::to_string(port));
+    http::write(stream, request);
+    beast::flat_buffer buffer;
+    http::response<http::string_body> response;
+    http::read(stream, buffer, response);
+    beast::error_code ec;
+    stream.socket().shutdown(tcp::socket::shutdown_both, ec);
+    return {.status = static_cast<int>(response.result_int()),
+            .content_type = std::string(response[http::field::content_type]),
+            .body = std::move(response.body())};
+  } catch (const boost::system::system_error& e) {
+    throw ClientError("GET http://" + host + ":" + std::to_string(port) + target + ": " + e.code().message());
+  }
 }
 
 bool ViewerClient::closed() const {

@@ -31,6 +31,17 @@ struct ReceivedMessage {
   int64_t receive_ns = 0;
 };
 
+/// An HTTP response: status code, content type and body.
+struct HttpResponse {
+  int status = 0;
+  std::string content_type;
+  std::string body;
+};
+
+/// GETs `target` (e.g. "/status.json") from the bridge at host:port over HTTP/1.1.
+/// \throws ClientError naming the address when the request fails.
+HttpResponse http_get(const std::string& host, uint16_t port, const std::string& target);
+
 class ViewerClient {
  public:
   /// Connects to ws://host:port/ws. \throws ClientError naming the address.
