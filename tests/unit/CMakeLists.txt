@@ -26,6 +26,14 @@ add_executable(recorder_unit_test ${MSK_RECORDER_TESTS})
 target_link_libraries(recorder_unit_test PRIVATE msk::recorder GTest::gtest_main msk_warnings)
 target_include_directories(recorder_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(recorder_unit_test PROPERTIES TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+# The viewer bridge library's tests: one binary of every *_test.cpp in viewer/ (messages, the
+# scene on the phantom model, the problem log, the page's static files; no DDS and no
+# sockets). msk_viewer_node brings msk::viewer and read_static_file (node/server_state.hpp).
+file(GLOB MSK_VIEWER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/*_test.cpp)
+add_executable(viewer_unit_test ${MSK_VIEWER_TESTS})
+target_link_libraries(viewer_unit_test PRIVATE msk_viewer_node GTest::gtest_main msk_warnings)
+target_include_directories(viewer_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+gtest_discover_tests(viewer_unit_test PROPERTIES TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 # The LHDL scaling test starts from the atlas manifest.
 target_link_libraries(scaling_scaling_lhdl_test PRIVATE msk::atlas)
 # The real-data fusion test builds its models from the atlas manifest, an .osim and scaling.

@@ -23,7 +23,8 @@ std::string content_type_of(const std::filesystem::path& path) {
 
 std::optional<StaticFile> read_static_file(const std::filesystem::path& web_root, std::string_view target) {
   if (const auto q = target.find_first_of("?#"); q != std::string_view::npos) target = target.substr(0, q);
-  if (target.empty() || target.front() != '/') return std::nullopt;
+  // "//x" would make the path below absolute, outside the web root.
+  if (target.empty() || target.front() != '/' || target.starts_with("//")) return std::nullopt;
   if (target.find("..") != std::string_view::npos || target.find('\\') != std::string_view::npos ||
       target.find('\0') != std::string_view::npos)
     return std::nullopt;

@@ -3,6 +3,10 @@
 
 namespace msk::viewer {
 
+namespace {
+constexpr size_t max_kept_lines = 1000;
+}  // namespace
+
 void ProblemLog::report(const std::string& kind, const std::string& message) {
   std::lock_guard lock(mutex_);
   auto& k = kinds_[kind];
@@ -13,7 +17,8 @@ void ProblemLog::report(const std::string& kind, const std::string& message) {
     k.window = now;
     k.in_window = 0;
   }
-  if (k.in_window++ < burst_)
+  // Bounded even when nobody takes the lines.
+  if (k.in_window++ < burst_ && lines_.size() < max_kept_lines)
     lines_.push_back(message);
   else
     ++k.unlogged;

@@ -75,7 +75,12 @@ const model::MeshPart& Scene::muscle_mesh(const char* topic, const std::string& 
 }
 
 std::optional<OutgoingMessage> Scene::next_message(ClientCursor& cursor) const {
+  std::vector<std::pair<std::string, std::shared_ptr<const Item>>> changed;
+  uint32_t revision = 0;
+  uint64_t skipped = 0;
   {
+    // The model check and the items are read under one lock: a frame never carries items of
+    // a model revision this browser has not been sent.
     std::lock_guard lock(mutex_);
     if (!model_message_) return std::nullopt;
     if (cursor.model_generation != model_generation_) {
@@ -83,19 +88,7 @@ std::optional<OutgoingMessage> Scene::next_message(ClientCursor& cursor) const {
       cursor.sent.clear();
       return OutgoingMessage{.bytes = model_message_, .model = true};
     }
-  }
-  if (cursor.paused) return std::nullopt;
-  auto frame = compose_frame(cursor);
-  if (!frame) return std::nullopt;
-  return OutgoingMessage{.bytes = std::move(frame)};
-}
-
-std::shared_ptr<const std::string> Scene::compose_frame(ClientCursor& cursor) const {
-  std::vector<std::pair<std::string, std::shared_ptr<const Item>>> changed;
-  uint32_t revision = 0;
-  uint64_t skipped = 0;
-  {
-    std::lock_guard lock(mutex_);
+    if (cursor.paused) return std::nullopt;
     revision = model_->revision;
     for (const auto& [key, item] : items_) {
       auto& sent = cursor.sent[key];
@@ -105,7 +98,13 @@ std::shared_ptr<const std::string> Scene::compose_frame(ClientCursor& cursor) co
       changed.emplace_back(key, item);
     }
   }
-  if (changed.empty()) return nullptr;
+  if (changed.empty()) return std::nullopt;
+  return OutgoingMessage{.bytes = compose_frame(changed, revision, skipped)};
+}
+
+std::shared_ptr<const std::string> Scene::compose_frame(
+    const std::vector<std::pair<std::string, std::shared_ptr<const Item>>>& changed, uint32_t revision,
+    uint64_t skipped) {
   // The items are immutable once stored, so the message is built outside the lock.
   MessageBuilder builder;
   nlohmann::json header = {{"type", "frame"}, {"revision", revision}};

@@ -1,6 +1,7 @@
 // Scene::apply: each per-frame sample checked against the model and turned into its item.
 #include "scene_item.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace msk::viewer {
@@ -93,12 +94,11 @@ void Scene::apply(const msk::wire::MarkerFrame& markers) {
                         std::to_string(marker_names_.size()));
   // An occluded marker's position is meaningless (often NaN): sent as 0 with valid 0.
   std::vector<float> positions = markers.positions;
-  for (size_t i = 0; i < markers.valid.size(); ++i)
-    for (size_t k = 0; k < 3; ++k)
-      if (!markers.valid[i] || !std::isfinite(positions[3 * i + k])) positions[3 * i + k] = 0;
   std::vector<bool> valid = markers.valid;
-  for (size_t i = 0; i < valid.size(); ++i)
+  for (size_t i = 0; i < valid.size(); ++i) {
     valid[i] = valid[i] && all_finite(std::span<const float>(markers.positions.data() + 3 * i, 3));
+    if (!valid[i]) std::fill_n(positions.begin() + static_cast<std::ptrdiff_t>(3 * i), 3, 0.0f);
+  }
   Item item = item_of(markers.header);
   item.arrays.emplace_back(json::json_pointer("/positions"), float_array(positions));
   item.arrays.emplace_back(json::json_pointer("/valid"), flag_array(valid));

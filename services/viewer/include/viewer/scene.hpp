@@ -111,7 +111,10 @@ class Scene {
 
  private:
   void store(const std::string& key, Item item);
-  std::shared_ptr<const std::string> compose_frame(ClientCursor& cursor) const;
+  /// The frame message of `changed` (keys and items), outside the lock.
+  static std::shared_ptr<const std::string> compose_frame(
+      const std::vector<std::pair<std::string, std::shared_ptr<const Item>>>& changed, uint32_t revision,
+      uint64_t skipped);
   void encode_model();
   /// Throws unless the sample's subject and revision are the model's (call under the lock).
   void check_header(const char* topic, const std::string& subject, const std::string& what,
