@@ -54,10 +54,12 @@ void FrameFeed::publish(uint64_t frame) {
   msk::wire::RegionPoses poses{.subject = model_.subject, .header = header(frame)};
   for (const auto& r : model_.regions) {
     const double a = r.parent.empty() ? 0.0 : 0.3 * std::sin(phase);
-    poses.poses.push_back({.region = r.name, .transform = {.q = {std::cos(a / 2), 0, 0, std::sin(a / 2)}, .t = {0, 0, 0}}});
+    poses.poses.push_back(
+        {.region = r.name, .transform = {.q = {std::cos(a / 2), 0, 0, std::sin(a / 2)}, .t = {0, 0, 0}}});
   }
   regions_.write(poses);
-  joints_.write({.subject = model_.subject, .header = header(frame),
+  joints_.write({.subject = model_.subject,
+                 .header = header(frame),
                  .joints = {{.joint = "hip_r", .coordinates = {0.3 * std::sin(phase), 0.05, 0.02}}}});
   msk::wire::MarkerFrame markers{.subject = model_.subject, .header = header(frame)};
   for (uint32_t i = 0; i < options_.markers; ++i) {
@@ -71,8 +73,11 @@ void FrameFeed::publish(uint64_t frame) {
     const auto& v = part->mesh.vertices;
     const Eigen::Vector3d mid = v.colwise().mean().transpose();
     const Eigen::Vector3d a = centre_of(muscle.origin_area, mid), b = centre_of(muscle.insertion_area, mid);
-    lines_.write({.subject = model_.subject, .muscle = muscle.name, .header = header(frame),
-                  .lines = {{.name = muscle.name + "_line", .points = {{a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()}},
+    lines_.write({.subject = model_.subject,
+                  .muscle = muscle.name,
+                  .header = header(frame),
+                  .lines = {{.name = muscle.name + "_line",
+                             .points = {{a.x(), a.y(), a.z()}, {b.x(), b.y(), b.z()}},
                              .length = (b - a).norm()}}});
     msk::wire::DeformedMesh mesh{.subject = model_.subject, .muscle = muscle.name, .header = header(frame)};
     mesh.vertices.reserve(3 * static_cast<size_t>(v.rows()));
@@ -85,12 +90,15 @@ void FrameFeed::publish(uint64_t frame) {
     mesh.diagnostics.volume_error_percent = 0.5 * std::sin(phase);
     meshes_.write(mesh);
     const uint32_t n = options_.fibres_per_muscle, m = options_.fibre_segments;
-    msk::wire::FibreSet fibres{.subject = model_.subject, .muscle = muscle.name, .header = header(frame),
-                               .fibre_count = n, .segment_count = m};
+    msk::wire::FibreSet fibres{.subject = model_.subject,
+                               .muscle = muscle.name,
+                               .header = header(frame),
+                               .fibre_count = n,
+                               .segment_count = m};
     const Eigen::Vector3d spread = (v.colwise().maxCoeff() - v.colwise().minCoeff()).transpose() * 0.2;
     for (uint32_t f = 0; f < n; ++f) {
-      const Eigen::Vector3d offset = spread.cwiseProduct(Eigen::Vector3d(std::cos(f * 2.4), std::sin(f * 2.4), 0)) *
-                                     (0.3 + 0.7 * (f % 10) / 10.0);
+      const Eigen::Vector3d offset =
+          spread.cwiseProduct(Eigen::Vector3d(std::cos(f * 2.4), std::sin(f * 2.4), 0)) * (0.3 + 0.7 * (f % 10) / 10.0);
       double length = 0;
       Eigen::Vector3d last = a + offset;
       for (uint32_t s = 0; s <= m; ++s) {

@@ -42,7 +42,8 @@ struct Bridge {
   }
   static msk::viewer::ServerOptions options(uint16_t port, const std::string& web_root) {
     // Without the page the bench measures the protocol only.
-    return {.port = port, .web_root = web_root.empty() ? std::filesystem::temp_directory_path() : std::filesystem::path(web_root)};
+    return {.port = port,
+            .web_root = web_root.empty() ? std::filesystem::temp_directory_path() : std::filesystem::path(web_root)};
   }
   msk::viewer::Scene scene;
   msk::viewer::ProblemLog problems;
@@ -60,8 +61,12 @@ class PeerReaders {
         meshes_(p, msk::viewer::topics::meshes, bus::qos_for(bus::QosProfile::stream, 8)),
         fibres_(p, msk::viewer::topics::fibres, bus::qos_for(bus::QosProfile::stream, 8)) {
     poses_.on_data_inline([this](auto&& r) { record({"poses", "", r.data.header.frame_index}, r.data.header); });
-    meshes_.on_data_inline([this](auto&& r) { record({"meshes", r.data.muscle, r.data.header.frame_index}, r.data.header); });
-    fibres_.on_data_inline([this](auto&& r) { record({"fibres", r.data.muscle, r.data.header.frame_index}, r.data.header); });
+    meshes_.on_data_inline([this](auto&& r) {
+      record({"meshes", r.data.muscle, r.data.header.frame_index}, r.data.header);
+    });
+    fibres_.on_data_inline([this](auto&& r) {
+      record({"fibres", r.data.muscle, r.data.header.frame_index}, r.data.header);
+    });
   }
   std::map<Key, double> latencies_ms() const {
     std::lock_guard lock(mutex_);
@@ -92,7 +97,8 @@ std::map<Key, double> browser_latencies_ms(msk::viewer::ViewerClient& client, ui
     bytes += m->bytes.size();
     const double receive_ms = static_cast<double>(m->receive_ns) * 1e-6;
     if (h.contains("poses"))
-      out[{"poses", "", h["poses"]["frame"].get<uint64_t>()}] = receive_ms - h["poses"]["source_stamp_ms"].get<double>();
+      out[{"poses", "", h["poses"]["frame"].get<uint64_t>()}] =
+          receive_ms - h["poses"]["source_stamp_ms"].get<double>();
     for (const char* kind : {"meshes", "fibres"})
       for (const auto& item : h.value(kind, nlohmann::json::array()))
         out[{kind, item["muscle"].get<std::string>(), item["frame"].get<uint64_t>()}] =
@@ -105,15 +111,16 @@ void publish_paced(FrameFeed& feed, uint64_t frames, double rate_hz, double seco
   const auto period = std::chrono::duration<double>(1.0 / rate_hz);
   const auto start = std::chrono::steady_clock::now();
   for (uint64_t f = 1; frames == 0 || f <= frames; ++f) {
-    std::this_thread::sleep_until(start + std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * double(f)));
+    std::this_thread::sleep_until(start +
+                                  std::chrono::duration_cast<std::chrono::steady_clock::duration>(period * double(f)));
     feed.publish(f);
     if (seconds > 0 && std::chrono::steady_clock::now() - start > std::chrono::duration<double>(seconds)) break;
   }
 }
 
 bus::ParticipantOptions options_for(const ViewerBenchConfig& c, const std::string& partition, const char* name) {
-  return participant_options({.vendor = c.vendor, .domain = c.domain, .partition = partition, .deploy_dir = c.deploy_dir},
-                             name);
+  return participant_options(
+      {.vendor = c.vendor, .domain = c.domain, .partition = partition, .deploy_dir = c.deploy_dir}, name);
 }
 
 }  // namespace
@@ -128,11 +135,14 @@ void run_latency_bench(const msk::model::PatientModel& model, const ViewerBenchC
   msk::model::ModelPublisher publisher(source);
   publisher.publish(model);
   FrameFeed feed(source, model);
-  if (!feed.wait_for_readers(2, std::chrono::seconds(20))) throw std::runtime_error("the bridge and the peer did not match");
+  if (!feed.wait_for_readers(2, std::chrono::seconds(20)))
+    throw std::runtime_error("the bridge and the peer did not match");
   const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(30);
   while (bridge.scene.revision() != model.revision)
-    if (std::chrono::steady_clock::now() > until) throw std::runtime_error("the bridge got no model");
-    else std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    if (std::chrono::steady_clock::now() > until)
+      throw std::runtime_error("the bridge got no model");
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
   msk::viewer::ViewerClient client("127.0.0.1", bridge.server.port());
   if (!client.next(std::chrono::seconds(10))) throw std::runtime_error("the client got no model");
   publish_paced(feed, c.frames, c.rate_hz, 0);
@@ -159,9 +169,12 @@ void run_latency_bench(const msk::model::PatientModel& model, const ViewerBenchC
   line("bridge_added_latency_median", median(added), "ms").emit();
   line("bridge_added_latency_p99", quantile(added, 0.99), "ms").emit();
   line("browser_latency_median", median(at_browser), "ms").add("peer_bus_latency_median_ms", median(at_peer)).emit();
-  line("browser_latency_p99", quantile(at_browser, 0.99), "ms").add("peer_bus_latency_p99_ms", quantile(at_peer, 0.99)).emit();
+  line("browser_latency_p99", quantile(at_browser, 0.99), "ms")
+      .add("peer_bus_latency_p99_ms", quantile(at_peer, 0.99))
+      .emit();
   line("frame_messages_per_s", double(messages) * c.rate_hz / double(c.frames), "1/s")
-      .add("frames_published_per_s", c.rate_hz).add("mb_per_s", double(bytes) * 1e-6 * c.rate_hz / double(c.frames))
+      .add("frames_published_per_s", c.rate_hz)
+      .add("mb_per_s", double(bytes) * 1e-6 * c.rate_hz / double(c.frames))
       .emit();
 }
 

@@ -18,9 +18,9 @@ struct ViewerBenchConfig {
   std::string model_name;  ///< for the result lines ("phantom", "lhdl")
   uint64_t frames = 1000;
   double rate_hz = 100;
-  uint16_t port = 0;       ///< the bridge's port (0: any)
-  double serve_s = 0;      ///< serve mode: publish and serve this long, no measurement
-  std::string web_root;    ///< the page's files (serve mode); empty: none (the protocol only)
+  uint16_t port = 0;     ///< the bridge's port (0: any)
+  double serve_s = 0;    ///< serve mode: publish and serve this long, no measurement
+  std::string web_root;  ///< the page's files (serve mode); empty: none (the protocol only)
 };
 
 /// Runs the latency measurement and prints its result lines.

@@ -65,8 +65,8 @@ int main(int argc, char** argv) {
         bench::run_serve(model, c);
         break;
       }
-      bench::log("viewer latency, %s, %s, %llu frames at %.0f Hz", std::string(bus::to_string(v)).c_str(), c.model_name.c_str(),
-                 static_cast<unsigned long long>(c.frames), c.rate_hz);
+      bench::log("viewer latency, %s, %s, %llu frames at %.0f Hz", std::string(bus::to_string(v)).c_str(),
+                 c.model_name.c_str(), static_cast<unsigned long long>(c.frames), c.rate_hz);
       bench::run_latency_bench(model, c);
     }
     return 0;

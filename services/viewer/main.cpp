@@ -30,7 +30,8 @@ struct Options {
 
 using ull = unsigned long long;
 
-void print_progress(const char* what, const msk::viewer::ViewerBridge& bridge, const msk::viewer::ViewerServer& server) {
+void print_progress(const char* what, const msk::viewer::ViewerBridge& bridge,
+                    const msk::viewer::ViewerServer& server) {
   const auto b = bridge.counters();
   const auto s = server.counters();
   std::printf(
@@ -63,7 +64,8 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, [](int) { g_stop = true; });
   try {
     if (web_root.empty() || !std::filesystem::is_regular_file(std::filesystem::path(web_root) / "index.html"))
-      throw std::runtime_error("no page at '" + web_root + "' (index.html); build the msk_viewer_web target or pass --web-root");
+      throw std::runtime_error("no page at '" + web_root +
+                               "' (index.html); build the msk_viewer_web target or pass --web-root");
     so.web_root = web_root;
     bus::ParticipantOptions po = bus::options_from_environment({.name = "msk-viewer"});
     if (!o.vendor.empty()) po.vendor = bus::parse_vendor(o.vendor);
@@ -75,12 +77,15 @@ int main(int argc, char** argv) {
     msk::viewer::ViewerBridge bridge(participant, scene, problems, bo);
     so.status = [&bridge] {
       const auto c = bridge.counters();
-      return nlohmann::json{{"samples_in", c.samples_in}, {"refused", c.refused},
-                            {"rejected_parts", c.rejected_parts}, {"mean_latency_ms", c.mean_bus_latency_s * 1e3}};
+      return nlohmann::json{{"samples_in", c.samples_in},
+                            {"refused", c.refused},
+                            {"rejected_parts", c.rejected_parts},
+                            {"mean_latency_ms", c.mean_bus_latency_s * 1e3}};
     };
     msk::viewer::ViewerServer server(scene, problems, so);
     bridge.on_change([&server] { server.notify(); });
-    std::printf("msk-viewer: serving %s on domain %u (web root %s)\n", server.url().c_str(), po.domain, web_root.c_str());
+    std::printf("msk-viewer: serving %s on domain %u (web root %s)\n", server.url().c_str(), po.domain,
+                web_root.c_str());
     std::fflush(stdout);
     const auto start = std::chrono::steady_clock::now();
     auto last_print = start;

@@ -38,14 +38,17 @@ TEST_P(ViewerOnBus, ModelOnceThenOnlyWhatChanged) {
   std::set<std::string> seen;
   const auto all_items = 3 + 3 * model.muscles.size();
   std::vector<viewer::ParsedMessage> frames;
-  ASSERT_TRUE(receive_until(browser, frames, [&](const viewer::ParsedMessage& m) {
-    for (const char* key : {"poses", "joints", "markers"})
-      if (m.header.contains(key)) seen.insert(key);
-    for (const char* key : {"lines", "meshes", "fibres"})
-      if (m.header.contains(key))
-        for (const auto& item : m.header[key]) seen.insert(std::string(key) + "/" + item["muscle"].get<std::string>());
-    return seen.size() == all_items;
-  })) << seen.size() << " of " << all_items << " items seen";
+  ASSERT_TRUE(receive_until(browser, frames,
+                            [&](const viewer::ParsedMessage& m) {
+                              for (const char* key : {"poses", "joints", "markers"})
+                                if (m.header.contains(key)) seen.insert(key);
+                              for (const char* key : {"lines", "meshes", "fibres"})
+                                if (m.header.contains(key))
+                                  for (const auto& item : m.header[key])
+                                    seen.insert(std::string(key) + "/" + item["muscle"].get<std::string>());
+                              return seen.size() == all_items;
+                            }))
+      << seen.size() << " of " << all_items << " items seen";
   // A fibre set's arrays arrive as published.
   const auto& muscle = model.muscles.front();
   const auto fibres = pub.fibre_set(model, muscle, 1);
@@ -106,7 +109,8 @@ TEST_P(ViewerOnBus, SlowBrowserGetsTheNewestFrameAndNothingQueues) {
   // reader's short history drops more before the bridge takes them).
   EXPECT_GT(skipped, 0u);
   // The newest surface arrived whole.
-  EXPECT_EQ(got.back().floats(got.back().header["meshes"][0]["vertices"]), pub.mesh_sample(model, muscle, frames).vertices);
+  EXPECT_EQ(got.back().floats(got.back().header["meshes"][0]["vertices"]),
+            pub.mesh_sample(model, muscle, frames).vertices);
 }
 
 TEST_P(ViewerOnBus, BadInputIsLoggedAndIgnored) {

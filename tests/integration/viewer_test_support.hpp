@@ -37,12 +37,16 @@ struct FramePublisher {
 
   /// Waits until the bridge's readers have matched every per-frame writer.
   bool wait_for_bridge(std::chrono::milliseconds timeout) const {
-    return wait_until([&] {
-      return regions.matched() && joints.matched() && markers.matched() && lines.matched() && meshes.matched() &&
-             fibres.matched();
-    }, timeout);
+    return wait_until(
+        [&] {
+          return regions.matched() && joints.matched() && markers.matched() && lines.matched() && meshes.matched() &&
+                 fibres.matched();
+        },
+        timeout);
   }
-  int64_t stamp_ns(uint64_t frame) const { return 1'700'000'000'000'000'000 + static_cast<int64_t>(frame) * 10'000'000; }
+  int64_t stamp_ns(uint64_t frame) const {
+    return 1'700'000'000'000'000'000 + static_cast<int64_t>(frame) * 10'000'000;
+  }
   wire::FrameHeader header(const model::PatientModel& m, uint64_t frame) const {
     return {.frame_index = frame, .source_stamp_ns = stamp_ns(frame), .model_revision = m.revision};
   }
@@ -55,8 +59,8 @@ struct FramePublisher {
     return out;
   }
   wire::FibreSet fibre_set(const model::PatientModel& m, const model::Muscle& muscle, uint64_t frame) const {
-    wire::FibreSet out{.subject = m.subject, .muscle = muscle.name, .header = header(m, frame), .fibre_count = 4,
-                       .segment_count = 3};
+    wire::FibreSet out{
+        .subject = m.subject, .muscle = muscle.name, .header = header(m, frame), .fibre_count = 4, .segment_count = 3};
     for (int i = 0; i < 4 * 4 * 3; ++i) out.points.push_back(0.001f * float(i) + 0.0001f * float(frame));
     out.lengths = {0.1f, 0.11f, 0.12f, 0.13f + 0.001f * float(frame)};
     out.rest_lengths = {0.1f, 0.1f, 0.1f, 0.1f};
@@ -65,13 +69,18 @@ struct FramePublisher {
   /// One sample of every per-frame topic for frame `frame`.
   void publish_all(const model::PatientModel& m, uint64_t frame) {
     wire::RegionPoses poses{.subject = m.subject, .header = header(m, frame)};
-    for (const auto& r : m.regions) poses.poses.push_back({.region = r.name, .transform = {.q = {1, 0, 0, 0}, .t = {0, 0, 0.01}}});
+    for (const auto& r : m.regions)
+      poses.poses.push_back({.region = r.name, .transform = {.q = {1, 0, 0, 0}, .t = {0, 0, 0.01}}});
     regions.write(poses);
-    joints.write({.subject = m.subject, .header = header(m, frame),
+    joints.write({.subject = m.subject,
+                  .header = header(m, frame),
                   .joints = {{.joint = "hip_r", .coordinates = {0.1, 0.2, 0.3}}}});
-    markers.write({.subject = m.subject, .header = header(m, frame), .positions = {0, 0, 1, 0, 1, 0}, .valid = {true, false}});
+    markers.write(
+        {.subject = m.subject, .header = header(m, frame), .positions = {0, 0, 1, 0, 1, 0}, .valid = {true, false}});
     for (const auto& muscle : m.muscles) {
-      lines.write({.subject = m.subject, .muscle = muscle.name, .header = header(m, frame),
+      lines.write({.subject = m.subject,
+                   .muscle = muscle.name,
+                   .header = header(m, frame),
                    .lines = {{.name = "l", .points = {{0, 0, 0}, {0, 0, 0.1}}, .length = 0.1}}});
       meshes.write(mesh_sample(m, muscle, frame));
       fibres.write(fibre_set(m, muscle, frame));
@@ -80,8 +89,12 @@ struct FramePublisher {
   /// Announces revision + 1 of `m` with its first mesh's arrays torn (4 vertex values).
   void publish_torn_revision(const model::PatientModel& m) {
     const auto& part = m.meshes.front();
-    parts.write({.subject = m.subject, .part = part.name, .revision = m.revision + 1, .region = part.region,
-                 .vertices = {0, 0, 0, 1}, .triangles = {0, 1, 2}});
+    parts.write({.subject = m.subject,
+                 .part = part.name,
+                 .revision = m.revision + 1,
+                 .region = part.region,
+                 .vertices = {0, 0, 0, 1},
+                 .triangles = {0, 1, 2}});
     wire::ModelInfo i{.subject = m.subject, .revision = m.revision + 1, .source = m.source};
     for (const auto& mesh : m.meshes) i.meshes.push_back(mesh.name);
     info.write(i);
@@ -102,7 +115,8 @@ inline model::PatientModel big_muscle_model(int vertices) {
   auto m = model::make_phantom_model();
   auto* part = const_cast<model::MeshPart*>(m.find_mesh(m.muscles.front().mesh_part));
   part->mesh.vertices.resize(vertices, 3);
-  for (int i = 0; i < vertices; ++i) part->mesh.vertices.row(i) << 0.001 * (i % 100), 0.001 * (i / 100 % 100), 0.001 * (i / 10000);
+  for (int i = 0; i < vertices; ++i)
+    part->mesh.vertices.row(i) << 0.001 * (i % 100), 0.001 * (i / 100 % 100), 0.001 * (i / 10000);
   part->mesh.triangles.resize(vertices / 3, 3);
   for (int t = 0; t < vertices / 3; ++t) part->mesh.triangles.row(t) << 3 * t, 3 * t + 1, 3 * t + 2;
   return m;

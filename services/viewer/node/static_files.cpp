@@ -10,11 +10,16 @@ namespace msk::viewer {
 namespace {
 
 std::string content_type_of(const std::filesystem::path& path) {
-  static const std::map<std::string, std::string> types = {
-      {".html", "text/html; charset=utf-8"}, {".js", "text/javascript; charset=utf-8"},
-      {".mjs", "text/javascript; charset=utf-8"}, {".css", "text/css; charset=utf-8"},
-      {".json", "application/json"}, {".png", "image/png"}, {".svg", "image/svg+xml"},
-      {".wasm", "application/wasm"}, {".map", "application/json"}, {".ico", "image/x-icon"}};
+  static const std::map<std::string, std::string> types = {{".html", "text/html; charset=utf-8"},
+                                                           {".js", "text/javascript; charset=utf-8"},
+                                                           {".mjs", "text/javascript; charset=utf-8"},
+                                                           {".css", "text/css; charset=utf-8"},
+                                                           {".json", "application/json"},
+                                                           {".png", "image/png"},
+                                                           {".svg", "image/svg+xml"},
+                                                           {".wasm", "application/wasm"},
+                                                           {".map", "application/json"},
+                                                           {".ico", "image/x-icon"}};
   const auto it = types.find(path.extension().string());
   return it == types.end() ? "application/octet-stream" : it->second;
 }

@@ -39,10 +39,12 @@ void ViewerBridge::take_model() {
   const auto& rejected = assembler_.rejected();
   for (; rejected_seen_ < rejected.size(); ++rejected_seen_) {
     ++counters_.rejected_parts;
-    problems_.report("model part rejected", "model part rejected, the previous model stays: " + rejected[rejected_seen_]);
+    problems_.report("model part rejected",
+                     "model part rejected, the previous model stays: " + rejected[rejected_seen_]);
   }
   while (auto s = marker_set_.try_take()) {
-    if (scene_.revision() != 0 && !options_.model_subject.empty() && s->data.subject != options_.model_subject) continue;
+    if (scene_.revision() != 0 && !options_.model_subject.empty() && s->data.subject != options_.model_subject)
+      continue;
     scene_.set_marker_names(std::move(s->data.names));
   }
 }
@@ -72,7 +74,8 @@ int ViewerBridge::spin_once(std::chrono::milliseconds timeout) {
   waitset_.wait(timeout);
   take_model();
   const int n = drain(regions_) + drain(joints_) + drain(markers_) + drain(lines_) + drain(meshes_) + drain(fibres_);
-  if (counters_.samples_in > 0) counters_.mean_bus_latency_s = latency_sum_s_ / static_cast<double>(counters_.samples_in);
+  if (counters_.samples_in > 0)
+    counters_.mean_bus_latency_s = latency_sum_s_ / static_cast<double>(counters_.samples_in);
   report_status();
   return n;
 }

@@ -41,9 +41,9 @@ struct ViewerBridgeOptions {
 
 /// Counters of the bus side.
 struct ViewerBridgeCounters {
-  uint64_t samples_in = 0;  ///< per-frame samples taken
-  uint64_t refused = 0;     ///< of those, refused by the scene
-  uint64_t rejected_parts = 0;  ///< model parts the assembler rejected
+  uint64_t samples_in = 0;        ///< per-frame samples taken
+  uint64_t refused = 0;           ///< of those, refused by the scene
+  uint64_t rejected_parts = 0;    ///< model parts the assembler rejected
   double mean_bus_latency_s = 0;  ///< source stamp to the bridge taking the sample
 };
 

@@ -18,8 +18,8 @@
 #include <boost/beast/core/buffers_to_string.hpp>
 
 #include <condition_variable>
-#include <future>
 #include <deque>
+#include <future>
 #include <mutex>
 #include <thread>
 
@@ -49,8 +49,8 @@ struct ViewerClient::Impl {
       if (ec) {
         closed = true;
       } else {
-        queue.push_back({.bytes = beast::buffers_to_string(buffer.data()), .binary = ws.got_binary(),
-                         .receive_ns = bus::now_ns()});
+        queue.push_back(
+            {.bytes = beast::buffers_to_string(buffer.data()), .binary = ws.got_binary(), .receive_ns = bus::now_ns()});
         buffer.consume(buffer.size());
       }
       arrived.notify_all();

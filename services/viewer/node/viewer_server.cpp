@@ -6,9 +6,9 @@
 #include <boost/asio/ip/address.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
+#include <boost/beast/http/parser.hpp>
 #include <boost/beast/http/read.hpp>
 #include <boost/beast/http/write.hpp>
-#include <boost/beast/http/parser.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
 
 namespace msk::viewer {
@@ -39,10 +39,14 @@ namespace {
 using Response = http::response<http::string_body>;
 
 nlohmann::json counters_json(const ServerCounters& c) {
-  return {{"connections", c.connections},         {"browsers", c.browsers},
-          {"messages_sent", c.messages_sent},     {"models_sent", c.models_sent},
-          {"bytes_sent", c.bytes_sent},           {"browser_messages", c.browser_messages},
-          {"bad_browser_messages", c.bad_browser_messages}, {"http_requests", c.http_requests},
+  return {{"connections", c.connections},
+          {"browsers", c.browsers},
+          {"messages_sent", c.messages_sent},
+          {"models_sent", c.models_sent},
+          {"bytes_sent", c.bytes_sent},
+          {"browser_messages", c.browser_messages},
+          {"bad_browser_messages", c.bad_browser_messages},
+          {"http_requests", c.http_requests},
           {"http_errors", c.http_errors}};
 }
 
@@ -53,8 +57,8 @@ nlohmann::json status_of(ViewerServer::State& state) {
     std::lock_guard lock(state.mutex);
     c = state.counters;
   }
-  nlohmann::json j = {{"server", counters_json(c)}, {"problems", state.problems.counts()},
-                      {"last_problem", state.problems.last()}};
+  nlohmann::json j = {
+      {"server", counters_json(c)}, {"problems", state.problems.counts()}, {"last_problem", state.problems.last()}};
   const auto scene = state.scene.counters();
   j["scene"] = {{"revision", state.scene.revision()}, {"models", scene.models}, {"applied", scene.applied}};
   for (const auto& [problem, n] : scene.refused) j["scene"]["refused"][to_string(problem)] = n;
@@ -74,8 +78,7 @@ Response plain(unsigned version, http::status status, std::string body, std::str
 /// One HTTP connection: requests answered in turn until it closes or upgrades to /ws.
 class HttpSession : public std::enable_shared_from_this<HttpSession> {
  public:
-  HttpSession(ViewerServer::State& state, tcp::socket socket)
-      : state_(state), stream_(std::move(socket)) {}
+  HttpSession(ViewerServer::State& state, tcp::socket socket) : state_(state), stream_(std::move(socket)) {}
 
   void read() {
     parser_.emplace();
@@ -151,7 +154,6 @@ void accept(ViewerServer::State& state) {
 }
 
 }  // namespace
-
 
 ViewerServer::ViewerServer(const Scene& scene, ProblemLog& problems, ServerOptions options)
     : state_(std::make_unique<State>(scene, problems, std::move(options))) {

@@ -27,9 +27,9 @@ class ServerError : public std::runtime_error {
 
 /// Settings of the server. Built with designated initialisers.
 struct ServerOptions {
-  std::string address = "127.0.0.1";  ///< where to listen: loopback unless asked otherwise
-  uint16_t port = 8080;                ///< 0: any free port (see ViewerServer::port())
-  std::filesystem::path web_root;      ///< the page's files (index.html and its scripts)
+  std::string address = "127.0.0.1";        ///< where to listen: loopback unless asked otherwise
+  uint16_t port = 8080;                     ///< 0: any free port (see ViewerServer::port())
+  std::filesystem::path web_root;           ///< the page's files (index.html and its scripts)
   size_t max_browser_message_bytes = 4096;  ///< a longer message from a browser closes it
   /// Kernel send buffer per browser (bytes; 0: the system's). Small keeps what waits in the
   /// kernel for a slow browser, and so its lag, small.
@@ -40,9 +40,9 @@ struct ServerOptions {
 
 /// The server's counters.
 struct ServerCounters {
-  uint64_t connections = 0;      ///< WebSocket connections accepted
-  uint64_t browsers = 0;         ///< connected now
-  uint64_t messages_sent = 0;    ///< model and frame messages written
+  uint64_t connections = 0;    ///< WebSocket connections accepted
+  uint64_t browsers = 0;       ///< connected now
+  uint64_t messages_sent = 0;  ///< model and frame messages written
   uint64_t models_sent = 0;
   uint64_t bytes_sent = 0;
   uint64_t browser_messages = 0;      ///< messages browsers sent

@@ -68,7 +68,7 @@ void WebSocketSession::on_read(beast::error_code ec, size_t bytes) {
   } else {
     state_.count([](ServerCounters& c) { ++c.bad_browser_messages; });
     state_.problems.report("browser message", peer_ + " sent a binary message of " + std::to_string(bytes) +
-                                                   " bytes; ignored (the bridge takes text commands only)");
+                                                  " bytes; ignored (the bridge takes text commands only)");
   }
   in_.consume(in_.size());
   send();
@@ -85,7 +85,7 @@ void WebSocketSession::handle_command(const std::string& text) {
   } else {
     state_.count([](ServerCounters& c) { ++c.bad_browser_messages; });
     state_.problems.report("browser message", peer_ + " sent '" + printable(text) +
-                                                   "', which is not a command (pause, resume, model); ignored");
+                                                  "', which is not a command (pause, resume, model); ignored");
   }
 }
 
@@ -125,8 +125,8 @@ void WebSocketSession::end(beast::error_code ec, const char* during) {
   const bool closed = ec == websocket::error::closed || ec == boost::asio::error::eof ||
                       ec == boost::asio::error::connection_reset || ec == boost::asio::error::operation_aborted;
   if (!closed)
-    state_.problems.report("browser connection", peer_ + ": connection closed after an error " + during + ": " +
-                                                      ec.message());
+    state_.problems.report("browser connection",
+                           peer_ + ": connection closed after an error " + during + ": " + ec.message());
   if (open_) state_.count([](ServerCounters& c) { --c.browsers; });
   open_ = false;
 }

@@ -51,9 +51,12 @@ uint32_t read_u32(std::span<const std::byte> bytes, size_t at) {
 
 const char* to_string(ArrayType type) noexcept {
   switch (type) {
-    case ArrayType::f32: return "f32";
-    case ArrayType::u32: return "u32";
-    case ArrayType::u8: return "u8";
+    case ArrayType::f32:
+      return "f32";
+    case ArrayType::u32:
+      return "u32";
+    case ArrayType::u8:
+      return "u8";
   }
   return "?";
 }
@@ -125,8 +128,7 @@ ParsedMessage parse_message(std::span<const std::byte> bytes) {
     throw MessageError("byte " + std::to_string(prefix_size + static_cast<size_t>(nul - text)) +
                        ": a NUL in the header");
   ParsedMessage m{.header = nlohmann::json::parse(text, text + length, nullptr, false), .bytes = bytes};
-  if (m.header.is_discarded() || !m.header.is_object())
-    throw MessageError("byte 12: the header is not a JSON object");
+  if (m.header.is_discarded() || !m.header.is_object()) throw MessageError("byte 12: the header is not a JSON object");
   return m;
 }
 

@@ -10,10 +10,14 @@ using nlohmann::json;
 
 const char* kind_name(model::PartKind kind) {
   switch (kind) {
-    case model::PartKind::bone: return "bone";
-    case model::PartKind::muscle: return "muscle";
-    case model::PartKind::skin: return "skin";
-    case model::PartKind::obstacle: return "obstacle";
+    case model::PartKind::bone:
+      return "bone";
+    case model::PartKind::muscle:
+      return "muscle";
+    case model::PartKind::skin:
+      return "skin";
+    case model::PartKind::obstacle:
+      return "obstacle";
   }
   return "bone";
 }
@@ -44,7 +48,8 @@ void Scene::encode_model() {
   const auto& m = *model_;
   json header = {{"type", "model"}, {"subject", m.subject}, {"revision", m.revision}, {"source", m.source}};
   json regions = json::array(), meshes = json::array(), muscles = json::array(), joints = json::array();
-  for (const auto& r : m.regions) regions.push_back({{"name", r.name}, {"parent", r.parent}, {"rest", pose_json(r.rest_pose)}});
+  for (const auto& r : m.regions)
+    regions.push_back({{"name", r.name}, {"parent", r.parent}, {"rest", pose_json(r.rest_pose)}});
   MessageBuilder builder;
   std::vector<std::pair<Array, Array>> arrays;
   arrays.reserve(m.meshes.size());  // the builder keeps pointers to them
@@ -70,7 +75,9 @@ void Scene::encode_model() {
   for (const auto& j : m.joints) {
     json coordinates = json::array();
     for (const auto& c : j.coordinates) coordinates.push_back(c.name);
-    joints.push_back({{"name", j.name}, {"parent", j.parent_region}, {"child", j.child_region},
+    joints.push_back({{"name", j.name},
+                      {"parent", j.parent_region},
+                      {"child", j.child_region},
                       {"coordinates", std::move(coordinates)}});
   }
   header["regions"] = std::move(regions);

@@ -32,8 +32,8 @@ std::vector<std::string> ProblemLog::take() {
   for (auto& [name, k] : kinds_) {
     // Once per window of the kind, so a steady stream of bad samples gives a line a second.
     if (k.unlogged == 0 || now - k.window < std::chrono::seconds(1)) continue;
-    out.push_back("... and " + std::to_string(k.unlogged) + " more of kind '" + name + "' (" +
-                  std::to_string(k.count) + " in all)");
+    out.push_back("... and " + std::to_string(k.unlogged) + " more of kind '" + name + "' (" + std::to_string(k.count) +
+                  " in all)");
     k.unlogged = 0;
   }
   return out;

@@ -9,10 +9,14 @@ namespace msk::viewer {
 
 const char* to_string(InputProblem problem) noexcept {
   switch (problem) {
-    case InputProblem::no_model: return "no model";
-    case InputProblem::stale_revision: return "stale revision";
-    case InputProblem::unknown_muscle: return "unknown muscle";
-    case InputProblem::bad_sample: return "bad sample";
+    case InputProblem::no_model:
+      return "no model";
+    case InputProblem::stale_revision:
+      return "stale revision";
+    case InputProblem::unknown_muscle:
+      return "unknown muscle";
+    case InputProblem::bad_sample:
+      return "bad sample";
   }
   return "?";
 }
@@ -62,11 +66,11 @@ void Scene::check_header(const char* topic, const std::string& subject, const st
                                                        std::to_string(model_->revision));
 }
 
-const model::MeshPart& Scene::muscle_mesh(const char* topic, const std::string& muscle,
-                                          const std::string& what) const {
+const model::MeshPart& Scene::muscle_mesh(const char* topic, const std::string& muscle, const std::string& what) const {
   const auto* m = model_->find_muscle(muscle);
-  if (!m) throw InputError(InputProblem::unknown_muscle, std::string(topic) + " sample " + what +
-                                                             ": the model has no muscle '" + muscle + "'");
+  if (!m)
+    throw InputError(InputProblem::unknown_muscle,
+                     std::string(topic) + " sample " + what + ": the model has no muscle '" + muscle + "'");
   const auto* mesh = model_->find_mesh(m->mesh_part);
   if (!mesh)
     throw InputError(InputProblem::unknown_muscle,

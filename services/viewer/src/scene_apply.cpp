@@ -12,9 +12,12 @@ using nlohmann::json;
 
 const char* quality_name(msk::wire::PoseQuality q) {
   switch (q) {
-    case msk::wire::PoseQuality::POSE_GOOD: return "good";
-    case msk::wire::PoseQuality::POSE_DEGRADED: return "degraded";
-    case msk::wire::PoseQuality::POSE_UNSOLVED: return "unsolved";
+    case msk::wire::PoseQuality::POSE_GOOD:
+      return "good";
+    case msk::wire::PoseQuality::POSE_DEGRADED:
+      return "degraded";
+    case msk::wire::PoseQuality::POSE_UNSOLVED:
+      return "unsolved";
   }
   return "unknown";
 }
@@ -111,9 +114,9 @@ void Scene::apply(const msk::wire::LineOfActionPaths& lines) {
   const auto what = "of " + quoted(lines.muscle);
   check_header(topic, lines.subject, what, lines.header);
   if (!model_->find_muscle(lines.muscle))
-    throw InputError(InputProblem::unknown_muscle,
-                     std::string(topic) + " sample of frame " + std::to_string(lines.header.frame_index) +
-                         ": the model has no muscle " + quoted(lines.muscle));
+    throw InputError(InputProblem::unknown_muscle, std::string(topic) + " sample of frame " +
+                                                       std::to_string(lines.header.frame_index) +
+                                                       ": the model has no muscle " + quoted(lines.muscle));
   const auto name = std::string(topic) + " sample " + what + " frame " + std::to_string(lines.header.frame_index);
   Item item = item_of(lines.header);
   item.meta["muscle"] = lines.muscle;
@@ -158,9 +161,9 @@ void Scene::apply(const msk::wire::FibreSet& fibres) {
   const auto what = "of " + quoted(fibres.muscle);
   check_header(topic, fibres.subject, what, fibres.header);
   if (!model_->find_muscle(fibres.muscle))
-    throw InputError(InputProblem::unknown_muscle,
-                     std::string(topic) + " sample of frame " + std::to_string(fibres.header.frame_index) +
-                         ": the model has no muscle " + quoted(fibres.muscle));
+    throw InputError(InputProblem::unknown_muscle, std::string(topic) + " sample of frame " +
+                                                       std::to_string(fibres.header.frame_index) +
+                                                       ": the model has no muscle " + quoted(fibres.muscle));
   const auto name = std::string(topic) + " sample " + what + " frame " + std::to_string(fibres.header.frame_index);
   const uint64_t n = fibres.fibre_count, m = fibres.segment_count;
   if (fibres.points.size() != n * (m + 1) * 3)

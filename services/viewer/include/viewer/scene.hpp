@@ -43,9 +43,9 @@ class InputError : public std::runtime_error {
 
 /// What one browser has been sent; owned by its session, passed to Scene::next_message.
 struct ClientCursor {
-  uint64_t model_generation = 0;          ///< the scene's model generation sent (0: none yet)
-  std::map<std::string, uint64_t> sent;   ///< item key -> the item's update count when sent
-  bool paused = false;                    ///< frames are held back (the model still goes)
+  uint64_t model_generation = 0;         ///< the scene's model generation sent (0: none yet)
+  std::map<std::string, uint64_t> sent;  ///< item key -> the item's update count when sent
+  bool paused = false;                   ///< frames are held back (the model still goes)
 };
 
 /// A message for one browser.
