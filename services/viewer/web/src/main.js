@@ -4,7 +4,7 @@
 import { parseMessage, nowEpochMs } from './protocol.js';
 import { Connection, defaultSocketUrl } from './connection.js';
 import { Viewport } from './scene.js';
-import { ModelScene } from './model.js';
+import { ModelScene, DISPLAY_TRIANGLES } from './model.js';
 import { FrameState } from './state.js';
 import { SeriesStore, TimePlot } from './plot.js';
 import { Ui } from './ui.js';
@@ -16,11 +16,20 @@ const HIP_COLOURS = ['#ff6b6b', '#ffd166', '#06d6a0', '#4cc9f0', '#b388ff', '#ff
 const FIBRE_COLOURS = { min: '#5aa9ff', mean: '#f2f2f2', max: '#ff6b6b' };
 
 // Page options (query string): antialias=0|1 (default: off on software WebGL only),
-// render=always (draw every animation frame, to measure what the machine can draw).
+// render=always (draw every animation frame, to measure what the machine can draw),
+// follow=0 (the camera stays put instead of following the subject through the lab),
+// bones=full|N (rigid meshes drawn with every triangle sent, or simplified past N triangles
+// each; default: full, except on software WebGL, where past DISPLAY_TRIANGLES).
 const query = new URLSearchParams(window.location.search);
 const renderAlways = query.get('render') === 'always';
+const followInitially = query.get('follow') !== '0';
 const viewport = new Viewport(document.getElementById('viewport'),
   { antialias: query.has('antialias') ? query.get('antialias') !== '0' : null });
+viewport.setFollowing(followInitially);
+const bonesOption = query.get('bones');
+const displayTriangles = bonesOption === 'full' ? 0
+  : /^[1-9][0-9]*$/.test(bonesOption || '') ? Number(bonesOption)
+  : viewport.software ? DISPLAY_TRIANGLES : 0;
 const plot = new TimePlot(document.getElementById('plot'), PLOT_WINDOW_MS);
 const series = new SeriesStore(PLOT_WINDOW_MS + 2000);
 const state = new FrameState();
@@ -51,6 +60,8 @@ const viewer = {
   problemTexts: {},
   staleFrames: 0,
   shown: { muscles: 0, fibres: 0, markers: 0 },
+  rigidTriangles: { sent: 0, drawn: 0 }, // of the bones (and other rigid meshes): sent, drawn
+  displayTriangles,
   antialias: viewport.antialias,
   softwareGl: viewport.software,
   renderAlways,
@@ -83,6 +94,9 @@ const ui = new Ui({
     if (modelScene) modelScene.setColourMode(mode);
     viewport.needsRender = true;
   },
+  onFollow(on) {
+    viewport.setFollowing(on);
+  },
   onLayer(layer, visible) {
     layerVisible[layer] = visible;
     if (modelScene) modelScene.setLayerVisible(layer, visible);
@@ -93,7 +107,7 @@ const ui = new Ui({
 function onModel(header, arrays) {
   let next;
   try {
-    next = new ModelScene(header, arrays);
+    next = new ModelScene(header, arrays, { displayTriangles });
   } catch (e) {
     problem(`model rejected: ${e.message}`);
     return;
@@ -107,6 +121,7 @@ function onModel(header, arrays) {
   modelScene = next;
   model = header;
   viewer.modelsReceived++;
+  viewer.rigidTriangles = { ...next.rigidTriangles };
   viewer.muscleColours = Object.fromEntries([...next.muscles.values()].map((m) => [m.name, m.colour]));
   selected = ui.setModel(header, viewer.muscleColours, selected);
   next.setSelected(selected);
@@ -249,6 +264,7 @@ function loop(now) {
     for (const p of state.applyTo(modelScene)) problem(p);
     viewport.needsRender = true;
   }
+  if (modelScene) viewport.follow(modelScene.anchor);
   if (viewport.render(renderAlways)) renderTimes.push(now);
   while (renderTimes.length && renderTimes[0] < now - 1000) renderTimes.shift();
   viewer.fps = renderTimes.length;
@@ -258,6 +274,7 @@ function loop(now) {
   }
 }
 
+ui.setFollowing(followInitially);
 ui.setStatus('connecting');
 connection.open();
 requestAnimationFrame(loop);

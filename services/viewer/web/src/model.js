@@ -52,6 +52,126 @@ function computeNormals(pos, index, normals) {
   }
 }
 
+// On software WebGL a rigid mesh of more triangles than this is drawn simplified (see
+// simplifyForDisplay; main.js decides): SwiftShader draws some 2–4 million small triangles a
+// second on two cores, and the LHDL pelvis alone has 270 000 on some 40 000 pixels of the
+// view, most of them smaller than a pixel. At 30 000 the pelvis is drawn from cells of ~5 mm,
+// not told apart from the full mesh at the usual zoom.
+export const DISPLAY_TRIANGLES = 30000;
+
+// Direction class of a normal: its largest component and that component's sign (0 … 5).
+function normalClass(nx, ny, nz) {
+  const ax = Math.abs(nx), ay = Math.abs(ny), az = Math.abs(nz);
+  if (ax >= ay && ax >= az) return nx >= 0 ? 0 : 1;
+  if (ay >= az) return ny >= 0 ? 2 : 3;
+  return nz >= 0 ? 4 : 5;
+}
+
+// One vertex-clustering pass: vertices in the same cube of side `cell` whose normals fall in
+// the same direction class merge into one, at their mean position with their mean normal;
+// triangles that lose a corner that way are dropped, and so are repeats of a triangle. The
+// direction classes keep the two faces of a thin plate (an iliac wing, a cortex a few mm
+// thick) apart, so they are not merged into one sheet with cancelling normals.
+function clusterOnce(pos, index, normals, min, cell) {
+  const n = pos.length / 3;
+  const clusterOf = new Int32Array(n);
+  const ids = new Map();
+  let dimX = 1, dimY = 1;
+  {
+    let maxX = -Infinity, maxY = -Infinity;
+    for (let i = 0; i < pos.length; i += 3) { if (pos[i] > maxX) maxX = pos[i]; if (pos[i + 1] > maxY) maxY = pos[i + 1]; }
+    dimX = Math.floor((maxX - min[0]) / cell) + 1;
+    dimY = Math.floor((maxY - min[1]) / cell) + 1;
+  }
+  for (let v = 0, i = 0; v < n; v++, i += 3) {
+    const cx = Math.floor((pos[i] - min[0]) / cell), cy = Math.floor((pos[i + 1] - min[1]) / cell);
+    const cz = Math.floor((pos[i + 2] - min[2]) / cell);
+    const key = ((cz * dimY + cy) * dimX + cx) * 6 + normalClass(normals[i], normals[i + 1], normals[i + 2]);
+    let id = ids.get(key);
+    if (id === undefined) { id = ids.size; ids.set(key, id); }
+    clusterOf[v] = id;
+  }
+  const count = ids.size;
+  const out = new Uint32Array(index.length);
+  const seen = new Set();
+  // A triangle's key is a number while count³ is an exact double, else a string.
+  const numeric = count < 200000;
+  let k = 0;
+  for (let t = 0; t < index.length; t += 3) {
+    const a = clusterOf[index[t]], b = clusterOf[index[t + 1]], c = clusterOf[index[t + 2]];
+    if (a === b || b === c || a === c) continue;
+    // The same corners rotated are the same triangle; reversed, they are its back, which is
+    // kept (it may be the other side of a thin part). Keyed from the smallest corner on.
+    let p = c, q = a, r = b;
+    if (a < b && a < c) { p = a; q = b; r = c; } else if (b < c) { p = b; q = c; r = a; }
+    const key = numeric ? (p * count + q) * count + r : `${p},${q},${r}`;
+    if (seen.has(key)) continue;
+    seen.add(key);
+    out[k++] = a; out[k++] = b; out[k++] = c;
+  }
+  return { clusterOf, count, index: out.subarray(0, k) };
+}
+
+// A lighter copy of a rigid surface for drawing, of at most about `maxTriangles` triangles,
+// or null if it has no more than that already. The cell size starts from the surface's area
+// (a triangulated surface has about two triangles per vertex) and grows until the result fits.
+export function simplifyForDisplay(pos, index, normals, maxTriangles = DISPLAY_TRIANGLES) {
+  if (index.length / 3 <= maxTriangles || pos.length < 9) return null;
+  let area = 0;
+  const min = [Infinity, Infinity, Infinity];
+  for (let i = 0; i < pos.length; i += 3) {
+    for (let a = 0; a < 3; a++) if (pos[i + a] < min[a]) min[a] = pos[i + a];
+  }
+  for (let i = 0; i < index.length; i += 3) {
+    const a = index[i] * 3, b = index[i + 1] * 3, c = index[i + 2] * 3;
+    const e1x = pos[b] - pos[a], e1y = pos[b + 1] - pos[a + 1], e1z = pos[b + 2] - pos[a + 2];
+    const e2x = pos[c] - pos[a], e2y = pos[c + 1] - pos[a + 1], e2z = pos[c + 2] - pos[a + 2];
+    area += 0.5 * Math.hypot(e1y * e2z - e1z * e2y, e1z * e2x - e1x * e2z, e1x * e2y - e1y * e2x);
+  }
+  if (!(area > 0)) return null;
+  let cell = Math.sqrt((2 * area) / maxTriangles);
+  let result = null;
+  for (let attempt = 0; attempt < 6; attempt++) {
+    result = clusterOnce(pos, index, normals, min, cell);
+    const triangles = result.index.length / 3;
+    if (triangles <= maxTriangles) break;
+    cell *= Math.sqrt(triangles / maxTriangles) * 1.05;
+  }
+  const { clusterOf, count } = result;
+  const sum = new Float64Array(count * 3), nsum = new Float64Array(count * 3), members = new Uint32Array(count);
+  for (let v = 0; v < clusterOf.length; v++) {
+    const c = clusterOf[v] * 3, i = v * 3;
+    sum[c] += pos[i]; sum[c + 1] += pos[i + 1]; sum[c + 2] += pos[i + 2];
+    nsum[c] += normals[i]; nsum[c + 1] += normals[i + 1]; nsum[c + 2] += normals[i + 2];
+    members[clusterOf[v]]++;
+  }
+  const outPos = new Float32Array(count * 3), outNormals = new Float32Array(count * 3);
+  for (let c = 0; c < count; c++) {
+    const i = c * 3, m = members[c];
+    outPos[i] = sum[i] / m; outPos[i + 1] = sum[i + 1] / m; outPos[i + 2] = sum[i + 2] / m;
+    const l = Math.hypot(nsum[i], nsum[i + 1], nsum[i + 2]) || 1;
+    outNormals[i] = nsum[i] / l; outNormals[i + 1] = nsum[i + 1] / l; outNormals[i + 2] = nsum[i + 2] / l;
+  }
+  return { vertices: outPos, normals: outNormals, triangles: result.index.slice(), cell };
+}
+
+// The geometry a rigid (non-muscle) mesh is drawn with: as sent, or simplified when it has
+// more than `maxTriangles` triangles (0: never). Returns {geometry, sentTriangles, drawnTriangles}.
+function rigidGeometry(vertices, triangles, maxTriangles) {
+  const full = surfaceGeometry(vertices, triangles, false);
+  const sent = triangles.length / 3;
+  const simple = maxTriangles > 0
+    ? simplifyForDisplay(full.attributes.position.array, full.index.array, full.attributes.normal.array, maxTriangles)
+    : null;
+  if (!simple) return { geometry: full, sentTriangles: sent, drawnTriangles: sent };
+  full.dispose();
+  const g = new THREE.BufferGeometry();
+  g.setAttribute('position', new THREE.BufferAttribute(simple.vertices, 3));
+  g.setAttribute('normal', new THREE.BufferAttribute(simple.normals, 3));
+  g.setIndex(new THREE.BufferAttribute(simple.triangles, 1));
+  return { geometry: g, sentTriangles: sent, drawnTriangles: simple.triangles.length / 3 };
+}
+
 function surfaceGeometry(vertices, triangles, dynamic) {
   const g = new THREE.BufferGeometry();
   const pos = new THREE.BufferAttribute(new Float32Array(vertices), 3);
@@ -65,8 +185,12 @@ function surfaceGeometry(vertices, triangles, dynamic) {
 }
 
 export class ModelScene {
-  constructor(model, arrays) {
+  // options: {displayTriangles: the most triangles a rigid mesh is drawn with (0: as sent)}
+  constructor(model, arrays, { displayTriangles = 0 } = {}) {
     this.model = model;
+    this.displayTriangles = displayTriangles;
+    // Triangles of the rigid meshes: in the model, and drawn (fewer where simplified).
+    this.rigidTriangles = { sent: 0, drawn: 0 };
     this.root = new THREE.Group();
     this.layers = {};
     for (const name of LAYERS) {
@@ -83,6 +207,14 @@ export class ModelScene {
     this.fibresShown = 0;
     this.buildMeshes(arrays);
     this.buildMarkers();
+    // Where the subject is now: the centre of the rest bounds carried by the pose of the root
+    // region (the one without a parent, else the first listed). A recorded trial walks the
+    // subject metres away from its rest place, so the camera follows this point (scene.js).
+    this.restCentre = this.bounds.getCenter(new THREE.Vector3());
+    const regions = Array.isArray(model.regions) ? model.regions : [];
+    const root = regions.find((r) => r && !r.parent) || regions[0];
+    this.anchorRegion = root && typeof root.name === 'string' ? root.name : null;
+    this.anchor = null; // null until a pose of the anchor region arrives
   }
 
   buildMeshes(arrays) {
@@ -112,7 +244,10 @@ export class ModelScene {
         if (muscle) { muscle.mesh = mesh; muscle.vertexValues = vertices.length; }
       } else {
         const make = NON_MUSCLE_MATERIAL[info.kind] || NON_MUSCLE_MATERIAL.bone;
-        const mesh = new THREE.Mesh(surfaceGeometry(vertices, triangles, false), make());
+        const { geometry, sentTriangles, drawnTriangles } = rigidGeometry(vertices, triangles, this.displayTriangles);
+        this.rigidTriangles.sent += sentTriangles;
+        this.rigidTriangles.drawn += drawnTriangles;
+        const mesh = new THREE.Mesh(geometry, make());
         mesh.name = info.name;
         mesh.matrixAutoUpdate = false; // its matrix is the region pose, set directly
         this.layers.bones.add(mesh);
@@ -123,11 +258,18 @@ export class ModelScene {
     if (this.bounds.isEmpty()) this.bounds.set(new THREE.Vector3(-0.5, -0.5, -0.5), new THREE.Vector3(0.5, 0.5, 0.5));
   }
 
-  buildMarkers() {
-    const n = this.markerNames.length;
-    const geometry = new THREE.SphereGeometry(MARKER_RADIUS, 12, 8);
-    const material = new THREE.MeshLambertMaterial({ color: '#f4f4f4' });
-    this.markers = new THREE.InstancedMesh(geometry, material, Math.max(1, n));
+  // Room for `capacity` marker balls (a few pixels across at the usual zoom: 10 × 6 facets
+  // are plenty, and software WebGL pays for every triangle).
+  buildMarkers(capacity = this.markerNames.length) {
+    if (this.markers) {
+      this.layers.markers.remove(this.markers);
+      this.markers.geometry.dispose();
+      this.markers.dispose();
+    }
+    this.markerMaterial = this.markerMaterial || new THREE.MeshLambertMaterial({ color: '#f4f4f4' });
+    this.markers = new THREE.InstancedMesh(new THREE.SphereGeometry(MARKER_RADIUS, 10, 6), this.markerMaterial,
+      Math.max(1, capacity));
+    this.markerCapacity = Math.max(1, capacity);
     this.markers.count = 0; // nothing to show until positions arrive
     this.markers.frustumCulled = false;
     this.layers.markers.add(this.markers);
@@ -136,12 +278,18 @@ export class ModelScene {
 
   applyPoses(regions) {
     const q = new THREE.Quaternion(), t = new THREE.Vector3(), one = new THREE.Vector3(1, 1, 1);
+    // Without an anchor region in the model, the first region of the poses stands in.
+    const anchorName = this.anchorRegion ?? (regions[0] && regions[0].name);
     for (const r of regions) {
       const meshes = this.regionMeshes.get(r.name);
-      if (!meshes || !Array.isArray(r.q) || !Array.isArray(r.t)) continue;
+      const isAnchor = r.name === anchorName;
+      if ((!meshes && !isAnchor) || !Array.isArray(r.q) || !Array.isArray(r.t)) continue;
       q.set(r.q[1], r.q[2], r.q[3], r.q[0]).normalize(); // wire order is [w, x, y, z]
       t.set(r.t[0], r.t[1], r.t[2]);
-      for (const m of meshes) { m.matrix.compose(t, q, one); m.matrixWorldNeedsUpdate = true; }
+      if (isAnchor && Number.isFinite(q.x + q.y + q.z + q.w + t.x + t.y + t.z)) {
+        this.anchor = (this.anchor || new THREE.Vector3()).copy(this.restCentre).applyQuaternion(q).add(t);
+      }
+      for (const m of meshes || []) { m.matrix.compose(t, q, one); m.matrixWorldNeedsUpdate = true; }
     }
   }
 
@@ -240,10 +388,15 @@ export class ModelScene {
   }
 
   applyMarkers(positions, valid) {
-    const n = this.markerNames.length;
+    // The marker names are "empty until known" (PROTOCOL.md): until then the markers are
+    // drawn as they come, unnamed; once named, their count must match the names.
+    const named = this.markerNames.length > 0;
+    const n = named ? this.markerNames.length : valid.length;
     if (positions.length !== n * 3 || valid.length !== n) {
-      throw new Error(`markers: ${positions.length / 3} positions, ${valid.length} flags for ${n} names`);
+      throw new Error(named ? `markers: ${positions.length / 3} positions, ${valid.length} flags for ${n} names`
+        : `markers: ${positions.length / 3} positions, ${valid.length} flags`);
     }
+    if (n > this.markerCapacity) this.buildMarkers(n);
     const mat = new THREE.Matrix4();
     let shown = 0;
     for (let i = 0; i < n; i++) {
@@ -292,6 +445,7 @@ export class ModelScene {
   }
 
   dispose() {
+    this.markers.dispose();
     this.root.traverse((o) => {
       if (o.geometry) o.geometry.dispose();
       if (o.material) o.material.dispose();

@@ -41,6 +41,15 @@ export class Viewport {
     this.scene.add(this.camera);
     this.grid = null;
     this.content = null;
+    // Following the subject (see follow()): the point the view is centred on, the centre it
+    // was framed on, the up axis, and where the grid sat then.
+    this.following = true;
+    this.followRef = null;
+    this.framedCentre = new THREE.Vector3();
+    this.upAxis = 'y';
+    this.verticalBand = 0;
+    this.gridBase = new THREE.Vector3();
+    this.followDelta = new THREE.Vector3();
     this.makeControls(new THREE.Vector3(0, 1, 0));
     this.camera.position.set(2, 1, 2);
     this.resize();
@@ -97,12 +106,50 @@ export class Viewport {
     this.controls.target.copy(centre);
     this.controls.update();
     this.placeGrid(box, up, radius);
+    this.framedCentre.copy(centre);
+    this.followRef = centre.clone();
+    this.upAxis = zUp ? 'z' : 'y';
+    this.verticalBand = 0.2 * size[this.upAxis];
+    this.gridBase.copy(this.grid.position);
+  }
+
+  setFollowing(on) {
+    this.following = on;
+    this.needsRender = true;
+  }
+
+  // Keeps the subject in view as it moves through the lab: the camera and its orbit target
+  // are carried along by the subject's displacement since the last call (point: where the
+  // centre of the framed box is now, ModelScene.anchor), so the user's orbit, zoom and pan
+  // are kept. Along the floor the view follows exactly; up and down only beyond a band of a
+  // fifth of the body's height, so the floor does not bob with the pelvis but a subject far
+  // above or below its rest place is still found. The grid moves in whole metres, so its
+  // lines stay where they are in the lab and the walk shows against them. Off: the view
+  // stays; on again, it catches up with the subject.
+  follow(point) {
+    if (!this.following || !this.followRef || !point) return;
+    const d = this.followDelta.subVectors(point, this.followRef);
+    const v = d[this.upAxis];
+    d[this.upAxis] = Math.abs(v) > this.verticalBand ? v - Math.sign(v) * this.verticalBand : 0;
+    if (!Number.isFinite(d.x + d.y + d.z) || d.lengthSq() < 1e-12) return;
+    this.camera.position.add(d);
+    this.controls.target.add(d);
+    this.followRef.add(d);
+    if (this.grid) {
+      for (const axis of ['x', 'y', 'z']) {
+        const offset = this.followRef[axis] - this.framedCentre[axis];
+        this.grid.position[axis] = this.gridBase[axis] + (axis === this.upAxis ? offset : Math.round(offset));
+      }
+    }
+    this.needsRender = true;
   }
 
   placeGrid(box, up, radius) {
     if (this.grid) { this.scene.remove(this.grid); this.grid.geometry.dispose(); this.grid.material.dispose(); }
-    // A 1 m ... 10 cm grid under the model's feet, for scale and a sense of the floor.
-    const extent = Math.max(1, Math.ceil(radius * 3));
+    // A grid of 10 cm squares under the model's feet, for scale and a sense of the floor: an
+    // even number of metres across, 1 m or more beyond the model on every side, as it is
+    // moved in whole metres to stay under a walking subject.
+    const extent = 2 * Math.max(1, Math.ceil(radius * 1.5)) + 2;
     this.grid = new THREE.GridHelper(extent, extent * 10, '#4a505c', '#2c313a');
     if (up.z === 1) {
       this.grid.rotation.x = Math.PI / 2;

@@ -13,7 +13,8 @@ function clockTime(ms) {
 }
 
 export class Ui {
-  // handlers: {onPause(paused), onSelect(muscle), onColourMode(mode), onLayer(layer, visible)}
+  // handlers: {onPause(paused), onSelect(muscle), onColourMode(mode), onFollow(on),
+  //            onLayer(layer, visible)}
   constructor(handlers) {
     this.handlers = handlers;
     this.paused = false;
@@ -29,6 +30,7 @@ export class Ui {
       $('volume-legend').hidden = e.target.value !== 'volume';
       handlers.onColourMode(e.target.value);
     });
+    $('follow').addEventListener('change', (e) => handlers.onFollow(e.target.checked));
     const layers = $('layers');
     for (const layer of LAYERS) {
       const label = document.createElement('label');
@@ -93,6 +95,10 @@ export class Ui {
     this.set('skipped', String(r.skipped));
     this.set('volume-error', Number.isFinite(r.volumeError) ? `${r.volumeError.toFixed(2)} %` : '–');
     this.set('penetrating', Number.isFinite(r.penetrating) ? String(r.penetrating) : '–');
+  }
+
+  setFollowing(on) {
+    $('follow').checked = on;
   }
 
   setProblem(text) {

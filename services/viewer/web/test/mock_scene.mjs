@@ -127,11 +127,13 @@ const IDENTITY = [1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0];
 const HIP = { femur_r: [0, 0.9, 0.09], femur_l: [0, 0.9, -0.09] };
 
 // opts: {muscles (≤ 8), rings, segments (surface detail), fibres (per muscle), segmentsPerFibre,
-//        zUp, revision, subject}
+//        zUp, revision, subject, walk (metres walked forward, +x, in each PERIOD_S before the
+//        subject is back at its rest place: as a recorded trial walks it through the lab;
+//        2.4 m, i.e. 1.2 m/s, like the phantom trial; 0: on the spot)}
 export class MockScene {
   constructor(opts = {}) {
     this.o = { muscles: 2, rings: 24, segments: 32, fibres: 16, segmentsPerFibre: 10, zUp: false,
-      revision: 1, subject: 'mock', ...opts };
+      revision: 1, subject: 'mock', walk: 2.4, ...opts };
     this.start = performance.timeOrigin + performance.now();
     this.frameIndex = 1000;
     this.unit = sphere(this.o.rings, this.o.segments);
@@ -238,10 +240,12 @@ export class MockScene {
     return this.deformInto(m, u, t, wobble, M, new Float32Array(u.length), stretchOf);
   }
 
-  // Y-up poses at time t: the pelvis bobs and turns a little, the femurs swing about the hips.
+  // Y-up poses at time t: the pelvis walks forward, bobs and turns a little, the femurs swing
+  // about the hips.
   poses(t) {
     const w = 2 * Math.PI * 0.5 * t;
-    const pelvis = { q: qaxis([0, 1, 0], 0.05 * Math.sin(w)), t: [0, 0.01 * Math.sin(2 * w), 0] };
+    const forward = this.o.walk * ((((t % PERIOD_S) + PERIOD_S) % PERIOD_S) / PERIOD_S);
+    const pelvis = { q: qaxis([0, 1, 0], 0.05 * Math.sin(w)), t: [forward, 0.01 * Math.sin(2 * w), 0] };
     const angles = {
       femur_r: [0.45 * Math.sin(w), 0.05 * Math.sin(w + 1), 0.02 * Math.sin(2 * w)],
       femur_l: [-0.45 * Math.sin(w), -0.05 * Math.sin(w + 1), -0.02 * Math.sin(2 * w)],

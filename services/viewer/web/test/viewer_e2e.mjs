@@ -5,7 +5,8 @@
 //   node viewer_e2e.mjs --url http://127.0.0.1:PORT/ [--screenshot out.png] [--timeout 60]
 //   node viewer_e2e.mjs --mock [--www DIR] [...]   no bridge: the page's files are served here
 //                                                 and /ws is played by mock_scene.mjs
-//                                                 (--zup: a Z-up model; --muscles N: 1…8)
+//                                                 (--zup: a Z-up model; --muscles N: 1…8;
+//                                                 --walk M: metres walked per 2 s loop, 0: none)
 
 import fs from 'node:fs';
 import { PNG } from 'pngjs';
@@ -96,6 +97,7 @@ async function main() {
     mock: { type: 'boolean', default: false }, www: { type: 'string' }, rate: { type: 'string', default: '30' },
     width: { type: 'string', default: '1280' }, height: { type: 'string', default: '720' },
     zup: { type: 'boolean', default: false }, muscles: { type: 'string', default: '2' },
+    walk: { type: 'string', default: '2.4' },
   });
   if (!o.url && !o.mock) throw new Error('give --url http://127.0.0.1:PORT/ (the bridge) or --mock');
   const deadline = Date.now() + Number(o.timeout) * 1000;
@@ -118,7 +120,8 @@ async function main() {
   };
   try {
     const { page, errors } = await openPage(browser.context, url, {
-      beforeGoto: o.mock ? async (p) => { mock = await routeMockBridge(p, { rate: Number(o.rate), zUp: o.zup, muscles: Number(o.muscles) }); } : null,
+      beforeGoto: o.mock ? async (p) => { mock = await routeMockBridge(p, { rate: Number(o.rate), zUp: o.zup, muscles: Number(o.muscles),
+        walk: Number(o.walk) }); } : null,
     });
     const noErrors = () => { if (errors.length) throw new Error(`the page reported: ${errors.join(' | ')}`); };
     const step = async (what, fn) => waitUntil(async () => { noErrors(); return fn(); }, what, deadline);

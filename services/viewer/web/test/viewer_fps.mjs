@@ -62,7 +62,8 @@ async function main() {
     }
     const elapsed = (Date.now() - t0) / 1000;
     if (errors.length) throw new Error(`the page reported: ${errors.join(' | ')}`);
-    const info = await page.evaluate(() => ({ aa: window.mskViewer.antialias, sw: window.mskViewer.softwareGl }));
+    const info = await page.evaluate(() => ({ aa: window.mskViewer.antialias, sw: window.mskViewer.softwareGl,
+      rigid: window.mskViewer.rigidTriangles }));
     const common = { source: o.mock ? 'mock' : 'bridge', width, height, seconds: round(elapsed, 2),
       render: o.always ? 'always' : 'on_change', antialias: info.aa, software_gl: info.sw };
     const line = (metric, value, unit, extra = {}) =>
@@ -72,6 +73,8 @@ async function main() {
     line('page_latency_ms', round(median(latency), 2), 'ms', { stat: 'median' });
     line('muscles_shown', last.shown.muscles, 'count');
     line('fibres_shown', last.shown.fibres, 'count');
+    // The bones as drawn: fewer than sent where the page simplifies them (software WebGL).
+    line('rigid_triangles_drawn', info.rigid.drawn, 'count', { sent: info.rigid.sent });
   } finally {
     if (mock) mock.stop();
     await browser.close();
