@@ -62,9 +62,14 @@ void FrameFeed::publish(uint64_t frame) {
                  .header = header(frame),
                  .joints = {{.joint = "hip_r", .coordinates = {0.3 * std::sin(phase), 0.05, 0.02}}}});
   msk::wire::MarkerFrame markers{.subject = model_.subject, .header = header(frame)};
-  for (uint32_t i = 0; i < options_.markers; ++i) {
-    markers.positions.insert(markers.positions.end(), {0.01f * float(i), 0.0f, 0.9f});
-    markers.valid.push_back(i % 7 != 0);
+  for (const auto& r : model_.regions) {
+    const double a = r.parent.empty() ? 0.0 : 0.3 * std::sin(phase);
+    const Eigen::AngleAxisd turn(a, Eigen::Vector3d::UnitZ());
+    for (const auto& l : r.landmarks) {
+      const Eigen::Vector3d p = turn * l.position;
+      markers.positions.insert(markers.positions.end(), {float(p.x()), float(p.y()), float(p.z())});
+      markers.valid.push_back(true);
+    }
   }
   markers_.write(markers);
   for (const auto& muscle : model_.muscles) {
@@ -89,7 +94,8 @@ void FrameFeed::publish(uint64_t frame) {
     }
     mesh.diagnostics.volume_error_percent = 0.5 * std::sin(phase);
     meshes_.write(mesh);
-    const uint32_t n = options_.fibres_per_muscle, m = options_.fibre_segments;
+    const uint32_t n = options_.fibres_per_muscle ? options_.fibres_per_muscle : muscle.fibre_count;
+    const uint32_t m = options_.fibre_segments ? options_.fibre_segments : muscle.fibre_segments;
     msk::wire::FibreSet fibres{.subject = model_.subject,
                                .muscle = muscle.name,
                                .header = header(frame),

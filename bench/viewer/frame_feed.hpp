@@ -2,7 +2,8 @@
 // Per-frame samples of a model as the pipeline publishes them, for the viewer benchmark: every
 // region's pose, the hip coordinates, markers, and per muscle its lines of action, its surface
 // (the rest surface with a travelling ripple, so the page has something to redraw) and a fibre
-// set (straight fibres from the origin area to the insertion area), stamped at publication.
+// set (arched fibres from the origin area to the insertion area), stamped at publication. The
+// markers are the model's landmarks, moved with their regions.
 #include <bus/participant.hpp>
 #include <bus/writer.hpp>
 #include <model/patient_model.hpp>
@@ -15,9 +16,8 @@ namespace bench {
 
 /// Sizes of the synthetic part of a frame.
 struct FeedOptions {
-  uint32_t fibres_per_muscle = 100;
-  uint32_t fibre_segments = 15;
-  uint32_t markers = 40;
+  uint32_t fibres_per_muscle = 0;  ///< 0: each muscle's fibre count in the model
+  uint32_t fibre_segments = 0;     ///< 0: each muscle's segments in the model
 };
 
 class FrameFeed {

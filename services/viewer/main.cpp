@@ -56,6 +56,9 @@ int main(int argc, char** argv) {
   app.add_option("--model-subject", bo.model_subject, "patient model to follow (default: the first announced)");
   app.add_option("--address", so.address, "address to listen on (default loopback; 0.0.0.0 for every interface)");
   app.add_option("--port", so.port, "port to listen on (0: any free port)");
+  app.add_option("--max-rate", so.max_frame_rate_hz,
+                 "most frame messages a second to each browser (0: as fast as it reads; the page asks for its own)")
+      ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--web-root", web_root, "folder of the page's files")->check(CLI::ExistingDirectory);
   app.add_option("--seconds", o.seconds, "stop after this long (0: until SIGINT/SIGTERM)");
   app.add_flag("--quiet", o.quiet, "no per-second progress line");

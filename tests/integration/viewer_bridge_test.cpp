@@ -113,6 +113,30 @@ TEST_P(ViewerOnBus, SlowBrowserGetsTheNewestFrameAndNothingQueues) {
             pub.mesh_sample(model, muscle, frames).vertices);
 }
 
+TEST_P(ViewerOnBus, RateCommandGathersItemsIntoFewerMessages) {
+  const auto model = model::make_phantom_model();
+  start_bridge();
+  publish_model(model);
+  ASSERT_TRUE(wait_until([&] { return scene.revision() == model.revision; }, kWait));
+  viewer::ViewerClient browser("127.0.0.1", server->port());
+  ASSERT_TRUE(next_parsed(browser));
+  browser.send_text("rate 2");
+  FramePublisher pub(writer_side());
+  ASSERT_TRUE(pub.wait_for_bridge(kWait));
+  const auto start = std::chrono::steady_clock::now();
+  const uint64_t frames = 30;
+  for (uint64_t f = 1; f <= frames; ++f) pub.publish_all(model, f);
+  std::vector<viewer::ParsedMessage> got;
+  ASSERT_TRUE(receive_until(browser, got, [&](const viewer::ParsedMessage& m) {
+    return m.header.contains("fibres") && m.header["frame"] == frames && m.header["fibres"].size() == model.muscles.size();
+  }));
+  // At 2 messages a second: one at once, then one per half second at most.
+  const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LE(static_cast<double>(got.size()), 2 + 2 * elapsed) << got.size() << " messages in " << elapsed << " s";
+  // Every item reached the browser at its newest value: each muscle's fibres of the last frame.
+  EXPECT_EQ(got.back().header["fibres"].size(), model.muscles.size());
+}
+
 TEST_P(ViewerOnBus, BadInputIsLoggedAndIgnored) {
   const auto model = model::make_phantom_model();
   start_bridge();

@@ -34,6 +34,9 @@ struct ServerOptions {
   /// Kernel send buffer per browser (bytes; 0: the system's). Small keeps what waits in the
   /// kernel for a slow browser, and so its lag, small.
   int send_buffer_bytes = 512 * 1024;
+  /// Most frame messages a second to each browser (0: as fast as it reads them); a browser
+  /// sets its own with the command "rate N". Items that change meanwhile go in the next one.
+  double max_frame_rate_hz = 0;
   /// Extra fields for /status.json (the bus side's counters); called on the I/O thread.
   std::function<nlohmann::json()> status;
 };

@@ -6,6 +6,9 @@
 #include <boost/beast/core/buffers_to_string.hpp>
 #include <boost/beast/websocket/rfc6455.hpp>
 
+#include <cstdlib>
+#include <optional>
+
 namespace msk::viewer {
 
 namespace beast = boost::beast;
@@ -20,10 +23,19 @@ std::string printable(const std::string& text) {
   return text.size() > 60 ? out + "..." : out;
 }
 
+/// The rate of a "rate N" command (0 <= N <= 1000 frames a second), else nullopt.
+std::optional<double> parse_rate(const std::string& text) {
+  if (!text.starts_with("rate ")) return std::nullopt;
+  char* end = nullptr;
+  const double rate = std::strtod(text.c_str() + 5, &end);
+  if (end == text.c_str() + 5 || *end != '\0' || !(rate >= 0 && rate <= 1000)) return std::nullopt;
+  return rate;
+}
+
 }  // namespace
 
 WebSocketSession::WebSocketSession(ViewerServer::State& state, boost::asio::ip::tcp::socket socket)
-    : state_(state), ws_(std::move(socket)) {
+    : state_(state), ws_(std::move(socket)), rate_hz_(state.options.max_frame_rate_hz), pace_(ws_.get_executor()) {
   beast::error_code ec;
   const auto remote = beast::get_lowest_layer(ws_).socket().remote_endpoint(ec);
   peer_ = ec ? "browser" : "browser " + remote.address().to_string() + ":" + std::to_string(remote.port());
@@ -82,15 +94,31 @@ void WebSocketSession::handle_command(const std::string& text) {
     cursor_.paused = false;
   } else if (text == "model") {
     cursor_.model_generation = 0;
+  } else if (const auto rate = parse_rate(text)) {
+    rate_hz_ = *rate;
   } else {
     state_.count([](ServerCounters& c) { ++c.bad_browser_messages; });
     state_.problems.report("browser message", peer_ + " sent '" + printable(text) +
-                                                  "', which is not a command (pause, resume, model); ignored");
+                                                  "', which is not a command (pause, resume, model, rate N); ignored");
   }
 }
 
+bool WebSocketSession::hold_for_rate() {
+  if (rate_hz_ <= 0 || cursor_.model_generation == 0) return false;
+  const auto due = last_frame_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                     std::chrono::duration<double>(1.0 / rate_hz_));
+  if (std::chrono::steady_clock::now() >= due) return false;
+  pacing_ = true;
+  pace_.expires_at(due);
+  pace_.async_wait([self = shared_from_this()](beast::error_code ec) {
+    self->pacing_ = false;
+    if (!ec) self->send();
+  });
+  return true;
+}
+
 void WebSocketSession::send() {
-  if (!open_ || writing_) return;
+  if (!open_ || writing_ || pacing_ || hold_for_rate()) return;
   std::optional<OutgoingMessage> next;
   try {
     next = state_.scene.next_message(cursor_);
@@ -100,6 +128,7 @@ void WebSocketSession::send() {
   }
   if (!next) return;
   out_ = std::move(*next);
+  if (!out_.model) last_frame_ = std::chrono::steady_clock::now();
   writing_ = true;
   ws_.binary(true);
   ws_.async_write(boost::asio::buffer(*out_.bytes),
@@ -129,6 +158,7 @@ void WebSocketSession::end(beast::error_code ec, const char* during) {
                            peer_ + ": connection closed after an error " + during + ": " + ec.message());
   if (open_) state_.count([](ServerCounters& c) { --c.browsers; });
   open_ = false;
+  pace_.cancel();
 }
 
 }  // namespace msk::viewer

@@ -1,9 +1,11 @@
 #pragma once
 // One browser's WebSocket: the model, then frame messages with one write in flight at most,
 // each composed from the newest scene when the previous write completed; its text commands
-// (pause, resume, model) read meanwhile. Private to the server.
+// (pause, resume, model, rate N) read meanwhile; frames at most at the browser's rate, the
+// items that change meanwhile gathered into the next one. Private to the server.
 #include "server_state.hpp"
 
+#include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/core/tcp_stream.hpp>
 #include <boost/beast/http/message.hpp>
@@ -28,6 +30,8 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
   void on_read(boost::beast::error_code ec, size_t bytes);
   void handle_command(const std::string& text);
   void send();
+  /// True (and the pacing timer armed) when a frame now would exceed the browser's rate.
+  bool hold_for_rate();
   void on_write(boost::beast::error_code ec, size_t bytes);
   void end(boost::beast::error_code ec, const char* during);
 
@@ -38,6 +42,10 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
   ClientCursor cursor_;
   OutgoingMessage out_;  ///< the message in flight
   bool writing_ = false, open_ = false, ended_ = false;
+  double rate_hz_;  ///< most frame messages a second (0: as fast as the browser reads)
+  boost::asio::steady_timer pace_;
+  bool pacing_ = false;  ///< the timer is armed
+  std::chrono::steady_clock::time_point last_frame_{};
 };
 
 }  // namespace msk::viewer

@@ -20,7 +20,11 @@ const FIBRE_COLOURS = { min: '#5aa9ff', mean: '#f2f2f2', max: '#ff6b6b' };
 // follow=0 (the camera stays put instead of following the subject through the lab),
 // bones=full|N (rigid meshes drawn with every triangle sent, or simplified past N triangles
 // each; default: full, except on software WebGL, where past DISPLAY_TRIANGLES).
+// rate=N (frame messages a second asked of the bridge; 0: as fast as the page reads them;
+// default 60, a display's rate: more would only be merged into the same drawn frame, at the
+// cost of parsing them).
 const query = new URLSearchParams(window.location.search);
+const frameRate = /^[0-9]+(\.[0-9]+)?$/.test(query.get('rate') || '') ? Number(query.get('rate')) : 60;
 const renderAlways = query.get('render') === 'always';
 const followInitially = query.get('follow') !== '0';
 const viewport = new Viewport(document.getElementById('viewport'),
@@ -193,6 +197,7 @@ const connection = new Connection(defaultSocketUrl(window.location), {
   onOpen() {
     viewer.connected = true;
     ui.setStatus('connected');
+    connection.send(`rate ${frameRate}`);
     // A new connection streams until told otherwise: a paused page says so again.
     if (paused) connection.send('pause');
   },
