@@ -63,7 +63,8 @@ wait "$recorder" || fail "msk-bag record failed"
 domain=$((domain + 1))
 cyc=(--vendor cyclone --domain "$domain" --config "$ccfg")
 start_viewer replay
-"$bag" play "$work/run.mcap" "${cyc[@]}" --loop --wait-readers 60 > "$work/play.log" 2>&1 &
+"$bag" play "$work/run.mcap" "${cyc[@]}" --regex 'model/.*|motion/.*|muscle/.*' --loop --wait-readers 30 \
+  > "$work/play.log" 2>&1 &
 pids+=($!)
 echo "msk-viewer browser: replay of the recording, page at $url"
 node "$e2e" --url "$url" --timeout 120 || fail "the page on a replay"

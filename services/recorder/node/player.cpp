@@ -162,9 +162,16 @@ PlayReport Player::play(const std::atomic<bool>* stop) {
   PlayReport report{.writers = s.writers.size()};
   // The model first, so the services can start on it while the player waits for them.
   const uint64_t skip_before = s.publish_transient_local_first(report.transient_local_first);
-  if (s.options.wait_for_readers.count() > 0)
-    for (const auto& w : s.writers)
-      if (!w->wait_for_matched(s.options.readers, s.options.wait_for_readers)) ++report.unmatched_writers;
+  if (s.options.wait_for_readers.count() > 0) {
+    // One deadline for all writers: a topic nobody reads must not hold the others up once per
+    // writer.
+    const auto deadline = Clock::now() + s.options.wait_for_readers;
+    for (const auto& w : s.writers) {
+      const auto left = std::max(std::chrono::milliseconds(0),
+                                 std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now()));
+      if (!w->wait_for_matched(s.options.readers, left)) ++report.unmatched_writers;
+    }
+  }
   report.published = report.transient_local_first;
   std::vector<double> errors;
   const auto begin = Clock::now();

@@ -27,7 +27,7 @@ struct PlayOptions {
   TopicSelectionOptions topics;                        ///< which recorded topics to play (default: all)
   std::map<std::string, std::string> remap;            ///< recorded topic -> topic to publish on
   /// After publishing the transient-local samples and before the timed part, wait up to this
-  /// long until every writer has matched `readers` readers.
+  /// long (for all writers together) until every writer has matched `readers` readers.
   std::chrono::milliseconds wait_for_readers{0};
   size_t readers = 1;
 };
