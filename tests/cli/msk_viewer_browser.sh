@@ -8,21 +8,9 @@
 # Usage: msk_viewer_browser.sh <build-dir> <repo> <domain>
 set -euo pipefail
 build="$1" repo="$2" domain="$3"
-work="$(mktemp -d)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "msk-viewer browser: $*" >&2
-  for f in "$work"/*.log; do [ -s "$f" ] && { echo "--- $(basename "$f")" >&2; tail -20 "$f" >&2; }; done
-  exit 1
-}
-wait_for() { for _ in $(seq 1200); do "$@" && return 0; sleep 0.1; done; return 1; }
-ccfg="$repo/deploy/cyclonedds/loopback.xml" fcfg="$repo/deploy/fastdds/loopback.xml"
+test_name="msk-viewer browser"
+# shellcheck source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
 cyc=(--vendor cyclone --domain "$domain" --config "$ccfg")
 e2e="$repo/services/viewer/web/test/viewer_e2e.mjs"
 bag="$build/services/recorder/node/msk-bag"

@@ -79,11 +79,8 @@ TEST_P(ViewerOnBus, ModelOnceThenOnlyWhatChanged) {
 
 TEST_P(ViewerOnBus, SlowBrowserGetsTheNewestFrameAndNothingQueues) {
   const auto model = big_muscle_model(40000);  // 480 KB per surface
-  start_bridge({.send_buffer_bytes = 64 * 1024});
-  publish_model(model);
-  ASSERT_TRUE(wait_until([&] { return scene.revision() == model.revision; }, kWait));
-  viewer::ViewerClient browser("127.0.0.1", server->port(), {.receive_buffer_bytes = 64 * 1024});
-  ASSERT_TRUE(next_parsed(browser));  // the model
+  const auto client = browser_on(model, {.send_buffer_bytes = 64 * 1024}, {.receive_buffer_bytes = 64 * 1024});
+  auto& browser = *client;
   browser.pause_reading();
   FramePublisher pub(writer_side());
   ASSERT_TRUE(pub.wait_for_bridge(kWait));
@@ -115,11 +112,8 @@ TEST_P(ViewerOnBus, SlowBrowserGetsTheNewestFrameAndNothingQueues) {
 
 TEST_P(ViewerOnBus, RateCommandGathersItemsIntoFewerMessages) {
   const auto model = model::make_phantom_model();
-  start_bridge();
-  publish_model(model);
-  ASSERT_TRUE(wait_until([&] { return scene.revision() == model.revision; }, kWait));
-  viewer::ViewerClient browser("127.0.0.1", server->port());
-  ASSERT_TRUE(next_parsed(browser));
+  const auto client = browser_on(model);
+  auto& browser = *client;
   browser.send_text("rate 2");
   FramePublisher pub(writer_side());
   ASSERT_TRUE(pub.wait_for_bridge(kWait));
@@ -128,7 +122,8 @@ TEST_P(ViewerOnBus, RateCommandGathersItemsIntoFewerMessages) {
   for (uint64_t f = 1; f <= frames; ++f) pub.publish_all(model, f);
   std::vector<viewer::ParsedMessage> got;
   ASSERT_TRUE(receive_until(browser, got, [&](const viewer::ParsedMessage& m) {
-    return m.header.contains("fibres") && m.header["frame"] == frames && m.header["fibres"].size() == model.muscles.size();
+    return m.header.contains("fibres") && m.header["frame"] == frames &&
+           m.header["fibres"].size() == model.muscles.size();
   }));
   // At 2 messages a second: one at once, then one per half second at most.
   const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -139,11 +134,8 @@ TEST_P(ViewerOnBus, RateCommandGathersItemsIntoFewerMessages) {
 
 TEST_P(ViewerOnBus, BadInputIsLoggedAndIgnored) {
   const auto model = model::make_phantom_model();
-  start_bridge();
-  publish_model(model);
-  ASSERT_TRUE(wait_until([&] { return scene.revision() == model.revision; }, kWait));
-  viewer::ViewerClient browser("127.0.0.1", server->port());
-  ASSERT_TRUE(next_parsed(browser));
+  const auto client = browser_on(model);
+  auto& browser = *client;
   FramePublisher pub(writer_side());
   ASSERT_TRUE(pub.wait_for_bridge(kWait));
   const auto& muscle = model.muscles.front();

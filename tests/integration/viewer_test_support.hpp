@@ -145,6 +145,17 @@ class ViewerOnBus : public BusPairTest {
       while (!stop_) bridge->spin_once(std::chrono::milliseconds(20));
     });
   }
+  /// Starts the bridge, publishes `m`, waits until the bridge follows it, and connects a
+  /// browser, which has had the model message when this returns.
+  std::unique_ptr<viewer::ViewerClient> browser_on(const model::PatientModel& m, viewer::ServerOptions options = {},
+                                                   viewer::ViewerClientOptions client = {}) {
+    start_bridge(std::move(options));
+    publish_model(m);
+    EXPECT_TRUE(wait_until([&] { return scene.revision() == m.revision; }, kWait)) << "the bridge got no model";
+    auto browser = std::make_unique<viewer::ViewerClient>("127.0.0.1", server->port(), client);
+    EXPECT_TRUE(next_parsed(*browser)) << "no model message";
+    return browser;
+  }
   void publish_model(const model::PatientModel& m) {
     publisher_.emplace(writer_side());
     publisher_->publish(m);

@@ -46,6 +46,13 @@ std::string quoted(const std::string& s) { return "'" + s + "'"; }
 
 }  // namespace
 
+void Scene::check_muscle(const char* topic, const std::string& muscle, const msk::wire::FrameHeader& header) const {
+  if (!model_->find_muscle(muscle))
+    throw InputError(InputProblem::unknown_muscle, std::string(topic) + " sample of frame " +
+                                                       std::to_string(header.frame_index) +
+                                                       ": the model has no muscle " + quoted(muscle));
+}
+
 void Scene::apply(const msk::wire::RegionPoses& poses) {
   std::lock_guard lock(mutex_);
   const char* topic = "motion/regions";
@@ -113,10 +120,7 @@ void Scene::apply(const msk::wire::LineOfActionPaths& lines) {
   const char* topic = "muscle/lines";
   const auto what = "of " + quoted(lines.muscle);
   check_header(topic, lines.subject, what, lines.header);
-  if (!model_->find_muscle(lines.muscle))
-    throw InputError(InputProblem::unknown_muscle, std::string(topic) + " sample of frame " +
-                                                       std::to_string(lines.header.frame_index) +
-                                                       ": the model has no muscle " + quoted(lines.muscle));
+  check_muscle(topic, lines.muscle, lines.header);
   const auto name = std::string(topic) + " sample " + what + " frame " + std::to_string(lines.header.frame_index);
   Item item = item_of(lines.header);
   item.meta["muscle"] = lines.muscle;
@@ -160,10 +164,7 @@ void Scene::apply(const msk::wire::FibreSet& fibres) {
   const char* topic = "muscle/fibres";
   const auto what = "of " + quoted(fibres.muscle);
   check_header(topic, fibres.subject, what, fibres.header);
-  if (!model_->find_muscle(fibres.muscle))
-    throw InputError(InputProblem::unknown_muscle, std::string(topic) + " sample of frame " +
-                                                       std::to_string(fibres.header.frame_index) +
-                                                       ": the model has no muscle " + quoted(fibres.muscle));
+  check_muscle(topic, fibres.muscle, fibres.header);
   const auto name = std::string(topic) + " sample " + what + " frame " + std::to_string(fibres.header.frame_index);
   const uint64_t n = fibres.fibre_count, m = fibres.segment_count;
   if (fibres.points.size() != n * (m + 1) * 3)

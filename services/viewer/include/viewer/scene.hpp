@@ -119,6 +119,8 @@ class Scene {
   /// Throws unless the sample's subject and revision are the model's (call under the lock).
   void check_header(const char* topic, const std::string& subject, const std::string& what,
                     const msk::wire::FrameHeader& header) const;
+  /// Throws unless the model has `muscle` (call under the lock).
+  void check_muscle(const char* topic, const std::string& muscle, const msk::wire::FrameHeader& header) const;
   const model::MeshPart& muscle_mesh(const char* topic, const std::string& muscle, const std::string& what) const;
 
   mutable std::mutex mutex_;

@@ -8,6 +8,7 @@ import { ModelScene, DISPLAY_TRIANGLES } from './model.js';
 import { FrameState } from './state.js';
 import { SeriesStore, TimePlot } from './plot.js';
 import { Ui } from './ui.js';
+import { AdaptiveRate } from './rate.js';
 
 const PLOT_WINDOW_MS = 10000;
 const UI_PERIOD_MS = 100; // the readout and plot need not be redrawn at the render rate
@@ -20,11 +21,10 @@ const FIBRE_COLOURS = { min: '#5aa9ff', mean: '#f2f2f2', max: '#ff6b6b' };
 // follow=0 (the camera stays put instead of following the subject through the lab),
 // bones=full|N (rigid meshes drawn with every triangle sent, or simplified past N triangles
 // each; default: full, except on software WebGL, where past DISPLAY_TRIANGLES).
-// rate=N (frame messages a second asked of the bridge; 0: as fast as the page reads them;
-// default 60, a display's rate: more would only be merged into the same drawn frame, at the
-// cost of parsing them).
+// rate=N (frame messages a second asked of the bridge, fixed; 0: as fast as the page reads
+// them; default: about what the page draws, 5 … 60, adapted once a second, see rate.js).
 const query = new URLSearchParams(window.location.search);
-const frameRate = /^[0-9]+(\.[0-9]+)?$/.test(query.get('rate') || '') ? Number(query.get('rate')) : 60;
+const rate = new AdaptiveRate(/^[0-9]+(\.[0-9]+)?$/.test(query.get('rate') || '') ? Number(query.get('rate')) : null);
 const renderAlways = query.get('render') === 'always';
 const followInitially = query.get('follow') !== '0';
 const viewport = new Viewport(document.getElementById('viewport'),
@@ -69,6 +69,9 @@ const viewer = {
   antialias: viewport.antialias,
   softwareGl: viewport.software,
   renderAlways,
+  rate: rate.rate, // frame messages a second asked of the bridge (0: unlimited)
+  rateAdaptive: rate.adaptive,
+  rateChanges: 0,
 };
 window.mskViewer = viewer;
 
@@ -197,7 +200,7 @@ const connection = new Connection(defaultSocketUrl(window.location), {
   onOpen() {
     viewer.connected = true;
     ui.setStatus('connected');
-    connection.send(`rate ${frameRate}`);
+    connection.send(`rate ${rate.rate}`);
     // A new connection streams until told otherwise: a paused page says so again.
     if (paused) connection.send('pause');
   },
@@ -249,6 +252,24 @@ function plotPanels() {
 }
 
 let lastUi = -Infinity;
+let lastRate = -Infinity;
+let receivedAtLastRate = 0;
+// Once a second: ask the bridge for about as many messages as were drawn (rate.js).
+function adaptRate(now) {
+  if (now - lastRate < 1000) return;
+  const received = viewer.framesReceived - receivedAtLastRate;
+  receivedAtLastRate = viewer.framesReceived;
+  // The first call only starts the window.
+  const first = lastRate === -Infinity;
+  lastRate = now;
+  if (first) return;
+  const next = rate.update(renderTimes.length, received);
+  if (next === null) return;
+  viewer.rate = next;
+  viewer.rateChanges = rate.changes;
+  connection.send(`rate ${next}`);
+}
+
 function updatePanel(now) {
   while (latencies.length && latencies[0][0] < now - 1000) latencies.shift();
   viewer.latencyMs = median(latencies.map((l) => l[1]));
@@ -270,9 +291,14 @@ function loop(now) {
     viewport.needsRender = true;
   }
   if (modelScene) viewport.follow(modelScene.anchor);
-  if (viewport.render(renderAlways)) renderTimes.push(now);
+  if (viewport.render(renderAlways)) {
+    renderTimes.push(now);
+    const r = viewport.renderer.info.render;
+    viewer.renderInfo = { calls: r.calls, triangles: r.triangles, lines: r.lines, points: r.points };
+  }
   while (renderTimes.length && renderTimes[0] < now - 1000) renderTimes.shift();
   viewer.fps = renderTimes.length;
+  adaptRate(now);
   if (now - lastUi >= UI_PERIOD_MS) {
     lastUi = now;
     updatePanel(now);

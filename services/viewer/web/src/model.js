@@ -235,9 +235,11 @@ export class ModelScene {
       if (muscle || info.kind === 'muscle') {
         // A muscle mesh no muscle names is still drawn, at rest, in grey.
         const colour = muscle ? muscle.colour : '#9a9a9a';
-        const material = new THREE.MeshLambertMaterial({ color: colour, transparent: true, opacity: MUSCLE_OPACITY,
-          depthWrite: false, emissive: colour, emissiveIntensity: 0 });
+        const EXP = new Set((globalThis.location ? new URLSearchParams(globalThis.location.search).get('exp') || '' : '').split(','));
+        const material = new THREE.MeshLambertMaterial({ color: colour, transparent: !EXP.has('opaque') && !EXP.has('opaquedw'), opacity: MUSCLE_OPACITY,
+          depthWrite: EXP.has('opaquedw'), emissive: colour, emissiveIntensity: 0 });
         const mesh = new THREE.Mesh(surfaceGeometry(vertices, triangles, true), material);
+        if (EXP.has('opaque')) mesh.renderOrder = 1;
         mesh.name = info.name;
         mesh.frustumCulled = false; // deformed vertices may leave the rest bounding sphere
         this.layers.muscles.add(mesh);
@@ -334,7 +336,8 @@ export class ModelScene {
       g.setIndex(new THREE.BufferAttribute(index, 1));
       // Drawn after the translucent muscles (which write no depth), so a fibre inside its
       // muscle shows at full colour; bones, which do write depth, still hide it.
-      this.fibreMaterial = this.fibreMaterial || new THREE.LineBasicMaterial({ vertexColors: true, transparent: true });
+      const EXP = new Set((globalThis.location ? new URLSearchParams(globalThis.location.search).get('exp') || '' : '').split(','));
+      this.fibreMaterial = this.fibreMaterial || new THREE.LineBasicMaterial({ vertexColors: true, transparent: !EXP.has('fibreopaque') });
       const obj = new THREE.LineSegments(g, this.fibreMaterial);
       obj.renderOrder = 2;
       obj.frustumCulled = false;

@@ -25,8 +25,18 @@ export class Viewport {
     this.container = container;
     this.software = softwareGl();
     this.antialias = antialias === null ? !this.software : antialias;
-    this.renderer = new THREE.WebGLRenderer({ antialias: this.antialias, powerPreference: 'high-performance' });
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2));
+    const EXP = new Set((new URLSearchParams(window.location.search).get('exp') || '').split(','));
+    this.exp = EXP;
+    const params = { antialias: this.antialias, powerPreference: EXP.has('lowpower') ? 'low-power' : EXP.has('defpower') ? 'default' : 'high-performance' };
+    if (EXP.has('mediump')) params.precision = 'mediump';
+    if (EXP.has('noalpha')) {
+      params.canvas = document.createElement('canvas');
+      params.context = params.canvas.getContext('webgl2', { alpha: false, depth: true, stencil: false,
+        antialias: this.antialias, powerPreference: params.powerPreference, premultipliedAlpha: true });
+    }
+    this.renderer = new THREE.WebGLRenderer(params);
+    const scaleQ = Number(new URLSearchParams(window.location.search).get('scale') || 1);
+    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2) * scaleQ);
     this.renderer.setClearColor('#1b1e24');
     container.appendChild(this.renderer.domElement);
     this.renderer.domElement.id = 'view';

@@ -62,10 +62,16 @@ async function main() {
     }
     const elapsed = (Date.now() - t0) / 1000;
     if (errors.length) throw new Error(`the page reported: ${errors.join(' | ')}`);
-    const info = await page.evaluate(() => ({ aa: window.mskViewer.antialias, sw: window.mskViewer.softwareGl,
-      rigid: window.mskViewer.rigidTriangles }));
+    const info = await page.evaluate(() => {
+      const v = window.mskViewer;
+      return { aa: v.antialias, sw: v.softwareGl, rigid: v.rigidTriangles, rate: v.rate, adaptive: v.rateAdaptive,
+        renderInfo: v.renderInfo || null };
+    });
+    // What the page ran with, so that runs are compared like with like: the message rate it
+    // asked of the bridge at the end (adaptive: about what it drew; fixed: ?rate=N, 0 unlimited).
     const common = { source: o.mock ? 'mock' : 'bridge', width, height, seconds: round(elapsed, 2),
-      render: o.always ? 'always' : 'on_change', antialias: info.aa, software_gl: info.sw };
+      render: o.always ? 'always' : 'on_change', antialias: info.aa, software_gl: info.sw,
+      rate_asked: info.rate, rate_mode: info.adaptive ? 'adaptive' : 'fixed' };
     const line = (metric, value, unit, extra = {}) =>
       console.log(JSON.stringify({ bench: 'viewer', metric, value, unit, ...extra, ...common }));
     line('render_fps', round(median(fps)), 'fps', { stat: 'median', min: round(Math.min(...fps)) });
@@ -75,6 +81,10 @@ async function main() {
     line('fibres_shown', last.shown.fibres, 'count');
     // The bones as drawn: fewer than sent where the page simplifies them (software WebGL).
     line('rigid_triangles_drawn', info.rigid.drawn, 'count', { sent: info.rigid.sent });
+    // The last drawn frame, as three.js counts it (renderer.info.render).
+    if (info.renderInfo) {
+      line('draw_calls', info.renderInfo.calls, 'count', { triangles: info.renderInfo.triangles, lines: info.renderInfo.lines });
+    }
   } finally {
     if (mock) mock.stop();
     await browser.close();
