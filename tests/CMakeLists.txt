@@ -92,7 +92,8 @@ if(TARGET msk_viewer_web)
   # scripted bridge (pause/resume, a new revision, reconnecting) served from the built web root.
   find_program(MSK_NODE node REQUIRED)
   set(web ${PROJECT_SOURCE_DIR}/services/viewer/web)
-  add_test(NAME viewer_page_protocol COMMAND ${MSK_NODE} --test ${web}/test/protocol.test.mjs ${web}/test/model.test.mjs)
+  file(GLOB page_tests CONFIGURE_DEPENDS ${web}/test/*.test.mjs)
+  add_test(NAME viewer_page_protocol COMMAND ${MSK_NODE} --test ${page_tests})
   add_test(NAME viewer_page_mock_bridge
            COMMAND ${MSK_NODE} ${web}/test/viewer_e2e.mjs --mock --www ${PROJECT_BINARY_DIR}/services/viewer/www)
   set_tests_properties(viewer_page_protocol viewer_page_mock_bridge PROPERTIES TIMEOUT 300)

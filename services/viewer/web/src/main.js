@@ -4,11 +4,12 @@
 import { parseMessage, nowEpochMs } from './protocol.js';
 import { Connection, defaultSocketUrl } from './connection.js';
 import { Viewport } from './scene.js';
-import { ModelScene, DISPLAY_TRIANGLES } from './model.js';
+import { ModelScene } from './model.js';
 import { FrameState } from './state.js';
 import { SeriesStore, TimePlot } from './plot.js';
 import { Ui } from './ui.js';
 import { AdaptiveRate } from './rate.js';
+import { pageOptions, settle } from './options.js';
 
 const PLOT_WINDOW_MS = 10000;
 const UI_PERIOD_MS = 100; // the readout and plot need not be redrawn at the render rate
@@ -16,24 +17,14 @@ const RAD_TO_DEG = 180 / Math.PI;
 const HIP_COLOURS = ['#ff6b6b', '#ffd166', '#06d6a0', '#4cc9f0', '#b388ff', '#ff9f1c'];
 const FIBRE_COLOURS = { min: '#5aa9ff', mean: '#f2f2f2', max: '#ff6b6b' };
 
-// Page options (query string): antialias=0|1 (default: off on software WebGL only),
-// render=always (draw every animation frame, to measure what the machine can draw),
-// follow=0 (the camera stays put instead of following the subject through the lab),
-// bones=full|N (rigid meshes drawn with every triangle sent, or simplified past N triangles
-// each; default: full, except on software WebGL, where past DISPLAY_TRIANGLES).
-// rate=N (frame messages a second asked of the bridge, fixed; 0: as fast as the page reads
-// them; default: about what the page draws, 5 … 60, adapted once a second, see rate.js).
-const query = new URLSearchParams(window.location.search);
-const rate = new AdaptiveRate(/^[0-9]+(\.[0-9]+)?$/.test(query.get('rate') || '') ? Number(query.get('rate')) : null);
-const renderAlways = query.get('render') === 'always';
-const followInitially = query.get('follow') !== '0';
-const viewport = new Viewport(document.getElementById('viewport'),
-  { antialias: query.has('antialias') ? query.get('antialias') !== '0' : null });
-viewport.setFollowing(followInitially);
-const bonesOption = query.get('bones');
-const displayTriangles = bonesOption === 'full' ? 0
-  : /^[1-9][0-9]*$/.test(bonesOption || '') ? Number(bonesOption)
-  : viewport.software ? DISPLAY_TRIANGLES : 0;
+// Page options (query string): see options.js.
+const options = pageOptions(window.location.search);
+const rate = new AdaptiveRate(options.rate);
+const { renderAlways } = options;
+const viewport = new Viewport(document.getElementById('viewport'), { antialias: options.antialias });
+viewport.setFollowing(options.follow);
+const settled = settle(options, viewport.software);
+viewport.setScale(settled.scale);
 const plot = new TimePlot(document.getElementById('plot'), PLOT_WINDOW_MS);
 const series = new SeriesStore(PLOT_WINDOW_MS + 2000);
 const state = new FrameState();
@@ -64,8 +55,11 @@ const viewer = {
   problemTexts: {},
   staleFrames: 0,
   shown: { muscles: 0, fibres: 0, markers: 0 },
-  rigidTriangles: { sent: 0, drawn: 0 }, // of the bones (and other rigid meshes): sent, drawn
-  displayTriangles,
+  // Triangles of the bones (and other rigid meshes) and of the muscles: sent, drawn.
+  rigidTriangles: { sent: 0, drawn: 0 },
+  muscleTriangles: { sent: 0, drawn: 0 },
+  budget: { bones: settled.boneTriangles, muscles: settled.muscleTriangles }, // per mesh; 0: as sent
+  scale: settled.scale, // the canvas's pixels per display pixel (page option scale=)
   antialias: viewport.antialias,
   softwareGl: viewport.software,
   renderAlways,
@@ -74,6 +68,19 @@ const viewer = {
   rateChanges: 0,
 };
 window.mskViewer = viewer;
+// TEMP probe: the GL time of one frame, n frames drawn back to back, each waited for.
+viewer.benchRender = (n = 20) => {
+  const r = viewport.renderer, gl = r.getContext(), px = new Uint8Array(4);
+  r.render(viewport.scene, viewport.camera); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+  const t = [];
+  for (let i = 0; i < n; i++) {
+    const t0 = performance.now();
+    r.render(viewport.scene, viewport.camera); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    t.push(performance.now() - t0);
+  }
+  t.sort((a, b) => a - b);
+  return t[n >> 1];
+};
 
 function problem(text) {
   problems.set(text, (problems.get(text) || 0) + 1);
@@ -114,7 +121,8 @@ const ui = new Ui({
 function onModel(header, arrays) {
   let next;
   try {
-    next = new ModelScene(header, arrays, { displayTriangles });
+    next = new ModelScene(header, arrays,
+      { boneTriangles: settled.boneTriangles, muscleTriangles: settled.muscleTriangles });
   } catch (e) {
     problem(`model rejected: ${e.message}`);
     return;
@@ -129,6 +137,7 @@ function onModel(header, arrays) {
   model = header;
   viewer.modelsReceived++;
   viewer.rigidTriangles = { ...next.rigidTriangles };
+  viewer.muscleTriangles = { ...next.muscleTriangles };
   viewer.muscleColours = Object.fromEntries([...next.muscles.values()].map((m) => [m.name, m.colour]));
   selected = ui.setModel(header, viewer.muscleColours, selected);
   next.setSelected(selected);
@@ -305,7 +314,7 @@ function loop(now) {
   }
 }
 
-ui.setFollowing(followInitially);
+ui.setFollowing(options.follow);
 ui.setStatus('connecting');
 connection.open();
 requestAnimationFrame(loop);

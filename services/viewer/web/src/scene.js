@@ -25,18 +25,9 @@ export class Viewport {
     this.container = container;
     this.software = softwareGl();
     this.antialias = antialias === null ? !this.software : antialias;
-    const EXP = new Set((new URLSearchParams(window.location.search).get('exp') || '').split(','));
-    this.exp = EXP;
-    const params = { antialias: this.antialias, powerPreference: EXP.has('lowpower') ? 'low-power' : EXP.has('defpower') ? 'default' : 'high-performance' };
-    if (EXP.has('mediump')) params.precision = 'mediump';
-    if (EXP.has('noalpha')) {
-      params.canvas = document.createElement('canvas');
-      params.context = params.canvas.getContext('webgl2', { alpha: false, depth: true, stencil: false,
-        antialias: this.antialias, powerPreference: params.powerPreference, premultipliedAlpha: true });
-    }
-    this.renderer = new THREE.WebGLRenderer(params);
-    const scaleQ = Number(new URLSearchParams(window.location.search).get('scale') || 1);
-    this.renderer.setPixelRatio(Math.min(window.devicePixelRatio || 1, 2) * scaleQ);
+    this.renderer = new THREE.WebGLRenderer({ antialias: this.antialias, powerPreference: 'high-performance' });
+    this.scale = 1;
+    this.renderer.setPixelRatio(this.pixelRatio());
     this.renderer.setClearColor('#1b1e24');
     container.appendChild(this.renderer.domElement);
     this.renderer.domElement.id = 'view';
@@ -77,6 +68,18 @@ export class Viewport {
     this.controls.dampingFactor = 0.15;
     this.controls.addEventListener('change', () => { this.needsRender = true; });
     this.needsRender = true;
+  }
+
+  // The canvas is drawn at `scale` × the display's pixels and stretched to the view (CSS):
+  // fewer pixels to fill and to composite, a softer picture.
+  pixelRatio() {
+    return Math.min(window.devicePixelRatio || 1, 2) * this.scale;
+  }
+
+  setScale(scale) {
+    this.scale = scale;
+    this.renderer.setPixelRatio(this.pixelRatio());
+    this.resize();
   }
 
   resize() {

@@ -1,10 +1,13 @@
 // Unit tests (node --test) of the page's scene objects that need no WebGL: the simplified
-// drawing of big rigid meshes, unnamed markers, and the point the camera follows.
+// drawing of big rigid meshes and deforming muscles, unnamed markers, and the point the
+// camera follows.
 
 import test from 'node:test';
 import assert from 'node:assert/strict';
 import { parseMessage } from '../src/protocol.js';
-import { ModelScene, simplifyForDisplay } from '../src/model.js';
+import { ModelScene } from '../src/model.js';
+import { simplifyForDisplay, clusterSurface, clusterMeans } from '../src/simplify.js';
+import { FrameState } from '../src/state.js';
 import { MockScene } from './mock_scene.mjs';
 
 const toArrayBuffer = (buf) => buf.buffer.slice(buf.byteOffset, buf.byteOffset + buf.byteLength);
@@ -98,6 +101,23 @@ test('the two faces of a plate thinner than a cell are not merged into one', () 
   assert.ok(up > 100 && down > 100 && Math.abs(up - down) < 0.1 * up, `${up} up, ${down} down`);
 });
 
+test('a deforming surface: clusters made at rest follow its vertices, as means', () => {
+  const r = 0.05, c = [0.1, 0.9, 0];
+  const s = sphere(60, 120, r, c); // 14 160 triangles
+  const clusters = clusterSurface(s.pos, s.index, s.normals, 3000);
+  assert.ok(clusters && clusters.triangles.length / 3 <= 3000 && clusters.triangles.length / 3 > 1000);
+  assert.equal(clusters.clusterOf.length, s.pos.length / 3);
+  assert.equal(clusters.members.reduce((a, b) => a + b, 0), s.pos.length / 3);
+  const rest = clusterMeans(clusters, s.pos, new Float32Array(clusters.count * 3));
+  // Stretched 1.5× along y and moved: a mean is carried the same way (the map is affine).
+  const moved = s.pos.map((v, i) => (i % 3 === 1 ? 1.5 * v + 0.2 : v - 0.3));
+  const out = clusterMeans(clusters, moved, new Float32Array(clusters.count * 3));
+  for (let i = 0; i < out.length; i++) {
+    const expected = i % 3 === 1 ? 1.5 * rest[i] + 0.2 : rest[i] - 0.3;
+    assert.ok(Math.abs(out[i] - expected) < 1e-5, `value ${i}: ${out[i]} vs ${expected}`);
+  }
+});
+
 function mockModelScene(options) {
   const { header, arrays } = parseMessage(toArrayBuffer(new MockScene({ muscles: 2 }).modelMessage()));
   return new ModelScene(header, arrays, options);
@@ -107,6 +127,29 @@ test('a model scene draws rigid meshes as sent unless given a budget', () => {
   const scene = mockModelScene();
   assert.equal(scene.rigidTriangles.sent, 36);
   assert.equal(scene.rigidTriangles.drawn, 36);
+});
+
+test('muscles simplified within a budget take the frames\' full vertex arrays', () => {
+  const mock = new MockScene({ muscles: 2, rings: 48, segments: 64 });
+  const { header, arrays } = parseMessage(toArrayBuffer(mock.modelMessage()));
+  const full = new ModelScene(header, arrays);
+  const scene = new ModelScene(header, arrays, { muscleTriangles: 1500 });
+  assert.equal(scene.muscleTriangles.sent, full.muscleTriangles.sent);
+  assert.equal(full.muscleTriangles.drawn, full.muscleTriangles.sent);
+  assert.ok(scene.muscleTriangles.drawn <= 2 * 1500 && scene.muscleTriangles.drawn > 1000, `${scene.muscleTriangles.drawn}`);
+  const state = new FrameState();
+  const frame = parseMessage(toArrayBuffer(mock.frameMessage()));
+  state.merge(frame.header, frame.arrays);
+  assert.deepEqual(state.applyTo(scene), []);
+  // Every drawn vertex is a mean of the frame's vertices: within the frame's bounds.
+  for (const m of scene.muscles.values()) {
+    const sent = state.meshes.get(m.name).vertices;
+    const lo = [0, 1, 2].map((a) => Math.min(...sent.filter((_, i) => i % 3 === a)));
+    const hi = [0, 1, 2].map((a) => Math.max(...sent.filter((_, i) => i % 3 === a)));
+    const drawn = m.mesh.geometry.attributes.position.array;
+    for (let i = 0; i < drawn.length; i++) assert.ok(drawn[i] >= lo[i % 3] - 1e-6 && drawn[i] <= hi[i % 3] + 1e-6);
+  }
+  assert.throws(() => scene.applyMuscleMesh([...scene.muscles.keys()][0], new Float32Array(30), 0), /vertices/);
 });
 
 test('markers before their names are known are drawn unnamed; named, their count is checked', () => {
