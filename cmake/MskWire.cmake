@@ -25,6 +25,7 @@ add_custom_command(
 
 set(MSK_CYCLONE_GEN_SOURCES "")
 set(MSK_FASTDDS_GEN_SOURCES "")
+set(MSK_FASTDDS_GEN_HEADERS "")
 set(MSK_VENDOR_GEN_OUTPUTS "")
 foreach(idl ${MSK_IDL_FILES})
   get_filename_component(stem ${idl} NAME_WE)
@@ -42,17 +43,25 @@ foreach(idl ${MSK_IDL_FILES})
   endif()
   if(MSK_WITH_FASTDDS)
     set(out ${MSK_WIRE_GEN_DIR}/fastdds)
-    add_custom_command(
-      OUTPUT ${out}/${stem}.cxx ${out}/${stem}.h ${out}/${stem}PubSubTypes.cxx ${out}/${stem}PubSubTypes.h
-      COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
-      COMMAND ${MSK_FASTDDSGEN} -replace -d ${out} -I ${PROJECT_SOURCE_DIR}/idl ${idl}
-      DEPENDS ${MSK_IDL_FILES}
-      COMMENT "fastddsgen ${stem}.idl"
-      VERBATIM)
     list(APPEND MSK_FASTDDS_GEN_SOURCES ${out}/${stem}.cxx ${out}/${stem}PubSubTypes.cxx)
-    list(APPEND MSK_VENDOR_GEN_OUTPUTS ${out}/${stem}.h ${out}/${stem}PubSubTypes.h)
+    list(APPEND MSK_FASTDDS_GEN_HEADERS ${out}/${stem}.h ${out}/${stem}PubSubTypes.h)
   endif()
 endforeach()
+
+# fastddsgen writes the code of every IDL file an input includes as well (common.idl for each
+# of the others), so one run per file had parallel runs writing common.cxx at once, and a
+# -j2 build once compiled a torn file. One run takes all the files.
+if(MSK_WITH_FASTDDS)
+  set(out ${MSK_WIRE_GEN_DIR}/fastdds)
+  add_custom_command(
+    OUTPUT ${MSK_FASTDDS_GEN_SOURCES} ${MSK_FASTDDS_GEN_HEADERS}
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${out}
+    COMMAND ${MSK_FASTDDSGEN} -replace -d ${out} -I ${PROJECT_SOURCE_DIR}/idl ${MSK_IDL_FILES}
+    DEPENDS ${MSK_IDL_FILES}
+    COMMENT "fastddsgen idl/*.idl"
+    VERBATIM)
+  list(APPEND MSK_VENDOR_GEN_OUTPUTS ${MSK_FASTDDS_GEN_HEADERS})
+endif()
 
 # One target that owns all generated files, so anything linking msk::bus compiles after them.
 add_custom_target(msk_wire_gen DEPENDS ${MSK_WIRE_OUTPUTS} ${MSK_VENDOR_GEN_OUTPUTS})
