@@ -11,6 +11,7 @@
 
 #include <bus/participant.hpp>
 #include <bus/reader.hpp>
+#include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
 #include <wire/types.hpp>
@@ -26,11 +27,12 @@
 
 namespace msk::fibres {
 
+/// The topics of the node (bus/topics.hpp).
 namespace topics {
-inline constexpr const char* regions = "motion/regions";  ///< RegionPoses (kinematic mode in)
-inline constexpr const char* meshes = "muscle/mesh";      ///< DeformedMesh (embedded mode in)
-inline constexpr const char* fibres = "muscle/fibres";    ///< FibreSet (out)
-inline constexpr const char* status = "status/services";  ///< ServiceStatus
+using bus::topics::fibres;   ///< out
+using bus::topics::meshes;   ///< in, embedded mode
+using bus::topics::regions;  ///< in, kinematic mode
+using bus::topics::status;   ///< out
 }  // namespace topics
 
 /// Counters reported on status.

@@ -9,6 +9,7 @@
 
 #include <bus/participant.hpp>
 #include <bus/reader.hpp>
+#include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
 #include <wire/types.hpp>
@@ -22,13 +23,14 @@
 
 namespace msk::fusion {
 
+/// The topics of the node (bus/topics.hpp).
 namespace topics {
-inline constexpr const char* marker_set = "motion/marker_set";  ///< MarkerSet, transient-local
-inline constexpr const char* markers = "motion/markers";        ///< MarkerFrame
-inline constexpr const char* regions = "motion/regions";        ///< RegionPoses
-inline constexpr const char* joints = "motion/joints";          ///< JointCentres
-inline constexpr const char* retargeting = "fusion/retargeting";  ///< RetargetingRequest
-inline constexpr const char* status = "status/services";        ///< ServiceStatus
+using bus::topics::joints;       ///< out
+using bus::topics::marker_set;   ///< in
+using bus::topics::markers;      ///< in
+using bus::topics::regions;      ///< out
+using bus::topics::retargeting;  ///< in
+using bus::topics::status;       ///< out
 }  // namespace topics
 
 /// Settings of the node.
@@ -37,8 +39,8 @@ struct FusionNodeOptions {
   std::string stream_subject;  ///< marker stream to fuse (empty: any)
   FusionOptions fusion;
   std::optional<io::MarkerTrial> static_trial;  ///< calibration trial, if any
-  size_t max_pending_frames = 4096;  ///< frames kept while the model or marker set is missing
-  int32_t stream_depth = 1024;       ///< keep-last depth of the writers (the frame reader keeps all)
+  size_t max_pending_frames = 4096;             ///< frames kept while the model or marker set is missing
+  int32_t stream_depth = 1024;                  ///< keep-last depth of the writers (the frame reader keeps all)
 };
 
 /// Counters reported on status.
@@ -64,11 +66,15 @@ class FusionNode {
   const FusionEngine* engine() const { return engine_.get(); }
   /// Waits until `n` writers of motion/markers are matched (a volatile reader drops what is
   /// sent before it has matched the writer).
-  bool wait_for_sources(size_t n, std::chrono::milliseconds timeout) const { return frames_.wait_for_matched(n, timeout); }
+  bool wait_for_sources(size_t n, std::chrono::milliseconds timeout) const {
+    return frames_.wait_for_matched(n, timeout);
+  }
   /// Waits until `n` readers of motion/regions are matched.
   bool wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const;
   /// Calls `observer` after every fused frame (on the thread of spin_once).
-  void on_frame(std::function<void(const FusionFrame&, const FusionEngine&)> observer) { observer_ = std::move(observer); }
+  void on_frame(std::function<void(const FusionFrame&, const FusionEngine&)> observer) {
+    observer_ = std::move(observer);
+  }
   /// Publishes the status sample now.
   void publish_status(const std::string& message, bool degraded);
 

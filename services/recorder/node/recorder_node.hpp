@@ -5,6 +5,7 @@
 #include <recorder/topic_selection.hpp>
 
 #include <bus/participant.hpp>
+#include <bus/topics.hpp>
 
 #include <chrono>
 #include <cstdint>
@@ -16,9 +17,10 @@
 
 namespace msk::recorder {
 
+/// The recorder's own topics (bus/topics.hpp).
 namespace topics {
-inline constexpr const char* control = "recorder/control";  ///< RecorderCommand (in)
-inline constexpr const char* status = "status/services";    ///< ServiceStatus (out)
+inline constexpr const char* control = bus::topics::recorder_control;  ///< RecorderCommand (in)
+using bus::topics::status;                                             ///< ServiceStatus (out)
 }  // namespace topics
 
 /// How a recorder runs. Built with designated initialisers.

@@ -4,6 +4,7 @@
 // and rescale requests (scaling/request), and reports on status/services.
 #include <bus/participant.hpp>
 #include <bus/reader.hpp>
+#include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
 #include <scaling/scaling.hpp>
@@ -14,11 +15,11 @@
 
 namespace msk::scaling {
 
-/// Topic names the node uses besides model/*.
+/// The topics the node uses besides model/* (bus/topics.hpp).
 namespace topics {
-inline constexpr const char* landmarks = "scaling/landmarks";  ///< LandmarkSet, set_name "patient"
-inline constexpr const char* request = "scaling/request";      ///< ScalingRequest
-inline constexpr const char* status = "status/services";       ///< ServiceStatus
+using bus::topics::landmarks;                                         ///< in
+inline constexpr const char* request = bus::topics::scaling_request;  ///< in
+using bus::topics::status;                                            ///< out
 }  // namespace topics
 
 class ScalingNode {

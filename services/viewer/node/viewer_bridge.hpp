@@ -9,6 +9,7 @@
 
 #include <bus/participant.hpp>
 #include <bus/reader.hpp>
+#include <bus/topics.hpp>
 #include <bus/waitset.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
@@ -20,15 +21,16 @@
 
 namespace msk::viewer {
 
+/// The topics of the bridge (bus/topics.hpp): all in but status.
 namespace topics {
-inline constexpr const char* marker_set = "motion/marker_set";  ///< MarkerSet (transient-local)
-inline constexpr const char* markers = "motion/markers";        ///< MarkerFrame
-inline constexpr const char* regions = "motion/regions";        ///< RegionPoses
-inline constexpr const char* joints = "motion/joints";          ///< JointCentres
-inline constexpr const char* lines = "muscle/lines";            ///< LineOfActionPaths
-inline constexpr const char* meshes = "muscle/mesh";            ///< DeformedMesh
-inline constexpr const char* fibres = "muscle/fibres";          ///< FibreSet
-inline constexpr const char* status = "status/services";        ///< ServiceStatus
+using bus::topics::fibres;
+using bus::topics::joints;
+using bus::topics::lines;
+using bus::topics::marker_set;
+using bus::topics::markers;
+using bus::topics::meshes;
+using bus::topics::regions;
+using bus::topics::status;
 }  // namespace topics
 
 /// Settings of the bus side. Built with designated initialisers.

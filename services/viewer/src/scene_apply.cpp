@@ -1,6 +1,8 @@
 // Scene::apply: each per-frame sample checked against the model and turned into its item.
 #include "scene_item.hpp"
 
+#include <bus/topics.hpp>
+
 #include <algorithm>
 #include <cmath>
 
@@ -55,7 +57,7 @@ void Scene::check_muscle(const char* topic, const std::string& muscle, const msk
 
 void Scene::apply(const msk::wire::RegionPoses& poses) {
   std::lock_guard lock(mutex_);
-  const char* topic = "motion/regions";
+  const char* topic = bus::topics::regions;
   check_header(topic, poses.subject, "", poses.header);
   const auto name = std::string(topic) + " sample of frame " + std::to_string(poses.header.frame_index);
   Item item = item_of(poses.header);
@@ -76,7 +78,7 @@ void Scene::apply(const msk::wire::RegionPoses& poses) {
 
 void Scene::apply(const msk::wire::JointCentres& joints) {
   std::lock_guard lock(mutex_);
-  const char* topic = "motion/joints";
+  const char* topic = bus::topics::joints;
   check_header(topic, joints.subject, "", joints.header);
   const auto name = std::string(topic) + " sample of frame " + std::to_string(joints.header.frame_index);
   Item item = item_of(joints.header);
@@ -91,7 +93,7 @@ void Scene::apply(const msk::wire::JointCentres& joints) {
 
 void Scene::apply(const msk::wire::MarkerFrame& markers) {
   std::lock_guard lock(mutex_);
-  const char* topic = "motion/markers";
+  const char* topic = bus::topics::markers;
   const auto name = std::string(topic) + " sample of frame " + std::to_string(markers.header.frame_index);
   // Raw mocap: it knows no model (revision 0, a subject of its own), so only its count is
   // checked, against the trial's marker set.
@@ -117,7 +119,7 @@ void Scene::apply(const msk::wire::MarkerFrame& markers) {
 
 void Scene::apply(const msk::wire::LineOfActionPaths& lines) {
   std::lock_guard lock(mutex_);
-  const char* topic = "muscle/lines";
+  const char* topic = bus::topics::lines;
   const auto what = "of " + quoted(lines.muscle);
   check_header(topic, lines.subject, what, lines.header);
   check_muscle(topic, lines.muscle, lines.header);
@@ -140,7 +142,7 @@ void Scene::apply(const msk::wire::LineOfActionPaths& lines) {
 
 void Scene::apply(const msk::wire::DeformedMesh& mesh) {
   std::lock_guard lock(mutex_);
-  const char* topic = "muscle/mesh";
+  const char* topic = bus::topics::meshes;
   const auto what = "of " + quoted(mesh.muscle);
   check_header(topic, mesh.subject, what, mesh.header);
   const auto& part = muscle_mesh(topic, mesh.muscle, what);
@@ -161,7 +163,7 @@ void Scene::apply(const msk::wire::DeformedMesh& mesh) {
 
 void Scene::apply(const msk::wire::FibreSet& fibres) {
   std::lock_guard lock(mutex_);
-  const char* topic = "muscle/fibres";
+  const char* topic = bus::topics::fibres;
   const auto what = "of " + quoted(fibres.muscle);
   check_header(topic, fibres.subject, what, fibres.header);
   check_muscle(topic, fibres.muscle, fibres.header);

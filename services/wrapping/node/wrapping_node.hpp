@@ -10,6 +10,7 @@
 
 #include <bus/participant.hpp>
 #include <bus/reader.hpp>
+#include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
 #include <wire/types.hpp>
@@ -23,11 +24,12 @@
 
 namespace msk::wrapping {
 
+/// The topics of the node (bus/topics.hpp).
 namespace topics {
-inline constexpr const char* regions = "motion/regions";  ///< RegionPoses
-inline constexpr const char* lines = "muscle/lines";      ///< LineOfActionPaths
-inline constexpr const char* meshes = "muscle/mesh";      ///< DeformedMesh
-inline constexpr const char* status = "status/services";  ///< ServiceStatus
+using bus::topics::lines;    ///< out
+using bus::topics::meshes;   ///< out
+using bus::topics::regions;  ///< in
+using bus::topics::status;   ///< out
 }  // namespace topics
 
 /// Settings of the node.

@@ -7,6 +7,7 @@
 #include <fusion/source/schedule.hpp>
 
 #include <bus/participant.hpp>
+#include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <io/marker_trial.hpp>
 #include <wire/types.hpp>
@@ -18,10 +19,10 @@
 
 namespace msk::fusion::source {
 
-/// Topic names of the motion source.
+/// The topics of the motion source (bus/topics.hpp).
 namespace topics {
-inline constexpr const char* marker_set = "motion/marker_set";  ///< MarkerSet, model QoS
-inline constexpr const char* markers = "motion/markers";        ///< MarkerFrame, stream QoS
+using bus::topics::marker_set;  ///< out, model QoS
+using bus::topics::markers;     ///< out, stream QoS
 }  // namespace topics
 
 /// How the source publishes.
