@@ -4,6 +4,8 @@
 // or (--mode kinematic) blended between the bones of motion/regions.
 #include "node/fibres_node.hpp"
 
+#include <cli/bus_flags.hpp>
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -19,11 +21,6 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
-
-struct BusOptions {
-  std::string vendor, config;
-  int domain = -1;
-};
 
 struct RunOptions {
   double seconds = 0;
@@ -104,11 +101,9 @@ class Announcer {
   std::set<std::string> done_;
 };
 
-void add_options(CLI::App& app, BusOptions& b, msk::fibres::FibresNodeOptions& o, RunOptions& r, std::string& mode,
-                 std::string& kind) {
-  app.add_option("--vendor", b.vendor, "DDS vendor: cyclone or fastdds");
-  app.add_option("--domain", b.domain, "DDS domain");
-  app.add_option("--config", b.config, "vendor configuration file");
+void add_options(CLI::App& app, msk::cli::BusFlags& b, msk::fibres::FibresNodeOptions& o, RunOptions& r,
+                 std::string& mode, std::string& kind) {
+  b.add_to(app);
   app.add_option("--model-subject", o.model_subject, "patient model to follow (default: the first announced)");
   app.add_option("--mode", mode, "embedded (deformed surfaces of muscle/mesh) or kinematic (motion/regions)");
   app.add_option("--fibres", o.fibres, "fibres per muscle (0: the model's per-muscle count)")
@@ -163,7 +158,7 @@ int run(msk::fibres::FibresNode& node, const msk::fibres::FibresNodeOptions& o, 
 
 int main(int argc, char** argv) {
   CLI::App app{"msk-fibres: muscle surfaces or region poses in, fibres (points, lengths) per muscle per frame out"};
-  BusOptions b;
+  msk::cli::BusFlags b;
   msk::fibres::FibresNodeOptions o;
   RunOptions r;
   std::string mode = "embedded", kind;
@@ -174,10 +169,7 @@ int main(int argc, char** argv) {
   try {
     o.mode = msk::fibres::parse_fibre_mode(mode);
     if (!kind.empty()) o.template_kind = msk::fibres::parse_template_kind(kind);
-    bus::ParticipantOptions po = bus::options_from_environment({.name = "msk-fibres"});
-    if (!b.vendor.empty()) po.vendor = bus::parse_vendor(b.vendor);
-    if (b.domain >= 0) po.domain = static_cast<uint32_t>(b.domain);
-    if (!b.config.empty()) po.config_file = b.config;
+    const bus::ParticipantOptions po = b.participant("msk-fibres");
     bus::Participant participant(po);
     msk::fibres::FibresNode node(participant, o);
     LengthRanges ranges;

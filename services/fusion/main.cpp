@@ -4,6 +4,7 @@
 #include "node/fusion_node.hpp"
 
 #include <bus/errors.hpp>
+#include <cli/bus_flags.hpp>
 #include <io/c3d.hpp>
 #include <io/error.hpp>
 #include <io/mot.hpp>
@@ -26,7 +27,8 @@ std::atomic<bool> g_stop{false};
 // "REGION=M1,M2,M3" → region and markers.
 std::pair<std::string, std::vector<std::string>> parse_cluster(const std::string& text) {
   const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0) throw std::invalid_argument("--cluster '" + text + "': expected REGION=M1,M2,M3");
+  if (eq == std::string::npos || eq == 0)
+    throw std::invalid_argument("--cluster '" + text + "': expected REGION=M1,M2,M3");
   std::vector<std::string> markers;
   std::stringstream ss(text.substr(eq + 1));
   for (std::string m; std::getline(ss, m, ',');)
@@ -58,7 +60,8 @@ struct CoordinateLog {
     msk::io::CoordinateTrial t{.name = "msk-fusion joint coordinates", .names = names, .times_s = times};
     t.values.resize(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(names.size()));
     for (size_t r = 0; r < rows.size(); ++r)
-      for (size_t c = 0; c < names.size(); ++c) t.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = rows[r][c];
+      for (size_t c = 0; c < names.size(); ++c)
+        t.values(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = rows[r][c];
     t.translational.assign(names.size(), 0);
     msk::io::write_mot(path, t, {.in_degrees = true});
   }
@@ -93,10 +96,11 @@ struct RegionSummary {
       const auto& k = engine->functional_centres()[j];
       const auto& s = engine->functional_sphere_centres()[j];
       if (!k || !s) continue;
-      std::printf("msk-fusion: functional centre of %s: Kirk %.1f mm from the model's (confidence %.2f, conditioning "
-                  "%.3f), sphere fit %.1f mm\n",
-                  joints[j].name.c_str(), (k->centre - joints[j].centre).norm() * 1e3, k->confidence, k->conditioning,
-                  (s->centre - joints[j].centre).norm() * 1e3);
+      std::printf(
+          "msk-fusion: functional centre of %s: Kirk %.1f mm from the model's (confidence %.2f, conditioning "
+          "%.3f), sphere fit %.1f mm\n",
+          joints[j].name.c_str(), (k->centre - joints[j].centre).norm() * 1e3, k->confidence, k->conditioning,
+          (s->centre - joints[j].centre).norm() * 1e3);
     }
   }
 };
@@ -104,26 +108,28 @@ struct RegionSummary {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"msk-fusion: markers in, region poses and joint centres out (registration, calibration, "
-               "functional joint centres, Kalman retargeting)"};
-  std::string vendor, config, model_subject, stream_subject, mapping, static_trial, write_mot;
-  int domain = -1, functional_window = 0, calibration_frames = 20;
+  CLI::App app{
+      "msk-fusion: markers in, region poses and joint centres out (registration, calibration, "
+      "functional joint centres, Kalman retargeting)"};
+  msk::cli::BusFlags b;
+  std::string model_subject, stream_subject, mapping, static_trial, write_mot;
+  int functional_window = 0, calibration_frames = 20;
   std::vector<std::string> clusters, weights, feet;
   bool include_anatomical = false, retarget = false, quiet = false;
   double seconds = 0, outlier_mm = 15, step_scale = 1, functional_min_confidence = 0.5;
   uint64_t max_frames = 0;
-  app.add_option("--vendor", vendor, "DDS vendor: cyclone or fastdds (default: MSK_DDS_VENDOR or cyclone)");
-  app.add_option("--domain", domain, "DDS domain (default: MSK_DDS_DOMAIN or 0)");
-  app.add_option("--config", config, "vendor configuration file");
+  b.add_to(app);
   app.add_option("--model-subject", model_subject, "patient model to follow (default: the first announced)");
   app.add_option("--stream-subject", stream_subject, "marker stream to fuse (default: any)");
   app.add_option("--mapping", mapping, "CSV marker,landmark[,kind,offset_mm,weight]: markers named differently");
   app.add_option("--weight", weights, "NAME=W: weight of a marker in the fit (repeatable)");
-  app.add_flag("--include-anatomical", include_anatomical, "also track anatomical landmarks that markers are named after");
+  app.add_flag("--include-anatomical", include_anatomical,
+               "also track anatomical landmarks that markers are named after");
   app.add_option("--cluster", clusters, "REGION=M1,M2,M3: technical cluster calibrated onto REGION (repeatable)");
   app.add_option("--static-trial", static_trial, "calibrate clusters from this TRC/C3D instead of the first frames");
   app.add_option("--calibration-frames", calibration_frames, "frames used for cluster calibration");
-  app.add_option("--functional-window", functional_window, "fit functional joint centres after this many frames (0: off)");
+  app.add_option("--functional-window", functional_window,
+                 "fit functional joint centres after this many frames (0: off)");
   app.add_option("--functional-min-confidence", functional_min_confidence,
                  "use a functional centre instead of the model's only above this confidence");
   app.add_flag("--retarget", retarget, "retarget the motion onto the model's skeleton (Kalman filter)");
@@ -162,10 +168,7 @@ int main(int argc, char** argv) {
     o.fusion.foot_points = feet;
     o.fusion.step_length_scale = step_scale;
 
-    bus::ParticipantOptions po = bus::options_from_environment({.name = "msk-fusion"});
-    if (!vendor.empty()) po.vendor = bus::parse_vendor(vendor);
-    if (domain >= 0) po.domain = static_cast<uint32_t>(domain);
-    if (!config.empty()) po.config_file = config;
+    const bus::ParticipantOptions po = b.participant("msk-fusion");
     bus::Participant participant(po);
     msk::fusion::FusionNode node(participant, std::move(o));
     CoordinateLog log;
@@ -178,7 +181,8 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     if (wait_subscribers > 0) {
       if (!node.wait_for_subscribers(wait_subscribers, std::chrono::seconds(60)))
-        throw std::runtime_error("fewer than " + std::to_string(wait_subscribers) + " readers of motion/regions after 60 s");
+        throw std::runtime_error("fewer than " + std::to_string(wait_subscribers) +
+                                 " readers of motion/regions after 60 s");
       // A volatile reader drops what arrives before it has matched this writer in turn.
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }

@@ -30,4 +30,4 @@ target_link_libraries(msk_scaling_node PUBLIC msk::scaling msk::bus msk::model P
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-scaling main.cpp cli_inputs.cpp)
-target_link_libraries(msk-scaling PRIVATE msk_scaling_node msk::atlas msk::io CLI11::CLI11 msk_warnings)
+target_link_libraries(msk-scaling PRIVATE msk_scaling_node msk::atlas msk::io msk::cli msk_warnings)

@@ -5,6 +5,7 @@
 
 #include <atlas/bundle.hpp>
 #include <bus/errors.hpp>
+#include <cli/bus_flags.hpp>
 #include <io/error.hpp>
 #include <io/vtp.hpp>
 #include <model/errors.hpp>
@@ -42,17 +43,13 @@ void write_vtp_dir(const msk::model::PatientModel& m, const std::filesystem::pat
 
 struct Bus {
   bool publish = false;
-  std::string vendor, config;
-  int domain = -1;
+  msk::cli::BusFlags flags;
   double seconds = 0;
 };
 
 int serve(const msk::model::PatientModel& atlas, const msk::scaling::PatientLandmarks& patient,
           const msk::scaling::ScalingOptions& options, const Bus& b) {
-  bus::ParticipantOptions po = bus::options_from_environment({.name = "msk-scaling"});
-  if (!b.vendor.empty()) po.vendor = bus::parse_vendor(b.vendor);
-  if (b.domain >= 0) po.domain = static_cast<uint32_t>(b.domain);
-  if (!b.config.empty()) po.config_file = b.config;
+  const bus::ParticipantOptions po = b.flags.participant("msk-scaling");
   bus::Participant participant(po);
   msk::scaling::ScalingNode node(participant, atlas, options);
   const auto& r = node.rescale(patient, options.method);
@@ -114,9 +111,7 @@ int main(int argc, char** argv) {
   app.add_option("--bundle", bundle, "write the scaled model as a bundle (.mskb)");
   app.add_option("--vtp-dir", vtp_dir, "write every scaled mesh as <name>.vtp into this folder");
   app.add_flag("--publish", b.publish, "publish the model and stay up as the scaling service");
-  app.add_option("--vendor", b.vendor, "cyclone or fastdds (default $MSK_DDS_VENDOR or cyclone)");
-  app.add_option("--domain", b.domain, "DDS domain id");
-  app.add_option("--config", b.config, "vendor config file (deploy/)");
+  b.flags.add_to(app);
   app.add_option("--seconds", b.seconds, "with --publish: stay up this long (0: until Ctrl-C)");
   app.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);

@@ -5,6 +5,8 @@
 #include "node/viewer_bridge.hpp"
 #include "node/viewer_server.hpp"
 
+#include <cli/bus_flags.hpp>
+
 #include <CLI/CLI.hpp>
 
 #include <atomic>
@@ -22,8 +24,7 @@ constexpr const char* default_web_root = "";
 #endif
 
 struct Options {
-  std::string vendor, config;
-  int domain = -1;
+  msk::cli::BusFlags bus;
   double seconds = 0;
   bool quiet = false;
 };
@@ -50,9 +51,7 @@ int main(int argc, char** argv) {
   msk::viewer::ViewerBridgeOptions bo;
   msk::viewer::ServerOptions so{.web_root = default_web_root};
   std::string web_root = default_web_root;
-  app.add_option("--vendor", o.vendor, "DDS vendor: cyclone or fastdds");
-  app.add_option("--domain", o.domain, "DDS domain");
-  app.add_option("--config", o.config, "vendor configuration file");
+  o.bus.add_to(app);
   app.add_option("--model-subject", bo.model_subject, "patient model to follow (default: the first announced)");
   app.add_option("--address", so.address, "address to listen on (default loopback; 0.0.0.0 for every interface)");
   app.add_option("--port", so.port, "port to listen on (0: any free port)");
@@ -70,10 +69,7 @@ int main(int argc, char** argv) {
       throw std::runtime_error("no page at '" + web_root +
                                "' (index.html); build the msk_viewer_web target or pass --web-root");
     so.web_root = web_root;
-    bus::ParticipantOptions po = bus::options_from_environment({.name = "msk-viewer"});
-    if (!o.vendor.empty()) po.vendor = bus::parse_vendor(o.vendor);
-    if (o.domain >= 0) po.domain = static_cast<uint32_t>(o.domain);
-    if (!o.config.empty()) po.config_file = o.config;
+    const bus::ParticipantOptions po = o.bus.participant("msk-viewer");
     bus::Participant participant(po);
     msk::viewer::Scene scene;
     msk::viewer::ProblemLog problems;

@@ -3,6 +3,7 @@
 // optionally writes the deformed surfaces as a VTP series with one .pvd per muscle.
 #include "node/wrapping_node.hpp"
 
+#include <cli/bus_flags.hpp>
 #include <io/vtp.hpp>
 
 #include <CLI/CLI.hpp>
@@ -51,14 +52,12 @@ class SeriesWriter {
 
 int main(int argc, char** argv) {
   CLI::App app{"msk-wrapping: region poses in, wrapped lines of action and volume-preserving deformed muscles out"};
-  std::string vendor, config, subject, vtp_dir;
-  int domain = -1;
+  msk::cli::BusFlags b;
+  std::string subject, vtp_dir;
   bool no_deform = false, impenetrable = false, impenetrable_muscles = false, quiet = false;
   double seconds = 0, rate_hz = 100;
   uint64_t max_frames = 0;
-  app.add_option("--vendor", vendor, "DDS vendor: cyclone or fastdds");
-  app.add_option("--domain", domain, "DDS domain");
-  app.add_option("--config", config, "vendor configuration file");
+  b.add_to(app);
   app.add_option("--model-subject", subject, "patient model to follow (default: the first announced)");
   app.add_flag("--no-deform", no_deform, "publish lines of action only");
   app.add_flag("--impenetrable", impenetrable, "push muscle vertices out of the origin and insertion bones");
@@ -75,10 +74,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, [](int) { g_stop = true; });
   std::signal(SIGTERM, [](int) { g_stop = true; });
   try {
-    bus::ParticipantOptions po = bus::options_from_environment({.name = "msk-wrapping"});
-    if (!vendor.empty()) po.vendor = bus::parse_vendor(vendor);
-    if (domain >= 0) po.domain = static_cast<uint32_t>(domain);
-    if (!config.empty()) po.config_file = config;
+    const bus::ParticipantOptions po = b.participant("msk-wrapping");
     bus::Participant participant(po);
     msk::wrapping::WrappingNodeOptions o{.model_subject = subject, .deform = !no_deform};
     o.deformation.bone_impenetrability = impenetrable;
@@ -89,7 +85,11 @@ int main(int argc, char** argv) {
     if (!vtp_dir.empty()) series.emplace(vtp_dir);
     std::mutex model_mutex;
     // Per-muscle worst figures over the run.
-    struct Worst { double volume = 0, drift = 0, ms = 0; int penetrating = 0; uint64_t frames = 0; };
+    struct Worst {
+      double volume = 0, drift = 0, ms = 0;
+      int penetrating = 0;
+      uint64_t frames = 0;
+    };
     std::map<std::string, Worst> worst;
     node.on_mesh([&](const msk::wrapping::MuscleResult& r) {
       if (!r.frame) return;
@@ -118,7 +118,8 @@ int main(int argc, char** argv) {
         std::fflush(stdout);
       }
       const auto now = std::chrono::steady_clock::now();
-      if (const auto e = node.last_error(); e != last_error) last_error = e, std::fprintf(stderr, "msk-wrapping: %s\n", e.c_str());
+      if (const auto e = node.last_error(); e != last_error)
+        last_error = e, std::fprintf(stderr, "msk-wrapping: %s\n", e.c_str());
       if (!quiet && now - last_print > std::chrono::seconds(1)) {
         last_print = now;
         const auto c = node.counters();
@@ -138,9 +139,10 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(c.meshes_out), static_cast<unsigned long long>(c.meshes_dropped),
                 static_cast<unsigned long long>(c.muscle_errors));
     for (const auto& [m, w] : worst)
-      std::printf("msk-wrapping: %-20s %llu meshes, volume error max %.4f %%, attachment drift max %.3f mm, "
-                  "penetrating max %d, solve max %.1f ms\n",
-                  m.c_str(), static_cast<unsigned long long>(w.frames), w.volume, w.drift * 1e3, w.penetrating, w.ms);
+      std::printf(
+          "msk-wrapping: %-20s %llu meshes, volume error max %.4f %%, attachment drift max %.3f mm, "
+          "penetrating max %d, solve max %.1f ms\n",
+          m.c_str(), static_cast<unsigned long long>(w.frames), w.volume, w.drift * 1e3, w.penetrating, w.ms);
     if (series) series->finish();
     return 0;
   } catch (const std::exception& e) {

@@ -4,6 +4,7 @@
 #include <bus/participant.hpp>
 #include <bus/reader.hpp>
 #include <bus/writer.hpp>
+#include <cli/bus_flags.hpp>
 #include <wire/types.hpp>
 
 #include <CLI/CLI.hpp>
@@ -75,14 +76,12 @@ int subscribe(const bus::ParticipantOptions& opts, const std::string& topic, int
 
 int main(int argc, char** argv) {
   CLI::App app{"Publishes or subscribes to motion/markers on the msk bus"};
-  std::string role = "publish", vendor, topic = "motion/markers", config, partition;
-  int frames = 20, domain = -1, wait_readers = 1;
+  std::string role = "publish", topic = "motion/markers";
+  msk::cli::BusFlags bus_flags;
+  int frames = 20, wait_readers = 1;
   double rate = 20.0, timeout = 30.0;
   app.add_option("role", role, "publish or subscribe")->check(CLI::IsMember({"publish", "subscribe"}));
-  app.add_option("--vendor", vendor, "cyclone or fastdds (default: $MSK_DDS_VENDOR or cyclone)");
-  app.add_option("--domain", domain, "DDS domain id (default: $MSK_DDS_DOMAIN or 0)");
-  app.add_option("--config", config, "vendor config file (see deploy/)");
-  app.add_option("--partition", partition, "DDS partition");
+  bus_flags.add_to(app);
   app.add_option("--topic", topic, "topic name");
   app.add_option("--frames", frames, "frames to send / receive");
   app.add_option("--rate", rate, "frames per second (publisher)")->check(CLI::PositiveNumber);
@@ -90,12 +89,9 @@ int main(int argc, char** argv) {
   app.add_option("--timeout", timeout, "seconds to wait for frames (subscriber)");
   CLI11_PARSE(app, argc, argv);
   try {
-    bus::ParticipantOptions opts = bus::options_from_environment({.name = "msk-bus-demo-" + role});
-    if (!vendor.empty()) opts.vendor = bus::parse_vendor(vendor);
-    if (domain >= 0) opts.domain = static_cast<uint32_t>(domain);
-    opts.config_file = config;
-    opts.partition = partition;
-    return role == "publish" ? publish(opts, topic, frames, rate, wait_readers) : subscribe(opts, topic, frames, timeout);
+    const bus::ParticipantOptions opts = bus_flags.participant("msk-bus-demo-" + role);
+    return role == "publish" ? publish(opts, topic, frames, rate, wait_readers)
+                             : subscribe(opts, topic, frames, timeout);
   } catch (const bus::BusError& e) {
     std::fprintf(stderr, "msk-bus-demo: %s\n", e.what());
     return 1;

@@ -7,6 +7,7 @@
 #include <atlas/bundle.hpp>
 #include <atlas/manifest.hpp>
 #include <bus/errors.hpp>
+#include <cli/bus_flags.hpp>
 #include <io/error.hpp>
 #include <io/mesh_file.hpp>
 
@@ -21,7 +22,8 @@ void add_source(CLI::App* cmd, msk::cli::ModelSource& s) {
       "input", s.path,
       "a model bundle (.mskb), an atlas manifest (.textproto) or a mesh file (.vtk .vtp .stl .obj .ply .off)");
   cmd->add_flag("--phantom", s.phantom, "use the built-in phantom instead of a file");
-  cmd->add_option("--osim", s.osim, "an OpenSim model (.osim) instead of the input: bodies, markers and joints at its default pose")
+  cmd->add_option("--osim", s.osim,
+                  "an OpenSim model (.osim) instead of the input: bodies, markers and joints at its default pose")
       ->check(CLI::ExistingFile);
   cmd->add_flag("--osim-meshes", s.osim_meshes, "with --osim: load the bodies' meshes (geometry/ beside the .osim)");
   cmd->add_option("--unit-m", s.unit_m, "metres per mesh-file unit (0.001 for files in mm)")
@@ -69,33 +71,22 @@ int main(int argc, char** argv) {
       ->add_option("output", output,
                    "output file: .vtp .stl .vtk .obj .ply .off (mesh), .mskb (bundle), .textproto (manifest)")
       ->required(false);
-  std::string vendor, config;
-  int domain = -1;
+  msk::cli::BusFlags bus_flags;
   double seconds = 0;
   auto* publish = app.add_subcommand("publish", "put a model on the bus (keyed, transient-local parts)");
   add_source(publish, src);
-  publish->add_option("--vendor", vendor, "cyclone or fastdds (default: $MSK_DDS_VENDOR or cyclone)");
-  publish->add_option("--domain", domain, "DDS domain id");
-  publish->add_option("--config", config, "vendor config file (see deploy/)");
+  bus_flags.add_to(*publish);
   publish->add_option("--seconds", seconds, "how long to stay up for late joiners (0: until interrupted)");
   std::string subject;
   unsigned min_revision = 0;
   double timeout = 30;
   auto* receive = app.add_subcommand("receive", "wait for a complete model on the bus and print it");
-  receive->add_option("--vendor", vendor, "cyclone or fastdds (default: $MSK_DDS_VENDOR or cyclone)");
-  receive->add_option("--domain", domain, "DDS domain id");
-  receive->add_option("--config", config, "vendor config file (see deploy/)");
+  bus_flags.add_to(*receive);
   receive->add_option("--subject", subject, "the subject to wait for (default: the first announced)");
   receive->add_option("--min-revision", min_revision, "wait for at least this revision");
   receive->add_option("--timeout", timeout, "seconds to wait");
   CLI11_PARSE(app, argc, argv);
-  auto bus_options = [&] {
-    bus::ParticipantOptions opts = bus::options_from_environment({.name = "msk-model"});
-    if (!vendor.empty()) opts.vendor = bus::parse_vendor(vendor);
-    if (domain >= 0) opts.domain = static_cast<uint32_t>(domain);
-    if (!config.empty()) opts.config_file = config;
-    return opts;
-  };
+  auto bus_options = [&] { return bus_flags.participant("msk-model"); };
   if (*receive) {
     try {
       return msk::cli::receive(bus_options(), subject, min_revision, timeout);

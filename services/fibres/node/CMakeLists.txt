@@ -6,4 +6,4 @@ target_link_libraries(msk_fibres_node PUBLIC msk::fibres msk::bus msk::model Thr
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-fibres ../main.cpp)
-target_link_libraries(msk-fibres PRIVATE msk_fibres_node CLI11::CLI11 msk_warnings)
+target_link_libraries(msk-fibres PRIVATE msk_fibres_node msk::cli msk_warnings)

@@ -5,4 +5,4 @@ target_link_libraries(msk_fusion_node PUBLIC msk::fusion msk::bus msk::model PRI
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-fusion ../main.cpp)
-target_link_libraries(msk-fusion PRIVATE msk_fusion_node msk::io msk::scaling_inputs CLI11::CLI11 msk_warnings)
+target_link_libraries(msk-fusion PRIVATE msk_fusion_node msk::io msk::scaling_inputs msk::cli msk_warnings)

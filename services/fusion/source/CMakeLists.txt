@@ -9,4 +9,4 @@ target_link_libraries(msk_motion_source PUBLIC msk::bus msk::model msk::io PRIVA
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-motion-source main.cpp)
-target_link_libraries(msk-motion-source PRIVATE msk_motion_source CLI11::CLI11 msk_warnings)
+target_link_libraries(msk-motion-source PRIVATE msk_motion_source msk::cli msk_warnings)

@@ -5,6 +5,7 @@
 
 #include <bus/errors.hpp>
 #include <bus/participant.hpp>
+#include <cli/bus_flags.hpp>
 #include <io/error.hpp>
 #include <model/errors.hpp>
 
@@ -22,11 +23,6 @@ namespace {
 
 std::atomic<bool> g_stop{false};
 
-struct BusOptions {
-  std::string vendor, config, partition;
-  int domain = -1;
-};
-
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -35,7 +31,7 @@ int main(int argc, char** argv) {
   src::InputOptions in;
   src::StreamOptions stream;
   src::SourceOptions source;
-  BusOptions b;
+  msk::cli::BusFlags b;
   std::string subject;
   size_t wait_subscribers = 0;
   double wait_timeout_s = 30, settle_s = 0.5, linger_s = 1.0;
@@ -70,10 +66,7 @@ int main(int argc, char** argv) {
                  "may match the writer later than the writer matched it, and a volatile reader loses what came "
                  "before)");
   app.add_option("--linger", linger_s, "seconds to stay on the bus after the last frame, so it is delivered");
-  app.add_option("--vendor", b.vendor, "cyclone or fastdds (default $MSK_DDS_VENDOR or cyclone)");
-  app.add_option("--domain", b.domain, "DDS domain id");
-  app.add_option("--config", b.config, "vendor config file (deploy/)");
-  app.add_option("--partition", b.partition, "DDS partition of every endpoint (default: none)");
+  b.add_to(app);
   app.add_flag("--quiet", quiet, "print only errors");
   CLI11_PARSE(app, argc, argv);
   std::signal(SIGINT, [](int) { g_stop = true; });
@@ -87,11 +80,7 @@ int main(int argc, char** argv) {
     src::frame_offset(1, input.trial.frame_rate_hz, stream.speed);
     source.subject = subject.empty() ? input.subject : subject;
     source.source = input.source;
-    bus::ParticipantOptions po = bus::options_from_environment({.name = "msk-motion-source"});
-    if (!b.vendor.empty()) po.vendor = bus::parse_vendor(b.vendor);
-    if (b.domain >= 0) po.domain = static_cast<uint32_t>(b.domain);
-    if (!b.config.empty()) po.config_file = b.config;
-    po.partition = b.partition;
+    const bus::ParticipantOptions po = b.participant("msk-motion-source");
     bus::Participant participant(po);
     src::MotionSource motion(participant, std::move(input.trial), source);
     const auto& set = motion.marker_set();

@@ -1,6 +1,6 @@
 #pragma once
 /// \file The verbs of msk-bag, each a CLI11 subcommand with its own options.
-#include <bus/participant.hpp>
+#include <cli/bus_flags.hpp>
 #include <recorder/topic_selection.hpp>
 
 #include <CLI/CLI.hpp>
@@ -14,14 +14,8 @@ namespace msk::recorder::cli {
 /// Set by SIGINT / SIGTERM: the running verb ends cleanly (files closed).
 extern std::atomic<bool> g_stop;
 
-/// The bus options every bus verb takes.
-struct BusFlags {
-  std::string vendor, config, partition;
-  int domain = -1;
-  void add_to(CLI::App& app);
-  /// \throws bus::ConfigError for a bad vendor.
-  bus::ParticipantOptions participant(const std::string& name) const;
-};
+/// The bus options every bus verb takes (libs/cli).
+using BusFlags = msk::cli::BusFlags;
 
 /// The topic options of record, play and filter.
 struct TopicFlags {

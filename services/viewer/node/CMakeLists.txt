@@ -9,7 +9,7 @@ target_link_libraries(msk_viewer_node PUBLIC msk::viewer msk::bus msk::model Boo
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-viewer ../main.cpp)
-target_link_libraries(msk-viewer PRIVATE msk_viewer_node CLI11::CLI11 msk_warnings)
+target_link_libraries(msk-viewer PRIVATE msk_viewer_node msk::cli msk_warnings)
 if(DEFINED MSK_VIEWER_WEB_ROOT)
   target_compile_definitions(msk-viewer PRIVATE MSK_VIEWER_DEFAULT_WEB_ROOT="${MSK_VIEWER_WEB_ROOT}")
 endif()

@@ -5,4 +5,4 @@ target_link_libraries(msk_wrapping_node PUBLIC msk::wrapping msk::bus msk::model
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-wrapping ../main.cpp)
-target_link_libraries(msk-wrapping PRIVATE msk_wrapping_node msk::io CLI11::CLI11 msk_warnings)
+target_link_libraries(msk-wrapping PRIVATE msk_wrapping_node msk::io msk::cli msk_warnings)

@@ -1,0 +1,7 @@
+# What every command line of the product shares: the bus options (--vendor, --domain, --config,
+# --partition) and how they become a participant's options. CLI11 is Debian's.
+find_package(CLI11 REQUIRED)
+add_library(msk_cli src/bus_flags.cpp)
+add_library(msk::cli ALIAS msk_cli)
+target_include_directories(msk_cli PUBLIC include)
+target_link_libraries(msk_cli PUBLIC msk::bus CLI11::CLI11 PRIVATE msk_warnings)
