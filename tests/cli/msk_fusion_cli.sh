@@ -10,20 +10,10 @@
 # Usage: msk_fusion_cli.sh <msk-fusion> <msk-motion-source> <msk-model> <repo> <data-root> <domain>
 set -euo pipefail
 fusion="$1" source="$2" model="$3" repo="$4" data="$5" domain="$6"
-work="$(mktemp -d)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "msk-fusion cli: $*" >&2
-  for f in "$work"/*.out "$work"/*.err; do [ -s "$f" ] && { echo "--- $(basename "$f")" >&2; cat "$f" >&2; }; done
-  exit 1
-}
-cfg() { case "$1" in cyclone) echo "$repo/deploy/cyclonedds/loopback.xml" ;; *) echo "$repo/deploy/fastdds/loopback.xml" ;; esac; }
+test_name="msk-fusion cli"
+# shellcheck source=lib.sh
+source "$(dirname "${BASH_SOURCE[0]}")/lib.sh"
+cfg() { case "$1" in cyclone) echo "$ccfg" ;; *) echo "$fcfg" ;; esac; }
 
 sweep="$data/lhdl-hip/kinematics/hip_flexion.mot"
 manifest="$repo/atlas/lhdl_hip.textproto"
