@@ -66,21 +66,11 @@ const viewer = {
   rate: rate.rate, // frame messages a second asked of the bridge (0: unlimited)
   rateAdaptive: rate.adaptive,
   rateChanges: 0,
+  renderInfo: null, // the last drawn frame as three.js counts it: {calls, triangles, lines, points}
 };
 window.mskViewer = viewer;
-// TEMP probe: the GL time of one frame, n frames drawn back to back, each waited for.
-viewer.benchRender = (n = 20) => {
-  const r = viewport.renderer, gl = r.getContext(), px = new Uint8Array(4);
-  r.render(viewport.scene, viewport.camera); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
-  const t = [];
-  for (let i = 0; i < n; i++) {
-    const t0 = performance.now();
-    r.render(viewport.scene, viewport.camera); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
-    t.push(performance.now() - t0);
-  }
-  t.sort((a, b) => a - b);
-  return t[n >> 1];
-};
+// For the benchmark: the GL time of one frame, drawn n times back to back (scene.js).
+viewer.measureDraw = (n) => viewport.measureDraw(n);
 
 function problem(text) {
   problems.set(text, (problems.get(text) || 0) + 1);
@@ -261,24 +251,6 @@ function plotPanels() {
 }
 
 let lastUi = -Infinity;
-let lastRate = -Infinity;
-let receivedAtLastRate = 0;
-// Once a second: ask the bridge for about as many messages as were drawn (rate.js).
-function adaptRate(now) {
-  if (now - lastRate < 1000) return;
-  const received = viewer.framesReceived - receivedAtLastRate;
-  receivedAtLastRate = viewer.framesReceived;
-  // The first call only starts the window.
-  const first = lastRate === -Infinity;
-  lastRate = now;
-  if (first) return;
-  const next = rate.update(renderTimes.length, received);
-  if (next === null) return;
-  viewer.rate = next;
-  viewer.rateChanges = rate.changes;
-  connection.send(`rate ${next}`);
-}
-
 function updatePanel(now) {
   while (latencies.length && latencies[0][0] < now - 1000) latencies.shift();
   viewer.latencyMs = median(latencies.map((l) => l[1]));
@@ -307,7 +279,13 @@ function loop(now) {
   }
   while (renderTimes.length && renderTimes[0] < now - 1000) renderTimes.shift();
   viewer.fps = renderTimes.length;
-  adaptRate(now);
+  // Once a second: ask the bridge for about as many messages as were drawn (rate.js).
+  const next = rate.tick(now, renderTimes.length, viewer.framesReceived);
+  if (next !== null) {
+    viewer.rate = next;
+    viewer.rateChanges = rate.changes;
+    connection.send(`rate ${next}`);
+  }
   if (now - lastUi >= UI_PERIOD_MS) {
     lastUi = now;
     updatePanel(now);

@@ -5,7 +5,7 @@
 
 import * as THREE from 'three';
 import { muscleColour, fibreChangeColour, volumeErrorCss } from './colours.js';
-import { computeNormals, clusterMeans } from './simplify.js';
+import { computeNormals, clusterMeans, surfaceArea, shareBudget } from './simplify.js';
 import { checkedVertices, checkedTriangles, rigidGeometry, muscleGeometry } from './geometry.js';
 
 export const LAYERS = ['bones', 'muscles', 'fibres', 'lines', 'markers'];
@@ -21,8 +21,8 @@ const NON_MUSCLE_MATERIAL = {
 };
 
 export class ModelScene {
-  // options: {boneTriangles, muscleTriangles: the most triangles a rigid mesh, a muscle
-  // surface is drawn with (0: as sent; see simplify.js)}
+  // options: {boneTriangles, muscleTriangles: about the most triangles the rigid meshes, the
+  // muscle surfaces are drawn with, in all (0: as sent; see simplify.js)}
   constructor(model, arrays, { boneTriangles = 0, muscleTriangles = 0 } = {}) {
     this.model = model;
     this.budget = { bones: boneTriangles, muscles: muscleTriangles };
@@ -66,18 +66,28 @@ export class ModelScene {
       this.muscles.set(m.name, entry);
       if (m.mesh) muscleOfMesh.set(m.mesh, entry);
     });
-    for (const info of meshes.values()) {
+    // Checked first, then built: the budgets are shared among the meshes by their area.
+    const checked = [...meshes.values()].map((info) => {
       const vertices = checkedVertices(arrays, info.vertices, `mesh ${info.name}`);
       const triangles = checkedTriangles(arrays, info.triangles, vertices.length / 3, `mesh ${info.name}`);
-      const v = new THREE.Vector3();
+      const isMuscle = muscleOfMesh.has(info.name) || info.kind === 'muscle';
+      return { info, vertices, triangles, isMuscle, area: surfaceArea(vertices, triangles) };
+    });
+    for (const isMuscle of [true, false]) {
+      const group = checked.filter((c) => c.isMuscle === isMuscle);
+      const shares = shareBudget(isMuscle ? this.budget.muscles : this.budget.bones, group.map((c) => c.area));
+      group.forEach((c, i) => { c.budget = shares[i]; });
+    }
+    const v = new THREE.Vector3();
+    for (const { info, vertices, triangles, isMuscle, budget } of checked) {
       for (let i = 0; i < vertices.length; i += 3) this.bounds.expandByPoint(v.fromArray(vertices, i));
       const muscle = muscleOfMesh.get(info.name);
-      if (muscle || info.kind === 'muscle') {
+      if (isMuscle) {
         // A muscle mesh no muscle names is still drawn, at rest, in grey.
         const colour = muscle ? muscle.colour : '#9a9a9a';
         const material = new THREE.MeshLambertMaterial({ color: colour, transparent: true, opacity: MUSCLE_OPACITY,
           depthWrite: false, emissive: colour, emissiveIntensity: 0 });
-        const { geometry, clusters } = muscleGeometry(vertices, triangles, this.budget.muscles);
+        const { geometry, clusters } = muscleGeometry(vertices, triangles, budget);
         this.muscleTriangles.sent += triangles.length / 3;
         this.muscleTriangles.drawn += geometry.index.count / 3;
         const mesh = new THREE.Mesh(geometry, material);
@@ -87,7 +97,7 @@ export class ModelScene {
         if (muscle) Object.assign(muscle, { mesh, vertexValues: vertices.length, clusters });
       } else {
         const make = NON_MUSCLE_MATERIAL[info.kind] || NON_MUSCLE_MATERIAL.bone;
-        const { geometry, sentTriangles, drawnTriangles } = rigidGeometry(vertices, triangles, this.budget.bones);
+        const { geometry, sentTriangles, drawnTriangles } = rigidGeometry(vertices, triangles, budget);
         this.rigidTriangles.sent += sentTriangles;
         this.rigidTriangles.drawn += drawnTriangles;
         const mesh = new THREE.Mesh(geometry, make());

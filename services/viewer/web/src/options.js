@@ -8,15 +8,15 @@
 //   render=always   draw every animation frame (default: only when something changed)
 //   follow=0        the camera stays put instead of following the subject through the lab
 //   antialias=0|1   default: on, except on software WebGL
-//   bones=full|N    rigid meshes drawn with every triangle sent, or simplified past N each
+//   bones=full|N    rigid meshes drawn with every triangle sent, or simplified to about N
+//                   in all (shared by area)
 //   muscles=full|N  muscle surfaces likewise; both default to full, except on software
 //                   WebGL, where BONE_TRIANGLES and MUSCLE_TRIANGLES (simplify.js)
-//   scale=S         the canvas drawn at S × the display's pixels (0.25 … 1, then stretched);
-//                   default 1, except on software WebGL, where SOFTWARE_SCALE
+//   scale=S         the canvas drawn at S × the display's pixels (0.25 … 1), stretched to the
+//                   view: fewer pixels to fill and composite, a softer picture; default 1 (on
+//                   software WebGL 0.75 gains ~15 % at 1280×720, nothing at 960×540)
 
 import { BONE_TRIANGLES, MUSCLE_TRIANGLES } from './simplify.js';
-
-export const SOFTWARE_SCALE = 1;
 
 const NUMBER = /^[0-9]+(\.[0-9]+)?$/;
 const COUNT = /^[1-9][0-9]*$/;
@@ -47,6 +47,6 @@ export function settle(options, software) {
   return {
     boneTriangles: pick(options.bones),
     muscleTriangles: pick(options.muscles),
-    scale: options.scale ?? (software ? SOFTWARE_SCALE : 1),
+    scale: options.scale ?? 1,
   };
 }

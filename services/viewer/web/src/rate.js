@@ -26,6 +26,24 @@ export class AdaptiveRate {
     this.changes = 0;
   }
 
+  // Called every animation frame with the time (ms), the frames drawn in the last second
+  // and the count of frame messages received so far; once a second it updates the rate from
+  // the second past. Returns the new rate when it changed (to be sent), else null.
+  tick(nowMs, drawsLastSecond, receivedTotal) {
+    if (this.windowStart === undefined) {
+      this.windowStart = nowMs;
+      this.receivedAtStart = receivedTotal;
+      return null;
+    }
+    const elapsed = nowMs - this.windowStart;
+    if (elapsed < 1000) return null;
+    const received = receivedTotal - this.receivedAtStart;
+    this.windowStart = nowMs;
+    this.receivedAtStart = receivedTotal;
+    // A longer gap (a hidden tab gets no animation frames) says nothing of the drawing.
+    return elapsed > 2000 ? null : this.update(drawsLastSecond, received);
+  }
+
   get adaptive() {
     return this.fixed === null;
   }

@@ -25,7 +25,14 @@ export class Viewport {
     this.container = container;
     this.software = softwareGl();
     this.antialias = antialias === null ? !this.software : antialias;
-    this.renderer = new THREE.WebGLRenderer({ antialias: this.antialias, powerPreference: 'high-performance' });
+    // The context is made here, opaque (alpha: false; three.js asks for alpha when it makes
+    // it): the compositor then neither blends the canvas over the page nor draws what lies
+    // under it, which on software WebGL is a few per cent of the frame rate.
+    const canvas = document.createElement('canvas');
+    const context = canvas.getContext('webgl2', { alpha: false, depth: true, stencil: false,
+      antialias: this.antialias, powerPreference: 'high-performance' });
+    this.renderer = new THREE.WebGLRenderer({ canvas, context: context || null, antialias: this.antialias,
+      powerPreference: 'high-performance' });
     this.scale = 1;
     this.renderer.setPixelRatio(this.pixelRatio());
     this.renderer.setClearColor('#1b1e24');
@@ -171,6 +178,24 @@ export class Viewport {
       this.grid.position.set((box.min.x + box.max.x) / 2, box.min.y, (box.min.z + box.max.z) / 2);
     }
     this.scene.add(this.grid);
+  }
+
+  // The GL time of one frame: the median of n frames drawn back to back, each waited for (a
+  // one-pixel read), in ms. Measures the drawing alone, without compositing or frame data.
+  measureDraw(n = 20) {
+    const gl = this.renderer.getContext(), px = new Uint8Array(4);
+    const draw = () => {
+      this.renderer.render(this.scene, this.camera);
+      gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px);
+    };
+    draw();
+    const times = [];
+    for (let i = 0; i < n; i++) {
+      const t0 = performance.now();
+      draw();
+      times.push(performance.now() - t0);
+    }
+    return times.sort((a, b) => a - b)[n >> 1];
   }
 
   // Draws only when something changed (new frame data, the camera moved, a toggle), unless

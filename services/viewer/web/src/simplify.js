@@ -8,11 +8,14 @@
 // muscle surfaces deform every frame, so their clusters are made once from the rest shape
 // (clusterSurface) and each frame's vertices are averaged into them (clusterMeans).
 
-// Budgets per mesh on software WebGL, in triangles (main.js decides; page options bones=,
-// muscles=). At these the scene is ~30 000 triangles: bones drawn from cells of ~8 mm, muscles
-// of ~5 mm, not told apart from the full meshes at the usual zoom, where a cell is a pixel or two.
-export const BONE_TRIANGLES = 10000;
-export const MUSCLE_TRIANGLES = 2500;
+// Budgets on software WebGL, in triangles for all the rigid meshes and for all the muscles,
+// shared among the meshes by their surface area, so the cells are about the same size in
+// all (shareBudget; main.js decides; page options bones=, muscles=). On the LHDL hip (395 000
+// triangles) the scene is then ~30 000: bones drawn from cells of ~8 mm, muscles of ~6 mm,
+// hardly told apart from the full meshes at the usual zoom, where a cell is a few pixels.
+export const BONE_TRIANGLES = 20000;
+export const MUSCLE_TRIANGLES = 10000;
+const MIN_SHARE = 500; // no mesh is cut below this, however small
 
 // Area-weighted vertex normals straight on the typed arrays: three's computeVertexNormals
 // goes through Vector3 objects and costs several times more per frame.
@@ -86,6 +89,24 @@ function clusterOnce(pos, index, normals, min, cell) {
   return { clusterOf, count, index: out.subarray(0, k) };
 }
 
+export function surfaceArea(pos, index) {
+  let area = 0;
+  for (let i = 0; i < index.length; i += 3) {
+    const a = index[i] * 3, b = index[i + 1] * 3, c = index[i + 2] * 3;
+    const e1x = pos[b] - pos[a], e1y = pos[b + 1] - pos[a + 1], e1z = pos[b + 2] - pos[a + 2];
+    const e2x = pos[c] - pos[a], e2y = pos[c + 1] - pos[a + 1], e2z = pos[c + 2] - pos[a + 2];
+    area += 0.5 * Math.hypot(e1y * e2z - e1z * e2y, e1z * e2x - e1x * e2z, e1x * e2y - e1y * e2x);
+  }
+  return area;
+}
+
+// `total` triangles shared among surfaces of the given areas, in proportion (each at least
+// MIN_SHARE); 0 (no budget) gives 0 to each.
+export function shareBudget(total, areas) {
+  const sum = areas.reduce((a, b) => a + (b > 0 ? b : 0), 0);
+  return areas.map((a) => (total > 0 ? Math.max(MIN_SHARE, Math.round((total * (a > 0 ? a : 0)) / (sum || 1))) : 0));
+}
+
 // The clusters of a surface drawn with at most about `maxTriangles` triangles, or null if it
 // has no more than that already: {clusterOf (vertex → cluster), count, members (vertices per
 // cluster), triangles (over the clusters), cell (metres)}. The cell size starts from the
@@ -93,18 +114,12 @@ function clusterOnce(pos, index, normals, min, cell) {
 // the result fits.
 export function clusterSurface(pos, index, normals, maxTriangles) {
   if (index.length / 3 <= maxTriangles || pos.length < 9) return null;
-  let area = 0;
+  const area = surfaceArea(pos, index);
+  if (!(area > 0)) return null;
   const min = [Infinity, Infinity, Infinity];
   for (let i = 0; i < pos.length; i += 3) {
     for (let a = 0; a < 3; a++) if (pos[i + a] < min[a]) min[a] = pos[i + a];
   }
-  for (let i = 0; i < index.length; i += 3) {
-    const a = index[i] * 3, b = index[i + 1] * 3, c = index[i + 2] * 3;
-    const e1x = pos[b] - pos[a], e1y = pos[b + 1] - pos[a + 1], e1z = pos[b + 2] - pos[a + 2];
-    const e2x = pos[c] - pos[a], e2y = pos[c + 1] - pos[a + 1], e2z = pos[c + 2] - pos[a + 2];
-    area += 0.5 * Math.hypot(e1y * e2z - e1z * e2y, e1z * e2x - e1x * e2z, e1x * e2y - e1y * e2x);
-  }
-  if (!(area > 0)) return null;
   let cell = Math.sqrt((2 * area) / maxTriangles);
   let result = null;
   for (let attempt = 0; attempt < 6; attempt++) {

@@ -6,7 +6,7 @@ import test from 'node:test';
 import assert from 'node:assert/strict';
 import { parseMessage } from '../src/protocol.js';
 import { ModelScene } from '../src/model.js';
-import { simplifyForDisplay, clusterSurface, clusterMeans } from '../src/simplify.js';
+import { simplifyForDisplay, clusterSurface, clusterMeans, surfaceArea, shareBudget } from '../src/simplify.js';
 import { FrameState } from '../src/state.js';
 import { MockScene } from './mock_scene.mjs';
 
@@ -136,7 +136,7 @@ test('muscles simplified within a budget take the frames\' full vertex arrays', 
   const scene = new ModelScene(header, arrays, { muscleTriangles: 1500 });
   assert.equal(scene.muscleTriangles.sent, full.muscleTriangles.sent);
   assert.equal(full.muscleTriangles.drawn, full.muscleTriangles.sent);
-  assert.ok(scene.muscleTriangles.drawn <= 2 * 1500 && scene.muscleTriangles.drawn > 1000, `${scene.muscleTriangles.drawn}`);
+  assert.ok(scene.muscleTriangles.drawn <= 1500 && scene.muscleTriangles.drawn > 1000, `${scene.muscleTriangles.drawn}`);
   const state = new FrameState();
   const frame = parseMessage(toArrayBuffer(mock.frameMessage()));
   state.merge(frame.header, frame.arrays);
@@ -175,4 +175,16 @@ test('the followed point is the rest centre carried by the root region', () => {
   assert.ok(Math.abs(scene.anchor.x - (2 - c.y)) < 1e-9);
   assert.ok(Math.abs(scene.anchor.y - c.x) < 1e-9);
   assert.ok(Math.abs(scene.anchor.z - (c.z + 0.5)) < 1e-9);
+});
+
+test('a budget is shared among the meshes by their area', () => {
+  assert.deepEqual(shareBudget(10000, [3, 1]), [7500, 2500]);
+  assert.deepEqual(shareBudget(10000, [1000, 1]), [9990, 500], 'none below the floor');
+  assert.deepEqual(shareBudget(0, [3, 1]), [0, 0]);
+  const big = sphere(100, 200, 0.2), small = sphere(100, 200, 0.05); // 39 600 triangles each
+  const [a, b] = [big, small].map((s) => surfaceArea(s.pos, s.index));
+  assert.ok(Math.abs(a - 4 * Math.PI * 0.04) < 0.01 * a && Math.abs(a / b - 16) < 0.1);
+  const shares = shareBudget(8000, [a, b]);
+  const cells = [big, small].map((s, i) => clusterSurface(s.pos, s.index, s.normals, shares[i]).cell);
+  assert.ok(Math.abs(cells[0] / cells[1] - 1) < 0.25, `cells ${cells} for shares ${shares}`);
 });

@@ -3,7 +3,7 @@
 
 import test from 'node:test';
 import assert from 'node:assert/strict';
-import { pageOptions, settle, SOFTWARE_SCALE } from '../src/options.js';
+import { pageOptions, settle } from '../src/options.js';
 import { AdaptiveRate, rateForDraws, RATE_MIN, RATE_MAX } from '../src/rate.js';
 import { BONE_TRIANGLES, MUSCLE_TRIANGLES } from '../src/simplify.js';
 
@@ -27,6 +27,17 @@ test('rate: lowered only when messages went undrawn, raised when the page draws 
   assert.equal(r.changes, 4);
 });
 
+test('rate: updated once a second from the second past', () => {
+  const r = new AdaptiveRate();
+  assert.equal(r.tick(0, 0, 0), null, 'the first call starts the window');
+  assert.equal(r.tick(500, 10, 30), null);
+  assert.equal(r.tick(1000, 10, 57), 15, '10 drawn of 57 received');
+  assert.equal(r.tick(1500, 10, 65), null);
+  assert.equal(r.tick(2001, 11, 72), null, '11 of 15: within the dead band');
+  assert.equal(r.tick(9000, 1, 200), null, 'after a gap (a hidden tab): no update');
+  assert.equal(r.rate, 15);
+});
+
 test('rate: a fixed rate is never changed', () => {
   for (const fixed of [0, 30]) {
     const r = new AdaptiveRate(fixed);
@@ -43,7 +54,7 @@ test('options: defaults, on hardware and on software WebGL', () => {
   assert.equal(o.follow, true);
   assert.equal(o.antialias, null);
   assert.deepEqual(settle(o, false), { boneTriangles: 0, muscleTriangles: 0, scale: 1 });
-  assert.deepEqual(settle(o, true), { boneTriangles: BONE_TRIANGLES, muscleTriangles: MUSCLE_TRIANGLES, scale: SOFTWARE_SCALE });
+  assert.deepEqual(settle(o, true), { boneTriangles: BONE_TRIANGLES, muscleTriangles: MUSCLE_TRIANGLES, scale: 1 });
 });
 
 test('options: given ones win on either GL', () => {

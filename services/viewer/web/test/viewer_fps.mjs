@@ -64,26 +64,32 @@ async function main() {
     if (errors.length) throw new Error(`the page reported: ${errors.join(' | ')}`);
     const info = await page.evaluate(() => {
       const v = window.mskViewer;
-      return { aa: v.antialias, sw: v.softwareGl, rigid: v.rigidTriangles, muscle: v.muscleTriangles, rate: v.rate, adaptive: v.rateAdaptive, scale: v.scale, renderInfo: v.renderInfo || null };
+      return { aa: v.antialias, sw: v.softwareGl, rigid: v.rigidTriangles, muscle: v.muscleTriangles, rate: v.rate,
+        adaptive: v.rateAdaptive, scale: v.scale, renderInfo: v.renderInfo || null };
     });
+    // Then, as it holds the page for a moment (after the window, and after reading the rate
+    // the page ran with): the GL time of one frame drawn alone and waited for, without
+    // compositing or frame data, which tells the drawing's share of the frame time.
+    const drawMs = await page.evaluate(() => (window.mskViewer.measureDraw ? window.mskViewer.measureDraw(20) : null));
     // What the page ran with, so that runs are compared like with like: the message rate it
     // asked of the bridge at the end (adaptive: about what it drew; fixed: ?rate=N, 0
     // unlimited), and the canvas's pixels per display pixel (scale < 1: fewer pixels drawn
     // than shown, stretched; page option scale=).
     const common = { source: o.mock ? 'mock' : 'bridge', width, height, seconds: round(elapsed, 2),
       render: o.always ? 'always' : 'on_change', antialias: info.aa, software_gl: info.sw,
-      rate_asked: info.rate, rate_mode: info.adaptive ? 'adaptive' : 'fixed', scale: info.scale };
+      rate_asked: info.rate ?? null, rate_mode: info.adaptive ? 'adaptive' : 'fixed', scale: info.scale ?? 1 };
     const line = (metric, value, unit, extra = {}) =>
       console.log(JSON.stringify({ bench: 'viewer', metric, value, unit, ...extra, ...common }));
     line('render_fps', round(median(fps)), 'fps', { stat: 'median', min: round(Math.min(...fps)) });
     line('frames_received_per_s', round((last.framesReceived - first.framesReceived) / elapsed), 'msg/s');
     line('page_latency_ms', round(median(latency), 2), 'ms', { stat: 'median' });
+    if (drawMs != null) line('gl_frame_ms', round(drawMs, 1), 'ms', { stat: 'median' });
     line('muscles_shown', last.shown.muscles, 'count');
     line('fibres_shown', last.shown.fibres, 'count');
     // The meshes as drawn: fewer triangles than sent where the page simplifies them
     // (software WebGL; page options bones= and muscles=).
     line('rigid_triangles_drawn', info.rigid.drawn, 'count', { sent: info.rigid.sent });
-    line('muscle_triangles_drawn', info.muscle.drawn, 'count', { sent: info.muscle.sent });
+    if (info.muscle) line('muscle_triangles_drawn', info.muscle.drawn, 'count', { sent: info.muscle.sent });
     // The last drawn frame, as three.js counts it (renderer.info.render).
     if (info.renderInfo) {
       line('draw_calls', info.renderInfo.calls, 'count', { triangles: info.renderInfo.triangles, lines: info.renderInfo.lines });
