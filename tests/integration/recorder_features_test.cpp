@@ -177,6 +177,9 @@ TEST_P(RecorderFeatures, PlayerWindowFilterRemapAndLoop) {
                               .topics = {.exclude_topics = {"rec/y"}},
                               .remap = {{"rec/x", "replay/x"}},
                               .wait_for_readers = kWait});
+  // Both ends matched before playing: the player sees the tap's readers before they see its
+  // writers, and a volatile reader drops what comes before it has (replay/x, rec/ModelInfo).
+  ASSERT_TRUE(tap.wait_for_writers(2, kWait));
   const PlayReport once = windowed.play();
   // The two model samples recorded before the window go first; then samples 10..30 lie in
   // the window, of which 12, 16, .., 28 are rec/y: 21 - 5 = 16 on rec/x.
