@@ -66,12 +66,14 @@ export class ModelScene {
       this.muscles.set(m.name, entry);
       if (m.mesh) muscleOfMesh.set(m.mesh, entry);
     });
-    // Checked first, then built: the budgets are shared among the meshes by their area.
+    // Checked first, then built: the budgets are shared among the meshes by their area (which
+    // is only needed, and only computed, where there is a budget).
     const checked = [...meshes.values()].map((info) => {
       const vertices = checkedVertices(arrays, info.vertices, `mesh ${info.name}`);
       const triangles = checkedTriangles(arrays, info.triangles, vertices.length / 3, `mesh ${info.name}`);
       const isMuscle = muscleOfMesh.has(info.name) || info.kind === 'muscle';
-      return { info, vertices, triangles, isMuscle, area: surfaceArea(vertices, triangles) };
+      const budgeted = (isMuscle ? this.budget.muscles : this.budget.bones) > 0;
+      return { info, vertices, triangles, isMuscle, area: budgeted ? surfaceArea(vertices, triangles) : 0 };
     });
     for (const isMuscle of [true, false]) {
       const group = checked.filter((c) => c.isMuscle === isMuscle);
