@@ -82,6 +82,11 @@ set_tests_properties(msk_bag_cli PROPERTIES TIMEOUT 300)
 add_test(NAME msk_bag_pipeline_zero_loss
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_bag_pipeline.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 152 60)
 set_tests_properties(msk_bag_pipeline_zero_loss PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+# msk-launch: the phantom pipeline from a deployment file, a service killed and restarted, the
+# stop order, a failing service; domains 160 and 161.
+add_test(NAME msk_launch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_launch.sh ${PROJECT_BINARY_DIR}
+                                 ${PROJECT_SOURCE_DIR} 160)
+set_tests_properties(msk_launch PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 # The muscle view in headless Chromium (playwright-core from the page's npm lock), on the live
 # phantom pipeline and on a replay; domains 153 and 154.
 if(TARGET msk_viewer_web)

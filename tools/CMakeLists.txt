@@ -1,2 +1,3 @@
 add_subdirectory(bus_demo)
 add_subdirectory(msk_model)
+add_subdirectory(msk_launch)

@@ -5,12 +5,11 @@
 #include "node/fibres_node.hpp"
 
 #include <cli/bus_flags.hpp>
+#include <runtime/run_loop.hpp>
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <limits>
 #include <map>
@@ -19,14 +18,6 @@
 #include <set>
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-struct RunOptions {
-  double seconds = 0;
-  uint64_t max_frames = 0;
-  bool quiet = false;
-};
 
 using ull = unsigned long long;
 
@@ -65,13 +56,14 @@ class LengthRanges {
   std::map<std::string, Muscle> muscles_;
 };
 
-void print_counters(const char* what, const msk::fibres::FibresCounters& c) {
-  std::printf(
-      "msk-fibres: %s%llu frames in, %llu fibre sets, %llu dropped, %llu decompositions, %llu bad samples, "
-      "%llu muscle errors, mean latency %.2f ms\n",
-      what, ull(c.frames_in), ull(c.fibre_sets_out), ull(c.dropped), ull(c.decompositions), ull(c.bad_samples),
-      ull(c.muscle_errors), c.mean_latency_s * 1e3);
-  std::fflush(stdout);
+std::string counters_text(const msk::fibres::FibresCounters& c) {
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "%llu frames in, %llu fibre sets, %llu dropped, %llu decompositions, %llu bad samples, "
+                "%llu muscle errors, mean latency %.2f ms",
+                ull(c.frames_in), ull(c.fibre_sets_out), ull(c.dropped), ull(c.decompositions), ull(c.bad_samples),
+                ull(c.muscle_errors), c.mean_latency_s * 1e3);
+  return line;
 }
 
 /// Prints the model once it is followed and each muscle's decomposition once it is done.
@@ -101,9 +93,10 @@ class Announcer {
   std::set<std::string> done_;
 };
 
-void add_options(CLI::App& app, msk::cli::BusFlags& b, msk::fibres::FibresNodeOptions& o, RunOptions& r,
+void add_options(CLI::App& app, msk::cli::BusFlags& b, msk::fibres::FibresNodeOptions& o, msk::runtime::RunFlags& r,
                  std::string& mode, std::string& kind) {
   b.add_to(app);
+  r.add_to(app, "stop after this many input samples");
   app.add_option("--model-subject", o.model_subject, "patient model to follow (default: the first announced)");
   app.add_option("--mode", mode, "embedded (deformed surfaces of muscle/mesh) or kinematic (motion/regions)");
   app.add_option("--fibres", o.fibres, "fibres per muscle (0: the model's per-muscle count)")
@@ -116,36 +109,24 @@ void add_options(CLI::App& app, msk::cli::BusFlags& b, msk::fibres::FibresNodeOp
   app.add_option("--vtp-dir", o.vtp_dir, "write the fibres as a VTP polyline series with one .pvd per muscle");
   app.add_option("--rate", o.series_rate_hz, "frame rate used for the .pvd time steps (Hz)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--frames", r.max_frames, "stop after this many input samples");
-  app.add_option("--seconds", r.seconds, "stop after this long (0: until SIGINT/SIGTERM)");
-  app.add_flag("--quiet", r.quiet, "no per-second progress line");
 }
 
-int run(msk::fibres::FibresNode& node, const msk::fibres::FibresNodeOptions& o, const RunOptions& r,
+int run(msk::fibres::FibresNode& node, const msk::fibres::FibresNodeOptions& o, const msk::runtime::RunFlags& r,
         LengthRanges& ranges) {
   Announcer announcer;
-  const auto start = std::chrono::steady_clock::now();
-  auto last_print = start;
-  uint64_t frames = 0;
-  std::string last_error;
-  while (!g_stop) {
-    frames += static_cast<uint64_t>(node.spin_once(std::chrono::milliseconds(100)));
-    announcer.update(node, o.mode);
-    if (const auto e = node.last_error(); e != last_error) {
-      last_error = e;
-      std::fprintf(stderr, "msk-fibres: %s\n", e.c_str());
-    }
-    const auto now = std::chrono::steady_clock::now();
-    if (!r.quiet && now - last_print > std::chrono::seconds(1)) {
-      last_print = now;
-      print_counters("", node.counters());
-    }
-    if (r.max_frames > 0 && frames >= r.max_frames) break;
-    if (r.seconds > 0 && now - start > std::chrono::duration<double>(r.seconds)) break;
-  }
+  msk::runtime::run_loop("msk-fibres", r,
+                         {.spin =
+                              [&](std::chrono::milliseconds timeout) {
+                                const auto n = static_cast<uint64_t>(node.spin_once(timeout));
+                                announcer.update(node, o.mode);
+                                return n;
+                              },
+                          .progress = [&] { return counters_text(node.counters()); },
+                          .last_error = [&] { return node.last_error(); },
+                          .status = &node.status()});
   node.wait_idle(std::chrono::seconds(30));
   announcer.update(node, o.mode);
-  print_counters("done: ", node.counters());
+  std::printf("msk-fibres: done: %s\n", counters_text(node.counters()).c_str());
   ranges.print(node);
   if (o.vtp_dir) {
     const auto written = node.finish_series();
@@ -160,12 +141,11 @@ int main(int argc, char** argv) {
   CLI::App app{"msk-fibres: muscle surfaces or region poses in, fibres (points, lengths) per muscle per frame out"};
   msk::cli::BusFlags b;
   msk::fibres::FibresNodeOptions o;
-  RunOptions r;
+  msk::runtime::RunFlags r;
   std::string mode = "embedded", kind;
   add_options(app, b, o, r, mode, kind);
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, [](int) { g_stop = true; });
-  std::signal(SIGTERM, [](int) { g_stop = true; });
+  msk::runtime::install_stop_signals();
   try {
     o.mode = msk::fibres::parse_fibre_mode(mode);
     if (!kind.empty()) o.template_kind = msk::fibres::parse_template_kind(kind);

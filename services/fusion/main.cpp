@@ -9,20 +9,17 @@
 #include <io/error.hpp>
 #include <io/mot.hpp>
 #include <io/trc.hpp>
+#include <runtime/run_loop.hpp>
 #include <scaling/patient_landmarks.hpp>
 
 #include <CLI/CLI.hpp>
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 #include <thread>
 
 namespace {
-
-std::atomic<bool> g_stop{false};
 
 // "REGION=M1,M2,M3" → region and markers.
 std::pair<std::string, std::vector<std::string>> parse_cluster(const std::string& text) {
@@ -115,10 +112,11 @@ int main(int argc, char** argv) {
   std::string model_subject, stream_subject, mapping, static_trial, write_mot;
   int functional_window = 0, calibration_frames = 20;
   std::vector<std::string> clusters, weights, feet;
-  bool include_anatomical = false, retarget = false, quiet = false;
-  double seconds = 0, outlier_mm = 15, step_scale = 1, functional_min_confidence = 0.5;
-  uint64_t max_frames = 0;
+  bool include_anatomical = false, retarget = false;
+  double outlier_mm = 15, step_scale = 1, functional_min_confidence = 0.5;
+  msk::runtime::RunFlags run;
   b.add_to(app);
+  run.add_to(app, "stop after fusing this many frames");
   app.add_option("--model-subject", model_subject, "patient model to follow (default: the first announced)");
   app.add_option("--stream-subject", stream_subject, "marker stream to fuse (default: any)");
   app.add_option("--mapping", mapping, "CSV marker,landmark[,kind,offset_mm,weight]: markers named differently");
@@ -136,16 +134,12 @@ int main(int argc, char** argv) {
   app.add_option("--foot", feet, "skeleton point kept on its footprint while in contact (repeatable)");
   app.add_option("--step-scale", step_scale, "step length scale of the retargeted motion");
   app.add_option("--outlier-mm", outlier_mm, "marker residual above which a marker is an outlier (mm)");
-  app.add_option("--seconds", seconds, "stop after this long (0: until SIGINT/SIGTERM)");
-  app.add_option("--frames", max_frames, "stop after fusing this many frames");
   app.add_option("--write-mot", write_mot, "write the joint coordinates of every fused frame to this .mot at exit");
-  app.add_flag("--quiet", quiet, "no per-second progress line");
   size_t wait_subscribers = 0;
   app.add_option("--wait-subscribers", wait_subscribers,
                  "before fusing, wait (up to 60 s) for this many readers of motion/regions; frames queue meanwhile");
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, [](int) { g_stop = true; });
-  std::signal(SIGTERM, [](int) { g_stop = true; });
+  msk::runtime::install_stop_signals();
 
   try {
     msk::fusion::FusionNodeOptions o{.model_subject = model_subject, .stream_subject = stream_subject};
@@ -187,28 +181,21 @@ int main(int argc, char** argv) {
       std::this_thread::sleep_for(std::chrono::milliseconds(500));
     }
 
-    const auto start = std::chrono::steady_clock::now();
-    auto last_print = start;
-    std::string last_error;
-    while (!g_stop) {
-      node.spin_once(std::chrono::milliseconds(100));
-      const auto now = std::chrono::steady_clock::now();
-      if (!node.last_error().empty() && node.last_error() != last_error) {
-        last_error = node.last_error();
-        std::fprintf(stderr, "msk-fusion: %s\n", last_error.c_str());
-      }
-      if (!quiet && now - last_print > std::chrono::seconds(1)) {
-        last_print = now;
-        const auto& c = node.counters();
-        std::printf("msk-fusion: %llu frames in, %llu fused, %llu bad, mean latency %.3f ms\n",
-                    static_cast<unsigned long long>(c.frames_in), static_cast<unsigned long long>(c.frames_out),
-                    static_cast<unsigned long long>(c.bad_samples), c.mean_latency_s * 1e3);
-        std::fflush(stdout);
-      }
-      if (max_frames > 0 && node.counters().frames_out >= max_frames) break;
-      if (seconds > 0 && now - start > std::chrono::duration<double>(seconds)) break;
-    }
-    node.publish_status("stopping", false);
+    msk::runtime::run_loop(
+        "msk-fusion", run,
+        {.spin = [&](std::chrono::milliseconds timeout) { return static_cast<uint64_t>(node.spin_once(timeout)); },
+         .progress =
+             [&] {
+               const auto& c = node.counters();
+               char line[200];
+               std::snprintf(line, sizeof line, "%llu frames in, %llu fused, %llu bad, mean latency %.3f ms",
+                             static_cast<unsigned long long>(c.frames_in),
+                             static_cast<unsigned long long>(c.frames_out),
+                             static_cast<unsigned long long>(c.bad_samples), c.mean_latency_s * 1e3);
+               return std::string(line);
+             },
+         .last_error = [&] { return node.last_error(); },
+         .status = &node.status()});
     const auto& c = node.counters();
     std::printf("msk-fusion: done: %llu frames fused, %llu dropped, %llu bad samples, mean latency %.3f ms\n",
                 static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(c.frames_dropped),

@@ -9,22 +9,20 @@
 #include <io/error.hpp>
 #include <io/vtp.hpp>
 #include <model/errors.hpp>
+#include <runtime/run_loop.hpp>
 
 #include <CLI/CLI.hpp>
 
 #include <unistd.h>
 
-#include <atomic>
+#include <algorithm>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <optional>
 #include <thread>
 
 namespace {
-
-std::atomic<bool> g_stop{false};
 
 // A one-line progress bar on a terminal; silent otherwise.
 void progress_bar(const std::string& stage, double fraction) {
@@ -57,16 +55,19 @@ int serve(const msk::model::PatientModel& atlas, const msk::scaling::PatientLand
               msk::scaling::to_text(r.report).c_str(), r.model.subject.c_str(), r.model.revision, po.domain,
               msk::scaling::topics::landmarks, msk::scaling::topics::request);
   std::fflush(stdout);
-  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(b.seconds);
-  while (!g_stop && (b.seconds <= 0 || std::chrono::steady_clock::now() < end)) {
-    if (node.poll() > 0) {
-      std::printf("%s", msk::scaling::to_text(node.last()->report).c_str());
-      std::fflush(stdout);
-    } else if (!node.last_error().empty()) {
-      std::fprintf(stderr, "msk-scaling: %s\n", node.last_error().c_str());
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
+  msk::runtime::run_loop("msk-scaling", {.seconds = b.seconds, .quiet = true},
+                         {.spin =
+                              [&](std::chrono::milliseconds timeout) {
+                                if (node.poll() > 0) {
+                                  std::printf("%s", msk::scaling::to_text(node.last()->report).c_str());
+                                  std::fflush(stdout);
+                                }
+                                // The node's readers are polled: a short sleep, not the whole timeout.
+                                std::this_thread::sleep_for(std::min(timeout, std::chrono::milliseconds(50)));
+                                return uint64_t{0};
+                              },
+                          .last_error = [&] { return node.last_error(); },
+                          .status = &node.status()});
   return 0;
 }
 
@@ -115,8 +116,7 @@ int main(int argc, char** argv) {
   app.add_option("--seconds", b.seconds, "with --publish: stay up this long (0: until Ctrl-C)");
   app.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, [](int) { g_stop = true; });
-  std::signal(SIGTERM, [](int) { g_stop = true; });
+  msk::runtime::install_stop_signals();
   try {
     const auto atlas = msk::scaling::cli::load_atlas(atlas_src);
     if (!prepare_low_res.empty()) {
@@ -133,7 +133,7 @@ int main(int argc, char** argv) {
     options.laplacian.inter_surface = !no_inter;
     if (low) options.laplacian.low_resolution = &*low;
     if (!quiet) options.progress = progress_bar;
-    options.cancelled = [] { return g_stop.load(); };
+    options.cancelled = [] { return msk::runtime::stop_requested(); };
     if (b.publish) return serve(atlas, patient, options, b);
     const auto result = msk::scaling::scale_model(atlas, patient, options);
     if (!quiet) progress_bar("done", 1.0);

@@ -6,41 +6,48 @@
 #include "node/viewer_server.hpp"
 
 #include <cli/bus_flags.hpp>
+#include <process/child_process.hpp>
+#include <runtime/run_loop.hpp>
 
 #include <CLI/CLI.hpp>
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
+#include <filesystem>
 
 namespace {
 
-std::atomic<bool> g_stop{false};
-
 #ifdef MSK_VIEWER_DEFAULT_WEB_ROOT
-constexpr const char* default_web_root = MSK_VIEWER_DEFAULT_WEB_ROOT;
+constexpr const char* build_web_root = MSK_VIEWER_DEFAULT_WEB_ROOT;
 #else
-constexpr const char* default_web_root = "";
+constexpr const char* build_web_root = "";
 #endif
+
+// The page of an installed viewer (PREFIX/bin/msk-viewer, PREFIX/share/msk/viewer/www), else
+// the build tree's.
+std::string default_web_root() {
+  const auto installed = std::filesystem::path(msk::process::self_executable()).parent_path().parent_path() / "share" /
+                         "msk" / "viewer" / "www";
+  if (std::filesystem::is_regular_file(installed / "index.html")) return installed.string();
+  return build_web_root;
+}
 
 struct Options {
   msk::cli::BusFlags bus;
-  double seconds = 0;
-  bool quiet = false;
+  msk::runtime::RunFlags run;
 };
 
 using ull = unsigned long long;
 
-void print_progress(const char* what, const msk::viewer::ViewerBridge& bridge,
-                    const msk::viewer::ViewerServer& server) {
+std::string progress(const msk::viewer::ViewerBridge& bridge, const msk::viewer::ViewerServer& server) {
   const auto b = bridge.counters();
   const auto s = server.counters();
-  std::printf(
-      "msk-viewer: %s%llu samples in, %llu refused, %llu browsers, %llu messages (%llu models) sent, %.1f MB, "
-      "%llu bad browser messages, mean bus latency %.2f ms\n",
-      what, ull(b.samples_in), ull(b.refused), ull(s.browsers), ull(s.messages_sent), ull(s.models_sent),
-      double(s.bytes_sent) / 1e6, ull(s.bad_browser_messages), b.mean_bus_latency_s * 1e3);
-  std::fflush(stdout);
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "%llu samples in, %llu refused, %llu browsers, %llu messages (%llu models) sent, %.1f MB, "
+                "%llu bad browser messages, mean bus latency %.2f ms",
+                ull(b.samples_in), ull(b.refused), ull(s.browsers), ull(s.messages_sent), ull(s.models_sent),
+                double(s.bytes_sent) / 1e6, ull(s.bad_browser_messages), b.mean_bus_latency_s * 1e3);
+  return line;
 }
 
 }  // namespace
@@ -49,8 +56,8 @@ int main(int argc, char** argv) {
   CLI::App app{"msk-viewer: the pipeline in a browser (HTTP + WebSocket bridge of the bus)"};
   Options o;
   msk::viewer::ViewerBridgeOptions bo;
-  msk::viewer::ServerOptions so{.web_root = default_web_root};
-  std::string web_root = default_web_root;
+  msk::viewer::ServerOptions so;
+  std::string web_root = default_web_root();
   o.bus.add_to(app);
   app.add_option("--model-subject", bo.model_subject, "patient model to follow (default: the first announced)");
   app.add_option("--address", so.address, "address to listen on (default loopback; 0.0.0.0 for every interface)");
@@ -59,11 +66,9 @@ int main(int argc, char** argv) {
                  "most frame messages a second to each browser (0: as fast as it reads; the page asks for its own)")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--web-root", web_root, "folder of the page's files")->check(CLI::ExistingDirectory);
-  app.add_option("--seconds", o.seconds, "stop after this long (0: until SIGINT/SIGTERM)");
-  app.add_flag("--quiet", o.quiet, "no per-second progress line");
+  o.run.add_to(app, "stop after taking this many samples");
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, [](int) { g_stop = true; });
-  std::signal(SIGTERM, [](int) { g_stop = true; });
+  msk::runtime::install_stop_signals();
   try {
     if (web_root.empty() || !std::filesystem::is_regular_file(std::filesystem::path(web_root) / "index.html"))
       throw std::runtime_error("no page at '" + web_root +
@@ -86,24 +91,22 @@ int main(int argc, char** argv) {
     std::printf("msk-viewer: serving %s on domain %u (web root %s)\n", server.url().c_str(), po.domain,
                 web_root.c_str());
     std::fflush(stdout);
-    const auto start = std::chrono::steady_clock::now();
-    auto last_print = start;
     uint32_t revision = 0;
-    while (!g_stop) {
-      bridge.spin_once(std::chrono::milliseconds(100));
-      for (const auto& line : problems.take()) std::fprintf(stderr, "msk-viewer: %s\n", line.c_str());
-      if (scene.revision() != revision) {
-        revision = scene.revision();
-        std::printf("msk-viewer: following model revision %u\n", revision);
-      }
-      const auto now = std::chrono::steady_clock::now();
-      if (!o.quiet && now - last_print > std::chrono::seconds(1)) {
-        last_print = now;
-        print_progress("", bridge, server);
-      }
-      if (o.seconds > 0 && now - start > std::chrono::duration<double>(o.seconds)) break;
-    }
-    print_progress("done: ", bridge, server);
+    msk::runtime::run_loop("msk-viewer", o.run,
+                           {.spin =
+                                [&](std::chrono::milliseconds timeout) {
+                                  const auto n = static_cast<uint64_t>(bridge.spin_once(timeout));
+                                  for (const auto& line : problems.take())
+                                    std::fprintf(stderr, "msk-viewer: %s\n", line.c_str());
+                                  if (scene.revision() != revision) {
+                                    revision = scene.revision();
+                                    std::printf("msk-viewer: following model revision %u\n", revision);
+                                  }
+                                  return n;
+                                },
+                            .progress = [&] { return progress(bridge, server); },
+                            .status = &bridge.status()});
+    std::printf("msk-viewer: done: %s\n", progress(bridge, server).c_str());
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "msk-viewer: %s\n", e.what());

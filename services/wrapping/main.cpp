@@ -5,11 +5,11 @@
 
 #include <cli/bus_flags.hpp>
 #include <io/vtp.hpp>
+#include <runtime/run_loop.hpp>
 
 #include <CLI/CLI.hpp>
 
-#include <atomic>
-#include <csignal>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -17,8 +17,6 @@
 #include <optional>
 
 namespace {
-
-std::atomic<bool> g_stop{false};
 
 // Deformed surfaces to <dir>/<muscle>/<frame>.vtp and <dir>/<muscle>.pvd.
 class SeriesWriter {
@@ -48,16 +46,57 @@ class SeriesWriter {
   std::map<std::string, std::vector<msk::io::PvdEntry>> series_;
 };
 
+// Per-muscle worst figures over the run, printed at exit.
+class WorstFigures {
+ public:
+  void add(const msk::wrapping::MuscleResult& r) {
+    std::lock_guard lock(mutex_);
+    auto& w = worst_[r.muscle];
+    w.volume = std::max(w.volume, std::abs(r.frame->volume_error_percent));
+    w.drift = std::max(w.drift, r.frame->attachment_drift_m);
+    w.ms = std::max(w.ms, r.frame->solve_time_s * 1e3);
+    w.penetrating = std::max(w.penetrating, r.frame->penetrating_vertices);
+    ++w.frames;
+  }
+  void print() const {
+    std::lock_guard lock(mutex_);
+    for (const auto& [m, w] : worst_)
+      std::printf(
+          "msk-wrapping: %-20s %llu meshes, volume error max %.4f %%, attachment drift max %.3f mm, "
+          "penetrating max %d, solve max %.1f ms\n",
+          m.c_str(), static_cast<unsigned long long>(w.frames), w.volume, w.drift * 1e3, w.penetrating, w.ms);
+  }
+
+ private:
+  struct Worst {
+    double volume = 0, drift = 0, ms = 0;
+    int penetrating = 0;
+    uint64_t frames = 0;
+  };
+  mutable std::mutex mutex_;
+  std::map<std::string, Worst> worst_;
+};
+
+std::string counters_text(const msk::wrapping::WrappingCounters& c) {
+  char line[256];
+  std::snprintf(line, sizeof line, "%llu frames in, %llu line sets, %llu meshes, %llu dropped, %llu muscle errors",
+                static_cast<unsigned long long>(c.frames_in), static_cast<unsigned long long>(c.line_sets_out),
+                static_cast<unsigned long long>(c.meshes_out), static_cast<unsigned long long>(c.meshes_dropped),
+                static_cast<unsigned long long>(c.muscle_errors));
+  return line;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"msk-wrapping: region poses in, wrapped lines of action and volume-preserving deformed muscles out"};
   msk::cli::BusFlags b;
+  msk::runtime::RunFlags run;
   std::string subject, vtp_dir;
-  bool no_deform = false, impenetrable = false, impenetrable_muscles = false, quiet = false;
-  double seconds = 0, rate_hz = 100;
-  uint64_t max_frames = 0;
+  bool no_deform = false, impenetrable = false, impenetrable_muscles = false;
+  double rate_hz = 100;
   b.add_to(app);
+  run.add_to(app, "stop after publishing the lines of this many frames");
   app.add_option("--model-subject", subject, "patient model to follow (default: the first announced)");
   app.add_flag("--no-deform", no_deform, "publish lines of action only");
   app.add_flag("--impenetrable", impenetrable, "push muscle vertices out of the origin and insertion bones");
@@ -65,14 +104,10 @@ int main(int argc, char** argv) {
                "push muscle vertices out of neighbouring muscles (their latest deformed surfaces)");
   app.add_option("--vtp-dir", vtp_dir, "write the deformed surfaces as a VTP series with one .pvd per muscle");
   app.add_option("--rate", rate_hz, "frame rate used for the .pvd time steps (Hz)");
-  app.add_option("--frames", max_frames, "stop after publishing the lines of this many frames");
-  app.add_option("--seconds", seconds, "stop after this long (0: until SIGINT/SIGTERM)");
-  app.add_flag("--quiet", quiet, "no per-second progress line");
   int parallel = 0;
   app.add_option("--parallel", parallel, "muscles deformed at once (0: hardware threads - 1)");
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, [](int) { g_stop = true; });
-  std::signal(SIGTERM, [](int) { g_stop = true; });
+  msk::runtime::install_stop_signals();
   try {
     const bus::ParticipantOptions po = b.participant("msk-wrapping");
     bus::Participant participant(po);
@@ -83,66 +118,34 @@ int main(int argc, char** argv) {
     msk::wrapping::WrappingNode node(participant, o);
     std::optional<SeriesWriter> series;
     if (!vtp_dir.empty()) series.emplace(vtp_dir);
-    std::mutex model_mutex;
-    // Per-muscle worst figures over the run.
-    struct Worst {
-      double volume = 0, drift = 0, ms = 0;
-      int penetrating = 0;
-      uint64_t frames = 0;
-    };
-    std::map<std::string, Worst> worst;
+    WorstFigures worst;
     node.on_mesh([&](const msk::wrapping::MuscleResult& r) {
       if (!r.frame) return;
-      std::lock_guard lock(model_mutex);
-      auto& w = worst[r.muscle];
-      w.volume = std::max(w.volume, std::abs(r.frame->volume_error_percent));
-      w.drift = std::max(w.drift, r.frame->attachment_drift_m);
-      w.ms = std::max(w.ms, r.frame->solve_time_s * 1e3);
-      w.penetrating = std::max(w.penetrating, r.frame->penetrating_vertices);
-      ++w.frames;
+      worst.add(r);
       if (series) series->add(r, *node.model(), rate_hz);
     });
     std::printf("msk-wrapping: waiting for a model and region poses on domain %u\n", po.domain);
     std::fflush(stdout);
-    const auto start = std::chrono::steady_clock::now();
-    auto last_print = start;
-    uint64_t frames = 0;
-    std::string last_error;
     std::shared_ptr<const msk::model::PatientModel> announced;
-    while (!g_stop) {
-      frames += static_cast<uint64_t>(node.spin_once(std::chrono::milliseconds(100)));
-      if (node.model() && node.model() != announced) {
-        announced = node.model();
-        std::printf("msk-wrapping: following '%s' revision %u (%zu muscles)\n", announced->subject.c_str(),
-                    announced->revision, announced->muscles.size());
-        std::fflush(stdout);
-      }
-      const auto now = std::chrono::steady_clock::now();
-      if (const auto e = node.last_error(); e != last_error)
-        last_error = e, std::fprintf(stderr, "msk-wrapping: %s\n", e.c_str());
-      if (!quiet && now - last_print > std::chrono::seconds(1)) {
-        last_print = now;
-        const auto c = node.counters();
-        std::printf("msk-wrapping: %llu frames in, %llu line sets, %llu meshes, %llu dropped, %llu muscle errors\n",
-                    static_cast<unsigned long long>(c.frames_in), static_cast<unsigned long long>(c.line_sets_out),
-                    static_cast<unsigned long long>(c.meshes_out), static_cast<unsigned long long>(c.meshes_dropped),
-                    static_cast<unsigned long long>(c.muscle_errors));
-        std::fflush(stdout);
-      }
-      if (max_frames > 0 && frames >= max_frames) break;
-      if (seconds > 0 && now - start > std::chrono::duration<double>(seconds)) break;
-    }
+    msk::runtime::run_loop("msk-wrapping", run,
+                           {.spin =
+                                [&](std::chrono::milliseconds timeout) {
+                                  const auto n = static_cast<uint64_t>(node.spin_once(timeout));
+                                  if (node.model() && node.model() != announced) {
+                                    announced = node.model();
+                                    std::printf("msk-wrapping: following '%s' revision %u (%zu muscles)\n",
+                                                announced->subject.c_str(), announced->revision,
+                                                announced->muscles.size());
+                                    std::fflush(stdout);
+                                  }
+                                  return n;
+                                },
+                            .progress = [&] { return counters_text(node.counters()); },
+                            .last_error = [&] { return node.last_error(); },
+                            .status = &node.status()});
     node.wait_idle(std::chrono::seconds(30));
-    const auto c = node.counters();
-    std::printf("msk-wrapping: done: %llu frames, %llu line sets, %llu meshes, %llu dropped, %llu muscle errors\n",
-                static_cast<unsigned long long>(c.frames_in), static_cast<unsigned long long>(c.line_sets_out),
-                static_cast<unsigned long long>(c.meshes_out), static_cast<unsigned long long>(c.meshes_dropped),
-                static_cast<unsigned long long>(c.muscle_errors));
-    for (const auto& [m, w] : worst)
-      std::printf(
-          "msk-wrapping: %-20s %llu meshes, volume error max %.4f %%, attachment drift max %.3f mm, "
-          "penetrating max %d, solve max %.1f ms\n",
-          m.c_str(), static_cast<unsigned long long>(w.frames), w.volume, w.drift * 1e3, w.penetrating, w.ms);
+    std::printf("msk-wrapping: done: %s\n", counters_text(node.counters()).c_str());
+    worst.print();
     if (series) series->finish();
     return 0;
   } catch (const std::exception& e) {

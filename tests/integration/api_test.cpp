@@ -17,7 +17,7 @@ using namespace msk::testing;
 using msk::wire::ServiceStatus;
 
 ServiceStatus status(const std::string& service, uint64_t frames) {
-  return {.service = service, .host = "test", .state = msk::wire::ServiceState::SERVICE_RUNNING, .frames_out = frames};
+  return {.service = service, .host = "test", .state = msk::wire::ServiceState::SERVICE_READY, .frames_out = frames};
 }
 
 using ReaderApi = BusPairTest;

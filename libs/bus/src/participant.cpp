@@ -13,6 +13,7 @@ namespace bus {
 namespace {
 
 std::string config_from_environment(Vendor vendor) {
+  if (const char* file = std::getenv("MSK_DDS_CONFIG"); file != nullptr && *file != '\0') return file;
   const char* dir = std::getenv("MSK_DDS_CONFIG_DIR");
   if (dir == nullptr || *dir == '\0') return {};
   return (std::filesystem::path(dir) / (std::string(to_string(vendor)) + ".xml")).string();
@@ -65,6 +66,7 @@ ParticipantOptions options_from_environment(ParticipantOptions defaults) {
       throw ConfigError(std::string("MSK_DDS_DOMAIN: '") + d + "' is not a domain id 0..232");
     defaults.domain = id;
   }
+  if (const char* p = std::getenv("MSK_DDS_PARTITION"); p != nullptr && *p != '\0') defaults.partition = p;
   return defaults;
 }
 

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 
 namespace bus {
 namespace detail {
@@ -103,6 +104,8 @@ std::string WriterGuid::to_string() const {
 }
 
 std::string host_name() {
+  // A supervisor names the host of each instance so (network namespaces share one host name).
+  if (const char* named = std::getenv("MSK_HOST_NAME"); named && *named) return named;
   char host[256] = {};
   if (gethostname(host, sizeof host - 1) != 0) return "unknown";
   return host;

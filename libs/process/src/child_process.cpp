@@ -135,14 +135,18 @@ ChildProcess::ChildProcess(const ChildSpec& spec) {
     close_all({status_pipe[0], status_pipe[1]});
     fail("pipe2");
   }
-  const int devnull = spec.out == ChildStdout::discard ? open("/dev/null", O_WRONLY | O_CLOEXEC) : -1;
-  if (spec.out == ChildStdout::discard && devnull < 0) {
+  const bool to_file = spec.out == ChildStdout::discard || spec.out == ChildStdout::log_file;
+  const int devnull = spec.out == ChildStdout::discard ? open("/dev/null", O_WRONLY | O_CLOEXEC)
+                      : spec.out == ChildStdout::log_file
+                          ? open(spec.log_file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644)
+                          : -1;
+  if (to_file && devnull < 0) {
+    const int err = errno;
     close_all({status_pipe[0], status_pipe[1]});
-    fail("open /dev/null");
+    fail(spec.out == ChildStdout::discard ? "open /dev/null" : "open log file '" + spec.log_file + "'", err);
   }
-  const int child_out = spec.out == ChildStdout::capture   ? out_pipe[1]
-                        : spec.out == ChildStdout::discard ? devnull
-                                                           : STDERR_FILENO;
+  const int child_out = spec.out == ChildStdout::capture ? out_pipe[1] : to_file ? devnull : STDERR_FILENO;
+  const bool log_stderr = spec.out == ChildStdout::log_file;
   const pid_t parent = getpid();
 
   pid_ = fork();
@@ -162,6 +166,7 @@ ChildProcess::ChildProcess(const ChildSpec& spec) {
     sigemptyset(&none);
     sigprocmask(SIG_SETMASK, &none, nullptr);
     if (dup2(child_out, STDOUT_FILENO) < 0) report(errno);
+    if (log_stderr && dup2(child_out, STDERR_FILENO) < 0) report(errno);
     // Everything else goes (DDS sockets of the parent, the pipes' other ends, ...) except
     // the status pipe, which exec closes.
     const auto keep = static_cast<unsigned>(status_pipe[1]);

@@ -9,11 +9,6 @@
 namespace msk::fibres {
 namespace {
 
-int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 std::string describe(const msk::wire::RegionPoses& sample) {
   return "motion/regions sample " + std::to_string(sample.header.frame_index);
 }
@@ -24,7 +19,7 @@ FibresNode::FibresNode(const bus::Participant& participant, FibresNodeOptions op
     : options_(std::move(options)),
       assembler_(participant, options_.model_subject),
       fibres_(participant, topics::fibres, bus::QosProfile::stream, options_.stream_depth),
-      status_(participant, topics::status, bus::QosProfile::status) {
+      status_(participant, "fibres") {
   if (options_.mode == FibreMode::embedded)
     meshes_.emplace(participant, topics::meshes, bus::QosProfile::stream, options_.stream_depth);
   else
@@ -175,13 +170,28 @@ void FibresNode::report_status() {
     error_pending_ = false;
     message = last_error_;
   }
-  if (error) return publish_status(message, true);
-  if (std::chrono::steady_clock::now() - last_status_ < std::chrono::seconds(1)) return;
-  const auto c = counters();
-  publish_status(model_ ? std::string(to_string(options_.mode)) + " mode, " + std::to_string(c.decompositions) +
-                              " muscles decomposed"
-                        : "waiting for a model",
-                 false);
+  status_.update(error ? report(runtime::State::degraded, std::move(message)) : report());
+}
+
+runtime::StatusReport FibresNode::report() const {
+  if (!model_) return report(runtime::State::starting, "waiting for a model");
+  size_t decomposed = 0;
+  for (const auto& m : model_->muscles) decomposed += decomposition(m.name) ? 1 : 0;
+  const std::string done = std::string(to_string(options_.mode)) + " mode, " + std::to_string(decomposed) + " of " +
+                           std::to_string(model_->muscles.size()) + " muscles decomposed";
+  return report(decomposed == model_->muscles.size() ? runtime::State::ready : runtime::State::starting, done);
+}
+
+runtime::StatusReport FibresNode::report(runtime::State state, std::string message) const {
+  const FibresCounters c = counters();
+  return {.state = state,
+          .model_revision = c.model_revision,
+          .frames_in = c.frames_in,
+          .frames_out = c.fibre_sets_out,
+          .frames_dropped = c.dropped,
+          .bad_samples = c.bad_samples + c.muscle_errors,
+          .mean_latency_s = c.mean_latency_s,
+          .message = std::move(message)};
 }
 
 void FibresNode::finished(const FibreResult& r) {
@@ -200,7 +210,7 @@ void FibresNode::publish(const FibreResult& r) {
   fibres_.write(to_wire(*r.frame, r.decomposition->rest_lengths(), r.subject, r.muscle, r.header));
   std::lock_guard lock(mutex_);
   ++counters_.fibre_sets_out;
-  latency_sum_s_ += static_cast<double>(now_ns() - r.header.source_stamp_ns) * 1e-9;
+  latency_sum_s_ += static_cast<double>(bus::now_ns() - r.header.source_stamp_ns) * 1e-9;
   counters_.mean_latency_s = latency_sum_s_ / static_cast<double>(counters_.fibre_sets_out);
 }
 
@@ -214,25 +224,6 @@ bool FibresNode::wait_idle(std::chrono::milliseconds timeout) {
     if (!w->wait_idle(std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now())))
       return false;
   return true;
-}
-
-void FibresNode::publish_status(const std::string& message, bool degraded) {
-  const FibresCounters c = counters();
-  static const std::string host = bus::host_name();
-  std::lock_guard lock(mutex_);
-  last_status_ = std::chrono::steady_clock::now();
-  status_.write(
-      {.service = "fibres",
-       .host = host,
-       .state = degraded ? msk::wire::ServiceState::SERVICE_DEGRADED : msk::wire::ServiceState::SERVICE_RUNNING,
-       .stamp_ns = now_ns(),
-       .model_revision = c.model_revision,
-       .frames_in = c.frames_in,
-       .frames_out = c.fibre_sets_out,
-       .frames_dropped = c.dropped,
-       .bad_samples = c.bad_samples + c.muscle_errors,
-       .mean_latency_s = c.mean_latency_s,
-       .message = message});
 }
 
 }  // namespace msk::fibres

@@ -14,6 +14,7 @@
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
+#include <runtime/status.hpp>
 #include <wire/types.hpp>
 
 #include <chrono>
@@ -85,8 +86,11 @@ class FibresNode {
   /// their paths (empty without vtp_dir). Call after wait_idle() for a complete series.
   /// \throws io::IoError when one cannot be written.
   std::vector<std::filesystem::path> finish_series() const;
-  /// Publishes a status sample now, with `message`.
-  void publish_status(const std::string& message, bool degraded);
+  /// The node's status publisher (status/services; the run loop sets it to stopping).
+  runtime::StatusPublisher& status() { return status_; }
+  /// The status now: starting until every muscle of the model followed is decomposed, then
+  /// ready (call from the spinning thread).
+  runtime::StatusReport report() const;
 
  private:
   void rebuild(model::PatientModel model);
@@ -104,18 +108,19 @@ class FibresNode {
   void publish(const FibreResult& r);
   void fail(const std::string& what, bool muscle);
   void report_status();
+  runtime::StatusReport report(runtime::State state, std::string message) const;
 
   FibresNodeOptions options_;
   model::ModelAssembler assembler_;
   std::optional<bus::Reader<msk::wire::DeformedMesh>> meshes_;
   std::optional<bus::Reader<msk::wire::RegionPoses>> poses_;
   bus::Writer<msk::wire::FibreSet> fibres_;
-  bus::Writer<msk::wire::ServiceStatus> status_;
+  runtime::StatusPublisher status_;
   std::optional<FibreSeriesWriter> series_;
   std::shared_ptr<const model::PatientModel> model_;
   std::vector<std::unique_ptr<FibreWorker>> workers_;  ///< one per model muscle, model order
   std::map<std::string, size_t> muscle_index_;
-  /// Guards the counters, the last error and the status writer. Not fibres_: the workers
+  /// Guards the counters and the last error. Not fibres_: the workers
   /// write it, and a bus writer serialises its own writes.
   mutable std::mutex mutex_;
   FibresCounters counters_;
@@ -123,7 +128,6 @@ class FibresNode {
   double latency_sum_s_ = 0;
   std::string last_error_;
   bool error_pending_ = false;
-  std::chrono::steady_clock::time_point last_status_{};
   std::function<void(const FibreResult&)> observer_;
 };
 

@@ -2,3 +2,4 @@
 find_package(CLI11 REQUIRED)
 add_executable(msk-fibres-sweep main.cpp)
 target_link_libraries(msk-fibres-sweep PRIVATE msk::fibres msk::atlas msk::io CLI11::CLI11 msk_warnings)
+msk_program(msk-fibres-sweep)

@@ -1,8 +1,9 @@
 # The fusion node (the library on the bus) and the thin main.
 add_library(msk_fusion_node fusion_node.cpp fusion_wire.cpp)
 target_include_directories(msk_fusion_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(msk_fusion_node PUBLIC msk::fusion msk::bus msk::model PRIVATE msk_warnings)
+target_link_libraries(msk_fusion_node PUBLIC msk::fusion msk::bus msk::model msk::runtime PRIVATE msk_warnings)
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-fusion ../main.cpp)
-target_link_libraries(msk-fusion PRIVATE msk_fusion_node msk::io msk::scaling_inputs msk::cli msk_warnings)
+target_link_libraries(msk-fusion PRIVATE msk_fusion_node msk::io msk::scaling_inputs msk::cli msk::runtime msk_warnings)
+msk_program(msk-fusion)

@@ -5,14 +5,6 @@
 #include <chrono>
 
 namespace msk::fusion {
-namespace {
-
-int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
-}  // namespace
 
 FusionNode::FusionNode(const bus::Participant& participant, FusionNodeOptions options)
     : options_(std::move(options)),
@@ -23,7 +15,7 @@ FusionNode::FusionNode(const bus::Participant& participant, FusionNodeOptions op
       requests_(participant, topics::retargeting, bus::QosProfile::stream),
       regions_(participant, topics::regions, bus::QosProfile::stream, options_.stream_depth),
       joints_(participant, topics::joints, bus::QosProfile::stream, options_.stream_depth),
-      status_(participant, topics::status, bus::QosProfile::status) {}
+      status_(participant, "fusion") {}
 
 bool FusionNode::wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const {
   return regions_.wait_for_matched(n, timeout);
@@ -32,7 +24,7 @@ bool FusionNode::wait_for_subscribers(size_t n, std::chrono::milliseconds timeou
 void FusionNode::fail(const std::string& what) {
   ++counters_.bad_samples;
   last_error_ = what;
-  publish_status(what, true);
+  status_.update(report(runtime::State::degraded, what));
 }
 
 void FusionNode::rebuild() {
@@ -43,9 +35,7 @@ void FusionNode::rebuild() {
     engine_ =
         std::make_unique<FusionEngine>(*model_, marker_set_->names, marker_set_->frame_rate_hz, options_.fusion, st);
     counters_.model_revision = model_->revision;
-    publish_status("fusing '" + marker_set_->subject + "' (" + std::to_string(marker_set_->names.size()) +
-                       " markers) onto '" + model_->subject + "' revision " + std::to_string(model_->revision),
-                   false);
+    status_.update(report());
   } catch (const std::exception& e) {
     fail("model '" + model_->subject + "' revision " + std::to_string(model_->revision) + " with marker set of '" +
          marker_set_->subject + "': " + e.what());
@@ -77,7 +67,7 @@ void FusionNode::take_requests() {
         rebuild();
       }
       if (q.enabled && engine_) engine_->set_retargeting(q.step_length_scale, q.keep_foot_contacts, q.segment_lengths);
-      publish_status(what + " applied", false);
+      status_.update(report(runtime::State::ready, what + " applied"));
     } catch (const std::exception& e) {
       fail(what + ": " + e.what());
     }
@@ -102,7 +92,7 @@ int FusionNode::fuse(const wire::MarkerFrame& frame, bool held) {
   ++counters_.frames_out;
   // Frames held while the model was missing would measure the wait, not the service.
   if (frame.header.source_stamp_ns > 0 && !held) {
-    latency_sum_s_ += static_cast<double>(now_ns() - frame.header.source_stamp_ns) * 1e-9;
+    latency_sum_s_ += static_cast<double>(bus::now_ns() - frame.header.source_stamp_ns) * 1e-9;
     ++latency_frames_;
     counters_.mean_latency_s = latency_sum_s_ / static_cast<double>(latency_frames_);
   }
@@ -131,26 +121,28 @@ int FusionNode::spin_once(std::chrono::milliseconds timeout) {
     }
   if (first) handle(std::move(first->data));
   while (auto s = frames_.try_take()) handle(std::move(s->data));
-  const auto now = std::chrono::steady_clock::now();
-  if (now - last_status_ > std::chrono::seconds(1))
-    publish_status(engine_ ? "running" : "waiting for model and marker set", false);
+  status_.update(report());
   return fused;
 }
 
-void FusionNode::publish_status(const std::string& message, bool degraded) {
-  last_status_ = std::chrono::steady_clock::now();
-  static const std::string host = bus::host_name();
-  status_.write({.service = "fusion",
-                 .host = host,
-                 .state = degraded ? wire::ServiceState::SERVICE_DEGRADED : wire::ServiceState::SERVICE_RUNNING,
-                 .stamp_ns = now_ns(),
-                 .model_revision = counters_.model_revision,
-                 .frames_in = counters_.frames_in,
-                 .frames_out = counters_.frames_out,
-                 .frames_dropped = counters_.frames_dropped,
-                 .bad_samples = counters_.bad_samples,
-                 .mean_latency_s = counters_.mean_latency_s,
-                 .message = message});
+runtime::StatusReport FusionNode::report() const {
+  if (!model_) return report(runtime::State::starting, "waiting for a model");
+  const std::string model = "'" + model_->subject + "' revision " + std::to_string(model_->revision);
+  if (!marker_set_) return report(runtime::State::ready, "model " + model + ", waiting for a marker set");
+  if (!engine_) return report(runtime::State::degraded, last_error_);
+  return report(runtime::State::ready, "fusing '" + marker_set_->subject + "' (" +
+                                           std::to_string(marker_set_->names.size()) + " markers) onto " + model);
+}
+
+runtime::StatusReport FusionNode::report(runtime::State state, std::string message) const {
+  return {.state = state,
+          .model_revision = counters_.model_revision,
+          .frames_in = counters_.frames_in,
+          .frames_out = counters_.frames_out,
+          .frames_dropped = counters_.frames_dropped,
+          .bad_samples = counters_.bad_samples,
+          .mean_latency_s = counters_.mean_latency_s,
+          .message = std::move(message)};
 }
 
 }  // namespace msk::fusion

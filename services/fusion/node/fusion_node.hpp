@@ -12,6 +12,7 @@
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
+#include <runtime/status.hpp>
 #include <wire/types.hpp>
 
 #include <chrono>
@@ -75,8 +76,11 @@ class FusionNode {
   void on_frame(std::function<void(const FusionFrame&, const FusionEngine&)> observer) {
     observer_ = std::move(observer);
   }
-  /// Publishes the status sample now.
-  void publish_status(const std::string& message, bool degraded);
+  /// The node's status publisher (status/services; the run loop sets it to stopping).
+  runtime::StatusPublisher& status() { return status_; }
+  /// The status now: starting until a model is followed; ready with a model (a marker set
+  /// may follow); degraded when the model and marker set do not go together.
+  runtime::StatusReport report() const;
 
  private:
   void take_model_and_markers();
@@ -84,6 +88,7 @@ class FusionNode {
   void rebuild();
   int fuse(const wire::MarkerFrame& frame, bool held);
   void fail(const std::string& what);
+  runtime::StatusReport report(runtime::State state, std::string message) const;
 
   FusionNodeOptions options_;
   model::ModelAssembler assembler_;
@@ -92,7 +97,7 @@ class FusionNode {
   bus::Reader<wire::RetargetingRequest> requests_;
   bus::Writer<wire::RegionPoses> regions_;
   bus::Writer<wire::JointCentres> joints_;
-  bus::Writer<wire::ServiceStatus> status_;
+  runtime::StatusPublisher status_;
   std::optional<model::PatientModel> model_;
   std::optional<wire::MarkerSet> marker_set_;
   std::unique_ptr<FusionEngine> engine_;
@@ -101,7 +106,6 @@ class FusionNode {
   std::vector<uint8_t> valid_;
   FusionCounters counters_;
   std::string last_error_;
-  std::chrono::steady_clock::time_point last_status_{};
   double latency_sum_s_ = 0;
   uint64_t latency_frames_ = 0;
   std::function<void(const FusionFrame&, const FusionEngine&)> observer_;

@@ -8,22 +8,15 @@
 #include <cli/bus_flags.hpp>
 #include <io/error.hpp>
 #include <model/errors.hpp>
+#include <runtime/run_loop.hpp>
 
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
-#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <thread>
-
-namespace {
-
-std::atomic<bool> g_stop{false};
-
-}  // namespace
 
 int main(int argc, char** argv) {
   namespace src = msk::fusion::source;
@@ -69,8 +62,7 @@ int main(int argc, char** argv) {
   b.add_to(app);
   app.add_flag("--quiet", quiet, "print only errors");
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, [](int) { g_stop = true; });
-  std::signal(SIGTERM, [](int) { g_stop = true; });
+  msk::runtime::install_stop_signals();
   try {
     src::LoadedInput input = src::load_input(in);
     if (!quiet)
@@ -99,7 +91,7 @@ int main(int argc, char** argv) {
     if (wait_subscribers > 0 && settle_s > 0)
       std::this_thread::sleep_for(std::chrono::duration<double>(std::min(settle_s, 60.0)));
     std::fflush(stdout);
-    const src::StreamReport r = motion.stream(stream, &g_stop);
+    const src::StreamReport r = motion.stream(stream, &msk::runtime::stop_flag());
     if (!quiet) {
       std::printf(
           "msk-motion-source: sent %llu frames (index %llu..%llu, %llu loops, %llu gaps, %llu sanitised, "
@@ -111,8 +103,9 @@ int main(int argc, char** argv) {
       std::fflush(stdout);
     }
     const auto linger_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(linger_s);
-    while (!g_stop && std::chrono::steady_clock::now() < linger_end)
+    while (!msk::runtime::stop_requested() && std::chrono::steady_clock::now() < linger_end)
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    motion.status().stop();
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "msk-motion-source: %s\n", e.what());

@@ -2,8 +2,6 @@
 
 namespace msk::recorder::cli {
 
-std::atomic<bool> g_stop{false};
-
 void TopicFlags::add_to(CLI::App& app) {
   app.add_option("--topic", selection.topics, "a topic to take (repeatable; default: every topic)");
   app.add_option("--regex", selection.regexes, "topics matching this regular expression (repeatable)");

@@ -14,8 +14,7 @@ int main(int argc, char** argv) {
   const std::vector<Verb> verbs{add_record(app),  add_play(app),   add_info(app),   add_verify(app),
                                 add_recover(app), add_filter(app), add_control(app)};
   CLI11_PARSE(app, argc, argv);
-  std::signal(SIGINT, [](int) { g_stop = true; });
-  std::signal(SIGTERM, [](int) { g_stop = true; });
+  msk::runtime::install_stop_signals();
   // Past a file-size limit (ulimit -f) writes fail with EFBIG, which ends the recording like
   // a full disk, instead of the signal killing the process mid-chunk.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <memory>
+#include <mutex>
 #include <thread>
 
 namespace msk::recorder::cli {
@@ -33,8 +34,49 @@ std::map<std::string, std::string> parse_remaps(const std::vector<std::string>& 
   return out;
 }
 
+// The player's status on status/services ("player"), from a participant of its own (the
+// player's writers are untyped, and a recording may hold status samples too), refreshed
+// from a thread of its own while the player blocks.
+class PlayerStatus {
+ public:
+  explicit PlayerStatus(const bus::ParticipantOptions& options)
+      : participant_(with_name(options)), status_(participant_, "player") {
+    set({.state = runtime::State::ready, .message = "playing"});
+    ticker_ = std::jthread([this](std::stop_token stop) {
+      while (!stop.stop_requested()) {
+        status_.update(current());
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      }
+    });
+  }
+  ~PlayerStatus() {
+    ticker_ = {};
+    status_.stop();
+  }
+  void set(runtime::StatusReport r) {
+    std::lock_guard lock(mutex_);
+    report_ = std::move(r);
+  }
+
+ private:
+  static bus::ParticipantOptions with_name(bus::ParticipantOptions o) {
+    o.name += "-status";
+    return o;
+  }
+  runtime::StatusReport current() const {
+    std::lock_guard lock(mutex_);
+    return report_;
+  }
+  bus::Participant participant_;
+  runtime::StatusPublisher status_;
+  mutable std::mutex mutex_;
+  runtime::StatusReport report_;
+  std::jthread ticker_;
+};
+
 int run_play(const PlayFlags& f) {
   bus::Participant participant(f.bus.participant("msk-bag-play"));
+  PlayerStatus status(participant.options());
   PlayOptions options{
       .rate = f.rate,
       .as_fast_as_possible = f.fast,
@@ -51,6 +93,11 @@ int run_play(const PlayFlags& f) {
               std::string(bus::to_string(participant.vendor())).c_str());
   std::fflush(stdout);
   const PlayReport r = player.play(&g_stop);
+  status.set(
+      {.state = r.bad_samples > 0 ? runtime::State::degraded : runtime::State::ready,
+       .frames_out = r.published,
+       .bad_samples = r.bad_samples,
+       .message = "played " + std::to_string(r.published) + " samples, " + std::to_string(r.loops) + " pass(es)"});
   std::printf(
       "msk-bag: published %llu samples (%llu transient-local first) through %llu writers in %.3f s, %llu "
       "pass(es); timing error p50 %.3f ms, p99 %.3f ms, max %.3f ms\n",

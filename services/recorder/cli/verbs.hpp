@@ -2,6 +2,7 @@
 /// \file The verbs of msk-bag, each a CLI11 subcommand with its own options.
 #include <cli/bus_flags.hpp>
 #include <recorder/topic_selection.hpp>
+#include <runtime/run_loop.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -11,8 +12,9 @@
 
 namespace msk::recorder::cli {
 
-/// Set by SIGINT / SIGTERM: the running verb ends cleanly (files closed).
-extern std::atomic<bool> g_stop;
+/// Set by SIGINT / SIGTERM (the node runtime's stop flag): the running verb ends cleanly
+/// (files closed).
+inline const std::atomic<bool>& g_stop = msk::runtime::stop_flag();
 
 /// The bus options every bus verb takes (libs/cli).
 using BusFlags = msk::cli::BusFlags;

@@ -19,7 +19,6 @@ std::optional<DiskCommand::Kind> command_kind(const std::string& c) {
 
 void Recorder::State::bus_loop() {
   auto next_discovery = std::chrono::steady_clock::now();
-  auto next_status = next_discovery;
   const auto note = [](const std::string& n) { spdlog::warn("msk-bag: {}", n); };
   while (!stopping) {
     const auto now = std::chrono::steady_clock::now();
@@ -38,10 +37,7 @@ void Recorder::State::bus_loop() {
       if (!queue.push(std::move(r))) ++dropped;
     });
     if (control) handle_commands();
-    if (status && std::chrono::steady_clock::now() >= next_status) {
-      publish_status();
-      next_status = std::chrono::steady_clock::now() + std::chrono::seconds(1);
-    }
+    if (status) publish_status();
   }
 }
 
@@ -62,26 +58,19 @@ void Recorder::State::handle_commands() {
 }
 
 void Recorder::State::publish_status() {
-  static const std::string host = bus::host_name();
   std::optional<std::string> err;
   {
     std::lock_guard lock(mutex);
     err = error;
   }
   const bool degraded = err.has_value() || dropped > 0;
-  status->write({.service = "recorder",
-                 .host = host,
-                 .state = degraded ? wire::ServiceState::SERVICE_DEGRADED : wire::ServiceState::SERVICE_RUNNING,
-                 .stamp_ns = bus::now_ns(),
-                 .model_revision = 0,
-                 .frames_in = received,
-                 .frames_out = written,
-                 .frames_dropped = dropped,
-                 .bad_samples = 0,
-                 .mean_latency_s = 0,
-                 .message = err ? *err
-                                : std::to_string(readers.topics()) + " topics" + (paused ? ", paused" : "") +
-                                      (window ? ", snapshot mode" : "")});
+  status->update({.state = degraded ? runtime::State::degraded : runtime::State::ready,
+                  .frames_in = received,
+                  .frames_out = written,
+                  .frames_dropped = dropped,
+                  .message = err ? *err
+                                 : std::to_string(readers.topics()) + " topics" + (paused ? ", paused" : "") +
+                                       (window ? ", snapshot mode" : "")});
 }
 
 }  // namespace msk::recorder

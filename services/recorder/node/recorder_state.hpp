@@ -9,6 +9,7 @@
 
 #include <bus/reader.hpp>
 #include <bus/writer.hpp>
+#include <runtime/status.hpp>
 #include <wire/types.hpp>
 
 #include <atomic>
@@ -33,9 +34,7 @@ struct Recorder::State {
     if (options.control)
       control = std::make_unique<bus::Reader<wire::RecorderCommand>>(
           *control_participant, topics::control, bus::keep_all(bus::qos_for(bus::QosProfile::stream)));
-    if (options.publish_status)
-      status = std::make_unique<bus::Writer<wire::ServiceStatus>>(*control_participant, topics::status,
-                                                                  bus::QosProfile::status);
+    if (options.publish_status) status = std::make_unique<runtime::StatusPublisher>(*control_participant, "recorder");
   }
 
   /// Control and status go through a participant of their own: a Fast DDS participant
@@ -69,7 +68,7 @@ struct Recorder::State {
   std::unique_ptr<bus::Participant> control_participant;  // before readers: they leave its writers out
   TopicReaders readers;
   std::unique_ptr<bus::Reader<wire::RecorderCommand>> control;
-  std::unique_ptr<bus::Writer<wire::ServiceStatus>> status;
+  std::unique_ptr<runtime::StatusPublisher> status;
   std::unique_ptr<BagWriter> bag;          // disk thread (after construction)
   std::unique_ptr<SnapshotBuffer> window;  // disk thread
   size_t snapshot_count = 0;               // disk thread

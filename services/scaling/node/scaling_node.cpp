@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 
 namespace msk::scaling {
 
@@ -22,7 +23,7 @@ ScalingNode::ScalingNode(const bus::Participant& participant, model::PatientMode
       publisher_(participant),
       landmarks_(participant, topics::landmarks, bus::QosProfile::model),
       requests_(participant, topics::request, bus::QosProfile::stream),
-      status_(participant, topics::status, bus::QosProfile::status),
+      status_(participant, "scaling"),
       revision_(atlas_.revision) {}
 
 const ScalingResult& ScalingNode::rescale(const PatientLandmarks& patient, Method method,
@@ -35,9 +36,7 @@ const ScalingResult& ScalingNode::rescale(const PatientLandmarks& patient, Metho
   publisher_.publish(r.model);
   patient_ = patient;
   last_ = std::move(r);
-  publish_status("scaled (" + to_string(method) + ") revision " + std::to_string(revision_) + ", landmark rms " +
-                     std::to_string(last_->report.landmark_rms_m * 1e3) + " mm",
-                 false);
+  status_.update(report());
   return *last_;
 }
 
@@ -50,7 +49,7 @@ int ScalingNode::poll() {
     } catch (const std::exception& e) {
       ++bad_samples_;
       last_error_ = what + ": " + e.what();
-      publish_status(last_error_, true);
+      status_.update(report(runtime::State::degraded, last_error_));
     }
   };
   while (auto s = landmarks_.try_take()) {
@@ -66,6 +65,7 @@ int ScalingNode::poll() {
       rescale(patient, m, s->data.multi_resolution);
     });
   }
+  status_.update(report());
   return done;
 }
 
@@ -73,16 +73,16 @@ bool ScalingNode::wait_for_subscribers(size_t n, std::chrono::milliseconds timeo
   return publisher_.wait_for_subscribers(n, timeout);
 }
 
-void ScalingNode::publish_status(const std::string& message, bool degraded) {
-  static const std::string host = bus::host_name();
-  const auto now = std::chrono::system_clock::now().time_since_epoch();
-  status_.write({.service = "scaling",
-                 .host = host,
-                 .state = degraded ? wire::ServiceState::SERVICE_DEGRADED : wire::ServiceState::SERVICE_RUNNING,
-                 .stamp_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(now).count(),
-                 .model_revision = revision_,
-                 .bad_samples = bad_samples_,
-                 .message = message});
+runtime::StatusReport ScalingNode::report() const {
+  if (!last_) return report(runtime::State::starting, "scaling '" + atlas_.subject + "'");
+  char rms[32];
+  std::snprintf(rms, sizeof rms, "%.2f", last_->report.landmark_rms_m * 1e3);
+  return report(runtime::State::ready, "published '" + last_->model.subject + "' revision " +
+                                           std::to_string(revision_) + ", landmark rms " + rms + " mm");
+}
+
+runtime::StatusReport ScalingNode::report(runtime::State state, std::string message) const {
+  return {.state = state, .model_revision = revision_, .bad_samples = bad_samples_, .message = std::move(message)};
 }
 
 }  // namespace msk::scaling

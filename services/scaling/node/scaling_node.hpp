@@ -7,6 +7,7 @@
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
+#include <runtime/status.hpp>
 #include <scaling/scaling.hpp>
 #include <wire/types.hpp>
 
@@ -42,18 +43,22 @@ class ScalingNode {
   /// The newest result, if any rescale succeeded.
   const std::optional<ScalingResult>& last() const { return last_; }
   const std::string& last_error() const { return last_error_; }
+  /// The node's status publisher (status/services; the run loop sets it to stopping).
+  runtime::StatusPublisher& status() { return status_; }
+  /// The status now: starting until the first model is published, then ready.
+  runtime::StatusReport report() const;
   /// Waits until `n` model subscribers are matched.
   bool wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const;
 
  private:
-  void publish_status(const std::string& message, bool degraded);
+  runtime::StatusReport report(runtime::State state, std::string message) const;
 
   model::PatientModel atlas_;
   ScalingOptions options_;
   model::ModelPublisher publisher_;
   bus::Reader<wire::LandmarkSet> landmarks_;
   bus::Reader<wire::ScalingRequest> requests_;
-  bus::Writer<wire::ServiceStatus> status_;
+  runtime::StatusPublisher status_;
   std::optional<PatientLandmarks> patient_;
   std::optional<ScalingResult> last_;
   std::string last_error_;

@@ -24,7 +24,7 @@ ViewerBridge::ViewerBridge(const bus::Participant& participant, Scene& scene, Pr
       lines_(participant, topics::lines, stream_qos(options_.stream_depth)),
       meshes_(participant, topics::meshes, stream_qos(options_.stream_depth)),
       fibres_(participant, topics::fibres, stream_qos(options_.stream_depth)),
-      status_(participant, topics::status, bus::QosProfile::status) {
+      status_(participant, "viewer") {
   waitset_.attach(marker_set_);
   waitset_.attach(markers_);
   waitset_.attach(regions_);
@@ -89,24 +89,21 @@ bool ViewerBridge::wait_for_model(std::chrono::milliseconds timeout) {
   return true;
 }
 
-void ViewerBridge::report_status() {
-  if (std::chrono::steady_clock::now() - last_status_ < std::chrono::seconds(1)) return;
-  last_status_ = std::chrono::steady_clock::now();
-  static const std::string host = bus::host_name();
+void ViewerBridge::report_status() { status_.update(report()); }
+
+runtime::StatusReport ViewerBridge::report() const {
   const auto last = problems_.last();
-  status_.write({.service = "viewer",
-                 .host = host,
-                 // Bad input is ignored, not a fault of the bridge: it keeps serving.
-                 .state = scene_.revision() == 0 ? msk::wire::ServiceState::SERVICE_STARTING
-                                                 : msk::wire::ServiceState::SERVICE_RUNNING,
-                 .stamp_ns = bus::now_ns(),
-                 .model_revision = scene_.revision(),
-                 .frames_in = counters_.samples_in,
-                 .frames_out = counters_.samples_in - counters_.refused,
-                 .frames_dropped = 0,
-                 .bad_samples = counters_.refused + counters_.rejected_parts,
-                 .mean_latency_s = counters_.mean_bus_latency_s,
-                 .message = last.empty() ? "serving" : "serving; last bad input: " + last});
+  std::string message = scene_.revision() == 0 ? "serving, waiting for a model"
+                                               : "serving model revision " + std::to_string(scene_.revision());
+  if (!last.empty()) message += "; last bad input: " + last;
+  // Bad input is ignored, not a fault of the bridge: it keeps serving.
+  return {.state = runtime::State::ready,
+          .model_revision = scene_.revision(),
+          .frames_in = counters_.samples_in,
+          .frames_out = counters_.samples_in - counters_.refused,
+          .bad_samples = counters_.refused + counters_.rejected_parts,
+          .mean_latency_s = counters_.mean_bus_latency_s,
+          .message = std::move(message)};
 }
 
 }  // namespace msk::viewer

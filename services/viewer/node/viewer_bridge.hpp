@@ -13,6 +13,7 @@
 #include <bus/waitset.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
+#include <runtime/status.hpp>
 #include <wire/types.hpp>
 
 #include <chrono>
@@ -68,6 +69,10 @@ class ViewerBridge {
   /// Waits until the scene has a model; false on timeout (spins meanwhile).
   bool wait_for_model(std::chrono::milliseconds timeout);
   ViewerBridgeCounters counters() const { return counters_; }
+  /// The bridge's status publisher (status/services; the run loop sets it to stopping).
+  runtime::StatusPublisher& status() { return status_; }
+  /// The status now: ready (serving) from the start; bad input is counted, not a fault.
+  runtime::StatusReport report() const;
 
  private:
   template <class T>
@@ -86,13 +91,12 @@ class ViewerBridge {
   bus::Reader<msk::wire::LineOfActionPaths> lines_;
   bus::Reader<msk::wire::DeformedMesh> meshes_;
   bus::Reader<msk::wire::FibreSet> fibres_;
-  bus::Writer<msk::wire::ServiceStatus> status_;
+  runtime::StatusPublisher status_;
   bus::WaitSet waitset_;
   std::function<void()> on_change_;
   ViewerBridgeCounters counters_;
   double latency_sum_s_ = 0;
   size_t rejected_seen_ = 0;
-  std::chrono::steady_clock::time_point last_status_{};
 };
 
 }  // namespace msk::viewer

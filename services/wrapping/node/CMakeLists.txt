@@ -1,8 +1,9 @@
 # The wrapping node (the library on the bus, one worker thread per muscle) and the thin main.
 add_library(msk_wrapping_node wrapping_node.cpp muscle_worker.cpp fair_slots.hpp)
 target_include_directories(msk_wrapping_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(msk_wrapping_node PUBLIC msk::wrapping msk::bus msk::model Threads::Threads PRIVATE msk_warnings)
+target_link_libraries(msk_wrapping_node PUBLIC msk::wrapping msk::bus msk::model msk::runtime Threads::Threads PRIVATE msk_warnings)
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-wrapping ../main.cpp)
-target_link_libraries(msk-wrapping PRIVATE msk_wrapping_node msk::io msk::cli msk_warnings)
+target_link_libraries(msk-wrapping PRIVATE msk_wrapping_node msk::io msk::cli msk::runtime msk_warnings)
+msk_program(msk-wrapping)

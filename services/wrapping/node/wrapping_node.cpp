@@ -11,11 +11,6 @@
 namespace msk::wrapping {
 namespace {
 
-int64_t now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 wire::LineOfActionPaths to_wire(const MuscleLines& m, const std::string& subject, const wire::FrameHeader& h) {
   wire::LineOfActionPaths out{.subject = subject, .muscle = m.muscle, .header = h};
   for (const auto& l : m.lines) {
@@ -35,7 +30,7 @@ WrappingNode::WrappingNode(const bus::Participant& participant, WrappingNodeOpti
       poses_(participant, topics::regions, bus::keep_all(bus::qos_for(bus::QosProfile::stream))),
       lines_(participant, topics::lines, bus::QosProfile::stream, options_.stream_depth),
       meshes_(participant, topics::meshes, bus::QosProfile::stream, options_.stream_depth),
-      status_(participant, topics::status, bus::QosProfile::status) {}
+      status_(participant, "wrapping") {}
 
 WrappingNode::~WrappingNode() { workers_.clear(); }
 
@@ -195,10 +190,7 @@ int WrappingNode::spin_once(std::chrono::milliseconds timeout) {
     error_pending_ = false;
     message = last_error_;
   }
-  if (error)
-    publish_status(message, true);
-  else if (std::chrono::steady_clock::now() - last_status_ > std::chrono::seconds(1))
-    publish_status(model_ ? "running" : "waiting for a model", false);
+  status_.update(report(error ? runtime::State::degraded : ready_state(), error ? message : ready_message()));
   return n;
 }
 
@@ -208,21 +200,24 @@ bool WrappingNode::wait_idle(std::chrono::milliseconds timeout) {
   return true;
 }
 
-void WrappingNode::publish_status(const std::string& message, bool degraded) {
+runtime::State WrappingNode::ready_state() const { return solver_ ? runtime::State::ready : runtime::State::starting; }
+
+std::string WrappingNode::ready_message() const {
+  if (!model_) return "waiting for a model";
+  if (!solver_) return "model '" + model_->subject + "' revision " + std::to_string(model_->revision) + " refused";
+  return "following '" + model_->subject + "' revision " + std::to_string(model_->revision) + " (" +
+         std::to_string(model_->muscles.size()) + " muscles)";
+}
+
+runtime::StatusReport WrappingNode::report(runtime::State state, std::string message) const {
   const WrappingCounters c = counters();
-  static const std::string host = bus::host_name();
-  std::lock_guard lock(mutex_);
-  last_status_ = std::chrono::steady_clock::now();
-  status_.write({.service = "wrapping",
-                 .host = host,
-                 .state = degraded ? wire::ServiceState::SERVICE_DEGRADED : wire::ServiceState::SERVICE_RUNNING,
-                 .stamp_ns = now_ns(),
-                 .model_revision = c.model_revision,
-                 .frames_in = c.frames_in,
-                 .frames_out = c.meshes_out,
-                 .frames_dropped = c.meshes_dropped,
-                 .bad_samples = c.bad_samples + c.muscle_errors,
-                 .message = message});
+  return {.state = state,
+          .model_revision = c.model_revision,
+          .frames_in = c.frames_in,
+          .frames_out = c.meshes_out,
+          .frames_dropped = c.meshes_dropped,
+          .bad_samples = c.bad_samples + c.muscle_errors,
+          .message = std::move(message)};
 }
 
 }  // namespace msk::wrapping

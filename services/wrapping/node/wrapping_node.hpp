@@ -13,6 +13,7 @@
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
+#include <runtime/status.hpp>
 #include <wire/types.hpp>
 
 #include <chrono>
@@ -29,7 +30,7 @@ namespace topics {
 using bus::topics::lines;    ///< out
 using bus::topics::meshes;   ///< out
 using bus::topics::regions;  ///< in
-using bus::topics::status;   ///< out
+using bus::topics::status;   ///< out (runtime::StatusPublisher)
 }  // namespace topics
 
 /// Settings of the node.
@@ -75,7 +76,10 @@ class WrappingNode {
   bool wait_for_sources(size_t n, std::chrono::milliseconds timeout) const {
     return poses_.wait_for_matched(n, timeout);
   }
-  void publish_status(const std::string& message, bool degraded);
+  /// The node's status publisher (status/services; the run loop sets it to stopping).
+  runtime::StatusPublisher& status() { return status_; }
+  /// The status now: starting until a model is followed, ready while frames flow.
+  runtime::StatusReport report() const { return report(ready_state(), ready_message()); }
 
  private:
   void rebuild(model::PatientModel model);
@@ -84,13 +88,16 @@ class WrappingNode {
   void handle(const wire::RegionPoses& poses);
   void finished(MuscleResult&& r);
   void fail(const std::string& what, bool muscle);
+  runtime::State ready_state() const;
+  std::string ready_message() const;
+  runtime::StatusReport report(runtime::State state, std::string message) const;
 
   WrappingNodeOptions options_;
   model::ModelAssembler assembler_;
   bus::Reader<wire::RegionPoses> poses_;
   bus::Writer<wire::LineOfActionPaths> lines_;
   bus::Writer<wire::DeformedMesh> meshes_;
-  bus::Writer<wire::ServiceStatus> status_;
+  runtime::StatusPublisher status_;
   std::shared_ptr<const model::PatientModel> model_;
   std::unique_ptr<LineOfActionSolver> solver_;
   std::vector<std::unique_ptr<MuscleWorker>> workers_;
@@ -101,7 +108,6 @@ class WrappingNode {
   WrappingCounters counters_;
   std::string last_error_;
   bool error_pending_ = false;
-  std::chrono::steady_clock::time_point last_status_{};
   std::function<void(const MuscleResult&)> observer_;
 };
 

@@ -19,14 +19,15 @@ struct ParticipantOptions {
   uint32_t domain = 0;       ///< DDS domain id, 0..232
   std::string name = "msk";  ///< participant name shown in discovery tools
   /// Vendor config file: a Cyclone XML config, or a Fast DDS XML profiles file whose
-  /// participant profile is named "msk_participant". Empty: the environment variable
-  /// MSK_DDS_CONFIG_DIR/<vendor>.xml when set, else built-in defaults.
+  /// participant profile is named "msk_participant". Empty: the file $MSK_DDS_CONFIG when
+  /// set, else $MSK_DDS_CONFIG_DIR/<vendor>.xml when set, else built-in defaults.
   std::string config_file;
   std::string partition;          ///< every endpoint of the participant joins it; empty: default
   std::chrono::seconds lease{2};  ///< participant lease: how fast peers notice a departure
 };
 
-/// Options from the environment: MSK_DDS_VENDOR, MSK_DDS_DOMAIN, MSK_DDS_CONFIG_DIR.
+/// Options from the environment: MSK_DDS_VENDOR, MSK_DDS_DOMAIN, MSK_DDS_PARTITION (the
+/// config file, MSK_DDS_CONFIG or MSK_DDS_CONFIG_DIR, is looked up when the participant is made).
 /// \throws ConfigError on an unknown vendor or a malformed domain.
 ParticipantOptions options_from_environment(ParticipantOptions defaults = {});
 

@@ -25,7 +25,8 @@ struct SampleInfo {
 /// Nanoseconds since the Unix epoch on the system clock (the clock source stamps use).
 int64_t now_ns() noexcept;
 
-/// This machine's host name, as services report it on their status ("unknown" if it cannot be read).
+/// The host name services report on their status: $MSK_HOST_NAME when set (a supervisor
+/// names each host of a deployment so), else this machine's ("unknown" if it cannot be read).
 std::string host_name();
 
 }  // namespace bus

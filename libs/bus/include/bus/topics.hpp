@@ -24,5 +24,6 @@ inline constexpr const char* scaling_request = "scaling/request";  ///< ScalingR
 // Control and status.
 inline constexpr const char* recorder_control = "recorder/control";  ///< RecorderCommand
 inline constexpr const char* status = "status/services";             ///< ServiceStatus of every service
+inline constexpr const char* launch = "status/launch";               ///< SupervisedService of every supervised process
 
 }  // namespace bus::topics

@@ -11,11 +11,13 @@
 
 namespace msk::process {
 
-/// Where a child's standard output goes. Its stdin and stderr are always ours.
+/// Where a child's standard output goes. Its stdin is always ours, and so is its stderr
+/// except with ChildStdout::log_file.
 enum class ChildStdout {
   to_stderr,  ///< merged into our stderr (diagnostics), so our own stdout stays clean
   capture,    ///< a pipe the owner reads with read_all(), read_line() or wait_for_line()
   discard,    ///< /dev/null
+  log_file,   ///< stdout and stderr both appended to ChildSpec::log_file (created 0644)
 };
 
 /// How to start a child.
@@ -24,6 +26,7 @@ struct ChildSpec {
   std::vector<std::string> args;  ///< arguments after the program name (argv[0] is `program`)
   std::vector<std::string> env;   ///< extra "NAME=value" entries, replacing ours of the same name
   ChildStdout out = ChildStdout::to_stderr;
+  std::string log_file;  ///< with ChildStdout::log_file: the file both streams are appended to
 };
 
 /// One running child process. Move-only; the destructor terminates and reaps it.
@@ -36,7 +39,8 @@ class ChildProcess {
   /// exits (the kernel's PR_SET_PDEATHSIG rule; construct it on a long-lived thread).
   /// Returns once the child has called exec.
   /// \throws std::runtime_error when the program is not found or not executable, or when
-  ///   a pipe, fork or exec fails (the message names the program and the error).
+  ///   a pipe, fork or exec fails, or the log file cannot be opened (the message names the
+  ///   program or file and the error).
   explicit ChildProcess(const ChildSpec& spec);
 
   /// Terminates the child like terminate() with its default grace unless it has already

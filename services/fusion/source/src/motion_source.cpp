@@ -28,6 +28,13 @@ int64_t system_now_ns() {
       .count();
 }
 
+runtime::StatusReport report_status(const StreamReport& r, const std::string& what) {
+  return {
+      .state = runtime::State::ready,
+      .frames_out = r.frames_sent,
+      .message = what + ": " + std::to_string(r.frames_sent) + " frames sent, " + std::to_string(r.loops) + " loops"};
+}
+
 }  // namespace
 
 MotionSource::MotionSource(const bus::Participant& participant, io::MarkerTrial trial, SourceOptions options)
@@ -35,8 +42,11 @@ MotionSource::MotionSource(const bus::Participant& participant, io::MarkerTrial 
       options_(std::move(options)),
       marker_set_(make_marker_set(trial_, options_.subject, options_.source.empty() ? trial_.source : options_.source)),
       set_writer_(participant, topics::marker_set, bus::QosProfile::model),
-      markers_(participant, topics::markers, markers_qos(options_)) {
+      markers_(participant, topics::markers, markers_qos(options_)),
+      status_(participant, "source") {
   set_writer_.write(marker_set_);
+  status_.update({.message = "'" + marker_set_.subject + "' " + std::to_string(trial_.frame_count()) +
+                             " frames, waiting to stream"});
 }
 
 bool MotionSource::wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const {
@@ -89,8 +99,10 @@ StreamReport MotionSource::stream(const StreamOptions& o, const std::atomic<bool
     report.gaps += counts.gaps;
     report.sanitised += counts.sanitised;
     ++report.frames_sent;
+    status_.update(report_status(report, "streaming"));
   }
   report.elapsed_s = std::chrono::duration<double>(last_send - start).count();
+  status_.publish(report_status(report, report.stopped ? "stopped" : "done"));
   return report;
 }
 

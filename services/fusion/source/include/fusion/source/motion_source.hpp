@@ -10,6 +10,7 @@
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <io/marker_trial.hpp>
+#include <runtime/status.hpp>
 #include <wire/types.hpp>
 
 #include <atomic>
@@ -82,6 +83,10 @@ class MotionSource {
   const wire::MarkerSet& marker_set() const noexcept { return marker_set_; }
   const io::MarkerTrial& trial() const noexcept { return trial_; }
   const SourceOptions& options() const noexcept { return options_; }
+  /// The source's status publisher (status/services, service "source"): starting until the
+  /// stream begins, ready while it runs (frames_out: frames sent), stopping once stop() is
+  /// called on it.
+  runtime::StatusPublisher& status() noexcept { return status_; }
 
  private:
   io::MarkerTrial trial_;
@@ -90,6 +95,7 @@ class MotionSource {
   bus::Writer<wire::MarkerSet> set_writer_;
   bus::Writer<wire::MarkerFrame> markers_;
   wire::MarkerFrame scratch_;
+  runtime::StatusPublisher status_;
 };
 
 }  // namespace msk::fusion::source
