@@ -41,6 +41,7 @@ target_include_directories(recorder_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/uni
 msk_integration_test(recorder_features_test msk_recorder_node)
 target_include_directories(recorder_features_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 msk_integration_test(viewer_bridge_test msk_viewer_node msk::model)
+msk_integration_test(runtime_status_test msk::runtime)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns/CMakeLists.txt)
   add_subdirectory(netns)
@@ -87,6 +88,9 @@ set_tests_properties(msk_bag_pipeline_zero_loss PROPERTIES TIMEOUT 600 RUN_SERIA
 add_test(NAME msk_launch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_launch.sh ${PROJECT_BINARY_DIR}
                                  ${PROJECT_SOURCE_DIR} 160)
 set_tests_properties(msk_launch PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+add_test(NAME msk_launch_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_launch_check.sh $<TARGET_FILE:msk-launch>
+                                       ${PROJECT_SOURCE_DIR})
+set_tests_properties(msk_launch_check PROPERTIES TIMEOUT 120 ENVIRONMENT "MSK_DATA_ROOT=${MSK_DATA_ROOT}")
 # The muscle view in headless Chromium (playwright-core from the page's npm lock), on the live
 # phantom pipeline and on a replay; domains 153 and 154.
 if(TARGET msk_viewer_web)

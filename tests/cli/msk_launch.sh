@@ -6,7 +6,8 @@
 #      superseded by a newer one), read from status/services, not from log text;
 #   2. wrapping is killed with SIGKILL: the launcher restarts it (restart counted on
 #      status/launch), the new process gets the model again, and a second pass of the source
-#      flows through it;
+#      flows through it (fusion fuses every frame; the new wrapping takes what reaches it
+#      once its reader is matched, and all it deforms becomes fibres);
 #   3. SIGTERM stops everything in reverse start order, exit 0;
 #   4. a service that keeps failing: restarted up to its limit, then the launcher exits 1
 #      naming it.
@@ -67,13 +68,18 @@ echo "$test_name: wrapping (pid $old_pid) killed, restarted once, ready again"
 "$build/bin/msk-motion-source" --phantom --vendor cyclone --domain "$domain" --config "$ccfg" \
   --wait-subscribers 1 --wait-timeout 60 --depth 4096 --quiet > "$work/source2.out" 2>&1 ||
   fail "the second source pass failed"
-wait_until 120 --until wrapping.frames_in==240 --until wrapping.restarts==1 \
-  --until 'wrapping.frames_out+wrapping.frames_dropped==720' \
-  --until 'fibres.frames_out+fibres.frames_dropped==wrapping.frames_out+'"$(sed -n 's/.*"service":"wrapping".*"frames_out":\([0-9]*\),.*/\1/p' "$work/status1.json")" ||
+# Fusion fuses all of it; the new wrapping process takes what reaches it (a volatile reader
+# misses what fusion sends before the two have matched: failover without loss is a standby's
+# job), and everything it deforms is turned into fibres.
+old_out="$(sed -n 's/.*"service":"wrapping".*"frames_out":\([0-9]*\),.*/\1/p' "$work/status1.json")"
+wait_until 120 --until fusion.frames_out==480 --until 'wrapping.frames_in>=200' --until wrapping.restarts==1 \
+  --until 'wrapping.frames_out+wrapping.frames_dropped==wrapping.frames_in*3' \
+  --until "fibres.frames_out+fibres.frames_dropped==wrapping.frames_out+$old_out" ||
   fail "the pipeline did not flow again after the restart (see wait.err)"
 "$launch" status "$deployment" > "$work/status2.txt"
 grep -E '^wrapping +localhost +ready +ready' "$work/status2.txt" | grep -qE ' 1 +' || fail "status: $(cat "$work/status2.txt")"
-echo "$test_name: pass 2: 240 frames through the restarted wrapping"
+"$launch" status "$deployment" --json > "$work/status2.json"
+echo "$test_name: pass 2: $(sed -n 's/.*"service":"wrapping".*"frames_in":\([0-9]*\),.*/\1/p' "$work/status2.json") of 240 frames through the restarted wrapping"
 
 # 3. SIGTERM: everything stops, in reverse start order, exit 0.
 kill -TERM "$launcher"

@@ -77,7 +77,8 @@ void Launcher::start(size_t i) {
   const auto& s = *supervisor_->services()[i].spec;
   const bool stand_in = s.name.starts_with("launch@");
   process::ChildSpec spec{.out = process::ChildStdout::log_file,
-                          .log_file = (std::filesystem::path(options_.log_dir) / (s.name + ".log")).string()};
+                          .log_file = (std::filesystem::path(options_.log_dir) / (s.name + ".log")).string(),
+                          .own_process_group = true};
   if (stand_in) {
     spec.program = "ip";
     spec.args = s.args;
@@ -136,9 +137,8 @@ void Launcher::report(bool force) {
   writer_->update(*supervisor_);
   const auto rows = supervised_rows(*supervisor_, *monitor_);
   if (!options_.quiet && isatty(STDOUT_FILENO)) {
-    static auto last = std::chrono::steady_clock::time_point{};
-    if (!force && std::chrono::steady_clock::now() - last < std::chrono::seconds(1)) return;
-    last = std::chrono::steady_clock::now();
+    if (!force && std::chrono::steady_clock::now() - last_table_ < std::chrono::seconds(1)) return;
+    last_table_ = std::chrono::steady_clock::now();
     std::printf("\x1b[H\x1b[2Jmsk-launch: deployment '%s', domain %u\n%s", deployment_.name.c_str(), deployment_.domain,
                 format_table(rows).c_str());
     std::fflush(stdout);

@@ -9,6 +9,7 @@
 
 #include <bus/participant.hpp>
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <optional>
@@ -37,11 +38,6 @@ class Launcher {
   int run();
 
  private:
-  struct Entry {
-    const deploy::ServiceSpec* spec;  ///< null for a namespace host's own launcher
-    deploy::ServiceSpec launcher_spec;
-    std::optional<process::ChildProcess> child;
-  };
   void start(size_t i);
   void reap();
   void observe();
@@ -58,7 +54,8 @@ class Launcher {
   std::unique_ptr<LaunchStatusWriter> writer_;
   std::unique_ptr<Supervisor> supervisor_;
   std::vector<std::optional<process::ChildProcess>> children_;
-  std::vector<std::string> last_lines_;
+  std::vector<std::string> last_lines_;  ///< per service, the last line printed (not a terminal)
+  std::chrono::steady_clock::time_point last_table_{};  ///< when the live table was drawn
 };
 
 }  // namespace msk::launch::cli

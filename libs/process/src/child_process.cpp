@@ -147,6 +147,7 @@ ChildProcess::ChildProcess(const ChildSpec& spec) {
   }
   const int child_out = spec.out == ChildStdout::capture ? out_pipe[1] : to_file ? devnull : STDERR_FILENO;
   const bool log_stderr = spec.out == ChildStdout::log_file;
+  const bool own_group = spec.own_process_group;
   const pid_t parent = getpid();
 
   pid_ = fork();
@@ -161,6 +162,7 @@ ChildProcess::ChildProcess(const ChildSpec& spec) {
       _exit(127);
     };
     prctl(PR_SET_PDEATHSIG, SIGKILL);
+    if (own_group && setpgid(0, 0) != 0) report(errno);
     if (getppid() != parent) _exit(127);  // the parent died before prctl took effect
     sigset_t none;
     sigemptyset(&none);

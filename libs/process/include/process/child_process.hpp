@@ -27,6 +27,9 @@ struct ChildSpec {
   std::vector<std::string> env;   ///< extra "NAME=value" entries, replacing ours of the same name
   ChildStdout out = ChildStdout::to_stderr;
   std::string log_file;  ///< with ChildStdout::log_file: the file both streams are appended to
+  /// Start the child in a process group of its own, so that a terminal's Ctrl-C reaches only
+  /// us and we decide when and in which order children stop (a supervisor).
+  bool own_process_group = false;
 };
 
 /// One running child process. Move-only; the destructor terminates and reaps it.
