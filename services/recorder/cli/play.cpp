@@ -51,6 +51,7 @@ class PlayerStatus {
   }
   ~PlayerStatus() {
     ticker_ = {};
+    status_.update(current());  // the final report, before the state turns to stopping
     status_.stop();
   }
   void set(runtime::StatusReport r) {

@@ -102,7 +102,9 @@ StreamReport MotionSource::stream(const StreamOptions& o, const std::atomic<bool
     status_.update(report_status(report, "streaming"));
   }
   report.elapsed_s = std::chrono::duration<double>(last_send - start).count();
-  status_.publish(report_status(report, report.stopped ? "stopped" : "done"));
+  status_.publish(report_status(report, std::string(report.stopped ? "stopped" : "done") + ": " +
+                                            std::to_string(report.frames_sent) + " frames sent, " +
+                                            std::to_string(report.loops) + " loops"));
   return report;
 }
 
