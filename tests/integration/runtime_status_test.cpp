@@ -1,7 +1,8 @@
 // The node runtime's status on the bus, across vendors: a StatusPublisher on the writer side
 // (a manual clock paces it), a monitor's reader on the reader side. Changes of state go out
 // at once, repeats once a period, a degraded state is held for a period, stop() is final,
-// and every sample carries the instance name, the host and the process id.
+// every sample carries the instance name, the host and the process id, and systemd is told
+// of readiness through $NOTIFY_SOCKET.
 #include <harness/bus_fixture.hpp>
 
 #include <runtime/status.hpp>
@@ -11,8 +12,12 @@
 
 #include <gtest/gtest.h>
 
+#include <poll.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
+#include <cstdio>
 #include <cstdlib>
 #include <optional>
 
@@ -105,6 +110,40 @@ TEST_P(RuntimeStatusOnBus, ASupervisorNamesTheInstanceAndTheHost) {
   wait_until([&] { return status.publish({.state = State::ready}), (got = monitor.next("wrapping-2", 200ms)).has_value(); }, kWait);
   ASSERT_TRUE(got);
   EXPECT_EQ(got->host, "host-b");
+}
+
+// systemd's readiness protocol: with $NOTIFY_SOCKET set, the first ready (or degraded) status
+// sends "READY=1" to that datagram socket and stop() sends "STOPPING=1", as a Type=notify
+// unit expects; the socket here stands in for systemd's.
+TEST_P(RuntimeStatusOnBus, TellsSystemdWhenReadyAndWhenStopping) {
+  const std::string path = "/tmp/msk-notify-" + std::to_string(getpid()) + "-" + GetParam().name();
+  ::unlink(path.c_str());
+  const int fd = ::socket(AF_UNIX, SOCK_DGRAM | SOCK_CLOEXEC, 0);
+  ASSERT_GE(fd, 0);
+  sockaddr_un address{};
+  address.sun_family = AF_UNIX;
+  std::snprintf(address.sun_path, sizeof address.sun_path, "%s", path.c_str());
+  ASSERT_EQ(::bind(fd, reinterpret_cast<const sockaddr*>(&address), sizeof address), 0);
+  auto next_datagram = [&] {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 5000) != 1) return std::string("(nothing)");
+    char buf[256];
+    const auto n = ::recv(fd, buf, sizeof buf, 0);
+    return std::string(buf, n > 0 ? static_cast<size_t>(n) : 0);
+  };
+  ::setenv("NOTIFY_SOCKET", path.c_str(), 1);
+  {
+    StatusPublisher status(writer_side(), "fibres");
+    status.update({.state = State::starting, .message = "decomposing"});
+    status.update({.state = State::ready, .message = "3 of 3 muscles decomposed"});
+    EXPECT_EQ(next_datagram(), "READY=1");  // once, not for the starting state before it
+    status.update({.state = State::degraded, .message = "a bad sample"});
+    status.stop();
+    EXPECT_EQ(next_datagram(), "STOPPING=1");
+  }
+  ::unsetenv("NOTIFY_SOCKET");
+  ::close(fd);
+  ::unlink(path.c_str());
 }
 
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, RuntimeStatusOnBus, ::testing::ValuesIn(all_vendor_pairs()),
