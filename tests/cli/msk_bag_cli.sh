@@ -114,9 +114,10 @@ fi
 echo "msk-bag cli: disk full: $(grep -o 'disk full.*' "$work/full-record.out" | head -1 | cut -c1-100)"
 echo "msk-bag cli: disk full: $(messages_of "$work/full-info.out") messages readable"
 
-# 4. Play into a second recorder (Fast DDS), and filter.
+# 4. Play into a second recorder (Fast DDS), and filter. The player reports its own status on
+# status/services too, so the second recorder leaves that topic out and gets the rest.
 "$bag" record --vendor fastdds --domain "$domain" --config "$repo/deploy/fastdds/loopback.xml" \
-  -o "$work/replayed.mcap" --quiet > "$work/replay-record.out" 2>&1 &
+  -o "$work/replayed.mcap" --exclude status/services --quiet > "$work/replay-record.out" 2>&1 &
 recorder=$!
 pids+=("$recorder")
 "$bag" play "$work/recovered.mcap" "${bus[@]}" --fast --wait-readers 30 > "$work/play.out" 2>&1 || fail "play failed"
@@ -125,7 +126,10 @@ replayed_n="$(sed -n 's/^msk-bag: published \([0-9]*\) samples.*/\1/p' "$work/pl
 "$bag" control stop "${bus[@]}" --wait 30 > /dev/null 2>&1 || fail "control stop failed"
 wait "$recorder" || fail "the second recorder exited $?"
 "$bag" info "$work/replayed.mcap" > "$work/replayed-info.out" 2>&1
-[ "$(messages_of "$work/replayed-info.out")" = "$recovered" ] || fail "the second recorder got $(messages_of "$work/replayed-info.out") of $recovered"
+recovered_status="$(awk '$1 == "status/services" { print $3 }' "$work/recovered-info.out")"
+expected=$((recovered - ${recovered_status:-0}))
+[ "$(messages_of "$work/replayed-info.out")" = "$expected" ] ||
+  fail "the second recorder got $(messages_of "$work/replayed-info.out") of $expected (status/services left out)"
 "$bag" verify "$work/replayed.mcap" > "$work/verify.out" 2>&1 || fail "verify found gaps in the replayed recording"
 "$bag" filter "$work/recovered.mcap" -o "$work/markers.mcap" --topic motion/markers > "$work/filter.out" 2>&1 || fail "filter failed"
 markers="$(awk '$1 == "motion/markers" { print $3 }' "$work/recovered-info.out")"

@@ -9,3 +9,12 @@ set_tests_properties(two_hosts_netns PROPERTIES
   TIMEOUT 180
   RUN_SERIAL TRUE
   LABELS "netns;interop")
+# msk-launch across two namespace hosts (a launcher inside each), the phantom pipeline split
+# over them; domain 163.
+add_test(NAME launch_hosts_netns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch_hosts.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 163)
+set_tests_properties(launch_hosts_netns PROPERTIES
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300
+  RUN_SERIAL TRUE
+  LABELS "netns")

@@ -15,19 +15,28 @@
 namespace msk::launch::cli {
 namespace {
 
-bus::ParticipantOptions bus_options(const deploy::Deployment& d) {
-  // The launcher joins as a Cyclone participant unless every service is on Fast DDS: it only
-  // reads status, and both vendors interoperate.
+// The launcher joins as a Cyclone participant unless every service is on Fast DDS (it reads
+// and writes status only, and both vendors interoperate), with the vendor config of one of
+// its host's services (a host's config names the host's own address).
+std::optional<bus::ParticipantOptions> bus_options(const deploy::Deployment& d, const std::string& host) {
+  std::vector<const deploy::ServiceSpec*> candidates;
+  if (!host.empty()) candidates = d.services_on(host);
+  if (host.empty())
+    for (const auto& s : d.services)
+      if (d.find_host(s.host)->netns.empty()) candidates.push_back(&s);
+  // Every service inside a namespace: this launcher supervises their hosts' launchers only,
+  // and joins no bus (it would have no address of theirs to join it on).
+  if (candidates.empty()) return std::nullopt;
   std::string vendor = "fastdds", config;
-  for (const auto& s : d.services)
-    if (s.vendor == "cyclone") vendor = "cyclone";
-  for (const auto& s : d.services)
-    if (s.vendor == vendor && !s.config.empty()) config = s.config.string();
-  return {.vendor = bus::parse_vendor(vendor),
-          .domain = d.domain,
-          .name = "msk-launch",
-          .config_file = config,
-          .partition = d.partition};
+  for (const auto* s : candidates)
+    if (s->vendor == "cyclone") vendor = "cyclone";
+  for (const auto* s : candidates)
+    if (s->vendor == vendor && !s->config.empty()) config = s->config.string();
+  return bus::ParticipantOptions{.vendor = bus::parse_vendor(vendor),
+                                 .domain = d.domain,
+                                 .name = "msk-launch",
+                                 .config_file = config,
+                                 .partition = d.partition};
 }
 
 }  // namespace
@@ -53,9 +62,11 @@ Launcher::Launcher(const deploy::Deployment& deployment, LaunchOptions options)
   }
   if (mine.empty()) throw std::invalid_argument("no service to run on host '" + options_.host + "'");
   std::filesystem::create_directories(options_.log_dir);
-  participant_ = std::make_unique<bus::Participant>(bus_options(deployment_));
-  monitor_ = std::make_unique<StatusMonitor>(*participant_);
-  writer_ = std::make_unique<LaunchStatusWriter>(*participant_, deployment_.name);
+  if (const auto bus = bus_options(deployment_, options_.host)) {
+    participant_ = std::make_unique<bus::Participant>(*bus);
+    monitor_ = std::make_unique<StatusMonitor>(*participant_);
+    writer_ = std::make_unique<LaunchStatusWriter>(*participant_, deployment_.name);
+  }
   supervisor_ = std::make_unique<Supervisor>(deployment_, mine);
   children_.resize(mine.size());
 }
@@ -108,6 +119,7 @@ void Launcher::reap() {
 }
 
 void Launcher::observe() {
+  if (!monitor_) return;
   const auto& services = supervisor_->services();
   for (size_t i = 0; i < services.size(); ++i) {
     const auto& s = services[i];
@@ -126,6 +138,7 @@ void Launcher::act(const std::vector<Decision>& decisions) {
     } else if (children_[d.service]) {
       std::fprintf(stderr, "msk-launch: stopping %s: %s\n", supervisor_->services()[d.service].spec->name.c_str(),
                    d.reason.c_str());
+      supervisor_->timed_out(d.service);
       const int code = children_[d.service]->terminate(std::chrono::seconds(5));
       children_[d.service].reset();
       supervisor_->exited(d.service, code);
@@ -134,8 +147,8 @@ void Launcher::act(const std::vector<Decision>& decisions) {
 }
 
 void Launcher::report(bool force) {
-  writer_->update(*supervisor_);
-  const auto rows = supervised_rows(*supervisor_, *monitor_);
+  if (writer_) writer_->update(*supervisor_);
+  const auto rows = supervised_rows(*supervisor_, monitor_.get());
   if (!options_.quiet && isatty(STDOUT_FILENO)) {
     if (!force && std::chrono::steady_clock::now() - last_table_ < std::chrono::seconds(1)) return;
     last_table_ = std::chrono::steady_clock::now();
@@ -165,7 +178,7 @@ void Launcher::stop_everything() {
     supervisor_->exited(i, code);
     report(false);  // each stop as it happens, in stop order
   }
-  writer_->update(*supervisor_);
+  if (writer_) writer_->update(*supervisor_);
 }
 
 int Launcher::run() {
@@ -173,9 +186,12 @@ int Launcher::run() {
   std::printf("msk-launch: running deployment '%s' (%s), domain %u, logs in %s\n", deployment_.name.c_str(),
               deployment_.file.c_str(), deployment_.domain, options_.log_dir.c_str());
   std::fflush(stdout);
-  const auto up_elsewhere = [this](const std::string& name) { return monitor_->up(name); };
+  const auto up_elsewhere = [this](const std::string& name) { return monitor_ && monitor_->up(name); };
   while (!runtime::stop_requested()) {
-    monitor_->spin(std::chrono::milliseconds(50));
+    if (monitor_)
+      monitor_->spin(std::chrono::milliseconds(50));
+    else
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
     reap();
     observe();
     act(supervisor_->decide(up_elsewhere));

@@ -3,44 +3,21 @@
 
 #include "manifest_internal.hpp"
 
-#include <google/protobuf/io/tokenizer.h>
+#include <prototext/parse.hpp>
+
 #include <google/protobuf/text_format.h>
 
 #include <fstream>
-#include <optional>
 #include <sstream>
 
 namespace msk::atlas {
 namespace detail {
-namespace {
-
-// Keeps protobuf's first error with its line so it can become a ParseError.
-class FirstError : public google::protobuf::io::ErrorCollector {
- public:
-  void AddError(int line, google::protobuf::io::ColumnNumber column, const std::string& message) override {
-    if (!line_) {
-      line_ = line + 1;  // protobuf counts lines from 0
-      message_ = "column " + std::to_string(column + 1) + ": " + message;
-    }
-  }
-  int line() const { return line_.value_or(0); }
-  const std::string& message() const { return message_; }
-
- private:
-  std::optional<int> line_;
-  std::string message_;
-};
-
-}  // namespace
 
 msk::atlas::Manifest parse_manifest(const std::string& text, const std::string& name) {
   msk::atlas::Manifest manifest;
-  google::protobuf::TextFormat::Parser parser;
-  FirstError errors;
-  parser.RecordErrorsTo(&errors);
-  if (!parser.ParseFromString(text, &manifest))
-    throw io::ParseError(name, io::Position::line, static_cast<uint64_t>(errors.line()),
-                         "not a msk.atlas.Manifest: " + errors.message());
+  if (const auto error = prototext::parse(text, manifest))
+    throw io::ParseError(name, io::Position::line, static_cast<uint64_t>(error->line),
+                         "not a msk.atlas.Manifest: " + error->message);
   return manifest;
 }
 

@@ -2,30 +2,13 @@
 
 #include "located.hpp"
 
-#include <google/protobuf/io/tokenizer.h>
+#include <prototext/parse.hpp>
 
 #include <fstream>
-#include <optional>
 #include <sstream>
 
 namespace msk::deploy {
 namespace {
-
-// Keeps protobuf's first error with its line.
-class FirstError : public google::protobuf::io::ErrorCollector {
- public:
-  void AddError(int line, google::protobuf::io::ColumnNumber column, const std::string& message) override {
-    if (line_) return;
-    line_ = line + 1;  // protobuf counts lines from 0
-    message_ = "column " + std::to_string(column + 1) + ": " + message;
-  }
-  int line() const { return line_.value_or(0); }
-  const std::string& message() const { return message_; }
-
- private:
-  std::optional<int> line_;
-  std::string message_;
-};
 
 std::string describe(const std::filesystem::path& file, int line, const std::string& message) {
   return file.string() + ":" + std::to_string(line) + ": " + message;
@@ -86,13 +69,9 @@ std::vector<std::string> service_environment(const Deployment& deployment, const
 Deployment parse_deployment(const std::string& text, const std::filesystem::path& file, const ReadOptions& options) {
   const auto absolute = std::filesystem::absolute(file).lexically_normal();
   proto::Deployment d;
-  google::protobuf::TextFormat::Parser parser;
   google::protobuf::TextFormat::ParseInfoTree tree;
-  FirstError errors;
-  parser.RecordErrorsTo(&errors);
-  parser.WriteLocationsTo(&tree);
-  if (!parser.ParseFromString(text, &d))
-    throw DeploymentError(absolute.string(), errors.line(), "not a msk.deploy.proto.Deployment: " + errors.message());
+  if (const auto error = prototext::parse(text, d, &tree))
+    throw DeploymentError(absolute.string(), error->line, "not a msk.deploy.proto.Deployment: " + error->message);
   return detail::validate(d, tree, absolute, options);
 }
 

@@ -113,6 +113,11 @@ TEST_F(Fixture, AServiceThatDoesNotBecomeReadyIsStopped) {
   EXPECT_EQ(d.front().kind, Decision::Kind::stop);
   EXPECT_EQ(d.front().service, at("fusion"));
   EXPECT_NE(d.front().reason.find("not ready after 10 s"), std::string::npos);
+  // Stopped for it, the service exits 0 (a clean SIGTERM): still a failure, restarted.
+  supervisor->timed_out(at("fusion"));
+  supervisor->exited(at("fusion"), 0);
+  EXPECT_EQ(get("fusion").state, ProcessState::backoff);
+  EXPECT_NE(get("fusion").message.find("not ready after 10 s, stopped"), std::string::npos);
 }
 
 TEST_F(Fixture, StoppingGoesInReverseStartOrderAndEndsTheSupervision) {

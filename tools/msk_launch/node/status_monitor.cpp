@@ -110,7 +110,7 @@ std::vector<Row> StatusMonitor::rows() const {
   return out;
 }
 
-std::vector<Row> supervised_rows(const Supervisor& supervisor, const StatusMonitor& monitor) {
+std::vector<Row> supervised_rows(const Supervisor& supervisor, const StatusMonitor* monitor) {
   std::vector<Row> rows;
   for (const auto& s : supervisor.services()) {
     Row r{.service = s.spec->name,
@@ -120,7 +120,8 @@ std::vector<Row> supervised_rows(const Supervisor& supervisor, const StatusMonit
           .restarts = s.restarts,
           .last_exit = s.last_exit,
           .message = s.message};
-    if (const auto* st = monitor.status(s.spec->name, s.spec->host); st && (s.pid == 0 || st->pid == s.pid))
+    const auto* st = monitor ? monitor->status(s.spec->name, s.spec->host) : nullptr;
+    if (st && (s.pid == 0 || st->pid == s.pid))
       fill_from_status(r, *st);
     rows.push_back(std::move(r));
   }

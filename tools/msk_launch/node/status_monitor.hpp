@@ -49,8 +49,9 @@ class StatusMonitor {
 };
 
 /// Rows of a supervisor's services: its view joined with their own statuses in `monitor`
-/// (a status counts only when it comes from the current process, or the last one).
-std::vector<Row> supervised_rows(const Supervisor& supervisor, const StatusMonitor& monitor);
+/// (a status counts only when it comes from the current process, or the last one; none
+/// without a monitor).
+std::vector<Row> supervised_rows(const Supervisor& supervisor, const StatusMonitor* monitor);
 
 /// Publishes a supervisor's view on status/launch.
 class LaunchStatusWriter {

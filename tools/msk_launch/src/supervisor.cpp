@@ -109,19 +109,24 @@ void Supervisor::became_up(size_t i) {
   if (s.state == ProcessState::starting) enter(s, ProcessState::ready, "its status says it is up");
 }
 
+void Supervisor::timed_out(size_t i) { services_.at(i).timed_out = true; }
+
 void Supervisor::exited(size_t i, int code) {
   auto& s = services_.at(i);
   s.pid = 0;
   s.last_exit = code;
-  const std::string how = exit_text(code);
+  const bool failure = code != 0 || s.timed_out;
+  const std::string how =
+      s.timed_out ? "not ready after " + std::to_string(int(s.spec->ready_timeout_s)) + " s, stopped" : exit_text(code);
+  s.timed_out = false;
   if (stopping_) return enter(s, ProcessState::stopped, "stopped (" + how + ")");
   const auto& policy = s.spec->restart;
-  if (code == 0 && s.spec->finite) return enter(s, ProcessState::done, "finished (exited 0)");
+  if (!failure && s.spec->finite) return enter(s, ProcessState::done, "finished (exited 0)");
   const bool restart = policy.kind == deploy::RestartPolicy::Kind::always ||
-                       (policy.kind == deploy::RestartPolicy::Kind::on_failure && code != 0);
+                       (policy.kind == deploy::RestartPolicy::Kind::on_failure && failure);
   if (!restart)
-    return enter(s, code == 0 ? ProcessState::done : ProcessState::failed,
-                 how + (code == 0 ? "" : " (restart policy " + std::string(deploy::to_string(policy.kind)) + ")"));
+    return enter(s, failure ? ProcessState::failed : ProcessState::done,
+                 how + (failure ? " (restart policy " + std::string(deploy::to_string(policy.kind)) + ")" : ""));
   if (policy.max_restarts > 0 && s.restarts >= policy.max_restarts)
     return enter(s, ProcessState::failed,
                  how + "; no restart left (" + std::to_string(s.restarts) + " of " +

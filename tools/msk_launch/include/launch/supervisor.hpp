@@ -41,6 +41,7 @@ struct Supervised {
   std::string message;    ///< why it is in its state
   TimePoint since{};      ///< when it entered its state
   TimePoint due{};        ///< backoff: when the restart is due
+  bool timed_out = false;  ///< stopped for not becoming ready: its exit is a failure, whatever its code
 };
 
 /// Something the driver is to do.
@@ -70,8 +71,11 @@ class Supervisor {
   /// Service `i`'s own status says it is ready or degraded (for its current process).
   void became_up(size_t i);
   /// Service `i`'s process exited with `code` (128 + signal for a signal): restarted after
-  /// the policy's delay, done (finite, exit 0), or failed (no restart left).
+  /// the policy's delay, done (finite, exit 0), or failed (no restart left). After a stop for
+  /// the ready timeout (timed_out()) the exit counts as a failure whatever its code.
   void exited(size_t i, int code);
+  /// Service `i` is being stopped because it did not become ready in time.
+  void timed_out(size_t i);
   /// From now on nothing starts; exits are stops. Returns the running services' indices in
   /// reverse start order, the order to stop them in.
   std::vector<size_t> stop_all();
