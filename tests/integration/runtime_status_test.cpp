@@ -55,7 +55,11 @@ TEST_P(RuntimeStatusOnBus, StatesGoOutOnChangeAndRepeatsOncePerPeriod) {
   ASSERT_TRUE(wait_until([&] { return monitor.reader.matched() > 0; }, kWait));
   // Best effort: keep publishing the first state until the reader has it (discovery).
   std::optional<wire::ServiceStatus> first;
-  wait_until([&] { return status.publish({.message = "waiting for a model"}), (first = monitor.next("fusion", 200ms)).has_value(); }, kWait);
+  wait_until(
+      [&] {
+        return status.publish({.message = "waiting for a model"}), (first = monitor.next("fusion", 200ms)).has_value();
+      },
+      kWait);
   ASSERT_TRUE(first);
   EXPECT_EQ(first->state, wire::ServiceState::SERVICE_STARTING);
   EXPECT_EQ(first->pid, static_cast<int32_t>(getpid()));
@@ -93,7 +97,7 @@ TEST_P(RuntimeStatusOnBus, DegradedIsHeldForAPeriodAndStopIsFinal) {
   ASSERT_TRUE(stopping);
   EXPECT_EQ(stopping->state, wire::ServiceState::SERVICE_STOPPING);
   EXPECT_TRUE(status.update({.state = State::ready, .message = "later"}));  // a new message...
-  EXPECT_EQ(status.last()->state, State::stopping);                        // ...but still stopping
+  EXPECT_EQ(status.last()->state, State::stopping);                         // ...but still stopping
 }
 
 TEST_P(RuntimeStatusOnBus, ASupervisorNamesTheInstanceAndTheHost) {
@@ -107,7 +111,9 @@ TEST_P(RuntimeStatusOnBus, ASupervisorNamesTheInstanceAndTheHost) {
   Monitor monitor(reader_side());
   ASSERT_TRUE(wait_until([&] { return monitor.reader.matched() > 0; }, kWait));
   std::optional<wire::ServiceStatus> got;
-  wait_until([&] { return status.publish({.state = State::ready}), (got = monitor.next("wrapping-2", 200ms)).has_value(); }, kWait);
+  wait_until(
+      [&] { return status.publish({.state = State::ready}), (got = monitor.next("wrapping-2", 200ms)).has_value(); },
+      kWait);
   ASSERT_TRUE(got);
   EXPECT_EQ(got->host, "host-b");
 }
@@ -146,7 +152,6 @@ TEST_P(RuntimeStatusOnBus, TellsSystemdWhenReadyAndWhenStopping) {
   ::unlink(path.c_str());
 }
 
-INSTANTIATE_TEST_SUITE_P(AllVendorPairs, RuntimeStatusOnBus, ::testing::ValuesIn(all_vendor_pairs()),
-                         vendor_pair_name);
+INSTANTIATE_TEST_SUITE_P(AllVendorPairs, RuntimeStatusOnBus, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);
 
 }  // namespace

@@ -54,7 +54,7 @@ class Launcher {
   std::unique_ptr<LaunchStatusWriter> writer_;
   std::unique_ptr<Supervisor> supervisor_;
   std::vector<std::optional<process::ChildProcess>> children_;
-  std::vector<std::string> last_lines_;  ///< per service, the last line printed (not a terminal)
+  std::vector<std::string> last_lines_;                 ///< per service, the last line printed (not a terminal)
   std::chrono::steady_clock::time_point last_table_{};  ///< when the live table was drawn
 };
 

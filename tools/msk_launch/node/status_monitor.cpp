@@ -121,8 +121,7 @@ std::vector<Row> supervised_rows(const Supervisor& supervisor, const StatusMonit
           .last_exit = s.last_exit,
           .message = s.message};
     const auto* st = monitor ? monitor->status(s.spec->name, s.spec->host) : nullptr;
-    if (st && (s.pid == 0 || st->pid == s.pid))
-      fill_from_status(r, *st);
+    if (st && (s.pid == 0 || st->pid == s.pid)) fill_from_status(r, *st);
     rows.push_back(std::move(r));
   }
   return rows;

@@ -35,12 +35,12 @@ const char* to_string(ProcessState state) noexcept;
 struct Supervised {
   const deploy::ServiceSpec* spec = nullptr;
   ProcessState state = ProcessState::waiting;
-  int pid = 0;            ///< of the running process; 0 when none runs
-  uint32_t restarts = 0;  ///< restarts so far
-  int last_exit = -1;     ///< exit code of the previous process (128 + signal); -1: none yet
-  std::string message;    ///< why it is in its state
-  TimePoint since{};      ///< when it entered its state
-  TimePoint due{};        ///< backoff: when the restart is due
+  int pid = 0;             ///< of the running process; 0 when none runs
+  uint32_t restarts = 0;   ///< restarts so far
+  int last_exit = -1;      ///< exit code of the previous process (128 + signal); -1: none yet
+  std::string message;     ///< why it is in its state
+  TimePoint since{};       ///< when it entered its state
+  TimePoint due{};         ///< backoff: when the restart is due
   bool timed_out = false;  ///< stopped for not becoming ready: its exit is a failure, whatever its code
 };
 
