@@ -55,7 +55,7 @@ void fill_from_status(Row& r, const wire::ServiceStatus& s) {
   r.bad_samples = s.bad_samples, r.model_revision = s.model_revision;
   r.latency_ms = s.mean_latency_s * 1e3;
   if (r.message.empty() || r.process == "ready") r.message = s.message;
-  if (!r.pid) r.pid = s.pid;
+  if (r.process.empty()) r.pid = s.pid;  // a supervised row shows the running process only
 }
 
 }  // namespace

@@ -28,11 +28,9 @@ int64_t system_now_ns() {
       .count();
 }
 
+// The message changes only with the stream's phase (a status goes out on every change).
 runtime::StatusReport report_status(const StreamReport& r, const std::string& what) {
-  return {
-      .state = runtime::State::ready,
-      .frames_out = r.frames_sent,
-      .message = what + ": " + std::to_string(r.frames_sent) + " frames sent, " + std::to_string(r.loops) + " loops"};
+  return {.state = runtime::State::ready, .frames_out = r.frames_sent, .message = what};
 }
 
 }  // namespace
