@@ -67,7 +67,7 @@ Launcher::Launcher(const deploy::Deployment& deployment, LaunchOptions options)
     monitor_ = std::make_unique<StatusMonitor>(*participant_);
     writer_ = std::make_unique<LaunchStatusWriter>(*participant_, deployment_.name);
   }
-  supervisor_ = std::make_unique<Supervisor>(deployment_, mine);
+  supervisor_ = std::make_unique<Supervisor>(mine);
   children_.resize(mine.size());
 }
 
@@ -125,9 +125,7 @@ void Launcher::observe() {
     const auto& s = services[i];
     if (s.state != ProcessState::starting) continue;
     const auto* st = monitor_->status(s.spec->name, s.spec->host);
-    if (st && st->pid == s.pid &&
-        (st->state == wire::ServiceState::SERVICE_READY || st->state == wire::ServiceState::SERVICE_DEGRADED))
-      supervisor_->became_up(i);
+    if (st && st->pid == s.pid && is_up(*st)) supervisor_->became_up(i);
   }
 }
 

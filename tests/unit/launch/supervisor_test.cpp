@@ -30,7 +30,7 @@ service { name: "elsewhere" program: "msk-fibres" host: "other" }
 struct Fixture : ::testing::Test {
   Fixture() {
     deployment = msk::deploy::parse_deployment(kDeployment, "/tmp/t.textproto", {.check_files = false});
-    supervisor.emplace(deployment, deployment.services_on("here"), [this] { return now; });
+    supervisor.emplace(deployment.services_on("here"), [this] { return now; });
   }
   std::vector<size_t> starts(std::function<bool(const std::string&)> up = {}) {
     std::vector<size_t> out;

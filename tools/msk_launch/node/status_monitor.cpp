@@ -29,24 +29,24 @@ wire::ProcessState to_wire(ProcessState s) {
   return wire::ProcessState::PROCESS_WAITING;
 }
 
-const char* process_text(wire::ProcessState s) {
+ProcessState from_wire(wire::ProcessState s) {
   switch (s) {
     case wire::ProcessState::PROCESS_WAITING:
-      return "waiting";
+      return ProcessState::waiting;
     case wire::ProcessState::PROCESS_STARTING:
-      return "starting";
+      return ProcessState::starting;
     case wire::ProcessState::PROCESS_READY:
-      return "ready";
+      return ProcessState::ready;
     case wire::ProcessState::PROCESS_BACKOFF:
-      return "backoff";
+      return ProcessState::backoff;
     case wire::ProcessState::PROCESS_FAILED:
-      return "failed";
+      return ProcessState::failed;
     case wire::ProcessState::PROCESS_STOPPED:
-      return "stopped";
+      return ProcessState::stopped;
     case wire::ProcessState::PROCESS_DONE:
-      return "done";
+      return ProcessState::done;
   }
-  return "unknown";
+  return ProcessState::waiting;
 }
 
 void fill_from_status(Row& r, const wire::ServiceStatus& s) {
@@ -59,6 +59,10 @@ void fill_from_status(Row& r, const wire::ServiceStatus& s) {
 }
 
 }  // namespace
+
+bool is_up(const wire::ServiceStatus& status) noexcept {
+  return status.state == wire::ServiceState::SERVICE_READY || status.state == wire::ServiceState::SERVICE_DEGRADED;
+}
 
 StatusMonitor::StatusMonitor(const bus::Participant& participant)
     : services_(participant, bus::topics::status, bus::QosProfile::status),
@@ -84,9 +88,7 @@ const wire::ServiceStatus* StatusMonitor::status(const std::string& service, con
 bool StatusMonitor::up(const std::string& service, std::chrono::milliseconds fresh) const {
   const auto now = std::chrono::steady_clock::now();
   for (const auto& [key, seen] : statuses_) {
-    if (key.first != service || now - seen.at > fresh) continue;
-    const auto state = seen.status.state;
-    if (state == wire::ServiceState::SERVICE_READY || state == wire::ServiceState::SERVICE_DEGRADED) return true;
+    if (key.first == service && now - seen.at <= fresh && is_up(seen.status)) return true;
   }
   return false;
 }
@@ -95,7 +97,7 @@ std::vector<Row> StatusMonitor::rows() const {
   std::map<std::pair<std::string, std::string>, Row> rows;
   for (const auto& [key, s] : supervised_) {
     Row& r = rows[{key.second, key.first}];
-    r.service = s.service, r.host = s.host, r.process = process_text(s.state), r.pid = s.pid;
+    r.service = s.service, r.host = s.host, r.process = to_string(from_wire(s.state)), r.pid = s.pid;
     r.restarts = s.restarts, r.last_exit = s.last_exit, r.message = s.message;
   }
   for (const auto& [key, seen] : statuses_) {

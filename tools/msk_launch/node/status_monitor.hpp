@@ -18,6 +18,9 @@
 
 namespace msk::launch {
 
+/// Whether a service's own status says it is up: ready, or degraded (doing its job, with errors).
+bool is_up(const wire::ServiceStatus& status) noexcept;
+
 /// Follows status/services and status/launch.
 class StatusMonitor {
  public:

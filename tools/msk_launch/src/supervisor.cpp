@@ -37,10 +37,8 @@ const char* to_string(ProcessState state) noexcept {
   return "unknown";
 }
 
-Supervisor::Supervisor(const deploy::Deployment& deployment, std::vector<const deploy::ServiceSpec*> services,
-                       Clock clock)
+Supervisor::Supervisor(std::vector<const deploy::ServiceSpec*> services, Clock clock)
     : clock_(clock ? std::move(clock) : Clock([] { return std::chrono::steady_clock::now(); })) {
-  (void)deployment;
   const auto now = clock_();
   for (const auto* spec : services)
     services_.push_back({.spec = spec, .message = "waiting for its dependencies", .since = now});
@@ -99,8 +97,7 @@ void Supervisor::started(size_t i, int pid) {
 void Supervisor::start_failed(size_t i, const std::string& why) {
   auto& s = services_.at(i);
   if (s.state == ProcessState::backoff) ++s.restarts;
-  s.pid = -1;  // a process that never ran: exited() applies the policy as for exit 127
-  exited(i, 127);
+  exited(i, 127);  // a process that never ran: the policy applies as for exit 127
   s.message = "cannot start: " + why + "; " + s.message;
 }
 

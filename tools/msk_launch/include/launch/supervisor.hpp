@@ -55,9 +55,9 @@ struct Decision {
 /// Not thread-safe.
 class Supervisor {
  public:
-  /// `services` are the ones this supervisor runs, in start order (pointers into
-  /// `deployment`, which must outlive the supervisor).
-  Supervisor(const deploy::Deployment& deployment, std::vector<const deploy::ServiceSpec*> services, Clock clock = {});
+  /// `services` are the ones this supervisor runs, in start order (they must outlive the
+  /// supervisor).
+  explicit Supervisor(std::vector<const deploy::ServiceSpec*> services, Clock clock = {});
 
   /// What is due now: starts of waiting services whose dependencies are up (ours ready or
   /// done; another host's when `up_elsewhere` says so) and of services whose backoff passed;
