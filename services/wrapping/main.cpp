@@ -4,6 +4,7 @@
 #include "node/wrapping_node.hpp"
 
 #include <cli/bus_flags.hpp>
+#include <cli/share_flags.hpp>
 #include <io/vtp.hpp>
 #include <runtime/run_loop.hpp>
 
@@ -91,11 +92,13 @@ std::string counters_text(const msk::wrapping::WrappingCounters& c) {
 int main(int argc, char** argv) {
   CLI::App app{"msk-wrapping: region poses in, wrapped lines of action and volume-preserving deformed muscles out"};
   msk::cli::BusFlags b;
+  msk::cli::ShareFlags share;
   msk::runtime::RunFlags run;
   std::string subject, vtp_dir;
   bool no_deform = false, impenetrable = false, impenetrable_muscles = false;
   double rate_hz = 100;
   b.add_to(app);
+  share.add_to(app);
   run.add_to(app, "stop after publishing the lines of this many frames");
   app.add_option("--model-subject", subject, "patient model to follow (default: the first announced)");
   app.add_flag("--no-deform", no_deform, "publish lines of action only");
@@ -115,6 +118,7 @@ int main(int argc, char** argv) {
     o.deformation.bone_impenetrability = impenetrable;
     o.muscle_impenetrability = impenetrable_muscles;
     o.parallel_muscles = parallel;
+    o.share = share.share();
     msk::wrapping::WrappingNode node(participant, o);
     std::optional<SeriesWriter> series;
     if (!vtp_dir.empty()) series.emplace(vtp_dir);
@@ -133,9 +137,7 @@ int main(int argc, char** argv) {
                                   const auto n = static_cast<uint64_t>(node.spin_once(timeout));
                                   if (node.model() && node.model() != announced) {
                                     announced = node.model();
-                                    std::printf("msk-wrapping: following '%s' revision %u (%zu muscles)\n",
-                                                announced->subject.c_str(), announced->revision,
-                                                announced->muscles.size());
+                                    std::printf("msk-wrapping: %s\n", node.report().message.c_str());
                                     std::fflush(stdout);
                                   }
                                   return n;

@@ -13,6 +13,7 @@
 #include <fibres/decomposition.hpp>
 #include <io/vtp.hpp>
 #include <model/model_bus.hpp>
+#include <model/muscle_share.hpp>
 #include <model/phantom.hpp>
 #include <node/fibres_node.hpp>
 
@@ -261,6 +262,49 @@ TEST_P(FibresNodeOnBus, BadSamplesAreNamedAndTheOthersFlow) {
   for (const auto& mu : m.muscles) {
     EXPECT_EQ(io::read_pvd(vtp.path / (mu.name + ".pvd")).size(), &mu == &bad ? 1u : cases.size() + 1) << mu.name;
   }
+}
+
+// Two shards in the embedded mode: each decomposes only its own muscles, takes the others'
+// surfaces as another shard's (no error), and together they publish every muscle's fibres of
+// every frame exactly once.
+TEST_P(FibresNodeOnBus, TwoShardsTogetherPublishEveryMuscleOnce) {
+  const auto m = gridded_phantom();
+  ASSERT_GE(m.muscles.size(), 2u);
+  Client client(writer_side());
+  fibres::FibresNode first(reader_side(), {.share = model::MuscleShare::shard(1, 2)});
+  fibres::FibresNode second(reader_side(), {.share = model::MuscleShare::shard(2, 2)});
+  client.models.publish(m);
+  ASSERT_TRUE(first.wait_for_sources(1, kWait) && second.wait_for_sources(1, kWait));
+  ASSERT_TRUE(client.fibres.wait_for_matched(2, kWait));
+  auto spin = [&] { first.spin_once(std::chrono::milliseconds(2)), second.spin_once(std::chrono::milliseconds(2)); };
+  ASSERT_TRUE(wait_until([&] { return spin(), first.has_model() && second.has_model(); }, kWait));
+  ASSERT_TRUE(first.wait_idle(kWait) && second.wait_idle(kWait));
+  std::vector<std::string> names;
+  for (const auto& mu : m.muscles) names.push_back(mu.name);
+  for (const auto& mu : m.muscles) {
+    const bool in_first = model::shard_of(mu.name, names, 2) == 1;
+    EXPECT_EQ(first.decomposition(mu.name) != nullptr, in_first) << mu.name;
+    EXPECT_EQ(second.decomposition(mu.name) != nullptr, !in_first) << mu.name;
+  }
+  const uint64_t frames = 3;
+  // A frame at a time, each finished before the next: a worker keeps only the newest frame.
+  for (uint64_t f = 0; f < frames; ++f) {
+    for (const auto& mu : m.muscles) client.meshes.write(mesh_sample(m, mu, header_of(f, m.revision), rigid_motion()));
+    const uint64_t inputs = (f + 1) * m.muscles.size();
+    ASSERT_TRUE(wait_until(
+        [&] { return spin(), first.counters().frames_in >= inputs && second.counters().frames_in >= inputs; }, kWait));
+    ASSERT_TRUE(first.wait_idle(kWait) && second.wait_idle(kWait));
+  }
+  const size_t expected = frames * m.muscles.size();
+  ASSERT_TRUE(wait_until([&] { return client.drain(), client.got.size() >= expected; }, kWait)) << client.got.size();
+  EXPECT_EQ(client.received, expected);
+  EXPECT_EQ(first.counters().fibre_sets_out + second.counters().fibre_sets_out, expected);
+  for (const auto* node : {&first, &second}) {
+    const auto c = node->counters();
+    EXPECT_EQ(c.bad_samples + c.muscle_errors, 0u) << node->last_error();
+    EXPECT_EQ(node->report().state, runtime::State::ready) << node->report().message;
+  }
+  EXPECT_NE(first.report().message.find("shard 1/2"), std::string::npos) << first.report().message;
 }
 
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, FibresNodeOnBus, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);

@@ -8,6 +8,7 @@
 #include <atlas/manifest.hpp>
 #include <model/kinematics.hpp>
 #include <model/model_bus.hpp>
+#include <model/muscle_share.hpp>
 #include <model/phantom.hpp>
 #include <node/wrapping_node.hpp>
 
@@ -16,8 +17,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
-#include <mutex>
 #include <map>
+#include <mutex>
 #include <numbers>
 
 namespace {
@@ -29,7 +30,8 @@ using WrappingNodeOnBus = BusPairTest;
 
 wire::RegionPoses poses_at(const model::PatientModel& m, uint64_t frame, double flexion_deg) {
   const auto motions = model::region_motions(m, {{"hip_flexion_r", flexion_deg * std::numbers::pi / 180}});
-  wire::RegionPoses out{.subject = m.subject, .header = {.frame_index = frame, .source_stamp_ns = 1, .model_revision = m.revision}};
+  wire::RegionPoses out{.subject = m.subject,
+                        .header = {.frame_index = frame, .source_stamp_ns = 1, .model_revision = m.revision}};
   for (size_t i = 0; i < m.regions.size(); ++i) {
     const auto& p = motions[i];
     out.poses.push_back({.region = m.regions[i].name,
@@ -73,9 +75,10 @@ TEST_P(WrappingNodeOnBus, LinesAndDeformedMusclesForEveryFrame) {
     ASSERT_TRUE(node.wait_idle(kWait));
   }
   const size_t expected = m.muscles.size() * frames;
-  ASSERT_TRUE(wait_until([&] { return client.drain(), client.got_lines.size() >= expected && client.got_meshes.size() >= expected; },
-                         kWait)) << client.got_lines.size() << " line sets, " << client.got_meshes.size() << " meshes; "
-                                 << node.last_error();
+  ASSERT_TRUE(wait_until(
+      [&] { return client.drain(), client.got_lines.size() >= expected && client.got_meshes.size() >= expected; },
+      kWait))
+      << client.got_lines.size() << " line sets, " << client.got_meshes.size() << " meshes; " << node.last_error();
   for (const auto& [key, mesh] : client.got_meshes) {
     const auto* part = m.find_mesh(m.find_muscle(key.first)->mesh_part);
     EXPECT_EQ(mesh.vertices.size(), static_cast<size_t>(3 * part->mesh.vertices.rows()));
@@ -106,7 +109,10 @@ TEST_P(WrappingNodeOnBus, ABadPoseIsNamedAndTheNextFramesFlow) {
   client.poses.write(missing);
   client.poses.write(poses_at(m, 2, 10));
   ASSERT_TRUE(wait_until(
-      [&] { return node.spin_once(std::chrono::milliseconds(5)), client.drain(), client.got_lines.size() >= m.muscles.size(); },
+      [&] {
+        return node.spin_once(std::chrono::milliseconds(5)), client.drain(),
+               client.got_lines.size() >= m.muscles.size();
+      },
       kWait));
   for (const auto& mu : m.muscles) {
     EXPECT_EQ(client.got_lines.count({mu.name, 0}), 0u);
@@ -115,6 +121,60 @@ TEST_P(WrappingNodeOnBus, ABadPoseIsNamedAndTheNextFramesFlow) {
   }
   EXPECT_GE(node.counters().muscle_errors, 2 * m.muscles.size());
   EXPECT_NE(node.last_error().find("femur_r"), std::string::npos) << node.last_error();
+}
+
+// Two shards of the muscles on the bus: together they publish every muscle's lines and surface
+// of every frame exactly once, each only its own share, and each says which share in status.
+TEST_P(WrappingNodeOnBus, TwoShardsTogetherPublishWhatOneNodeDoes) {
+  const auto m = model::make_phantom_model();
+  ASSERT_GE(m.muscles.size(), 2u);
+  Client client(writer_side());
+  wrapping::WrappingNode first(reader_side(), {.share = model::MuscleShare::shard(1, 2)});
+  wrapping::WrappingNode second(reader_side(), {.share = model::MuscleShare::shard(2, 2)});
+  std::mutex mutex;
+  std::map<std::pair<std::string, uint64_t>, int> published;  // by either shard
+  std::map<std::string, int> shard_of;
+  for (auto [node, index] : {std::pair{&first, 1}, std::pair{&second, 2}})
+    node->on_mesh([&, index](const wrapping::MuscleResult& r) {
+      std::lock_guard lock(mutex);
+      ++published[{r.muscle, r.frame_index}];
+      shard_of[r.muscle] = index;
+    });
+  client.models.publish(m);
+  ASSERT_TRUE(client.poses.wait_for_matched(2, kWait));
+  ASSERT_TRUE(first.wait_for_sources(1, kWait) && second.wait_for_sources(1, kWait));
+  auto spin = [&] {
+    return first.spin_once(std::chrono::milliseconds(2)) + second.spin_once(std::chrono::milliseconds(2));
+  };
+  ASSERT_TRUE(wait_until([&] { return spin(), first.has_model() && second.has_model(); }, kWait));
+  const int frames = 4;
+  for (int f = 0; f < frames; ++f) {
+    client.poses.write(poses_at(m, static_cast<uint64_t>(f), 10.0 * f));
+    int handled = 0;
+    ASSERT_TRUE(wait_until([&] { return handled += spin(), handled >= 2; }, kWait));
+    ASSERT_TRUE(first.wait_idle(kWait) && second.wait_idle(kWait));
+  }
+  const size_t expected = m.muscles.size() * frames;
+  ASSERT_TRUE(wait_until(
+      [&] { return client.drain(), client.got_lines.size() >= expected && client.got_meshes.size() >= expected; },
+      kWait))
+      << client.got_lines.size() << " line sets, " << client.got_meshes.size() << " meshes";
+  std::lock_guard lock(mutex);
+  for (const auto& mu : m.muscles)
+    for (uint64_t f = 0; f < frames; ++f) {
+      EXPECT_EQ((published[{mu.name, f}]), 1) << mu.name << " frame " << f;
+      EXPECT_EQ(client.got_lines.count({mu.name, f}), 1u) << mu.name << " frame " << f;
+    }
+  EXPECT_EQ(first.counters().line_sets_out + second.counters().line_sets_out, expected);
+  EXPECT_GT(first.counters().meshes_out, 0u);
+  EXPECT_GT(second.counters().meshes_out, 0u);
+  for (const auto& [muscle, index] : shard_of) {
+    std::vector<std::string> names;
+    for (const auto& mu : m.muscles) names.push_back(mu.name);
+    EXPECT_EQ(index, model::shard_of(muscle, names, 2)) << muscle;
+  }
+  EXPECT_NE(first.report().message.find("shard 1/2"), std::string::npos) << first.report().message;
+  EXPECT_NE(second.report().message.find("shard 2/2"), std::string::npos) << second.report().message;
 }
 
 std::filesystem::path data_root() {
@@ -126,8 +186,8 @@ std::filesystem::path data_root() {
 // (of the first frame, or of the second when the neighbour finished it first). The psoas, which its own solve puts
 // inside the iliacus, ends with at most 0.5 % of its vertices in a neighbour.
 TEST_P(WrappingNodeOnBus, NeighbouringMusclesKeepOutOfEachOther) {
-  const auto m = atlas::resolve_manifest(std::filesystem::path(__FILE__).parent_path() / "../../atlas/lhdl_hip.textproto",
-                                         {.data_root = data_root()});
+  const auto m = atlas::resolve_manifest(
+      std::filesystem::path(__FILE__).parent_path() / "../../atlas/lhdl_hip.textproto", {.data_root = data_root()});
   Client client(writer_side());
   wrapping::WrappingNode node(reader_side(), {.muscle_impenetrability = true});
   std::mutex mutex;
@@ -147,7 +207,7 @@ TEST_P(WrappingNodeOnBus, NeighbouringMusclesKeepOutOfEachOther) {
   }
   std::lock_guard lock(mutex);
   for (const char* name : {"psoas_r", "iliacus_r"}) {
-    const auto& first = results.at({name, 0}), second = results.at({name, 1});
+    const auto &first = results.at({name, 0}), second = results.at({name, 1});
     ASSERT_TRUE(first.error.empty() && second.error.empty()) << first.error << second.error;
     const double n = double(second.frame->vertices.rows());
     EXPECT_LE(second.frame->penetrating_vertices, 0.005 * n) << name;

@@ -8,8 +8,8 @@ const std::vector<Program>& programs() {
       {"msk-model", "model", false, "publishes a model bundle, manifest or the phantom (publish)"},
       {"msk-motion-source", "source", false, "streams a marker trial as live motion"},
       {"msk-fusion", "fusion", false, "markers in, region poses and joint centres out"},
-      {"msk-wrapping", "wrapping", false, "region poses in, lines of action and deformed muscles out"},
-      {"msk-fibres", "fibres", false, "deformed muscles or region poses in, fibres out"},
+      {"msk-wrapping", "wrapping", false, "region poses in, lines of action and deformed muscles out", true},
+      {"msk-fibres", "fibres", false, "deformed muscles or region poses in, fibres out", true},
       {"msk-viewer", "viewer", true, "the pipeline in a browser"},
       {"msk-bag", "recorder", false, "records topics to MCAP (record) or plays them back (play)"},
   };

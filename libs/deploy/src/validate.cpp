@@ -75,8 +75,19 @@ class Validator {
     check_vendor(d_.bus().vendor(), line_in(nested(&tree_, d_, "bus", 0), d_.bus(), "vendor"));
     hosts(out);
     std::vector<ServiceSpec> services;
-    for (int i = 0; i < d_.service_size(); ++i) services.push_back(service(i, out));
+    std::map<std::string, std::vector<std::string>> instances;  // declared name -> process names
+    for (int i = 0; i < d_.service_size(); ++i)
+      for (auto& spec : replicate(i, service(i, out), out)) {
+        instances[d_.service(i).name()].push_back(spec.name);
+        services.push_back(std::move(spec));
+      }
     if (services.empty()) fail(0, "no service");
+    unique_names(services);
+    for (auto& spec : services) {
+      std::vector<std::string> after;
+      for (const auto& dep : spec.after) after.insert(after.end(), instances[dep].begin(), instances[dep].end());
+      spec.after = std::move(after);
+    }
     ports(services);
     out.services = start_order(std::move(services));
     return out;
@@ -126,7 +137,9 @@ class Validator {
     const Program* program = find_program(s.program());
     if (!program) fail(field("program"), "service '" + s.name() + "': unknown program '" + s.program() + "'" + known());
     spec.host = s.host();
-    if (spec.host.empty()) {
+    if (spec.host.empty() && s.replicas().hosts_size() > 0) {
+      spec.host = s.replicas().hosts(0);  // each shard's host is checked with the replicas
+    } else if (spec.host.empty()) {
       if (out.hosts.size() != 1) fail(at, "service '" + s.name() + "' names no host (the deployment has several)");
       spec.host = out.hosts.front().name;
     } else if (!out.find_host(spec.host)) {
@@ -156,6 +169,49 @@ class Validator {
     for (int k = 0; k < s.args_size(); ++k) spec.args.push_back(argument(s.args(k), s.name(), field("args", k)));
     if (spec.port) spec.args.insert(spec.args.end(), {"--port", std::to_string(spec.port)});
     return spec;
+  }
+
+  // The shards of service i (spec, as service() read it); spec alone without `replicas`.
+  std::vector<ServiceSpec> replicate(int i, ServiceSpec spec, const Deployment& out) const {
+    const auto& s = d_.service(i);
+    if (!s.has_replicas()) return {std::move(spec)};
+    const auto& r = s.replicas();
+    const auto* t = nested(&tree_, d_, "service", i);
+    const auto* rt = nested(t, s, "replicas", 0);
+    const int where = line_in(t, s, "replicas", -1, spec.line);
+    const std::string who = "service '" + s.name() + "'";
+    if (r.shards() < 2 || r.shards() > 64)
+      fail(line_in(rt, r, "shards", -1, where),
+           who + ": replicas.shards is " + std::to_string(r.shards()) + ", not 2..64");
+    if (!find_program(spec.program)->per_muscle)
+      fail(where, who + ": " + spec.program + " takes no share of the muscles (msk-wrapping and msk-fibres do)");
+    for (int k = 0; k < s.args_size(); ++k) {
+      const auto flag = s.args(k).substr(0, s.args(k).find('='));
+      if (flag == "--shard" || flag == "--muscles")
+        fail(line_in(t, s, "args", k, spec.line), who + ": " + flag + " is set from replicas");
+    }
+    for (int k = 0; k < r.hosts_size(); ++k)
+      if (!out.find_host(r.hosts(k)))
+        fail(line_in(rt, r, "hosts", k, where), who + ": unknown host '" + r.hosts(k) + "' in replicas");
+    std::vector<ServiceSpec> shards;
+    for (uint32_t n = 1; n <= r.shards(); ++n) {
+      ServiceSpec shard = spec;
+      shard.name = spec.name + "-" + std::to_string(n);
+      if (!plain_name(shard.name))
+        fail(line_in(t, s, "name", -1, spec.line), who + ": shard name '" + shard.name + "' is too long");
+      if (r.hosts_size() > 0) shard.host = r.hosts(static_cast<int>((n - 1) % static_cast<uint32_t>(r.hosts_size())));
+      shard.args.insert(shard.args.end(), {"--shard", std::to_string(n) + "/" + std::to_string(r.shards())});
+      shards.push_back(std::move(shard));
+    }
+    return shards;
+  }
+
+  void unique_names(const std::vector<ServiceSpec>& services) const {
+    std::set<std::string> seen;
+    for (const auto& spec : services)
+      if (!seen.insert(spec.name).second)
+        fail(spec.line,
+             "service '" + spec.name + "' is declared twice (a shard of a replicated service has that name)");
   }
 
   void config(const proto::Service& s, ServiceSpec& spec, int at) const {

@@ -80,9 +80,14 @@ void FibresNode::rebuild(model::PatientModel m) {
   retired.clear();
   model_ = std::make_shared<const model::PatientModel>(std::move(m));
   muscle_index_.clear();
+  other_shares_.clear();
+  for (const auto& mu : model_->muscles) other_shares_.insert(mu.name);
+  if (const auto missing = options_.share.missing(*model_); !missing.empty())
+    fail("model '" + model_->subject + "' has no muscle " + model::join_names(missing), false);
   std::vector<std::unique_ptr<FibreWorker>> workers;
-  for (size_t k = 0; k < model_->muscles.size(); ++k) {
-    muscle_index_[model_->muscles[k].name] = k;
+  for (size_t k : options_.share.select(*model_)) {
+    muscle_index_[model_->muscles[k].name] = workers.size();
+    other_shares_.erase(model_->muscles[k].name);
     workers.push_back(
         std::make_unique<FibreWorker>(model_, k, options_, [this](const FibreResult& r) { finished(r); }));
   }
@@ -94,6 +99,7 @@ void FibresNode::rebuild(model::PatientModel m) {
 FibreWorker* FibresNode::worker_for(const std::string& muscle, const std::string& sample) {
   const auto it = muscle_index_.find(muscle);
   if (it != muscle_index_.end()) return workers_[it->second].get();
+  if (other_shares_.count(muscle)) return nullptr;
   fail(sample + ": muscle " + muscle + " is not in model '" + model_->subject + "'", false);
   return nullptr;
 }
@@ -176,10 +182,11 @@ void FibresNode::report_status() {
 runtime::StatusReport FibresNode::report() const {
   if (!model_) return report(runtime::State::starting, "waiting for a model");
   size_t decomposed = 0;
-  for (const auto& m : model_->muscles) decomposed += decomposition(m.name) ? 1 : 0;
-  const std::string done = std::string(to_string(options_.mode)) + " mode, " + std::to_string(decomposed) + " of " +
-                           std::to_string(model_->muscles.size()) + " muscles decomposed";
-  return report(decomposed == model_->muscles.size() ? runtime::State::ready : runtime::State::starting, done);
+  for (const auto& [name, k] : muscle_index_) decomposed += workers_[k]->decomposition() ? 1 : 0;
+  const std::string done = std::string(to_string(options_.mode)) + " mode, " + options_.share.describe() + ": " +
+                           std::to_string(decomposed) + " of " + std::to_string(muscle_index_.size()) +
+                           " muscles decomposed (model has " + std::to_string(model_->muscles.size()) + ")";
+  return report(decomposed == muscle_index_.size() ? runtime::State::ready : runtime::State::starting, done);
 }
 
 runtime::StatusReport FibresNode::report(runtime::State state, std::string message) const {

@@ -23,6 +23,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -94,7 +95,8 @@ class FibresNode {
 
  private:
   void rebuild(model::PatientModel model);
-  /// The muscle's worker, or null (after reporting it) for a muscle the model does not have.
+  /// The muscle's worker, or null: silently for another share's muscle, after reporting it
+  /// for a muscle the model does not have.
   FibreWorker* worker_for(const std::string& muscle, const std::string& sample);
   /// False (after reporting it) when the header is for another revision than the model's.
   bool same_revision(const msk::wire::FrameHeader& header, const std::string& sample);
@@ -118,8 +120,9 @@ class FibresNode {
   runtime::StatusPublisher status_;
   std::optional<FibreSeriesWriter> series_;
   std::shared_ptr<const model::PatientModel> model_;
-  std::vector<std::unique_ptr<FibreWorker>> workers_;  ///< one per model muscle, model order
-  std::map<std::string, size_t> muscle_index_;
+  std::vector<std::unique_ptr<FibreWorker>> workers_;  ///< one per muscle of the share, model order
+  std::map<std::string, size_t> muscle_index_;         ///< the share's muscles' workers
+  std::set<std::string> other_shares_;                 ///< the model's muscles outside the share
   /// Guards the counters and the last error. Not fibres_: the workers
   /// write it, and a bus writer serialises its own writes.
   mutable std::mutex mutex_;

@@ -2,6 +2,7 @@
 // Settings of the fibres node, and how they turn into one muscle's decomposition options.
 #include <fibres/decomposition.hpp>
 
+#include <model/muscle_share.hpp>
 #include <model/patient_model.hpp>
 
 #include <cstdint>
@@ -45,6 +46,8 @@ struct FibresNodeOptions {
   /// lengths and strains), and FibresNode::finish_series() writes DIR/<muscle>.pvd.
   std::optional<std::filesystem::path> vtp_dir;
   double series_rate_hz = 100;  ///< input frame rate, for the .pvd time steps (frame index / rate)
+  /// The muscles this replica decomposes and publishes (the others are another shard's).
+  model::MuscleShare share;
 };
 
 /// The template kind standing for the model's `kind`.

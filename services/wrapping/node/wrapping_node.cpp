@@ -5,6 +5,7 @@
 #include <model/joint_angles.hpp>
 #include <model/region_poses.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <thread>
 
@@ -38,7 +39,8 @@ WrappingCounters WrappingNode::counters() const {
   std::lock_guard lock(mutex_);
   WrappingCounters c = counters_;
   c.meshes_dropped = 0;
-  for (const auto& w : workers_) c.meshes_dropped += w->dropped();
+  for (const auto& w : workers_)
+    if (w) c.meshes_dropped += w->dropped();
   return c;
 }
 
@@ -64,6 +66,10 @@ void WrappingNode::rebuild(model::PatientModel m) {
     counters_.model_revision = model_->revision;
   }
   coordinates_.clear();
+  in_share_.assign(model_->muscles.size(), false);
+  for (size_t k : options_.share.select(*model_)) in_share_[k] = true;
+  if (const auto missing = options_.share.missing(*model_); !missing.empty())
+    fail("model '" + model_->subject + "' has no muscle " + model::join_names(missing), false);
   try {
     solver_ = std::make_unique<LineOfActionSolver>(*model_, options_.wrap);
   } catch (const std::exception& e) {
@@ -81,6 +87,10 @@ void WrappingNode::rebuild(model::PatientModel m) {
   const auto& at_rest = rest.solve(std::vector<model::Pose>(model_->regions.size()), {});
   const auto keep_out = impenetrability();
   for (size_t k = 0; k < model_->muscles.size(); ++k) {
+    if (!in_share_[k]) {
+      workers_.push_back(nullptr);
+      continue;
+    }
     std::vector<std::vector<Eigen::Vector3d>> lines;
     for (const auto& l : at_rest[k].lines) lines.push_back(l.points);
     workers_.push_back(std::make_unique<MuscleWorker>(
@@ -151,6 +161,7 @@ void WrappingNode::handle(const wire::RegionPoses& sample) {
                                  .source_stamp_ns = sample.header.source_stamp_ns,
                                  .model_revision = model_->revision};
   for (size_t k = 0; k < all.size(); ++k) {
+    if (!in_share_[k]) continue;
     if (!all[k].error.empty()) {
       fail(frame + ": " + all[k].error, true);
       continue;
@@ -160,7 +171,7 @@ void WrappingNode::handle(const wire::RegionPoses& sample) {
       lines_.write(to_wire(all[k], model_->subject, header));
       ++counters_.line_sets_out;
     }
-    if (k < workers_.size()) {
+    if (k < workers_.size() && workers_[k]) {
       MuscleJob job{.frame_index = header.frame_index, .source_stamp_ns = header.source_stamp_ns, .motions = motions};
       for (const auto& l : all[k].lines) job.lines.push_back(l.points);
       workers_[k]->post(std::move(job));
@@ -196,7 +207,7 @@ int WrappingNode::spin_once(std::chrono::milliseconds timeout) {
 
 bool WrappingNode::wait_idle(std::chrono::milliseconds timeout) {
   for (auto& w : workers_)
-    if (!w->wait_idle(timeout)) return false;
+    if (w && !w->wait_idle(timeout)) return false;
   return true;
 }
 
@@ -205,8 +216,10 @@ runtime::State WrappingNode::ready_state() const { return solver_ ? runtime::Sta
 std::string WrappingNode::ready_message() const {
   if (!model_) return "waiting for a model";
   if (!solver_) return "model '" + model_->subject + "' revision " + std::to_string(model_->revision) + " refused";
-  return "following '" + model_->subject + "' revision " + std::to_string(model_->revision) + " (" +
-         std::to_string(model_->muscles.size()) + " muscles)";
+  const auto taken = static_cast<size_t>(std::count(in_share_.begin(), in_share_.end(), true));
+  return "following '" + model_->subject + "' revision " + std::to_string(model_->revision) + ", " +
+         options_.share.describe() + ": " + std::to_string(taken) + " of " + std::to_string(model_->muscles.size()) +
+         " muscles";
 }
 
 runtime::StatusReport WrappingNode::report(runtime::State state, std::string message) const {

@@ -13,6 +13,7 @@
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
+#include <model/muscle_share.hpp>
 #include <runtime/status.hpp>
 #include <wire/types.hpp>
 
@@ -45,6 +46,9 @@ struct WrappingNodeOptions {
   bool muscle_impenetrability = false;
   /// Muscles deformed at the same time; 0: one less than the hardware threads (at least 1).
   int parallel_muscles = 0;
+  /// The muscles this replica publishes lines and surfaces of (the others are another
+  /// shard's). Muscle impenetrability avoids only neighbours of the same share.
+  model::MuscleShare share;
 };
 
 /// Counters reported on status.
@@ -100,7 +104,8 @@ class WrappingNode {
   runtime::StatusPublisher status_;
   std::shared_ptr<const model::PatientModel> model_;
   std::unique_ptr<LineOfActionSolver> solver_;
-  std::vector<std::unique_ptr<MuscleWorker>> workers_;
+  std::vector<bool> in_share_;                          ///< per model muscle
+  std::vector<std::unique_ptr<MuscleWorker>> workers_;  ///< per model muscle; null outside the share
   std::map<std::string, double> coordinates_;
   /// Guards counters, last error and the lines and status writers. Not meshes_: only the
   /// workers write it, and a bus writer serialises its own writes.

@@ -104,6 +104,27 @@ TEST(Deployment, ServicesComeInStartOrderWithTheirSettings) {
   EXPECT_EQ(d.services_on("a").size(), 2u);
 }
 
+// Shards: NAME-1..N each with --shard i/N on its host (cycled), and a service waiting for
+// the sharded one waits for every shard.
+TEST(Deployment, ReplicasAreShardsOnTheirHosts) {
+  const auto d = parse_deployment(R"(
+    name: "shards"
+    host { name: "a" }
+    host { name: "b" }
+    service { name: "wrapping" program: "msk-wrapping" args: ["--impenetrable"]
+              replicas { shards: 3 hosts: ["a", "b"] } }
+    service { name: "fibres" program: "msk-fibres" host: "b" after: "wrapping" }
+  )",
+                                  "/x/shards.textproto");
+  std::vector<std::string> order;
+  for (const auto& s : d.services) order.push_back(s.name + "@" + s.host);
+  EXPECT_EQ(order, (std::vector<std::string>{"wrapping-1@a", "wrapping-2@b", "wrapping-3@a", "fibres@b"}));
+  EXPECT_EQ(d.find_service("wrapping-2")->args, (std::vector<std::string>{"--impenetrable", "--shard", "2/3"}));
+  EXPECT_EQ(d.find_service("fibres")->after, (std::vector<std::string>{"wrapping-1", "wrapping-2", "wrapping-3"}));
+  const auto env = msk::deploy::service_environment(d, *d.find_service("wrapping-3"));
+  EXPECT_NE(std::find(env.begin(), env.end(), "MSK_SERVICE_NAME=wrapping-3"), env.end());
+}
+
 TEST(Deployment, SystemdUnitsFollowTheDeployment) {
   const auto d = parse_deployment(kPipeline, "/etc/msk/deploy/lab.textproto", {.data_root = "/srv/data"});
   const auto units = msk::deploy::systemd_units(d, {.host = "a", .prefix = "/opt/msk"});

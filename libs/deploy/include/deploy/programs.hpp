@@ -12,6 +12,7 @@ struct Program {
   std::string service;      ///< the service name it reports on status/services by default
   bool takes_port = false;  ///< listens on TCP; a service's `port` becomes --port N
   std::string summary;
+  bool per_muscle = false;  ///< takes a share of the muscles (--shard I/N, --muscles): may be sharded
 };
 
 /// Every program a deployment may name.
