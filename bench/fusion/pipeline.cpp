@@ -32,9 +32,9 @@ using msk::process::ChildSpec;
 struct PhaseResult {
   std::vector<double> latency_us;  ///< source stamp → region poses taken, per frame
   int64_t received = 0;
-  double seconds = 0;              ///< first to last arrival
-  double frames_per_s = 0;         ///< (received - 1) / seconds
-  int64_t poses = 0, unsolved = 0; ///< region poses received, and of those unsolved
+  double seconds = 0;               ///< first to last arrival
+  double frames_per_s = 0;          ///< (received - 1) / seconds
+  int64_t poses = 0, unsolved = 0;  ///< region poses received, and of those unsolved
   void count(const msk::wire::RegionPoses& p) {
     poses += static_cast<int64_t>(p.poses.size());
     for (const auto& q : p.poses) unsolved += q.quality == msk::wire::PoseQuality::POSE_UNSOLVED;
@@ -83,11 +83,8 @@ void run_pipeline_pair(const PipelineOptions& o, const FusionCase& c, bus::Vendo
   // Sink side (the fusion vendor): the model publisher and the region-pose reader (keep-all).
   bus::Participant sink_p(participant_options(fus_ep, "msk-bench-fusion-sink"));
   msk::model::ModelPublisher models(sink_p);
-  bus::Reader<msk::wire::RegionPoses> poses(
-      sink_p, msk::fusion::topics::regions,
-      bus::QosSettings{.reliability = bus::Reliability::reliable,
-                            .durability = bus::Durability::volatile_,
-                            .history_depth = 0});
+  bus::Reader<msk::wire::RegionPoses> poses(sink_p, msk::fusion::topics::regions,
+                                            bus::keep_all(bus::qos_for(bus::QosProfile::stream)));
   // Source side: the motion source in fast mode (reliable keep-all markers writer).
   bus::Participant src_p(participant_options(src_ep, "msk-bench-fusion-source"));
   msk::fusion::source::MotionSource source(src_p, c.trial, {.subject = c.name, .fast = true});
@@ -101,8 +98,8 @@ void run_pipeline_pair(const PipelineOptions& o, const FusionCase& c, bus::Vendo
     for (const auto& m : markers) spec += (spec.back() == '=' ? "" : ",") + m;
     args.insert(args.end(), {"--cluster", spec});
   }
-  ChildProcess node(ChildSpec{.program = msk::process::self_executable(), .args = args,
-                              .out = msk::process::ChildStdout::capture});
+  ChildProcess node(
+      ChildSpec{.program = msk::process::self_executable(), .args = args, .out = msk::process::ChildStdout::capture});
   const auto t_match = Clock::now();
   if (!node.wait_for_line("ready", o.match_timeout))
     throw std::runtime_error("the fusion node never became ready (model, marker set and both streams matched)");
@@ -123,7 +120,8 @@ void run_pipeline_pair(const PipelineOptions& o, const FusionCase& c, bus::Vendo
     };
   };
   std::thread paced(guarded([&] {
-    const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.latency_rate_hz));
+    const auto period =
+        std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / o.latency_rate_hz));
     const auto start = Clock::now();
     for (int k = 0; k < o.latency_frames; ++k) {
       std::this_thread::sleep_until(start + k * period);
@@ -135,9 +133,8 @@ void run_pipeline_pair(const PipelineOptions& o, const FusionCase& c, bus::Vendo
   if (failed) std::rethrow_exception(failed);
   // Phase 2: as fast as possible (the source's writes block while the pipeline lags).
   msk::fusion::source::StreamReport report;
-  std::thread fast(guarded([&] {
-    report = source.stream({.schedule = {.loop = true, .max_frames = o.throughput_frames}});
-  }));
+  std::thread fast(
+      guarded([&] { report = source.stream({.schedule = {.loop = true, .max_frames = o.throughput_frames}}); }));
   const PhaseResult tp = sink(poses, o.throughput_frames, o.idle_timeout, o.match_timeout);
   fast.join();
   if (failed) std::rethrow_exception(failed);
@@ -160,8 +157,9 @@ void run_pipeline_pair(const PipelineOptions& o, const FusionCase& c, bus::Vendo
     j.add("stat", is_median ? "median" : "p99");
     j.add("value", is_median ? median(lat.latency_us) : quantile(lat.latency_us, 0.99)).add("unit", "us");
     j.add("rate_hz", o.latency_rate_hz).add("received", lat.received).add("sent", o.latency_frames);
-    j.add("note", "source stamp (system clock at send) to RegionPoses taken at the sink; paced, no queueing; "
-                  "3 processes' worth of hops: source -> fusion node (child process) -> sink");
+    j.add("note",
+          "source stamp (system clock at send) to RegionPoses taken at the sink; paced, no queueing; "
+          "3 processes' worth of hops: source -> fusion node (child process) -> sink");
     j.emit();
   }
   JsonLine j = line("fusion_bus_frames_per_s");
@@ -174,8 +172,9 @@ void run_pipeline_pair(const PipelineOptions& o, const FusionCase& c, bus::Vendo
   j.add("node_bad_samples", static_cast<uint64_t>(c_bad)).add("match_s", match_s);  // node counters: both phases
   j.add("target", 5000.0).add("meets_target", tp.frames_per_s >= 5000.0);
   j.add("peer", "rtosim").add("peer_value", 2000.0).add("ratio", tp.frames_per_s / 2000.0);
-  j.add("note", "as fast as possible, markers reliable keep-all; latency fields include queueing. peer_value is "
-                "rtosim's published IK rate (2,000 frames/s), not measured in this run");
+  j.add("note",
+        "as fast as possible, markers reliable keep-all; latency fields include queueing. peer_value is "
+        "rtosim's published IK rate (2,000 frames/s), not measured in this run");
   j.emit();
 }
 

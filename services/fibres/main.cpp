@@ -5,6 +5,7 @@
 #include "node/fibres_node.hpp"
 
 #include <cli/bus_flags.hpp>
+#include <cli/replica_flags.hpp>
 #include <cli/share_flags.hpp>
 #include <runtime/run_loop.hpp>
 
@@ -94,10 +95,11 @@ class Announcer {
   std::set<std::string> done_;
 };
 
-void add_options(CLI::App& app, msk::cli::BusFlags& b, msk::cli::ShareFlags& share, msk::fibres::FibresNodeOptions& o,
-                 msk::runtime::RunFlags& r, std::string& mode, std::string& kind) {
+void add_options(CLI::App& app, msk::cli::BusFlags& b, msk::cli::ShareFlags& share, msk::cli::ReplicaFlags& replica,
+                 msk::fibres::FibresNodeOptions& o, msk::runtime::RunFlags& r, std::string& mode, std::string& kind) {
   b.add_to(app);
   share.add_to(app);
+  replica.add_to(app);
   r.add_to(app, "stop after this many input samples");
   app.add_option("--model-subject", o.model_subject, "patient model to follow (default: the first announced)");
   app.add_option("--mode", mode, "embedded (deformed surfaces of muscle/mesh) or kinematic (motion/regions)");
@@ -143,16 +145,18 @@ int main(int argc, char** argv) {
   CLI::App app{"msk-fibres: muscle surfaces or region poses in, fibres (points, lengths) per muscle per frame out"};
   msk::cli::BusFlags b;
   msk::cli::ShareFlags share;
+  msk::cli::ReplicaFlags replica;
   msk::fibres::FibresNodeOptions o;
   msk::runtime::RunFlags r;
   std::string mode = "embedded", kind;
-  add_options(app, b, share, o, r, mode, kind);
+  add_options(app, b, share, replica, o, r, mode, kind);
   CLI11_PARSE(app, argc, argv);
   msk::runtime::install_stop_signals();
   try {
     o.mode = msk::fibres::parse_fibre_mode(mode);
     if (!kind.empty()) o.template_kind = msk::fibres::parse_template_kind(kind);
     o.share = share.share();
+    o.replica = replica.options();
     const bus::ParticipantOptions po = b.participant("msk-fibres");
     bus::Participant participant(po);
     msk::fibres::FibresNode node(participant, o);

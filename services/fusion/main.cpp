@@ -5,6 +5,7 @@
 
 #include <bus/errors.hpp>
 #include <cli/bus_flags.hpp>
+#include <cli/replica_flags.hpp>
 #include <io/c3d.hpp>
 #include <io/error.hpp>
 #include <io/mot.hpp>
@@ -109,6 +110,7 @@ int main(int argc, char** argv) {
       "msk-fusion: markers in, region poses and joint centres out (registration, calibration, "
       "functional joint centres, Kalman retargeting)"};
   msk::cli::BusFlags b;
+  msk::cli::ReplicaFlags replica;
   std::string model_subject, stream_subject, mapping, static_trial, write_mot;
   int functional_window = 0, calibration_frames = 20;
   std::vector<std::string> clusters, weights, feet;
@@ -116,6 +118,7 @@ int main(int argc, char** argv) {
   double outlier_mm = 15, step_scale = 1, functional_min_confidence = 0.5;
   msk::runtime::RunFlags run;
   b.add_to(app);
+  replica.add_to(app);
   run.add_to(app, "stop after fusing this many frames");
   app.add_option("--model-subject", model_subject, "patient model to follow (default: the first announced)");
   app.add_option("--stream-subject", stream_subject, "marker stream to fuse (default: any)");
@@ -143,6 +146,7 @@ int main(int argc, char** argv) {
 
   try {
     msk::fusion::FusionNodeOptions o{.model_subject = model_subject, .stream_subject = stream_subject};
+    o.replica = replica.options();
     o.fusion.registration.outlier_threshold_m = outlier_mm * 1e-3;
     o.fusion.markers.include_anatomical = include_anatomical;
     if (!mapping.empty())

@@ -4,6 +4,7 @@
 #include "node/wrapping_node.hpp"
 
 #include <cli/bus_flags.hpp>
+#include <cli/replica_flags.hpp>
 #include <cli/share_flags.hpp>
 #include <io/vtp.hpp>
 #include <runtime/run_loop.hpp>
@@ -93,12 +94,14 @@ int main(int argc, char** argv) {
   CLI::App app{"msk-wrapping: region poses in, wrapped lines of action and volume-preserving deformed muscles out"};
   msk::cli::BusFlags b;
   msk::cli::ShareFlags share;
+  msk::cli::ReplicaFlags replica;
   msk::runtime::RunFlags run;
   std::string subject, vtp_dir;
   bool no_deform = false, impenetrable = false, impenetrable_muscles = false;
   double rate_hz = 100;
   b.add_to(app);
   share.add_to(app);
+  replica.add_to(app);
   run.add_to(app, "stop after publishing the lines of this many frames");
   app.add_option("--model-subject", subject, "patient model to follow (default: the first announced)");
   app.add_flag("--no-deform", no_deform, "publish lines of action only");
@@ -119,6 +122,7 @@ int main(int argc, char** argv) {
     o.muscle_impenetrability = impenetrable_muscles;
     o.parallel_muscles = parallel;
     o.share = share.share();
+    o.replica = replica.options();
     msk::wrapping::WrappingNode node(participant, o);
     std::optional<SeriesWriter> series;
     if (!vtp_dir.empty()) series.emplace(vtp_dir);

@@ -80,7 +80,8 @@ TEST_P(FusionNodeOnBus, FusesEveryFrameOntoTheModel) {
   ASSERT_TRUE(node.wait_for_sources(1, kWait));
   // Frames first: the node keeps them until the model and the marker set arrive.
   for (size_t f = 0; f < 20; ++f) client.frames.write(marker_frame(trial, f));
-  ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.counters().frames_in >= 20; }, kWait));
+  ASSERT_TRUE(
+      wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.counters().frames_in >= 20; }, kWait));
   EXPECT_EQ(node.counters().frames_out, 0u);
   client.models.publish(m);
   client.sets.write(marker_set(trial));
@@ -116,10 +117,13 @@ TEST_P(FusionNodeOnBus, SwitchesRevisionMidStreamAndSurvivesARestart) {
   client.models.publish(m1);
   client.sets.write(marker_set(trial));
   {
-    fusion::FusionNode node(reader_side(), {});
+    // The service's process: a participant of its own, gone with it.
+    bus::Participant process(test_options(GetParam().reader, partition()));
+    fusion::FusionNode node(process, {});
     ASSERT_TRUE(client.frames.wait_for_matched(1, kWait));
     ASSERT_TRUE(node.wait_for_sources(1, kWait));
-    ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.engine() != nullptr; }, kWait));
+    ASSERT_TRUE(
+        wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.engine() != nullptr; }, kWait));
     for (size_t f = 0; f < 30; ++f) client.frames.write(marker_frame(trial, f));
     ASSERT_TRUE(spin_until(node, client, 30));
     auto m2 = m1;
@@ -132,10 +136,14 @@ TEST_P(FusionNodeOnBus, SwitchesRevisionMidStreamAndSurvivesARestart) {
     for (size_t f = 30; f < 45; ++f) EXPECT_EQ(client.got_poses.at(f).header.model_revision, 2u) << "frame " << f;
   }
   // A new node (the service restarted) gets the model and marker set from transient-local data.
+  // Readers take its poses once they have seen the old process go (exclusive ownership: a
+  // Fast DDS reader notices a Cyclone participant's end by its lease only).
+  ASSERT_TRUE(wait_until([&] { return client.poses.matched() == 0; }, kWait));
   fusion::FusionNode restarted(reader_side(), {});
   ASSERT_TRUE(client.frames.wait_for_matched(1, kWait));
   ASSERT_TRUE(restarted.wait_for_sources(1, kWait));
-  ASSERT_TRUE(wait_until([&] { return restarted.spin_once(std::chrono::milliseconds(5)), restarted.engine() != nullptr; }, kWait));
+  ASSERT_TRUE(wait_until(
+      [&] { return restarted.spin_once(std::chrono::milliseconds(5)), restarted.engine() != nullptr; }, kWait));
   EXPECT_EQ(restarted.counters().model_revision, 2u);
   for (size_t f = 45; f < 60; ++f) client.frames.write(marker_frame(trial, f));
   ASSERT_TRUE(spin_until(restarted, client, 60));
@@ -151,10 +159,11 @@ TEST_P(FusionNodeOnBus, BadSamplesAreReportedAndTheStreamKeepsFlowing) {
   client.sets.write(marker_set(trial));
   ASSERT_TRUE(client.frames.wait_for_matched(1, kWait));
   ASSERT_TRUE(node.wait_for_sources(1, kWait));
-  ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.engine() != nullptr; }, kWait));
+  ASSERT_TRUE(
+      wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.engine() != nullptr; }, kWait));
   for (size_t f = 0; f < 10; ++f) {
     auto s = marker_frame(trial, f);
-    if (f == 3) s.positions.pop_back();                            // inconsistent arrays
+    if (f == 3) s.positions.pop_back();                                    // inconsistent arrays
     if (f == 5) s.positions[0] = std::numeric_limits<float>::quiet_NaN();  // NaN in a valid slot
     client.frames.write(s);
   }
@@ -189,21 +198,28 @@ TEST_P(FusionNodeOnBus, RetargetingIsSwitchedOnThroughTheControlTopic) {
   ASSERT_TRUE(requests.wait_for_matched(1, kWait));
   ASSERT_TRUE(client.frames.wait_for_matched(1, kWait));
   ASSERT_TRUE(node.wait_for_sources(1, kWait));
-  ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.engine() != nullptr; }, kWait));
+  ASSERT_TRUE(
+      wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.engine() != nullptr; }, kWait));
   EXPECT_EQ(node.engine()->skeleton(), nullptr);
-  requests.write({.subject = "phantom", .request_id = 1, .enabled = true, .step_length_scale = 1, .keep_foot_contacts = true});
+  requests.write(
+      {.subject = "phantom", .request_id = 1, .enabled = true, .step_length_scale = 1, .keep_foot_contacts = true});
   ASSERT_TRUE(wait_until(
       [&] { return node.spin_once(std::chrono::milliseconds(5)), node.engine() && node.engine()->skeleton(); }, kWait));
   // The femur is 10 % shorter in the target skeleton (pelvis -> hip -> femur end).
   auto lengths = node.engine()->skeleton()->rest_lengths();
   ASSERT_EQ(lengths.size(), 3u);
   lengths.back() *= 0.9;
-  requests.write({.subject = "phantom", .request_id = 2, .enabled = true, .step_length_scale = 1,
-                  .keep_foot_contacts = true, .segment_lengths = lengths});
+  requests.write({.subject = "phantom",
+                  .request_id = 2,
+                  .enabled = true,
+                  .step_length_scale = 1,
+                  .keep_foot_contacts = true,
+                  .segment_lengths = lengths});
   // An invalid request is refused with its id, and the last good constraints stay.
-  requests.write({.subject = "phantom", .request_id = 3, .enabled = true, .step_length_scale = -1,
-                  .keep_foot_contacts = true});
-  ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.counters().bad_samples > 0; }, kWait));
+  requests.write(
+      {.subject = "phantom", .request_id = 3, .enabled = true, .step_length_scale = -1, .keep_foot_contacts = true});
+  ASSERT_TRUE(
+      wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.counters().bad_samples > 0; }, kWait));
   EXPECT_NE(node.last_error().find("request 3"), std::string::npos) << node.last_error();
   std::vector<fusion::FusionFrame> frames;
   node.on_frame([&](const fusion::FusionFrame& f, const fusion::FusionEngine&) { frames.push_back(f); });

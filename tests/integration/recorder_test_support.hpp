@@ -136,10 +136,12 @@ class Publishers {
     return topic.find("ModelInfo") != std::string::npos || topic.find("MeshPart") != std::string::npos ||
            topic.find("MarkerSet") != std::string::npos;
   }
+  /// The frame stream QoS kept all (exclusive ownership, as the product's streams and as
+  /// recordings replay them), transient-local for the model topics.
   static bus::QosSettings qos_of(const std::string& topic) {
-    return {.reliability = bus::Reliability::reliable,
-            .durability = is_model_topic(topic) ? bus::Durability::transient_local : bus::Durability::volatile_,
-            .history_depth = 0};
+    auto q = bus::keep_all(bus::qos_for(bus::QosProfile::stream));
+    if (is_model_topic(topic)) q.durability = bus::Durability::transient_local;
+    return q;
   }
   /// A second writer of MarkerFrame samples (another participant), to check per-writer order.
   void add_second_marker_writer(const bus::Participant& p) {

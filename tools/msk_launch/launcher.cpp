@@ -62,6 +62,10 @@ Launcher::Launcher(const deploy::Deployment& deployment, LaunchOptions options)
   }
   if (mine.empty()) throw std::invalid_argument("no service to run on host '" + options_.host + "'");
   std::filesystem::create_directories(options_.log_dir);
+  // Each service's frame file (runtime::LastFrameFile): kept across its restarts, so a
+  // restarted process counts what it missed; none left from an earlier run.
+  std::filesystem::create_directories(state_dir());
+  for (const auto* s : mine) std::filesystem::remove(state_dir() / (s->name + ".frame"));
   if (const auto bus = bus_options(deployment_, options_.host)) {
     participant_ = std::make_unique<bus::Participant>(*bus);
     monitor_ = std::make_unique<StatusMonitor>(*participant_);
@@ -98,6 +102,7 @@ void Launcher::start(size_t i) {
     if (spec.program.empty()) return supervisor_->start_failed(i, "program '" + s.program + "' not found");
     spec.args = s.args;
     spec.env = deploy::service_environment(deployment_, s);
+    spec.env.push_back("MSK_STATE_DIR=" + state_dir().string());
   }
   try {
     children_[i].emplace(spec);

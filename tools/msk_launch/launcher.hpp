@@ -10,6 +10,7 @@
 #include <bus/participant.hpp>
 
 #include <chrono>
+#include <filesystem>
 #include <map>
 #include <memory>
 #include <optional>
@@ -45,6 +46,8 @@ class Launcher {
   void report(bool force);
   void stop_everything();
   deploy::ServiceSpec namespace_launcher(const deploy::HostSpec& host) const;
+  /// The services' frame files' folder ($MSK_STATE_DIR): LOGDIR/state.
+  std::filesystem::path state_dir() const { return std::filesystem::path(options_.log_dir) / "state"; }
 
   const deploy::Deployment& deployment_;
   LaunchOptions options_;

@@ -19,6 +19,15 @@ std::string config_from_environment(Vendor vendor) {
   return (std::filesystem::path(dir) / (std::string(to_string(vendor)) + ".xml")).string();
 }
 
+// A non-negative whole number from environment variable `name`, at most `max`.
+int64_t env_number(const char* name, const char* value, int64_t max) {
+  int64_t v = 0;
+  const auto [end, ec] = std::from_chars(value, value + std::char_traits<char>::length(value), v);
+  if (ec != std::errc() || *end != '\0' || v < 0 || v > max)
+    throw ConfigError(std::string(name) + ": '" + value + "' is not a whole number 0.." + std::to_string(max));
+  return v;
+}
+
 }  // namespace
 
 namespace detail {
@@ -67,7 +76,56 @@ ParticipantOptions options_from_environment(ParticipantOptions defaults) {
     defaults.domain = id;
   }
   if (const char* p = std::getenv("MSK_DDS_PARTITION"); p != nullptr && *p != '\0') defaults.partition = p;
+  if (const char* m = std::getenv("MSK_STREAM_MODE"); m != nullptr && *m != '\0') {
+    try {
+      defaults.streams.mode = parse_stream_mode(m);
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string("MSK_STREAM_MODE: ") + e.what());
+    }
+  }
+  if (const char* o = std::getenv("MSK_STREAM_OWNERSHIP"); o != nullptr && *o != '\0') {
+    try {
+      defaults.streams.ownership = parse_ownership(o);
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string("MSK_STREAM_OWNERSHIP: ") + e.what());
+    }
+  }
+  if (const char* s = std::getenv("MSK_OWNERSHIP_STRENGTH"); s != nullptr && *s != '\0')
+    defaults.streams.ownership_strength = static_cast<int32_t>(env_number("MSK_OWNERSHIP_STRENGTH", s, 1'000'000));
+  if (const char* l = std::getenv("MSK_STREAM_LEASE_MS"); l != nullptr && *l != '\0')
+    defaults.streams.lease = std::chrono::milliseconds(env_number("MSK_STREAM_LEASE_MS", l, 3'600'000));
   return defaults;
+}
+
+std::chrono::milliseconds participant_lease(const ParticipantOptions& options) noexcept {
+  const auto s = options.streams.lease;
+  return s.count() > 0 && s < options.lease ? s : options.lease;
+}
+
+const char* to_string(StreamMode mode) noexcept { return mode == StreamMode::live ? "live" : "lossless"; }
+
+StreamMode parse_stream_mode(std::string_view name) {
+  if (name == "live") return StreamMode::live;
+  if (name == "lossless") return StreamMode::lossless;
+  throw ConfigError("unknown stream mode '" + std::string(name) + "' (live or lossless)");
+}
+
+const char* to_string(Ownership ownership) noexcept { return ownership == Ownership::shared ? "shared" : "exclusive"; }
+
+Ownership parse_ownership(std::string_view name) {
+  if (name == "shared") return Ownership::shared;
+  if (name == "exclusive") return Ownership::exclusive;
+  throw ConfigError("unknown ownership '" + std::string(name) + "' (shared or exclusive)");
+}
+
+QosSettings Participant::endpoint_qos(QosSettings qos, bool writer) const noexcept {
+  if (!qos.frame_stream) return qos;
+  const auto& s = options_.streams;
+  if (s.mode == StreamMode::lossless) qos.history_depth = 0;
+  qos.ownership = s.ownership;
+  if (writer && qos.ownership_strength == 0) qos.ownership_strength = s.ownership_strength;
+  if (writer && qos.liveliness_lease.count() == 0) qos.liveliness_lease = s.lease;
+  return qos;
 }
 
 Participant::Participant(const ParticipantOptions& options) : options_(options) {

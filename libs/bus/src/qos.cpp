@@ -9,7 +9,8 @@ QosSettings qos_for(QosProfile profile, int32_t stream_depth) noexcept {
     case QosProfile::stream:
       return {.reliability = Reliability::reliable,
               .durability = Durability::volatile_,
-              .history_depth = stream_depth > 0 ? stream_depth : 1};
+              .history_depth = stream_depth > 0 ? stream_depth : 1,
+              .frame_stream = true};
     case QosProfile::status:
       return {.reliability = Reliability::best_effort,
               .durability = Durability::volatile_,

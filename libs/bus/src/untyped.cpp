@@ -23,11 +23,13 @@ UntypedWriter::UntypedWriter(const Participant& participant, const std::string& 
     : participant_(participant.backend()) {
   const TypeSupport& type = support_for(type_name);
   detail::check_topic_type(participant, topic, type_name);
-  impl_ = participant_->create_writer(type, topic, qos, detail::EndpointMode::serialized);
+  impl_ =
+      participant_->create_writer(type, topic, participant.endpoint_qos(qos, true), detail::EndpointMode::serialized);
 }
 
 void UntypedWriter::write(std::span<const std::byte> cdr, int64_t source_stamp_ns) {
-  if (cdr.size() < 4) throw SampleError("serialized sample of " + std::to_string(cdr.size()) + " bytes has no CDR header");
+  if (cdr.size() < 4)
+    throw SampleError("serialized sample of " + std::to_string(cdr.size()) + " bytes has no CDR header");
   impl_->write_serialized(cdr, source_stamp_ns);
 }
 
@@ -40,7 +42,8 @@ UntypedReader::UntypedReader(const Participant& participant, const std::string& 
     : participant_(participant.backend()), topic_(topic), type_name_(type_name) {
   const TypeSupport& type = support_for(type_name);
   detail::check_topic_type(participant, topic, type_name);
-  impl_ = participant_->create_reader(type, topic, qos, detail::EndpointMode::serialized);
+  impl_ =
+      participant_->create_reader(type, topic, participant.endpoint_qos(qos, false), detail::EndpointMode::serialized);
 }
 
 std::optional<SerializedSample> UntypedReader::try_take() {

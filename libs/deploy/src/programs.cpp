@@ -7,9 +7,9 @@ const std::vector<Program>& programs() {
       {"msk-scaling", "scaling", false, "scales an atlas to a patient and publishes the model (--publish)"},
       {"msk-model", "model", false, "publishes a model bundle, manifest or the phantom (publish)"},
       {"msk-motion-source", "source", false, "streams a marker trial as live motion"},
-      {"msk-fusion", "fusion", false, "markers in, region poses and joint centres out"},
-      {"msk-wrapping", "wrapping", false, "region poses in, lines of action and deformed muscles out", true},
-      {"msk-fibres", "fibres", false, "deformed muscles or region poses in, fibres out", true},
+      {"msk-fusion", "fusion", false, "markers in, region poses and joint centres out", false, true},
+      {"msk-wrapping", "wrapping", false, "region poses in, lines of action and deformed muscles out", true, true},
+      {"msk-fibres", "fibres", false, "deformed muscles or region poses in, fibres out", true, true},
       {"msk-viewer", "viewer", true, "the pipeline in a browser"},
       {"msk-bag", "recorder", false, "records topics to MCAP (record) or plays them back (play)"},
   };

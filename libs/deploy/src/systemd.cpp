@@ -55,6 +55,11 @@ std::string service_unit(const Deployment& d, const ServiceSpec& s, const System
   for (const auto& a : s.args) u << " " << systemd_quote(a);
   u << "\n";
   for (const auto& e : service_environment(d, s)) u << "Environment=" << systemd_quote(e) << "\n";
+  // The frame file a restarted process counts its missed frames from: kept across restarts,
+  // gone when the unit stops (runtime::LastFrameFile).
+  const std::string runtime_dir = "msk-" + d.name + "-" + s.name;
+  u << "RuntimeDirectory=" << runtime_dir << "\nRuntimeDirectoryPreserve=restart\n";
+  u << "Environment=MSK_STATE_DIR=%t/" << runtime_dir << "\n";  // %t: systemd's runtime folder
   u << "Restart=" << restart_value(s.restart.kind) << "\n";
   // systemd 252 (Debian 12) has no growing delay: the first backoff is the delay every time.
   u << "RestartSec=" << seconds(s.restart.backoff_s) << "\n";

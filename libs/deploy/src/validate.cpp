@@ -171,8 +171,9 @@ class Validator {
     return spec;
   }
 
-  // The shards of service i (spec, as service() read it); spec alone without `replicas`.
-  std::vector<ServiceSpec> replicate(int i, ServiceSpec spec, const Deployment& out) const {
+  // The processes of service i (spec, as service() read it): its shards and their standbys;
+  // spec alone without `replicas`.
+  std::vector<ServiceSpec> replicate(int i, ServiceSpec spec, Deployment& out) const {
     const auto& s = d_.service(i);
     if (!s.has_replicas()) return {std::move(spec)};
     const auto& r = s.replicas();
@@ -180,30 +181,64 @@ class Validator {
     const auto* rt = nested(t, s, "replicas", 0);
     const int where = line_in(t, s, "replicas", -1, spec.line);
     const std::string who = "service '" + s.name() + "'";
-    if (r.shards() < 2 || r.shards() > 64)
+    const Program& program = *find_program(spec.program);
+    if (r.shards() > 64)
       fail(line_in(rt, r, "shards", -1, where),
            who + ": replicas.shards is " + std::to_string(r.shards()) + ", not 2..64");
-    if (!find_program(spec.program)->per_muscle)
+    const uint32_t shards = std::max(1u, r.shards());
+    if (shards == 1 && r.standby_hosts_size() == 0)
+      fail(where, who + ": replicas has neither shards (2..64) nor standby_hosts");
+    if (shards > 1 && !program.per_muscle)
       fail(where, who + ": " + spec.program + " takes no share of the muscles (msk-wrapping and msk-fibres do)");
+    if (r.standby_hosts_size() > 0 && !program.failover)
+      fail(line_in(rt, r, "standby_hosts", 0, where),
+           who + ": " + spec.program + " has no hot standby (msk-fusion, msk-wrapping and msk-fibres do)");
     for (int k = 0; k < s.args_size(); ++k) {
       const auto flag = s.args(k).substr(0, s.args(k).find('='));
-      if (flag == "--shard" || flag == "--muscles")
+      if ((shards > 1 && (flag == "--shard" || flag == "--muscles")) ||
+          (r.standby_hosts_size() > 0 && (flag == "--failover-group" || flag == "--ownership-strength" ||
+                                          flag == "--stream-lease-ms" || flag == "--stream-ownership")))
         fail(line_in(t, s, "args", k, spec.line), who + ": " + flag + " is set from replicas");
     }
-    for (int k = 0; k < r.hosts_size(); ++k)
-      if (!out.find_host(r.hosts(k)))
-        fail(line_in(rt, r, "hosts", k, where), who + ": unknown host '" + r.hosts(k) + "' in replicas");
-    std::vector<ServiceSpec> shards;
-    for (uint32_t n = 1; n <= r.shards(); ++n) {
-      ServiceSpec shard = spec;
-      shard.name = spec.name + "-" + std::to_string(n);
-      if (!plain_name(shard.name))
-        fail(line_in(t, s, "name", -1, spec.line), who + ": shard name '" + shard.name + "' is too long");
-      if (r.hosts_size() > 0) shard.host = r.hosts(static_cast<int>((n - 1) % static_cast<uint32_t>(r.hosts_size())));
-      shard.args.insert(shard.args.end(), {"--shard", std::to_string(n) + "/" + std::to_string(r.shards())});
-      shards.push_back(std::move(shard));
+    auto check_hosts = [&](const std::string& field, int count, auto host) {
+      for (int k = 0; k < count; ++k)
+        if (!out.find_host(host(k)))
+          fail(line_in(rt, r, field, k, where), who + ": unknown host '" + host(k) + "' in replicas");
+    };
+    check_hosts("hosts", r.hosts_size(), [&](int k) { return r.hosts(k); });
+    check_hosts("standby_hosts", r.standby_hosts_size(), [&](int k) { return r.standby_hosts(k); });
+    const uint32_t lease_ms = r.lease_ms() > 0 ? r.lease_ms() : 300;
+    const int standbys = r.standby_hosts_size();
+    if (standbys > 0) out.exclusive_streams = true;
+    std::vector<ServiceSpec> processes;
+    auto add = [&](ServiceSpec p, const std::string& name) {
+      p.name = name;
+      if (!plain_name(p.name))
+        fail(line_in(t, s, "name", -1, spec.line), who + ": process name '" + p.name + "' is too long");
+      processes.push_back(std::move(p));
+    };
+    for (uint32_t n = 1; n <= shards; ++n) {
+      ServiceSpec primary = spec;
+      const std::string group = shards > 1 ? spec.name + "-" + std::to_string(n) : spec.name;
+      if (r.hosts_size() > 0) primary.host = r.hosts(static_cast<int>((n - 1) % static_cast<uint32_t>(r.hosts_size())));
+      if (shards > 1)
+        primary.args.insert(primary.args.end(), {"--shard", std::to_string(n) + "/" + std::to_string(shards)});
+      if (standbys > 0)
+        primary.env.insert(primary.env.end(),
+                           {"MSK_FAILOVER_GROUP=" + group, "MSK_STREAM_LEASE_MS=" + std::to_string(lease_ms),
+                            "MSK_OWNERSHIP_STRENGTH=" + std::to_string(standbys + 1)});
+      for (int k = 1; k <= standbys; ++k) {
+        ServiceSpec standby = primary;
+        standby.host = r.standby_hosts(k - 1);
+        standby.env.back() = "MSK_OWNERSHIP_STRENGTH=" + std::to_string(standbys + 1 - k);
+        add(std::move(standby), group + "-standby" + (standbys > 1 ? std::to_string(k) : ""));
+      }
+      add(std::move(primary), group);
     }
-    return shards;
+    // The primary of each group first in the list (the standbys were added before it).
+    std::stable_partition(processes.begin(), processes.end(),
+                          [](const ServiceSpec& p) { return p.name.find("-standby") == std::string::npos; });
+    return processes;
   }
 
   void unique_names(const std::vector<ServiceSpec>& services) const {

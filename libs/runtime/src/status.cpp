@@ -108,7 +108,10 @@ void StatusPublisher::write_locked(StatusReport report) {
                  .bad_samples = report.bad_samples,
                  .mean_latency_s = report.mean_latency_s,
                  .message = report.message,
-                 .pid = static_cast<int32_t>(getpid())});
+                 .pid = static_cast<int32_t>(getpid()),
+                 .frames_missed = report.frames_missed,
+                 .last_frame = report.last_frame,
+                 .role = report.role});
   last_time_ = clock_();
   if (report.state == State::degraded) degraded_time_ = last_time_;
   // systemd (Type=notify) orders the units that wait for this one on readiness; a degraded

@@ -18,8 +18,12 @@ std::string describe(const msk::wire::RegionPoses& sample) {
 FibresNode::FibresNode(const bus::Participant& participant, FibresNodeOptions options)
     : options_(std::move(options)),
       assembler_(participant, options_.model_subject),
-      fibres_(participant, topics::fibres, bus::QosProfile::stream, options_.stream_depth),
-      status_(participant, "fibres") {
+      failover_(participant, options_.replica.failover),
+      fibres_(participant, topics::fibres, bus::qos_for(bus::QosProfile::stream, options_.stream_depth),
+              failover_.retain(), [](const msk::wire::FibreSet& s) { return s.subject + "/" + s.muscle; }),
+      status_(participant, "fibres"),
+      frame_file_(options_.replica.frame_file(status_.service())),
+      gaps_(frame_file_.previous()) {
   if (options_.mode == FibreMode::embedded)
     meshes_.emplace(participant, topics::meshes, bus::QosProfile::stream, options_.stream_depth);
   else
@@ -117,6 +121,7 @@ void FibresNode::handle(msk::wire::DeformedMesh&& sample) {
   const std::string name = describe(sample);
   FibreWorker* worker = worker_for(sample.muscle, name);
   if (!worker || !same_revision(sample.header, name)) return;
+  gaps_.saw(sample.subject + "/" + sample.muscle, sample.header.frame_index);
   // Without its mesh part the muscle has no decomposition, which its worker reports.
   if (const auto* part = model_->find_mesh(model_->find_muscle(sample.muscle)->mesh_part)) {
     try {
@@ -132,6 +137,7 @@ void FibresNode::handle(const msk::wire::RegionPoses& sample) {
   if (sample.subject != model_->subject) return;
   const std::string name = describe(sample);
   if (!same_revision(sample.header, name)) return;
+  gaps_.saw(sample.subject, sample.header.frame_index);
   auto motions = model::sample_motions(*model_, sample);
   // A muscle whose region has no pose reports it (naming the region) from its worker.
   if (!motions.missing.empty()) fail(name + ": no pose for region(s) " + model::join_names(motions.missing), false);
@@ -163,6 +169,8 @@ int FibresNode::drain(std::optional<bus::Reader<T>>& reader, std::chrono::millis
 int FibresNode::spin_once(std::chrono::milliseconds timeout) {
   if (auto m = assembler_.poll()) rebuild(std::move(*m));
   const int n = meshes_ ? drain(meshes_, timeout) : drain(poses_, timeout);
+  frame_file_.store(last_frame_.load());
+  if (const auto from = failover_.poll(runtime::newest_frame_of(fibres_))) fibres_.resend_from(*from);
   report_status();
   return n;
 }
@@ -191,14 +199,16 @@ runtime::StatusReport FibresNode::report() const {
 
 runtime::StatusReport FibresNode::report(runtime::State state, std::string message) const {
   const FibresCounters c = counters();
-  return {.state = state,
-          .model_revision = c.model_revision,
-          .frames_in = c.frames_in,
-          .frames_out = c.fibre_sets_out,
-          .frames_dropped = c.dropped,
-          .bad_samples = c.bad_samples + c.muscle_errors,
-          .mean_latency_s = c.mean_latency_s,
-          .message = std::move(message)};
+  runtime::StatusReport r{.state = state,
+                          .model_revision = c.model_revision,
+                          .frames_in = c.frames_in,
+                          .frames_out = c.fibre_sets_out,
+                          .frames_dropped = c.dropped,
+                          .bad_samples = c.bad_samples + c.muscle_errors,
+                          .mean_latency_s = c.mean_latency_s,
+                          .message = std::move(message)};
+  runtime::add_stream_health(r, gaps_, last_frame_.load(), failover_);
+  return r;
 }
 
 void FibresNode::finished(const FibreResult& r) {
@@ -215,6 +225,8 @@ void FibresNode::finished(const FibreResult& r) {
 
 void FibresNode::publish(const FibreResult& r) {
   fibres_.write(to_wire(*r.frame, r.decomposition->rest_lengths(), r.subject, r.muscle, r.header));
+  for (uint64_t seen = last_frame_.load(); r.header.frame_index > seen;)
+    if (last_frame_.compare_exchange_weak(seen, r.header.frame_index)) break;
   std::lock_guard lock(mutex_);
   ++counters_.fibre_sets_out;
   latency_sum_s_ += static_cast<double>(bus::now_ns() - r.header.source_stamp_ns) * 1e-9;

@@ -17,6 +17,7 @@
 #include <runtime/status.hpp>
 #include <wire/types.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <functional>
 #include <map>
@@ -87,6 +88,8 @@ class FibresNode {
   /// their paths (empty without vtp_dir). Call after wait_idle() for a complete series.
   /// \throws io::IoError when one cannot be written.
   std::vector<std::filesystem::path> finish_series() const;
+  /// This replica's failover role (not enabled unless options.replica names a group).
+  const runtime::FailoverRole& failover() const { return failover_; }
   /// The node's status publisher (status/services; the run loop sets it to stopping).
   runtime::StatusPublisher& status() { return status_; }
   /// The status now: starting until every muscle of the model followed is decomposed, then
@@ -116,8 +119,12 @@ class FibresNode {
   model::ModelAssembler assembler_;
   std::optional<bus::Reader<msk::wire::DeformedMesh>> meshes_;
   std::optional<bus::Reader<msk::wire::RegionPoses>> poses_;
-  bus::Writer<msk::wire::FibreSet> fibres_;
+  runtime::FailoverRole failover_;
+  runtime::RetainingWriter<msk::wire::FibreSet> fibres_;
   runtime::StatusPublisher status_;
+  runtime::LastFrameFile frame_file_;
+  runtime::FrameGaps gaps_;
+  std::atomic<uint64_t> last_frame_{0};  ///< newest frame index of a fibre set written (workers)
   std::optional<FibreSeriesWriter> series_;
   std::shared_ptr<const model::PatientModel> model_;
   std::vector<std::unique_ptr<FibreWorker>> workers_;  ///< one per muscle of the share, model order

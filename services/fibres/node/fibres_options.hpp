@@ -4,6 +4,7 @@
 
 #include <model/muscle_share.hpp>
 #include <model/patient_model.hpp>
+#include <runtime/failover.hpp>
 
 #include <cstdint>
 #include <filesystem>
@@ -48,6 +49,7 @@ struct FibresNodeOptions {
   double series_rate_hz = 100;  ///< input frame rate, for the .pvd time steps (frame index / rate)
   /// The muscles this replica decomposes and publishes (the others are another shard's).
   model::MuscleShare share;
+  runtime::ReplicaOptions replica;  ///< failover group, frame file
 };
 
 /// The template kind standing for the model's `kind`.

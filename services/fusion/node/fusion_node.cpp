@@ -2,6 +2,7 @@
 
 #include "fusion_wire.hpp"
 
+#include <algorithm>
 #include <chrono>
 
 namespace msk::fusion {
@@ -10,15 +11,19 @@ FusionNode::FusionNode(const bus::Participant& participant, FusionNodeOptions op
     : options_(std::move(options)),
       assembler_(participant, options_.model_subject),
       marker_set_reader_(participant, topics::marker_set, bus::QosProfile::model),
-      // Frames are never overwritten unread: a source streaming as fast as possible waits instead.
-      frames_(participant, topics::markers, bus::keep_all(bus::qos_for(bus::QosProfile::stream))),
+      frames_(participant, topics::markers, bus::QosProfile::stream, options_.stream_depth),
       requests_(participant, topics::retargeting, bus::QosProfile::stream),
-      regions_(participant, topics::regions, bus::QosProfile::stream, options_.stream_depth),
-      joints_(participant, topics::joints, bus::QosProfile::stream, options_.stream_depth),
-      status_(participant, "fusion") {}
+      failover_(participant, options_.replica.failover),
+      regions_(participant, topics::regions, bus::qos_for(bus::QosProfile::stream, options_.stream_depth),
+               failover_.retain(), [](const wire::RegionPoses& s) { return s.subject; }),
+      joints_(participant, topics::joints, bus::qos_for(bus::QosProfile::stream, options_.stream_depth),
+              failover_.retain(), [](const wire::JointCentres& s) { return s.subject; }),
+      status_(participant, "fusion"),
+      frame_file_(options_.replica.frame_file(status_.service())),
+      gaps_(frame_file_.previous()) {}
 
 bool FusionNode::wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const {
-  return regions_.wait_for_matched(n, timeout);
+  return regions_.writer().wait_for_matched(n, timeout);
 }
 
 void FusionNode::fail(const std::string& what) {
@@ -81,6 +86,8 @@ int FusionNode::fuse(const wire::MarkerFrame& frame, bool held) {
     const FusionFrame& f = engine_->process(frame.header.frame_index, positions_, valid_);
     regions_.write(to_wire_poses(f, engine_->model(), frame.header.source_stamp_ns));
     joints_.write(to_wire_joints(f, engine_->model(), frame.header.source_stamp_ns));
+    last_frame_ = std::max(last_frame_, frame.header.frame_index);
+    frame_file_.store(last_frame_);
     if (observer_) observer_(f, *engine_);
   } catch (const std::exception& e) {
     fail(e.what());
@@ -107,6 +114,7 @@ int FusionNode::spin_once(std::chrono::milliseconds timeout) {
   auto handle = [&](wire::MarkerFrame&& f) {
     ++counters_.frames_in;
     if (!options_.stream_subject.empty() && f.subject != options_.stream_subject) return;
+    gaps_.saw(f.subject, f.header.frame_index);
     if (!engine_) {
       pending_.push_back(std::move(f));
       if (pending_.size() > options_.max_pending_frames) pending_.pop_front(), ++counters_.frames_dropped;
@@ -121,6 +129,10 @@ int FusionNode::spin_once(std::chrono::milliseconds timeout) {
     }
   if (first) handle(std::move(first->data));
   while (auto s = frames_.try_take()) handle(std::move(s->data));
+  if (const auto from = failover_.poll(runtime::newest_frame_of(regions_, joints_))) {
+    regions_.resend_from(*from);
+    joints_.resend_from(*from);
+  }
   status_.update(report());
   return fused;
 }
@@ -135,14 +147,16 @@ runtime::StatusReport FusionNode::report() const {
 }
 
 runtime::StatusReport FusionNode::report(runtime::State state, std::string message) const {
-  return {.state = state,
-          .model_revision = counters_.model_revision,
-          .frames_in = counters_.frames_in,
-          .frames_out = counters_.frames_out,
-          .frames_dropped = counters_.frames_dropped,
-          .bad_samples = counters_.bad_samples,
-          .mean_latency_s = counters_.mean_latency_s,
-          .message = std::move(message)};
+  runtime::StatusReport r{.state = state,
+                          .model_revision = counters_.model_revision,
+                          .frames_in = counters_.frames_in,
+                          .frames_out = counters_.frames_out,
+                          .frames_dropped = counters_.frames_dropped,
+                          .bad_samples = counters_.bad_samples,
+                          .mean_latency_s = counters_.mean_latency_s,
+                          .message = std::move(message)};
+  runtime::add_stream_health(r, gaps_, last_frame_, failover_);
+  return r;
 }
 
 }  // namespace msk::fusion

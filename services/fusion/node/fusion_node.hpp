@@ -12,6 +12,7 @@
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
+#include <runtime/failover.hpp>
 #include <runtime/status.hpp>
 #include <wire/types.hpp>
 
@@ -41,7 +42,10 @@ struct FusionNodeOptions {
   FusionOptions fusion;
   std::optional<io::MarkerTrial> static_trial;  ///< calibration trial, if any
   size_t max_pending_frames = 4096;             ///< frames kept while the model or marker set is missing
-  int32_t stream_depth = 1024;                  ///< keep-last depth of the writers (the frame reader keeps all)
+  /// Keep-last depth of the frame reader and the writers (a live reader too slow for the
+  /// stream loses the oldest frames and counts them; the lossless mode keeps all).
+  int32_t stream_depth = 1024;
+  runtime::ReplicaOptions replica;  ///< failover group, restart seed
 };
 
 /// Counters reported on status.
@@ -70,6 +74,8 @@ class FusionNode {
   bool wait_for_sources(size_t n, std::chrono::milliseconds timeout) const {
     return frames_.wait_for_matched(n, timeout);
   }
+  /// This replica's failover role (not enabled unless options.replica names a group).
+  const runtime::FailoverRole& failover() const { return failover_; }
   /// Waits until `n` readers of motion/regions are matched.
   bool wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const;
   /// Calls `observer` after every fused frame (on the thread of spin_once).
@@ -95,9 +101,13 @@ class FusionNode {
   bus::Reader<wire::MarkerSet> marker_set_reader_;
   bus::Reader<wire::MarkerFrame> frames_;
   bus::Reader<wire::RetargetingRequest> requests_;
-  bus::Writer<wire::RegionPoses> regions_;
-  bus::Writer<wire::JointCentres> joints_;
+  runtime::FailoverRole failover_;
+  runtime::RetainingWriter<wire::RegionPoses> regions_;
+  runtime::RetainingWriter<wire::JointCentres> joints_;
   runtime::StatusPublisher status_;
+  runtime::LastFrameFile frame_file_;
+  runtime::FrameGaps gaps_;
+  uint64_t last_frame_ = 0;
   std::optional<model::PatientModel> model_;
   std::optional<wire::MarkerSet> marker_set_;
   std::unique_ptr<FusionEngine> engine_;

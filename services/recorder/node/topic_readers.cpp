@@ -34,12 +34,15 @@ void TopicReaders::discover(const std::function<void(const std::string&)>& on_no
       continue;
     }
     // The reader must match every writer: reliable only if all are, transient-local only if
-    // all are; keep-all so a burst is never overwritten before it is taken.
+    // all are, exclusive as the writers are (a kind that must be equal; exclusive when any is:
+    // a deployment with hot standbys, whose replicas it records as their readers see them);
+    // keep-all so a burst is never overwritten before it is taken.
     bus::QosSettings qos{
         .reliability = bus::Reliability::reliable, .durability = bus::Durability::transient_local, .history_depth = 0};
     for (const auto& w : writers) {
       if (w.reliability == bus::Reliability::best_effort) qos.reliability = bus::Reliability::best_effort;
       if (w.durability == bus::Durability::volatile_) qos.durability = bus::Durability::volatile_;
+      if (w.ownership == bus::Ownership::exclusive) qos.ownership = bus::Ownership::exclusive;
     }
     try {
       auto r = std::make_unique<TopicReader>(TopicReader{.topic = topic, .type_name = type, .qos = qos});
@@ -73,6 +76,7 @@ uint32_t TopicReaders::stream_of(const TopicReader& r, const bus::SampleInfo& in
     s.qos.reliability = w->second.reliability;
     s.qos.durability = w->second.durability;
     s.qos.history_depth = w->second.history_depth;
+    s.qos.ownership = w->second.ownership;
   }
   const auto id = static_cast<uint32_t>(streams_.size());
   streams_.push_back(std::move(s));

@@ -92,6 +92,7 @@ std::map<std::string, std::string> channel_metadata(const StreamInfo& s) {
       {"dds.reliability", reliability_name(s.qos.reliability)},
       {"dds.durability", durability_name(s.qos.durability)},
       {"dds.history", history_text(s.qos.history_depth)},
+      {"dds.ownership", s.qos.ownership == bus::Ownership::exclusive ? "exclusive" : "shared"},
       {"dds.sequence", s.dds_sequence ? "dds" : "recorder"},
   };
 }
@@ -110,6 +111,11 @@ StreamInfo stream_from_channel(const mcap::Channel& c, const std::string& type_n
   if (dur != "volatile" && dur != "transient_local") bad(c, "dds.durability", dur);
   s.qos.durability = dur == "volatile" ? bus::Durability::volatile_ : bus::Durability::transient_local;
   s.qos.history_depth = parse_history(c, required(c, "dds.history"));
+  // Absent in recordings made before ownership was recorded: shared, as every writer was then.
+  if (const auto own = c.metadata.find("dds.ownership"); own != c.metadata.end()) {
+    if (own->second != "shared" && own->second != "exclusive") bad(c, "dds.ownership", own->second);
+    s.qos.ownership = own->second == "exclusive" ? bus::Ownership::exclusive : bus::Ownership::shared;
+  }
   const auto seq = c.metadata.find("dds.sequence");
   s.dds_sequence = seq != c.metadata.end() && seq->second == "dds";
   return s;
@@ -131,6 +137,11 @@ bus::QosSettings playback_qos(const StreamInfo& stream) {
   else if (q.history_depth < 0)
     q.history_depth = 1;
   q.liveliness_lease = std::chrono::milliseconds{0};
+  q.ownership_strength = 0;
+  // A reliable volatile stream is a frame stream: replayed keep-all, its writes wait for a slow
+  // reader (the lossless mode), with the ownership kind of the pipeline it is replayed into
+  // (the player's participant), whatever the recording's was.
+  q.frame_stream = q.reliability == bus::Reliability::reliable && q.durability == bus::Durability::volatile_;
   return q;
 }
 

@@ -27,11 +27,15 @@ wire::LineOfActionPaths to_wire(const MuscleLines& m, const std::string& subject
 WrappingNode::WrappingNode(const bus::Participant& participant, WrappingNodeOptions options)
     : options_(std::move(options)),
       assembler_(participant, options_.model_subject),
-      // Every frame's lines are published: the pose reader keeps every sample.
-      poses_(participant, topics::regions, bus::keep_all(bus::qos_for(bus::QosProfile::stream))),
-      lines_(participant, topics::lines, bus::QosProfile::stream, options_.stream_depth),
-      meshes_(participant, topics::meshes, bus::QosProfile::stream, options_.stream_depth),
-      status_(participant, "wrapping") {}
+      poses_(participant, topics::regions, bus::QosProfile::stream, options_.stream_depth),
+      failover_(participant, options_.replica.failover),
+      lines_(participant, topics::lines, bus::qos_for(bus::QosProfile::stream, options_.stream_depth),
+             failover_.retain(), [](const wire::LineOfActionPaths& s) { return s.subject + "/" + s.muscle; }),
+      meshes_(participant, topics::meshes, bus::qos_for(bus::QosProfile::stream, options_.stream_depth),
+              failover_.retain(), [](const wire::DeformedMesh& s) { return s.subject + "/" + s.muscle; }),
+      status_(participant, "wrapping"),
+      frame_file_(options_.replica.frame_file(status_.service())),
+      gaps_(frame_file_.previous()) {}
 
 WrappingNode::~WrappingNode() { workers_.clear(); }
 
@@ -151,6 +155,7 @@ void WrappingNode::handle(const wire::RegionPoses& sample) {
   }
   if (!model_ || !solver_) return;
   if (sample.subject != model_->subject) return;
+  gaps_.saw(sample.subject, sample.header.frame_index);
   // Regions missing from the sample get a NaN pose: the muscles that need them report it.
   auto [motions, missing] = model::sample_motions(*model_, sample);
   const std::string frame = "motion/regions sample " + std::to_string(sample.header.frame_index);
@@ -171,6 +176,7 @@ void WrappingNode::handle(const wire::RegionPoses& sample) {
       lines_.write(to_wire(all[k], model_->subject, header));
       ++counters_.line_sets_out;
     }
+    last_frame_ = std::max(last_frame_, header.frame_index);
     if (k < workers_.size() && workers_[k]) {
       MuscleJob job{.frame_index = header.frame_index, .source_stamp_ns = header.source_stamp_ns, .motions = motions};
       for (const auto& l : all[k].lines) job.lines.push_back(l.points);
@@ -193,6 +199,12 @@ int WrappingNode::spin_once(std::chrono::milliseconds timeout) {
   };
   if (first) process(first->data);
   while (auto s = poses_.try_take()) process(s->data);
+  frame_file_.store(last_frame_);
+  if (const auto from = failover_.poll(runtime::newest_frame_of(lines_, meshes_))) {
+    std::lock_guard lock(mutex_);
+    lines_.resend_from(*from);
+    meshes_.resend_from(*from);
+  }
   bool error = false;
   std::string message;
   {
@@ -224,13 +236,15 @@ std::string WrappingNode::ready_message() const {
 
 runtime::StatusReport WrappingNode::report(runtime::State state, std::string message) const {
   const WrappingCounters c = counters();
-  return {.state = state,
-          .model_revision = c.model_revision,
-          .frames_in = c.frames_in,
-          .frames_out = c.meshes_out,
-          .frames_dropped = c.meshes_dropped,
-          .bad_samples = c.bad_samples + c.muscle_errors,
-          .message = std::move(message)};
+  runtime::StatusReport r{.state = state,
+                          .model_revision = c.model_revision,
+                          .frames_in = c.frames_in,
+                          .frames_out = c.meshes_out,
+                          .frames_dropped = c.meshes_dropped,
+                          .bad_samples = c.bad_samples + c.muscle_errors,
+                          .message = std::move(message)};
+  runtime::add_stream_health(r, gaps_, last_frame_, failover_);
+  return r;
 }
 
 }  // namespace msk::wrapping

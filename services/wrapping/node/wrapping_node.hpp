@@ -14,6 +14,7 @@
 #include <bus/writer.hpp>
 #include <model/model_bus.hpp>
 #include <model/muscle_share.hpp>
+#include <runtime/failover.hpp>
 #include <runtime/status.hpp>
 #include <wire/types.hpp>
 
@@ -49,6 +50,7 @@ struct WrappingNodeOptions {
   /// The muscles this replica publishes lines and surfaces of (the others are another
   /// shard's). Muscle impenetrability avoids only neighbours of the same share.
   model::MuscleShare share;
+  runtime::ReplicaOptions replica;  ///< failover group, frame file
 };
 
 /// Counters reported on status.
@@ -80,6 +82,8 @@ class WrappingNode {
   bool wait_for_sources(size_t n, std::chrono::milliseconds timeout) const {
     return poses_.wait_for_matched(n, timeout);
   }
+  /// This replica's failover role (not enabled unless options.replica names a group).
+  const runtime::FailoverRole& failover() const { return failover_; }
   /// The node's status publisher (status/services; the run loop sets it to stopping).
   runtime::StatusPublisher& status() { return status_; }
   /// The status now: starting until a model is followed, ready while frames flow.
@@ -99,9 +103,13 @@ class WrappingNode {
   WrappingNodeOptions options_;
   model::ModelAssembler assembler_;
   bus::Reader<wire::RegionPoses> poses_;
-  bus::Writer<wire::LineOfActionPaths> lines_;
-  bus::Writer<wire::DeformedMesh> meshes_;
+  runtime::FailoverRole failover_;
+  runtime::RetainingWriter<wire::LineOfActionPaths> lines_;
+  runtime::RetainingWriter<wire::DeformedMesh> meshes_;
   runtime::StatusPublisher status_;
+  runtime::LastFrameFile frame_file_;
+  runtime::FrameGaps gaps_;
+  uint64_t last_frame_ = 0;
   std::shared_ptr<const model::PatientModel> model_;
   std::unique_ptr<LineOfActionSolver> solver_;
   std::vector<bool> in_share_;                          ///< per model muscle

@@ -125,6 +125,41 @@ TEST(Deployment, ReplicasAreShardsOnTheirHosts) {
   EXPECT_NE(std::find(env.begin(), env.end(), "MSK_SERVICE_NAME=wrapping-3"), env.end());
 }
 
+// Hot standbys: each shard gets one per standby host in its failover group, weaker in the
+// order of the hosts, with the group's lease; every service then streams with exclusive ownership.
+TEST(Deployment, StandbysJoinTheirShardsFailoverGroup) {
+  const auto d = parse_deployment(R"(
+    name: "standby"
+    host { name: "a" }
+    host { name: "b" }
+    host { name: "c" }
+    service { name: "fusion" program: "msk-fusion" host: "a" replicas { standby_hosts: ["b"] lease_ms: 250 } }
+    service { name: "wrapping" program: "msk-wrapping" after: "fusion"
+              replicas { shards: 2 hosts: ["a", "b"] standby_hosts: ["c", "b"] } }
+  )",
+                                  "/x/standby.textproto");
+  std::vector<std::string> names;
+  for (const auto& s : d.services) names.push_back(s.name + "@" + s.host);
+  EXPECT_EQ(names, (std::vector<std::string>{"fusion@a", "fusion-standby@b", "wrapping-1@a", "wrapping-2@b",
+                                             "wrapping-1-standby1@c", "wrapping-1-standby2@b", "wrapping-2-standby1@c",
+                                             "wrapping-2-standby2@b"}));
+  EXPECT_TRUE(d.exclusive_streams);
+  auto env_of = [&](const std::string& name) { return msk::deploy::service_environment(d, *d.find_service(name)); };
+  auto has = [](const std::vector<std::string>& env, const std::string& e) {
+    return std::find(env.begin(), env.end(), e) != env.end();
+  };
+  for (const char* e : {"MSK_FAILOVER_GROUP=fusion", "MSK_OWNERSHIP_STRENGTH=1", "MSK_STREAM_LEASE_MS=250",
+                        "MSK_STREAM_OWNERSHIP=exclusive"})
+    EXPECT_TRUE(has(env_of("fusion-standby"), e)) << e;
+  EXPECT_TRUE(has(env_of("fusion"), "MSK_OWNERSHIP_STRENGTH=2"));
+  EXPECT_TRUE(has(env_of("wrapping-2"), "MSK_OWNERSHIP_STRENGTH=3"));
+  EXPECT_TRUE(has(env_of("wrapping-2-standby2"), "MSK_OWNERSHIP_STRENGTH=1"));
+  EXPECT_TRUE(has(env_of("wrapping-2-standby2"), "MSK_FAILOVER_GROUP=wrapping-2"));
+  EXPECT_TRUE(has(env_of("wrapping-1"), "MSK_STREAM_LEASE_MS=300"));
+  EXPECT_EQ(d.find_service("wrapping-2-standby1")->args, (std::vector<std::string>{"--shard", "2/2"}));
+  EXPECT_EQ(d.find_service("wrapping-1")->after, (std::vector<std::string>{"fusion", "fusion-standby"}));
+}
+
 TEST(Deployment, SystemdUnitsFollowTheDeployment) {
   const auto d = parse_deployment(kPipeline, "/etc/msk/deploy/lab.textproto", {.data_root = "/srv/data"});
   const auto units = msk::deploy::systemd_units(d, {.host = "a", .prefix = "/opt/msk"});
@@ -141,6 +176,8 @@ TEST(Deployment, SystemdUnitsFollowTheDeployment) {
   EXPECT_NE(scaling.find("StartLimitBurst=4"), std::string::npos);
   EXPECT_NE(scaling.find("Environment=MSK_DDS_VENDOR=cyclone"), std::string::npos);
   EXPECT_NE(scaling.find("Environment=MSK_SERVICE_NAME=scaling"), std::string::npos);
+  EXPECT_NE(scaling.find("RuntimeDirectoryPreserve=restart"), std::string::npos);
+  EXPECT_NE(scaling.find("Environment=MSK_STATE_DIR=%t/msk-"), std::string::npos);
   // The source waits for fusion, which runs on the other host: a comment, not an ordering.
   const auto& source = units[1].text;
   EXPECT_NE(source.find("# Waits for 'fusion' on host 'b'"), std::string::npos);

@@ -30,6 +30,13 @@ class VendorError : public BusError {
   int code_;
 };
 
+/// A reliable write found no room in the writer's history before its blocking time ran out
+/// (a keep-all writer with a reader that does not acknowledge). The sample is not sent.
+class WriteTimeout : public VendorError {
+ public:
+  using VendorError::VendorError;
+};
+
 /// A topic exists on the domain with a different type than the one asked for.
 class TypeMismatchError : public BusError {
  public:

@@ -34,7 +34,8 @@ class Reader {
   Reader(const Participant& participant, const std::string& topic, const QosSettings& qos)
       : participant_(participant.backend()), topic_(topic) {
     detail::check_topic_type(participant, topic, type_support<T>().type_name);
-    impl_ = participant_->create_reader(type_support<T>(), topic, qos, detail::EndpointMode::typed);
+    impl_ = participant_->create_reader(type_support<T>(), topic, participant.endpoint_qos(qos, false),
+                                        detail::EndpointMode::typed);
   }
 
   ~Reader() {

@@ -25,5 +25,6 @@ inline constexpr const char* scaling_request = "scaling/request";  ///< ScalingR
 inline constexpr const char* recorder_control = "recorder/control";  ///< RecorderCommand
 inline constexpr const char* status = "status/services";             ///< ServiceStatus of every service
 inline constexpr const char* launch = "status/launch";               ///< SupervisedService of every supervised process
+inline constexpr const char* failover = "status/failover";           ///< FailoverClaim of every failover replica
 
 }  // namespace bus::topics

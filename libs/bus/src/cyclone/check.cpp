@@ -8,6 +8,7 @@ dds_return_t check(dds_return_t rc, std::string_view action, std::string_view su
   if (rc >= 0) return rc;
   std::string what = "Cyclone DDS: " + std::string(action);
   if (!subject.empty()) what += " '" + std::string(subject) + "'";
+  if (rc == DDS_RETCODE_TIMEOUT) throw WriteTimeout(what + ": " + dds_strretcode(rc), rc);
   throw VendorError(what + ": " + dds_strretcode(rc), rc);
 }
 

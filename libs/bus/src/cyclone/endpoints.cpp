@@ -245,6 +245,13 @@ void apply_endpoint_qos(dds_qos_t* qos, const QosSettings& s) {
   dds_qset_data_representation(qos, 1, &xcdr1);
   if (s.liveliness_lease.count() > 0)
     dds_qset_liveliness(qos, DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(s.liveliness_lease.count()));
+  const bool exclusive = s.ownership == Ownership::exclusive;
+  dds_qset_ownership(qos, exclusive ? DDS_OWNERSHIP_EXCLUSIVE : DDS_OWNERSHIP_SHARED);
+  if (exclusive) dds_qset_ownership_strength(qos, s.ownership_strength);
+  // A writer going away only unregisters its instances: a disposed instance stays its owner's
+  // for a reader that follows the specification strictly (Fast DDS), so the next writer of
+  // equal strength (a restarted service) would never be taken.
+  if (exclusive) dds_qset_writer_data_lifecycle(qos, false);
 }
 
 std::unique_ptr<detail::WriterBackend> make_writer(dds_entity_t participant, dds_entity_t publisher,

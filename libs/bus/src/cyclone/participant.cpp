@@ -56,7 +56,7 @@ class Domain {
 CycloneParticipant::CycloneParticipant(const ParticipantOptions& options)
     : domain_(Domain::acquire(options.domain, options.config_file)) {
   Qos pqos;
-  dds_qset_liveliness(pqos.get(), DDS_LIVELINESS_AUTOMATIC, DDS_SECS(options.lease.count()));
+  dds_qset_liveliness(pqos.get(), DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(participant_lease(options).count()));
   participant_ = Entity(dds_create_participant(options.domain, pqos.get(), nullptr), "create participant");
   Qos group;
   if (!options.partition.empty()) dds_qset_partition1(group.get(), options.partition.c_str());
@@ -103,6 +103,11 @@ DiscoveredWriter discovered_writer(const dds_builtintopic_endpoint_t& ep) {
   dds_history_kind_t hist{};
   int32_t depth = 0;
   if (dds_qget_history(ep.qos, &hist, &depth)) w.history_depth = hist == DDS_HISTORY_KEEP_ALL ? 0 : depth;
+  dds_ownership_kind_t own{};
+  if (dds_qget_ownership(ep.qos, &own))
+    w.ownership = own == DDS_OWNERSHIP_EXCLUSIVE ? Ownership::exclusive : Ownership::shared;
+  int32_t strength = 0;
+  if (dds_qget_ownership_strength(ep.qos, &strength)) w.ownership_strength = strength;
   return w;
 }
 

@@ -48,6 +48,7 @@ void apply_common(Q& q, const QosSettings& s) {
   limits.max_samples_per_instance =
       s.history_depth == 0 ? 65536 : std::max(limits.max_samples_per_instance, s.history_depth);
   limits.max_samples = limits.max_instances * limits.max_samples_per_instance;
+  q.ownership().kind = s.ownership == Ownership::exclusive ? dds::EXCLUSIVE_OWNERSHIP_QOS : dds::SHARED_OWNERSHIP_QOS;
   q.data_sharing().off();
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
@@ -57,6 +58,9 @@ dds::DataWriterQos writer_qos(dds::Publisher* publisher, const QosSettings& s) {
   apply_common(q, s);
   q.reliability().max_blocking_time = Duration_t(1, 0);
   q.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
+  q.ownership_strength().value = static_cast<uint32_t>(std::max(0, s.ownership_strength));
+  // As for Cyclone (apply_endpoint_qos): going away unregisters, never disposes.
+  if (s.ownership == Ownership::exclusive) q.writer_data_lifecycle().autodispose_unregistered_instances = false;
   q.representation().m_value = {dds::XCDR_DATA_REPRESENTATION};
   return q;
 }

@@ -40,8 +40,9 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
   }
   qos.name(options.name);
   auto& disc = qos.wire_protocol().builtin.discovery_config;
-  disc.leaseDuration = Duration_t(static_cast<int32_t>(options.lease.count()), 0);
-  disc.leaseDuration_announcementperiod = Duration_t(0, static_cast<uint32_t>(options.lease.count()) * 250'000'000u);
+  const double lease_s = static_cast<double>(participant_lease(options).count()) / 1000.0;
+  disc.leaseDuration = Duration_t(lease_s);
+  disc.leaseDuration_announcementperiod = Duration_t(lease_s / 4);
   return qos;
 }
 
@@ -68,6 +69,8 @@ void DiscoveryListener::on_publisher_discovery(dds::DomainParticipant*,
       qos.m_reliability.kind == dds::RELIABLE_RELIABILITY_QOS ? Reliability::reliable : Reliability::best_effort;
   w.durability =
       qos.m_durability.kind == dds::VOLATILE_DURABILITY_QOS ? Durability::volatile_ : Durability::transient_local;
+  w.ownership = qos.m_ownership.kind == dds::EXCLUSIVE_OWNERSHIP_QOS ? Ownership::exclusive : Ownership::shared;
+  w.ownership_strength = static_cast<int32_t>(qos.m_ownershipStrength.value);
   writers_[key] = w;  // history_depth stays -1: SEDP does not carry it
 }
 

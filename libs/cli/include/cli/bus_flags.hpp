@@ -11,14 +11,19 @@
 
 namespace msk::cli {
 
-/// The values of --vendor, --domain, --config and --partition as given (empty / -1: not given).
+/// The values of --vendor, --domain, --config, --partition, --stream-mode, --ownership-strength
+/// and --stream-lease-ms as given (empty / -1: not given).
 struct BusFlags {
-  std::string vendor;     ///< "cyclone" or "fastdds"
-  int domain = -1;        ///< DDS domain id
-  std::string config;     ///< vendor configuration file (deploy/)
-  std::string partition;  ///< DDS partition every endpoint joins
+  std::string vendor;            ///< "cyclone" or "fastdds"
+  int domain = -1;               ///< DDS domain id
+  std::string config;            ///< vendor configuration file (deploy/)
+  std::string partition;         ///< DDS partition every endpoint joins
+  std::string stream_mode;       ///< "live" or "lossless"
+  std::string stream_ownership;  ///< "shared" or "exclusive"
+  int ownership_strength = -1;   ///< of the frame stream writers
+  int stream_lease_ms = -1;      ///< liveliness lease of the frame stream writers
 
-  /// Adds the four options to `app` (or a subcommand), bound to this object, which must
+  /// Adds the options to `app` (or a subcommand), bound to this object, which must
   /// outlive the parsing.
   void add_to(CLI::App& app);
 

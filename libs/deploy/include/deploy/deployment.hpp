@@ -74,7 +74,9 @@ struct Deployment {
   std::string partition;
   std::vector<HostSpec> hosts;
   std::vector<ServiceSpec> services;  ///< in start order: every service after those it waits for
-  std::filesystem::path file;         ///< the file it was read from (absolute)
+  /// Some service has hot standbys: every frame stream goes with exclusive ownership.
+  bool exclusive_streams = false;
+  std::filesystem::path file;  ///< the file it was read from (absolute)
 
   /// The service or host called `name`, or null.
   const ServiceSpec* find_service(const std::string& name) const;
@@ -95,8 +97,11 @@ struct ReadOptions {
 };
 
 /// The environment a service's process gets, before its own `env`: the bus settings
-/// (MSK_DDS_VENDOR, MSK_DDS_DOMAIN, MSK_DDS_CONFIG, MSK_DDS_PARTITION) and its instance and
-/// host names (MSK_SERVICE_NAME, MSK_HOST_NAME), then `service.env`; "NAME=value" each.
+/// (MSK_DDS_VENDOR, MSK_DDS_DOMAIN, MSK_DDS_CONFIG, MSK_DDS_PARTITION, and
+/// MSK_STREAM_OWNERSHIP=exclusive in a deployment with standbys) and its instance and host
+/// names (MSK_SERVICE_NAME, MSK_HOST_NAME), then `service.env` (where a replicated service's
+/// failover settings are: MSK_FAILOVER_GROUP, MSK_OWNERSHIP_STRENGTH, MSK_STREAM_LEASE_MS);
+/// "NAME=value" each.
 std::vector<std::string> service_environment(const Deployment& deployment, const ServiceSpec& service);
 
 /// Reads and validates the deployment file at `path`.

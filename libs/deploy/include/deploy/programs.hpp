@@ -13,6 +13,7 @@ struct Program {
   bool takes_port = false;  ///< listens on TCP; a service's `port` becomes --port N
   std::string summary;
   bool per_muscle = false;  ///< takes a share of the muscles (--shard I/N, --muscles): may be sharded
+  bool failover = false;    ///< may have hot standbys (--failover-group and the stream settings)
 };
 
 /// Every program a deployment may name.

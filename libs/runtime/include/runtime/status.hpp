@@ -36,6 +36,9 @@ struct StatusReport {
   uint64_t frames_in = 0, frames_out = 0, frames_dropped = 0, bad_samples = 0;
   double mean_latency_s = 0;  ///< source stamp to output written (s)
   std::string message;
+  uint64_t frames_missed = 0;  ///< input frame indices never received (runtime::FrameGaps)
+  uint64_t last_frame = 0;     ///< newest frame index put out
+  std::string role;            ///< failover replicas: primary, standby or taking over; else empty
 };
 
 /// The instance name a service reports: $MSK_SERVICE_NAME when set (a supervisor names each

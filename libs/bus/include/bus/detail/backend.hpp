@@ -35,6 +35,8 @@ struct DiscoveredWriter {
   /// Keep-last depth the writer announced; 0 keep-all; -1 when discovery does not carry it
   /// (Fast DDS never announces history, Cyclone does).
   int32_t history_depth = -1;
+  Ownership ownership = Ownership::shared;
+  int32_t ownership_strength = 0;
 };
 
 namespace detail {

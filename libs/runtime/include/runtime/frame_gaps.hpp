@@ -1,0 +1,63 @@
+#pragma once
+/// \file The frames an input stream never delivered, counted from its frame indices: what a
+/// live reader lost (dropped upstream, on a lossy link, or for this reader when it was too
+/// slow), and what a restarted process missed while it was down.
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace msk::runtime {
+
+class FrameGaps {
+ public:
+  /// `resume_after`: the newest frame index the previous process of this service put out
+  /// (LastFrameFile::previous()); the first frame of every stream then counts the frames
+  /// after it as missed.
+  explicit FrameGaps(std::optional<uint64_t> resume_after = std::nullopt) : resume_after_(resume_after) {}
+
+  /// Records frame `frame` of stream `key` (a writer's instance: a subject, a subject and
+  /// muscle) and returns how many frame indices were skipped before it: frames between the
+  /// newest seen and this one. An older or repeated index (a looped replay, a failover resend)
+  /// skips none. Thread-safe.
+  uint64_t saw(const std::string& key, uint64_t frame);
+
+  /// Frames missed over every stream so far.
+  uint64_t missed() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::optional<uint64_t> resume_after_;
+  std::map<std::string, uint64_t> newest_;
+  uint64_t missed_ = 0;
+};
+
+/// The newest frame index a service put out, kept in a small file so that the process a
+/// supervisor restarts knows where the one before stopped, even after a SIGKILL (the file is
+/// written in place every frame; the kernel keeps what a killed process wrote). The folder is
+/// $MSK_STATE_DIR: msk-launch gives each run a fresh one, a systemd unit its runtime folder,
+/// which lives across restarts only.
+class LastFrameFile {
+ public:
+  /// No file: store() does nothing, previous() is none.
+  LastFrameFile() = default;
+  /// Opens (creating) `path` and reads the frame a previous process stored there.
+  /// \throws std::runtime_error naming the file when it cannot be opened.
+  explicit LastFrameFile(const std::filesystem::path& path);
+  ~LastFrameFile();
+  LastFrameFile(LastFrameFile&& other) noexcept;
+  LastFrameFile& operator=(LastFrameFile&& other) noexcept;
+
+  /// The frame the previous process stored, if any.
+  std::optional<uint64_t> previous() const noexcept { return previous_; }
+  /// Stores `frame` (one write in place). Errors are ignored: the count is a diagnostic.
+  void store(uint64_t frame) noexcept;
+
+ private:
+  int fd_ = -1;
+  std::optional<uint64_t> previous_;
+};
+
+}  // namespace msk::runtime
