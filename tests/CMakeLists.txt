@@ -88,6 +88,11 @@ set_tests_properties(msk_bag_pipeline_zero_loss PROPERTIES TIMEOUT 600 RUN_SERIA
 add_test(NAME msk_launch COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_launch.sh ${PROJECT_BINARY_DIR}
                                  ${PROJECT_SOURCE_DIR} 160)
 set_tests_properties(msk_launch PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+# A stage restarted by the launcher alone: the frames it missed, in the recording and on its
+# status; domain 164.
+add_test(NAME msk_launch_restart COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_launch_restart.sh
+                                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 164)
+set_tests_properties(msk_launch_restart PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 add_test(NAME msk_launch_check COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_launch_check.sh $<TARGET_FILE:msk-launch>
                                        ${PROJECT_SOURCE_DIR})
 set_tests_properties(msk_launch_check PROPERTIES TIMEOUT 120 ENVIRONMENT "MSK_DATA_ROOT=${MSK_DATA_ROOT}")

@@ -1,7 +1,8 @@
-// msk-bag info, recover and filter: the verbs that work on files alone.
+// msk-bag info, verify, frames, recover and filter: the verbs that work on files alone.
 #include "verbs.hpp"
 
 #include <recorder/bag_writer.hpp>
+#include <recorder/frames.hpp>
 #include <recorder/recording.hpp>
 
 #include <mcap/recover.hpp>
@@ -24,6 +25,33 @@ mcap::Compression compression_of(const std::string& name) {
 
 int run_info(const FileFlags& f) {
   std::fputs(format_summary(summarise_recording(recording_files(f.input))).c_str(), stdout);
+  return 0;
+}
+
+// Per frame stream topic and instance: frames held, first..last, and the missing ranges.
+int run_frames(const FileFlags& f, bool json) {
+  uint64_t missing = 0;
+  for (const auto& [key, c] : frame_coverage(recording_files(f.input))) {
+    const auto& [topic, instance] = key;
+    std::string ranges;
+    for (const auto& [a, b] : c.missing)
+      ranges +=
+          (ranges.empty() ? "" : ",") + (a == b ? std::to_string(a) : std::to_string(a) + "-" + std::to_string(b));
+    missing += c.missing_count();
+    if (json)
+      std::printf(
+          "{\"topic\":\"%s\",\"instance\":\"%s\",\"samples\":%llu,\"frames\":%llu,\"first\":%llu,"
+          "\"last\":%llu,\"missing\":%llu,\"missing_ranges\":\"%s\"}\n",
+          topic.c_str(), instance.c_str(), static_cast<unsigned long long>(c.samples),
+          static_cast<unsigned long long>(c.distinct()), static_cast<unsigned long long>(c.first),
+          static_cast<unsigned long long>(c.last), static_cast<unsigned long long>(c.missing_count()), ranges.c_str());
+    else
+      std::printf("  %-16s %-28s frames %llu..%llu: %llu held (%llu samples), %llu missing%s%s\n", topic.c_str(),
+                  instance.c_str(), static_cast<unsigned long long>(c.first), static_cast<unsigned long long>(c.last),
+                  static_cast<unsigned long long>(c.distinct()), static_cast<unsigned long long>(c.samples),
+                  static_cast<unsigned long long>(c.missing_count()), ranges.empty() ? "" : ": ", ranges.c_str());
+  }
+  if (!json) std::printf("msk-bag: %llu frame(s) missing in all\n", static_cast<unsigned long long>(missing));
   return 0;
 }
 
@@ -128,6 +156,16 @@ Verb add_verify(CLI::App& app) {
   CLI::App* sub = app.add_subcommand("verify", "check that no sample is missing: DDS sequence numbers per writer");
   sub->add_option("input", flags->input, "the recording's (first) file")->required();
   return {sub, [flags] { return run_verify(*flags); }};
+}
+
+Verb add_frames(CLI::App& app) {
+  auto flags = std::make_shared<FileFlags>();
+  auto json = std::make_shared<bool>(false);
+  CLI::App* sub = app.add_subcommand(
+      "frames", "which frame indices each frame stream topic and instance holds, and the missing ranges");
+  sub->add_option("input", flags->input, "the recording's (first) file")->required();
+  sub->add_flag("--json", *json, "one JSON object per topic and instance");
+  return {sub, [flags, json] { return run_frames(*flags, *json); }};
 }
 
 Verb add_recover(CLI::App& app) {

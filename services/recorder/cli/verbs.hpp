@@ -34,6 +34,7 @@ Verb add_record(CLI::App& app);
 Verb add_play(CLI::App& app);
 Verb add_info(CLI::App& app);
 Verb add_verify(CLI::App& app);
+Verb add_frames(CLI::App& app);
 Verb add_recover(CLI::App& app);
 Verb add_filter(CLI::App& app);
 Verb add_control(CLI::App& app);

@@ -53,6 +53,7 @@ void fill_from_status(Row& r, const wire::ServiceStatus& s) {
   r.state = runtime::to_string(runtime::from_wire(s.state));
   r.frames_in = s.frames_in, r.frames_out = s.frames_out, r.frames_dropped = s.frames_dropped;
   r.bad_samples = s.bad_samples, r.model_revision = s.model_revision;
+  r.frames_missed = s.frames_missed, r.last_frame = s.last_frame, r.role = s.role;
   r.latency_ms = s.mean_latency_s * 1e3;
   if (r.message.empty() || r.process == "ready") r.message = s.message;
   if (r.process.empty()) r.pid = s.pid;  // a supervised row shows the running process only

@@ -38,6 +38,8 @@ std::optional<int64_t> field_of(const Row& r, const std::string& field) {
   if (field == "frames_in") return static_cast<int64_t>(r.frames_in);
   if (field == "frames_out") return static_cast<int64_t>(r.frames_out);
   if (field == "frames_dropped") return static_cast<int64_t>(r.frames_dropped);
+  if (field == "frames_missed") return static_cast<int64_t>(r.frames_missed);
+  if (field == "last_frame") return static_cast<int64_t>(r.last_frame);
   if (field == "bad_samples") return static_cast<int64_t>(r.bad_samples);
   if (field == "model_revision") return r.model_revision;
   if (field == "restarts") return r.restarts;
@@ -48,17 +50,23 @@ std::optional<int64_t> field_of(const Row& r, const std::string& field) {
 
 bool known_field(const std::string& field) { return field_of(Row{}, field).has_value(); }
 
+// The named word of a row: its service state, process state or failover role.
+const std::string& word_of(const Row& r, const std::string& field) {
+  return field == "state" ? r.state : field == "process" ? r.process : r.role;
+}
+
 }  // namespace
 
 std::string format_table(const std::vector<Row>& rows) {
-  std::vector<std::vector<std::string>> cells{
-      {"SERVICE", "HOST", "PROCESS", "STATE", "PID", "IN", "OUT", "DROPPED", "BAD", "LATENCY", "RESTARTS", "MESSAGE"}};
+  std::vector<std::vector<std::string>> cells{{"SERVICE", "HOST", "PROCESS", "STATE", "PID", "IN", "OUT", "DROPPED",
+                                               "MISSED", "BAD", "LATENCY", "RESTARTS", "MESSAGE"}};
   for (const auto& r : rows) {
     char latency[32];
     std::snprintf(latency, sizeof latency, "%.2f ms", r.latency_ms);
     cells.push_back({r.service, r.host, or_dash(r.process), or_dash(r.state), r.pid ? std::to_string(r.pid) : "-",
                      std::to_string(r.frames_in), std::to_string(r.frames_out), std::to_string(r.frames_dropped),
-                     std::to_string(r.bad_samples), latency, std::to_string(r.restarts), r.message});
+                     std::to_string(r.frames_missed), std::to_string(r.bad_samples), latency,
+                     std::to_string(r.restarts), r.message});
   }
   std::vector<size_t> width(cells.front().size(), 0);
   for (const auto& line : cells)
@@ -80,9 +88,10 @@ std::string format_json(const std::vector<Row>& rows) {
     out << "{\"service\":" << json_string(r.service) << ",\"host\":" << json_string(r.host)
         << ",\"process\":" << json_string(r.process) << ",\"state\":" << json_string(r.state) << ",\"pid\":" << r.pid
         << ",\"frames_in\":" << r.frames_in << ",\"frames_out\":" << r.frames_out
-        << ",\"frames_dropped\":" << r.frames_dropped << ",\"bad_samples\":" << r.bad_samples
-        << ",\"model_revision\":" << r.model_revision << ",\"latency_ms\":" << r.latency_ms
-        << ",\"restarts\":" << r.restarts << ",\"last_exit\":" << r.last_exit
+        << ",\"frames_dropped\":" << r.frames_dropped << ",\"frames_missed\":" << r.frames_missed
+        << ",\"last_frame\":" << r.last_frame << ",\"role\":" << json_string(r.role)
+        << ",\"bad_samples\":" << r.bad_samples << ",\"model_revision\":" << r.model_revision
+        << ",\"latency_ms\":" << r.latency_ms << ",\"restarts\":" << r.restarts << ",\"last_exit\":" << r.last_exit
         << ",\"message\":" << json_string(r.message) << "}\n";
   return out.str();
 }
@@ -93,7 +102,7 @@ Condition::Condition(const std::string& text) : text_(text) {
   if (!std::regex_match(text, m, whole))
     throw std::invalid_argument("condition '" + text + "': expected TERM OP TERM (OP one of >= > == != <= <)");
   op_ = m[2] == "=" ? "==" : m[2].str();
-  static const std::regex state(R"(^([A-Za-z0-9][A-Za-z0-9_.-]*)\.(state|process)$)");
+  static const std::regex state(R"(^([A-Za-z0-9][A-Za-z0-9_.-]*)\.(state|process|role)$)");
   std::smatch s;
   const std::string lhs = m[1], rhs = m[3];
   if (std::regex_match(lhs, s, state)) {
@@ -123,7 +132,8 @@ Condition::Term Condition::parse_term(const std::string& term) const {
     } else {
       throw std::invalid_argument("condition '" + text_ + "': '" + f +
                                   "' is neither an integer nor service.field (frames_in, frames_out, frames_dropped, "
-                                  "bad_samples, model_revision, restarts, pid, last_exit; one field per product)");
+                                  "frames_missed, last_frame, bad_samples, model_revision, restarts, pid, last_exit; "
+                                  "one field per product)");
     }
   }
   return out;
@@ -155,7 +165,7 @@ bool Condition::holds(const std::vector<Row>& rows) const {
   if (!state_service_.empty()) {
     const Row* r = find_row(rows, state_service_);
     if (!r) return false;
-    const bool equal = (state_field_ == "state" ? r->state : r->process) == state_value_;
+    const bool equal = word_of(*r, state_field_) == state_value_;
     return op_ == "==" ? equal : !equal;
   }
   const auto a = sum(left_, rows), b = sum(right_, rows);
@@ -171,7 +181,7 @@ bool Condition::holds(const std::vector<Row>& rows) const {
 std::string Condition::explain(const std::vector<Row>& rows) const {
   if (!state_service_.empty()) {
     const Row* r = find_row(rows, state_service_);
-    return text_ + ": " + (r ? or_dash(state_field_ == "state" ? r->state : r->process) : "no such service yet");
+    return text_ + ": " + (r ? or_dash(word_of(*r, state_field_)) : "no such service yet");
   }
   const auto a = sum(left_, rows), b = sum(right_, rows);
   auto show = [](const std::optional<int64_t>& v) { return v ? std::to_string(*v) : std::string("?"); };

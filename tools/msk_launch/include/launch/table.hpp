@@ -16,6 +16,8 @@ struct Row {
   std::string state;    ///< the service's own state ("starting", "ready", ...); empty: no status yet
   int pid = 0;
   uint64_t frames_in = 0, frames_out = 0, frames_dropped = 0, bad_samples = 0;
+  uint64_t frames_missed = 0, last_frame = 0;
+  std::string role;  ///< failover replicas: primary, standby, taking over
   uint32_t model_revision = 0;
   double latency_ms = 0;
   uint32_t restarts = 0;
@@ -31,8 +33,9 @@ std::string format_json(const std::vector<Row>& rows);
 /// A condition on the rows: `SUM OP SUM`, each SUM of terms `service.field`, integers and
 /// their products with integers (`fibres.frames_out+fibres.frames_dropped>=wrapping.frames_in*3`),
 /// or `service.state==NAME`
-/// / `service.process==NAME`. Fields: frames_in, frames_out, frames_dropped, bad_samples,
-/// model_revision, restarts, pid, last_exit. Operators: >= > == != <= <.
+/// / `service.process==NAME` / `service.role==NAME`. Fields: frames_in, frames_out,
+/// frames_dropped, frames_missed, last_frame, bad_samples, model_revision, restarts, pid,
+/// last_exit. Operators: >= > == != <= <.
 class Condition {
  public:
   /// \throws std::invalid_argument naming the text and what is wrong with it.

@@ -1,0 +1,96 @@
+#include <recorder/frames.hpp>
+#include <recorder/recording.hpp>
+
+#include <cstring>
+#include <set>
+
+namespace msk::recorder {
+namespace {
+
+/// Key strings before the FrameHeader of each frame stream type (idl/motion, muscle, fibres).
+int leading_strings(const std::string& type_name) {
+  if (type_name == "msk::MarkerFrame" || type_name == "msk::RegionPoses" || type_name == "msk::JointCentres") return 1;
+  if (type_name == "msk::LineOfActionPaths" || type_name == "msk::DeformedMesh" || type_name == "msk::FibreSet")
+    return 2;
+  return 0;
+}
+
+/// Reads XCDR1 primitives after the 4-byte encapsulation header, aligned from its end.
+class CdrCursor {
+ public:
+  explicit CdrCursor(std::span<const std::byte> cdr) : cdr_(cdr) {}
+  bool little_endian() const { return cdr_.size() >= 2 && (static_cast<uint8_t>(cdr_[1]) & 1) != 0; }
+  template <class T>
+  std::optional<T> read() {
+    pos_ = 4 + (pos_ - 4 + sizeof(T) - 1) / sizeof(T) * sizeof(T);
+    if (pos_ + sizeof(T) > cdr_.size()) return std::nullopt;
+    unsigned char b[sizeof(T)];
+    std::memcpy(b, cdr_.data() + pos_, sizeof(T));
+    pos_ += sizeof(T);
+    T v = 0;
+    for (size_t i = 0; i < sizeof(T); ++i) v |= static_cast<T>(b[little_endian() ? i : sizeof(T) - 1 - i]) << (8 * i);
+    return v;
+  }
+  std::optional<std::string> string() {
+    const auto n = read<uint32_t>();
+    if (!n || *n == 0 || *n > cdr_.size() - pos_) return std::nullopt;
+    std::string s(reinterpret_cast<const char*>(cdr_.data() + pos_), *n - 1);  // less the NUL
+    pos_ += *n;
+    return s;
+  }
+
+ private:
+  std::span<const std::byte> cdr_;
+  size_t pos_ = 4;
+};
+
+}  // namespace
+
+std::optional<SampleFrame> sample_frame(const std::string& type_name, std::span<const std::byte> cdr) {
+  const int strings = leading_strings(type_name);
+  if (strings == 0 || cdr.size() < 4) return std::nullopt;
+  CdrCursor c(cdr);
+  SampleFrame out;
+  for (int k = 0; k < strings; ++k) {
+    const auto s = c.string();
+    if (!s) return std::nullopt;
+    out.instance += (k ? "/" : "") + *s;
+  }
+  const auto frame = c.read<uint64_t>();
+  if (!frame) return std::nullopt;
+  out.frame_index = *frame;
+  return out;
+}
+
+uint64_t FrameCoverage::missing_count() const {
+  uint64_t n = 0;
+  for (const auto& [a, b] : missing) n += b - a + 1;
+  return n;
+}
+
+std::map<std::pair<std::string, std::string>, FrameCoverage> frame_coverage(
+    const std::vector<std::filesystem::path>& files) {
+  std::map<std::pair<std::string, std::string>, std::set<uint64_t>> frames;
+  std::map<std::pair<std::string, std::string>, uint64_t> samples;
+  read_recording(files, [&](const PlaybackSample& s) {
+    if (const auto f = sample_frame(s.stream->type_name, s.message->data)) {
+      const auto key = std::make_pair(s.stream->topic, f->instance);
+      frames[key].insert(f->frame_index);
+      ++samples[key];
+    }
+    return true;
+  });
+  std::map<std::pair<std::string, std::string>, FrameCoverage> out;
+  for (const auto& [key, set] : frames) {
+    FrameCoverage c{.samples = samples[key], .first = *set.begin(), .last = *set.rbegin()};
+    uint64_t expect = c.first;
+    for (uint64_t f : set) {
+      if (f > expect) c.missing.emplace_back(expect, f - 1);
+      expect = f + 1;
+    }
+    out[key] = std::move(c);
+  }
+  return out;
+}
+
+}  // namespace msk::recorder
