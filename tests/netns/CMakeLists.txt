@@ -18,3 +18,12 @@ set_tests_properties(launch_hosts_netns PROPERTIES
   TIMEOUT 300
   RUN_SERIAL TRUE
   LABELS "netns")
+# Hot standby across three namespace hosts: the primary fusion killed, every frame recorded;
+# domain 165.
+add_test(NAME failover_hosts_netns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/failover_hosts.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 165)
+set_tests_properties(failover_hosts_netns PROPERTIES
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300
+  RUN_SERIAL TRUE
+  LABELS "netns")

@@ -84,7 +84,9 @@ deploy::ServiceSpec Launcher::namespace_launcher(const deploy::HostSpec& host) c
             "--quiet",       "--log-dir",
             options_.log_dir};
   if (!options_.bin_dir.empty()) s.args.insert(s.args.end(), {"--bin-dir", options_.bin_dir});
-  s.restart = {.kind = deploy::RestartPolicy::Kind::on_failure};
+  // Never restarted: it ends (exit 1) when its host's services have ended and one failed, and
+  // a new one would start them again whatever their own policies say. Its services die with it.
+  s.restart = {.kind = deploy::RestartPolicy::Kind::never};
   return s;
 }
 

@@ -220,7 +220,10 @@ class Validator {
     for (uint32_t n = 1; n <= shards; ++n) {
       ServiceSpec primary = spec;
       const std::string group = shards > 1 ? spec.name + "-" + std::to_string(n) : spec.name;
-      if (r.hosts_size() > 0) primary.host = r.hosts(static_cast<int>((n - 1) % static_cast<uint32_t>(r.hosts_size())));
+      if (r.hosts_size() > 0) {
+        primary.host = r.hosts(static_cast<int>((n - 1) % static_cast<uint32_t>(r.hosts_size())));
+        config(s, primary, where);
+      }
       if (shards > 1)
         primary.args.insert(primary.args.end(), {"--shard", std::to_string(n) + "/" + std::to_string(shards)});
       if (standbys > 0)
@@ -230,6 +233,7 @@ class Validator {
       for (int k = 1; k <= standbys; ++k) {
         ServiceSpec standby = primary;
         standby.host = r.standby_hosts(k - 1);
+        config(s, standby, where);
         standby.env.back() = "MSK_OWNERSHIP_STRENGTH=" + std::to_string(standbys + 1 - k);
         add(std::move(standby), group + "-standby" + (standbys > 1 ? std::to_string(k) : ""));
       }
@@ -259,6 +263,9 @@ class Validator {
       where = line_in(bt, d_.bus(), cyclone ? "cyclone_config" : "fastdds_config", -1, line("bus"));
     }
     if (given.empty()) return;
+    // One entry for the services of every host: each process gets its own host's config.
+    for (auto at = given.find("${host}"); at != std::string::npos; at = given.find("${host}"))
+      given.replace(at, 7, spec.host);
     const std::filesystem::path p =
         std::filesystem::path(given).is_absolute() ? std::filesystem::path(given) : folder_ / given;
     spec.config = p.lexically_normal();

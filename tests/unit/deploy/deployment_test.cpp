@@ -130,6 +130,7 @@ TEST(Deployment, ReplicasAreShardsOnTheirHosts) {
 TEST(Deployment, StandbysJoinTheirShardsFailoverGroup) {
   const auto d = parse_deployment(R"(
     name: "standby"
+    bus { cyclone_config: "cyclonedds-${host}.xml" }
     host { name: "a" }
     host { name: "b" }
     host { name: "c" }
@@ -137,7 +138,7 @@ TEST(Deployment, StandbysJoinTheirShardsFailoverGroup) {
     service { name: "wrapping" program: "msk-wrapping" after: "fusion"
               replicas { shards: 2 hosts: ["a", "b"] standby_hosts: ["c", "b"] } }
   )",
-                                  "/x/standby.textproto");
+                                  "/x/standby.textproto", {.check_files = false});
   std::vector<std::string> names;
   for (const auto& s : d.services) names.push_back(s.name + "@" + s.host);
   EXPECT_EQ(names, (std::vector<std::string>{"fusion@a", "fusion-standby@b", "wrapping-1@a", "wrapping-2@b",
@@ -158,6 +159,10 @@ TEST(Deployment, StandbysJoinTheirShardsFailoverGroup) {
   EXPECT_TRUE(has(env_of("wrapping-1"), "MSK_STREAM_LEASE_MS=300"));
   EXPECT_EQ(d.find_service("wrapping-2-standby1")->args, (std::vector<std::string>{"--shard", "2/2"}));
   EXPECT_EQ(d.find_service("wrapping-1")->after, (std::vector<std::string>{"fusion", "fusion-standby"}));
+  // Each process takes its own host's config.
+  EXPECT_EQ(d.find_service("fusion-standby")->config, "/x/cyclonedds-b.xml");
+  EXPECT_EQ(d.find_service("wrapping-1-standby1")->config, "/x/cyclonedds-c.xml");
+  EXPECT_EQ(d.find_service("wrapping-1")->config, "/x/cyclonedds-a.xml");
 }
 
 TEST(Deployment, SystemdUnitsFollowTheDeployment) {
