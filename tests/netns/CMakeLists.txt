@@ -27,3 +27,12 @@ set_tests_properties(failover_hosts_netns PROPERTIES
   TIMEOUT 300
   RUN_SERIAL TRUE
   LABELS "netns")
+# Host b's link down for 5 s mid-stream: no restart, frames flow again, the gap reported;
+# domain 166.
+add_test(NAME link_down_netns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/link_down.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 166)
+set_tests_properties(link_down_netns PROPERTIES
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300
+  RUN_SERIAL TRUE
+  LABELS "netns")

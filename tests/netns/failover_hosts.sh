@@ -79,6 +79,14 @@ for h in "${HOSTS[@]}"; do
     { gsub(/@SELF_ADDR@/, self); print }' "$repo/deploy/netns/fastdds.xml.in" > "$work/fastdds-$h.xml"
 done
 
+# Fast DDS leaves out an interface that is not up yet ("All whitelist interfaces were filtered
+# out") and never looks again: start nothing before every link is up.
+for nsif in "$PREFIX-a:veth-a" "$PREFIX-b:veth-b" "$PREFIX-c:veth-c"; do
+  for _ in $(seq 100); do
+    ip -n "${nsif%%:*}" link show "${nsif#*:}" | grep -q "state UP" && break
+    sleep 0.05
+  done
+done
 frames=1500
 deployment="$work/failover.textproto"
 cat > "$deployment" <<END

@@ -68,6 +68,14 @@ for v in cyclonedds fastdds; do
   sed -e "s/@SELF_ADDR@/$ADDR_B/g" -e "s/@PEER_ADDR@/$ADDR_A/g" "$repo/deploy/netns/$v.xml.in" > "$work/$v-b.xml"
 done
 
+# Fast DDS leaves out an interface that is not up yet ("All whitelist interfaces were filtered
+# out") and never looks again: start nothing before every link is up.
+for nsif in "$NS_A:veth-a" "$NS_B:veth-b"; do
+  for _ in $(seq 100); do
+    ip -n "${nsif%%:*}" link show "${nsif#*:}" | grep -q "state UP" && break
+    sleep 0.05
+  done
+done
 deployment="$work/hosts.textproto"
 cat > "$deployment" <<END
 name: "hosts"
