@@ -7,6 +7,7 @@
 // - lossless: nothing is lost for msk-fibres either; it gets every frame once resumed.
 // (1.5 s is under the 2 s participant lease: a reader stopped for longer is taken for gone.)
 #include <harness/bus_fixture.hpp>
+#include <harness/status_board.hpp>
 
 #include <bus/reader.hpp>
 #include <bus/topics.hpp>
@@ -56,20 +57,6 @@ std::vector<Case> all_cases() {
 
 using BackPressure = ::testing::TestWithParam<Case>;
 
-/// The newest status of one service instance.
-struct StatusOf {
-  StatusOf(bus::Participant& p, std::string service)
-      : service(std::move(service)), reader(p, bus::topics::status, bus::QosProfile::status) {}
-  const wire::ServiceStatus* get() {
-    while (auto s = reader.try_take())
-      if (s->data.service == service) latest = s->data;
-    return latest ? &*latest : nullptr;
-  }
-  std::string service;
-  bus::Reader<wire::ServiceStatus> reader;
-  std::optional<wire::ServiceStatus> latest;
-};
-
 wire::DeformedMesh rest_surface(const model::PatientModel& m, const model::Muscle& muscle) {
   wire::DeformedMesh out{.subject = m.subject, .muscle = muscle.name};
   const auto& v = m.find_mesh(muscle.mesh_part)->mesh.vertices;
@@ -97,9 +84,9 @@ TEST_P(BackPressure, AStoppedReaderNeverHoldsTheWriterUp) {
                bus::to_string(mode), "--model-subject", model.subject, "--quiet"},
       .env = {"MSK_SERVICE_NAME=stalled-fibres"},
       .out = ChildStdout::to_stderr});
-  StatusOf status(reader_side, "stalled-fibres");
-  ASSERT_TRUE(
-      wait_until([&] { return status.get() && status.get()->state == wire::ServiceState::SERVICE_READY; }, kWait))
+  StatusBoard board(reader_side);
+  auto status = [&] { return board.get("stalled-fibres"); };
+  ASSERT_TRUE(wait_until([&] { return status() && status()->state == wire::ServiceState::SERVICE_READY; }, kWait))
       << "msk-fibres never decomposed the phantom";
 
   bus::Writer<wire::DeformedMesh> writer(writer_side, bus::topics::meshes, bus::QosProfile::stream, 64);
@@ -141,11 +128,11 @@ TEST_P(BackPressure, AStoppedReaderNeverHoldsTheWriterUp) {
   // msk-fibres, resumed: what it took and what it counts missed add up to what was sent.
   const bool settled = wait_until(
       [&] {
-        const auto* s = status.get();
+        const auto* s = status();
         return s && s->frames_in + s->frames_missed >= kFrames;
       },
       kWait);
-  const auto* s = status.get();
+  const auto* s = status();
   ASSERT_NE(s, nullptr);
   EXPECT_TRUE(settled) << s->frames_in << " taken + " << s->frames_missed << " missed of " << kFrames;
   EXPECT_EQ(s->frames_in + s->frames_missed, kFrames);

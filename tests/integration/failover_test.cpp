@@ -4,6 +4,7 @@
 // live at 100 Hz. The primary is killed with SIGKILL mid-stream; a consumer (in this process)
 // still gets the region poses of every frame index, and the standby says it took over.
 #include <harness/bus_fixture.hpp>
+#include <harness/status_board.hpp>
 
 #include <bus/reader.hpp>
 #include <bus/topics.hpp>
@@ -54,22 +55,6 @@ ChildProcess start_replica(bus::Vendor vendor, const std::string& partition, con
                 .env = {"MSK_SERVICE_NAME=" + name},
                 .out = ChildStdout::to_stderr});
 }
-
-/// The newest status of every instance.
-struct StatusBoard {
-  explicit StatusBoard(bus::Participant& p) : reader(p, bus::topics::status, bus::QosProfile::status) {}
-  const wire::ServiceStatus* get(const std::string& service) {
-    while (auto s = reader.try_take()) latest[s->data.service] = s->data;
-    const auto it = latest.find(service);
-    return it == latest.end() ? nullptr : &it->second;
-  }
-  bool role_is(const std::string& service, const std::string& role) {
-    const auto* s = get(service);
-    return s && s->role == role;
-  }
-  bus::Reader<wire::ServiceStatus> reader;
-  std::map<std::string, wire::ServiceStatus> latest;
-};
 
 TEST_P(Failover, KillingThePrimaryLosesNoFrame) {
   const auto partition = unique_partition();

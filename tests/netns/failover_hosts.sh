@@ -11,91 +11,21 @@
 # standby, and the standby says it is the primary.
 # Exit 77 (skip) when not root or namespaces are unavailable; MSK_NETNS_REQUIRED=1 fails instead.
 set -euo pipefail
-readonly SELF=failover_hosts
+readonly SELF=failover_hosts TAG=fo
 [[ $# -eq 3 ]] || { echo "usage: $0 BUILD_DIR REPO DOMAIN" >&2; exit 2; }
 build=$1 repo=$2 domain=$3
 launch="$build/bin/msk-launch" bag="$build/bin/msk-bag"
-skip() {
-  if [[ ${MSK_NETNS_REQUIRED:-0} == 1 ]]; then echo "$SELF: FAILED (MSK_NETNS_REQUIRED=1): $*" >&2; exit 1; fi
-  echo "$SELF: SKIPPED: $*" >&2
-  exit 77
-}
-((EUID == 0)) || skip "needs root to create network namespaces (running as uid $EUID)"
-command -v ip >/dev/null 2>&1 || skip "'ip' (iproute2) is not installed"
-ip netns list >/dev/null 2>&1 || skip "'ip netns' is not available"
-
-readonly HOSTS=(a b c) PREFIX="msk-fo-$$"
-declare -A ADDR=([a]=10.79.0.1 [b]=10.79.0.2 [c]=10.79.0.3)
-work=$(mktemp -d "${TMPDIR:-/tmp}/msk-failover-hosts.XXXXXX")
-launcher=""
-cleanup() {
-  local rc=$?
-  trap - EXIT
-  set +e
-  [[ -n $launcher ]] && kill -TERM "$launcher" 2>/dev/null && wait "$launcher" 2>/dev/null
-  for ns in "$PREFIX-sw" "$PREFIX-a" "$PREFIX-b" "$PREFIX-c"; do
-    if ip netns list 2>/dev/null | grep -qw -- "$ns"; then
-      for pid in $(ip netns pids "$ns" 2>/dev/null); do kill -KILL "$pid" 2>/dev/null; done
-      ip netns del "$ns" 2>/dev/null
-    fi
-  done
-  rm -rf -- "$work"
-  exit "$rc"
-}
-trap cleanup EXIT
-fail() {
-  echo "$SELF: $*" >&2
-  for f in "$work"/*.out "$work"/*.err "$work"/logs/*.log; do [[ -s $f ]] && { echo "--- $f" >&2; tail -15 "$f" >&2; }; done
-  exit 1
-}
-for stale in $(ip netns list 2>/dev/null | sed -nE 's/^(msk-fo-[0-9]+-[a-z]+)( .*)?$/\1/p'); do
-  pid=${stale#msk-fo-}
-  pid=${pid%-*}
-  kill -0 "$pid" 2>/dev/null || ip netns del "$stale" 2>/dev/null || true
-done
-ip netns add "$PREFIX-sw" 2>"$work/netns.err" || skip "cannot create a network namespace: $(cat "$work/netns.err")"
-ip -n "$PREFIX-sw" link add br0 type bridge
-ip -n "$PREFIX-sw" link set br0 up
-for h in "${HOSTS[@]}"; do
-  ip netns add "$PREFIX-$h"
-  ip link add "veth-$h" netns "$PREFIX-$h" type veth peer name "port-$h" netns "$PREFIX-sw"
-  ip -n "$PREFIX-sw" link set "port-$h" master br0 up
-  ip -n "$PREFIX-$h" link set lo up
-  ip -n "$PREFIX-$h" addr add "${ADDR[$h]}/24" dev "veth-$h"
-  ip -n "$PREFIX-$h" link set "veth-$h" multicast off
-  ip -n "$PREFIX-$h" link set "veth-$h" up
-done
-# Each host's configs: its own address, and every host as a peer (the templates name one).
-for h in "${HOSTS[@]}"; do
-  awk -v self="${ADDR[$h]}" -v peers="${ADDR[a]} ${ADDR[b]} ${ADDR[c]}" '
-    /@PEER_ADDR@/ { n = split(peers, p, " "); for (i = 1; i <= n; ++i) { l = $0; gsub(/@PEER_ADDR@/, p[i], l); print l } next }
-    /<Peer address="@SELF_ADDR@"\/>/ { next }
-    { gsub(/@SELF_ADDR@/, self); print }' "$repo/deploy/netns/cyclonedds.xml.in" > "$work/cyclonedds-$h.xml"
-  awk -v self="${ADDR[$h]}" -v peers="${ADDR[a]} ${ADDR[b]} ${ADDR[c]}" '
-    /<locator>/ && !inlist { buf = $0 "\n"; inloc = 1; next }
-    inloc { buf = buf $0 "\n"; if ($0 ~ /<\/locator>/) { inloc = 0
-              if (buf ~ /@PEER_ADDR@/) { n = split(peers, p, " "); for (i = 1; i <= n; ++i) { b = buf; gsub(/@PEER_ADDR@/, p[i], b); printf "%s", b } }
-            } next }
-    { gsub(/@SELF_ADDR@/, self); print }' "$repo/deploy/netns/fastdds.xml.in" > "$work/fastdds-$h.xml"
-done
-
-# Fast DDS leaves out an interface that is not up yet ("All whitelist interfaces were filtered
-# out") and never looks again: start nothing before every link is up.
-for nsif in "$PREFIX-a:veth-a" "$PREFIX-b:veth-b" "$PREFIX-c:veth-c"; do
-  for _ in $(seq 100); do
-    ip -n "${nsif%%:*}" link show "${nsif#*:}" | grep -q "state UP" && break
-    sleep 0.05
-  done
-done
+source "$repo/tests/netns/lib.sh"
+netns_hosts a=10.79.0.1 b=10.79.0.2 c=10.79.0.3
 frames=1500
 deployment="$work/failover.textproto"
 cat > "$deployment" <<END
 name: "failover"
 domain: $domain
 bus { vendor: "cyclone" cyclone_config: "cyclonedds-\${host}.xml" fastdds_config: "fastdds-\${host}.xml" }
-host { name: "a" address: "${ADDR[a]}" netns: "$PREFIX-a" }
-host { name: "b" address: "${ADDR[b]}" netns: "$PREFIX-b" }
-host { name: "c" address: "${ADDR[c]}" netns: "$PREFIX-c" }
+host { name: "a" address: "${ADDR[a]}" netns: "$(ns a)" }
+host { name: "b" address: "${ADDR[b]}" netns: "$(ns b)" }
+host { name: "c" address: "${ADDR[c]}" netns: "$(ns c)" }
 service { name: "scaling" program: "msk-scaling" host: "a"
           args: ["--phantom", "--phantom-patient", "--publish", "--quiet"] ready_timeout_s: 30 }
 service { name: "recorder" program: "msk-bag" host: "a" vendor: "fastdds" after: "scaling"
@@ -110,7 +40,7 @@ END
 "$launch" check "$deployment" > "$work/check.out" || fail "check refused the deployment: $(cat "$work/check.out")"
 "$launch" run "$deployment" --log-dir "$work/logs" --quiet > "$work/launch.out" 2> "$work/launch.err" &
 launcher=$!
-on_a() { ip netns exec "$PREFIX-a" "$@"; }
+on_a() { ip netns exec "$(ns a)" "$@"; }
 wait_until() {
   on_a "$launch" wait "$deployment" --vendor cyclone --config "$work/cyclonedds-a.xml" --timeout "$1" "${@:2}" \
     >> "$work/wait.out" 2>> "$work/wait.err"

@@ -10,78 +10,20 @@
 # the services' resident memory after the fault is printed beside the figure before it.
 # Exit 77 (skip) when not root or namespaces are unavailable; MSK_NETNS_REQUIRED=1 fails instead.
 set -euo pipefail
-readonly SELF=link_down
+readonly SELF=link_down TAG=ld
 [[ $# -eq 3 ]] || { echo "usage: $0 BUILD_DIR REPO DOMAIN" >&2; exit 2; }
 build=$1 repo=$2 domain=$3
 launch="$build/bin/msk-launch" bag="$build/bin/msk-bag"
-skip() {
-  if [[ ${MSK_NETNS_REQUIRED:-0} == 1 ]]; then echo "$SELF: FAILED (MSK_NETNS_REQUIRED=1): $*" >&2; exit 1; fi
-  echo "$SELF: SKIPPED: $*" >&2
-  exit 77
-}
-((EUID == 0)) || skip "needs root to create network namespaces (running as uid $EUID)"
-command -v ip >/dev/null 2>&1 || skip "'ip' (iproute2) is not installed"
-ip netns list >/dev/null 2>&1 || skip "'ip netns' is not available"
-
-readonly NS_A="msk-ld-$$-a" NS_B="msk-ld-$$-b" ADDR_A=10.80.0.1 ADDR_B=10.80.0.2
-work=$(mktemp -d "${TMPDIR:-/tmp}/msk-link-down.XXXXXX")
-launcher=""
-cleanup() {
-  local rc=$?
-  trap - EXIT
-  set +e
-  [[ -n $launcher ]] && kill -TERM "$launcher" 2>/dev/null && wait "$launcher" 2>/dev/null
-  for ns in "$NS_A" "$NS_B"; do
-    if ip netns list 2>/dev/null | grep -qw -- "$ns"; then
-      for pid in $(ip netns pids "$ns" 2>/dev/null); do kill -KILL "$pid" 2>/dev/null; done
-      ip netns del "$ns" 2>/dev/null
-    fi
-  done
-  rm -rf -- "$work"
-  exit "$rc"
-}
-trap cleanup EXIT
-fail() {
-  echo "$SELF: $*" >&2
-  for f in "$work"/*.out "$work"/*.err "$work"/logs/*.log; do [[ -s $f ]] && { echo "--- $f" >&2; tail -15 "$f" >&2; }; done
-  exit 1
-}
-for stale in $(ip netns list 2>/dev/null | sed -nE 's/^(msk-ld-[0-9]+-[ab])( .*)?$/\1/p'); do
-  pid=${stale#msk-ld-}
-  pid=${pid%-*}
-  kill -0 "$pid" 2>/dev/null || ip netns del "$stale" 2>/dev/null || true
-done
-ip netns add "$NS_A" 2>"$work/netns.err" || skip "cannot create a network namespace: $(cat "$work/netns.err")"
-ip netns add "$NS_B"
-ip link add veth-a netns "$NS_A" type veth peer name veth-b netns "$NS_B"
-for side in A B; do
-  ns_var=NS_$side addr_var=ADDR_$side ifc=veth-${side,,}
-  ip -n "${!ns_var}" link set lo up
-  ip -n "${!ns_var}" addr add "${!addr_var}/24" dev "$ifc"
-  ip -n "${!ns_var}" link set "$ifc" multicast off
-  ip -n "${!ns_var}" link set "$ifc" up
-done
-for v in cyclonedds fastdds; do
-  sed -e "s/@SELF_ADDR@/$ADDR_A/g" -e "s/@PEER_ADDR@/$ADDR_B/g" "$repo/deploy/netns/$v.xml.in" > "$work/$v-a.xml"
-  sed -e "s/@SELF_ADDR@/$ADDR_B/g" -e "s/@PEER_ADDR@/$ADDR_A/g" "$repo/deploy/netns/$v.xml.in" > "$work/$v-b.xml"
-done
-
-# Fast DDS leaves out an interface that is not up yet ("All whitelist interfaces were filtered
-# out") and never looks again: start nothing before every link is up.
-for nsif in "$NS_A:veth-a" "$NS_B:veth-b"; do
-  for _ in $(seq 100); do
-    ip -n "${nsif%%:*}" link show "${nsif#*:}" | grep -q "state UP" && break
-    sleep 0.05
-  done
-done
+source "$repo/tests/netns/lib.sh"
+netns_hosts a=10.80.0.1 b=10.80.0.2
 frames=2000
 deployment="$work/link.textproto"
 cat > "$deployment" <<END
 name: "link"
 domain: $domain
 bus { vendor: "cyclone" cyclone_config: "cyclonedds-\${host}.xml" fastdds_config: "fastdds-\${host}.xml" }
-host { name: "a" address: "$ADDR_A" netns: "$NS_A" }
-host { name: "b" address: "$ADDR_B" netns: "$NS_B" }
+host { name: "a" address: "${ADDR[a]}" netns: "$(ns a)" }
+host { name: "b" address: "${ADDR[b]}" netns: "$(ns b)" }
 service { name: "scaling" program: "msk-scaling" host: "a"
           args: ["--phantom", "--phantom-patient", "--publish", "--quiet"] ready_timeout_s: 30 }
 service { name: "recorder" program: "msk-bag" host: "a" after: "scaling"
@@ -96,23 +38,23 @@ END
 "$launch" run "$deployment" --log-dir "$work/logs" --quiet > "$work/launch.out" 2> "$work/launch.err" &
 launcher=$!
 wait_until() {
-  ip netns exec "$NS_A" "$launch" wait "$deployment" --vendor cyclone --config "$work/cyclonedds-a.xml" \
+  ip netns exec "$(ns a)" "$launch" wait "$deployment" --vendor cyclone --config "$work/cyclonedds-a.xml" \
     --timeout "$1" "${@:2}" >> "$work/wait.out" 2>> "$work/wait.err"
 }
 rss() { # "service=kB ..." of every running service, pids from the launcher's rows
-  ip netns exec "$NS_A" "$launch" status "$deployment" --vendor cyclone --config "$work/cyclonedds-a.xml" --json |
+  ip netns exec "$(ns a)" "$launch" status "$deployment" --vendor cyclone --config "$work/cyclonedds-a.xml" --json |
     sed -n 's/.*"service":"\([a-z]*\)","host":"[a-z]*","process":"ready","state":"[a-z]*","pid":\([0-9]*\),.*/\1 \2/p' |
     while read -r name pid; do echo -n "$name=$(awk '/VmRSS/ {print $2}' "/proc/$pid/status" 2>/dev/null)kB "; done
 }
 wait_until 120 --until 'source.frames_out>=400' --until 'fusion.frames_out>=350' || fail "the stream did not start"
 before=$(rss)
-ip -n "$NS_B" link set veth-b down
+ip -n "$(ns b)" link set veth-b down
 sleep 5  # the fault itself: the link stays down this long
-ip -n "$NS_B" link set veth-b up
+ip -n "$(ns b)" link set veth-b up
 wait_until 120 --until source.process==done --until "fusion.last_frame==$((frames - 1))" ||
   fail "frames did not flow again to the end after the link came back"
 after=$(rss)
-ip netns exec "$NS_A" "$launch" status "$deployment" --vendor cyclone --config "$work/cyclonedds-a.xml" --json \
+ip netns exec "$(ns a)" "$launch" status "$deployment" --vendor cyclone --config "$work/cyclonedds-a.xml" --json \
   > "$work/status.json"
 grep -q '"restarts":[1-9]' "$work/status.json" && fail "a process was restarted: $(cat "$work/status.json")"
 missed=$(sed -n 's/.*"service":"fusion".*"frames_missed":\([0-9]*\),.*/\1/p' "$work/status.json")
