@@ -74,7 +74,13 @@ TEST_P(BackPressure, AStoppedReaderNeverHoldsTheWriterUp) {
     return o;
   };
   bus::Participant writer_side(options(pair.writer)), reader_side(options(pair.reader));
-  const auto model = model::make_phantom_model();
+  // Live: muscles of 8000 vertices (96 kB a frame), so the 300 frames a stopped reader misses
+  // are far more than its socket buffers (4 MB) hold while it is stopped. Lossless: the
+  // phantom's own 320 (4 kB); with 96 kB frames a Cyclone DDS writer gives up on a reader
+  // stopped for 1.5 s (README.md, "Slow readers").
+  const auto model = mode == bus::StreamMode::live
+                         ? model::make_phantom_model({.muscle_rings = 80, .muscle_segments = 100})
+                         : model::make_phantom_model();
   model::ModelPublisher models(writer_side);
   models.publish(model);
   ChildProcess fibres(ChildSpec{
