@@ -36,6 +36,12 @@ std::string loopback_config(const std::string& deploy_dir, bus::Vendor vendor);
 /// Participant options for `endpoint`, named `name` in discovery.
 bus::ParticipantOptions participant_options(const Endpoint& endpoint, const std::string& name);
 
+/// `options` with lossless frame streams (keep-all; a slow reader slows the writer).
+inline bus::ParticipantOptions lossless(bus::ParticipantOptions options) {
+  options.streams.mode = bus::StreamMode::lossless;
+  return options;
+}
+
 /// The command-line options that recreate `endpoint` in a child role.
 std::vector<std::string> endpoint_args(const Endpoint& endpoint);
 

@@ -30,7 +30,7 @@ int run_node_role(const Endpoint& endpoint, const std::string& mapping, const st
     }
   }
   o.fusion.calibration.frame_count = 20;
-  bus::Participant participant(participant_options(endpoint, "msk-bench-fusion-node"));
+  bus::Participant participant(lossless(participant_options(endpoint, "msk-bench-fusion-node")));
   msk::fusion::FusionNode node(participant, std::move(o));
   const auto zero = std::chrono::milliseconds(0);
   // Ready: model and marker set in (engine built), and both streams matched on our side.
@@ -52,7 +52,8 @@ int run_node_role(const Endpoint& endpoint, const std::string& mapping, const st
               static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(c.frames_dropped),
               static_cast<unsigned long long>(c.bad_samples));
   std::fflush(stdout);
-  if (!node.last_error().empty()) std::fprintf(stderr, "msk-bench-fusion node: last error: %s\n", node.last_error().c_str());
+  if (!node.last_error().empty())
+    std::fprintf(stderr, "msk-bench-fusion node: last error: %s\n", node.last_error().c_str());
   return 0;
 }
 

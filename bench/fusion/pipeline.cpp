@@ -81,12 +81,13 @@ void run_pipeline_pair(const PipelineOptions& o, const FusionCase& c, bus::Vendo
   const Endpoint fus_ep{fusion_vendor, o.domain, part, o.deploy_dir};
 
   // Sink side (the fusion vendor): the model publisher and the region-pose reader (keep-all).
-  bus::Participant sink_p(participant_options(fus_ep, "msk-bench-fusion-sink"));
+  // As fast as possible and every frame: the lossless mode (a slow stage slows the source).
+  bus::Participant sink_p(lossless(participant_options(fus_ep, "msk-bench-fusion-sink")));
   msk::model::ModelPublisher models(sink_p);
   bus::Reader<msk::wire::RegionPoses> poses(sink_p, msk::fusion::topics::regions,
                                             bus::keep_all(bus::qos_for(bus::QosProfile::stream)));
   // Source side: the motion source in fast mode (reliable keep-all markers writer).
-  bus::Participant src_p(participant_options(src_ep, "msk-bench-fusion-source"));
+  bus::Participant src_p(lossless(participant_options(src_ep, "msk-bench-fusion-source")));
   msk::fusion::source::MotionSource source(src_p, c.trial, {.subject = c.name, .fast = true});
   models.publish(c.model);  // transient-local: the node gets it whenever it joins
 
