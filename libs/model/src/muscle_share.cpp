@@ -24,6 +24,20 @@ std::vector<std::string> muscle_names(const PatientModel& model) {
   return names;
 }
 
+// The names sorted, each once (a name repeated in a model counts once).
+std::vector<std::string> distinct_sorted(std::vector<std::string> names) {
+  std::sort(names.begin(), names.end());
+  names.erase(std::unique(names.begin(), names.end()), names.end());
+  return names;
+}
+
+// The shard (1-based) of `muscle`, one of `order` (distinct_sorted): its position dealt
+// round-robin.
+int shard_in(const std::vector<std::string>& order, const std::string& muscle, int count) {
+  const auto at = std::lower_bound(order.begin(), order.end(), muscle) - order.begin();
+  return static_cast<int>(at % count) + 1;
+}
+
 }  // namespace
 
 MuscleShare MuscleShare::named(std::vector<std::string> names) {
@@ -73,11 +87,10 @@ MuscleShare MuscleShare::parse_names(std::string_view text) {
 std::vector<size_t> MuscleShare::select(const PatientModel& model) const {
   std::vector<size_t> out;
   const auto names = muscle_names(model);
-  std::vector<std::string> sorted = names;
-  std::sort(sorted.begin(), sorted.end());
+  const auto order = distinct_sorted(names);
   for (size_t k = 0; k < names.size(); ++k) {
     const bool in = !names_.empty() ? std::binary_search(names_.begin(), names_.end(), names[k])
-                                    : count_ == 1 || shard_of(names[k], sorted, count_) == index_;
+                                    : count_ == 1 || shard_in(order, names[k], count_) == index_;
     if (in) out.push_back(k);
   }
   return out;
@@ -104,12 +117,10 @@ std::string MuscleShare::describe() const {
 
 int shard_of(const std::string& muscle, std::vector<std::string> names, int count) {
   if (count < 1) throw std::invalid_argument("a shard count must be at least 1");
-  std::sort(names.begin(), names.end());
-  const auto it = std::lower_bound(names.begin(), names.end(), muscle);
-  if (it == names.end() || *it != muscle) throw std::invalid_argument("muscle '" + muscle + "' is not in the list");
-  // Names repeated in a model count once: the position among the distinct names.
-  const auto distinct = std::distance(names.begin(), std::unique(names.begin(), it + 1)) - 1;
-  return static_cast<int>(distinct % count) + 1;
+  const auto order = distinct_sorted(std::move(names));
+  if (!std::binary_search(order.begin(), order.end(), muscle))
+    throw std::invalid_argument("muscle '" + muscle + "' is not in the list");
+  return shard_in(order, muscle, count);
 }
 
 }  // namespace msk::model

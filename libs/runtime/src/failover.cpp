@@ -99,7 +99,6 @@ std::optional<uint64_t> FailoverRole::poll(uint64_t newest_frame) {
   }
   if (state_ != FailoverState::taking_over || now - took_at_ < options_.margin) return std::nullopt;
   state_ = FailoverState::primary;
-  ++takeovers_;
   return owner_last_frame_ + 1 > kResendOverlap ? owner_last_frame_ + 1 - kResendOverlap : 0;
 }
 

@@ -87,7 +87,6 @@ int FusionNode::fuse(const wire::MarkerFrame& frame, bool held) {
     regions_.write(to_wire_poses(f, engine_->model(), frame.header.source_stamp_ns));
     joints_.write(to_wire_joints(f, engine_->model(), frame.header.source_stamp_ns));
     last_frame_ = std::max(last_frame_, frame.header.frame_index);
-    frame_file_.store(last_frame_);
     if (observer_) observer_(f, *engine_);
   } catch (const std::exception& e) {
     fail(e.what());
@@ -129,6 +128,7 @@ int FusionNode::spin_once(std::chrono::milliseconds timeout) {
     }
   if (first) handle(std::move(first->data));
   while (auto s = frames_.try_take()) handle(std::move(s->data));
+  frame_file_.store(last_frame_);
   if (const auto from = failover_.poll(runtime::newest_frame_of(regions_, joints_))) {
     regions_.resend_from(*from);
     joints_.resend_from(*from);

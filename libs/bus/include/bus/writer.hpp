@@ -52,15 +52,12 @@ class Writer {
           return;
         }
         if (on_full_ == OnFull::fail || std::chrono::steady_clock::now() >= give_up) throw;
-        waited_.fetch_add(1, std::memory_order_relaxed);
       }
     }
   }
 
   /// Live frame stream samples dropped because a reader held the history full.
   uint64_t dropped() const noexcept { return dropped_.load(std::memory_order_relaxed); }
-  /// Lossless frame stream writes that had to wait out a blocking time (a reader slowed it).
-  uint64_t waited() const noexcept { return waited_.load(std::memory_order_relaxed); }
 
   /// Number of matched readers now.
   size_t matched() const { return impl_->matched_count(); }
@@ -90,7 +87,7 @@ class Writer {
   std::shared_ptr<detail::ParticipantBackend> participant_;  // outlives impl_
   std::string topic_;
   OnFull on_full_;
-  std::atomic<uint64_t> dropped_{0}, waited_{0};
+  std::atomic<uint64_t> dropped_{0};
   std::unique_ptr<detail::WriterBackend> impl_;
 };
 

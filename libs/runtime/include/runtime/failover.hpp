@@ -78,8 +78,6 @@ class FailoverRole {
   FailoverState state() const noexcept { return state_; }
   /// "primary", "standby of NAME@HOST", "taking over from NAME@HOST" with the strength.
   std::string describe() const;
-  /// Takeovers so far.
-  uint64_t takeovers() const noexcept { return takeovers_; }
 
  private:
   struct Peer {
@@ -104,7 +102,6 @@ class FailoverRole {
   uint64_t owner_last_frame_ = 0;
   std::chrono::steady_clock::time_point took_at_{}, claimed_at_{};
   uint64_t claimed_frame_ = 0;
-  uint64_t takeovers_ = 0;
 };
 
 /// A frame stream writer that keeps what it wrote for FailoverRole::retain(), to resend it
