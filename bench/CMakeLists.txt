@@ -6,6 +6,7 @@ add_subdirectory(scaling)
 add_subdirectory(fusion)
 add_subdirectory(wrapping)
 add_subdirectory(fibres)
+add_subdirectory(pipeline)
 if(TARGET msk_recorder_node)  # services/recorder/node: the Recorder and Player
   add_subdirectory(recorder)
 endif()

@@ -43,12 +43,12 @@ target_include_directories(recorder_features_test PRIVATE ${CMAKE_CURRENT_SOURCE
 msk_integration_test(viewer_bridge_test msk_viewer_node msk::model)
 msk_integration_test(runtime_status_test msk::runtime)
 
+set(MSK_DATA_ROOT "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Root of the real datasets")
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns/CMakeLists.txt)
   add_subdirectory(netns)
 endif()
 
 # Command-line tools end to end, on the real data beside the checkout.
-set(MSK_DATA_ROOT "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Root of the real datasets")
 add_test(NAME msk_model_convert
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_model_convert.sh $<TARGET_FILE:msk-model>
                  ${PROJECT_SOURCE_DIR} ${MSK_DATA_ROOT})
@@ -117,5 +117,6 @@ msk_integration_test(back_pressure_test msk::model)
 target_compile_definitions(back_pressure_test PRIVATE MSK_FIBRES="$<TARGET_FILE:msk-fibres>")
 add_dependencies(back_pressure_test msk-fibres)
 msk_integration_test(failover_test msk_motion_source msk::model)
-target_compile_definitions(failover_test PRIVATE MSK_FUSION="$<TARGET_FILE:msk-fusion>")
-add_dependencies(failover_test msk-fusion)
+target_compile_definitions(failover_test PRIVATE MSK_FUSION="$<TARGET_FILE:msk-fusion>"
+                                                 MSK_WRAPPING="$<TARGET_FILE:msk-wrapping>")
+add_dependencies(failover_test msk-fusion msk-wrapping)

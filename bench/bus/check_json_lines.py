@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Runs a benchmark command and checks that it exits 0 and that its stdout is JSON lines.
 
-Usage: check_json_lines.py COMMAND [ARGS...]
+Usage: check_json_lines.py [--timeout SECONDS] COMMAND [ARGS...]
+
+Exit 77 (ctest's skip) when the command exits 77.
 
 Every stdout line must be a JSON object with "bench", "metric", "value" and "unit", and
 there must be at least one. No timing thresholds: benchmarks are not timed tests.
@@ -15,7 +17,13 @@ def main(argv):
     if len(argv) < 2:
         print(__doc__, file=sys.stderr)
         return 2
-    proc = subprocess.run(argv[1:], stdout=subprocess.PIPE, text=True, timeout=110)
+    timeout = 110
+    if argv[1] == "--timeout":
+        timeout, argv = float(argv[2]), argv[2:]
+    proc = subprocess.run(argv[1:], stdout=subprocess.PIPE, text=True, timeout=timeout)
+    if proc.returncode == 77:
+        print("skipped (exit 77)", file=sys.stderr)
+        return 77
     lines = [l for l in proc.stdout.splitlines() if l.strip()]
     ok = proc.returncode == 0
     if not ok:

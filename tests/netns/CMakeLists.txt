@@ -36,3 +36,13 @@ set_tests_properties(link_down_netns PROPERTIES
   TIMEOUT 300
   RUN_SERIAL TRUE
   LABELS "netns")
+# The real-data trial across five namespace hosts (scaling; fusion; wrapping shard 1 on Cyclone;
+# shard 2 and fibres on Fast DDS; recorder and viewer), lossless: every frame fused, every
+# muscle's lines every frame, the .mot identical to a single-host run; domains 167 and 168.
+add_test(NAME five_hosts_netns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/five_hosts.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 167 ${MSK_DATA_ROOT})
+set_tests_properties(five_hosts_netns PROPERTIES
+  SKIP_RETURN_CODE 77
+  TIMEOUT 1500
+  RUN_SERIAL TRUE
+  LABELS "netns;real-data")

@@ -62,6 +62,7 @@ std::vector<std::string> service_environment(const Deployment& deployment, const
                                "MSK_SERVICE_NAME=" + service.name, "MSK_HOST_NAME=" + service.host};
   if (!service.config.empty()) env.push_back("MSK_DDS_CONFIG=" + service.config.string());
   if (!deployment.partition.empty()) env.push_back("MSK_DDS_PARTITION=" + deployment.partition);
+  if (!deployment.stream_mode.empty()) env.push_back("MSK_STREAM_MODE=" + deployment.stream_mode);
   if (deployment.exclusive_streams) env.push_back("MSK_STREAM_OWNERSHIP=exclusive");
   env.insert(env.end(), service.env.begin(), service.env.end());
   return env;

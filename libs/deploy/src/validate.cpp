@@ -70,9 +70,13 @@ class Validator {
     Deployment out{.name = d_.name().empty() ? file_.stem().string() : d_.name(),
                    .domain = d_.domain(),
                    .partition = d_.partition(),
+                   .stream_mode = d_.bus().stream_mode(),
                    .file = file_};
     if (d_.domain() > 232) fail(line("domain"), "domain " + std::to_string(d_.domain()) + " is out of range 0..232");
     check_vendor(d_.bus().vendor(), line_in(nested(&tree_, d_, "bus", 0), d_.bus(), "vendor"));
+    if (const auto& m = d_.bus().stream_mode(); !m.empty() && m != "live" && m != "lossless")
+      fail(line_in(nested(&tree_, d_, "bus", 0), d_.bus(), "stream_mode"),
+           "unknown stream_mode '" + m + "' (live or lossless)");
     hosts(out);
     std::vector<ServiceSpec> services;
     std::map<std::string, std::vector<std::string>> instances;  // declared name -> process names

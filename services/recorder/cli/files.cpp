@@ -28,8 +28,10 @@ int run_info(const FileFlags& f) {
   return 0;
 }
 
-// Per frame stream topic and instance: frames held, first..last, and the missing ranges.
+// Per frame stream topic and instance: frames held, first..last, the missing ranges, and the
+// latency from the source stamp to the recorder's receipt.
 int run_frames(const FileFlags& f, bool json) {
+  using ull = unsigned long long;
   uint64_t missing = 0;
   for (const auto& [key, c] : frame_coverage(recording_files(f.input))) {
     const auto& [topic, instance] = key;
@@ -38,20 +40,22 @@ int run_frames(const FileFlags& f, bool json) {
       ranges +=
           (ranges.empty() ? "" : ",") + (a == b ? std::to_string(a) : std::to_string(a) + "-" + std::to_string(b));
     missing += c.missing_count();
+    const auto& l = c.latency;
     if (json)
       std::printf(
           "{\"topic\":\"%s\",\"instance\":\"%s\",\"samples\":%llu,\"frames\":%llu,\"first\":%llu,"
-          "\"last\":%llu,\"missing\":%llu,\"missing_ranges\":\"%s\"}\n",
-          topic.c_str(), instance.c_str(), static_cast<unsigned long long>(c.samples),
-          static_cast<unsigned long long>(c.distinct()), static_cast<unsigned long long>(c.first),
-          static_cast<unsigned long long>(c.last), static_cast<unsigned long long>(c.missing_count()), ranges.c_str());
+          "\"last\":%llu,\"missing\":%llu,\"missing_ranges\":\"%s\",\"latency_median_ms\":%.3f,"
+          "\"latency_p99_ms\":%.3f,\"latency_max_ms\":%.3f}\n",
+          topic.c_str(), instance.c_str(), ull(c.samples), ull(c.distinct()), ull(c.first), ull(c.last),
+          ull(c.missing_count()), ranges.c_str(), l.median_s * 1e3, l.p99_s * 1e3, l.max_s * 1e3);
     else
-      std::printf("  %-16s %-28s frames %llu..%llu: %llu held (%llu samples), %llu missing%s%s\n", topic.c_str(),
-                  instance.c_str(), static_cast<unsigned long long>(c.first), static_cast<unsigned long long>(c.last),
-                  static_cast<unsigned long long>(c.distinct()), static_cast<unsigned long long>(c.samples),
-                  static_cast<unsigned long long>(c.missing_count()), ranges.empty() ? "" : ": ", ranges.c_str());
+      std::printf(
+          "  %-16s %-28s frames %llu..%llu: %llu held (%llu samples), %llu missing%s%s; latency median %.1f ms, p99 "
+          "%.1f ms\n",
+          topic.c_str(), instance.c_str(), ull(c.first), ull(c.last), ull(c.distinct()), ull(c.samples),
+          ull(c.missing_count()), ranges.empty() ? "" : ": ", ranges.c_str(), l.median_s * 1e3, l.p99_s * 1e3);
   }
-  if (!json) std::printf("msk-bag: %llu frame(s) missing in all\n", static_cast<unsigned long long>(missing));
+  if (!json) std::printf("msk-bag: %llu frame(s) missing in all\n", ull(missing));
   return 0;
 }
 
@@ -162,7 +166,9 @@ Verb add_frames(CLI::App& app) {
   auto flags = std::make_shared<FileFlags>();
   auto json = std::make_shared<bool>(false);
   CLI::App* sub = app.add_subcommand(
-      "frames", "which frame indices each frame stream topic and instance holds, and the missing ranges");
+      "frames",
+      "which frame indices each frame stream topic and instance holds, the missing ranges, and the latency from "
+      "the source stamp to the recorder's receipt");
   sub->add_option("input", flags->input, "the recording's (first) file")->required();
   sub->add_flag("--json", *json, "one JSON object per topic and instance");
   return {sub, [flags, json] { return run_frames(*flags, *json); }};

@@ -1,6 +1,8 @@
 #include <recorder/frames.hpp>
 #include <recorder/recording.hpp>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <set>
 
@@ -59,6 +61,7 @@ std::optional<SampleFrame> sample_frame(const std::string& type_name, std::span<
   const auto frame = c.read<uint64_t>();
   if (!frame) return std::nullopt;
   out.frame_index = *frame;
+  if (const auto stamp = c.read<uint64_t>()) out.source_stamp_ns = static_cast<int64_t>(*stamp);
   return out;
 }
 
@@ -68,21 +71,40 @@ uint64_t FrameCoverage::missing_count() const {
   return n;
 }
 
+FrameLatency summarise_latency(std::vector<double>& latencies_s) {
+  FrameLatency l{.samples = latencies_s.size()};
+  if (latencies_s.empty()) return l;
+  auto rank = [&](double q) {
+    const auto k = static_cast<size_t>(std::ceil(q * static_cast<double>(latencies_s.size()))) - 1;
+    std::nth_element(latencies_s.begin(), latencies_s.begin() + static_cast<std::ptrdiff_t>(k), latencies_s.end());
+    return latencies_s[k];
+  };
+  l.median_s = rank(0.5);
+  l.p99_s = rank(0.99);
+  l.max_s = *std::max_element(latencies_s.begin(), latencies_s.end());
+  return l;
+}
+
 std::map<std::pair<std::string, std::string>, FrameCoverage> frame_coverage(
     const std::vector<std::filesystem::path>& files) {
   std::map<std::pair<std::string, std::string>, std::set<uint64_t>> frames;
   std::map<std::pair<std::string, std::string>, uint64_t> samples;
+  std::map<std::pair<std::string, std::string>, std::vector<double>> latencies;
   read_recording(files, [&](const PlaybackSample& s) {
     if (const auto f = sample_frame(s.stream->type_name, s.message->data)) {
       const auto key = std::make_pair(s.stream->topic, f->instance);
       frames[key].insert(f->frame_index);
       ++samples[key];
+      if (f->source_stamp_ns)
+        latencies[key].push_back(static_cast<double>(static_cast<int64_t>(s.message->log_time) - *f->source_stamp_ns) *
+                                 1e-9);
     }
     return true;
   });
   std::map<std::pair<std::string, std::string>, FrameCoverage> out;
   for (const auto& [key, set] : frames) {
     FrameCoverage c{.samples = samples[key], .first = *set.begin(), .last = *set.rbegin()};
+    c.latency = summarise_latency(latencies[key]);
     uint64_t expect = c.first;
     for (uint64_t f : set) {
       if (f > expect) c.missing.emplace_back(expect, f - 1);

@@ -165,6 +165,25 @@ TEST(Deployment, StandbysJoinTheirShardsFailoverGroup) {
   EXPECT_EQ(d.find_service("wrapping-1")->config, "/x/cyclonedds-a.xml");
 }
 
+TEST(Deployment, ALosslessDeploymentSetsEveryServicesStreamMode) {
+  const auto d = parse_deployment(R"(
+    name: "trial"
+    bus { stream_mode: "lossless" }
+    service { name: "fusion" program: "msk-fusion" }
+    service { name: "wrapping" program: "msk-wrapping" after: "fusion" }
+  )",
+                                  "/x/trial.textproto", {.check_files = false});
+  EXPECT_EQ(d.stream_mode, "lossless");
+  for (const auto& s : d.services) {
+    const auto env = msk::deploy::service_environment(d, s);
+    EXPECT_NE(std::find(env.begin(), env.end(), "MSK_STREAM_MODE=lossless"), env.end()) << s.name;
+  }
+  const auto live =
+      parse_deployment(R"(service { name: "fusion" program: "msk-fusion" })", "/x/l.textproto", {.check_files = false});
+  for (const auto& e : msk::deploy::service_environment(live, live.services[0]))
+    EXPECT_EQ(e.find("MSK_STREAM_MODE"), std::string::npos) << e;
+}
+
 TEST(Deployment, SystemdUnitsFollowTheDeployment) {
   const auto d = parse_deployment(kPipeline, "/etc/msk/deploy/lab.textproto", {.data_root = "/srv/data"});
   const auto units = msk::deploy::systemd_units(d, {.host = "a", .prefix = "/opt/msk"});

@@ -42,8 +42,30 @@ TEST(SampleFrame, ReadsTheInstanceAndFrameOfEveryFrameStreamType) {
     ASSERT_TRUE(f) << type;
     EXPECT_EQ(f->instance, "s/psoas_r");
     EXPECT_EQ(f->frame_index, 1ull << 40);
+    EXPECT_EQ(f->source_stamp_ns, 12345);
   }
   EXPECT_FALSE(sample_frame("msk::ServiceStatus", cdr({"s"}, 1)));
+}
+
+TEST(SampleFrame, ACutOffStampGivesTheFrameWithoutIt) {
+  auto bytes = cdr({"s"}, 7);
+  bytes.resize(bytes.size() - 1);
+  const auto f = sample_frame("msk::RegionPoses", bytes);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->frame_index, 7u);
+  EXPECT_FALSE(f->source_stamp_ns);
+}
+
+TEST(FrameLatency, MedianAndNearestRankP99) {
+  std::vector<double> l;
+  for (int i = 200; i >= 1; --i) l.push_back(i * 1e-3);  // 1..200 ms, reversed
+  const auto s = msk::recorder::summarise_latency(l);
+  EXPECT_EQ(s.samples, 200u);
+  EXPECT_DOUBLE_EQ(s.median_s, 100e-3);  // rank ceil(0.5 * 200) = 100
+  EXPECT_DOUBLE_EQ(s.p99_s, 198e-3);     // rank ceil(0.99 * 200) = 198
+  EXPECT_DOUBLE_EQ(s.max_s, 200e-3);
+  std::vector<double> none;
+  EXPECT_EQ(msk::recorder::summarise_latency(none).samples, 0u);
 }
 
 TEST(SampleFrame, HostileBytesGiveNoFrame) {

@@ -76,6 +76,8 @@ struct Deployment {
   std::vector<ServiceSpec> services;  ///< in start order: every service after those it waits for
   /// Some service has hot standbys: every frame stream goes with exclusive ownership.
   bool exclusive_streams = false;
+  /// Frame streams live or lossless (bus { stream_mode }); empty: the programs' default (live).
+  std::string stream_mode;
   std::filesystem::path file;  ///< the file it was read from (absolute)
 
   /// The service or host called `name`, or null.
@@ -97,8 +99,8 @@ struct ReadOptions {
 };
 
 /// The environment a service's process gets, before its own `env`: the bus settings
-/// (MSK_DDS_VENDOR, MSK_DDS_DOMAIN, MSK_DDS_CONFIG, MSK_DDS_PARTITION, and
-/// MSK_STREAM_OWNERSHIP=exclusive in a deployment with standbys) and its instance and host
+/// (MSK_DDS_VENDOR, MSK_DDS_DOMAIN, MSK_DDS_CONFIG, MSK_DDS_PARTITION, MSK_STREAM_MODE when the
+/// deployment sets one, and MSK_STREAM_OWNERSHIP=exclusive in a deployment with standbys) and its instance and host
 /// names (MSK_SERVICE_NAME, MSK_HOST_NAME), then `service.env` (where a replicated service's
 /// failover settings are: MSK_FAILOVER_GROUP, MSK_OWNERSHIP_STRENGTH, MSK_STREAM_LEASE_MS);
 /// "NAME=value" each.
