@@ -4,9 +4,9 @@
 # transient-local data and fuses again; a recorder records motion/markers and motion/regions.
 # The recording shows exactly which frames have no poses (msk-bag frames); the restarted
 # process's status counts the frames it never got (frames_missed, from the frame file the
-# process before left in $MSK_STATE_DIR), which the recording lacks too, with those the new
-# process put out before the recorder had matched its writer. Prints the time from the kill
-# to the first poses of the new process (a figure, not a check).
+# process before left in $MSK_STATE_DIR), and exactly those are what the recording lacks (the
+# new process holds its output until the readers the one before had have matched it). Prints
+# the time from the kill to the first poses of the new process (a figure, not a check).
 # usage: msk_launch_restart.sh BUILD_DIR REPO DOMAIN
 set -euo pipefail
 build="$1" repo="$2" domain="$3"
@@ -60,8 +60,7 @@ field() { sed -n "s|.*\"topic\":\"$1\".*\"$2\":\\([0-9]*\\).*|\\1|p" "$work/fram
 missed_recording="$(field motion/regions missing)"
 [ "$(field motion/regions last)" = "$last" ] || fail "poses end at $(field motion/regions last), not $last"
 [ "${missed_recording:-0}" -gt 0 ] || fail "no poses missing: the kill came to nothing? $(cat "$work/frames.json")"
-# The restarted process counts the frames it never got; the recording also lacks those it
-# put out before the recorder had matched its new writer (volatile streams).
-[ "${missed_status:-0}" -gt 0 ] && [ "$missed_recording" -ge "$missed_status" ] ||
+# The restarted process counts the frames it never got: exactly those the recording lacks.
+[ "${missed_status:-0}" -gt 0 ] && [ "$missed_recording" -eq "$missed_status" ] ||
   fail "the restarted fusion counts ${missed_status:-?} missed frames, the recording misses $missed_recording ($(cat "$work/frames.json"))"
 echo "$test_name: $missed_recording of $frames frames have no poses ($(sed -n 's|.*"topic":"motion/regions".*"missing_ranges":"\([^"]*\)".*|\1|p' "$work/frames.json")); the restarted fusion counts $missed_status"

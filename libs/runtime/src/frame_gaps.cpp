@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <charconv>
 #include <cstdlib>
@@ -34,19 +35,31 @@ uint64_t FrameGaps::missed() const {
 }
 
 namespace {
-constexpr size_t kDigits = 20;  // every uint64_t, so each store overwrites the whole text
+constexpr size_t kDigits = 20;       // every uint64_t, so each store overwrites the whole text
+constexpr size_t kReaderDigits = 6;  // after a space
+constexpr size_t kText = kDigits + 1 + kReaderDigits;
+
+std::optional<uint64_t> number(const char* begin, const char* end) {
+  uint64_t v = 0;
+  const auto [stop, ec] = std::from_chars(begin, end, v);
+  if (ec != std::errc() || stop != end) return std::nullopt;
+  return v;
 }
+
+void put_digits(char* out, size_t n, uint64_t v) {
+  std::memset(out, '0', n);
+  for (size_t i = n; i-- > 0 && v > 0; v /= 10) out[i] = static_cast<char>('0' + v % 10);
+}
+}  // namespace
 
 LastFrameFile::LastFrameFile(const std::filesystem::path& path) {
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw std::runtime_error("cannot open the frame file '" + path.string() + "': " + std::strerror(errno));
-  char text[kDigits + 1] = {};
-  const ssize_t n = ::pread(fd_, text, kDigits, 0);
-  uint64_t frame = 0;
-  if (n > 0) {
-    const auto [end, ec] = std::from_chars(text, text + n, frame);
-    if (ec == std::errc() && end == text + n) previous_ = frame;
-  }
+  char text[kText] = {};
+  const ssize_t n = ::pread(fd_, text, kText, 0);
+  if (n >= static_cast<ssize_t>(kDigits)) previous_ = number(text, text + kDigits);
+  if (previous_ && n == static_cast<ssize_t>(kText) && text[kDigits] == ' ')
+    if (const auto r = number(text + kDigits + 1, text + kText)) previous_readers_ = static_cast<size_t>(*r);
 }
 
 LastFrameFile::~LastFrameFile() {
@@ -54,23 +67,33 @@ LastFrameFile::~LastFrameFile() {
 }
 
 LastFrameFile::LastFrameFile(LastFrameFile&& other) noexcept
-    : fd_(std::exchange(other.fd_, -1)), previous_(other.previous_) {}
+    : fd_(std::exchange(other.fd_, -1)), previous_(other.previous_), previous_readers_(other.previous_readers_) {}
 
 LastFrameFile& LastFrameFile::operator=(LastFrameFile&& other) noexcept {
   if (this != &other) {
     if (fd_ >= 0) ::close(fd_);
     fd_ = std::exchange(other.fd_, -1);
     previous_ = other.previous_;
+    previous_readers_ = other.previous_readers_;
   }
   return *this;
 }
 
-void LastFrameFile::store(uint64_t frame) noexcept {
+void LastFrameFile::store(uint64_t frame, size_t readers) noexcept {
   if (fd_ < 0) return;
-  char text[kDigits];
-  std::memset(text, '0', kDigits);
-  for (size_t i = kDigits; i-- > 0 && frame > 0; frame /= 10) text[i] = static_cast<char>('0' + frame % 10);
-  [[maybe_unused]] const ssize_t n = ::pwrite(fd_, text, kDigits, 0);
+  char text[kText];
+  put_digits(text, kDigits, frame);
+  text[kDigits] = ' ';
+  put_digits(text + kDigits + 1, kReaderDigits, std::min<uint64_t>(readers, 999999));
+  [[maybe_unused]] const ssize_t n = ::pwrite(fd_, text, kText, 0);
+}
+
+ResumeGate::ResumeGate(std::optional<size_t> readers, std::chrono::milliseconds limit, Clock clock)
+    : readers_(readers.value_or(0)), deadline_(clock() + limit), clock_(std::move(clock)), open_(readers_ == 0) {}
+
+bool ResumeGate::open(size_t matched) {
+  if (!open_ && (matched >= readers_ || clock_() >= deadline_)) open_ = true;
+  return open_;
 }
 
 }  // namespace msk::runtime

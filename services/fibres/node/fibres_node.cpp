@@ -23,7 +23,8 @@ FibresNode::FibresNode(const bus::Participant& participant, FibresNodeOptions op
               failover_.retain(), [](const msk::wire::FibreSet& s) { return s.subject + "/" + s.muscle; }),
       status_(participant, "fibres"),
       frame_file_(options_.replica.frame_file(status_.service())),
-      gaps_(frame_file_.previous()) {
+      gaps_(frame_file_.previous()),
+      resume_(frame_file_.previous_readers()) {
   if (options_.mode == FibreMode::embedded)
     meshes_.emplace(participant, topics::meshes, bus::QosProfile::stream, options_.stream_depth);
   else
@@ -168,8 +169,12 @@ int FibresNode::drain(std::optional<bus::Reader<T>>& reader, std::chrono::millis
 
 int FibresNode::spin_once(std::chrono::milliseconds timeout) {
   if (auto m = assembler_.poll()) rebuild(std::move(*m));
+  if (runtime::holding_output(resume_, timeout, fibres_)) {  // the meshes or poses wait in their reader
+    report_status();
+    return 0;
+  }
   const int n = meshes_ ? drain(meshes_, timeout) : drain(poses_, timeout);
-  frame_file_.store(last_frame_.load());
+  frame_file_.store(last_frame_.load(), runtime::matched_readers(fibres_));
   if (const auto from = failover_.poll(runtime::newest_frame_of(fibres_))) fibres_.resend_from(*from);
   report_status();
   return n;

@@ -124,6 +124,7 @@ class FibresNode {
   runtime::StatusPublisher status_;
   runtime::LastFrameFile frame_file_;
   runtime::FrameGaps gaps_;
+  runtime::ResumeGate resume_;           ///< after a restart: output held until the readers are back
   std::atomic<uint64_t> last_frame_{0};  ///< newest frame index of a fibre set written (workers)
   std::optional<FibreSeriesWriter> series_;
   std::shared_ptr<const model::PatientModel> model_;

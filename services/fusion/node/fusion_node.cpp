@@ -20,7 +20,8 @@ FusionNode::FusionNode(const bus::Participant& participant, FusionNodeOptions op
               failover_.retain(), [](const wire::JointCentres& s) { return s.subject; }),
       status_(participant, "fusion"),
       frame_file_(options_.replica.frame_file(status_.service())),
-      gaps_(frame_file_.previous()) {}
+      gaps_(frame_file_.previous()),
+      resume_(frame_file_.previous_readers()) {}
 
 bool FusionNode::wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const {
   return regions_.writer().wait_for_matched(n, timeout);
@@ -106,6 +107,11 @@ int FusionNode::fuse(const wire::MarkerFrame& frame, bool held) {
 }
 
 int FusionNode::spin_once(std::chrono::milliseconds timeout) {
+  if (runtime::holding_output(resume_, timeout, regions_, joints_)) {  // the markers wait in their reader
+    take_model_and_markers();
+    status_.update(report());
+    return 0;
+  }
   int fused = 0;
   auto first = frames_.take(timeout);
   take_model_and_markers();
@@ -128,7 +134,7 @@ int FusionNode::spin_once(std::chrono::milliseconds timeout) {
     }
   if (first) handle(std::move(first->data));
   while (auto s = frames_.try_take()) handle(std::move(s->data));
-  frame_file_.store(last_frame_);
+  frame_file_.store(last_frame_, runtime::matched_readers(regions_, joints_));
   if (const auto from = failover_.poll(runtime::newest_frame_of(regions_, joints_))) {
     regions_.resend_from(*from);
     joints_.resend_from(*from);

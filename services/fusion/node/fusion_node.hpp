@@ -107,6 +107,7 @@ class FusionNode {
   runtime::StatusPublisher status_;
   runtime::LastFrameFile frame_file_;
   runtime::FrameGaps gaps_;
+  runtime::ResumeGate resume_;  ///< after a restart: output held until the readers are back
   uint64_t last_frame_ = 0;
   std::optional<model::PatientModel> model_;
   std::optional<wire::MarkerSet> marker_set_;

@@ -35,7 +35,8 @@ WrappingNode::WrappingNode(const bus::Participant& participant, WrappingNodeOpti
               failover_.retain(), [](const wire::DeformedMesh& s) { return s.subject + "/" + s.muscle; }),
       status_(participant, "wrapping"),
       frame_file_(options_.replica.frame_file(status_.service())),
-      gaps_(frame_file_.previous()) {}
+      gaps_(frame_file_.previous()),
+      resume_(frame_file_.previous_readers()) {}
 
 WrappingNode::~WrappingNode() { workers_.clear(); }
 
@@ -186,6 +187,11 @@ void WrappingNode::handle(const wire::RegionPoses& sample) {
 }
 
 int WrappingNode::spin_once(std::chrono::milliseconds timeout) {
+  if (runtime::holding_output(resume_, timeout, lines_, meshes_)) {  // the poses wait in their reader
+    if (auto m = assembler_.poll()) rebuild(std::move(*m));
+    status_.update(report(ready_state(), ready_message()));
+    return 0;
+  }
   auto first = poses_.take(timeout);
   if (auto m = assembler_.poll()) rebuild(std::move(*m));
   int n = 0;
@@ -199,7 +205,7 @@ int WrappingNode::spin_once(std::chrono::milliseconds timeout) {
   };
   if (first) process(first->data);
   while (auto s = poses_.try_take()) process(s->data);
-  frame_file_.store(last_frame_);
+  frame_file_.store(last_frame_, runtime::matched_readers(lines_, meshes_));
   if (const auto from = failover_.poll(runtime::newest_frame_of(lines_, meshes_))) {
     std::lock_guard lock(mutex_);
     lines_.resend_from(*from);

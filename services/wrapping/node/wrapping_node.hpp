@@ -109,6 +109,7 @@ class WrappingNode {
   runtime::StatusPublisher status_;
   runtime::LastFrameFile frame_file_;
   runtime::FrameGaps gaps_;
+  runtime::ResumeGate resume_;  ///< after a restart: output held until the readers are back
   uint64_t last_frame_ = 0;
   std::shared_ptr<const model::PatientModel> model_;
   std::unique_ptr<LineOfActionSolver> solver_;

@@ -1,5 +1,6 @@
-// The frames an input stream skipped, counted per stream from the frame indices, and the frame
-// file that tells a restarted process where the one before stopped.
+// The frames an input stream skipped, counted per stream from the frame indices, the frame
+// file that tells a restarted process where the one before stopped and how many readers it
+// had, and the gate that holds the new process's output until they are back.
 #include <runtime/frame_gaps.hpp>
 
 #include <gtest/gtest.h>
@@ -12,6 +13,7 @@ namespace {
 
 using msk::runtime::FrameGaps;
 using msk::runtime::LastFrameFile;
+using msk::runtime::ResumeGate;
 
 TEST(FrameGaps, CountsTheIndicesSkippedPerStream) {
   FrameGaps gaps;
@@ -57,18 +59,43 @@ TEST(LastFrameFile, TheNextProcessReadsTheLastFrameStored) {
   LastFrameFile second(f.path);
   ASSERT_TRUE(second.previous().has_value());
   EXPECT_EQ(*second.previous(), 7u);
-  second.store(18446744073709551615ull);
-  EXPECT_EQ(*LastFrameFile(f.path).previous(), 18446744073709551615ull);
+  EXPECT_EQ(second.previous_readers(), 0u);
+  second.store(18446744073709551615ull, 3);
+  const LastFrameFile third(f.path);
+  EXPECT_EQ(*third.previous(), 18446744073709551615ull);
+  EXPECT_EQ(third.previous_readers(), 3u);
 }
 
 TEST(LastFrameFile, AnythingElseInTheFileIsNoFrame) {
   TempFile f;
   std::ofstream(f.path) << "not a frame";
   EXPECT_FALSE(LastFrameFile(f.path).previous().has_value());
+  std::ofstream(f.path) << "00000000000000000042 x1";  // a frame, no reader count
+  EXPECT_EQ(LastFrameFile(f.path).previous(), 42u);
+  EXPECT_FALSE(LastFrameFile(f.path).previous_readers().has_value());
   EXPECT_THROW(LastFrameFile("/nonexistent/dir/x.frame"), std::runtime_error);
   LastFrameFile none;
   none.store(3);  // no file: nothing happens
   EXPECT_FALSE(none.previous().has_value());
+}
+
+TEST(ResumeGate, OpensWhenThePreviousReadersAreBackOrTheLimitHasPassed) {
+  auto now = std::chrono::steady_clock::time_point{};
+  const auto clock = [&] { return now; };
+  ResumeGate gate(2, std::chrono::milliseconds(500), clock);
+  EXPECT_FALSE(gate.open(0));
+  EXPECT_FALSE(gate.open(1));
+  EXPECT_TRUE(gate.open(2));
+  EXPECT_TRUE(gate.open(0));  // stays open when a reader leaves afterwards
+
+  ResumeGate late(3, std::chrono::milliseconds(500), clock);
+  now += std::chrono::milliseconds(499);
+  EXPECT_FALSE(late.open(1));
+  now += std::chrono::milliseconds(1);
+  EXPECT_TRUE(late.open(1));  // a reader that never comes back holds it no longer
+
+  EXPECT_TRUE(ResumeGate(std::nullopt, std::chrono::milliseconds(500), clock).open(0));  // no previous process
+  EXPECT_TRUE(ResumeGate(0, std::chrono::milliseconds(500), clock).open(0));
 }
 
 }  // namespace

@@ -19,6 +19,7 @@
 #include <bus/writer.hpp>
 #include <wire/types.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -194,6 +195,24 @@ uint64_t newest_frame_of(const W&... writers) {
   for (const auto& n : {writers.newest_frame()...})
     if (n && (!least || *n < *least)) least = n;
   return least.value_or(0);
+}
+
+/// Readers matched by the writers (RetainingWriter) in all: what a stage stores in its frame
+/// file for ResumeGate.
+template <class... W>
+size_t matched_readers(const W&... writers) {
+  return (writers.writer().matched() + ...);
+}
+
+/// True while `gate` holds a restarted stage's output: waits (up to `timeout`, at most 50 ms)
+/// for another reader to match the first writer, then asks the gate with every writer's
+/// readers. A stage calls it before taking input and takes none while it returns true.
+template <class W, class... More>
+bool holding_output(ResumeGate& gate, std::chrono::milliseconds timeout, const W& first, const More&... more) {
+  if (gate.open(matched_readers(first, more...))) return false;
+  const size_t now = first.writer().matched();
+  first.writer().wait_for_matched(now + 1, std::min(timeout, std::chrono::milliseconds(50)));
+  return !gate.open(matched_readers(first, more...));
 }
 
 }  // namespace msk::runtime

@@ -2,8 +2,11 @@
 /// \file The frames an input stream never delivered, counted from its frame indices: what a
 /// live reader lost (dropped upstream, on a lossy link, or for this reader when it was too
 /// slow), and what a restarted process missed while it was down.
+#include <chrono>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -52,12 +55,41 @@ class LastFrameFile {
 
   /// The frame the previous process stored, if any.
   std::optional<uint64_t> previous() const noexcept { return previous_; }
-  /// Stores `frame` (one write in place). Errors are ignored: the count is a diagnostic.
-  void store(uint64_t frame) noexcept;
+  /// How many readers the previous process's output had then, if it stored any.
+  std::optional<size_t> previous_readers() const noexcept { return previous_readers_; }
+  /// Stores `frame` and the matched `readers` of the output (one write in place). Errors are
+  /// ignored: the figures are diagnostics.
+  void store(uint64_t frame, size_t readers = 0) noexcept;
 
  private:
   int fd_ = -1;
   std::optional<uint64_t> previous_;
+  std::optional<size_t> previous_readers_;
+};
+
+/// Holds a restarted stage's output until the readers its previous process had are matched
+/// again, or until `limit` has passed: a volatile reader that has not yet discovered the new
+/// writer would lose what it writes first, so downstream would lack more frames than the
+/// stage counts as missed. Held input waits in the stage's DDS reader (a live reader's
+/// keep-last history may drop the oldest, and the stage then counts those as missed too).
+class ResumeGate {
+ public:
+  using Clock = std::function<std::chrono::steady_clock::time_point()>;
+  /// `readers`: LastFrameFile::previous_readers() (none or 0: open from the start).
+  explicit ResumeGate(
+      std::optional<size_t> readers, std::chrono::milliseconds limit = std::chrono::seconds(1),
+      Clock clock = [] { return std::chrono::steady_clock::now(); });
+  /// True once `matched` readers reach the previous process's count or the limit has passed
+  /// since construction; stays true from then on.
+  bool open(size_t matched);
+  /// The readers waited for (0 when open from the start).
+  size_t readers() const { return readers_; }
+
+ private:
+  size_t readers_ = 0;
+  std::chrono::steady_clock::time_point deadline_;
+  Clock clock_;
+  bool open_ = false;
 };
 
 }  // namespace msk::runtime
