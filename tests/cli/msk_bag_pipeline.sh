@@ -2,8 +2,10 @@
 # Zero loss: the whole pipeline (scaling, fusion, wrapping, fibres; Cyclone DDS) on the
 # phantom with the motion source at 200 Hz for SECONDS, every topic recorded by msk-bag on
 # Fast DDS (whose sample infos carry the writers' sequence numbers). Passes when every
-# writer's sequence numbers are contiguous (`msk-bag verify`) and every marker frame the
-# source sent is in the file.
+# writer's sequence numbers are contiguous (`msk-bag verify`), every marker frame the
+# source sent is in the file, and Foxglove's own OMG IDL libraries (@foxglove/omgidl-parser,
+# @foxglove/omgidl-serialization: tests/tools/mcap-validate/decode.mjs) parse every schema and
+# decode every message, as many per topic as msk-bag counts, over the frames msk-bag finds.
 # Usage: msk_bag_pipeline.sh <build-dir> <repo> <domain> <seconds>
 set -euo pipefail
 build="$1" repo="$2" domain="$3" seconds="$4"
@@ -52,4 +54,23 @@ markers="$(awk '$1 == "motion/markers" { print $3 }' "$work/info.log")"
 for t in motion/regions muscle/lines muscle/mesh muscle/fibres model/meshes; do
   grep -q "^  $t " "$work/info.log" || fail "topic $t not recorded"
 done
+decoder="$repo/tests/tools/mcap-validate/decode.mjs"
+[ -d "$(dirname "$decoder")/node_modules/@foxglove/omgidl-serialization" ] ||
+  npm ci --prefix "$(dirname "$decoder")" --no-audit --no-fund
+node "$decoder" "$work/pipeline.mcap" > "$work/decoded.json" || { head -c 3000 "$work/decoded.json"; fail "Foxglove's libraries did not decode every message"; }
+"$bag" frames --json "$work/pipeline.mcap" > "$work/frames.json"
+while read -r line; do
+  topic="$(echo "$line" | sed -n 's/^{"topic":"\([^"]*\)".*/\1/p')"
+  [ -n "$topic" ] || continue
+  decoded="$(echo "$line" | sed -n 's/.*"decoded":\([0-9]*\).*/\1/p')"
+  counted="$(awk -v t="$topic" '$1 == t { print $3 }' "$work/info.log")"
+  [ "$decoded" = "$counted" ] || fail "$topic: Foxglove decoded $decoded messages, msk-bag counts $counted"
+  range="$(echo "$line" | sed -n 's/.*"frames":\[\([0-9]*\),\([0-9]*\)\].*/\1 \2/p')"
+  if [ -n "$range" ]; then
+    ours="$(sed -n "s|.*\"topic\":\"$topic\".*\"first\":\([0-9]*\),\"last\":\([0-9]*\),.*|\1 \2|p" "$work/frames.json" |
+      awk 'NR == 1 { lo = $1; hi = $2 } { if ($1 < lo) lo = $1; if ($2 > hi) hi = $2 } END { print lo, hi }')"
+    [ "$range" = "$ours" ] || fail "$topic: Foxglove decoded frames $range, msk-bag finds $ours"
+  fi
+done < "$work/decoded.json"
+echo "msk-bag pipeline: Foxglove's libraries decoded $(sed -n 's/.*"messages":\([0-9]*\),"failed":0}$/\1/p' "$work/decoded.json" | tail -1) messages, 0 failed"
 echo "msk-bag pipeline: $sent frames at 200 Hz, every topic recorded, sequence numbers contiguous per writer"

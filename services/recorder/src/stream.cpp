@@ -62,7 +62,9 @@ int32_t parse_history(const mcap::Channel& c, const std::string& text) {
   bad(c, "dds.history", text);
 }
 
-/// Appends `file`'s text with its includes inlined first (each file once).
+/// Appends `file`'s text with its includes inlined first (each file once) and no
+/// preprocessor line: the MCAP registry's omgidl schema is one IDL text without directives
+/// (Foxglove's parser stops at the include guards).
 void inline_file(const std::string& file, std::set<std::string>& done, std::string& out) {
   if (!done.insert(file).second) return;
   const std::string_view text = bus::idl_file_text(file);
@@ -70,15 +72,16 @@ void inline_file(const std::string& file, std::set<std::string>& done, std::stri
   std::istringstream in{std::string(text)};
   std::string line, body;
   while (std::getline(in, line)) {
-    const auto inc = line.find("#include \"");
-    if (inc != std::string::npos && line.find_first_not_of(" \t") == inc) {
-      const auto end = line.find('"', inc + 10);
-      if (end != std::string::npos) {
-        inline_file(line.substr(inc + 10, end - inc - 10), done, out);
-        continue;
-      }
+    const auto first = line.find_first_not_of(" \t");
+    if (first == std::string::npos || line[first] != '#') {
+      body += line + '\n';
+      continue;
     }
-    body += line + '\n';
+    const auto inc = line.find("#include \"");
+    if (inc == first) {
+      const auto end = line.find('"', inc + 10);
+      if (end != std::string::npos) inline_file(line.substr(inc + 10, end - inc - 10), done, out);
+    }
   }
   out += "// " + file + "\n" + body;
 }

@@ -10,43 +10,9 @@
 // usage: node validate.mjs FILE [--expect '{"messages":N,"per_topic":{...},"chunks":N}']
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
 import { crc32Final, crc32Init, crc32Update } from "@foxglove/crc";
-import { decompress as zstdDecompress } from "fzstd";
-import lz4 from "lz4js";
 import { createReadStream } from "node:fs";
 import { open } from "node:fs/promises";
-
-// Chunk decompression for both readers; the output must have the chunk's uncompressed size.
-const decompressHandlers = {
-  zstd: (buffer, size) => checkedSize("zstd", zstdDecompress(buffer), size),
-  lz4: (buffer, size) => checkedSize("lz4", Uint8Array.from(lz4.decompress(buffer, Number(size))), size),
-};
-
-function checkedSize(name, out, size) {
-  if (BigInt(out.length) !== size) {
-    throw new Error(`${name} chunk decompressed to ${out.length} bytes, the chunk says ${size}`);
-  }
-  return out;
-}
-
-// An IReadable over an open file handle.
-class FileReadable {
-  constructor(handle, size) {
-    this.handle = handle;
-    this.bytes = size;
-  }
-  async size() {
-    return BigInt(this.bytes);
-  }
-  async read(offset, length) {
-    const out = new Uint8Array(Number(length));
-    for (let done = 0; done < out.length; ) {
-      const { bytesRead } = await this.handle.read(out, done, out.length - done, Number(offset) + done);
-      if (bytesRead === 0) throw new Error(`short read at byte ${Number(offset) + done}`);
-      done += bytesRead;
-    }
-    return out;
-  }
-}
+import { FileReadable, decompressHandlers } from "./mcap_file.mjs";
 
 const sorted = (counts) => Object.fromEntries(Object.entries(counts).sort(([a], [b]) => (a < b ? -1 : a > b ? 1 : 0)));
 const count = (counts, key) => {

@@ -1,5 +1,5 @@
 // self_contained_idl: a type's IDL file with the wire contract's includes inlined once
-// and no #include line left; playback_qos: the QoS a player replays a stream with.
+// and no preprocessor line left; playback_qos: the QoS a player replays a stream with.
 #include <recorder/stream.hpp>
 
 #include <gtest/gtest.h>
@@ -51,6 +51,8 @@ TEST(recorder_schema, EveryContractTypeStandsAlone) {
     SCOPED_TRACE(t->type_name);
     const std::string idl = msk::recorder::self_contained_idl(*t);
     EXPECT_EQ(count(idl, "#include"), 0u);
+    EXPECT_EQ(count(idl, "\n#"), 0u) << "a preprocessor line:\n" << idl;
+    EXPECT_EQ(count(idl, "../"), 0u) << "a reference outside the repository:\n" << idl;
     // The type's own struct is defined once (its scoped name's last part).
     const std::string name = std::string(t->type_name).substr(std::string(t->type_name).rfind(':') + 1);
     EXPECT_EQ(count(idl, "struct " + name + " {"), 1u);

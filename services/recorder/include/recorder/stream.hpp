@@ -44,7 +44,8 @@ std::map<std::string, std::string> channel_metadata(const StreamInfo& stream);
 StreamInfo stream_from_channel(const mcap::Channel& channel, const std::string& type_name);
 
 /// The IDL text of `type`'s file with every `#include "x.idl"` of the wire contract inlined
-/// (each file once), so the schema stands alone for MCAP tools.
+/// (each file once) and no preprocessor line (include guards), so the schema stands alone
+/// as the MCAP registry's omgidl encoding asks and Foxglove's parser reads it.
 std::string self_contained_idl(const bus::TypeSupport& type);
 
 /// The QoS a player writes a recorded stream with: the recorded reliability and durability;
