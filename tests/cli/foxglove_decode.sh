@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# Recordings that Foxglove decodes, on both vendors: the phantom pipeline (scaling, fusion,
+# wrapping, fibres, the source's 240 frames; lossless streams) under msk-launch with every
+# service on one vendor and msk-bag recording on the other, then every message of the file
+# decoded with Foxglove's own OMG IDL libraries (tests/tools/mcap-validate/decode.mjs:
+# @foxglove/omgidl-parser, @foxglove/omgidl-serialization) and compared with what was
+# published: the counts per topic (every frame of the source, fused and wrapped; as many
+# deformed meshes and fibre sets as wrapping and fibres say they put out), the frame range,
+# and the arrays' lengths the phantom gives (8 markers, 2 regions, 1 joint, 3 muscles of one
+# line each, the model's mesh vertices as msk-model inspect counts them).
+# usage: foxglove_decode.sh BUILD_DIR REPO DOMAIN
+set -euo pipefail
+build="$1" repo="$2" domain="$3"
+test_name=foxglove_decode
+source "$repo/tests/cli/lib.sh"
+launch="$build/bin/msk-launch" decoder="$repo/tests/tools/mcap-validate/decode.mjs"
+command -v node > /dev/null || fail "node not found: Foxglove's libraries cannot run"
+[ -d "$(dirname "$decoder")/node_modules/@foxglove/omgidl-serialization" ] ||
+  npm ci --prefix "$(dirname "$decoder")" --no-audit --no-fund
+readonly frames=240 markers=8 regions=2 muscles=3
+vertices=$(($("$build/bin/msk-model" inspect --phantom | sed -n 's/^vertices: \([0-9]*\)$/\1/p' | paste -sd+) ))
+
+field() { # FILE TOPIC KEY -> the number after "KEY": in TOPIC's line
+  sed -n "s|^{\"topic\":\"$2\".*\"$3\":\\([0-9]*\\).*|\\1|p" "$1"
+}
+status_of() { # SERVICE KEY -> from $work/status.json
+  sed -n "s|.*\"service\":\"$1\".*\"$2\":\\([0-9]*\\),.*|\\1|p" "$work/status.json"
+}
+for writer in cyclone fastdds; do
+  reader=$([ "$writer" = cyclone ] && echo fastdds || echo cyclone)
+  d=$domain cfg=$ccfg
+  [ "$writer" = fastdds ] && d=$((domain + 1)) cfg=$fcfg
+  file="$work/$writer.textproto" rec="$work/$writer.mcap"
+  cat > "$file" <<END
+name: "foxglove-$writer"
+domain: $d
+bus { vendor: "$writer" stream_mode: "lossless"
+      cyclone_config: "$repo/deploy/cyclonedds/loopback.xml" fastdds_config: "$repo/deploy/fastdds/loopback.xml" }
+service { name: "scaling" program: "msk-scaling" args: ["--phantom", "--phantom-patient", "--publish", "--quiet"] }
+service { name: "recorder" program: "msk-bag" vendor: "$reader" after: "scaling"
+          args: ["record", "-o", "$rec", "--regex", "^(model|motion|muscle)/.*", "--quiet"] }
+service { name: "fusion" program: "msk-fusion" after: "scaling" args: ["--model-subject", "phantom", "--quiet"] }
+service { name: "wrapping" program: "msk-wrapping" after: "scaling" args: ["--model-subject", "phantom", "--quiet"] }
+service { name: "fibres" program: "msk-fibres" after: "scaling" args: ["--model-subject", "phantom", "--quiet"] }
+service { name: "source" program: "msk-motion-source" finite: true after: ["fusion", "wrapping", "fibres", "recorder"]
+          args: ["--phantom", "--wait-subscribers", "2", "--wait-timeout", "60", "--settle", "1", "--quiet"] }
+END
+  "$launch" run "$file" --log-dir "$work/logs-$writer" --quiet > "$work/launch.out" 2> "$work/launch.err" &
+  launcher=$!
+  pids+=("$launcher")
+  "$launch" wait "$file" --vendor "$writer" --config "$cfg" \
+    --timeout 180 --until source.process==done --until "fusion.frames_out==$frames" \
+    --until "wrapping.frames_in==$frames" --until 'fibres.frames_out+fibres.frames_dropped==wrapping.frames_out' \
+    --until "recorder.frames_in==$((12 + 1 + 3 * frames + muscles * frames))+wrapping.frames_out+fibres.frames_out" \
+    > "$work/wait.out" 2> "$work/wait.err" || fail "$writer: the pipeline or the recorder did not finish (wait.err)"
+  "$launch" status "$file" --vendor "$writer" --config "$cfg" --json \
+    > "$work/status.json"
+  kill -TERM "$launcher"
+  wait "$launcher" || fail "$writer: msk-launch exited $?"
+  node "$decoder" "$rec" > "$work/decoded.json" || fail "$writer: Foxglove's libraries did not decode: $(head -c 2000 "$work/decoded.json")"
+  out="$work/decoded.json"
+  expect() { # TOPIC KEY VALUE
+    [ -n "$3" ] && [ "$(field "$out" "$1" "$2")" = "$3" ] || fail "$writer: $1 $2 is $(field "$out" "$1" "$2"), published $3: $(grep "\"$1\"" "$out")"
+  }
+  expect motion/markers decoded "$frames"
+  expect motion/markers positions $((frames * markers * 3))
+  expect motion/markers valid $((frames * markers))
+  expect motion/marker_set names "$markers"
+  expect motion/regions decoded "$frames"
+  expect motion/regions poses $((frames * regions))
+  expect motion/joints joints "$frames"
+  expect muscle/lines decoded $((frames * muscles))
+  expect muscle/lines lines $((frames * muscles))
+  expect muscle/mesh decoded "$(status_of wrapping frames_out)"
+  expect muscle/fibres decoded "$(status_of fibres frames_out)"
+  expect model/meshes vertices $((vertices * 3))
+  expect model/muscles decoded "$muscles"
+  for t in motion/markers motion/regions muscle/lines; do
+    grep -q "^{\"topic\":\"$t\".*\"frames\":\[0,$((frames - 1))\]" "$out" || fail "$writer: $t frames: $(grep "\"$t\"" "$out")"
+  done
+  echo "$test_name: $writer writers, $reader recorder: Foxglove decoded $(sed -n 's/.*"messages":\([0-9]*\),"failed":0}$/\1/p' "$out") messages, 0 failed, as published"
+done
+echo "$test_name: ok"
