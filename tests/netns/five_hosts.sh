@@ -9,10 +9,13 @@
 #   b: msk-fusion (Fast DDS), writing its .mot;
 #   c: wrapping shard 1 of 2 (Cyclone DDS);
 #   d: wrapping shard 2 of 2 and msk-fibres (Fast DDS);
-#   e: the recorder (motion/regions, muscle/lines) and the viewer.
+#   e: the recorder (motion/markers, regions, joints, muscle/lines), a recorder of the model and
+#      the marker set, and the viewer.
 # Checked: every frame fused, every muscle's lines of action on every frame in the recording
-# on e, the fibres of every muscle built there, and the fusion .mot identical to the one of a
-# single-host run of the same trial (scaling, fusion and source on this machine's loopback).
+# on e, the fibres of every muscle built there, the fusion .mot identical to the one of a
+# single-host run of the same trial (scaling, fusion and source on this machine's loopback),
+# and every message of the recording (model, markers, poses, joint centres, lines) decoded by
+# Foxglove's OMG IDL libraries (tests/tools/mcap-validate/decode.mjs).
 # Exit 77 (skip) when not root, namespaces are unavailable or the data is missing;
 # MSK_NETNS_REQUIRED=1 fails instead.
 set -euo pipefail
@@ -80,11 +83,14 @@ service { name: "wrapping-2" program: "msk-wrapping" host: "d" vendor: "fastdds"
 service { name: "fibres" program: "msk-fibres" host: "d" vendor: "fastdds" after: "scaling" ready_timeout_s: 900
           args: ["--model-subject", "$subject", "--quiet"] }
 service { name: "recorder" program: "msk-bag" host: "e" after: "scaling" ready_timeout_s: 60
-          args: ["record", "-o", "$work/run.mcap", "--topic", "motion/regions", "--topic", "muscle/lines", "--quiet"] }
+          args: ["record", "-o", "$work/run.mcap", "--topic", "motion/markers", "--topic", "motion/regions",
+                 "--topic", "motion/joints", "--topic", "muscle/lines", "--quiet"] }
+service { name: "model-recorder" program: "msk-bag" host: "e" vendor: "fastdds" after: "scaling" ready_timeout_s: 60
+          args: ["record", "-o", "$work/model.mcap", "--regex", "^model/.*", "--topic", "motion/marker_set", "--quiet"] }
 service { name: "viewer" program: "msk-viewer" host: "e" vendor: "fastdds" port: 8080
           args: ["--model-subject", "$subject", "--quiet"] }
 service { name: "source" program: "msk-motion-source" host: "a" finite: true
-          after: ["fusion", "wrapping-1", "wrapping-2", "fibres", "recorder", "viewer"]
+          after: ["fusion", "wrapping-1", "wrapping-2", "fibres", "recorder", "model-recorder", "viewer"]
           args: ["--c3d", "$trial", "--wait-subscribers", "2", "--wait-timeout", "60", "--settle", "2", "--quiet"] }
 END
 } > "$deployment"
@@ -94,7 +100,7 @@ launcher=$!
 ip netns exec "$(ns e)" "$launch" wait "$deployment" --vendor cyclone --config "$work/cyclonedds-e.xml" --timeout 1500 \
   --until source.process==done --until "fusion.frames_out==$frames" \
   --until "wrapping-1.frames_in==$frames" --until "wrapping-2.frames_in==$frames" \
-  --until "recorder.frames_in==$((frames * (muscles + 1)))" --json > "$work/wait.out" 2> "$work/wait.err" ||
+  --until "recorder.frames_in==$((frames * (muscles + 3)))" --json > "$work/wait.out" 2> "$work/wait.err" ||
   fail "the pipeline across five hosts did not carry every frame"
 ip netns exec "$(ns e)" "$launch" status "$deployment" --vendor cyclone --config "$work/cyclonedds-e.xml" --json \
   > "$work/status.json"
@@ -122,7 +128,24 @@ while read -r instance; do
   lines=$((lines + 1))
 done < <(sed -n 's|.*"topic":"muscle/lines","instance":"\([^"]*\)".*|\1|p' "$work/frames.json")
 ((lines == muscles)) || fail "lines of $lines muscles recorded, not $muscles: $(cat "$work/frames.json")"
+# The recording (the model, the markers, poses, joint centres and lines) as Foxglove decodes it.
+decoder="$repo/tests/tools/mcap-validate/decode.mjs"
+[[ -d $(dirname "$decoder")/node_modules/@foxglove/omgidl-serialization ]] ||
+  npm ci --prefix "$(dirname "$decoder")" --no-audit --no-fund >&2
+node "$decoder" "$work/run.mcap" > "$work/decoded.json" ||
+  fail "Foxglove's libraries did not decode the recording: $(head -c 2000 "$work/decoded.json")"
+node "$decoder" "$work/model.mcap" > "$work/decoded-model.json" ||
+  fail "Foxglove's libraries did not decode the model: $(head -c 2000 "$work/decoded-model.json")"
+grep -q '^{"topic":"model/meshes",.*"failed":0,' "$work/decoded-model.json" ||
+  fail "no model meshes decoded: $(cat "$work/decoded-model.json")"
+for t in motion/markers motion/regions motion/joints; do
+  grep -q "^{\"topic\":\"$t\".*\"decoded\":$frames,\"failed\":0,.*\"frames\":\[0,$((frames - 1))\]" "$work/decoded.json" ||
+    fail "Foxglove decoded $t as: $(grep "\"$t\"" "$work/decoded.json")"
+done
+grep -q "^{\"topic\":\"muscle/lines\".*\"decoded\":$((frames * muscles)),\"failed\":0," "$work/decoded.json" ||
+  fail "Foxglove decoded muscle/lines as: $(grep '"muscle/lines"' "$work/decoded.json")"
 cmp -s "$work/single.mot" "$work/hosts.mot" ||
   fail "the fusion .mot of five hosts differs from the single-host run: $(diff "$work/single.mot" "$work/hosts.mot" | head -5)"
+echo "$SELF: Foxglove's libraries decoded the recordings' $(($(sed -n 's/.*"messages":\([0-9]*\),"failed":0}$/\1/p' "$work/decoded.json" "$work/decoded-model.json" | paste -sd+))) messages, 0 failed"
 echo "$SELF: $frames frames of walking_1.c3d across five hosts: every frame fused on b, every one of the $muscles muscles' lines on every frame recorded on e ($(sed -n 's|.*"topic":"muscle/lines".*"latency_median_ms":\([0-9.]*\),.*|\1|p' "$work/frames.json" | tr '\n' ' ')ms median), $fibre_sets fibre sets on d; the .mot is byte for byte the single-host run's ($(wc -l < "$work/hosts.mot") lines)"
 echo "$SELF: ok"
