@@ -7,7 +7,8 @@
 # published: the counts per topic (every frame of the source, fused and wrapped; as many
 # deformed meshes and fibre sets as wrapping and fibres say they put out), the frame range,
 # and the arrays' lengths the phantom gives (8 markers, 2 regions, 1 joint, 3 muscles of one
-# line each, the model's mesh vertices as msk-model inspect counts them).
+# line each, the model's mesh vertices as msk-model inspect counts them). Then an old
+# recording (schemas with include guards) that msk-bag filter repairs.
 # usage: foxglove_decode.sh BUILD_DIR REPO DOMAIN
 set -euo pipefail
 build="$1" repo="$2" domain="$3"
@@ -80,4 +81,17 @@ END
   done
   echo "$test_name: $writer writers, $reader recorder: Foxglove decoded $(sed -n 's/.*"messages":\([0-9]*\),"failed":0}$/\1/p' "$out") messages, 0 failed, as published"
 done
+
+# An old recording (its schemas with include guards, as msk-bag wrote them before; made by
+# @mcap/core's writer): Foxglove decodes none of it, and all of it once msk-bag filter has
+# rewritten the schemas.
+tools="$(dirname "$decoder")"
+node "$tools/old_schemas.mjs" "$work/cyclone.mcap" "$work/old.mcap" > "$work/old.out" || fail "old_schemas.mjs failed"
+all="$(sed -n 's/.*"messages":\([0-9]*\),.*/\1/p' "$work/old.out")"
+if node "$decoder" "$work/old.mcap" > "$work/old-decoded.json"; then fail "Foxglove decoded a recording with include guards"; fi
+grep -q "\"messages\":$all,\"failed\":$all}" "$work/old-decoded.json" || fail "old recording: $(tail -1 "$work/old-decoded.json")"
+"$build/bin/msk-bag" filter "$work/old.mcap" -o "$work/fixed.mcap" > "$work/filter.out" || fail "msk-bag filter failed"
+node "$decoder" "$work/fixed.mcap" > "$work/fixed-decoded.json" || fail "the filtered recording: $(tail -1 "$work/fixed-decoded.json")"
+grep -q "\"messages\":$all,\"failed\":0}" "$work/fixed-decoded.json" || fail "filtered: $(tail -1 "$work/fixed-decoded.json")"
+echo "$test_name: an old recording: Foxglove decoded 0 of $all messages, all $all after msk-bag filter"
 echo "$test_name: ok"
