@@ -17,10 +17,10 @@ def main(argv):
     if len(argv) < 2:
         print(__doc__, file=sys.stderr)
         return 2
-    timeout = 110
-    if argv[1] == "--timeout":
-        timeout, argv = float(argv[2]), argv[2:]
-    proc = subprocess.run(argv[1:], stdout=subprocess.PIPE, text=True, timeout=timeout)
+    command, timeout = argv[1:], 110
+    if command[0] == "--timeout":
+        command, timeout = command[2:], float(command[1])
+    proc = subprocess.run(command, stdout=subprocess.PIPE, text=True, timeout=timeout)
     if proc.returncode == 77:
         print("skipped (exit 77)", file=sys.stderr)
         return 77

@@ -110,10 +110,9 @@ watch() { # LAYOUT VERB ARGS...
   fi
 }
 cpu_ticks() { # status.json -> "service utime+stime" per running process (clock ticks)
-  sed -n 's/.*"service":"\([a-z0-9-]*\)","host":"[a-z0-9]*","process":"[a-z]*","state":"[a-z]*","pid":\([0-9]*\),.*/\1 \2/p' "$1" |
-    while read -r name pid; do
-      [[ -r /proc/$pid/stat ]] && echo "$name $(awk '{ print $14 + $15 }' "/proc/$pid/stat")"
-    done
+  service_pids < "$1" | while read -r name pid; do
+    if [[ -r /proc/$pid/stat ]]; then echo "$name $(awk '{ print $14 + $15 }' "/proc/$pid/stat")"; fi
+  done
 }
 
 run() { # LAYOUT SHARDS IMPENETRABLE
@@ -180,8 +179,7 @@ END
   while :; do
     watch single status --json > "$work/status.json"
     t=$(($(date +%s) - start))
-    sed -n 's/.*"service":"\([a-z0-9-]*\)","host":"[a-z0-9]*","process":"ready","state":"[a-z]*","pid":\([0-9]*\),.*/\1 \2/p' \
-      "$work/status.json" | while read -r name pid; do
+    service_pids ready < "$work/status.json" | while read -r name pid; do
       echo "$t $name $(awk '/VmRSS/ { print $2 }' "/proc/$pid/status" 2>/dev/null || echo 0)"
     done >> "$work/rss.txt"
     grep -q '"service":"source","host":"[a-z0-9]*","process":"done"' "$work/status.json" && break

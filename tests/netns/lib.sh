@@ -12,7 +12,8 @@
 #     interface that is not up when it starts: "All whitelist interfaces were filtered out");
 #   - fills ADDR[NAME] and writes $work/cyclonedds-NAME.xml and $work/fastdds-NAME.xml per host from
 #     deploy/netns/*.xml.in: its own address, every host as a unicast peer.
-# `ns NAME` is a host's namespace.
+# `ns NAME` is a host's namespace. `service_pids [STATE]` reads `msk-launch status --json` rows
+# on stdin and prints "service pid" for each process in STATE (a sed pattern; default any).
 [[ -n ${SELF:-} && -n ${TAG:-} ]] || { echo "lib.sh: set SELF and TAG first" >&2; exit 2; }
 skip() {
   if [[ ${MSK_NETNS_REQUIRED:-0} == 1 ]]; then echo "$SELF: FAILED (MSK_NETNS_REQUIRED=1): $*" >&2; exit 1; fi
@@ -99,4 +100,7 @@ netns_hosts() {
               next }
       { gsub(/@SELF_ADDR@/, self); print }' "$repo/deploy/netns/fastdds.xml.in" > "$work/fastdds-${names[i]}.xml"
   done
+}
+service_pids() {
+  sed -n "s/.*\"service\":\"\([a-z0-9-]*\)\",\"host\":\"[a-z0-9]*\",\"process\":\"${1:-[a-z]*}\",\"state\":\"[a-z]*\",\"pid\":\([1-9][0-9]*\),.*/\1 \2/p"
 }

@@ -43,8 +43,7 @@ wait_until() {
 }
 rss() { # "service=kB ..." of every running service, pids from the launcher's rows
   ip netns exec "$(ns a)" "$launch" status "$deployment" --vendor cyclone --config "$work/cyclonedds-a.xml" --json |
-    sed -n 's/.*"service":"\([a-z]*\)","host":"[a-z]*","process":"ready","state":"[a-z]*","pid":\([0-9]*\),.*/\1 \2/p' |
-    while read -r name pid; do echo -n "$name=$(awk '/VmRSS/ {print $2}' "/proc/$pid/status" 2>/dev/null)kB "; done
+    service_pids ready | while read -r name pid; do echo -n "$name=$(awk '/VmRSS/ {print $2}' "/proc/$pid/status" 2>/dev/null)kB "; done
 }
 wait_until 120 --until 'source.frames_out>=400' --until 'fusion.frames_out>=350' || fail "the stream did not start"
 before=$(rss)

@@ -87,26 +87,29 @@ FrameLatency summarise_latency(std::vector<double>& latencies_s) {
 
 std::map<std::pair<std::string, std::string>, FrameCoverage> frame_coverage(
     const std::vector<std::filesystem::path>& files) {
-  std::map<std::pair<std::string, std::string>, std::set<uint64_t>> frames;
-  std::map<std::pair<std::string, std::string>, uint64_t> samples;
-  std::map<std::pair<std::string, std::string>, std::vector<double>> latencies;
+  struct Seen {
+    std::set<uint64_t> frames;
+    uint64_t samples = 0;
+    std::vector<double> latencies_s;
+  };
+  std::map<std::pair<std::string, std::string>, Seen> seen;
   read_recording(files, [&](const PlaybackSample& s) {
     if (const auto f = sample_frame(s.stream->type_name, s.message->data)) {
-      const auto key = std::make_pair(s.stream->topic, f->instance);
-      frames[key].insert(f->frame_index);
-      ++samples[key];
+      Seen& k = seen[std::make_pair(s.stream->topic, f->instance)];
+      k.frames.insert(f->frame_index);
+      ++k.samples;
       if (f->source_stamp_ns)
-        latencies[key].push_back(static_cast<double>(static_cast<int64_t>(s.message->log_time) - *f->source_stamp_ns) *
-                                 1e-9);
+        k.latencies_s.push_back(static_cast<double>(static_cast<int64_t>(s.message->log_time) - *f->source_stamp_ns) *
+                                1e-9);
     }
     return true;
   });
   std::map<std::pair<std::string, std::string>, FrameCoverage> out;
-  for (const auto& [key, set] : frames) {
-    FrameCoverage c{.samples = samples[key], .first = *set.begin(), .last = *set.rbegin()};
-    c.latency = summarise_latency(latencies[key]);
+  for (auto& [key, k] : seen) {
+    FrameCoverage c{.samples = k.samples, .first = *k.frames.begin(), .last = *k.frames.rbegin()};
+    c.latency = summarise_latency(k.latencies_s);
     uint64_t expect = c.first;
-    for (uint64_t f : set) {
+    for (uint64_t f : k.frames) {
       if (f > expect) c.missing.emplace_back(expect, f - 1);
       expect = f + 1;
     }

@@ -82,8 +82,6 @@ class ResumeGate {
   /// True once `matched` readers reach the previous process's count or the limit has passed
   /// since construction; stays true from then on.
   bool open(size_t matched);
-  /// The readers waited for (0 when open from the start).
-  size_t readers() const { return readers_; }
 
  private:
   size_t readers_ = 0;
