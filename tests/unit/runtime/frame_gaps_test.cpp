@@ -85,7 +85,9 @@ TEST(ResumeGate, OpensWhenThePreviousReadersAreBackOrTheLimitHasPassed) {
   ResumeGate gate(2, std::chrono::milliseconds(500), clock);
   EXPECT_FALSE(gate.open(0));
   EXPECT_FALSE(gate.open(1));
+  EXPECT_FALSE(gate.is_open());
   EXPECT_TRUE(gate.open(2));
+  EXPECT_TRUE(gate.is_open());
   EXPECT_TRUE(gate.open(0));  // stays open when a reader leaves afterwards
 
   ResumeGate late(3, std::chrono::milliseconds(500), clock);

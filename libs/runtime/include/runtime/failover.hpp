@@ -209,7 +209,7 @@ size_t matched_readers(const W&... writers) {
 /// readers. A stage calls it before taking input and takes none while it returns true.
 template <class W, class... More>
 bool holding_output(ResumeGate& gate, std::chrono::milliseconds timeout, const W& first, const More&... more) {
-  if (gate.open(matched_readers(first, more...))) return false;
+  if (gate.is_open() || gate.open(matched_readers(first, more...))) return false;  // open: no vendor call
   const size_t now = first.writer().matched();
   first.writer().wait_for_matched(now + 1, std::min(timeout, std::chrono::milliseconds(50)));
   return !gate.open(matched_readers(first, more...));

@@ -82,6 +82,8 @@ class ResumeGate {
   /// True once `matched` readers reach the previous process's count or the limit has passed
   /// since construction; stays true from then on.
   bool open(size_t matched);
+  /// Whether it has opened (asks nothing of the readers).
+  bool is_open() const { return open_; }
 
  private:
   size_t readers_ = 0;
