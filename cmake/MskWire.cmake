@@ -11,6 +11,8 @@ set(MSK_IDLGEN ${PROJECT_SOURCE_DIR}/tools/idlgen/msk_idlgen.py)
 set(MSK_WIRE_OUTPUTS
   ${MSK_WIRE_GEN_DIR}/wire/wire/types.hpp
   ${MSK_WIRE_GEN_DIR}/wire/wire/testing.hpp
+  ${MSK_WIRE_GEN_DIR}/wire/wire/cdr.hpp
+  ${MSK_WIRE_GEN_DIR}/wire/wire_cdr.cpp
   ${MSK_WIRE_GEN_DIR}/wire/wire_types.cpp
   ${MSK_WIRE_GEN_DIR}/wire/wire_cyclone.cpp
   ${MSK_WIRE_GEN_DIR}/wire/wire_fastdds.cpp

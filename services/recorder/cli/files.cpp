@@ -4,6 +4,7 @@
 #include <recorder/bag_writer.hpp>
 #include <recorder/frames.hpp>
 #include <recorder/recording.hpp>
+#include <recorder/scene.hpp>
 
 #include <mcap/recover.hpp>
 
@@ -101,6 +102,34 @@ int run_filter(const FileFlags& f) {
   return 0;
 }
 
+// The recording with Foxglove's scene beside it: every message copied, scene channels a
+// previous export wrote left out (they are made anew).
+int run_export_scene(const FileFlags& f) {
+  BagWriter out(
+      BagOptions{.path = f.output, .compression = compression_of(f.compression), .foxglove_scene = true});
+  std::vector<int64_t> stream_in_out;
+  read_recording(recording_files(f.input), [&](const PlaybackSample& s) {
+    if (s.stream_id >= stream_in_out.size()) stream_in_out.resize(s.stream_id + 1, -2);
+    int64_t& id = stream_in_out[s.stream_id];
+    if (id == -2) id = scene_schema(s.stream->type_name) ? -1 : static_cast<int64_t>(out.add_stream(*s.stream));
+    if (id < 0) return true;
+    out.write(RecordedSample{.stream = static_cast<uint32_t>(id),
+                             .receive_ns = static_cast<int64_t>(s.message->log_time),
+                             .source_ns = static_cast<int64_t>(s.message->publish_time),
+                             .sequence = s.message->sequence,
+                             .cdr = s.message->data});
+    return true;
+  });
+  out.close();
+  std::printf("msk-bag: %llu messages and %llu scene messages in %s\n",
+              static_cast<unsigned long long>(out.messages()), static_cast<unsigned long long>(out.scene_messages()),
+              f.output.c_str());
+  if (out.scene_failures() > 0)
+    std::fprintf(stderr, "msk-bag: %llu samples without a scene; the first: %s\n",
+                 static_cast<unsigned long long>(out.scene_failures()), out.first_scene_error().c_str());
+  return out.scene_failures() > 0 ? 1 : 0;
+}
+
 /// Per stream: samples, and the gaps in its DDS sequence numbers (streams a Fast DDS
 /// recorder took carry them; Cyclone does not tell them, so its streams are only counted).
 int run_verify(const FileFlags& f) {
@@ -147,6 +176,18 @@ CLI::App* with_compression(CLI::App* sub, FileFlags& f) {
 }
 
 }  // namespace
+
+Verb add_export_scene(CLI::App& app) {
+  auto flags = std::make_shared<FileFlags>();
+  CLI::App* sub = with_compression(
+      app.add_subcommand("export-scene",
+                         "copy a recording and add Foxglove's 3D scene made from it (foxglove/scene, "
+                         "foxglove/transforms, foxglove/series)"),
+      *flags);
+  sub->add_option("input", flags->input, "the recording's (first) file")->required();
+  sub->add_option("output", flags->output, "the new file")->required();
+  return {sub, [flags] { return run_export_scene(*flags); }};
+}
 
 Verb add_info(CLI::App& app) {
   auto flags = std::make_shared<FileFlags>();

@@ -19,7 +19,7 @@ struct RecordFlags {
   int level = 1;
   uint64_t chunk_size = 4u << 20, max_messages = 0;
   double split_mb = 0, split_seconds = 0, snapshot_seconds = 0, seconds = 0;
-  bool paused = false, fsync = false, quiet = false;
+  bool paused = false, fsync = false, quiet = false, foxglove_scene = false;
 };
 
 int run_record(const RecordFlags& f) {
@@ -34,7 +34,8 @@ int run_record(const RecordFlags& f) {
                                .chunk_size = f.chunk_size,
                                .split_bytes = static_cast<uint64_t>(f.split_mb * 1e6),
                                .split_duration = std::chrono::nanoseconds(static_cast<int64_t>(f.split_seconds * 1e9)),
-                               .fsync_chunks = f.fsync},
+                               .fsync_chunks = f.fsync,
+                               .foxglove_scene = f.foxglove_scene},
                        .snapshot_window = std::chrono::nanoseconds(static_cast<int64_t>(f.snapshot_seconds * 1e9)),
                        .start_paused = f.paused,
                    });
@@ -66,6 +67,9 @@ int run_record(const RecordFlags& f) {
       static_cast<unsigned long long>(c.dropped), static_cast<unsigned long long>(c.skipped_paused),
       static_cast<unsigned long long>(c.topics), static_cast<unsigned long long>(c.streams),
       static_cast<double>(c.bytes_on_disk) * 1e-6);
+  if (f.foxglove_scene)
+    std::printf("msk-bag: %llu scene messages, %llu samples without a scene\n",
+                static_cast<unsigned long long>(c.scene_messages), static_cast<unsigned long long>(c.scene_failures));
   for (const auto& file : recorder.files()) std::printf("msk-bag: wrote %s\n", file.string().c_str());
   if (const auto e = recorder.error()) {
     std::fprintf(stderr, "msk-bag: error: %s\n", e->c_str());
@@ -95,6 +99,9 @@ Verb add_record(CLI::App& app) {
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--paused", flags->paused, "start paused (a 'start' or 'resume' command begins recording)");
   sub->add_flag("--fsync", flags->fsync, "fdatasync every chunk");
+  sub->add_flag("--foxglove-scene", flags->foxglove_scene,
+                "also write Foxglove's 3D scene made from the samples (foxglove/scene, foxglove/transforms, "
+                "foxglove/series)");
   sub->add_option("--name", flags->name, "the recorder's name on recorder/control");
   sub->add_option("--seconds", flags->seconds, "stop after this long (default: until SIGINT or 'stop')");
   sub->add_option("--max-messages", flags->max_messages, "stop after this many samples");

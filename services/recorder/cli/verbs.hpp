@@ -37,6 +37,7 @@ Verb add_verify(CLI::App& app);
 Verb add_frames(CLI::App& app);
 Verb add_recover(CLI::App& app);
 Verb add_filter(CLI::App& app);
+Verb add_export_scene(CLI::App& app);
 Verb add_control(CLI::App& app);
 
 }  // namespace msk::recorder::cli

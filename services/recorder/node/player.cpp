@@ -1,5 +1,7 @@
 #include "player.hpp"
 
+#include <recorder/scene.hpp>
+
 #include <recorder/recording.hpp>
 
 #include <bus/errors.hpp>
@@ -95,7 +97,8 @@ Player::Player(const bus::Participant& participant, std::vector<std::filesystem:
     throw RecorderError("the end offset lies before the start offset");
   s.extent = describe_recording(s.files);
   for (const StreamInfo& stream : s.extent.streams) {
-    if (!s.selection.matches(stream.topic)) continue;
+    // The scene channels are pictures of the recorded topics for Foxglove, not bus topics.
+    if (!s.selection.matches(stream.topic) || scene_schema(stream.type_name)) continue;
     const auto remapped = s.options.remap.find(stream.topic);
     const std::string topic = remapped == s.options.remap.end() ? stream.topic : remapped->second;
     s.writer_of.emplace(key_of(stream), s.writers.size());

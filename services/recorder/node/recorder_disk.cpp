@@ -35,6 +35,9 @@ void Recorder::State::write_sample(RecordedSample&& s) {
     add_new_streams(*bag);
     bag->write(s);
     disk_bytes = bag->bytes_written();
+    scene_messages = bag->scene_messages();
+    if (bag->scene_failures() > 0 && scene_failures.exchange(bag->scene_failures()) == 0)
+      spdlog::warn("msk-bag: {} (further such samples are counted)", bag->first_scene_error());
   } else {
     return;
   }
@@ -157,6 +160,8 @@ RecorderCounters Recorder::counters() const {
                           .bytes_on_disk = s_->disk_bytes,
                           .snapshots = s_->snapshots,
                           .commands = s_->commands,
+                          .scene_messages = s_->scene_messages,
+                          .scene_failures = s_->scene_failures,
                           .paused = s_->paused,
                           .stopped = s_->disk_done};
 }

@@ -52,6 +52,8 @@ struct RecorderCounters {
   uint64_t bytes_on_disk = 0;
   uint64_t snapshots = 0;
   uint64_t commands = 0;
+  uint64_t scene_messages = 0;  ///< with BagOptions::foxglove_scene
+  uint64_t scene_failures = 0;  ///< samples no scene could be made of (logged once)
   bool paused = false;
   bool stopped = false;
 };

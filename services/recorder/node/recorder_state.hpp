@@ -76,7 +76,8 @@ struct Recorder::State {
   std::atomic<bool> stopping{false};
   std::atomic<bool> disk_done{false};
   std::atomic<bool> paused;
-  std::atomic<uint64_t> received{0}, written{0}, skipped{0}, dropped{0}, commands{0}, snapshots{0}, disk_bytes{0};
+  std::atomic<uint64_t> received{0}, written{0}, skipped{0}, dropped{0}, commands{0}, snapshots{0}, disk_bytes{0},
+      scene_messages{0}, scene_failures{0};
   mutable std::mutex mutex;  // error, files; and the condition below
   mutable std::condition_variable progress;
   std::optional<std::string> error;

@@ -1,5 +1,6 @@
 #pragma once
 /// \file Writing recorded streams to MCAP files, split by size or duration.
+#include <recorder/scene.hpp>
 #include <recorder/stream.hpp>
 
 #include <mcap/writer.hpp>
@@ -23,6 +24,9 @@ struct BagOptions {
   uint64_t split_bytes = 0;                    ///< start a new file past this size (0: never)
   std::chrono::nanoseconds split_duration{0};  ///< start a new file past this span of receive time (0: never)
   bool fsync_chunks = false;                   ///< fdatasync every chunk
+  /// Also write Foxglove's scene (recorder/scene.hpp) made from the samples, on the scene
+  /// channels of every file.
+  bool foxglove_scene = false;
 };
 
 /// One sample handed to a BagWriter.
@@ -67,10 +71,18 @@ class BagWriter {
   uint64_t messages() const noexcept { return messages_; }
   /// Bytes on disk over all files (chunks written so far).
   uint64_t bytes_written() const noexcept;
+  /// With foxglove_scene: the scene messages written, and the samples no scene could be made
+  /// of (bytes that are not their type), with the first such error naming topic and time.
+  uint64_t scene_messages() const noexcept { return scene_messages_; }
+  uint64_t scene_failures() const noexcept { return scene_failures_; }
+  const std::string& first_scene_error() const noexcept { return scene_error_; }
 
  private:
   void open_next();
   uint16_t channel_in_file(uint32_t stream);
+  uint16_t schema_in_file(const std::string& type_name);
+  void write_message(uint16_t channel, const RecordedSample& sample, uint32_t sequence, std::span<const std::byte> data);
+  void write_scene(const RecordedSample& sample);
 
   BagOptions options_;
   std::vector<StreamInfo> streams_;
@@ -81,6 +93,11 @@ class BagWriter {
   uint64_t closed_bytes_ = 0;
   uint64_t messages_ = 0;
   int64_t file_first_ns_ = -1;
+  std::unique_ptr<SceneBuilder> scene_;               // with foxglove_scene
+  std::vector<int32_t> scene_channel_;                // per scene channel, in the open file
+  std::vector<uint32_t> scene_sequence_;
+  uint64_t scene_messages_ = 0, scene_failures_ = 0;
+  std::string scene_error_;
 };
 
 /// The path of file `index` of a recording whose first file is `first` (index 0 is `first`).
