@@ -81,10 +81,12 @@ add_test(NAME msk_bag_cli
                  $<TARGET_FILE:msk-motion-source> ${PROJECT_SOURCE_DIR} 151 "${MSK_MCAP_VALIDATE}")
 set_tests_properties(msk_bag_cli PROPERTIES TIMEOUT 300)
 # The phantom pipeline recorded with each vendor's writers, every message decoded by Foxglove's
-# own OMG IDL libraries and compared with what was published; domains 172 and 173.
+# own OMG IDL libraries and compared with what was published, and the Foxglove scene of it and
+# of a real-data recording checked per frame; domains 172 and 173.
 add_test(NAME foxglove_decode
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/foxglove_decode.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 172)
-set_tests_properties(foxglove_decode PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/foxglove_decode.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 172
+                 ${MSK_DATA_ROOT})
+set_tests_properties(foxglove_decode PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
 add_test(NAME msk_bag_pipeline_zero_loss
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_bag_pipeline.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 152 60)
 set_tests_properties(msk_bag_pipeline_zero_loss PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

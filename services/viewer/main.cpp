@@ -66,6 +66,9 @@ int main(int argc, char** argv) {
                  "most frame messages a second to each browser (0: as fast as it reads; the page asks for its own)")
       ->check(CLI::Range(0.0, 1000.0));
   app.add_option("--web-root", web_root, "folder of the page's files")->check(CLI::ExistingDirectory);
+  bool no_foxglove = false;
+  app.add_flag("--no-foxglove", no_foxglove,
+               "do not serve Foxglove's WebSocket protocol (foxglove.websocket.v1) on the same port");
   o.run.add_to(app, "stop after taking this many samples");
   CLI11_PARSE(app, argc, argv);
   msk::runtime::install_stop_signals();
@@ -86,10 +89,13 @@ int main(int argc, char** argv) {
                             {"rejected_parts", c.rejected_parts},
                             {"mean_latency_ms", c.mean_bus_latency_s * 1e3}};
     };
-    msk::viewer::ViewerServer server(scene, problems, so);
+    msk::viewer::FoxgloveChannels foxglove;
+    if (!no_foxglove) bridge.feed(foxglove);
+    msk::viewer::ViewerServer server(scene, problems, so, no_foxglove ? nullptr : &foxglove);
     bridge.on_change([&server] { server.notify(); });
-    std::printf("msk-viewer: serving %s on domain %u (web root %s)\n", server.url().c_str(), po.domain,
-                web_root.c_str());
+    foxglove.on_change([&server](uint32_t channel, const std::string& key) { server.notify_foxglove(channel, key); });
+    std::printf("msk-viewer: serving %s on domain %u (web root %s)%s\n", server.url().c_str(), po.domain,
+                web_root.c_str(), no_foxglove ? "" : "; Foxglove: ws:// on the same port");
     std::fflush(stdout);
     uint32_t revision = 0;
     msk::runtime::run_loop("msk-viewer", o.run,

@@ -105,8 +105,7 @@ int run_filter(const FileFlags& f) {
 // The recording with Foxglove's scene beside it: every message copied, scene channels a
 // previous export wrote left out (they are made anew).
 int run_export_scene(const FileFlags& f) {
-  BagWriter out(
-      BagOptions{.path = f.output, .compression = compression_of(f.compression), .foxglove_scene = true});
+  BagWriter out(BagOptions{.path = f.output, .compression = compression_of(f.compression), .foxglove_scene = true});
   std::vector<int64_t> stream_in_out;
   read_recording(recording_files(f.input), [&](const PlaybackSample& s) {
     if (s.stream_id >= stream_in_out.size()) stream_in_out.resize(s.stream_id + 1, -2);
@@ -121,9 +120,8 @@ int run_export_scene(const FileFlags& f) {
     return true;
   });
   out.close();
-  std::printf("msk-bag: %llu messages and %llu scene messages in %s\n",
-              static_cast<unsigned long long>(out.messages()), static_cast<unsigned long long>(out.scene_messages()),
-              f.output.c_str());
+  std::printf("msk-bag: %llu messages and %llu scene messages in %s\n", static_cast<unsigned long long>(out.messages()),
+              static_cast<unsigned long long>(out.scene_messages()), f.output.c_str());
   if (out.scene_failures() > 0)
     std::fprintf(stderr, "msk-bag: %llu samples without a scene; the first: %s\n",
                  static_cast<unsigned long long>(out.scene_failures()), out.first_scene_error().c_str());
@@ -179,11 +177,11 @@ CLI::App* with_compression(CLI::App* sub, FileFlags& f) {
 
 Verb add_export_scene(CLI::App& app) {
   auto flags = std::make_shared<FileFlags>();
-  CLI::App* sub = with_compression(
-      app.add_subcommand("export-scene",
-                         "copy a recording and add Foxglove's 3D scene made from it (foxglove/scene, "
-                         "foxglove/transforms, foxglove/series)"),
-      *flags);
+  CLI::App* sub =
+      with_compression(app.add_subcommand("export-scene",
+                                          "copy a recording and add Foxglove's 3D scene made from it (foxglove/scene, "
+                                          "foxglove/transforms, foxglove/series)"),
+                       *flags);
   sub->add_option("input", flags->input, "the recording's (first) file")->required();
   sub->add_option("output", flags->output, "the new file")->required();
   return {sub, [flags] { return run_export_scene(*flags); }};

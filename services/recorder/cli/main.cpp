@@ -11,8 +11,9 @@ int main(int argc, char** argv) {
   using namespace msk::recorder::cli;
   CLI::App app{"msk-bag: record topics to MCAP and play them back"};
   app.require_subcommand(1);
-  const std::vector<Verb> verbs{add_record(app), add_play(app),    add_info(app),   add_verify(app),
-                                add_frames(app), add_recover(app), add_filter(app), add_export_scene(app), add_control(app)};
+  const std::vector<Verb> verbs{add_record(app), add_play(app),         add_info(app),
+                                add_verify(app), add_frames(app),       add_recover(app),
+                                add_filter(app), add_export_scene(app), add_control(app)};
   CLI11_PARSE(app, argc, argv);
   msk::runtime::install_stop_signals();
   // Past a file-size limit (ulimit -f) writes fail with EFBIG, which ends the recording like

@@ -70,7 +70,8 @@ uint16_t BagWriter::schema_in_file(const std::string& type_name) {
 uint16_t BagWriter::channel_in_file(uint32_t id) {
   if (channel_of_stream_[id] >= 0) return static_cast<uint16_t>(channel_of_stream_[id]);
   const StreamInfo& s = streams_[id];
-  const uint16_t channel = file_->add_channel(schema_in_file(s.type_name), s.topic, message_encoding, channel_metadata(s));
+  const uint16_t channel =
+      file_->add_channel(schema_in_file(s.type_name), s.topic, message_encoding, channel_metadata(s));
   channel_of_stream_[id] = channel;
   return channel;
 }
@@ -108,7 +109,10 @@ void BagWriter::write_scene(const RecordedSample& sample) {
     int32_t& channel = scene_channel_[m.channel];
     if (channel < 0) {
       const SceneChannel& c = scene_channels()[m.channel];
-      channel = file_->add_channel(schema_in_file(c.type_name), c.topic, message_encoding, {});
+      // The metadata of a stream with no writer, so that readers of recordings take the
+      // scene channels like any other (the player leaves them out).
+      const StreamInfo stream{.topic = c.topic, .type_name = c.type_name};
+      channel = file_->add_channel(schema_in_file(c.type_name), c.topic, message_encoding, channel_metadata(stream));
     }
     write_message(static_cast<uint16_t>(channel), sample, ++scene_sequence_[m.channel], m.cdr);
     ++scene_messages_;

@@ -39,11 +39,11 @@ fx::Color part_colour(w::PartKind kind) {
 /// Blue (shortened) through white to red (lengthened), as the page's fibre map.
 fx::Color strain_colour(double strain) {
   const double t = std::isfinite(strain) ? std::clamp(strain / kFibreStrainRange, -1.0, 1.0) : -1.0;
-  const std::array<double, 3> white{0.97, 0.97, 0.97}, end = t < 0 ? std::array{0.13, 0.35, 0.85}
-                                                                   : std::array{0.85, 0.12, 0.12};
+  const std::array<double, 3> white{0.97, 0.97, 0.97},
+      end = t < 0 ? std::array{0.13, 0.35, 0.85} : std::array{0.85, 0.12, 0.12};
   const double a = std::abs(t);
-  return {white[0] + (end[0] - white[0]) * a, white[1] + (end[1] - white[1]) * a,
-          white[2] + (end[2] - white[2]) * a, 1};
+  return {white[0] + (end[0] - white[0]) * a, white[1] + (end[1] - white[1]) * a, white[2] + (end[2] - white[2]) * a,
+          1};
 }
 
 fx::Time time_of(int64_t ns) {
@@ -90,16 +90,18 @@ fx::LinePrimitive line_list(std::vector<fx::Point3> points, fx::Color colour, do
 }
 
 SceneMessage scene_of(fx::SceneEntity e) {
+  std::string key = e.id;
   fx::SceneUpdate u;
   u.entities.push_back(std::move(e));
-  return {kScene, cdr::encode(u)};
+  return {kScene, cdr::encode(u), std::move(key)};
 }
 
 SceneMessage series_of(std::string topic, std::string instance, const w::FrameHeader& h, int64_t receive_ns,
                        std::vector<fx::NamedValue> values) {
-  const fx::FrameSeries s{std::move(topic), std::move(instance), h.frame_index,
-                          (receive_ns - h.source_stamp_ns) / 1e6, std::move(values)};
-  return {kSeries, cdr::encode(s)};
+  std::string key = topic + " " + instance;
+  const fx::FrameSeries s{std::move(topic), std::move(instance), h.frame_index, (receive_ns - h.source_stamp_ns) / 1e6,
+                          std::move(values)};
+  return {kSeries, cdr::encode(s), std::move(key)};
 }
 
 }  // namespace
@@ -145,10 +147,13 @@ std::vector<SceneMessage> SceneBuilder::add(std::string_view type, std::span<con
     fx::FrameTransforms t;
     for (const auto& r : p.poses) {
       const auto& q = r.transform.q;  // w x y z on the wire; x y z w in Foxglove
-      t.transforms.push_back({time_of(p.header.source_stamp_ns), "world", r.region,
-                              {r.transform.t[0], r.transform.t[1], r.transform.t[2]}, {q[1], q[2], q[3], q[0]}});
+      t.transforms.push_back({time_of(p.header.source_stamp_ns),
+                              "world",
+                              r.region,
+                              {r.transform.t[0], r.transform.t[1], r.transform.t[2]},
+                              {q[1], q[2], q[3], q[0]}});
     }
-    out.push_back({kTransforms, cdr::encode(t)});
+    out.push_back({kTransforms, cdr::encode(t), "world"});
     out.push_back(series_of("motion/regions", p.subject, p.header, receive_ns, {}));
   } else if (type == "msk::MarkerFrame") {
     const auto m = cdr::decode<w::MarkerFrame>(bytes);
@@ -200,8 +205,8 @@ std::vector<SceneMessage> SceneBuilder::lines_of(const w::LineOfActionPaths& p, 
     e.lines.push_back(line_list(std::move(points), c, 3));
     values.push_back({l.name + "_length", l.length});
   }
-  return {scene_of(std::move(e)), series_of("muscle/lines", p.subject + "/" + p.muscle, p.header, receive_ns,
-                                            std::move(values))};
+  return {scene_of(std::move(e)),
+          series_of("muscle/lines", p.subject + "/" + p.muscle, p.header, receive_ns, std::move(values))};
 }
 
 std::vector<SceneMessage> SceneBuilder::muscle_of(const w::DeformedMesh& m, int64_t receive_ns) const {

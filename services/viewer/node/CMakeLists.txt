@@ -2,10 +2,10 @@
 # headers stay in viewer_server.cpp and websocket_session.cpp), and the thin main.
 find_package(Boost 1.74 REQUIRED)
 add_library(msk_viewer_node viewer_bridge.cpp viewer_server.cpp websocket_session.cpp static_files.cpp
-  viewer_client.cpp)
+  viewer_client.cpp foxglove_channels.cpp foxglove_session.cpp)
 target_include_directories(msk_viewer_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(msk_viewer_node PUBLIC msk::viewer msk::bus msk::model msk::runtime Boost::headers Threads::Threads
-  PRIVATE msk_warnings)
+target_link_libraries(msk_viewer_node PUBLIC msk::viewer msk::bus msk::model msk::runtime msk::recorder msk::wire_cdr
+  Boost::headers Threads::Threads PRIVATE msk_warnings)
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-viewer ../main.cpp)

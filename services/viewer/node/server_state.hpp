@@ -16,14 +16,18 @@
 namespace msk::viewer {
 
 class WebSocketSession;
+class FoxgloveSession;
 
 struct ViewerServer::State {
-  State(const Scene& s, ProblemLog& p, ServerOptions o) : scene(s), problems(p), options(std::move(o)) {}
+  State(const Scene& s, ProblemLog& p, ServerOptions o, FoxgloveChannels* f)
+      : scene(s), problems(p), options(std::move(o)), foxglove(f) {}
 
   /// Registers a session for notify(); it is forgotten once it is gone.
   void add_session(const std::shared_ptr<WebSocketSession>& session);
+  void add_foxglove_session(const std::shared_ptr<FoxgloveSession>& session);
   /// Tells every live session that the scene changed.
   void notify_sessions();
+  void notify_foxglove_sessions(uint32_t channel, const std::string& key);
   /// Applies `change` to the counters under the lock.
   template <class F>
   void count(F&& change) {
@@ -34,12 +38,14 @@ struct ViewerServer::State {
   const Scene& scene;
   ProblemLog& problems;
   const ServerOptions options;
+  FoxgloveChannels* const foxglove;  ///< null: no Foxglove protocol
   boost::asio::io_context io{1};
   boost::asio::ip::tcp::acceptor acceptor{io};
   uint16_t port = 0;
   mutable std::mutex mutex;  ///< guards counters and sessions
   ServerCounters counters;
   std::vector<std::weak_ptr<WebSocketSession>> sessions;
+  std::vector<std::weak_ptr<FoxgloveSession>> foxglove_sessions;
   std::thread thread;
 };
 

@@ -2,12 +2,35 @@
 #include "viewer_bridge.hpp"
 
 #include <bus/sample_info.hpp>
+#include <model/wire_conversion.hpp>
+#include <wire/cdr.hpp>
 
 namespace msk::viewer {
 
 namespace {
 
 bus::QosSettings stream_qos(int32_t depth) { return bus::qos_for(bus::QosProfile::stream, depth); }
+
+/// The instance a per-frame sample belongs to: its subject, and its muscle where it has one.
+template <class T>
+std::string instance_of(const T& s) {
+  if constexpr (requires { s.muscle; })
+    return s.subject + "/" + s.muscle;
+  else
+    return s.subject;
+}
+
+/// The topic each per-frame type arrives on.
+template <class T>
+const char* topic_of() {
+  using namespace msk::wire;
+  if constexpr (std::is_same_v<T, MarkerFrame>) return topics::markers;
+  if constexpr (std::is_same_v<T, RegionPoses>) return topics::regions;
+  if constexpr (std::is_same_v<T, JointCentres>) return topics::joints;
+  if constexpr (std::is_same_v<T, LineOfActionPaths>) return topics::lines;
+  if constexpr (std::is_same_v<T, DeformedMesh>) return topics::meshes;
+  if constexpr (std::is_same_v<T, FibreSet>) return topics::fibres;
+}
 
 }  // namespace
 
@@ -34,8 +57,31 @@ ViewerBridge::ViewerBridge(const bus::Participant& participant, Scene& scene, Pr
   waitset_.attach(fibres_);
 }
 
+template <class T>
+void ViewerBridge::to_foxglove(const char* topic, const T& sample, const std::string& key, bool always) {
+  if (!foxglove_ || !(always || foxglove_->has_clients())) return;
+  // Encoded again from the typed sample (the bridge's readers are typed): the same values, the
+  // same plain CDR a recorder stores.
+  if (auto error = foxglove_->add(topic, bus::type_support<T>().type_name, cdr::encode(sample), bus::now_ns(), key))
+    problems_.report("foxglove scene", *error);
+}
+
+void ViewerBridge::model_to_foxglove(const model::PatientModel& m) {
+  if (!foxglove_) return;
+  foxglove_->begin_model();
+  // Parts before the info that lists them, so the scene knows the muscles' meshes first.
+  for (const auto& r : m.regions) to_foxglove(model::topics::regions, model::to_wire(r, m), r.name, true);
+  for (const auto& j : m.joints) to_foxglove(model::topics::joints, model::to_wire(j, m), j.name, true);
+  for (const auto& mu : m.muscles) to_foxglove(model::topics::muscles, model::to_wire(mu, m), mu.name, true);
+  for (const auto& p : m.meshes) to_foxglove(model::topics::meshes, model::to_wire(p, m), p.name, true);
+  to_foxglove(model::topics::info, model::to_wire_info(m), m.subject, true);
+}
+
 void ViewerBridge::take_model() {
-  if (auto m = assembler_.poll()) scene_.set_model(*m);
+  if (auto m = assembler_.poll()) {
+    scene_.set_model(*m);
+    model_to_foxglove(*m);
+  }
   const auto& rejected = assembler_.rejected();
   for (; rejected_seen_ < rejected.size(); ++rejected_seen_) {
     ++counters_.rejected_parts;
@@ -45,6 +91,7 @@ void ViewerBridge::take_model() {
   while (auto s = marker_set_.try_take()) {
     if (scene_.revision() != 0 && !options_.model_subject.empty() && s->data.subject != options_.model_subject)
       continue;
+    to_foxglove(topics::marker_set, s->data, s->data.subject, true);
     scene_.set_marker_names(std::move(s->data.names));
   }
 }
@@ -56,6 +103,7 @@ int ViewerBridge::drain(bus::Reader<T>& reader) {
     ++n;
     ++counters_.samples_in;
     latency_sum_s_ += static_cast<double>(bus::now_ns() - r->data.header.source_stamp_ns) * 1e-9;
+    to_foxglove(topic_of<T>(), r->data, instance_of(r->data));
     try {
       scene_.apply(r->data);
       // At once, not after the batch: the server composes while the next samples are taken.

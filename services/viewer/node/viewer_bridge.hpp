@@ -4,6 +4,8 @@
 // action, deformed surfaces, fibres) into the scene, and tells the server when it changed. A
 // sample the scene refuses (unknown muscle, arrays that do not fit the model, a stale
 // revision) and a model part the assembler rejects are logged and counted; the rest flows.
+#include "foxglove_channels.hpp"
+
 #include <viewer/problem_log.hpp>
 #include <viewer/scene.hpp>
 
@@ -62,6 +64,9 @@ class ViewerBridge {
   /// Calls `observer` (on the spinning thread) after samples changed the scene. Set it
   /// before the first spin.
   void on_change(std::function<void()> observer) { on_change_ = std::move(observer); }
+  /// Also hands every sample (and each new model's parts) to `channels`, which must outlive
+  /// the bridge. Set it before the first spin.
+  void feed(FoxgloveChannels& channels) { foxglove_ = &channels; }
   /// Waits up to `timeout` for samples, takes a complete new model revision and every
   /// sample waiting into the scene, and publishes status every second. Returns the number
   /// of samples taken.
@@ -77,6 +82,9 @@ class ViewerBridge {
  private:
   template <class T>
   int drain(bus::Reader<T>& reader);
+  template <class T>
+  void to_foxglove(const char* topic, const T& sample, const std::string& key, bool always = false);
+  void model_to_foxglove(const model::PatientModel& m);
   void take_model();
   void report_status();
 
@@ -94,6 +102,7 @@ class ViewerBridge {
   runtime::StatusPublisher status_;
   bus::WaitSet waitset_;
   std::function<void()> on_change_;
+  FoxgloveChannels* foxglove_ = nullptr;
   ViewerBridgeCounters counters_;
   double latency_sum_s_ = 0;
   size_t rejected_seen_ = 0;

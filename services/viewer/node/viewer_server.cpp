@@ -1,6 +1,7 @@
 // The server: the listener, HTTP requests (files, /status.json, the upgrade to /ws) and notify.
 #include "viewer_server.hpp"
 
+#include "foxglove_session.hpp"
 #include "websocket_session.hpp"
 
 #include <boost/asio/ip/address.hpp>
@@ -22,6 +23,22 @@ void ViewerServer::State::add_session(const std::shared_ptr<WebSocketSession>& s
   std::lock_guard lock(mutex);
   std::erase_if(sessions, [](const auto& s) { return s.expired(); });
   sessions.push_back(session);
+}
+
+void ViewerServer::State::add_foxglove_session(const std::shared_ptr<FoxgloveSession>& session) {
+  std::lock_guard lock(mutex);
+  std::erase_if(foxglove_sessions, [](const auto& s) { return s.expired(); });
+  foxglove_sessions.push_back(session);
+}
+
+void ViewerServer::State::notify_foxglove_sessions(uint32_t channel, const std::string& key) {
+  std::vector<std::shared_ptr<FoxgloveSession>> live;
+  {
+    std::lock_guard lock(mutex);
+    for (const auto& s : foxglove_sessions)
+      if (auto p = s.lock()) live.push_back(std::move(p));
+  }
+  for (const auto& s : live) s->notify(channel, key);
 }
 
 void ViewerServer::State::notify_sessions() {
@@ -47,7 +64,9 @@ nlohmann::json counters_json(const ServerCounters& c) {
           {"browser_messages", c.browser_messages},
           {"bad_browser_messages", c.bad_browser_messages},
           {"http_requests", c.http_requests},
-          {"http_errors", c.http_errors}};
+          {"http_errors", c.http_errors},
+          {"foxglove_clients", c.foxglove_clients},
+          {"foxglove_messages_sent", c.foxglove_messages_sent}};
 }
 
 /// /status.json: the server's and the scene's counters, the problems, the bus side's fields.
@@ -73,6 +92,21 @@ Response plain(unsigned version, http::status status, std::string body, std::str
   r.body() = std::move(body);
   r.prepare_payload();
   return r;
+}
+
+/// Whether an upgrade request offers Foxglove's subprotocol among its Sec-WebSocket-Protocol list.
+bool asks_for_foxglove(const WebSocketSession::Request& request) {
+  const auto offered = request[http::field::sec_websocket_protocol];
+  const std::string_view list(offered.data(), offered.size());
+  for (size_t at = 0; at <= list.size();) {
+    const size_t comma = std::min(list.find(',', at), list.size());
+    std::string_view item = list.substr(at, comma - at);
+    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
+    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
+    if (item == foxglove_subprotocol) return true;
+    at = comma + 1;
+  }
+  return false;
 }
 
 /// One HTTP connection: requests answered in turn until it closes or upgrades to /ws.
@@ -102,6 +136,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
     auto request = parser_->release();
     state_.count([](ServerCounters& c) { ++c.http_requests; });
     if (beast::websocket::is_upgrade(request)) {
+      if (state_.foxglove && asks_for_foxglove(request)) {
+        auto ws = std::make_shared<FoxgloveSession>(state_, *state_.foxglove, stream_.release_socket());
+        return ws->start(std::move(request));
+      }
       if (request.target() == "/ws") {
         auto ws = std::make_shared<WebSocketSession>(state_, stream_.release_socket());
         return ws->start(std::move(request));
@@ -155,8 +193,8 @@ void accept(ViewerServer::State& state) {
 
 }  // namespace
 
-ViewerServer::ViewerServer(const Scene& scene, ProblemLog& problems, ServerOptions options)
-    : state_(std::make_unique<State>(scene, problems, std::move(options))) {
+ViewerServer::ViewerServer(const Scene& scene, ProblemLog& problems, ServerOptions options, FoxgloveChannels* foxglove)
+    : state_(std::make_unique<State>(scene, problems, std::move(options), foxglove)) {
   const auto where = state_->options.address + ":" + std::to_string(state_->options.port);
   try {
     const tcp::endpoint endpoint(asio::ip::make_address(state_->options.address), state_->options.port);
@@ -187,6 +225,10 @@ std::string ViewerServer::url() const {
 }
 
 void ViewerServer::notify() { state_->notify_sessions(); }
+
+void ViewerServer::notify_foxglove(uint32_t channel, const std::string& key) {
+  state_->notify_foxglove_sessions(channel, key);
+}
 
 ServerCounters ViewerServer::counters() const {
   std::lock_guard lock(state_->mutex);

@@ -1,10 +1,10 @@
 #pragma once
 // The bridge's HTTP and WebSocket server (Boost.Beast, one I/O thread): serves the page's files
-// from a web root and /status.json, and streams the scene to every browser on /ws
-// (PROTOCOL.md). Each browser has at most one message in flight; when its write completes it
-// is sent the next message composed from the newest scene, so a slow browser gets fewer, newer
-// frames and nothing queues up. Bad requests and garbage from a browser are logged, counted and
-// ignored (a WebSocket protocol violation closes that browser's connection only).
+// from a web root and /status.json, streams the scene to every browser on /ws (PROTOCOL.md),
+// and serves Foxglove clients with Foxglove's WebSocket protocol (foxglove_session.hpp). Each browser has at most one
+// message in flight; when its write completes it is sent the next message composed from the newest scene, so a slow
+// browser gets fewer, newer frames and nothing queues up. Bad requests and garbage from a browser are logged, counted
+// and ignored (a WebSocket protocol violation closes that browser's connection only).
 #include <viewer/problem_log.hpp>
 #include <viewer/scene.hpp>
 
@@ -18,6 +18,8 @@
 #include <string>
 
 namespace msk::viewer {
+
+class FoxgloveChannels;
 
 /// Thrown when the server cannot listen.
 class ServerError : public std::runtime_error {
@@ -51,15 +53,18 @@ struct ServerCounters {
   uint64_t browser_messages = 0;      ///< messages browsers sent
   uint64_t bad_browser_messages = 0;  ///< of those, not a command (ignored)
   uint64_t http_requests = 0;
-  uint64_t http_errors = 0;  ///< requests answered 4xx, and malformed requests
+  uint64_t http_errors = 0;             ///< requests answered 4xx, and malformed requests
+  uint64_t foxglove_clients = 0;        ///< Foxglove WebSocket clients connected now
+  uint64_t foxglove_messages_sent = 0;  ///< their text and message frames written
 };
 
 class ViewerServer {
  public:
   /// Listens on options.address:port and starts the I/O thread. `scene` and `problems`
-  /// must outlive the server.
+  /// must outlive the server, and `foxglove` when given: a WebSocket upgrade asking for the
+  /// subprotocol foxglove.websocket.v1 (on any path) is then served its channels.
   /// \throws ServerError naming the address when it cannot listen (in use, bad address).
-  ViewerServer(const Scene& scene, ProblemLog& problems, ServerOptions options);
+  ViewerServer(const Scene& scene, ProblemLog& problems, ServerOptions options, FoxgloveChannels* foxglove = nullptr);
   /// Closes every connection and stops the I/O thread.
   ~ViewerServer();
   ViewerServer(const ViewerServer&) = delete;
@@ -71,6 +76,8 @@ class ViewerServer {
   std::string url() const;
   /// Tells every browser's session that the scene changed (any thread; cheap).
   void notify();
+  /// Tells every Foxglove client that `key` of `channel` has a newer message (any thread).
+  void notify_foxglove(uint32_t channel, const std::string& key);
   ServerCounters counters() const;
   /// /status.json's content (any thread).
   nlohmann::json status() const;

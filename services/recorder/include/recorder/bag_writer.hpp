@@ -81,7 +81,8 @@ class BagWriter {
   void open_next();
   uint16_t channel_in_file(uint32_t stream);
   uint16_t schema_in_file(const std::string& type_name);
-  void write_message(uint16_t channel, const RecordedSample& sample, uint32_t sequence, std::span<const std::byte> data);
+  void write_message(uint16_t channel, const RecordedSample& sample, uint32_t sequence,
+                     std::span<const std::byte> data);
   void write_scene(const RecordedSample& sample);
 
   BagOptions options_;
@@ -93,8 +94,8 @@ class BagWriter {
   uint64_t closed_bytes_ = 0;
   uint64_t messages_ = 0;
   int64_t file_first_ns_ = -1;
-  std::unique_ptr<SceneBuilder> scene_;               // with foxglove_scene
-  std::vector<int32_t> scene_channel_;                // per scene channel, in the open file
+  std::unique_ptr<SceneBuilder> scene_;  // with foxglove_scene
+  std::vector<int32_t> scene_channel_;   // per scene channel, in the open file
   std::vector<uint32_t> scene_sequence_;
   uint64_t scene_messages_ = 0, scene_failures_ = 0;
   std::string scene_error_;

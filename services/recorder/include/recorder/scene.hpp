@@ -40,6 +40,10 @@ std::optional<std::string_view> scene_schema(std::string_view type_name);
 struct SceneMessage {
   size_t channel = 0;
   std::vector<std::byte> cdr;
+  /// What it shows, for a live client that only needs the newest of each: the entity id on
+  /// foxglove/scene ("muscles/glut_max"), "world" on foxglove/transforms, "topic instance" on
+  /// foxglove/series.
+  std::string key;
 };
 
 /// What a scene needs from the model (part meshes, muscles, joints, marker names) is kept from
@@ -64,9 +68,9 @@ class SceneBuilder {
     std::string region;
     std::vector<uint32_t> triangles;
   };
-  std::vector<std::string> muscles_;                         // ModelInfo order: the colour index
-  std::map<std::string, std::string> mesh_of_muscle_;        // muscle -> mesh part
-  std::map<std::string, Part> parts_;                        // mesh part -> topology
+  std::vector<std::string> muscles_;                             // ModelInfo order: the colour index
+  std::map<std::string, std::string> mesh_of_muscle_;            // muscle -> mesh part
+  std::map<std::string, Part> parts_;                            // mesh part -> topology
   std::map<std::string, std::vector<std::string>> coordinates_;  // joint -> its coordinate names
   std::vector<std::string> marker_names_;
 };
