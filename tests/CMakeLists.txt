@@ -87,6 +87,11 @@ add_test(NAME foxglove_decode
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/foxglove_decode.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 172
                  ${MSK_DATA_ROOT})
 set_tests_properties(foxglove_decode PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+# The viewer serving Foxglove's WebSocket protocol to Foxglove's own client, both vendors;
+# domains 174 and 175, ports 18474 and 18475.
+add_test(NAME foxglove_live
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/foxglove_live.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 174 18474)
+set_tests_properties(foxglove_live PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
 add_test(NAME msk_bag_pipeline_zero_loss
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_bag_pipeline.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 152 60)
 set_tests_properties(msk_bag_pipeline_zero_loss PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)

@@ -11,6 +11,8 @@
 //   --messages N  stop once N messages of the last topic have arrived
 //   --pause-s P   after the first message, stop reading the socket for P seconds (a slow
 //                 client), then go on: "skipped" counts the frames it was not sent
+// Once the last topic has its messages, it is unsubscribed and the client listens 0.5 s more:
+// "after_unsubscribe" counts what still came on it, and each topic's "messages" keeps counting.
 //   --garbage     first send a text that is not a protocol message: the server's status
 //                 answers are listed in "statuses" (else a status is an error)
 import wsProtocol from "@foxglove/ws-protocol";
@@ -120,6 +122,13 @@ async function main() {
   });
   await done;
   const complete = out.complete === true;
+  if (complete) {
+    const [id, sub] = [...bySubscription].find(([, x]) => x.topic === last);
+    client.unsubscribe(id);
+    const at = sub.stats.messages;
+    await new Promise((r) => setTimeout(r, 500));
+    out.after_unsubscribe = sub.stats.messages - at;
+  }
   delete out.complete;
   if (complete) {
     // The close below is ours: drop the listener's complaint if it fires.
