@@ -9,6 +9,7 @@
 #include <bus/participant.hpp>
 #include <bus/reader.hpp>
 #include <model/model_bus.hpp>
+#include <node/foxglove_channels.hpp>
 #include <node/viewer_bridge.hpp>
 #include <node/viewer_client.hpp>
 #include <node/viewer_server.hpp>
@@ -27,11 +28,14 @@ namespace {
 using Key = std::tuple<std::string, std::string, uint64_t>;  // item kind, muscle, frame
 constexpr uint64_t warm_up_frames = 20;
 
-/// The bridge, its server and its spinning thread.
+/// The bridge, its server (the page's protocol and Foxglove's, as msk-viewer) and its spinning
+/// thread.
 struct Bridge {
   Bridge(const bus::Participant& p, uint16_t port, const std::string& web_root)
-      : bridge(p, scene, problems), server(scene, problems, options(port, web_root)) {
+      : bridge(p, scene, problems), server(scene, problems, options(port, web_root), &foxglove) {
+    bridge.feed(foxglove);
     bridge.on_change([this] { server.notify(); });
+    foxglove.on_change([this](uint32_t channel, const std::string& key) { server.notify_foxglove(channel, key); });
     spinner = std::thread([this] {
       while (!stop) bridge.spin_once(std::chrono::milliseconds(100));
     });
@@ -47,6 +51,7 @@ struct Bridge {
   }
   msk::viewer::Scene scene;
   msk::viewer::ProblemLog problems;
+  msk::viewer::FoxgloveChannels foxglove;
   msk::viewer::ViewerBridge bridge;
   msk::viewer::ViewerServer server;
   std::atomic<bool> stop{false};

@@ -62,7 +62,7 @@ END
   [ "$(number "$out" topics foxglove/transforms decoded)" -gt 0 ] || fail "$services: no transforms: $(cat "$out")"
   [ "$(number "$out" topics muscle/fibres decoded)" -ge 300 ] && [ "$(number "$out" topics muscle/fibres instances)" = 3 ] ||
     fail "$services: fibre sets: $(cat "$out")"
-  [ "$(number "$out" after_unsubscribe)" -le 1 ] || fail "$services: fibre sets after unsubscribing: $(cat "$out")"
+  [ "$(number "$out" after_unsubscribe)" = 0 ] || fail "$services: fibre sets after unsubscribing: $(cat "$out")"
   echo "$test_name: $services services, $viewer viewer: Foxglove's client decoded $(number "$out" topics foxglove/scene decoded) scene updates, $(number "$out" topics muscle/fibres decoded) fibre sets (latency median $(number "$out" topics muscle/fibres latency_median_ms) ms)"
 
   node "$client" "$url" --topics foxglove/scene,muscle/fibres --messages 200 --seconds 60 --pause-s 2 --garbage \

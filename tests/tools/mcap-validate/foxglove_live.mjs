@@ -11,8 +11,10 @@
 //   --messages N  stop once N messages of the last topic have arrived
 //   --pause-s P   after the first message, stop reading the socket for P seconds (a slow
 //                 client), then go on: "skipped" counts the frames it was not sent
-// Once the last topic has its messages, it is unsubscribed and the client listens 0.5 s more:
-// "after_unsubscribe" counts what still came on it, and each topic's "messages" keeps counting.
+// Once the last topic has its messages, it is unsubscribed: "after_unsubscribe" counts what
+// came on it from 0.3 s to 0.6 s later (what was in the sockets' buffers is in by then).
+//   --warm-up W   leave the first W messages of each topic out of the latency (what the
+//                 channel held when the client subscribed, and connections settling)
 //   --garbage     first send a text that is not a protocol message: the server's status
 //                 answers are listed in "statuses" (else a status is an error)
 import wsProtocol from "@foxglove/ws-protocol";
@@ -24,7 +26,7 @@ import WebSocket from "ws";
 const { FoxgloveClient } = wsProtocol;
 
 function options(argv) {
-  const o = { url: argv[0], topics: [], messages: 100, seconds: 30, pauseS: 0, garbage: false };
+  const o = { url: argv[0], topics: [], messages: 100, seconds: 30, pauseS: 0, garbage: false, warmUp: 0 };
   for (let i = 1; i < argv.length; i += 2) {
     const [k, v] = [argv[i], argv[i + 1]];
     if (k === "--garbage") { o.garbage = true; --i; }
@@ -32,6 +34,7 @@ function options(argv) {
     else if (k === "--messages") o.messages = Number(v);
     else if (k === "--seconds") o.seconds = Number(v);
     else if (k === "--pause-s") o.pauseS = Number(v);
+    else if (k === "--warm-up") o.warmUp = Number(v);
     else throw new Error(`unknown option ${k}`);
   }
   if (!o.url || o.topics.length === 0) throw new Error("usage: node foxglove_live.mjs URL --topics T1,T2 ...");
@@ -125,8 +128,10 @@ async function main() {
   if (complete) {
     const [id, sub] = [...bySubscription].find(([, x]) => x.topic === last);
     client.unsubscribe(id);
+    // What was already on the way (in the sockets' buffers) arrives first; then nothing may.
+    await new Promise((r) => setTimeout(r, 300));
     const at = sub.stats.messages;
-    await new Promise((r) => setTimeout(r, 500));
+    await new Promise((r) => setTimeout(r, 300));
     out.after_unsubscribe = sub.stats.messages - at;
   }
   delete out.complete;
@@ -137,7 +142,8 @@ async function main() {
     out.errors = out.errors.filter((e) => e !== "the server closed the connection");
   }
   for (const s of Object.values(out.topics)) {
-    const sorted = s.latencies.sort((a, b) => a - b);
+    const sorted = s.latencies.slice(o.warmUp).sort((a, b) => a - b);
+    s.latency_samples = sorted.length;
     s.latency_median_ms = percentile(sorted, 0.5);
     s.latency_p99_ms = percentile(sorted, 0.99);
     delete s.latencies;
