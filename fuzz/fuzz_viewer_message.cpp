@@ -2,7 +2,10 @@
 // or throws MessageError; a parsed message's header is a JSON object, and every object in it
 // that looks like an array reference ({"offset", "count", "type"}) is read with floats, indices
 // and flags, each of which returns exactly `count` elements from inside the message or throws
-// MessageError. Any other exception, or a read outside the input, is a crash.
+// MessageError. The same input as a Foxglove client's text either is a subscribe /
+// unsubscribe or throws FoxgloveProtocolError. Any other exception, or a read outside the
+// input, is a crash.
+#include <viewer/foxglove_protocol.hpp>
 #include <viewer/message.hpp>
 
 #include <cstddef>
@@ -31,7 +34,19 @@ void read_reference(const msk::viewer::ParsedMessage& m, const nlohmann::json& r
 
 }  // namespace
 
+/// A Foxglove client's text: an operation the viewer serves, or FoxgloveProtocolError.
+void parse_foxglove(const uint8_t* data, size_t size) {
+  try {
+    const auto m =
+        msk::viewer::parse_foxglove_client_message(std::string_view(reinterpret_cast<const char*>(data), size));
+    if (const auto* s = std::get_if<msk::viewer::FoxgloveSubscribe>(&m); s && s->subscriptions.size() > size)
+      std::abort();
+  } catch (const msk::viewer::FoxgloveProtocolError&) {
+  }
+}
+
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  parse_foxglove(data, size);
   msk::viewer::ParsedMessage m;
   try {
     m = msk::viewer::parse_message(std::as_bytes(std::span(data, size)));

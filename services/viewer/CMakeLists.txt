@@ -3,7 +3,7 @@
 # HTTP + WebSocket server (Boost.Beast); web/ the page (three.js from npm at build time).
 find_package(nlohmann_json 3 REQUIRED)
 add_library(msk_viewer src/message.cpp src/scene.cpp src/scene_apply.cpp src/model_message.cpp
-  src/problem_log.cpp)
+  src/problem_log.cpp src/foxglove_protocol.cpp)
 add_library(msk::viewer ALIAS msk_viewer)
 target_include_directories(msk_viewer PUBLIC include PRIVATE src)
 target_link_libraries(msk_viewer PUBLIC msk::model nlohmann_json::nlohmann_json PRIVATE msk_warnings)

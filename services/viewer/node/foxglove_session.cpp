@@ -1,6 +1,8 @@
 // One Foxglove client's WebSocket session (Boost.Beast).
 #include "foxglove_session.hpp"
 
+#include <viewer/foxglove_protocol.hpp>
+
 #include <boost/asio/buffer.hpp>
 #include <boost/asio/post.hpp>
 #include <boost/beast/core/buffers_to_string.hpp>
@@ -118,22 +120,15 @@ void FoxgloveSession::send_status(int level, const std::string& message) {
 }
 
 void FoxgloveSession::handle(const std::string& text) {
-  const json j = json::parse(text, nullptr, false);
-  if (j.is_discarded() || !j.is_object() || !j.contains("op") || !j["op"].is_string())
-    return send_status(kError, "a message that is not a JSON object with an \"op\" was ignored");
-  const std::string op = j["op"];
   try {
-    if (op == "subscribe") {
-      for (const auto& s : j.at("subscriptions"))
-        subscribe(s.at("id").get<uint32_t>(), s.at("channelId").get<uint32_t>());
-    } else if (op == "unsubscribe") {
-      for (const auto& id : j.at("subscriptionIds"))
-        std::erase_if(subscription_of_channel_, [&](const auto& kv) { return kv.second == id.get<uint32_t>(); });
-    } else {
-      send_status(kWarning, "operation '" + op.substr(0, 40) + "' is not supported (subscribe, unsubscribe)");
-    }
-  } catch (const json::exception& e) {
-    send_status(kError, "'" + op.substr(0, 40) + "': " + e.what());
+    const auto message = parse_foxglove_client_message(text);
+    if (const auto* s = std::get_if<FoxgloveSubscribe>(&message))
+      for (const auto& [subscription, channel] : s->subscriptions) subscribe(subscription, channel);
+    else
+      for (const uint32_t id : std::get<FoxgloveUnsubscribe>(message).subscription_ids)
+        std::erase_if(subscription_of_channel_, [&](const auto& kv) { return kv.second == id; });
+  } catch (const FoxgloveProtocolError& e) {
+    send_status(kError, e.what());
   }
 }
 
