@@ -1,6 +1,8 @@
 // One Foxglove client's WebSocket session (Boost.Beast).
 #include "foxglove_session.hpp"
 
+#include "websocket_session.hpp"
+
 #include <viewer/foxglove_protocol.hpp>
 
 #include <boost/asio/buffer.hpp>
@@ -187,9 +189,7 @@ void FoxgloveSession::on_write(beast::error_code ec, size_t bytes) {
 void FoxgloveSession::end(beast::error_code ec, const char* during) {
   if (ended_) return;
   ended_ = true;
-  const bool closed = ec == websocket::error::closed || ec == boost::asio::error::eof ||
-                      ec == boost::asio::error::connection_reset || ec == boost::asio::error::operation_aborted;
-  if (!closed)
+  if (!ordinary_close(ec))
     state_.problems.report("foxglove connection",
                            peer_ + ": connection closed after an error " + during + ": " + ec.message());
   if (open_) {

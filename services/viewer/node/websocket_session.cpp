@@ -151,9 +151,7 @@ void WebSocketSession::on_write(beast::error_code ec, size_t bytes) {
 void WebSocketSession::end(beast::error_code ec, const char* during) {
   if (ended_) return;
   ended_ = true;
-  const bool closed = ec == websocket::error::closed || ec == boost::asio::error::eof ||
-                      ec == boost::asio::error::connection_reset || ec == boost::asio::error::operation_aborted;
-  if (!closed)
+  if (!ordinary_close(ec))
     state_.problems.report("browser connection",
                            peer_ + ": connection closed after an error " + during + ": " + ec.message());
   if (open_) state_.count([](ServerCounters& c) { --c.browsers; });

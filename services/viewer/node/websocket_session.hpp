@@ -14,6 +14,13 @@
 
 namespace msk::viewer {
 
+/// Whether `ec` ends a WebSocket the ordinary way (closed by the peer, the peer gone, the
+/// server stopping): not worth a problem report. Both kinds of session use it.
+inline bool ordinary_close(const boost::beast::error_code& ec) {
+  return ec == boost::beast::websocket::error::closed || ec == boost::asio::error::eof ||
+         ec == boost::asio::error::connection_reset || ec == boost::asio::error::operation_aborted;
+}
+
 class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
  public:
   using Request = boost::beast::http::request<boost::beast::http::string_body>;
