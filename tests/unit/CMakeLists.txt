@@ -16,6 +16,10 @@ foreach(lib geometry io model atlas cli deploy launch process runtime scaling fu
       DISCOVERY_TIMEOUT 60)
   endforeach()
 endforeach()
+# Plain CDR (libs/cdr) of the wire types through the generated wire code: cdr_cdr_test.
+add_executable(cdr_cdr_test ${CMAKE_CURRENT_SOURCE_DIR}/cdr/cdr_test.cpp)
+target_link_libraries(cdr_cdr_test PRIVATE msk::wire_cdr GTest::gtest_main msk_warnings)
+gtest_discover_tests(cdr_cdr_test PROPERTIES TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 # The MCAP library's tests are one binary, mcap_test, with helpers beside it (see mcap/).
 add_subdirectory(mcap)
 # The recorder library's tests: one binary of every *_test.cpp in recorder/ (no DDS
@@ -25,6 +29,10 @@ file(GLOB MSK_RECORDER_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/recor
 add_executable(recorder_unit_test ${MSK_RECORDER_TESTS})
 target_link_libraries(recorder_unit_test PRIVATE msk::recorder GTest::gtest_main msk_warnings)
 target_include_directories(recorder_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# The scene test encodes wire samples (msk::wire_cdr) and decodes the recorder's scene
+# messages with the scene types generated in the recorder's build directory (scene/cdr.hpp).
+target_link_libraries(recorder_unit_test PRIVATE msk::wire_cdr)
+target_include_directories(recorder_unit_test PRIVATE $<TARGET_PROPERTY:msk_recorder,BINARY_DIR>/generated)
 gtest_discover_tests(recorder_unit_test PROPERTIES TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 # The viewer bridge library's tests: one binary of every *_test.cpp in viewer/ (messages, the
 # scene on the phantom model, the problem log, the page's static files; no DDS and no

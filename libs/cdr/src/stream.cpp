@@ -31,10 +31,11 @@ void guarded(const Reader& r, F&& f) {
 Reader::Reader(std::span<const std::byte> bytes) : bytes_(bytes) {
   // Only plain CDR (XCDR1): {0, 0} big endian, {0, 1} little endian. XCDR2 aligns 8-byte
   // members to 4 and would read as garbage with this reader.
-  if (bytes.size() < 4) throw CdrError("CDR: " + std::to_string(bytes.size()) + " bytes, shorter than the header");
+  if (bytes.size() < 4)
+    throw CdrError("CDR: cut off at byte " + std::to_string(bytes.size()) + ", inside the 4-byte encapsulation header");
   if (bytes[0] != std::byte{0} || static_cast<uint8_t>(bytes[1]) > 1)
     throw CdrError("CDR: encapsulation " + std::to_string(static_cast<unsigned>(bytes[0])) + "," +
-                   std::to_string(static_cast<unsigned>(bytes[1])) + " is not plain CDR (XCDR1)");
+                   std::to_string(static_cast<unsigned>(bytes[1])) + " at byte 0 is not plain CDR (XCDR1)");
   // Fast CDR takes a mutable pointer but only reads through it.
   impl_ = std::make_unique<Impl>(const_cast<char*>(reinterpret_cast<const char*>(bytes.data())), bytes.size());
   guarded(*this, [&] { impl_->cdr.read_encapsulation(); });
@@ -43,10 +44,14 @@ Reader::~Reader() = default;
 
 size_t Reader::offset() const { return impl_ ? impl_->cdr.getSerializedDataLength() : 0; }
 
-void Reader::fail(const char* what) const { throw CdrError(std::string("CDR: ") + what + " at byte " + std::to_string(offset())); }
+void Reader::fail(const char* what) const {
+  throw CdrError(std::string("CDR: ") + what + " at byte " + std::to_string(offset()));
+}
 
-#define MSK_CDR_READ(T) \
-  void Reader::primitive(T& v) { guarded(*this, [&] { impl_->cdr.deserialize(v); }); }
+#define MSK_CDR_READ(T)                                 \
+  void Reader::primitive(T& v) {                        \
+    guarded(*this, [&] { impl_->cdr.deserialize(v); }); \
+  }
 MSK_CDR_READ(uint8_t)
 MSK_CDR_READ(char)
 MSK_CDR_READ(int16_t)
@@ -66,7 +71,9 @@ void Reader::primitive(bool& v) {
   v = raw != 0;
 }
 
-void Reader::string(std::string& v) { guarded(*this, [&] { impl_->cdr.deserialize(v); }); }
+void Reader::string(std::string& v) {
+  guarded(*this, [&] { impl_->cdr.deserialize(v); });
+}
 
 uint32_t Reader::length(size_t min_element_bytes) {
   uint32_t n = 0;
@@ -95,13 +102,23 @@ template void Reader::primitives(double*, uint32_t);
 struct Writer::Impl {
   fc::FastBuffer buffer;  // grows as needed
   fc::Cdr cdr{buffer, fc::Cdr::Endianness::LITTLE_ENDIANNESS, fc::Cdr::DDS_CDR};
+  /// Writes zeros up to the alignment of a `size`-byte value, counted from after the 4-byte
+  /// encapsulation header. Fast CDR aligns by skipping bytes, which leaves whatever the grown
+  /// buffer held (earlier samples, freed heap) in the padding; after this it skips none.
+  void pad(size_t size) {
+    const size_t at = cdr.getSerializedDataLength() - 4;
+    for (size_t k = (size - at % size) % size; k > 0; --k) cdr.serialize(uint8_t{0});
+  }
 };
 
 Writer::Writer() : impl_(std::make_unique<Impl>()) { impl_->cdr.serialize_encapsulation(); }
 Writer::~Writer() = default;
 
-#define MSK_CDR_WRITE(T) \
-  void Writer::primitive(T v) { impl_->cdr.serialize(v); }
+#define MSK_CDR_WRITE(T)        \
+  void Writer::primitive(T v) { \
+    impl_->pad(sizeof(T));      \
+    impl_->cdr.serialize(v);    \
+  }
 MSK_CDR_WRITE(uint8_t)
 MSK_CDR_WRITE(char)
 MSK_CDR_WRITE(int16_t)
@@ -115,12 +132,24 @@ MSK_CDR_WRITE(double)
 #undef MSK_CDR_WRITE
 
 void Writer::primitive(bool v) { impl_->cdr.serialize(static_cast<uint8_t>(v ? 1 : 0)); }
-void Writer::string(const std::string& v) { impl_->cdr.serialize(v); }
-void Writer::length(size_t n) { impl_->cdr.serialize(static_cast<uint32_t>(n)); }
+// Length (the NUL included), the characters, the NUL: written out here because Fast CDR's
+// serialize(std::string) goes through c_str() and so would cut a string at a NUL inside it,
+// which the reader keeps.
+void Writer::string(const std::string& v) {
+  length(v.size() + 1);
+  if (!v.empty()) impl_->cdr.serializeArray(v.data(), v.size());
+  impl_->cdr.serialize('\0');
+}
+void Writer::length(size_t n) {
+  impl_->pad(sizeof(uint32_t));
+  impl_->cdr.serialize(static_cast<uint32_t>(n));
+}
 
 template <class T>
 void Writer::primitives(const T* v, uint32_t n) {
-  if (n > 0) impl_->cdr.serializeArray(v, n);
+  if (n == 0) return;
+  impl_->pad(sizeof(T));
+  impl_->cdr.serializeArray(v, n);
 }
 template void Writer::primitives(const uint8_t*, uint32_t);
 template void Writer::primitives(const char*, uint32_t);

@@ -96,11 +96,18 @@ SceneMessage scene_of(fx::SceneEntity e) {
   return {kScene, cdr::encode(u), std::move(key)};
 }
 
+/// receive_ns - source_ns in ms. The stamp comes off the wire, so the difference may not fit
+/// an int64: it is taken in uint64 (exact up to 2^64) with the sign from the comparison.
+double latency_ms(int64_t receive_ns, int64_t source_ns) {
+  const auto r = static_cast<uint64_t>(receive_ns), s = static_cast<uint64_t>(source_ns);
+  return receive_ns >= source_ns ? static_cast<double>(r - s) / 1e6 : -static_cast<double>(s - r) / 1e6;
+}
+
 SceneMessage series_of(std::string topic, std::string instance, const w::FrameHeader& h, int64_t receive_ns,
                        std::vector<fx::NamedValue> values) {
   std::string key = topic + " " + instance;
-  const fx::FrameSeries s{std::move(topic), std::move(instance), h.frame_index, (receive_ns - h.source_stamp_ns) / 1e6,
-                          std::move(values)};
+  const fx::FrameSeries s{std::move(topic), std::move(instance), h.frame_index,
+                          latency_ms(receive_ns, h.source_stamp_ns), std::move(values)};
   return {kSeries, cdr::encode(s), std::move(key)};
 }
 
