@@ -18,4 +18,4 @@ file(GLOB MSK_ATLAS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.
 add_library(msk_atlas ${MSK_ATLAS_SOURCES})
 add_library(msk::atlas ALIAS msk_atlas)
 target_include_directories(msk_atlas PUBLIC include PRIVATE src)
-target_link_libraries(msk_atlas PUBLIC msk::model msk::io PRIVATE msk_atlas_proto msk::prototext msk_warnings)
+target_link_libraries(msk_atlas PUBLIC msk::model msk::io PRIVATE msk::kinematics msk_atlas_proto msk::prototext msk_warnings)

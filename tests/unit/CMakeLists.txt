@@ -2,7 +2,7 @@
 # linking msk::<lib>. Tests that read ../shared/data get MSK_DATA_ROOT in their environment.
 include(GoogleTest)
 set(MSK_DATA_ROOT "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Root of the real datasets")
-foreach(lib geometry io model atlas cli deploy launch process runtime scaling fusion wrapping fibres)
+foreach(lib geometry io model atlas cli deploy launch process runtime scaling fusion wrapping fibres kinematics)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
   foreach(src ${tests})
     get_filename_component(name ${src} NAME_WE)
@@ -42,6 +42,8 @@ add_executable(viewer_unit_test ${MSK_VIEWER_TESTS})
 target_link_libraries(viewer_unit_test PRIVATE msk_viewer_node GTest::gtest_main msk_warnings)
 target_include_directories(viewer_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(viewer_unit_test PROPERTIES TIMEOUT 300 DISCOVERY_TIMEOUT 60)
+# The kinematics tests check the bodies' frames against the atlas's forward kinematics.
+target_link_libraries(kinematics_kinematics_test PRIVATE msk::atlas)
 # The LHDL scaling test starts from the atlas manifest.
 target_link_libraries(scaling_scaling_lhdl_test PRIVATE msk::atlas)
 # The real-data fusion test builds its models from the atlas manifest, an .osim and scaling.

@@ -1,0 +1,149 @@
+#include <kinematics/inverse.hpp>
+
+#include <Eigen/Cholesky>
+
+#include <algorithm>
+
+#include <cmath>
+#include <string>
+
+namespace msk::kinematics {
+namespace {
+
+bool observed_at(std::span<const Eigen::Vector3d> observed, std::span<const uint8_t> valid, size_t i) {
+  return valid[i] != 0 && observed[i].allFinite();
+}
+
+}  // namespace
+
+InverseKinematics::InverseKinematics(const Multibody& multibody, std::vector<MarkerTask> markers,
+                                     std::vector<CoordinateTask> coordinates, InverseKinematicsOptions options)
+    : multibody_(multibody),
+      markers_(std::move(markers)),
+      coordinates_(std::move(coordinates)),
+      options_(options),
+      start_(multibody.default_coordinates()) {
+  const auto n_markers = static_cast<int>(multibody.markers().size());
+  const auto n_coordinates = static_cast<int>(multibody.coordinates().size());
+  for (const auto& t : markers_)
+    if (t.marker < 0 || t.marker >= n_markers || !(t.weight >= 0))
+      throw KinematicsError("inverse kinematics: marker task " + std::to_string(t.marker) +
+                            (t.weight >= 0 ? " names no marker of the model" : " has a negative weight"));
+  for (const auto& t : coordinates_)
+    if (t.coordinate < 0 || t.coordinate >= n_coordinates || !(t.weight >= 0) || !std::isfinite(t.value))
+      throw KinematicsError("inverse kinematics: coordinate task " + std::to_string(t.coordinate) +
+                            " names no coordinate of the model, or has a negative weight or no value");
+  for (int c = 0; c < n_coordinates; ++c)
+    if (!multibody.coordinates()[static_cast<size_t>(c)].locked) free_.push_back(c);
+  point_jacobian_.resize(3, n_coordinates);
+}
+
+void InverseKinematics::set_start(const Eigen::VectorXd& q) { start_ = q; }
+
+void InverseKinematics::keep_within_ranges(Eigen::VectorXd& q) const {
+  const auto& cs = multibody_.coordinates();
+  for (size_t c = 0; c < cs.size(); ++c) {
+    const auto i = static_cast<Eigen::Index>(c);
+    if (cs[c].locked) q[i] = cs[c].default_value;
+    if (cs[c].clamped) q[i] = std::clamp(q[i], cs[c].range_min, cs[c].range_max);
+  }
+}
+
+void InverseKinematics::residuals(const Eigen::VectorXd& q, std::span<const Eigen::Vector3d> observed,
+                                  std::span<const uint8_t> valid, Eigen::VectorXd& r, Eigen::MatrixXd* jacobian) const {
+  pose_at(multibody_, q, pose_);
+  const auto rows = static_cast<Eigen::Index>(3 * markers_.size() + coordinates_.size());
+  r.setZero(rows);
+  if (jacobian) jacobian->setZero(rows, static_cast<Eigen::Index>(free_.size()));
+  for (size_t i = 0; i < markers_.size(); ++i) {
+    if (!observed_at(observed, valid, i)) continue;  // a dropped marker keeps zero rows
+    const MultibodyMarker& m = multibody_.markers()[static_cast<size_t>(markers_[i].marker)];
+    const double w = std::sqrt(markers_[i].weight);
+    const Eigen::Vector3d x = point_position(pose_, m.body, m.location);
+    const auto row = static_cast<Eigen::Index>(3 * i);
+    r.segment<3>(row) = w * (x - observed[i]);
+    if (!jacobian) continue;
+    point_jacobian(multibody_, pose_, m.body, x, point_jacobian_);
+    for (size_t f = 0; f < free_.size(); ++f)
+      jacobian->block<3, 1>(row, static_cast<Eigen::Index>(f)) = w * point_jacobian_.col(free_[f]);
+  }
+  for (size_t k = 0; k < coordinates_.size(); ++k) {
+    const auto row = static_cast<Eigen::Index>(3 * markers_.size() + k);
+    const double w = std::sqrt(coordinates_[k].weight);
+    r[row] = w * (q[coordinates_[k].coordinate] - coordinates_[k].value);
+    if (!jacobian) continue;
+    for (size_t f = 0; f < free_.size(); ++f)
+      if (free_[f] == coordinates_[k].coordinate) (*jacobian)(row, static_cast<Eigen::Index>(f)) = w;
+  }
+}
+
+double InverseKinematics::cost(const Eigen::VectorXd& q, std::span<const Eigen::Vector3d> observed,
+                               std::span<const uint8_t> valid) const {
+  Eigen::VectorXd r;
+  residuals(q, observed, valid, r, nullptr);
+  return r.squaredNorm();
+}
+
+const InverseKinematicsFrame& InverseKinematics::solve(std::span<const Eigen::Vector3d> observed,
+                                                       std::span<const uint8_t> valid) {
+  Eigen::VectorXd q = start_;
+  keep_within_ranges(q);
+  Eigen::VectorXd r, r_try;
+  Eigen::MatrixXd j;
+  residuals(q, observed, valid, r, &j);
+  double cost = r.squaredNorm(), lambda = 1e-3;
+  const auto n = static_cast<Eigen::Index>(free_.size());
+  Eigen::VectorXd gradient = 2 * j.transpose() * r;
+  int iterations = 0;
+  bool converged = n == 0 || gradient.lpNorm<Eigen::Infinity>() < options_.accuracy;
+  while (!converged && iterations < options_.max_iterations) {
+    ++iterations;
+    const Eigen::MatrixXd jtj = j.transpose() * j;
+    bool stepped = false;
+    // Levenberg–Marquardt: damp until a step lowers the cost (or the damping says it cannot).
+    while (!stepped && lambda < 1e12) {
+      Eigen::MatrixXd a = jtj;
+      a.diagonal() += lambda * (jtj.diagonal().array() + 1e-9).matrix();
+      const Eigen::VectorXd delta = a.ldlt().solve(-j.transpose() * r);
+      Eigen::VectorXd q_try = q;
+      for (Eigen::Index f = 0; f < n; ++f) q_try[free_[static_cast<size_t>(f)]] += delta[f];
+      keep_within_ranges(q_try);
+      residuals(q_try, observed, valid, r_try, nullptr);
+      const double c = r_try.squaredNorm();
+      if (c < cost) {
+        q = std::move(q_try);
+        cost = c;
+        lambda = std::max(lambda / 3, 1e-9);
+        stepped = true;
+      } else {
+        lambda *= 4;
+      }
+    }
+    residuals(q, observed, valid, r, &j);
+    gradient = 2 * j.transpose() * r;
+    converged = gradient.lpNorm<Eigen::Infinity>() < options_.accuracy;
+    if (!stepped) break;  // no step lowers the cost: a minimum within the ranges
+  }
+  frame_.q = q;
+  frame_.cost = r.squaredNorm();
+  frame_.gradient = n == 0 ? 0 : gradient.lpNorm<Eigen::Infinity>();
+  frame_.iterations = iterations;
+  frame_.converged = converged;
+  frame_.marker_errors.assign(markers_.size(), std::nan(""));
+  frame_.total_squared_error = frame_.max = 0;
+  frame_.markers_used = 0;
+  for (size_t i = 0; i < markers_.size(); ++i) {
+    if (!observed_at(observed, valid, i)) continue;
+    const MultibodyMarker& m = multibody_.markers()[static_cast<size_t>(markers_[i].marker)];
+    const double e = (point_position(pose_, m.body, m.location) - observed[i]).norm();
+    frame_.marker_errors[i] = e;
+    frame_.total_squared_error += e * e;
+    frame_.max = std::max(frame_.max, e);
+    ++frame_.markers_used;
+  }
+  frame_.rms = frame_.markers_used ? std::sqrt(frame_.total_squared_error / frame_.markers_used) : 0;
+  start_ = q;
+  return frame_;
+}
+
+}  // namespace msk::kinematics

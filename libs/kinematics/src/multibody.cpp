@@ -1,0 +1,143 @@
+#include <kinematics/multibody.hpp>
+
+#include <algorithm>
+#include <map>
+
+namespace msk::kinematics {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+Eigen::Isometry3d frame(const Vec3& location, const Vec3& orientation) {
+  Eigen::Isometry3d t = Eigen::Isometry3d::Identity();
+  t.linear() = io::osim::rotation_xyz(orientation);
+  t.translation() = location;
+  return t;
+}
+
+/// The axes of a joint of any of OpenSim's classes with coordinates, by coordinate name.
+std::vector<std::pair<JointAxis, std::string>> axes_of(const io::osim::Joint& j) {
+  const std::string where = "osim joint '" + j.name + "' (" + j.type + ")";
+  const auto coordinate = [&](size_t i) {
+    if (i >= j.coordinates.size())
+      throw KinematicsError(where + ": has " + std::to_string(j.coordinates.size()) + " coordinates, needs " +
+                            std::to_string(i + 1));
+    return j.coordinates[i].name;
+  };
+  const auto rot = [&](size_t i, const Vec3& a) { return std::pair{JointAxis{true, a, -1, {}}, coordinate(i)}; };
+  const auto trans = [&](size_t i, const Vec3& a) { return std::pair{JointAxis{false, a, -1, {}}, coordinate(i)}; };
+  const Vec3 x = Vec3::UnitX(), y = Vec3::UnitY(), z = Vec3::UnitZ();
+  if (j.type == "WeldJoint") return {};
+  if (j.type == "PinJoint") return {rot(0, z)};
+  if (j.type == "SliderJoint") return {trans(0, x)};
+  if (j.type == "UniversalJoint") return {rot(0, x), rot(1, y)};
+  if (j.type == "BallJoint" || j.type == "GimbalJoint") return {rot(0, x), rot(1, y), rot(2, z)};
+  if (j.type == "PlanarJoint") return {rot(0, z), trans(1, x), trans(2, y)};
+  if (j.type == "FreeJoint") return {rot(0, x), rot(1, y), rot(2, z), trans(3, x), trans(4, y), trans(5, z)};
+  if (j.type != "CustomJoint")
+    throw KinematicsError(where +
+                          ": unsupported joint class (Custom, Pin, Weld, Ball, Gimbal, Universal, Free, "
+                          "Slider and Planar joints are)");
+  std::vector<std::pair<JointAxis, std::string>> out;
+  for (size_t i = 0; i < 6; ++i) {
+    const auto& t = j.spatial_transform[i];
+    const std::string name = i < 3 ? "rotation" + std::to_string(i + 1) : "translation" + std::to_string(i - 2);
+    if (t.coordinates.size() > 1)
+      throw KinematicsError(where + ": " + name + " is driven by " + std::to_string(t.coordinates.size()) +
+                            " coordinates (one is supported)");
+    if (t.axis.norm() < 1e-12) throw KinematicsError(where + ": " + name + " has a zero axis");
+    try {
+      out.push_back({JointAxis{i < 3, t.axis.normalized(), -1, Function(t.function)},
+                     t.coordinates.empty() ? std::string() : t.coordinates[0]});
+    } catch (const KinematicsError& e) {
+      throw KinematicsError(where + ": " + name + ": " + e.what());
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Multibody::Multibody(const io::osim::Model& model) {
+  std::map<std::string, int, std::less<>> index{{model.ground.name, -1}};
+  // Parents first: repeatedly take the joints whose parent is placed.
+  std::vector<const io::osim::Joint*> left;
+  for (const auto& j : model.joints) left.push_back(&j);
+  while (!left.empty()) {
+    const auto before = left.size();
+    for (auto it = left.begin(); it != left.end();) {
+      const io::osim::Joint& j = **it;
+      const auto parent = index.find(j.parent_body);
+      if (parent == index.end()) {
+        ++it;
+        continue;
+      }
+      if (j.reverse) throw KinematicsError("osim joint '" + j.name + "': reversed joints are not supported");
+      if (index.contains(j.child_body))
+        throw KinematicsError("osim joint '" + j.name + "': body '" + j.child_body + "' has a second parent joint");
+      const int body = static_cast<int>(bodies_.size());
+      MultibodyBody b{.name = j.child_body,
+                      .joint = j.name,
+                      .parent = parent->second,
+                      .in_parent = frame(j.location_in_parent, j.orientation_in_parent),
+                      .child_inverse = frame(j.location_in_child, j.orientation_in_child).inverse()};
+      for (const auto& c : j.coordinates)
+        coordinates_.push_back({.name = c.name,
+                                .motion_type = c.motion_type,
+                                .default_value = c.default_value,
+                                .range_min = c.range[0],
+                                .range_max = c.range[1],
+                                .clamped = c.clamped,
+                                .locked = c.locked,
+                                .body = body});
+      for (auto& [axis, coordinate] : axes_of(j)) {
+        if (!coordinate.empty()) {
+          const auto c = std::find_if(coordinates_.begin(), coordinates_.end(),
+                                      [&](const auto& x) { return x.name == coordinate; });
+          if (c == coordinates_.end())
+            throw KinematicsError("osim joint '" + j.name + "': an axis names coordinate '" + coordinate +
+                                  "', which no joint has");
+          axis.coordinate = static_cast<int>(c - coordinates_.begin());
+        }
+        b.axes.push_back(std::move(axis));
+      }
+      // Rotations before translations, each kind in its order.
+      std::stable_partition(b.axes.begin(), b.axes.end(), [](const JointAxis& a) { return a.rotation; });
+      bodies_.push_back(std::move(b));
+      index.emplace(j.child_body, body);
+      it = left.erase(it);
+    }
+    if (left.size() == before)
+      throw KinematicsError("osim joint '" + left.front()->name + "': its parent body '" + left.front()->parent_body +
+                            "' is not connected to the ground (or the joints form a cycle)");
+  }
+  for (const auto& b : model.bodies)
+    if (!index.contains(b.name)) throw KinematicsError("osim body '" + b.name + "': no joint connects it to the model");
+  for (const auto& m : model.markers) {
+    const auto body = index.find(m.body);
+    if (body == index.end())
+      throw KinematicsError("osim marker '" + m.name + "': its body '" + m.body + "' is not in the model");
+    markers_.push_back({m.name, body->second, m.location});
+  }
+}
+
+Eigen::VectorXd Multibody::default_coordinates() const {
+  Eigen::VectorXd q(static_cast<Eigen::Index>(coordinates_.size()));
+  for (size_t i = 0; i < coordinates_.size(); ++i) q[static_cast<Eigen::Index>(i)] = coordinates_[i].default_value;
+  return q;
+}
+
+namespace {
+template <class V>
+std::optional<int> find_named(const V& items, std::string_view name) {
+  for (size_t i = 0; i < items.size(); ++i)
+    if (items[i].name == name) return static_cast<int>(i);
+  return std::nullopt;
+}
+}  // namespace
+
+std::optional<int> Multibody::coordinate_index(std::string_view name) const { return find_named(coordinates_, name); }
+std::optional<int> Multibody::marker_index(std::string_view name) const { return find_named(markers_, name); }
+std::optional<int> Multibody::body_index(std::string_view name) const { return find_named(bodies_, name); }
+
+}  // namespace msk::kinematics
