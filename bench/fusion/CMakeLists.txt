@@ -8,6 +8,7 @@ add_executable(msk-bench-fusion
   main.cpp
   cases.cpp
   compute.cpp
+  inverse_kinematics.cpp
   node_role.cpp
   pipeline.cpp
   ${MSK_BENCH_BUS_DIR}/json_line.cpp
@@ -15,7 +16,7 @@ add_executable(msk-bench-fusion
   ${MSK_BENCH_BUS_DIR}/common.cpp)
 target_include_directories(msk-bench-fusion PRIVATE ${MSK_BENCH_BUS_DIR})
 target_link_libraries(msk-bench-fusion PRIVATE msk_fusion_node msk::motion_source msk::fusion msk::scaling msk::atlas
-                      msk::scaling_inputs msk::process msk::bus CLI11::CLI11 msk_warnings)
+                      msk::scaling_inputs msk::kinematics msk::process msk::bus CLI11::CLI11 msk_warnings)
 target_compile_definitions(msk-bench-fusion PRIVATE MSK_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(BUILD_TESTING OR MSK_BUILD_TESTS)

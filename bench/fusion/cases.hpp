@@ -42,7 +42,6 @@ struct FrameData {
 };
 FrameData frame_data(const msk::io::MarkerTrial& trial);
 
-
 /// The LHDL hip atlas (2 regions) scaled to the subject of vicon-walking/walking_1.c3d.
 /// \throws what the manifest, C3D and mapping readers and the scaling throw.
 FusionCase lhdl_case(const std::filesystem::path& data, const std::filesystem::path& repo);

@@ -69,7 +69,8 @@ void bench_registration(const FusionCase& c, const ComputeOptions& o) {
   const auto& names = c.trial.marker_names;
   auto markers = msk::fusion::make_marker_model(c.model, names, c.markers);
   if (!c.clusters.empty())
-    markers = msk::fusion::calibrate_clusters(c.model, markers, c.trial, {.clusters = c.clusters, .frame_count = 20}).markers;
+    markers =
+        msk::fusion::calibrate_clusters(c.model, markers, c.trial, {.clusters = c.clusters, .frame_count = 20}).markers;
   size_t tracked_regions = 0;
   for (const auto& r : markers.regions) tracked_regions += r.markers.empty() ? 0 : 1;
   msk::fusion::FrameRegistrar reg(c.model, markers, names);
@@ -97,14 +98,14 @@ void bench_engine(const FusionCase& c, const ComputeOptions& o) {
   fo.calibration.frame_count = 20;
   msk::fusion::FusionEngine engine(c.model, c.trial.marker_names, c.trial.frame_rate_hz, fo);
   const FrameData d = frame_data(c.trial);
-  const auto us = time_frames(d.positions.size(), o, [&](size_t f, uint64_t seq) {
-    engine.process(seq, d.positions[f], d.valid[f]);
-  });
+  const auto us = time_frames(d.positions.size(), o,
+                              [&](size_t f, uint64_t seq) { engine.process(seq, d.positions[f], d.valid[f]); });
   JsonLine j = timing_line("engine_process_us", c.name, us);
   j.add("input", c.input).add("regions", static_cast<uint64_t>(c.model.regions.size()));
   j.add("joints", static_cast<uint64_t>(c.model.joints.size()));
-  j.add("note", "FusionEngine::process: registration, joint centres and coordinates (cluster calibration over the "
-                "first 20 frames, in the warm-up); no functional centres or retargeting");
+  j.add("note",
+        "FusionEngine::process: registration, joint centres and coordinates (cluster calibration over the "
+        "first 20 frames, in the warm-up); no functional centres or retargeting");
   j.emit();
 }
 

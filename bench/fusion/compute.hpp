@@ -5,12 +5,14 @@
 /// JSON lines; the trial is replayed until enough frames have been timed.
 #include "cases.hpp"
 
+#include <filesystem>
+
 namespace bench {
 
 /// How many frames to time.
 struct ComputeOptions {
-  int min_frames = 20000;  ///< timed frames at least (whole passes over the trial)
-  int warmup_frames = 200; ///< untimed frames before them
+  int min_frames = 20000;   ///< timed frames at least (whole passes over the trial)
+  int warmup_frames = 200;  ///< untimed frames before them
 };
 
 /// Times FrameRegistrar::solve on `c`; prints registration_us (median; p99 alongside).
@@ -19,6 +21,10 @@ void bench_registration(const FusionCase& c, const ComputeOptions& o);
 /// Times FusionEngine::process (registration, joint centres and coordinates) on `c`; prints
 /// engine_process_us.
 void bench_engine(const FusionCase& c, const ComputeOptions& o);
+
+/// Times whole-model inverse kinematics on gait2392 subject01_walk1 with OpenSim's setup
+/// (libs/kinematics; data under `data`); prints inverse_kinematics_us.
+void bench_inverse_kinematics(const std::filesystem::path& data, const ComputeOptions& o);
 
 /// Times MotionRetargeter::step on the gait phantom (ankles as feet, contact height 0.09 m,
 /// speed 0.05 m/s) retargeted to a skeleton of `scale` times its lengths; prints retarget_us.

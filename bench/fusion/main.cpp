@@ -60,8 +60,9 @@ std::vector<std::pair<bus::Vendor, bus::Vendor>> vendor_pairs(const std::vector<
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Benchmarks the fusion service: per-frame registration, engine and retargeting time, and frames/s "
-               "and latency through the bus. Prints one JSON object per line."};
+  CLI::App app{
+      "Benchmarks the fusion service: per-frame registration, engine and retargeting time, and frames/s "
+      "and latency through the bus. Prints one JSON object per line."};
   const std::filesystem::path repo = MSK_BENCH_SOURCE_DIR;
   bench::PipelineOptions po{.deploy_dir = (repo / "deploy").string()};
   bench::ComputeOptions co;
@@ -70,10 +71,12 @@ int main(int argc, char** argv) {
   std::vector<std::string> vendors;
   std::string data_root = bench::default_data_root(repo).string();
   app.add_flag("--quick", quick, "the phantom only, few frames, same-vendor pairs (CI: checks the bench works)");
-  app.add_option("--data-root", data_root, "shared data (default: $MSK_DATA_ROOT, else ../shared/data)")->capture_default_str();
+  app.add_option("--data-root", data_root, "shared data (default: $MSK_DATA_ROOT, else ../shared/data)")
+      ->capture_default_str();
   app.add_option("--deploy-dir", po.deploy_dir, "directory with the loopback configs")->capture_default_str();
   app.add_option("--domain", domain, "DDS domain (default: 200-229 by pid)")->check(CLI::Range(0, 230));
-  app.add_option("--vendors", vendors, "vendors whose ordered pairs are measured (default: all built in)")->delimiter(',');
+  app.add_option("--vendors", vendors, "vendors whose ordered pairs are measured (default: all built in)")
+      ->delimiter(',');
   app.add_flag("--same-vendor-only", same_vendor_only, "only cyclone->cyclone, fastdds->fastdds");
   app.add_option("--frames", co.min_frames, "timed frames per compute figure (at least)")->capture_default_str();
   app.add_option("--bus-model", po.model, "model streamed through the bus: lhdl or phantom")->capture_default_str();
@@ -132,6 +135,7 @@ int main(int argc, char** argv) {
           const auto c = bench::gait2392_case(data);
           bench::bench_registration(c, co);
           bench::bench_engine(c, co);
+          bench::bench_inverse_kinematics(data, co);
         });
       }
       guarded("phantom", ok, [&] {

@@ -19,10 +19,10 @@ namespace bench {
 
 /// What one pipeline run streams and how.
 struct PipelineOptions {
-  std::string model = "lhdl";   ///< "lhdl" (the scaled LHDL hip + walking_1.c3d) or "phantom" (+ its walk)
+  std::string model = "lhdl";  ///< "lhdl" (the scaled LHDL hip + walking_1.c3d) or "phantom" (+ its walk)
   std::string deploy_dir;
   uint32_t domain = 0;
-  int latency_frames = 2000;    ///< frames sent paced for the latency figures
+  int latency_frames = 2000;  ///< frames sent paced for the latency figures
   double latency_rate_hz = 1000;
   int throughput_frames = 20000;  ///< frames sent as fast as possible
   std::chrono::milliseconds match_timeout{30000};
@@ -36,9 +36,9 @@ struct PipelineOptions {
 void run_pipeline_pair(const PipelineOptions& options, const FusionCase& c, bus::Vendor source, bus::Vendor fusion);
 
 /// The child role: a FusionNode on `endpoint` (markers mapped through `mapping` when not
-/// empty; `clusters` as REGION=M1,M2,... calibrated from the first 20 frames). Prints "ready" once it has a model and marker set and both its frame reader and
-/// its region-pose writer are matched, spins until SIGTERM/SIGINT or `lifetime`, then prints
-/// "counters <in> <out> <dropped> <bad>". Returns the exit code.
+/// empty; `clusters` as REGION=M1,M2,... calibrated from the first 20 frames). Prints "ready" once it has a model and
+/// marker set and both its frame reader and its region-pose writer are matched, spins until SIGTERM/SIGINT or
+/// `lifetime`, then prints "counters <in> <out> <dropped> <bad>". Returns the exit code.
 int run_node_role(const Endpoint& endpoint, const std::string& mapping, const std::vector<std::string>& clusters,
                   std::chrono::seconds lifetime);
 

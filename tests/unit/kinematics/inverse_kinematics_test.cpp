@@ -4,6 +4,7 @@
 // or ±1 mm lowers the cost (a minimum), the marker errors' distribution is printed; the model's
 // own markers at a solved pose give that pose back; markers missing at random drop out (every
 // frame still solved, no worse a fit than the clean solution, the change reported).
+#include <kinematics/ik_tasks.hpp>
 #include <kinematics/inverse.hpp>
 
 #include <io/ik_setup.hpp>
@@ -30,9 +31,6 @@ struct Walk {
   io::OsimModel osim;
   io::IkSetup setup;
   io::MarkerTrial trial;
-  std::vector<k::MarkerTask> marker_tasks;
-  std::vector<Eigen::Index> trial_column;  // per marker task, its marker in the trial
-  std::vector<k::CoordinateTask> coordinate_tasks;
 };
 
 const Walk& walk() {
@@ -47,26 +45,13 @@ const Walk& walk() {
   return w;
 }
 
-/// The setup's tasks on `mb`, as OpenSim takes them: applied tasks whose marker is in both the
-/// model and the trial; default_value coordinate tasks aim at the model's default.
+/// The setup's tasks on `mb` for the walk's markers.
 void resolve_tasks(const k::Multibody& mb, const Walk& w, std::vector<k::MarkerTask>& markers,
                    std::vector<Eigen::Index>& columns, std::vector<k::CoordinateTask>& coordinates) {
-  for (const auto& t : w.setup.marker_tasks) {
-    const auto m = mb.marker_index(t.name);
-    const auto it = std::find(w.trial.marker_names.begin(), w.trial.marker_names.end(), t.name);
-    if (!t.apply || !m || it == w.trial.marker_names.end()) continue;
-    markers.push_back({*m, t.weight});
-    columns.push_back(it - w.trial.marker_names.begin());
-  }
-  for (const auto& t : w.setup.coordinate_tasks) {
-    const auto c = mb.coordinate_index(t.name);
-    ASSERT_TRUE(c) << t.name;
-    if (t.apply)
-      coordinates.push_back({*c, t.weight,
-                             t.value_type == io::IkCoordinateTask::ValueType::manual_value
-                                 ? t.value
-                                 : mb.coordinates()[static_cast<size_t>(*c)].default_value});
-  }
+  const auto tasks = k::ik_tasks(mb, &w.setup, w.trial.marker_names);
+  markers = tasks.markers;
+  for (const size_t c : tasks.trial_marker) columns.push_back(static_cast<Eigen::Index>(c));
+  coordinates = tasks.coordinates;
 }
 
 double quantile(std::vector<double> v, double p) {
@@ -110,6 +95,28 @@ TEST(IkSetup, BadSetupsAreErrorsNamingTheLine) {
   } catch (const io::ParseError& e) {
     EXPECT_NE(std::string(e.what()).find("bad.xml"), std::string::npos) << e.what();
   }
+}
+
+TEST(IkTasks, TheSetupsTasksOnTheModelAndTheTrial) {
+  const Walk& w = walk();
+  const k::Multibody mb(w.osim);
+  const auto with_setup = k::ik_tasks(mb, &w.setup, w.trial.marker_names);
+  EXPECT_EQ(with_setup.markers.size(), 31u);
+  EXPECT_TRUE(with_setup.left_out.empty());
+  ASSERT_EQ(with_setup.coordinates.size(), 4u);
+  EXPECT_DOUBLE_EQ(with_setup.coordinates[0].weight, 1000);
+  // Without a setup: every model marker the trial has (the model's 8 knee and ankle markers
+  // are not in the trial), at weight 1.
+  const auto plain = k::ik_tasks(mb, nullptr, w.trial.marker_names);
+  EXPECT_EQ(plain.markers.size(), 31u);
+  EXPECT_EQ(plain.left_out.size(), 8u);
+  for (const auto& t : plain.markers) EXPECT_DOUBLE_EQ(t.weight, 1);
+  io::IkSetup bad = w.setup;
+  bad.coordinate_tasks[0].name = "no_such_angle";
+  EXPECT_THROW(k::ik_tasks(mb, &bad, w.trial.marker_names), k::KinematicsError);
+  bad = w.setup;
+  bad.coordinate_tasks[0].value_type = io::IkCoordinateTask::ValueType::from_file;
+  EXPECT_THROW(k::ik_tasks(mb, &bad, w.trial.marker_names), k::KinematicsError);
 }
 
 TEST(InverseKinematicsGait2392, EveryFrameOfTheWalkIsAMinimum) {
