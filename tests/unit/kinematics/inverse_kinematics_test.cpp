@@ -4,10 +4,12 @@
 // or ±1 mm lowers the cost (a minimum), the marker errors' distribution is printed; the model's
 // own markers at a solved pose give that pose back; markers missing at random drop out (every
 // frame still solved, no worse a fit than the clean solution, the change reported).
+#include <kinematics/ik_record.hpp>
 #include <kinematics/ik_tasks.hpp>
 #include <kinematics/inverse.hpp>
 
 #include <io/ik_setup.hpp>
+#include <io/mot.hpp>
 #include <io/osim.hpp>
 #include <io/trc.hpp>
 
@@ -128,6 +130,7 @@ TEST(InverseKinematicsGait2392, EveryFrameOfTheWalkIsAMinimum) {
   resolve_tasks(mb, w, markers, columns, coordinates);
   ASSERT_EQ(markers.size(), 31u);
   k::InverseKinematics ik(mb, markers, coordinates, {.accuracy = w.setup.accuracy});
+  k::IkRecord record(mb);
   std::vector<double> rms, max;
   std::vector<Eigen::Vector3d> observed(markers.size());
   std::vector<uint8_t> valid(markers.size());
@@ -140,6 +143,7 @@ TEST(InverseKinematicsGait2392, EveryFrameOfTheWalkIsAMinimum) {
       valid[i] = w.trial.is_valid(f, columns[i]);
     }
     const auto& s = ik.solve(observed, valid);
+    record.add(t, s);
     ++frames;
     ASSERT_TRUE(s.converged) << "t " << t << ": gradient " << s.gradient << " after " << s.iterations;
     EXPECT_LT(s.gradient, w.setup.accuracy) << "t " << t;
@@ -167,6 +171,28 @@ TEST(InverseKinematicsGait2392, EveryFrameOfTheWalkIsAMinimum) {
   // shoulders move with them), then the left thigh's cluster (about 3 cm).
   EXPECT_LT(quantile(rms, 1), 0.03);
   EXPECT_LT(quantile(max, 1), 0.1);
+
+  // The motion as OpenSim writes it (degrees; the pelvis translations in metres), read back
+  // by our .mot reader with every coordinate of the .osim, and the marker errors beside it.
+  const auto written = record.motion();
+  const auto motion = io::parse_mot(io::format_mot(written, {.in_degrees = true}), "walk_ik.mot");
+  EXPECT_EQ(motion.header.at("inDegrees"), "yes");
+  ASSERT_EQ(motion.row_count(), frames);
+  for (const auto& j : w.osim.joints)
+    for (const auto& c : j.coordinates) {
+      const auto col = motion.column_index(c.name);
+      ASSERT_TRUE(col) << c.name;
+      const auto i = *mb.coordinate_index(c.name);
+      EXPECT_EQ(motion.translational[static_cast<size_t>(*col)], c.motion_type == io::osim::MotionType::translational);
+      for (Eigen::Index f = 0; f < frames; ++f)
+        EXPECT_NEAR(motion.values(f, *col), written.values(f, i), 1e-12) << c.name;
+    }
+  EXPECT_GT(motion.values(0, *motion.column_index("pelvis_ty")), 0.8);  // the subject stands, not at the origin
+  const auto errors = io::parse_mot(io::format_mot(record.marker_errors()), "walk_ik_marker_errors.sto");
+  ASSERT_EQ(errors.row_count(), frames);
+  EXPECT_EQ(errors.names, (std::vector<std::string>{"total_squared_error", "marker_error_RMS", "marker_error_max"}));
+  EXPECT_NEAR(errors.values(0, 1), rms[0], 1e-12);
+  EXPECT_NEAR(errors.values(0, 2), max[0], 1e-12);
 }
 
 TEST(InverseKinematicsGait2392, TheModelsMarkersAtAPoseGiveThePoseBack) {
