@@ -6,7 +6,7 @@ file(GLOB MSK_FUSION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*
 add_library(msk_fusion ${MSK_FUSION_SOURCES})
 add_library(msk::fusion ALIAS msk_fusion)
 target_include_directories(msk_fusion PUBLIC include PRIVATE src)
-target_link_libraries(msk_fusion PUBLIC msk::model msk::io msk::scaling_inputs PRIVATE msk_warnings)
+target_link_libraries(msk_fusion PUBLIC msk::model msk::io msk::kinematics msk::scaling_inputs PRIVATE msk_warnings)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/source/CMakeLists.txt)
   add_subdirectory(source)

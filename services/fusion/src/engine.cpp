@@ -1,4 +1,5 @@
 #include <fusion/engine.hpp>
+#include <kinematics/ik_tasks.hpp>
 #include <model/joint_angles.hpp>
 
 #include "model_index.hpp"
@@ -19,8 +20,8 @@ struct FusionEngine::State {
   MarkerModel markers;
   std::unique_ptr<FrameRegistrar> registrar;
   std::optional<CalibrationResult> calibration;
-  io::MarkerTrial calibration_frames;  ///< stream frames buffered for calibration, sized once
-  Eigen::Index calibration_rows = 0;   ///< rows of calibration_frames filled so far
+  io::MarkerTrial calibration_frames;          ///< stream frames buffered for calibration, sized once
+  Eigen::Index calibration_rows = 0;           ///< rows of calibration_frames filled so far
   std::map<std::string, size_t> stream_index;  ///< marker name -> position in the stream
   std::vector<std::optional<JointCentreEstimate>> functional, functional_sphere;
   std::vector<MarkerTrajectories> window;  ///< per joint: child markers in the parent frame
@@ -30,6 +31,14 @@ struct FusionEngine::State {
   std::unique_ptr<MotionRetargeter> retargeter;
   FusionFrame frame;
   uint64_t processed = 0;
+  // Inverse kinematics mode.
+  std::unique_ptr<kinematics::InverseKinematics> ik;
+  std::vector<size_t> ik_stream_marker;            ///< per marker task, its stream position
+  std::vector<int> region_body;                    ///< per region, its body in the multibody
+  std::vector<std::vector<int>> joint_coordinate;  ///< per joint, per coordinate: its index in q (-1: none)
+  kinematics::MultibodyPose ik_pose;
+  std::vector<Eigen::Vector3d> ik_observed;
+  std::vector<uint8_t> ik_valid;
 
   bool needs_calibration() const { return !options.calibration.clusters.empty() && !calibration; }
   void calibrate(const io::MarkerTrial& trial);
@@ -37,6 +46,8 @@ struct FusionEngine::State {
   void collect_functional(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v);
   void fill_joints();
   void retarget();
+  void set_up_inverse_kinematics();
+  void solve_inverse_kinematics(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v);
 };
 
 FusionEngine::FusionEngine(model::PatientModel model, std::vector<std::string> marker_names, double frame_rate_hz,
@@ -60,6 +71,7 @@ FusionEngine::FusionEngine(model::PatientModel model, std::vector<std::string> m
     if (p < 0 || c < 0) throw std::invalid_argument("joint " + j.name + " links regions that are not in the model");
     s.joint_regions.emplace_back(p, c);
   }
+  if (s.options.inverse_kinematics) s.set_up_inverse_kinematics();
   s.functional.resize(s.model.joints.size());
   s.functional_sphere.resize(s.model.joints.size());
   s.window.resize(s.model.joints.size());
@@ -153,8 +165,66 @@ void FusionEngine::State::fill_joints() {
       const double gap = (parent.motion * joint.centre - child.motion * joint.centre).norm();
       out.confidence = solved ? std::exp(-gap / 0.005) : 0.0;
     }
+    if (ik) {
+      // The solved coordinates themselves; one the OpenSim joint does not have keeps 0.
+      const auto& q = frame.inverse_kinematics->q;
+      out.coordinates.assign(joint.coordinates.size(), 0.0);
+      for (size_t k = 0; k < joint.coordinates.size(); ++k)
+        if (const int i = joint_coordinate[j][k]; i >= 0) out.coordinates[k] = q[i];
+      continue;
+    }
     const std::vector<double> previous = out.coordinates;
     out.coordinates = model::joint_coordinates(joint, parent.motion.inverse() * child.motion, previous);
+  }
+}
+
+void FusionEngine::State::set_up_inverse_kinematics() {
+  const InverseKinematicsModel& m = *options.inverse_kinematics;
+  const auto& mb = m.multibody;
+  const auto tasks = kinematics::ik_tasks(mb, m.setup ? &*m.setup : nullptr, names);
+  if (tasks.markers.empty())
+    throw std::invalid_argument("inverse kinematics: no marker of the stream is a marker of the model");
+  ik = std::make_unique<kinematics::InverseKinematics>(
+      mb, tasks.markers, tasks.coordinates,
+      kinematics::InverseKinematicsOptions{.accuracy = m.setup ? m.setup->accuracy : 1e-5});
+  ik_stream_marker = tasks.trial_marker;
+  ik_observed.resize(tasks.markers.size());
+  ik_valid.resize(tasks.markers.size());
+  for (const auto& r : model.regions) {
+    const auto b = mb.body_index(r.name);
+    if (!b) throw std::invalid_argument("inverse kinematics: region " + r.name + " is not a body of the OpenSim model");
+    region_body.push_back(*b);
+  }
+  for (const auto& j : model.joints) {
+    auto& indices = joint_coordinate.emplace_back();
+    for (const auto& c : j.coordinates) indices.push_back(mb.coordinate_index(c.name).value_or(-1));
+  }
+}
+
+void FusionEngine::State::solve_inverse_kinematics(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v) {
+  for (size_t i = 0; i < ik_stream_marker.size(); ++i) {
+    ik_observed[i] = p[ik_stream_marker[i]];
+    ik_valid[i] = v[ik_stream_marker[i]];
+  }
+  const kinematics::InverseKinematicsFrame& solved = ik->solve(ik_observed, ik_valid);
+  frame.inverse_kinematics = solved;
+  const auto& mb = options.inverse_kinematics->multibody;
+  kinematics::pose_at(mb, solved.q, ik_pose);
+  frame.regions.resize(model.regions.size());
+  for (size_t r = 0; r < model.regions.size(); ++r) {
+    const Eigen::Isometry3d& w = ik_pose.body[static_cast<size_t>(region_body[r])];
+    const model::Pose body{Eigen::Quaterniond(w.linear()).normalized(), w.translation()};
+    RegionEstimate& e = frame.regions[r];
+    e.region = model.regions[r].name;
+    e.motion = body * model.regions[r].rest_pose.inverse();
+    e.residual_rms = solved.rms;
+    e.markers_used = 0;
+    for (size_t i = 0; i < ik_stream_marker.size(); ++i)
+      if (!std::isnan(solved.marker_errors[i]) &&
+          mb.markers()[static_cast<size_t>(ik->marker_tasks()[i].marker)].body == region_body[r])
+        ++e.markers_used;
+    // Every body is placed by the whole model, markers on it or not.
+    e.quality = solved.converged ? PoseQuality::good : PoseQuality::degraded;
   }
 }
 
@@ -176,7 +246,10 @@ const FusionFrame& FusionEngine::process(uint64_t frame_index, std::span<const E
                                 std::to_string(s.names.size()));
   if (s.needs_calibration()) s.buffer_for_calibration(positions, valid);
   s.frame.frame_index = frame_index;
-  s.frame.regions = s.registrar->solve(positions, valid);
+  if (s.ik)
+    s.solve_inverse_kinematics(positions, valid);
+  else
+    s.frame.regions = s.registrar->solve(positions, valid);
   s.frame.calibrated = !s.needs_calibration();
   if (s.options.functional_window_frames > 0 && s.frame.calibrated) s.collect_functional(positions, valid);
   s.frame.retargeted = false;

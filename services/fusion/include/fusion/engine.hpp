@@ -4,12 +4,14 @@
 /// frames), functional joint centres after a window of frames, joint coordinates, and
 /// optional Kalman retargeting onto the model's skeleton. No bus: the node drives it.
 #include <fusion/calibration.hpp>
+#include <fusion/inverse_kinematics_mode.hpp>
 #include <fusion/joint_centre.hpp>
 #include <fusion/marker_model.hpp>
 #include <fusion/model_skeleton.hpp>
 #include <fusion/registration.hpp>
 #include <fusion/retargeting.hpp>
 #include <io/marker_trial.hpp>
+#include <kinematics/inverse.hpp>
 #include <model/patient_model.hpp>
 
 #include <memory>
@@ -39,6 +41,9 @@ struct FusionFrame {
   bool calibrated = false;              ///< clusters calibrated (or none asked for)
   bool retargeted = false;
   double retarget_length_error_m = 0;
+  /// With inverse kinematics: every coordinate of the OpenSim model (its order; rad, m) and
+  /// the marker errors as OpenSim reports them.
+  std::optional<kinematics::InverseKinematicsFrame> inverse_kinematics;
 };
 
 /// Settings of the pipeline.
@@ -61,6 +66,10 @@ struct FusionOptions {
   RetargetingOptions retargeting;
   double contact_height_m = 0.1;
   double step_length_scale = 1.0;
+  /// Solve each frame by whole-model inverse kinematics instead of per-region registration:
+  /// the regions' poses are the bodies' at the solved coordinates, the joints' coordinates
+  /// are the solved ones. The patient model's regions must be the OpenSim model's bodies.
+  std::shared_ptr<const InverseKinematicsModel> inverse_kinematics;
 };
 
 /// The fusion pipeline. Valid once constructed.

@@ -17,7 +17,7 @@ using MarkerTrajectories = std::vector<std::vector<Eigen::Vector3d>>;
 /// A joint-centre estimate.
 struct JointCentreEstimate {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();  ///< in the frame of the trajectories (m)
-  double rms_deviation_m = 0;  ///< RMS over markers and frames of the distance minus its mean
+  double rms_deviation_m = 0;                        ///< RMS over markers and frames of the distance minus its mean
   /// Standard error of the centre (m): the largest axis of its covariance, from the residual
   /// variance and the curvature of the objective. Large when the motion is planar or small.
   double standard_error_m = 0;

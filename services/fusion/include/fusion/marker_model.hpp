@@ -16,9 +16,9 @@ namespace msk::fusion {
 
 /// A marker tracked on a region.
 struct TrackedMarker {
-  std::string marker;              ///< name in the marker stream
-  Eigen::Vector3d rest_position;   ///< where it sits on the region, rest-pose model frame (m)
-  double weight = 1.0;             ///< relative reliability in the weighted fit (> 0)
+  std::string marker;             ///< name in the marker stream
+  Eigen::Vector3d rest_position;  ///< where it sits on the region, rest-pose model frame (m)
+  double weight = 1.0;            ///< relative reliability in the weighted fit (> 0)
 };
 
 /// The markers of one region.

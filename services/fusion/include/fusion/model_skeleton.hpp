@@ -38,8 +38,7 @@ ModelSkeleton make_model_skeleton(const model::PatientModel& model, const ModelS
 
 /// The source skeleton at a frame from the registered regions: owned points moved by their
 /// region, joint points averaged between parent and child placements.
-std::vector<Eigen::Vector3d> skeleton_points(const ModelSkeleton& s,
-                                             const std::vector<RegionEstimate>& regions);
+std::vector<Eigen::Vector3d> skeleton_points(const ModelSkeleton& s, const std::vector<RegionEstimate>& regions);
 
 /// Region motions that carry the rest skeleton onto `points` (retargeted): each region keeps
 /// its registered rotation turned by the least rotation aligning its proximal → distal

@@ -39,9 +39,9 @@ struct RegistrationOptions {
 /// One region's pose at one frame.
 struct RegionEstimate {
   std::string region;
-  model::Pose motion;          ///< rest-pose model frame → current (lab) frame
-  double residual_rms = 0;     ///< weighted RMS of the markers used (m); 0 when unsolved
-  uint32_t markers_used = 0;   ///< real markers in the final fit (virtual points excluded)
+  model::Pose motion;         ///< rest-pose model frame → current (lab) frame
+  double residual_rms = 0;    ///< weighted RMS of the markers used (m); 0 when unsolved
+  uint32_t markers_used = 0;  ///< real markers in the final fit (virtual points excluded)
   uint32_t markers_rejected = 0;
   bool used_joint_centre = false;
   PoseQuality quality = PoseQuality::unsolved;

@@ -55,11 +55,11 @@ struct RetargetingOptions {
 
 /// One retargeted frame.
 struct RetargetedFrame {
-  std::vector<Eigen::Vector3d> points;  ///< target skeleton, lab frame (m)
-  std::vector<bool> in_contact;         ///< per constraint foot
+  std::vector<Eigen::Vector3d> points;           ///< target skeleton, lab frame (m)
+  std::vector<bool> in_contact;                  ///< per constraint foot
   std::vector<Eigen::Vector3d> contact_targets;  ///< per constraint foot (meaningful while in contact)
-  double max_length_error_m = 0;        ///< largest |segment length - target|
-  double max_contact_error_m = 0;       ///< largest distance of a contact foot from its target
+  double max_length_error_m = 0;                 ///< largest |segment length - target|
+  double max_contact_error_m = 0;                ///< largest distance of a contact foot from its target
   int iterations = 0;
 };
 

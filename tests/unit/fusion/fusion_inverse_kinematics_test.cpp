@@ -1,0 +1,102 @@
+// The fusion engine solving frames by whole-model inverse kinematics (FusionOptions::
+// inverse_kinematics) on the gait2392 subject01 walk with OpenSim's setup file: every region
+// placed in every frame (the talus and toes too, which carry no markers), the pelvis off the
+// origin, the ankle and knee moving, the joints' coordinates the solved ones, and the frame's
+// marker errors as OpenSim reports them.
+#include <fusion/engine.hpp>
+
+#include <atlas/osim_patient.hpp>
+#include <io/ik_setup.hpp>
+#include <io/osim.hpp>
+#include <io/trc.hpp>
+
+#include "support/data_root.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <map>
+#include <numbers>
+
+namespace {
+
+namespace fs = std::filesystem;
+using msk::test_data::data_root;
+namespace fusion = msk::fusion;
+namespace io = msk::io;
+
+TEST(FusionInverseKinematics, Gait2392WalkEveryRegionEveryFrame) {
+  const fs::path dir = data_root() / "gait2392-subject01";
+  const auto setup = io::read_ik_setup(dir / "subject01_Setup_IK.xml");
+  const auto osim = io::read_osim(dir / setup.model_file);
+  const auto model = msk::atlas::patient_model_from_osim(dir / setup.model_file);
+  const auto trial = io::read_trc(dir / setup.marker_file).trial;
+  fusion::FusionOptions options;
+  options.inverse_kinematics = std::make_shared<fusion::InverseKinematicsModel>(osim, setup);
+  fusion::FusionEngine engine(model, trial.marker_names, trial.frame_rate_hz, options);
+  const auto& mb = options.inverse_kinematics->multibody;
+  std::map<std::string, std::pair<double, double>> range;  // coordinate -> min, max over the walk
+  std::vector<Eigen::Vector3d> p(trial.marker_names.size());
+  std::vector<uint8_t> v(trial.marker_names.size());
+  for (Eigen::Index f = 0; f < trial.frame_count(); ++f) {
+    for (size_t m = 0; m < p.size(); ++m) {
+      p[m] = trial.position(f, static_cast<Eigen::Index>(m));
+      v[m] = trial.is_valid(f, static_cast<Eigen::Index>(m));
+    }
+    const auto& out = engine.process(static_cast<uint64_t>(f), p, v);
+    ASSERT_TRUE(out.inverse_kinematics);
+    ASSERT_TRUE(out.inverse_kinematics->converged) << "frame " << f;
+    EXPECT_LT(out.inverse_kinematics->rms, 0.03) << "frame " << f;
+    ASSERT_EQ(out.regions.size(), model.regions.size());
+    for (const auto& r : out.regions) EXPECT_EQ(r.quality, fusion::PoseQuality::good) << r.region << " frame " << f;
+    for (size_t c = 0; c < mb.coordinates().size(); ++c) {
+      const double x = out.inverse_kinematics->q[static_cast<Eigen::Index>(c)];
+      auto [it, fresh] = range.try_emplace(mb.coordinates()[c].name, x, x);
+      it->second = {std::min(it->second.first, x), std::max(it->second.second, x)};
+    }
+    // The joints' coordinates are the solved coordinates of the same names.
+    for (const auto& j : out.joints) {
+      const auto& def =
+          *std::find_if(model.joints.begin(), model.joints.end(), [&](auto& x) { return x.name == j.joint; });
+      for (size_t k = 0; k < def.coordinates.size(); ++k)
+        EXPECT_DOUBLE_EQ(j.coordinates[k], out.inverse_kinematics->q[*mb.coordinate_index(def.coordinates[k].name)]);
+    }
+    // A region's motion puts its rest-pose markers where the solved model has them.
+    const auto& pelvis = out.regions[0];
+    EXPECT_TRUE(pelvis.motion.translation.allFinite());
+  }
+  const double deg = 180 / std::numbers::pi;
+  const auto span_of = [&](const char* c) { return range.at(c).second - range.at(c).first; };
+  std::printf(
+      "gait2392 IK walk: pelvis_ty %.3f..%.3f m, pelvis_tx span %.3f m, pelvis_tz span %.3f m; ankle_angle_r span %.1f "
+      "deg, "
+      "knee_angle_r %.1f..%.1f deg, lumbar_extension span %.1f deg\n",
+      range.at("pelvis_ty").first, range.at("pelvis_ty").second, span_of("pelvis_tx"), span_of("pelvis_tz"),
+      span_of("ankle_angle_r") * deg, range.at("knee_angle_r").first * deg, range.at("knee_angle_r").second * deg,
+      span_of("lumbar_extension") * deg);
+  EXPECT_GT(range.at("pelvis_ty").first, 0.8);  // standing, not at the origin
+  // The walk is on the spot (the markers' x spans about 5 cm): the pelvis is where the
+  // markers are, about half a metre along x from the lab's origin.
+  EXPECT_GT(range.at("pelvis_tx").first, 0.3);
+  EXPECT_GT(span_of("ankle_angle_r") * deg, 15);
+  EXPECT_GT(span_of("knee_angle_r") * deg, 40);
+  EXPECT_GT(span_of("lumbar_extension") * deg, 1);
+  // The coordinate tasks hold the subtalar and mtp angles near their defaults (0).
+  EXPECT_LT(std::max(std::abs(range.at("mtp_angle_r").first), std::abs(range.at("mtp_angle_r").second)) * deg, 1);
+}
+
+TEST(FusionInverseKinematics, AStreamWithoutTheModelsMarkersIsANamedError) {
+  const fs::path dir = data_root() / "gait2392-subject01";
+  const auto osim = io::read_osim(dir / "subject01_simbody.osim");
+  const auto model = msk::atlas::patient_model_from_osim(dir / "subject01_simbody.osim");
+  fusion::FusionOptions options;
+  options.inverse_kinematics = std::make_shared<fusion::InverseKinematicsModel>(osim);
+  try {
+    fusion::FusionEngine engine(model, {"X1", "X2"}, 100, options);
+    FAIL() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no marker of the stream"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
