@@ -87,6 +87,12 @@ add_test(NAME foxglove_decode
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/foxglove_decode.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 172
                  ${MSK_DATA_ROOT})
 set_tests_properties(foxglove_decode PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+# msk-fusion with inverse kinematics on gait2392 subject01 (OpenSim's setup file), across
+# vendors, its .mot and marker errors as OpenSim writes them; domain 176.
+add_test(NAME fusion_ik
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/fusion_ik.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 176
+                 ${MSK_DATA_ROOT})
+set_tests_properties(fusion_ik PROPERTIES TIMEOUT 200)
 # The viewer serving Foxglove's WebSocket protocol to Foxglove's own client, both vendors;
 # domains 174 and 175, ports 18474 and 18475.
 add_test(NAME foxglove_live

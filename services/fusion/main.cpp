@@ -1,6 +1,7 @@
 // msk-fusion: the fusion service. Follows the patient model and a marker stream on the bus,
 // publishes region poses and joint centres for every frame; optionally writes the joint
 // coordinates of the run to an OpenSim .mot at exit.
+#include "ik_outputs.hpp"
 #include "node/fusion_node.hpp"
 
 #include <bus/errors.hpp>
@@ -111,7 +112,7 @@ int main(int argc, char** argv) {
       "functional joint centres, Kalman retargeting)"};
   msk::cli::BusFlags b;
   msk::cli::ReplicaFlags replica;
-  std::string model_subject, stream_subject, mapping, static_trial, write_mot;
+  std::string model_subject, stream_subject, mapping, static_trial, write_mot, ik_setup, osim, marker_errors;
   int functional_window = 0, calibration_frames = 20;
   std::vector<std::string> clusters, weights, feet;
   bool include_anatomical = false, retarget = false;
@@ -137,7 +138,20 @@ int main(int argc, char** argv) {
   app.add_option("--foot", feet, "skeleton point kept on its footprint while in contact (repeatable)");
   app.add_option("--step-scale", step_scale, "step length scale of the retargeted motion");
   app.add_option("--outlier-mm", outlier_mm, "marker residual above which a marker is an outlier (mm)");
-  app.add_option("--write-mot", write_mot, "write the joint coordinates of every fused frame to this .mot at exit");
+  app.add_option("--write-mot", write_mot,
+                 "write the joint coordinates of every fused frame to this .mot at exit (with inverse kinematics: "
+                 "every coordinate of the OpenSim model, as OpenSim's IK tool writes it)");
+  app.add_option("--ik-setup", ik_setup,
+                 "solve each frame by whole-model inverse kinematics with this OpenSim IK setup (its marker weights, "
+                 "coordinate tasks, accuracy, time range for the files; its model_file unless --osim)")
+      ->check(CLI::ExistingFile);
+  app.add_option("--osim", osim,
+                 "solve each frame by inverse kinematics on this OpenSim model (every marker weighs 1 without "
+                 "--ik-setup); the patient model on the bus must be the one made from it")
+      ->check(CLI::ExistingFile);
+  app.add_option("--write-marker-errors", marker_errors,
+                 "with inverse kinematics: write each frame's total squared, RMS and largest marker error to this "
+                 ".sto at exit (OpenSim's _ik_marker_errors.sto)");
   size_t wait_subscribers = 0;
   app.add_option("--wait-subscribers", wait_subscribers,
                  "before fusing, wait (up to 60 s) for this many readers of motion/regions; frames queue meanwhile");
@@ -165,6 +179,11 @@ int main(int argc, char** argv) {
     o.fusion.retarget = retarget;
     o.fusion.foot_points = feet;
     o.fusion.step_length_scale = step_scale;
+    o.fusion.inverse_kinematics = msk::fusion::cli::load_inverse_kinematics(ik_setup, osim);
+    if (!marker_errors.empty() && !o.fusion.inverse_kinematics)
+      throw std::invalid_argument("--write-marker-errors needs inverse kinematics (--ik-setup or --osim)");
+    std::optional<msk::fusion::cli::IkFiles> ik_files;
+    if (o.fusion.inverse_kinematics) ik_files.emplace(o.fusion.inverse_kinematics);
 
     const bus::ParticipantOptions po = b.participant("msk-fusion");
     bus::Participant participant(po);
@@ -173,7 +192,10 @@ int main(int argc, char** argv) {
     RegionSummary summary;
     node.on_frame([&](const msk::fusion::FusionFrame& f, const msk::fusion::FusionEngine& e) {
       summary.add(f);
-      if (!write_mot.empty()) log.add(f, e, e.frame_rate_hz());
+      if (ik_files)
+        ik_files->add(f, e.frame_rate_hz());
+      else if (!write_mot.empty())
+        log.add(f, e, e.frame_rate_hz());
     });
     std::printf("msk-fusion: waiting for a model and a marker set on domain %u\n", po.domain);
     std::fflush(stdout);
@@ -205,7 +227,9 @@ int main(int argc, char** argv) {
                 static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(c.frames_dropped),
                 static_cast<unsigned long long>(c.bad_samples), c.mean_latency_s * 1e3);
     summary.print(node.engine());
-    if (!write_mot.empty()) {
+    if (ik_files) {
+      ik_files->write(write_mot, marker_errors);
+    } else if (!write_mot.empty()) {
       log.write(write_mot);
       std::printf("msk-fusion: wrote %zu frames of %zu coordinates to %s\n", log.rows.size(), log.names.size(),
                   write_mot.c_str());

@@ -4,6 +4,6 @@ target_include_directories(msk_fusion_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..
 target_link_libraries(msk_fusion_node PUBLIC msk::fusion msk::bus msk::model msk::runtime PRIVATE msk_warnings)
 
 find_package(CLI11 REQUIRED)
-add_executable(msk-fusion ../main.cpp)
+add_executable(msk-fusion ../main.cpp ../ik_outputs.cpp)
 target_link_libraries(msk-fusion PRIVATE msk_fusion_node msk::io msk::scaling_inputs msk::cli msk::runtime msk_warnings)
 msk_program(msk-fusion)

@@ -1,0 +1,50 @@
+#!/usr/bin/env bash
+# msk-fusion with whole-model inverse kinematics as processes across vendors, as an OpenSim
+# user runs it: the gait2392 subject01 model published from its .osim (Cyclone), msk-fusion
+# --ik-setup subject01_Setup_IK.xml (Fast DDS), the walk streamed from its TRC (Cyclone).
+# Checked: every region solved in all 151 frames; the .mot has OpenSim's header, every
+# coordinate of the .osim (the pelvis's six included) in the model's order and the setup's
+# time range (121 rows, 0.5 to 2.5 s); the pelvis stands about a metre up; the marker errors
+# .sto has OpenSim's three columns with RMS errors below 3 cm.
+# usage: fusion_ik.sh BUILD_DIR REPO DOMAIN DATA_ROOT
+set -euo pipefail
+build="$1" repo="$2" domain="$3" data="$4"
+test_name=fusion_ik
+source "$repo/tests/cli/lib.sh"
+dir="$data/gait2392-subject01"
+[[ -f $dir/subject01_Setup_IK.xml ]] || fail "the gait2392 subject01 data is not in $data"
+bin="$build/bin"
+cyclone=(--vendor cyclone --domain "$domain" --config "$ccfg")
+fastdds=(--vendor fastdds --domain "$domain" --config "$fcfg")
+"$bin/msk-model" publish --osim "$dir/subject01_simbody.osim" "${cyclone[@]}" --seconds 120 > "$work/model.out" 2>&1 &
+pids+=($!)
+"$bin/msk-fusion" "${fastdds[@]}" --ik-setup "$dir/subject01_Setup_IK.xml" --write-mot "$work/walk1_ik.mot" \
+  --write-marker-errors "$work/walk1_ik_marker_errors.sto" --frames 151 --seconds 100 > "$work/fusion.out" 2>&1 &
+fusion=$!
+pids+=("$fusion")
+"$bin/msk-motion-source" "${cyclone[@]}" --trc "$dir/subject01_walk1.trc" --fast --wait-subscribers 1 \
+  --wait-timeout 60 > "$work/source.out" 2>&1 || fail "the source failed"
+wait "$fusion" || fail "msk-fusion exited $?"
+[ "$(grep -c "solved 151/151 frames" "$work/fusion.out")" = 12 ] || fail "not every region solved in every frame"
+
+mot="$work/walk1_ik.mot"
+[ "$(sed -n 1p "$mot")" = Coordinates ] && grep -qx "nRows=121" "$mot" && grep -qx "nColumns=24" "$mot" &&
+  grep -qx "inDegrees=yes" "$mot" || fail "the .mot header: $(head -6 "$mot")"
+# The .osim's coordinates, in its order (the <Coordinate name="..."> elements).
+want="time $(grep -o '<Coordinate name="[^"]*"' "$dir/subject01_simbody.osim" | sed 's/.*name="\(.*\)"/\1/' | paste -sd' ')"
+got="$(sed -n '/^endheader$/{n;p;q}' "$mot" | tr '\t' ' ')"
+[ "$got" = "$want" ] || fail "the .mot columns are
+  $got
+not the .osim's
+  $want"
+awk -F'\t' 'f && NR > 0 { n++; t[n] = $1; ty[n] = $6 } /^time/ { f = 1 }
+  END { if (n != 121 || t[1] != 0.5 || t[n] < 2.49 || t[n] > 2.51) exit 1; for (i = 1; i <= n; ++i) if (ty[i] < 0.8) exit 2 }' \
+  "$mot" || fail "the .mot rows: times 0.5..2.5 s and pelvis_ty above 0.8 m expected"
+
+errors="$work/walk1_ik_marker_errors.sto"
+[ "$(sed -n '/^endheader$/{n;p;q}' "$errors" | tr '\t' ' ')" = "time total_squared_error marker_error_RMS marker_error_max" ] ||
+  fail "the marker errors columns: $(sed -n '/^endheader$/{n;p;q}' "$errors")"
+rms_max=$(awk -F'\t' 'f { if ($3 > m) m = $3 } /^time/ { f = 1 } END { print m }' "$errors")
+awk -v m="$rms_max" 'BEGIN { exit !(m > 0 && m < 0.03) }' || fail "the largest marker RMS is $rms_max m"
+echo "$test_name: 151 frames solved, 121 rows of the .osim's 23 coordinates from 0.5 to 2.5 s, marker RMS at most $rms_max m"
+echo "$test_name: ok"
