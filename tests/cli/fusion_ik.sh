@@ -5,7 +5,10 @@
 # Checked: every region solved in all 151 frames; the .mot has OpenSim's header, every
 # coordinate of the .osim (the pelvis's six included) in the model's order and the setup's
 # time range (121 rows, 0.5 to 2.5 s); the pelvis stands about a metre up; the marker errors
-# .sto has OpenSim's three columns with RMS errors below 3 cm.
+# .sto has OpenSim's three columns with RMS errors below 3 cm. Then the round trip: that .mot
+# played through the model's own kinematics (msk-motion-source --mot --osim: its 39 markers as
+# the markers) and fused back by msk-fusion --osim gives every coordinate back within 0.01°
+# and 0.01 mm.
 # usage: fusion_ik.sh BUILD_DIR REPO DOMAIN DATA_ROOT
 set -euo pipefail
 build="$1" repo="$2" domain="$3" data="$4"
@@ -47,4 +50,24 @@ errors="$work/walk1_ik_marker_errors.sto"
 rms_max=$(awk -F'\t' 'f { if ($3 > m) m = $3 } /^time/ { f = 1 } END { print m }' "$errors")
 awk -v m="$rms_max" 'BEGIN { exit !(m > 0 && m < 0.03) }' || fail "the largest marker RMS is $rms_max m"
 echo "$test_name: 151 frames solved, 121 rows of the .osim's 23 coordinates from 0.5 to 2.5 s, marker RMS at most $rms_max m"
+
+# The round trip, the vendors the other way round.
+"$bin/msk-fusion" "${cyclone[@]}" --osim "$dir/subject01_simbody.osim" --write-mot "$work/back.mot" --frames 121 \
+  --seconds 100 > "$work/back.out" 2>&1 &
+fusion=$!
+pids+=("$fusion")
+"$bin/msk-motion-source" "${fastdds[@]}" --mot "$mot" --osim "$dir/subject01_simbody.osim" --fast \
+  --wait-subscribers 1 --wait-timeout 60 > "$work/source-mot.out" 2>&1 || fail "the .mot source failed"
+wait "$fusion" || fail "msk-fusion --osim exited $?"
+# Row by row (the times differ: the second run starts at frame 0), the largest difference per
+# kind of column: degrees for the rotations, metres for the pelvis translations.
+worst=$(paste <(sed -n '/^time/,$p' "$mot") <(sed -n '/^time/,$p' "$work/back.mot") | awk -F'\t' '
+  NR == 1 { n = NF / 2; for (c = 2; c <= n; ++c) { if ($c != $(c + n)) bad = 1; tr[c] = ($c ~ /_t[xyz]$/) }; next }
+  { rows++; for (c = 2; c <= n; ++c) { d = $c - $(c + n); if (d < 0) d = -d; if (tr[c]) { if (d > t) t = d } else if (d > r) r = d } }
+  END { if (bad || rows != 121) print "columns or rows differ"; else printf "%.2e %.2e\n", r, t }')
+case "$worst" in *differ*) fail "the round trip: $worst";; esac
+read -r rotation translation <<< "$worst"
+awk -v r="$rotation" -v t="$translation" 'BEGIN { exit !(r < 0.01 && t < 1e-5) }' ||
+  fail "the round trip: rotations within $rotation deg, translations within $translation m"
+echo "$test_name: round trip through the model's markers: every coordinate within $rotation deg and $translation m"
 echo "$test_name: ok"

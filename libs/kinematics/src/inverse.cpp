@@ -95,11 +95,14 @@ const InverseKinematicsFrame& InverseKinematics::solve(std::span<const Eigen::Ve
   const auto n = static_cast<Eigen::Index>(free_.size());
   Eigen::VectorXd gradient = 2 * j.transpose() * r;
   int iterations = 0;
-  bool converged = n == 0 || gradient.lpNorm<Eigen::Infinity>() < options_.accuracy;
+  // Converged: the gradient below the accuracy and the last Gauss-Newton step shorter than it
+  // (rad or m), so a poorly determined coordinate is also settled to that accuracy.
+  bool converged = n == 0 || gradient.lpNorm<Eigen::Infinity>() == 0;
   while (!converged && iterations < options_.max_iterations) {
     ++iterations;
     const Eigen::MatrixXd jtj = j.transpose() * j;
     bool stepped = false;
+    double step = 0;
     // Levenberg–Marquardt: damp until a step lowers the cost (or the damping says it cannot).
     while (!stepped && lambda < 1e12) {
       Eigen::MatrixXd a = jtj;
@@ -111,6 +114,7 @@ const InverseKinematicsFrame& InverseKinematics::solve(std::span<const Eigen::Ve
       residuals(q_try, observed, valid, r_try, nullptr);
       const double c = r_try.squaredNorm();
       if (c < cost) {
+        step = (q_try - q).lpNorm<Eigen::Infinity>();
         q = std::move(q_try);
         cost = c;
         lambda = std::max(lambda / 3, 1e-9);
@@ -121,8 +125,10 @@ const InverseKinematicsFrame& InverseKinematics::solve(std::span<const Eigen::Ve
     }
     residuals(q, observed, valid, r, &j);
     gradient = 2 * j.transpose() * r;
-    converged = gradient.lpNorm<Eigen::Infinity>() < options_.accuracy;
-    if (!stepped) break;  // no step lowers the cost: a minimum within the ranges
+    const bool flat = gradient.lpNorm<Eigen::Infinity>() < options_.accuracy;
+    // No step lowers the cost: a minimum within the ranges when the gradient is flat there.
+    converged = flat && (!stepped || step < options_.accuracy);
+    if (!stepped) break;
   }
   frame_.q = q;
   frame_.cost = r.squaredNorm();

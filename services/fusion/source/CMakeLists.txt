@@ -5,7 +5,7 @@ file(GLOB MSK_MOTION_SOURCE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR
 add_library(msk_motion_source ${MSK_MOTION_SOURCE_SOURCES})
 add_library(msk::motion_source ALIAS msk_motion_source)
 target_include_directories(msk_motion_source PUBLIC include PRIVATE src)
-target_link_libraries(msk_motion_source PUBLIC msk::bus msk::model msk::io msk::runtime PRIVATE msk::atlas msk_warnings)
+target_link_libraries(msk_motion_source PUBLIC msk::bus msk::model msk::io msk::runtime PRIVATE msk::atlas msk::kinematics msk_warnings)
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-motion-source main.cpp)

@@ -35,12 +35,16 @@ int main(int argc, char** argv) {
   app.add_option("--noise-mm", in.noise_mm, "phantom walk: marker noise amplitude per coordinate (mm)");
   app.add_option("--gap-every", in.gap_every, "phantom walk: one marker missing every N frames (0: none)");
   app.add_option("--phantom-frames", in.phantom_frames, "phantom walk: frames (default 240 at 100 Hz)");
-  app.add_option("--mot", in.mot,
-                 "OpenSim .mot coordinates played through the model's joints (--phantom, --manifest or --bundle); "
-                 "the model's landmarks are the markers");
+  app.add_option(
+      "--mot", in.mot,
+      "OpenSim .mot coordinates played through the model's joints (--phantom, --manifest, --bundle or --osim); "
+      "the model's landmarks are the markers");
   app.add_option("--manifest", in.manifest, "with --mot: atlas manifest (.textproto) of the model");
   app.add_option("--data-root", in.data_root, "the manifest's data root (default $MSK_DATA_ROOT)");
   app.add_option("--bundle", in.bundle, "with --mot: model bundle (.mskb)");
+  app.add_option("--osim", in.osim,
+                 "with --mot: an OpenSim model, the .mot played through its own kinematics (every coordinate, "
+                 "translations and splines included) and its markers as the markers");
   app.add_option("--mot-rate", in.mot_rate_hz, "with --mot: frame rate (Hz) instead of the one the times give");
   app.add_option("--subject", subject,
                  "subject key of the samples (default: the model's subject for --phantom/--mot, else the file stem)");

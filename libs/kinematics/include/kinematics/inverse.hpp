@@ -28,7 +28,7 @@ struct CoordinateTask {
 
 struct InverseKinematicsOptions {
   /// Convergence: the largest component of the cost's gradient over the free coordinates
-  /// (m² per rad or per m) below this.
+  /// (m² per rad or per m) below this, and the last step shorter than this (rad or m).
   double accuracy = 1e-5;
   int max_iterations = 100;
 };
@@ -44,7 +44,7 @@ struct InverseKinematicsFrame {
   double gradient = 0;                ///< largest component of its gradient over the free coordinates
   int markers_used = 0;
   int iterations = 0;
-  bool converged = false;  ///< the gradient fell below the accuracy within max_iterations
+  bool converged = false;  ///< the gradient and the step fell below the accuracy within max_iterations
 };
 
 class InverseKinematics {

@@ -5,6 +5,7 @@
 #include <atlas/manifest.hpp>
 #include <io/c3d.hpp>
 #include <io/mot.hpp>
+#include <io/osim.hpp>
 #include <io/trc.hpp>
 #include <model/phantom.hpp>
 
@@ -49,7 +50,8 @@ io::MarkerTrial phantom_walk(const model::PatientModel& model, const InputOption
 
 model::PatientModel load_model(const InputOptions& o) {
   const int sources = int(o.phantom) + int(!o.manifest.empty()) + int(!o.bundle.empty());
-  if (sources != 1) throw std::invalid_argument("--mot needs exactly one model: --phantom, --manifest or --bundle");
+  if (sources != 1)
+    throw std::invalid_argument("--mot needs exactly one model: --phantom, --manifest, --bundle or --osim");
   if (o.phantom) return model::make_phantom_model();
   if (!o.bundle.empty()) return atlas::read_bundle(o.bundle);
   return atlas::resolve_manifest(o.manifest, {.data_root = o.data_root, .repair_meshes = false});
@@ -60,12 +62,24 @@ model::PatientModel load_model(const InputOptions& o) {
 LoadedInput load_input(const InputOptions& o) {
   const bool mot = !o.mot.empty();
   const int inputs = int(!o.trc.empty()) + int(!o.c3d.empty()) + int(mot || o.phantom);
-  if (inputs != 1 || (!mot && (!o.manifest.empty() || !o.bundle.empty())))
+  if (inputs != 1 || (!mot && (!o.manifest.empty() || !o.bundle.empty() || !o.osim.empty())))
     throw std::invalid_argument(
-        "give exactly one input: --trc FILE, --c3d FILE, --phantom, or --mot FILE with --phantom, --manifest or "
-        "--bundle");
+        "give exactly one input: --trc FILE, --c3d FILE, --phantom, or --mot FILE with --phantom, --manifest, "
+        "--bundle or --osim");
   LoadedInput in;
-  if (mot) {
+  if (mot && !o.osim.empty()) {
+    if (o.phantom || !o.manifest.empty() || !o.bundle.empty())
+      throw std::invalid_argument("--mot needs exactly one model: --phantom, --manifest, --bundle or --osim");
+    const io::OsimModel model = io::read_osim(o.osim);
+    const io::CoordinateTrial coordinates = io::read_mot(o.mot);
+    CoordinateMarkers cm = markers_from_osim_coordinates(model, coordinates, o.mot_rate_hz);
+    in.notes = coordinates.warnings;
+    in.notes.push_back("coordinates used: " + join(cm.mapping.used) + "; ignored columns: " + join(cm.mapping.ignored) +
+                       "; at their defaults: " + join(cm.mapping.at_rest));
+    in.trial = std::move(cm.trial);
+    in.subject = model.name.empty() ? std::filesystem::path(o.mot).stem().string() : model.name;
+    in.source = o.mot + " through " + o.osim;
+  } else if (mot) {
     const model::PatientModel model = load_model(o);
     const io::CoordinateTrial coordinates = io::read_mot(o.mot);
     CoordinateMarkers cm = markers_from_coordinates(model, coordinates, o.mot_rate_hz);

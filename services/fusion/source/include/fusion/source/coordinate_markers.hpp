@@ -4,6 +4,7 @@
 /// exactly like motion capture.
 #include <io/marker_trial.hpp>
 #include <io/mot.hpp>
+#include <io/osim_model.hpp>
 #include <model/patient_model.hpp>
 
 #include <string>
@@ -49,5 +50,14 @@ struct CoordinateMarkers {
 ///   model::ModelError from region_motions (a broken region tree).
 CoordinateMarkers markers_from_coordinates(const model::PatientModel& model, const io::CoordinateTrial& coordinates,
                                            double rate_hz = 0);
+
+/// Plays `coordinates` through an OpenSim model's own kinematics (kinematics::Multibody: every
+/// coordinate, the pelvis's translations and the knee's splines as the model defines them):
+/// the model's markers (its MarkerSet) become the markers. A column maps to the coordinate
+/// of the same name; the others stay at their defaults. Times and rate as above.
+/// \throws std::invalid_argument as above (no markers: the model has none);
+///   kinematics::KinematicsError for a model the kinematics cannot use.
+CoordinateMarkers markers_from_osim_coordinates(const io::osim::Model& model, const io::CoordinateTrial& coordinates,
+                                                double rate_hz = 0);
 
 }  // namespace msk::fusion::source

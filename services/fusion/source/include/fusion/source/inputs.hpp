@@ -17,6 +17,7 @@ struct InputOptions {
   std::string manifest;            ///< with `mot`: the model from an atlas manifest
   std::string data_root;           ///< the manifest's data root (empty: $MSK_DATA_ROOT, else beside the manifest)
   std::string bundle;              ///< with `mot`: the model from a bundle (.mskb)
+  std::string osim;                ///< with `mot`: an OpenSim model, through its own kinematics and markers
   double noise_mm = 0;             ///< phantom walk: marker noise amplitude per coordinate (mm)
   int gap_every = 0;               ///< phantom walk: one marker missing every gap_every frames (0: none)
   int phantom_frames = 240;        ///< phantom walk: frames
