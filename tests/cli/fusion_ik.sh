@@ -2,7 +2,8 @@
 # msk-fusion with whole-model inverse kinematics as processes across vendors, as an OpenSim
 # user runs it: the gait2392 subject01 model published from its .osim (Cyclone), msk-fusion
 # --ik-setup subject01_Setup_IK.xml (Fast DDS), the walk streamed from its TRC (Cyclone).
-# Checked: every region solved in all 151 frames; the .mot has OpenSim's header, every
+# Retargeting is asked for too, which this model does not allow: a named error, the rest flows
+# and --frames ends the run. Checked: every region solved in all 151 frames; the .mot has OpenSim's header, every
 # coordinate of the .osim (the pelvis's six included) in the model's order and the setup's
 # time range (121 rows, 0.5 to 2.5 s); the pelvis stands about a metre up; the marker errors
 # .sto has OpenSim's three columns with RMS errors below 3 cm. Then the round trip: that .mot
@@ -21,7 +22,7 @@ cyclone=(--vendor cyclone --domain "$domain" --config "$ccfg")
 fastdds=(--vendor fastdds --domain "$domain" --config "$fcfg")
 "$bin/msk-model" publish --osim "$dir/subject01_simbody.osim" "${cyclone[@]}" --seconds 120 > "$work/model.out" 2>&1 &
 pids+=($!)
-"$bin/msk-fusion" "${fastdds[@]}" --ik-setup "$dir/subject01_Setup_IK.xml" --write-mot "$work/walk1_ik.mot" \
+"$bin/msk-fusion" "${fastdds[@]}" --ik-setup "$dir/subject01_Setup_IK.xml" --retarget --write-mot "$work/walk1_ik.mot" \
   --write-marker-errors "$work/walk1_ik_marker_errors.sto" --frames 151 --seconds 100 > "$work/fusion.out" 2>&1 &
 fusion=$!
 pids+=("$fusion")
@@ -29,6 +30,11 @@ pids+=("$fusion")
   --wait-timeout 60 > "$work/source.out" 2>&1 || fail "the source failed"
 wait "$fusion" || fail "msk-fusion exited $?"
 [ "$(grep -c "solved 151/151 frames" "$work/fusion.out")" = 12 ] || fail "not every region solved in every frame"
+# Retargeting was asked for and cannot use this model (its toes carry no landmarks): a named
+# error, and everything else flows to the end of the run.
+grep -q "retargeting is off: skeleton: region toes_. has no landmarks" "$work/fusion.out" ||
+  fail "no named error for the retargeting that cannot run"
+grep -q "done: 151 frames fused" "$work/fusion.out" || fail "the run did not fuse its 151 frames"
 
 mot="$work/walk1_ik.mot"
 [ "$(sed -n 1p "$mot")" = Coordinates ] && grep -qx "nRows=121" "$mot" && grep -qx "nColumns=24" "$mot" &&

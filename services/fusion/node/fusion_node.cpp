@@ -3,6 +3,7 @@
 #include "fusion_wire.hpp"
 
 #include <algorithm>
+#include <cstdio>
 #include <chrono>
 
 namespace msk::fusion {
@@ -36,16 +37,31 @@ void FusionNode::fail(const std::string& what) {
 void FusionNode::rebuild() {
   engine_.reset();
   if (!model_ || !marker_set_) return;
-  try {
-    const io::MarkerTrial* st = options_.static_trial ? &*options_.static_trial : nullptr;
-    engine_ =
-        std::make_unique<FusionEngine>(*model_, marker_set_->names, marker_set_->frame_rate_hz, options_.fusion, st);
+  const std::string what = "model '" + model_->subject + "' revision " + std::to_string(model_->revision) +
+                           " with marker set of '" + marker_set_->subject + "': ";
+  const io::MarkerTrial* st = options_.static_trial ? &*options_.static_trial : nullptr;
+  const auto build = [&](const FusionOptions& o) {
+    engine_ = std::make_unique<FusionEngine>(*model_, marker_set_->names, marker_set_->frame_rate_hz, o, st);
     counters_.model_revision = model_->revision;
-    status_.update(report());
+  };
+  retargeting_off_.clear();
+  try {
+    build(options_.fusion);
   } catch (const std::exception& e) {
-    fail("model '" + model_->subject + "' revision " + std::to_string(model_->revision) + " with marker set of '" +
-         marker_set_->subject + "': " + e.what());
+    if (!options_.fusion.retarget) return fail(what + e.what());
+    // A model retargeting cannot use still gets everything else: said on status, not silent.
+    FusionOptions without = options_.fusion;
+    without.retarget = false;
+    try {
+      build(without);
+      retargeting_off_ = "retargeting is off: " + std::string(e.what());
+      fail(what + retargeting_off_);
+      return;
+    } catch (const std::exception& again) {
+      return fail(what + again.what());
+    }
   }
+  status_.update(report());
 }
 
 void FusionNode::take_model_and_markers() {
@@ -85,6 +101,7 @@ int FusionNode::fuse(const wire::MarkerFrame& frame, bool held) {
   try {
     from_wire(frame, engine_->marker_names().size(), positions_, valid_, non_finite);
     const FusionFrame& f = engine_->process(frame.header.frame_index, positions_, valid_);
+    if (f.inverse_kinematics) ik_errors_ = std::pair{f.inverse_kinematics->rms, f.inverse_kinematics->max};
     regions_.write(to_wire_poses(f, engine_->model(), frame.header.source_stamp_ns));
     joints_.write(to_wire_joints(f, engine_->model(), frame.header.source_stamp_ns));
     last_frame_ = std::max(last_frame_, frame.header.frame_index);
@@ -148,8 +165,19 @@ runtime::StatusReport FusionNode::report() const {
   const std::string model = "'" + model_->subject + "' revision " + std::to_string(model_->revision);
   if (!marker_set_) return report(runtime::State::ready, "model " + model + ", waiting for a marker set");
   if (!engine_) return report(runtime::State::degraded, last_error_);
-  return report(runtime::State::ready, "fusing '" + marker_set_->subject + "' (" +
-                                           std::to_string(marker_set_->names.size()) + " markers) onto " + model);
+  std::string message =
+      "fusing '" + marker_set_->subject + "' (" + std::to_string(marker_set_->names.size()) + " markers) onto " + model;
+  if (options_.fusion.inverse_kinematics) {
+    message += " by inverse kinematics";
+    if (ik_errors_) {
+      char errors[96];
+      std::snprintf(errors, sizeof errors, "; marker RMS %.1f mm, largest %.1f mm", ik_errors_->first * 1e3,
+                    ik_errors_->second * 1e3);
+      message += errors;
+    }
+  }
+  if (!retargeting_off_.empty()) return report(runtime::State::degraded, message + "; " + retargeting_off_);
+  return report(runtime::State::ready, message);
 }
 
 runtime::StatusReport FusionNode::report(runtime::State state, std::string message) const {
