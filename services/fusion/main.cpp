@@ -115,7 +115,7 @@ int main(int argc, char** argv) {
   std::string model_subject, stream_subject, mapping, static_trial, write_mot, ik_setup, osim, marker_errors;
   int functional_window = 0, calibration_frames = 20;
   std::vector<std::string> clusters, weights, feet;
-  bool include_anatomical = false, retarget = false;
+  bool include_anatomical = false, retarget = false, ik_of_model = false;
   double outlier_mm = 15, step_scale = 1, functional_min_confidence = 0.5;
   msk::runtime::RunFlags run;
   b.add_to(app);
@@ -149,6 +149,9 @@ int main(int argc, char** argv) {
                  "solve each frame by inverse kinematics on this OpenSim model (every marker weighs 1 without "
                  "--ik-setup); the patient model on the bus must be the one made from it")
       ->check(CLI::ExistingFile);
+  app.add_flag("--ik", ik_of_model,
+               "solve each frame by whole-model inverse kinematics on the patient model from the bus (its joints, "
+               "the root free, the tracked markers and their weights)");
   app.add_option("--write-marker-errors", marker_errors,
                  "with inverse kinematics: write each frame's total squared, RMS and largest marker error to this "
                  ".sto at exit (OpenSim's _ik_marker_errors.sto)");
@@ -180,8 +183,12 @@ int main(int argc, char** argv) {
     o.fusion.foot_points = feet;
     o.fusion.step_length_scale = step_scale;
     o.fusion.inverse_kinematics = msk::fusion::cli::load_inverse_kinematics(ik_setup, osim);
+    if (ik_of_model && o.fusion.inverse_kinematics)
+      throw std::invalid_argument(
+          "--ik solves on the bus model; --ik-setup and --osim on an OpenSim model: one of them");
+    o.fusion.inverse_kinematics_of_model = ik_of_model;
     if (!marker_errors.empty() && !o.fusion.inverse_kinematics)
-      throw std::invalid_argument("--write-marker-errors needs inverse kinematics (--ik-setup or --osim)");
+      throw std::invalid_argument("--write-marker-errors needs an OpenSim model (--ik-setup or --osim)");
     std::optional<msk::fusion::cli::IkFiles> ik_files;
     if (o.fusion.inverse_kinematics) ik_files.emplace(o.fusion.inverse_kinematics);
 

@@ -3,8 +3,8 @@
 #include "fusion_wire.hpp"
 
 #include <algorithm>
-#include <cstdio>
 #include <chrono>
+#include <cstdio>
 
 namespace msk::fusion {
 
@@ -167,7 +167,7 @@ runtime::StatusReport FusionNode::report() const {
   if (!engine_) return report(runtime::State::degraded, last_error_);
   std::string message =
       "fusing '" + marker_set_->subject + "' (" + std::to_string(marker_set_->names.size()) + " markers) onto " + model;
-  if (options_.fusion.inverse_kinematics) {
+  if (options_.fusion.inverse_kinematics || options_.fusion.inverse_kinematics_of_model) {
     message += " by inverse kinematics";
     if (ik_errors_) {
       char errors[96];

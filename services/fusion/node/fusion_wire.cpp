@@ -14,9 +14,12 @@ wire::Pose pose_to_wire(const model::Pose& p) {
 
 wire::PoseQuality quality_to_wire(PoseQuality q) {
   switch (q) {
-    case PoseQuality::good: return wire::PoseQuality::POSE_GOOD;
-    case PoseQuality::degraded: return wire::PoseQuality::POSE_DEGRADED;
-    case PoseQuality::unsolved: break;
+    case PoseQuality::good:
+      return wire::PoseQuality::POSE_GOOD;
+    case PoseQuality::degraded:
+      return wire::PoseQuality::POSE_DEGRADED;
+    case PoseQuality::unsolved:
+      break;
   }
   return wire::PoseQuality::POSE_UNSOLVED;
 }

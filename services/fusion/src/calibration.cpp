@@ -22,7 +22,8 @@ CalibrationResult calibrate_clusters(const model::PatientModel& model, const Mar
   };
   std::map<std::string, Accum> acc;
   for (const auto& [region, markers] : options.clusters) {
-    if (!model.find_region(region)) throw std::invalid_argument("calibration: region " + region + " is not in the model");
+    if (!model.find_region(region))
+      throw std::invalid_argument("calibration: region " + region + " is not in the model");
     Accum& a = acc[region];
     a.report.region = region;
     for (const auto& name : markers) {
@@ -59,13 +60,15 @@ CalibrationResult calibrate_clusters(const model::PatientModel& model, const Mar
   CalibrationResult out{.markers = anatomical};
   for (auto& [region, a] : acc) {
     if (a.report.frames_used == 0)
-      throw std::invalid_argument("calibration: region " + region + " could not be placed from its anatomical markers in " +
-                                  trial.source + " frames " + std::to_string(first) + ".." + std::to_string(last));
+      throw std::invalid_argument("calibration: region " + region +
+                                  " could not be placed from its anatomical markers in " + trial.source + " frames " +
+                                  std::to_string(first) + ".." + std::to_string(last));
     a.report.anatomical_rms /= a.report.frames_used;
     TrackedRegion* tr = out.markers.find(region);
     for (size_t i = 0; i < a.index.size(); ++i) {
       const auto& s = a.samples[i];
-      if (s.empty()) throw std::invalid_argument("calibration: cluster marker " + a.report.markers[i] + " is never valid");
+      if (s.empty())
+        throw std::invalid_argument("calibration: cluster marker " + a.report.markers[i] + " is never valid");
       Eigen::Vector3d mean = Eigen::Vector3d::Zero();
       for (const auto& p : s) mean += p;
       mean /= static_cast<double>(s.size());

@@ -32,6 +32,7 @@ struct FusionEngine::State {
   FusionFrame frame;
   uint64_t processed = 0;
   // Inverse kinematics mode.
+  std::shared_ptr<const InverseKinematicsModel> ik_model;
   std::unique_ptr<kinematics::InverseKinematics> ik;
   std::vector<size_t> ik_stream_marker;            ///< per marker task, its stream position
   std::vector<int> region_body;                    ///< per region, its body in the multibody
@@ -71,7 +72,7 @@ FusionEngine::FusionEngine(model::PatientModel model, std::vector<std::string> m
     if (p < 0 || c < 0) throw std::invalid_argument("joint " + j.name + " links regions that are not in the model");
     s.joint_regions.emplace_back(p, c);
   }
-  if (s.options.inverse_kinematics) s.set_up_inverse_kinematics();
+  if (s.options.inverse_kinematics || s.options.inverse_kinematics_of_model) s.set_up_inverse_kinematics();
   s.functional.resize(s.model.joints.size());
   s.functional_sphere.resize(s.model.joints.size());
   s.window.resize(s.model.joints.size());
@@ -106,6 +107,12 @@ void FusionEngine::State::calibrate(const io::MarkerTrial& trial) {
   calibration = calibrate_clusters(model, markers, trial, options.calibration);
   markers = calibration->markers;
   registrar = std::make_unique<FrameRegistrar>(model, markers, names, options.registration);
+  if (ik && !options.inverse_kinematics) {
+    // The clusters' markers join the model's: the same solution so far, more markers from now.
+    const Eigen::VectorXd q = frame.inverse_kinematics ? frame.inverse_kinematics->q : Eigen::VectorXd();
+    set_up_inverse_kinematics();
+    if (q.size() > 0) ik->set_start(q);
+  }
 }
 
 void FusionEngine::State::buffer_for_calibration(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v) {
@@ -179,7 +186,10 @@ void FusionEngine::State::fill_joints() {
 }
 
 void FusionEngine::State::set_up_inverse_kinematics() {
-  const InverseKinematicsModel& m = *options.inverse_kinematics;
+  ik_model = options.inverse_kinematics
+                 ? options.inverse_kinematics
+                 : std::make_shared<const InverseKinematicsModel>(inverse_kinematics_model_of(model, markers));
+  const InverseKinematicsModel& m = *ik_model;
   const auto& mb = m.multibody;
   const auto tasks = kinematics::ik_tasks(mb, m.setup ? &*m.setup : nullptr, names);
   if (tasks.markers.empty())
@@ -188,6 +198,8 @@ void FusionEngine::State::set_up_inverse_kinematics() {
       mb, tasks.markers, tasks.coordinates,
       kinematics::InverseKinematicsOptions{.accuracy = m.setup ? m.setup->accuracy : 1e-5});
   ik_stream_marker = tasks.trial_marker;
+  region_body.clear();
+  joint_coordinate.clear();
   ik_observed.resize(tasks.markers.size());
   ik_valid.resize(tasks.markers.size());
   for (const auto& r : model.regions) {
@@ -208,7 +220,7 @@ void FusionEngine::State::solve_inverse_kinematics(std::span<const Eigen::Vector
   }
   const kinematics::InverseKinematicsFrame& solved = ik->solve(ik_observed, ik_valid);
   frame.inverse_kinematics = solved;
-  const auto& mb = options.inverse_kinematics->multibody;
+  const auto& mb = ik_model->multibody;
   kinematics::pose_at(mb, solved.q, ik_pose);
   frame.regions.resize(model.regions.size());
   for (size_t r = 0; r < model.regions.size(); ++r) {
@@ -281,5 +293,6 @@ const std::vector<std::optional<JointCentreEstimate>>& FusionEngine::functional_
   return s_->functional_sphere;
 }
 const ModelSkeleton* FusionEngine::skeleton() const { return s_->skeleton ? &*s_->skeleton : nullptr; }
+const InverseKinematicsModel* FusionEngine::inverse_kinematics_model() const { return s_->ik_model.get(); }
 
 }  // namespace msk::fusion

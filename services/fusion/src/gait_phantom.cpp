@@ -26,7 +26,7 @@ Leg leg_pose(const GaitPhantomOptions& o, double side_y, double hip, double knee
 
 std::vector<double> scaled_gait_lengths(const GaitPhantomOptions& o, double scale) {
   const double h = 0.5 * o.hip_width_m;
-  return {0, h * scale, o.thigh_m * scale, o.shank_m * scale, o.foot_m * scale,
+  return {0,         h * scale,         o.thigh_m * scale, o.shank_m * scale, o.foot_m * scale,
           h * scale, o.thigh_m * scale, o.shank_m * scale, o.foot_m * scale};
 }
 

@@ -3,9 +3,9 @@
 #include <geometry/aabb_tree.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <memory>
-#include <cmath>
 #include <set>
 #include <stdexcept>
 
@@ -60,7 +60,8 @@ Eigen::Vector3d skin_position(const model::PatientModel& m, const model::Region&
     const auto c = tree->closest_point(l.position);
     if (c.distance < best.distance) best = c, part = &mesh;
   }
-  if (!part) throw std::invalid_argument("skin offset of " + l.name + ": region " + region.name + " has no bone surface");
+  if (!part)
+    throw std::invalid_argument("skin offset of " + l.name + ": region " + region.name + " has no bone surface");
   Eigen::Vector3d n;
   if (best.distance > 1e-3) {
     n = (l.position - best.point) / best.distance;
@@ -82,8 +83,8 @@ MarkerModel make_marker_model(const model::PatientModel& model, std::span<const 
   std::map<std::string, const MarkerAssignment*> assigned;
   for (const auto& a : options.assignments) {
     if (!find_landmark(model, a.landmark, true).landmark)
-      throw std::invalid_argument("marker assignment " + a.marker + " -> " + a.landmark + ": model '" +
-                                  model.subject + "' has no landmark " + a.landmark);
+      throw std::invalid_argument("marker assignment " + a.marker + " -> " + a.landmark + ": model '" + model.subject +
+                                  "' has no landmark " + a.landmark);
     if (!(a.weight > 0) || !std::isfinite(a.weight))
       throw std::invalid_argument("marker assignment " + a.marker + ": weight must be positive");
     if (!(a.skin_offset_m >= 0) || !std::isfinite(a.skin_offset_m))
@@ -102,8 +103,7 @@ MarkerModel make_marker_model(const model::PatientModel& model, std::span<const 
     const std::string landmark = a != assigned.end() ? a->second->landmark : marker;
     const LandmarkRef ref = find_landmark(model, landmark, options.include_anatomical || a != assigned.end());
     if (!ref.landmark) continue;
-    if (!taken.insert(marker).second)
-      throw std::invalid_argument("marker " + marker + " appears twice in the stream");
+    if (!taken.insert(marker).second) throw std::invalid_argument("marker " + marker + " appears twice in the stream");
     double weight = a != assigned.end() ? a->second->weight : 1.0;
     if (const auto w = options.weights.find(marker); w != options.weights.end()) weight = w->second;
     const double offset = a != assigned.end() ? a->second->skin_offset_m : 0.0;

@@ -28,13 +28,16 @@ int add_point(ModelSkeleton& s, std::string name, int parent, const Eigen::Vecto
 }
 
 Eigen::Vector3d end_point(const model::Region& r, const Eigen::Vector3d& from, const ModelSkeletonOptions& o) {
-  if (r.landmarks.empty()) throw std::invalid_argument("skeleton: region " + r.name + " has no landmarks for an end point");
+  if (r.landmarks.empty())
+    throw std::invalid_argument("skeleton: region " + r.name + " has no landmarks for an end point");
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int n = 0;
   if (const auto it = o.end_landmarks.find(r.name); it != o.end_landmarks.end()) {
     for (const auto& name : it->second) {
-      const auto l = std::find_if(r.landmarks.begin(), r.landmarks.end(), [&](const auto& x) { return x.name == name; });
-      if (l == r.landmarks.end()) throw std::invalid_argument("skeleton: end landmark " + name + " is not on " + r.name);
+      const auto l =
+          std::find_if(r.landmarks.begin(), r.landmarks.end(), [&](const auto& x) { return x.name == name; });
+      if (l == r.landmarks.end())
+        throw std::invalid_argument("skeleton: end landmark " + name + " is not on " + r.name);
       sum += l->position, ++n;
     }
     return sum / n;
@@ -55,14 +58,16 @@ void add_region(ModelSkeleton& s, const model::PatientModel& m, int ri, int prox
     const auto& joint = m.joints[j];
     if (joint.parent_region != region.name) continue;
     const int child = region_index(m, joint.child_region);
-    if (child < 0) throw std::invalid_argument("skeleton: joint " + joint.name + " child " + joint.child_region + " missing");
+    if (child < 0)
+      throw std::invalid_argument("skeleton: joint " + joint.name + " child " + joint.child_region + " missing");
     const int p = add_point(s, joint.name, prox, joint.centre, child, static_cast<int>(j), ri);
     if (!has_child) s.distal[static_cast<size_t>(ri)] = p;
     has_child = true;
     add_region(s, m, child, p, o);
   }
   if (!has_child) {
-    const int e = add_point(s, region.name + "_end", prox, end_point(region, s.rest[static_cast<size_t>(prox)], o), ri, -1);
+    const int e =
+        add_point(s, region.name + "_end", prox, end_point(region, s.rest[static_cast<size_t>(prox)], o), ri, -1);
     s.distal[static_cast<size_t>(ri)] = e;
   }
 }
@@ -86,8 +91,7 @@ ModelSkeleton make_model_skeleton(const model::PatientModel& model, const ModelS
   return s;
 }
 
-std::vector<Eigen::Vector3d> skeleton_points(const ModelSkeleton& s,
-                                             const std::vector<RegionEstimate>& regions) {
+std::vector<Eigen::Vector3d> skeleton_points(const ModelSkeleton& s, const std::vector<RegionEstimate>& regions) {
   std::vector<Eigen::Vector3d> out(s.rest.size());
   for (size_t i = 0; i < s.rest.size(); ++i) {
     const Eigen::Vector3d own = regions[static_cast<size_t>(s.owner[i])].motion * s.rest[i];

@@ -12,9 +12,12 @@ using detail::region_index;
 
 const char* to_string(PoseQuality q) {
   switch (q) {
-    case PoseQuality::good: return "good";
-    case PoseQuality::degraded: return "degraded";
-    case PoseQuality::unsolved: return "unsolved";
+    case PoseQuality::good:
+      return "good";
+    case PoseQuality::degraded:
+      return "degraded";
+    case PoseQuality::unsolved:
+      return "unsolved";
   }
   return "?";
 }
@@ -29,7 +32,8 @@ FrameRegistrar::FrameRegistrar(const model::PatientModel& model, const MarkerMod
     b.region = i;
     if (!r.parent.empty()) {
       b.parent = region_index(model, r.parent);
-      if (b.parent < 0) throw std::invalid_argument("region " + r.name + ": parent " + r.parent + " is not in the model");
+      if (b.parent < 0)
+        throw std::invalid_argument("region " + r.name + ": parent " + r.parent + " is not in the model");
     }
     for (const auto& j : model.joints)
       if (j.child_region == r.name && j.parent_region == r.parent && !r.parent.empty()) {
@@ -185,8 +189,10 @@ bool FrameRegistrar::robust_fit(const Binding& b, RegionEstimate& e) {
   e.markers_used = 0;
   for (size_t i = 0; i < m; ++i) {
     if (w_in[i] == 0) continue;
-    if (source_[i] < 0) e.used_joint_centre = true;
-    else ++e.markers_used;
+    if (source_[i] < 0)
+      e.used_joint_centre = true;
+    else
+      ++e.markers_used;
   }
   e.markers_rejected = static_cast<uint32_t>(real) - e.markers_used;
   e.quality = PoseQuality::degraded;

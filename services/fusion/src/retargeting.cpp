@@ -38,8 +38,10 @@ MotionRetargeter::MotionRetargeter(Skeleton skeleton, RetargetingConstraints con
     const size_t before = order_.size();
     for (size_t i = 0; i < n; ++i) {
       const int p = skeleton_.parent[i];
-      if (p >= static_cast<int>(n)) throw std::invalid_argument("skeleton: parent of " + skeleton_.points[i] + " out of range");
-      if (!placed[i] && (p < 0 || placed[static_cast<size_t>(p)])) placed[i] = true, order_.push_back(static_cast<int>(i));
+      if (p >= static_cast<int>(n))
+        throw std::invalid_argument("skeleton: parent of " + skeleton_.points[i] + " out of range");
+      if (!placed[i] && (p < 0 || placed[static_cast<size_t>(p)]))
+        placed[i] = true, order_.push_back(static_cast<int>(i));
     }
     if (order_.size() == before) throw std::invalid_argument("skeleton: the parents form a cycle");
   }
@@ -125,9 +127,9 @@ void MotionRetargeter::detect_contacts(std::span<const Eigen::Vector3d> src, dou
     const FootPoint& foot = constraints_.feet[f];
     const Eigen::Vector3d& p = src[static_cast<size_t>(foot.point)];
     const double height = up.dot(p) - options_.ground_height_m;
-    const double speed =
-        started_ && dt_s > 0 ? (p - source_prev_[static_cast<size_t>(foot.point)]).norm() / dt_s : 0.0;
-    const bool down = constraints_.keep_foot_contacts && height < foot.contact_height_m && speed < foot.contact_speed_m_s;
+    const double speed = started_ && dt_s > 0 ? (p - source_prev_[static_cast<size_t>(foot.point)]).norm() / dt_s : 0.0;
+    const bool down =
+        constraints_.keep_foot_contacts && height < foot.contact_height_m && speed < foot.contact_speed_m_s;
     if (down && !contact_[f]) {
       // Touch-down: latch the footprint for the whole contact.
       const Eigen::Vector3d horizontal = p - up.dot(p) * up;
@@ -198,7 +200,8 @@ const RetargetedFrame& MotionRetargeter::step(std::span<const Eigen::Vector3d> s
     throw std::invalid_argument("retargeting: " + std::to_string(source.size()) + " source points for a skeleton of " +
                                 std::to_string(n));
   for (size_t i = 0; i < n; ++i)
-    if (!source[i].allFinite()) throw std::invalid_argument("retargeting: source point " + skeleton_.points[i] + " is not finite");
+    if (!source[i].allFinite())
+      throw std::invalid_argument("retargeting: source point " + skeleton_.points[i] + " is not finite");
   detect_contacts(source, dt_s);
   const Eigen::VectorXd d = reproportioned(source);
   const Eigen::Index dim = static_cast<Eigen::Index>(3 * n);

@@ -2,13 +2,20 @@
 // inverse_kinematics) on the gait2392 subject01 walk with OpenSim's setup file: every region
 // placed in every frame (the talus and toes too, which carry no markers), the pelvis off the
 // origin, the ankle and knee moving, the joints' coordinates the solved ones, and the frame's
-// marker errors as OpenSim reports them.
+// marker errors as OpenSim reports them. Then the same inverse kinematics on patient models
+// without an .osim (FusionOptions::inverse_kinematics_of_model): the phantom's exact walk, and
+// the Vicon walk on the LHDL hip scaled to it (pelvis and femur coordinates).
 #include <fusion/engine.hpp>
 
+#include <atlas/manifest.hpp>
 #include <atlas/osim_patient.hpp>
+#include <io/c3d.hpp>
 #include <io/ik_setup.hpp>
 #include <io/osim.hpp>
 #include <io/trc.hpp>
+#include <model/phantom.hpp>
+#include <scaling/patient_landmarks.hpp>
+#include <scaling/scaling.hpp>
 
 #include "support/data_root.hpp"
 
@@ -97,6 +104,87 @@ TEST(FusionInverseKinematics, AStreamWithoutTheModelsMarkersIsANamedError) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no marker of the stream"), std::string::npos) << e.what();
   }
+}
+
+/// Every frame of `trial` through `engine`; the largest marker RMS, and the range of `coordinate`.
+struct Run {
+  double worst_rms = 0, lo = 1e9, hi = -1e9;
+  int frames = 0, unconverged = 0;
+};
+Run run(fusion::FusionEngine& engine, const io::MarkerTrial& trial, const std::string& coordinate) {
+  Run r;
+  const auto& mb = engine.inverse_kinematics_model()->multibody;
+  const auto c = mb.coordinate_index(coordinate);
+  EXPECT_TRUE(c) << coordinate;
+  std::vector<Eigen::Vector3d> p(trial.marker_names.size());
+  std::vector<uint8_t> v(trial.marker_names.size());
+  for (Eigen::Index f = 0; f < trial.frame_count(); ++f) {
+    for (size_t m = 0; m < p.size(); ++m) {
+      p[m] = trial.position(f, static_cast<Eigen::Index>(m));
+      v[m] = trial.is_valid(f, static_cast<Eigen::Index>(m));
+    }
+    const auto& out = engine.process(static_cast<uint64_t>(f), p, v);
+    const auto& ik = *out.inverse_kinematics;
+    ++r.frames;
+    r.unconverged += ik.converged ? 0 : 1;
+    r.worst_rms = std::max(r.worst_rms, ik.rms);
+    for (const auto& region : out.regions) EXPECT_NE(region.quality, fusion::PoseQuality::unsolved) << region.region;
+    if (c) r.lo = std::min(r.lo, ik.q[*c]), r.hi = std::max(r.hi, ik.q[*c]);
+  }
+  return r;
+}
+
+TEST(FusionInverseKinematics, ThePhantomsExactWalkIsFitExactly) {
+  const auto model = msk::model::make_phantom_model();
+  const auto t = msk::model::make_phantom_trial(model);
+  io::MarkerTrial trial;
+  trial.resize(static_cast<Eigen::Index>(t.positions.size()), static_cast<Eigen::Index>(t.marker_names.size()));
+  trial.marker_names = t.marker_names;
+  trial.frame_rate_hz = t.rate_hz;
+  for (size_t f = 0; f < t.positions.size(); ++f)
+    for (size_t m = 0; m < t.marker_names.size(); ++m)
+      if (t.valid[f][m])
+        trial.set_position(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(m), t.positions[f][m]);
+  fusion::FusionEngine engine(model, trial.marker_names, trial.frame_rate_hz, {.inverse_kinematics_of_model = true});
+  const auto r = run(engine, trial, "hip_flexion_r");
+  std::printf("phantom IK: %d frames, worst marker RMS %.2e m, hip_flexion_r %.1f..%.1f deg\n", r.frames, r.worst_rms,
+              r.lo * 180 / std::numbers::pi, r.hi * 180 / std::numbers::pi);
+  EXPECT_EQ(r.unconverged, 0);
+  EXPECT_LT(r.worst_rms, 1e-5);
+  EXPECT_GT(r.hi - r.lo, 20 * std::numbers::pi / 180);
+}
+
+TEST(FusionInverseKinematics, ViconWalkOnTheScaledLhdlHip) {
+  namespace scaling = msk::scaling;
+  const auto atlas_model = msk::atlas::resolve_manifest(fs::path(MSK_SOURCE_DIR) / "atlas" / "lhdl_hip.textproto",
+                                                        {.data_root = data_root()});
+  const auto trial = io::read_c3d(data_root() / "vicon-walking" / "walking_1.c3d").trial;
+  const auto mapping =
+      scaling::read_marker_mapping(fs::path(MSK_SOURCE_DIR) / "atlas" / "lhdl_vicon_walking_mapping.csv");
+  auto patient = scaling::landmarks_from_static_trial(trial, mapping, {.first_frame = 0, .frame_count = 10});
+  const auto at = [&](const char* n) { return patient.find(n)->position; };
+  patient.landmarks.push_back(
+      {.name = "HJC",
+       .position = scaling::regression_hip_centre(at("R_ASIS"), at("L_ASIS"), at("R_PSIS"), at("L_PSIS"), true),
+       .kind = scaling::LandmarkKind::derived});
+  const auto scaled = scaling::scale_model(atlas_model, patient, {.method = scaling::Method::thin_plate_spline}).model;
+  fusion::FusionOptions o{.inverse_kinematics_of_model = true};
+  for (const auto& m : mapping) o.markers.assignments.push_back({m.marker, m.landmark, m.weight, m.skin_offset_m});
+  o.calibration.clusters["femur_r"] = {"RTHU", "RTHD", "RTHL", "RTHC"};
+  o.calibration.frame_count = 20;
+  fusion::FusionEngine engine(scaled, trial.marker_names, trial.frame_rate_hz, o);
+  const auto r = run(engine, trial, "hip_flexion_r");
+  const auto& mb = engine.inverse_kinematics_model()->multibody;
+  std::printf(
+      "walking_1 IK on the scaled LHDL hip: %d frames, %zu coordinates, %zu markers, worst marker RMS %.1f mm, "
+      "hip_flexion_r %.1f..%.1f deg\n",
+      r.frames, mb.coordinates().size(), mb.markers().size(), r.worst_rms * 1e3, r.lo * 180 / std::numbers::pi,
+      r.hi * 180 / std::numbers::pi);
+  ASSERT_TRUE(engine.calibration());
+  EXPECT_EQ(r.unconverged, 0);
+  EXPECT_LT(r.worst_rms, 0.03);
+  EXPECT_GT((r.hi - r.lo) * 180 / std::numbers::pi, 20);
+  EXPECT_TRUE(mb.coordinate_index("pelvis_tx"));  // the root's six
 }
 
 }  // namespace

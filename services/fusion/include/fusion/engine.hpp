@@ -70,6 +70,10 @@ struct FusionOptions {
   /// the regions' poses are the bodies' at the solved coordinates, the joints' coordinates
   /// are the solved ones. The patient model's regions must be the OpenSim model's bodies.
   std::shared_ptr<const InverseKinematicsModel> inverse_kinematics;
+  /// Without an OpenSim model: whole-model inverse kinematics on the patient model itself
+  /// (inverse_kinematics_model_of: its joints, the root free, the tracked markers and weights;
+  /// made again once clusters are calibrated).
+  bool inverse_kinematics_of_model = false;
 };
 
 /// The fusion pipeline. Valid once constructed.
@@ -105,6 +109,9 @@ class FusionEngine {
   /// The sphere-fit estimates of the same windows, for comparison.
   const std::vector<std::optional<JointCentreEstimate>>& functional_sphere_centres() const;
   const ModelSkeleton* skeleton() const;
+  /// The model inverse kinematics solves on (the OpenSim model given, or the one made from the
+  /// patient model), or null without inverse kinematics.
+  const InverseKinematicsModel* inverse_kinematics_model() const;
 
  private:
   struct State;

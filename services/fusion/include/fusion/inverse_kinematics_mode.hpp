@@ -2,9 +2,11 @@
 /// \file Whole-model inverse kinematics as the fusion engine's way of solving a frame
 /// (FusionOptions::inverse_kinematics): the OpenSim model the patient model was made from, in
 /// its generalised coordinates, and the IK setup whose tasks and weights it uses.
+#include <fusion/marker_model.hpp>
 #include <io/ik_setup.hpp>
 #include <io/osim_model.hpp>
 #include <kinematics/multibody.hpp>
+#include <model/patient_model.hpp>
 
 #include <optional>
 
@@ -19,5 +21,14 @@ struct InverseKinematicsModel {
   /// has weighs 1.
   std::optional<io::IkSetup> setup;
 };
+
+/// Any patient model with joints, for inverse kinematics: each region a body whose frame is the
+/// model frame at rest, each joint's coordinates rotations about its axes through its centre
+/// (as model::joint_motion turns them, from their rest values), the root region free in the
+/// lab (coordinates <root>_rx, _ry, _rz about x, y, z, then <root>_tx, _ty, _tz), and the
+/// tracked markers with their weights as the marker tasks.
+/// \throws std::invalid_argument naming the joint for more than three coordinates or a region
+///   tree without a root; kinematics::KinematicsError as the Multibody does.
+InverseKinematicsModel inverse_kinematics_model_of(const model::PatientModel& model, const MarkerModel& markers);
 
 }  // namespace msk::fusion
