@@ -54,7 +54,8 @@ model::Joint joint_of(const io::OsimModel& osim, const io::osim::Joint& j,
   const bool from_ground = j.parent_body == osim.ground.name;
   const model::Pose in_parent =
       poses.at(j.parent_body) * detail::joint_frame(j.location_in_parent, j.orientation_in_parent);
-  const model::Pose in_child = poses.at(j.child_body) * detail::joint_frame(j.location_in_child, j.orientation_in_child);
+  const model::Pose in_child =
+      poses.at(j.child_body) * detail::joint_frame(j.location_in_child, j.orientation_in_child);
   model::Joint out{.name = j.name,
                    .parent_region = from_ground ? std::string() : j.parent_body,
                    .child_region = j.child_body,
@@ -67,9 +68,9 @@ model::Joint joint_of(const io::OsimModel& osim, const io::osim::Joint& j,
     const bool driven = !axis.coordinate.empty() && !is_constant(axis.function);
     if (!axis.rotation) {
       if (driven)
-        warnings.push_back(where + ": translation along (" + number(axis.axis.x()) + ", " + number(axis.axis.y()) +
-                           ", " + number(axis.axis.z()) + ") driven by '" + axis.coordinate + "' frozen at " +
-                           number(v) + " m");
+        warnings.push_back(where + ": translation along (" + number(axis.direction.x()) + ", " +
+                           number(axis.direction.y()) + ", " + number(axis.direction.z()) + ") driven by '" +
+                           axis.coordinate + "' frozen at " + number(v) + " m");
       continue;
     }
     const double k = driven ? unit_slope(axis.function) : 0.0;
@@ -77,7 +78,7 @@ model::Joint joint_of(const io::OsimModel& osim, const io::osim::Joint& j,
       if (driven)
         warnings.push_back(where + ": rotation driven by '" + axis.coordinate + "' through a " +
                            "function other than ±q + c, frozen at " + number(v) + " rad");
-      p = p * Eigen::AngleAxisd(v, axis.axis).toRotationMatrix();
+      p = p * Eigen::AngleAxisd(v, axis.direction).toRotationMatrix();
       continue;
     }
     // R(a, k q + c) = R(k a, q) R(a, c).
@@ -85,11 +86,11 @@ model::Joint joint_of(const io::OsimModel& osim, const io::osim::Joint& j,
     const io::osim::Coordinate* c = osim.find_coordinate(axis.coordinate);
     if (c == nullptr) throw ModelError(where + ": no coordinate named '" + axis.coordinate + "'");
     out.coordinates.push_back({.name = c->name,
-                               .axis = p * (k * axis.axis),
+                               .axis = p * (k * axis.direction),
                                .range_min = c->range[0],
                                .range_max = c->range[1],
                                .rest_value = q});
-    p = p * Eigen::AngleAxisd(v - k * q, axis.axis).toRotationMatrix();
+    p = p * Eigen::AngleAxisd(v - k * q, axis.direction).toRotationMatrix();
   }
   out.kind = kind_of(from_ground, !j.coordinates.empty(), out.coordinates.size());
   return out;
@@ -123,8 +124,8 @@ void add_meshes(const io::osim::Body& body, const model::Pose& body_pose, const 
       continue;
     }
     const model::Pose placement =
-        body_pose * model::Pose{Eigen::Quaterniond(io::osim::rotation_xyz(mesh.orientation)).normalized(),
-                                mesh.translation};
+        body_pose *
+        model::Pose{Eigen::Quaterniond(io::osim::rotation_xyz(mesh.orientation)).normalized(), mesh.translation};
     auto& v = data.mesh.vertices;
     for (Eigen::Index i = 0; i < v.rows(); ++i) {
       const Vec3 local = v.row(i).transpose().cwiseProduct(mesh.scale_factors);
@@ -132,9 +133,10 @@ void add_meshes(const io::osim::Body& body, const model::Pose& body_pose, const 
     }
     // A mirroring scale turns the triangles inside out: keep them counter-clockwise from outside.
     if (mesh.scale_factors.prod() < 0) data.mesh.triangles.col(1).swap(data.mesh.triangles.col(2));
-    std::string name = mesh.name.empty() ? body.name + "_" + std::filesystem::path(mesh.mesh_file).stem().string()
-                                         : mesh.name;
-    for (int k = 2; names.count(name) > 0; ++k) name = (mesh.name.empty() ? body.name : mesh.name) + "_" + std::to_string(k);
+    std::string name =
+        mesh.name.empty() ? body.name + "_" + std::filesystem::path(mesh.mesh_file).stem().string() : mesh.name;
+    for (int k = 2; names.count(name) > 0; ++k)
+      name = (mesh.name.empty() ? body.name : mesh.name) + "_" + std::to_string(k);
     names.insert(name);
     m.meshes.push_back(
         {.name = name, .kind = model::PartKind::bone, .region = body.name, .mesh = std::move(data.mesh)});

@@ -2,6 +2,7 @@
 // Joint axes of every OpenSim joint class as a CustomJoint's six transform axes (see
 // atlas/osim_patient.hpp).
 #include <io/osim_model.hpp>
+#include <kinematics/multibody.hpp>
 #include <model/patient_model.hpp>
 
 #include <map>
@@ -10,18 +11,11 @@
 
 namespace msk::atlas::detail {
 
-/// One transform axis: a rotation about or a translation along `axis` (unit, joint frame F)
-/// by function(coordinate value); an empty coordinate means a constant function of 0.
-struct OsimAxis {
-  bool rotation = true;
-  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
-  std::string coordinate;
-  io::osim::Function function;
-};
+/// One transform axis (kinematics::osim_joint_axes).
+using OsimAxis = kinematics::OsimJointAxis;
 
-/// The axes of `joint` in application order (rotations first).
-/// \throws model::ModelError for an unsupported class, too few coordinates, an axis driven by
-///   several coordinates, an unsupported function or a zero axis.
+/// The axes of `joint` in application order (rotations first): kinematics::osim_joint_axes.
+/// \throws model::ModelError for what that refuses.
 std::vector<OsimAxis> joint_axes(const io::osim::Joint& joint);
 
 /// The axis's angle (rad) or displacement (m) at `values`.

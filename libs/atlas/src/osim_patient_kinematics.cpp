@@ -42,41 +42,11 @@ std::map<std::string, double> osim_coordinate_values(const io::OsimModel& osim,
 namespace detail {
 
 std::vector<OsimAxis> joint_axes(const io::osim::Joint& j) {
-  const std::string where = "osim joint '" + j.name + "' (" + j.type + ")";
-  auto coordinate = [&](size_t i) {
-    if (i >= j.coordinates.size())
-      throw ModelError(where + ": has " + std::to_string(j.coordinates.size()) + " coordinates, needs " +
-                       std::to_string(i + 1));
-    return j.coordinates[i].name;
-  };
-  const io::osim::Function identity{.type = io::osim::FunctionType::linear_function, .coefficients = {1.0, 0.0}};
-  auto rot = [&](size_t i, const Vec3& axis) { return OsimAxis{true, axis, coordinate(i), identity}; };
-  auto trans = [&](size_t i, const Vec3& axis) { return OsimAxis{false, axis, coordinate(i), identity}; };
-  const Vec3 x = Vec3::UnitX(), y = Vec3::UnitY(), z = Vec3::UnitZ();
-  if (j.type == "WeldJoint") return {};
-  if (j.type == "PinJoint") return {rot(0, z)};
-  if (j.type == "SliderJoint") return {trans(0, x)};
-  if (j.type == "UniversalJoint") return {rot(0, x), rot(1, y)};
-  if (j.type == "BallJoint" || j.type == "GimbalJoint") return {rot(0, x), rot(1, y), rot(2, z)};
-  if (j.type == "PlanarJoint") return {rot(0, z), trans(1, x), trans(2, y)};
-  if (j.type == "FreeJoint") return {rot(0, x), rot(1, y), rot(2, z), trans(3, x), trans(4, y), trans(5, z)};
-  if (j.type != "CustomJoint")
-    throw ModelError(where +
-                     ": unsupported joint class (Custom, Pin, Weld, Ball, Gimbal, Universal, Free, Slider "
-                     "and Planar joints are)");
-  std::vector<OsimAxis> out;
-  for (size_t i = 0; i < 6; ++i) {
-    const auto& t = j.spatial_transform[i];
-    const std::string name = i < 3 ? "rotation" + std::to_string(i + 1) : "translation" + std::to_string(i - 2);
-    if (t.coordinates.size() > 1)
-      throw ModelError(where + ": " + name + " is driven by " + std::to_string(t.coordinates.size()) +
-                       " coordinates (one is supported)");
-    if (t.function.type == io::osim::FunctionType::unsupported)
-      throw ModelError(where + ": " + name + " has an unsupported function class '" + t.function.class_name + "'");
-    if (t.axis.norm() < 1e-12) throw ModelError(where + ": " + name + " has a zero axis");
-    out.push_back({i < 3, t.axis.normalized(), t.coordinates.empty() ? std::string() : t.coordinates[0], t.function});
+  try {
+    return kinematics::osim_joint_axes(j);
+  } catch (const kinematics::KinematicsError& e) {
+    throw ModelError(e.what());
   }
-  return out;
 }
 
 double axis_value(const OsimAxis& a, const std::map<std::string, double>& values, const std::string& joint) {
@@ -101,9 +71,9 @@ model::Pose osim_joint_transform(const io::osim::Joint& joint, const std::map<st
   for (const auto& a : detail::joint_axes(joint)) {
     const double v = detail::axis_value(a, all, joint.name);
     if (a.rotation)
-      r = r * Eigen::Quaterniond(Eigen::AngleAxisd(v, a.axis));
+      r = r * Eigen::Quaterniond(Eigen::AngleAxisd(v, a.direction));
     else
-      p += v * a.axis;
+      p += v * a.direction;
   }
   return {r.normalized(), p};
 }

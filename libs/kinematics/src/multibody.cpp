@@ -15,8 +15,9 @@ Eigen::Isometry3d frame(const Vec3& location, const Vec3& orientation) {
   return t;
 }
 
-/// The axes of a joint of any of OpenSim's classes with coordinates, by coordinate name.
-std::vector<std::pair<JointAxis, std::string>> axes_of(const io::osim::Joint& j) {
+}  // namespace
+
+std::vector<OsimJointAxis> osim_joint_axes(const io::osim::Joint& j) {
   const std::string where = "osim joint '" + j.name + "' (" + j.type + ")";
   const auto coordinate = [&](size_t i) {
     if (i >= j.coordinates.size())
@@ -24,8 +25,9 @@ std::vector<std::pair<JointAxis, std::string>> axes_of(const io::osim::Joint& j)
                             std::to_string(i + 1));
     return j.coordinates[i].name;
   };
-  const auto rot = [&](size_t i, const Vec3& a) { return std::pair{JointAxis{true, a, -1, {}}, coordinate(i)}; };
-  const auto trans = [&](size_t i, const Vec3& a) { return std::pair{JointAxis{false, a, -1, {}}, coordinate(i)}; };
+  const io::osim::Function identity{.type = io::osim::FunctionType::linear_function, .coefficients = {1.0, 0.0}};
+  const auto rot = [&](size_t i, const Vec3& a) { return OsimJointAxis{true, a, coordinate(i), identity}; };
+  const auto trans = [&](size_t i, const Vec3& a) { return OsimJointAxis{false, a, coordinate(i), identity}; };
   const Vec3 x = Vec3::UnitX(), y = Vec3::UnitY(), z = Vec3::UnitZ();
   if (j.type == "WeldJoint") return {};
   if (j.type == "PinJoint") return {rot(0, z)};
@@ -38,25 +40,20 @@ std::vector<std::pair<JointAxis, std::string>> axes_of(const io::osim::Joint& j)
     throw KinematicsError(where +
                           ": unsupported joint class (Custom, Pin, Weld, Ball, Gimbal, Universal, Free, "
                           "Slider and Planar joints are)");
-  std::vector<std::pair<JointAxis, std::string>> out;
+  std::vector<OsimJointAxis> out;
   for (size_t i = 0; i < 6; ++i) {
     const auto& t = j.spatial_transform[i];
     const std::string name = i < 3 ? "rotation" + std::to_string(i + 1) : "translation" + std::to_string(i - 2);
     if (t.coordinates.size() > 1)
       throw KinematicsError(where + ": " + name + " is driven by " + std::to_string(t.coordinates.size()) +
                             " coordinates (one is supported)");
+    if (t.function.type == io::osim::FunctionType::unsupported)
+      throw KinematicsError(where + ": " + name + " has an unsupported function class '" + t.function.class_name + "'");
     if (t.axis.norm() < 1e-12) throw KinematicsError(where + ": " + name + " has a zero axis");
-    try {
-      out.push_back({JointAxis{i < 3, t.axis.normalized(), -1, Function(t.function)},
-                     t.coordinates.empty() ? std::string() : t.coordinates[0]});
-    } catch (const KinematicsError& e) {
-      throw KinematicsError(where + ": " + name + ": " + e.what());
-    }
+    out.push_back({i < 3, t.axis.normalized(), t.coordinates.empty() ? std::string() : t.coordinates[0], t.function});
   }
   return out;
 }
-
-}  // namespace
 
 Multibody::Multibody(const io::osim::Model& model) {
   std::map<std::string, int, std::less<>> index{{model.ground.name, -1}};
@@ -90,12 +87,18 @@ Multibody::Multibody(const io::osim::Model& model) {
                                 .clamped = c.clamped,
                                 .locked = c.locked,
                                 .body = body});
-      for (auto& [axis, coordinate] : axes_of(j)) {
-        if (!coordinate.empty()) {
+      for (const auto& a : osim_joint_axes(j)) {
+        JointAxis axis{a.rotation, a.direction, -1, {}};
+        try {
+          axis.function = Function(a.function);
+        } catch (const KinematicsError& e) {
+          throw KinematicsError("osim joint '" + j.name + "': " + e.what());
+        }
+        if (!a.coordinate.empty()) {
           const auto c = std::find_if(coordinates_.begin(), coordinates_.end(),
-                                      [&](const auto& x) { return x.name == coordinate; });
+                                      [&](const auto& x) { return x.name == a.coordinate; });
           if (c == coordinates_.end())
-            throw KinematicsError("osim joint '" + j.name + "': an axis names coordinate '" + coordinate +
+            throw KinematicsError("osim joint '" + j.name + "': an axis names coordinate '" + a.coordinate +
                                   "', which no joint has");
           axis.coordinate = static_cast<int>(c - coordinates_.begin());
         }

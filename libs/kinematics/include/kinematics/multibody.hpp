@@ -24,6 +24,22 @@ struct JointAxis {
   Function function;
 };
 
+/// One transform axis of an OpenSim joint as the model writes it: a rotation about or a
+/// translation along a unit direction of the joint frame, by `function` of the coordinate
+/// named (empty: none drives it; the function is then taken at 0).
+struct OsimJointAxis {
+  bool rotation = true;
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+  std::string coordinate;
+  io::osim::Function function;
+};
+
+/// The axes of a joint of any of OpenSim's classes with coordinates (Custom, Pin, Weld, Ball,
+/// Gimbal, Universal, Free, Slider, Planar), as a CustomJoint's: rotations first, in order.
+/// \throws KinematicsError naming the joint for another class, too few coordinates, an axis
+///   driven by several coordinates, an unsupported function class or a zero axis.
+std::vector<OsimJointAxis> osim_joint_axes(const io::osim::Joint& joint);
+
 /// A body and the joint that connects it to its parent.
 struct MultibodyBody {
   std::string name;
