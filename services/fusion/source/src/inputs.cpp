@@ -67,28 +67,27 @@ LoadedInput load_input(const InputOptions& o) {
         "give exactly one input: --trc FILE, --c3d FILE, --phantom, or --mot FILE with --phantom, --manifest, "
         "--bundle or --osim");
   LoadedInput in;
+  // A .mot through a model: its markers, and which columns it took.
+  const auto take = [&](CoordinateMarkers&& cm, const io::CoordinateTrial& coordinates, const std::string& subject,
+                        const std::string& model) {
+    in.notes = coordinates.warnings;
+    in.notes.push_back("coordinates used: " + join(cm.mapping.used) + "; ignored columns: " + join(cm.mapping.ignored) +
+                       "; at rest: " + join(cm.mapping.at_rest));
+    in.trial = std::move(cm.trial);
+    in.subject = subject.empty() ? std::filesystem::path(o.mot).stem().string() : subject;
+    in.source = o.mot + " through " + model;
+  };
   if (mot && !o.osim.empty()) {
     if (o.phantom || !o.manifest.empty() || !o.bundle.empty())
       throw std::invalid_argument("--mot needs exactly one model: --phantom, --manifest, --bundle or --osim");
     const io::OsimModel model = io::read_osim(o.osim);
     const io::CoordinateTrial coordinates = io::read_mot(o.mot);
-    CoordinateMarkers cm = markers_from_osim_coordinates(model, coordinates, o.mot_rate_hz);
-    in.notes = coordinates.warnings;
-    in.notes.push_back("coordinates used: " + join(cm.mapping.used) + "; ignored columns: " + join(cm.mapping.ignored) +
-                       "; at their defaults: " + join(cm.mapping.at_rest));
-    in.trial = std::move(cm.trial);
-    in.subject = model.name.empty() ? std::filesystem::path(o.mot).stem().string() : model.name;
-    in.source = o.mot + " through " + o.osim;
+    take(markers_from_osim_coordinates(model, coordinates, o.mot_rate_hz), coordinates, model.name, o.osim);
   } else if (mot) {
     const model::PatientModel model = load_model(o);
     const io::CoordinateTrial coordinates = io::read_mot(o.mot);
-    CoordinateMarkers cm = markers_from_coordinates(model, coordinates, o.mot_rate_hz);
-    in.notes = coordinates.warnings;
-    in.notes.push_back("coordinates used: " + join(cm.mapping.used) + "; ignored columns: " + join(cm.mapping.ignored) +
-                       "; at rest: " + join(cm.mapping.at_rest));
-    in.trial = std::move(cm.trial);
-    in.subject = model.subject.empty() ? std::filesystem::path(o.mot).stem().string() : model.subject;
-    in.source = o.mot + " through " + (model.source.empty() ? model.subject : model.source);
+    take(markers_from_coordinates(model, coordinates, o.mot_rate_hz), coordinates, model.subject,
+         model.source.empty() ? model.subject : model.source);
   } else if (o.phantom) {
     const model::PatientModel model = model::make_phantom_model();
     in.trial = phantom_walk(model, o);
