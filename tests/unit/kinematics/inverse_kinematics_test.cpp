@@ -280,4 +280,53 @@ TEST(InverseKinematicsGait2392, MissingMarkersDropOut) {
               worst, worst_at.c_str());
 }
 
+TEST(InverseKinematicsGait2392, ASwappedMarkerPairForTwentyFramesIsSolvedAndReported) {
+  // Two markers of one thigh cluster exchanged for 20 frames (a labelling error), every frame
+  // still solved and finite; how far the coordinates move from the clean run is reported.
+  const Walk& w = walk();
+  const k::Multibody mb(w.osim);
+  std::vector<k::MarkerTask> markers;
+  std::vector<Eigen::Index> columns;
+  std::vector<k::CoordinateTask> coordinates;
+  resolve_tasks(mb, w, markers, columns, coordinates);
+  const auto task_of = [&](const char* name) {
+    for (size_t i = 0; i < markers.size(); ++i)
+      if (mb.markers()[static_cast<size_t>(markers[i].marker)].name == name) return i;
+    ADD_FAILURE() << name << " is not a task";
+    return size_t{0};
+  };
+  const size_t a = task_of("R.Thigh.Upper"), b = task_of("R.Thigh.Front");
+  k::InverseKinematics clean(mb, markers, coordinates), swapped(mb, markers, coordinates);
+  std::vector<Eigen::Vector3d> observed(markers.size()), crossed(markers.size());
+  std::vector<uint8_t> valid(markers.size());
+  double worst = 0;
+  std::string worst_at;
+  for (Eigen::Index f = 30; f < 151; ++f) {
+    for (size_t i = 0; i < markers.size(); ++i) {
+      observed[i] = w.trial.position(f, columns[i]);
+      valid[i] = w.trial.is_valid(f, columns[i]);
+    }
+    crossed = observed;
+    if (f >= 60 && f < 80) std::swap(crossed[a], crossed[b]);
+    const Eigen::VectorXd q = clean.solve(observed, valid).q;
+    const auto& s = swapped.solve(crossed, valid);
+    ASSERT_TRUE(s.converged) << "frame " << f;
+    ASSERT_TRUE(s.q.allFinite()) << "frame " << f;
+    Eigen::Index at = 0;
+    const double change = (q - s.q).cwiseAbs().maxCoeff(&at);
+    if (change > worst) {
+      worst = change;
+      worst_at = mb.coordinates()[static_cast<size_t>(at)].name + " at frame " + std::to_string(f);
+    }
+    // Outside the swap the two runs agree again within a few frames of it.
+    if (f >= 90) {
+      EXPECT_LT(change, 1e-3) << "frame " << f;
+    }
+  }
+  std::printf(
+      "R.Thigh.Upper and R.Thigh.Front swapped in frames 60-79: largest coordinate change %.3f (rad or m): %s\n", worst,
+      worst_at.c_str());
+  EXPECT_GT(worst, 0);  // the swap is seen
+}
+
 }  // namespace
