@@ -83,8 +83,20 @@ TEST_P(Ownership, AWriterThatReplacesTheOwnerIsTaken) {
   bus::Participant restarted(test_options(GetParam().writer, partition()));
   bus::Writer<RegionPoses> second(restarted, topic, stream_with_strength(0));
   ASSERT_TRUE(second.wait_for_matched(1, kWait));
-  for (uint64_t f = 5; f < 10; ++f) second.write(frame(f, 2));
-  EXPECT_EQ(take_stamps(reader, 5).count(2), 5u);
+  // The restarted writer is taken once the reader has let the old owner go, which a reader of
+  // the other vendor can do a little after it has unmatched it (one CI run under load took one
+  // of five frames written at once): the new writer writes until five of its frames are taken.
+  std::multiset<int64_t> got;
+  uint64_t f = 5;
+  EXPECT_TRUE(wait_until(
+      [&] {
+        second.write(frame(f++, 2));
+        while (auto s = reader.try_take()) got.insert(s->data.header.source_stamp_ns);
+        return got.count(2) >= 5;
+      },
+      kWait))
+      << got.count(2) << " of the restarted writer's " << f - 5 << " frames taken";
+  EXPECT_EQ(got.count(1), 0u);
 }
 
 // A primary (its process) goes: readers take its standby, the weaker writer.
