@@ -4,8 +4,9 @@
 # transient-local data and fuses again; a recorder records motion/markers and motion/regions.
 # The recording shows exactly which frames have no poses (msk-bag frames); the restarted
 # process's status counts the frames it never got (frames_missed, from the frame file the
-# process before left in $MSK_STATE_DIR), and exactly those are what the recording lacks (the
-# new process holds its output until the readers the one before had have matched it). Prints
+# process before left in $MSK_STATE_DIR): every frame the recording lacks, and at most the few
+# of the killed process's last spin besides (the new process holds its output until the readers
+# the one before had have matched it, so nothing it puts out is lost to discovery). Prints
 # the time from the kill to the first poses of the new process (a figure, not a check).
 # usage: msk_launch_restart.sh BUILD_DIR REPO DOMAIN
 set -euo pipefail
@@ -60,7 +61,10 @@ field() { sed -n "s|.*\"topic\":\"$1\".*\"$2\":\\([0-9]*\\).*|\\1|p" "$work/fram
 missed_recording="$(field motion/regions missing)"
 [ "$(field motion/regions last)" = "$last" ] || fail "poses end at $(field motion/regions last), not $last"
 [ "${missed_recording:-0}" -gt 0 ] || fail "no poses missing: the kill came to nothing? $(cat "$work/frames.json")"
-# The restarted process counts the frames it never got: exactly those the recording lacks.
-[ "${missed_status:-0}" -gt 0 ] && [ "$missed_recording" -eq "$missed_status" ] ||
+# The restarted process counts every frame the recording lacks. It can count a few more: the
+# killed process writes its frame file once per spin, after publishing, so frames it put out
+# in the spin it was killed in are counted as missed too (one CI run: 27 counted, 26 missing).
+[ "${missed_status:-0}" -gt 0 ] && [ "$missed_status" -ge "$missed_recording" ] &&
+  [ "$missed_status" -le $((missed_recording + 5)) ] ||
   fail "the restarted fusion counts ${missed_status:-?} missed frames, the recording misses $missed_recording ($(cat "$work/frames.json"))"
 echo "$test_name: $missed_recording of $frames frames have no poses ($(sed -n 's|.*"topic":"motion/regions".*"missing_ranges":"\([^"]*\)".*|\1|p' "$work/frames.json")); the restarted fusion counts $missed_status"
