@@ -35,6 +35,7 @@ struct FusionEngine::State {
   std::shared_ptr<const InverseKinematicsModel> ik_model;
   std::unique_ptr<kinematics::InverseKinematics> ik;
   std::vector<size_t> ik_stream_marker;            ///< per marker task, its stream position
+  std::vector<int> ik_task_body;                   ///< per marker task, the body its marker is on
   std::vector<int> region_body;                    ///< per region, its body in the multibody
   std::vector<std::vector<int>> joint_coordinate;  ///< per joint, per coordinate: its index in q (-1: none)
   kinematics::MultibodyPose ik_pose;
@@ -198,6 +199,8 @@ void FusionEngine::State::set_up_inverse_kinematics() {
       mb, tasks.markers, tasks.coordinates,
       kinematics::InverseKinematicsOptions{.accuracy = m.setup ? m.setup->accuracy : 1e-5});
   ik_stream_marker = tasks.trial_marker;
+  ik_task_body.clear();
+  for (const auto& t : tasks.markers) ik_task_body.push_back(mb.markers()[static_cast<size_t>(t.marker)].body);
   region_body.clear();
   joint_coordinate.clear();
   ik_observed.resize(tasks.markers.size());
@@ -231,10 +234,8 @@ void FusionEngine::State::solve_inverse_kinematics(std::span<const Eigen::Vector
     e.motion = body * model.regions[r].rest_pose.inverse();
     e.residual_rms = solved.rms;
     e.markers_used = 0;
-    for (size_t i = 0; i < ik_stream_marker.size(); ++i)
-      if (!std::isnan(solved.marker_errors[i]) &&
-          mb.markers()[static_cast<size_t>(ik->marker_tasks()[i].marker)].body == region_body[r])
-        ++e.markers_used;
+    for (size_t i = 0; i < ik_task_body.size(); ++i)
+      if (!std::isnan(solved.marker_errors[i]) && ik_task_body[i] == region_body[r]) ++e.markers_used;
     // Every body is placed by the whole model, markers on it or not.
     e.quality = solved.converged ? PoseQuality::good : PoseQuality::degraded;
   }

@@ -53,6 +53,7 @@ async function main() {
   const bySubscription = new Map(); // subscription id -> {topic, reader, stats}
   const last = o.topics[o.topics.length - 1];
   let paused = false;
+  let complete = false;
   const done = new Promise((resolve) => {
     const timer = setTimeout(() => { out.errors.push(`timed out after ${o.seconds} s`); resolve(); }, o.seconds * 1000);
     client.on("open", () => {
@@ -62,7 +63,7 @@ async function main() {
     client.on("error", (e) => out.errors.push(`error: ${e.message}`));
     client.on("close", () => {
       clearTimeout(timer);
-      out.errors.push("the server closed the connection");
+      if (!complete) out.errors.push("the server closed the connection");
       resolve();
     });
     client.on("serverInfo", (info) => { out.server = info.name; });
@@ -117,14 +118,12 @@ async function main() {
       }
       if (sub.topic === last && s.messages >= o.messages) {
         clearTimeout(timer);
-        client.on("close", () => {}); // ours from here
-        out.complete = true;
+        complete = true; // the close from here on is ours
         resolve();
       }
     });
   });
   await done;
-  const complete = out.complete === true;
   if (complete) {
     const [id, sub] = [...bySubscription].find(([, x]) => x.topic === last);
     client.unsubscribe(id);
@@ -134,13 +133,7 @@ async function main() {
     await new Promise((r) => setTimeout(r, 300));
     out.after_unsubscribe = sub.stats.messages - at;
   }
-  delete out.complete;
-  if (complete) {
-    // The close below is ours: drop the listener's complaint if it fires.
-    client.close();
-    await new Promise((r) => setTimeout(r, 50));
-    out.errors = out.errors.filter((e) => e !== "the server closed the connection");
-  }
+  if (complete) client.close();
   for (const s of Object.values(out.topics)) {
     const sorted = s.latencies.slice(o.warmUp).sort((a, b) => a - b);
     s.latency_samples = sorted.length;

@@ -27,8 +27,7 @@ std::vector<VirtualMarker> virtual_markers(const model::PatientModel& model) {
   return out;
 }
 
-CoordinateMarkers markers_from_coordinates(const model::PatientModel& model, const io::CoordinateTrial& c,
-                                           double rate_hz) {
+double coordinate_trial_rate(const io::CoordinateTrial& c, double rate_hz) {
   const std::string where = "coordinates '" + c.source + "': ";
   const Eigen::Index rows = c.row_count();
   if (rows <= 0) throw std::invalid_argument(where + "no rows");
@@ -43,6 +42,14 @@ CoordinateMarkers markers_from_coordinates(const model::PatientModel& model, con
     rate = static_cast<double>(rows - 1) / (c.times_s.back() - c.times_s.front());
   }
   if (!std::isfinite(rate) || rate <= 0) throw std::invalid_argument(where + "rate is not positive and finite");
+  return rate;
+}
+
+CoordinateMarkers markers_from_coordinates(const model::PatientModel& model, const io::CoordinateTrial& c,
+                                           double rate_hz) {
+  const std::string where = "coordinates '" + c.source + "': ";
+  const Eigen::Index rows = c.row_count();
+  const double rate = coordinate_trial_rate(c, rate_hz);
 
   CoordinateMarkers out;
   // Which columns are model coordinates.

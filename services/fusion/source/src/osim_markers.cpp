@@ -11,18 +11,9 @@ namespace msk::fusion::source {
 
 CoordinateMarkers markers_from_osim_coordinates(const io::osim::Model& model, const io::CoordinateTrial& c,
                                                 double rate_hz) {
-  const std::string where = c.source + ": ";
+  const std::string where = "coordinates '" + c.source + "': ";
   const Eigen::Index rows = c.row_count();
-  if (rows == 0) throw std::invalid_argument(where + "no rows");
-  for (Eigen::Index i = 1; i < rows; ++i)
-    if (!(c.times_s[static_cast<size_t>(i)] > c.times_s[static_cast<size_t>(i - 1)]))
-      throw std::invalid_argument(where + "times do not increase at row " + std::to_string(i));
-  double rate = rate_hz;
-  if (!(rate > 0)) {
-    if (rows < 2) throw std::invalid_argument(where + "one row: the rate cannot be derived from the times (give one)");
-    rate = static_cast<double>(rows - 1) / (c.times_s.back() - c.times_s.front());
-  }
-  if (!std::isfinite(rate) || rate <= 0) throw std::invalid_argument(where + "rate is not positive and finite");
+  const double rate = coordinate_trial_rate(c, rate_hz);
   const kinematics::Multibody mb(model);
   if (mb.markers().empty()) throw std::invalid_argument(where + "model '" + model.name + "' has no markers");
 

@@ -39,6 +39,11 @@ struct CoordinateMarkers {
   CoordinateMapping mapping;
 };
 
+/// The rate (Hz) of a coordinate trial: `rate_hz` when > 0, else from its times.
+/// \throws std::invalid_argument naming coordinates.source when it has no rows, its times,
+///   names and values disagree or its times do not increase, or the rate cannot be derived.
+double coordinate_trial_rate(const io::CoordinateTrial& coordinates, double rate_hz);
+
 /// Plays `coordinates` (values in rad, as read_mot converts them) through the joints of
 /// `model`: for each row, region_motions(model, {column name -> value}) moves every virtual
 /// marker's landmark. A column maps to the model coordinate of the same name
