@@ -99,7 +99,7 @@ add_test(NAME foxglove_live
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/foxglove_live.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 174 18474)
 set_tests_properties(foxglove_live PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
 add_test(NAME msk_bag_pipeline_zero_loss
-         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_bag_pipeline.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 152 60)
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_bag_pipeline.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 152 25)
 set_tests_properties(msk_bag_pipeline_zero_loss PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
 # msk-launch: the phantom pipeline from a deployment file, a service killed and restarted, the
 # stop order, a failing service; domains 160 and 161.

@@ -1,7 +1,7 @@
 # scripts/bench pipeline: bench/pipeline/run.sh drives the built programs under msk-launch on
 # network-namespace hosts (root) and bench/pipeline/summarise.py prints the figures.
 if(BUILD_TESTING OR MSK_BUILD_TESTS)
-  # The phantom, 2 shards, a 20 s soak: the bench runs and prints valid JSON lines; no timing
+  # The phantom, 2 shards, a 10 s soak: the bench runs and prints valid JSON lines; no timing
   # thresholds. Exit 77 (skipped) when not root.
   add_test(NAME bench_pipeline_quick
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/../bus/check_json_lines.py --timeout 280

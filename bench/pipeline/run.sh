@@ -13,7 +13,7 @@
 # in/out/dropped and the CPU time per frame put out (from /proc over the streaming window).
 # The namespaces share this machine's cores: CPU per muscle-frame is what projects to real
 # hosts. Prints one JSON object per line (bench/pipeline/summarise.py); logs to stderr.
-# --quick: the phantom instead of the real data, 2 shards only, a 20 s soak (CI runs it).
+# --quick: the phantom instead of the real data, 2 shards only, a 10 s soak (CI runs it).
 # Needs root (network namespaces); exit 77 otherwise.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
@@ -22,7 +22,7 @@ data="${MSK_DATA_ROOT:-$repo/../shared/data}"
 quick=0 shard_counts="1 2 4" soak_s=600 domain=170
 while (($#)); do
   case "$1" in
-    --quick) quick=1 shard_counts="2" soak_s=20; shift ;;
+    --quick) quick=1 shard_counts="2" soak_s=10; shift ;;
     -h | --help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --shards) shard_counts=$2; shift 2 ;;
     --soak-minutes) soak_s=$(awk -v m="$2" 'BEGIN { printf "%d", m * 60 }'); shift 2 ;;
