@@ -20,6 +20,12 @@ dir="$data/gait2392-subject01"
 bin="$build/bin"
 cyclone=(--vendor cyclone --domain "$domain" --config "$ccfg")
 fastdds=(--vendor fastdds --domain "$domain" --config "$fcfg")
+command -v node > /dev/null || fail "node not found: Foxglove's libraries cannot run"
+# motion/joints and fusion's status recorded (Cyclone), to read them as Foxglove does.
+"$bin/msk-bag" record "${cyclone[@]}" --topic motion/joints --topic status/services -o "$work/ik.mcap" --quiet \
+  > "$work/record.out" 2>&1 &
+recorder=$!
+pids+=("$recorder")
 "$bin/msk-model" publish --osim "$dir/subject01_simbody.osim" "${cyclone[@]}" --seconds 120 > "$work/model.out" 2>&1 &
 pids+=($!)
 "$bin/msk-fusion" "${fastdds[@]}" --ik-setup "$dir/subject01_Setup_IK.xml" --retarget --write-mot "$work/walk1_ik.mot" \
@@ -35,6 +41,8 @@ wait "$fusion" || fail "msk-fusion exited $?"
 grep -q "retargeting is off: skeleton: region toes_. has no landmarks" "$work/fusion.out" ||
   fail "no named error for the retargeting that cannot run"
 grep -q "done: 151 frames fused" "$work/fusion.out" || fail "the run did not fuse its 151 frames"
+kill -INT "$recorder"
+wait "$recorder" || fail "msk-bag record exited $?"
 
 mot="$work/walk1_ik.mot"
 [ "$(sed -n 1p "$mot")" = Coordinates ] && grep -qx "nRows=121" "$mot" && grep -qx "nColumns=24" "$mot" &&
@@ -55,6 +63,22 @@ errors="$work/walk1_ik_marker_errors.sto"
   fail "the marker errors columns: $(sed -n '/^endheader$/{n;p;q}' "$errors")"
 rms_max=$(awk -F'\t' 'f { if ($3 > m) m = $3 } /^time/ { f = 1 } END { print m }' "$errors")
 awk -v m="$rms_max" 'BEGIN { exit !(m > 0 && m < 0.03) }' || fail "the largest marker RMS is $rms_max m"
+# On the bus as Foxglove decodes it: every motion/joints frame carries every coordinate of the
+# .osim by name, in its order, and OpenSim's marker errors; fusion's status the same figures.
+node "$repo/tests/tools/mcap-validate/ik_joints.mjs" "$work/ik.mcap" > "$work/ik.json" ||
+  fail "Foxglove's libraries did not decode the recording: $(cat "$work/ik.json")"
+python3 - "$work/ik.json" "${want#time }" <<'PY' || fail "motion/joints or status/services: $(cat "$work/ik.json")"
+import json, sys
+j, want = json.load(open(sys.argv[1])), sys.argv[2].split()
+assert j["joints"] == 151 and j["solved"] == 151, (j["joints"], j["solved"])
+assert j["names"] == want and j["same_names"], j["names"]
+assert 0 < j["rms_max"] < 0.03 and j["rms_max"] <= j["max_max"] < 0.15, (j["rms_max"], j["max_max"])
+assert j["min"]["pelvis_ty"] > 0.8, j["min"]["pelvis_ty"]
+f = j["status_figures"]
+assert f["markers_used"] > 30 and 0 < f["marker_error_rms"] < 0.03 and f["marker_error_max"] >= f["marker_error_rms"], f
+print("fusion_ik: motion/joints: 151 frames of %d coordinates, RMS at most %.1f mm, the largest error most often at %s"
+      % (len(want), j["rms_max"] * 1e3, max(j["max_markers"], key=j["max_markers"].get)))
+PY
 echo "$test_name: 151 frames solved, 121 rows of the .osim's 23 coordinates from 0.5 to 2.5 s, marker RMS at most $rms_max m"
 
 # The round trip, the vendors the other way round.

@@ -100,6 +100,38 @@ TEST_P(RuntimeStatusOnBus, DegradedIsHeldForAPeriodAndStopIsFinal) {
   EXPECT_EQ(status.last()->state, State::stopping);                         // ...but still stopping
 }
 
+// Figures alone do not publish within the period; stopping publishes the newest report given,
+// so the final counters and figures reach the bus.
+TEST_P(RuntimeStatusOnBus, StoppingPublishesTheNewestFiguresAndCounters) {
+  std::chrono::steady_clock::time_point now{};
+  StatusPublisher status(writer_side(), "fusion", 1s, [&] { return now; });
+  Monitor monitor(reader_side());
+  ASSERT_TRUE(wait_until([&] { return monitor.reader.matched() > 0; }, kWait));
+  EXPECT_TRUE(status.update({.state = State::ready, .frames_out = 1, .message = "fusing"}));
+  EXPECT_FALSE(status.update({.state = State::ready,
+                              .frames_out = 151,
+                              .message = "fusing",
+                              .last_frame = 150,
+                              .figures = {{"marker_error_rms", 0.0215, "m"}, {"markers_used", 39, ""}}}));
+  std::optional<wire::ServiceStatus> stopping;
+  wait_until(
+      [&] {
+        status.stop();
+        for (auto s = monitor.next("fusion", 200ms); s; s = monitor.next("fusion", 50ms))
+          if (s->state == wire::ServiceState::SERVICE_STOPPING) stopping = s;
+        return stopping.has_value();
+      },
+      kWait);
+  ASSERT_TRUE(stopping);
+  EXPECT_EQ(stopping->frames_out, 151u);
+  EXPECT_EQ(stopping->last_frame, 150u);
+  ASSERT_EQ(stopping->figures.size(), 2u);
+  EXPECT_EQ(stopping->figures[0].name, "marker_error_rms");
+  EXPECT_DOUBLE_EQ(stopping->figures[0].value, 0.0215);
+  EXPECT_EQ(stopping->figures[0].unit, "m");
+  EXPECT_EQ(stopping->figures[1].name, "markers_used");
+}
+
 TEST_P(RuntimeStatusOnBus, ASupervisorNamesTheInstanceAndTheHost) {
   ::setenv("MSK_SERVICE_NAME", "wrapping-2", 1);
   ::setenv("MSK_HOST_NAME", "host-b", 1);

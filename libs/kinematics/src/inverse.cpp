@@ -137,6 +137,7 @@ const InverseKinematicsFrame& InverseKinematics::solve(std::span<const Eigen::Ve
   frame_.converged = converged;
   frame_.marker_errors.assign(markers_.size(), std::nan(""));
   frame_.total_squared_error = frame_.max = 0;
+  frame_.max_marker = -1;
   frame_.markers_used = 0;
   for (size_t i = 0; i < markers_.size(); ++i) {
     if (!observed_at(observed, valid, i)) continue;
@@ -144,7 +145,7 @@ const InverseKinematicsFrame& InverseKinematics::solve(std::span<const Eigen::Ve
     const double e = (point_position(pose_, m.body, m.location) - observed[i]).norm();
     frame_.marker_errors[i] = e;
     frame_.total_squared_error += e * e;
-    frame_.max = std::max(frame_.max, e);
+    if (frame_.max_marker < 0 || e > frame_.max) frame_.max = e, frame_.max_marker = static_cast<int>(i);
     ++frame_.markers_used;
   }
   frame_.rms = frame_.markers_used ? std::sqrt(frame_.total_squared_error / frame_.markers_used) : 0;

@@ -67,6 +67,7 @@ StatusPublisher::StatusPublisher(const bus::Participant& participant, const std:
 
 bool StatusPublisher::update(const StatusReport& report) {
   std::lock_guard lock(mutex_);
+  newest_ = report;
   const auto now = clock_();
   // A degraded state stays up for a period, so that monitors keeping the last sample see it.
   if (last_ && last_->state == State::degraded && report.state != State::degraded && !stopped_ &&
@@ -81,13 +82,14 @@ bool StatusPublisher::update(const StatusReport& report) {
 
 void StatusPublisher::publish(const StatusReport& report) {
   std::lock_guard lock(mutex_);
+  newest_ = report;
   write_locked(report);
 }
 
 void StatusPublisher::stop() {
   std::lock_guard lock(mutex_);
   stopped_ = true;
-  write_locked(last_.value_or(StatusReport{}));
+  write_locked(newest_ ? *newest_ : last_.value_or(StatusReport{}));
 }
 
 std::optional<StatusReport> StatusPublisher::last() const {
@@ -97,6 +99,9 @@ std::optional<StatusReport> StatusPublisher::last() const {
 
 void StatusPublisher::write_locked(StatusReport report) {
   if (stopped_) report.state = State::stopping;
+  std::vector<wire::StatusFigure> figures;
+  figures.reserve(report.figures.size());
+  for (const auto& f : report.figures) figures.push_back({.name = f.name, .value = f.value, .unit = f.unit});
   writer_.write({.service = service_,
                  .host = host_,
                  .state = to_wire(report.state),
@@ -111,7 +116,8 @@ void StatusPublisher::write_locked(StatusReport report) {
                  .pid = static_cast<int32_t>(getpid()),
                  .frames_missed = report.frames_missed,
                  .last_frame = report.last_frame,
-                 .role = report.role});
+                 .role = report.role,
+                 .figures = std::move(figures)});
   last_time_ = clock_();
   if (report.state == State::degraded) degraded_time_ = last_time_;
   // systemd (Type=notify) orders the units that wait for this one on readiness; a degraded

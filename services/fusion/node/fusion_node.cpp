@@ -101,9 +101,11 @@ int FusionNode::fuse(const wire::MarkerFrame& frame, bool held) {
   try {
     from_wire(frame, engine_->marker_names().size(), positions_, valid_, non_finite);
     const FusionFrame& f = engine_->process(frame.header.frame_index, positions_, valid_);
-    if (f.inverse_kinematics) ik_errors_ = std::pair{f.inverse_kinematics->rms, f.inverse_kinematics->max};
     regions_.write(to_wire_poses(f, engine_->model(), frame.header.source_stamp_ns));
-    joints_.write(to_wire_joints(f, engine_->model(), frame.header.source_stamp_ns));
+    wire::JointCentres joints =
+        to_wire_joints(f, engine_->model(), frame.header.source_stamp_ns, engine_->inverse_kinematics());
+    if (f.inverse_kinematics) ik_errors_ = joints.marker_errors;
+    joints_.write(std::move(joints));
     last_frame_ = std::max(last_frame_, frame.header.frame_index);
     if (observer_) observer_(f, *engine_);
   } catch (const std::exception& e) {
@@ -167,15 +169,8 @@ runtime::StatusReport FusionNode::report() const {
   if (!engine_) return report(runtime::State::degraded, last_error_);
   std::string message =
       "fusing '" + marker_set_->subject + "' (" + std::to_string(marker_set_->names.size()) + " markers) onto " + model;
-  if (options_.fusion.inverse_kinematics || options_.fusion.inverse_kinematics_of_model) {
+  if (options_.fusion.inverse_kinematics || options_.fusion.inverse_kinematics_of_model)
     message += " by inverse kinematics";
-    if (ik_errors_) {
-      char errors[96];
-      std::snprintf(errors, sizeof errors, "; marker RMS %.1f mm, largest %.1f mm", ik_errors_->first * 1e3,
-                    ik_errors_->second * 1e3);
-      message += errors;
-    }
-  }
   if (!retargeting_off_.empty()) return report(runtime::State::degraded, message + "; " + retargeting_off_);
   return report(runtime::State::ready, message);
 }
@@ -190,6 +185,11 @@ runtime::StatusReport FusionNode::report(runtime::State state, std::string messa
                           .mean_latency_s = counters_.mean_latency_s,
                           .message = std::move(message)};
   runtime::add_stream_health(r, gaps_, last_frame_, failover_);
+  if (ik_errors_)
+    r.figures = {{"markers_used", static_cast<double>(ik_errors_->markers_used), ""},
+                 {"marker_error_total_squared", ik_errors_->total_squared_error, "m^2"},
+                 {"marker_error_rms", ik_errors_->rms, "m"},
+                 {"marker_error_max", ik_errors_->max, "m"}};
   return r;
 }
 

@@ -117,8 +117,8 @@ class FusionNode {
   std::vector<uint8_t> valid_;
   FusionCounters counters_;
   std::string last_error_;
-  std::string retargeting_off_;                         ///< why the engine runs without the retargeting asked for
-  std::optional<std::pair<double, double>> ik_errors_;  ///< the last frame's marker RMS and largest error (m)
+  std::string retargeting_off_;                  ///< why the engine runs without the retargeting asked for
+  std::optional<wire::MarkerErrors> ik_errors_;  ///< the last frame's, with inverse kinematics
   double latency_sum_s_ = 0;
   uint64_t latency_frames_ = 0;
   std::function<void(const FusionFrame&, const FusionEngine&)> observer_;

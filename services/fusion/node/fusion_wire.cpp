@@ -42,7 +42,8 @@ wire::RegionPoses to_wire_poses(const FusionFrame& frame, const model::PatientMo
   return out;
 }
 
-wire::JointCentres to_wire_joints(const FusionFrame& frame, const model::PatientModel& model, int64_t stamp) {
+wire::JointCentres to_wire_joints(const FusionFrame& frame, const model::PatientModel& model, int64_t stamp,
+                                  const kinematics::InverseKinematics* solver) {
   wire::JointCentres out{.subject = model.subject, .header = header(frame, model, stamp)};
   out.joints.reserve(frame.joints.size());
   for (const auto& j : frame.joints)
@@ -50,6 +51,19 @@ wire::JointCentres to_wire_joints(const FusionFrame& frame, const model::Patient
                           .centre = {j.centre.x(), j.centre.y(), j.centre.z()},
                           .confidence = j.confidence,
                           .coordinates = j.coordinates});
+  if (!frame.inverse_kinematics || !solver) return out;
+  const kinematics::InverseKinematicsFrame& ik = *frame.inverse_kinematics;
+  const kinematics::Multibody& body = solver->multibody();
+  out.coordinate_names.reserve(body.coordinates().size());
+  for (const auto& c : body.coordinates()) out.coordinate_names.push_back(c.name);
+  out.coordinate_values.assign(ik.q.data(), ik.q.data() + ik.q.size());
+  out.marker_errors = {.markers_used = static_cast<uint32_t>(ik.markers_used),
+                       .total_squared_error = ik.total_squared_error,
+                       .rms = ik.rms,
+                       .max = ik.max};
+  if (ik.max_marker >= 0)
+    out.marker_errors.max_marker =
+        body.markers()[static_cast<size_t>(solver->marker_tasks()[static_cast<size_t>(ik.max_marker)].marker)].name;
   return out;
 }
 

@@ -295,5 +295,6 @@ const std::vector<std::optional<JointCentreEstimate>>& FusionEngine::functional_
 }
 const ModelSkeleton* FusionEngine::skeleton() const { return s_->skeleton ? &*s_->skeleton : nullptr; }
 const InverseKinematicsModel* FusionEngine::inverse_kinematics_model() const { return s_->ik_model.get(); }
+const kinematics::InverseKinematics* FusionEngine::inverse_kinematics() const { return s_->ik.get(); }
 
 }  // namespace msk::fusion

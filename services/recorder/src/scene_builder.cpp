@@ -15,6 +15,18 @@ namespace w = msk::wire;
 
 enum Channel : size_t { kScene = 0, kTransforms = 1, kSeries = 2 };
 
+// Each joint's coordinates under the names its definition gives (joint_k without one).
+void append_joint_coordinates(const w::JointCentres& j, const std::map<std::string, std::vector<std::string>>& names_of,
+                              std::vector<fx::NamedValue>& values) {
+  for (const auto& joint : j.joints) {
+    const auto names = names_of.find(joint.joint);
+    for (size_t k = 0; k < joint.coordinates.size(); ++k)
+      values.push_back({names != names_of.end() && k < names->second.size() ? names->second[k]
+                                                                            : joint.joint + "_" + std::to_string(k),
+                        joint.coordinates[k]});
+  }
+}
+
 /// Colours as the viewer's page draws them (services/viewer/web/src/colours.js, model.js).
 fx::Color hex(uint32_t rgb, double a = 1) {
   return {((rgb >> 16) & 0xff) / 255.0, ((rgb >> 8) & 0xff) / 255.0, (rgb & 0xff) / 255.0, a};
@@ -176,14 +188,15 @@ std::vector<SceneMessage> SceneBuilder::add(std::string_view type, std::span<con
   } else if (type == "msk::JointCentres") {
     const auto j = cdr::decode<w::JointCentres>(bytes);
     std::vector<fx::NamedValue> values;
-    for (const auto& joint : j.joints) {
-      const auto names = coordinates_.find(joint.joint);
-      for (size_t k = 0; k < joint.coordinates.size(); ++k)
-        values.push_back({names != coordinates_.end() && k < names->second.size()
-                              ? names->second[k]
-                              : joint.joint + "_" + std::to_string(k),
-                          joint.coordinates[k]});
+    // Solved by inverse kinematics, the frame carries every coordinate of the model by name.
+    for (size_t k = 0; k < std::min(j.coordinate_names.size(), j.coordinate_values.size()); ++k)
+      values.push_back({j.coordinate_names[k], j.coordinate_values[k]});
+    if (j.marker_errors.markers_used > 0) {
+      values.push_back({"marker_error_total_squared", j.marker_errors.total_squared_error});
+      values.push_back({"marker_error_rms", j.marker_errors.rms});
+      values.push_back({"marker_error_max", j.marker_errors.max});
     }
+    if (j.coordinate_names.empty()) append_joint_coordinates(j, coordinates_, values);
     out.push_back(series_of("motion/joints", j.subject, j.header, receive_ns, std::move(values)));
   } else if (type == "msk::LineOfActionPaths") {
     out = lines_of(cdr::decode<w::LineOfActionPaths>(bytes), receive_ns);

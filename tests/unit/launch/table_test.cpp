@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace {
 
 using msk::launch::Condition;
@@ -70,6 +72,20 @@ TEST(Table, JsonLinesEscapeStrings) {
   EXPECT_NE(json.find(R"("message":"a \"quoted\"\u0009message")"), std::string::npos) << json;
   EXPECT_NE(json.find(R"("service":"fusion","host":"a","process":"ready","state":"ready","pid":10)"),
             std::string::npos);
+}
+
+TEST(Table, FiguresFollowTheMessageAndAreJsonNumbers) {
+  std::vector<Row> r = rows();
+  r[0].message = "fusing";
+  r[0].figures = {{"marker_error_rms", 0.0215, "m"}, {"markers_used", 39, ""}, {"gap", std::nan(""), "m"}};
+  const auto text = msk::launch::format_table(r);
+  EXPECT_NE(text.find("fusing; marker_error_rms 0.0215 m; markers_used 39; gap nan m"), std::string::npos) << text;
+  const auto json = msk::launch::format_json(r);
+  EXPECT_NE(json.find(R"("figures":[{"name":"marker_error_rms","value":0.0215,"unit":"m"},)"
+                      R"({"name":"markers_used","value":39,"unit":""},{"name":"gap","value":null,"unit":"m"}]})"),
+            std::string::npos)
+      << json;
+  EXPECT_NE(json.find(R"("figures":[]})"), std::string::npos);
 }
 
 }  // namespace

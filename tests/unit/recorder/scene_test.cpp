@@ -392,6 +392,29 @@ TEST(recorder_scene, JointValuesAreNamedByTheJointsCoordinates) {
   expect_series(out[0], "motion/joints", "S01", {{"hip_flexion_r", 0.3}, {"hip_adduction_r", -0.1}, {"knee_r_0", 1.2}});
 }
 
+// Solved by whole-model inverse kinematics, the frame names every coordinate itself (the
+// pelvis's translations too) and carries the marker errors: those are plotted instead.
+TEST(recorder_scene, InverseKinematicsFramesPlotEveryCoordinateAndTheMarkerErrors) {
+  SceneBuilder scene = with_model();
+  w::JointCentres j;
+  j.subject = "S01";
+  j.header = frame_header();
+  j.joints.push_back({.joint = "hip_r", .coordinates = {0.3, -0.1}});
+  j.coordinate_names = {"pelvis_tilt", "pelvis_ty", "hip_flexion_r"};
+  j.coordinate_values = {0.05, 1.01, 0.3};
+  j.marker_errors = {
+      .markers_used = 39, .total_squared_error = 0.018, .rms = 0.0215, .max = 0.078, .max_marker = "R.Acromium"};
+  const auto out = add(scene, "msk::JointCentres", j);
+  ASSERT_EQ(out.size(), 1u);
+  expect_series(out[0], "motion/joints", "S01",
+                {{"pelvis_tilt", 0.05},
+                 {"pelvis_ty", 1.01},
+                 {"hip_flexion_r", 0.3},
+                 {"marker_error_total_squared", 0.018},
+                 {"marker_error_rms", 0.0215},
+                 {"marker_error_max", 0.078}});
+}
+
 TEST(recorder_scene, LatencyOfAStampFarFromTheReceiveTimeKeepsItsSign) {
   // The stamp comes off the wire: receive - stamp need not fit an int64.
   SceneBuilder scene;

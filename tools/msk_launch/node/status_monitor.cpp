@@ -55,6 +55,8 @@ void fill_from_status(Row& r, const wire::ServiceStatus& s) {
   r.bad_samples = s.bad_samples, r.model_revision = s.model_revision;
   r.frames_missed = s.frames_missed, r.last_frame = s.last_frame, r.role = s.role;
   r.latency_ms = s.mean_latency_s * 1e3;
+  r.figures.clear();
+  for (const auto& f : s.figures) r.figures.push_back({.name = f.name, .value = f.value, .unit = f.unit});
   if (r.message.empty() || r.process == "ready") r.message = s.message;
   if (r.process.empty()) r.pid = s.pid;  // a supervised row shows the running process only
 }

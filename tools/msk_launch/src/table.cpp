@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <regex>
 #include <sstream>
@@ -55,6 +56,35 @@ const std::string& word_of(const Row& r, const std::string& field) {
   return field == "state" ? r.state : field == "process" ? r.process : r.role;
 }
 
+// The message and then each figure as `name value unit`.
+std::string with_figures(const Row& r) {
+  std::string out = r.message;
+  for (const auto& f : r.figures) {
+    char value[32];
+    std::snprintf(value, sizeof value, "%.6g", f.value);
+    out += (out.empty() ? "" : "; ") + f.name + " " + value + (f.unit.empty() ? "" : " " + f.unit);
+  }
+  return out;
+}
+
+// JSON has no NaN or infinity: such a figure is null.
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  char text[32];
+  std::snprintf(text, sizeof text, "%.9g", v);
+  return text;
+}
+
+std::string figures_json(const std::vector<Figure>& figures) {
+  std::ostringstream out;
+  out << '[';
+  for (size_t i = 0; i < figures.size(); ++i)
+    out << (i ? "," : "") << "{\"name\":" << json_string(figures[i].name)
+        << ",\"value\":" << json_number(figures[i].value) << ",\"unit\":" << json_string(figures[i].unit) << '}';
+  out << ']';
+  return out.str();
+}
+
 }  // namespace
 
 std::string format_table(const std::vector<Row>& rows) {
@@ -66,7 +96,7 @@ std::string format_table(const std::vector<Row>& rows) {
     cells.push_back({r.service, r.host, or_dash(r.process), or_dash(r.state), r.pid ? std::to_string(r.pid) : "-",
                      std::to_string(r.frames_in), std::to_string(r.frames_out), std::to_string(r.frames_dropped),
                      std::to_string(r.frames_missed), std::to_string(r.bad_samples), latency,
-                     std::to_string(r.restarts), r.message});
+                     std::to_string(r.restarts), with_figures(r)});
   }
   std::vector<size_t> width(cells.front().size(), 0);
   for (const auto& line : cells)
@@ -92,7 +122,7 @@ std::string format_json(const std::vector<Row>& rows) {
         << ",\"last_frame\":" << r.last_frame << ",\"role\":" << json_string(r.role)
         << ",\"bad_samples\":" << r.bad_samples << ",\"model_revision\":" << r.model_revision
         << ",\"latency_ms\":" << r.latency_ms << ",\"restarts\":" << r.restarts << ",\"last_exit\":" << r.last_exit
-        << ",\"message\":" << json_string(r.message) << "}\n";
+        << ",\"message\":" << json_string(r.message) << ",\"figures\":" << figures_json(r.figures) << "}\n";
   return out.str();
 }
 

@@ -40,6 +40,7 @@ struct InverseKinematicsFrame {
   double total_squared_error = 0;     ///< Σ ‖xᵢ − x̂ᵢ‖² over the markers used, unweighted (m²)
   double rms = 0;                     ///< √(total / markers used) (m)
   double max = 0;                     ///< largest marker error (m)
+  int max_marker = -1;                ///< the marker task with the largest error; -1 when none was used
   double cost = 0;                    ///< the weighted objective at q
   double gradient = 0;                ///< largest component of its gradient over the free coordinates
   int markers_used = 0;
@@ -65,6 +66,8 @@ class InverseKinematics {
               std::span<const uint8_t> valid) const;
 
   const std::vector<MarkerTask>& marker_tasks() const noexcept { return markers_; }
+  /// The model solved on.
+  const Multibody& multibody() const noexcept { return multibody_; }
   const std::vector<int>& free_coordinates() const noexcept { return free_; }
 
  private:

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace msk::runtime {
 
@@ -29,6 +30,13 @@ const char* to_string(State state) noexcept;
 wire::ServiceState to_wire(State state) noexcept;
 State from_wire(wire::ServiceState state) noexcept;
 
+/// One figure of the newest frame a node put out (wire::StatusFigure).
+struct StatusFigure {
+  std::string name;  ///< e.g. marker_error_rms
+  double value = 0;
+  std::string unit;  ///< e.g. m
+};
+
 /// What a node says about itself.
 struct StatusReport {
   State state = State::starting;
@@ -39,6 +47,8 @@ struct StatusReport {
   uint64_t frames_missed = 0;  ///< input frame indices never received (runtime::FrameGaps)
   uint64_t last_frame = 0;     ///< newest frame index put out
   std::string role;            ///< failover replicas: primary, standby or taking over; else empty
+  /// Figures of frame last_frame; a change of them alone publishes nothing before the period.
+  std::vector<StatusFigure> figures;
 };
 
 /// The instance name a service reports: $MSK_SERVICE_NAME when set (a supervisor names each
@@ -67,7 +77,8 @@ class StatusPublisher {
   bool update(const StatusReport& report);
   /// Publishes `report` now.
   void publish(const StatusReport& report);
-  /// Publishes the last report with state stopping; later updates keep that state.
+  /// Publishes the newest report given (to update or publish) with state stopping: its
+  /// counters and figures are the final ones. Later updates keep that state.
   void stop();
 
   /// The instance name and host this publisher reports as.
@@ -84,7 +95,8 @@ class StatusPublisher {
   Clock clock_;
   bus::Writer<wire::ServiceStatus> writer_;
   mutable std::mutex mutex_;
-  std::optional<StatusReport> last_;
+  std::optional<StatusReport> last_;    // published
+  std::optional<StatusReport> newest_;  // given, published or not
   std::chrono::steady_clock::time_point last_time_{}, degraded_time_{};
   bool stopped_ = false;
   bool notified_ready_ = false;

@@ -112,6 +112,8 @@ class FusionEngine {
   /// The model inverse kinematics solves on (the OpenSim model given, or the one made from the
   /// patient model), or null without inverse kinematics.
   const InverseKinematicsModel* inverse_kinematics_model() const;
+  /// The inverse kinematics solver (its tasks and model), or null without inverse kinematics.
+  const kinematics::InverseKinematics* inverse_kinematics() const;
 
  private:
   struct State;

@@ -9,6 +9,13 @@
 
 namespace msk::launch {
 
+/// One figure a service reports of its newest frame (wire::StatusFigure).
+struct Figure {
+  std::string name;
+  double value = 0;
+  std::string unit;
+};
+
 /// One service instance.
 struct Row {
   std::string service, host;
@@ -23,9 +30,11 @@ struct Row {
   uint32_t restarts = 0;
   int last_exit = -1;
   std::string message;
+  std::vector<Figure> figures;  ///< of frame last_frame
 };
 
-/// The rows as an aligned text table with a header line.
+/// The rows as an aligned text table with a header line; a row's figures follow its message
+/// as `name value unit`.
 std::string format_table(const std::vector<Row>& rows);
 /// One JSON object per row and line.
 std::string format_json(const std::vector<Row>& rows);
