@@ -71,7 +71,11 @@ struct RegionSummary {
   std::vector<std::string> names;
   std::vector<uint64_t> solved, frames;
   std::vector<double> residual_sum;
+  uint64_t retargeted = 0, fused = 0;
+  double length_error_sum = 0;
   void add(const msk::fusion::FusionFrame& f) {
+    ++fused;
+    if (f.retargeted) ++retargeted, length_error_sum += f.retarget_length_error_m;
     if (names.size() != f.regions.size()) {
       names.clear();
       for (const auto& r : f.regions) names.push_back(r.region);
@@ -90,6 +94,13 @@ struct RegionSummary {
                   static_cast<unsigned long long>(solved[i]), static_cast<unsigned long long>(frames[i]),
                   solved[i] ? residual_sum[i] / static_cast<double>(solved[i]) * 1e3 : 0.0);
     if (!engine) return;
+    if (const auto* skeleton = engine->skeleton())
+      std::printf(
+          "msk-fusion: retargeted %llu/%llu frames onto a skeleton of %zu points, largest segment length error per "
+          "frame mean %.2f mm\n",
+          static_cast<unsigned long long>(retargeted), static_cast<unsigned long long>(fused),
+          skeleton->skeleton.points.size(),
+          retargeted ? length_error_sum / static_cast<double>(retargeted) * 1e3 : 0.0);
     const auto& joints = engine->model().joints;
     for (size_t j = 0; j < joints.size(); ++j) {
       const auto& k = engine->functional_centres()[j];

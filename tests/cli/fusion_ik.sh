@@ -2,8 +2,7 @@
 # msk-fusion with whole-model inverse kinematics as processes across vendors, as an OpenSim
 # user runs it: the gait2392 subject01 model published from its .osim (Cyclone), msk-fusion
 # --ik-setup subject01_Setup_IK.xml (Fast DDS), the walk streamed from its TRC (Cyclone).
-# Retargeting is asked for too, which this model does not allow: a named error, the rest flows
-# and --frames ends the run. Checked: every region solved in all 151 frames; the .mot has OpenSim's header, every
+# Retargeting is asked for too and runs on every frame; --frames ends the run. Checked: every region solved in all 151 frames; the .mot has OpenSim's header, every
 # coordinate of the .osim (the pelvis's six included) in the model's order and the setup's
 # time range (121 rows, 0.5 to 2.5 s); the pelvis stands about a metre up; the marker errors
 # .sto has OpenSim's three columns with RMS errors below 3 cm. Then the round trip: that .mot
@@ -36,10 +35,11 @@ pids+=("$fusion")
   --wait-timeout 60 > "$work/source.out" 2>&1 || fail "the source failed"
 wait "$fusion" || fail "msk-fusion exited $?"
 [ "$(grep -c "solved 151/151 frames" "$work/fusion.out")" = 12 ] || fail "not every region solved in every frame"
-# Retargeting was asked for and cannot use this model (its toes carry no landmarks): a named
-# error, and everything else flows to the end of the run.
-grep -q "retargeting is off: skeleton: region toes_. has no landmarks" "$work/fusion.out" ||
-  fail "no named error for the retargeting that cannot run"
+# The Kalman retargeting runs on this model too (its toes, without markers or geometry, keep
+# their solved motion), every frame.
+grep -q "retargeted 151/151 frames onto a skeleton of 13 points" "$work/fusion.out" ||
+  fail "the retargeting did not run on every frame"
+grep -q "retargeting is off" "$work/fusion.out" && fail "the retargeting was switched off"
 grep -q "done: 151 frames fused" "$work/fusion.out" || fail "the run did not fuse its 151 frames"
 kill -INT "$recorder"
 wait "$recorder" || fail "msk-bag record exited $?"

@@ -235,6 +235,35 @@ TEST_P(FusionNodeOnBus, RetargetingIsSwitchedOnThroughTheControlTopic) {
   EXPECT_EQ(node.counters().bad_samples, 1u) << node.last_error();
 }
 
+// Retargeting asked for on a model it cannot use (here: an end landmark the femur lacks): a
+// named error on status, and every frame is fused and published without retargeting.
+TEST_P(FusionNodeOnBus, RetargetingAModelCannotUseIsANamedErrorAndTheFramesFlow) {
+  const auto m = model::make_phantom_model();
+  const auto trial = model::make_phantom_trial(m, {.frames = 30});
+  Client client(writer_side());
+  fusion::FusionNodeOptions options;
+  options.fusion.retarget = true;
+  options.fusion.skeleton.end_landmarks["femur_r"] = {"no_such_landmark"};
+  fusion::FusionNode node(reader_side(), options);
+  ASSERT_TRUE(client.frames.wait_for_matched(1, kWait));
+  ASSERT_TRUE(node.wait_for_sources(1, kWait));
+  client.models.publish(m);
+  client.sets.write(marker_set(trial));
+  for (size_t f = 0; f < 30; ++f) client.frames.write(marker_frame(trial, f));
+  ASSERT_TRUE(spin_until(node, client, 30)) << node.last_error();
+  EXPECT_EQ(node.counters().frames_out, 30u);
+  ASSERT_NE(node.engine(), nullptr);
+  EXPECT_EQ(node.engine()->skeleton(), nullptr);
+  const auto status = node.status().last();
+  ASSERT_TRUE(status.has_value());
+  EXPECT_EQ(status->state, runtime::State::degraded);
+  EXPECT_NE(status->message.find("retargeting is off: skeleton: end landmark no_such_landmark is not on femur_r"),
+            std::string::npos)
+      << status->message;
+  for (const auto& [f, sample] : client.got_poses)
+    for (const auto& p : sample.poses) EXPECT_EQ(p.quality, wire::PoseQuality::POSE_GOOD) << "frame " << f;
+}
+
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, FusionNodeOnBus, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);
 
 }  // namespace

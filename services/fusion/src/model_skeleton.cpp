@@ -5,7 +5,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
-
+#include <optional>
 #include <stdexcept>
 
 namespace msk::fusion {
@@ -27,26 +27,41 @@ int add_point(ModelSkeleton& s, std::string name, int parent, const Eigen::Vecto
   return static_cast<int>(s.rest.size()) - 1;
 }
 
-Eigen::Vector3d end_point(const model::Region& r, const Eigen::Vector3d& from, const ModelSkeletonOptions& o) {
-  if (r.landmarks.empty())
-    throw std::invalid_argument("skeleton: region " + r.name + " has no landmarks for an end point");
+// The mean of `points` at >= 90 % of the largest distance from `from`.
+Eigen::Vector3d farthest_mean(const std::vector<Eigen::Vector3d>& points, const Eigen::Vector3d& from) {
+  double far = 0;
+  for (const auto& p : points) far = std::max(far, (p - from).norm());
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   int n = 0;
+  for (const auto& p : points)
+    if ((p - from).norm() >= 0.9 * far) sum += p, ++n;
+  return sum / n;
+}
+
+// A leaf region's end point: the named landmarks, else the farthest of its landmarks, else of
+// its bones' vertices; none when it has neither (an OpenSim body without markers or geometry).
+std::optional<Eigen::Vector3d> end_point(const model::PatientModel& m, const model::Region& r,
+                                         const Eigen::Vector3d& from, const ModelSkeletonOptions& o) {
   if (const auto it = o.end_landmarks.find(r.name); it != o.end_landmarks.end()) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (const auto& name : it->second) {
       const auto l =
           std::find_if(r.landmarks.begin(), r.landmarks.end(), [&](const auto& x) { return x.name == name; });
       if (l == r.landmarks.end())
         throw std::invalid_argument("skeleton: end landmark " + name + " is not on " + r.name);
-      sum += l->position, ++n;
+      sum += l->position;
     }
-    return sum / n;
+    return sum / static_cast<double>(it->second.size());
   }
-  double far = 0;
-  for (const auto& l : r.landmarks) far = std::max(far, (l.position - from).norm());
-  for (const auto& l : r.landmarks)
-    if ((l.position - from).norm() >= 0.9 * far) sum += l.position, ++n;
-  return sum / n;
+  std::vector<Eigen::Vector3d> points;
+  for (const auto& l : r.landmarks) points.push_back(l.position);
+  if (points.empty())
+    for (const auto& part : m.meshes)
+      if (part.kind == model::PartKind::bone && part.region == r.name)
+        for (Eigen::Index v = 0; v < part.mesh.vertices.rows(); ++v)
+          points.push_back(part.mesh.vertices.row(v).transpose());
+  if (points.empty()) return std::nullopt;
+  return farthest_mean(points, from);
 }
 
 // Adds the points of region `ri` below its proximal point `prox`, recursively.
@@ -65,11 +80,10 @@ void add_region(ModelSkeleton& s, const model::PatientModel& m, int ri, int prox
     has_child = true;
     add_region(s, m, child, p, o);
   }
-  if (!has_child) {
-    const int e =
-        add_point(s, region.name + "_end", prox, end_point(region, s.rest[static_cast<size_t>(prox)], o), ri, -1);
-    s.distal[static_cast<size_t>(ri)] = e;
-  }
+  if (has_child) return;
+  // A leaf with nothing to place its end on has no segment to retarget: it keeps its own motion.
+  if (const auto end = end_point(m, region, s.rest[static_cast<size_t>(prox)], o))
+    s.distal[static_cast<size_t>(ri)] = add_point(s, region.name + "_end", prox, *end, ri, -1);
 }
 
 }  // namespace

@@ -4,7 +4,8 @@
 // origin, the ankle and knee moving, the joints' coordinates the solved ones, and the frame's
 // marker errors as OpenSim reports them. Then the same inverse kinematics on patient models
 // without an .osim (FusionOptions::inverse_kinematics_of_model): the phantom's exact walk, and
-// the Vicon walk on the LHDL hip scaled to it (pelvis and femur coordinates).
+// the Vicon walk on the LHDL hip scaled to it (pelvis and femur coordinates), both retargeted
+// by the Kalman filter on every frame.
 #include <fusion/engine.hpp>
 
 #include <atlas/manifest.hpp>
@@ -109,7 +110,7 @@ TEST(FusionInverseKinematics, AStreamWithoutTheModelsMarkersIsANamedError) {
 /// Every frame of `trial` through `engine`; the largest marker RMS, and the range of `coordinate`.
 struct Run {
   double worst_rms = 0, lo = 1e9, hi = -1e9;
-  int frames = 0, unconverged = 0;
+  int frames = 0, unconverged = 0, retargeted = 0;
 };
 Run run(fusion::FusionEngine& engine, const io::MarkerTrial& trial, const std::string& coordinate) {
   Run r;
@@ -127,6 +128,7 @@ Run run(fusion::FusionEngine& engine, const io::MarkerTrial& trial, const std::s
     const auto& ik = *out.inverse_kinematics;
     ++r.frames;
     r.unconverged += ik.converged ? 0 : 1;
+    r.retargeted += out.retargeted ? 1 : 0;
     r.worst_rms = std::max(r.worst_rms, ik.rms);
     for (const auto& region : out.regions) EXPECT_NE(region.quality, fusion::PoseQuality::unsolved) << region.region;
     if (c) r.lo = std::min(r.lo, ik.q[*c]), r.hi = std::max(r.hi, ik.q[*c]);
@@ -145,8 +147,10 @@ TEST(FusionInverseKinematics, ThePhantomsExactWalkIsFitExactly) {
     for (size_t m = 0; m < t.marker_names.size(); ++m)
       if (t.valid[f][m])
         trial.set_position(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(m), t.positions[f][m]);
-  fusion::FusionEngine engine(model, trial.marker_names, trial.frame_rate_hz, {.inverse_kinematics_of_model = true});
+  fusion::FusionEngine engine(model, trial.marker_names, trial.frame_rate_hz,
+                              {.retarget = true, .inverse_kinematics_of_model = true});
   const auto r = run(engine, trial, "hip_flexion_r");
+  EXPECT_EQ(r.retargeted, r.frames);  // the Kalman retargeting on the solved motion
   std::printf("phantom IK: %d frames, worst marker RMS %.2e m, hip_flexion_r %.1f..%.1f deg\n", r.frames, r.worst_rms,
               r.lo * 180 / std::numbers::pi, r.hi * 180 / std::numbers::pi);
   EXPECT_EQ(r.unconverged, 0);
@@ -168,7 +172,7 @@ TEST(FusionInverseKinematics, ViconWalkOnTheScaledLhdlHip) {
        .position = scaling::regression_hip_centre(at("R_ASIS"), at("L_ASIS"), at("R_PSIS"), at("L_PSIS"), true),
        .kind = scaling::LandmarkKind::derived});
   const auto scaled = scaling::scale_model(atlas_model, patient, {.method = scaling::Method::thin_plate_spline}).model;
-  fusion::FusionOptions o{.inverse_kinematics_of_model = true};
+  fusion::FusionOptions o{.retarget = true, .inverse_kinematics_of_model = true};
   for (const auto& m : mapping) o.markers.assignments.push_back({m.marker, m.landmark, m.weight, m.skin_offset_m});
   o.calibration.clusters["femur_r"] = {"RTHU", "RTHD", "RTHL", "RTHC"};
   o.calibration.frame_count = 20;
@@ -177,11 +181,12 @@ TEST(FusionInverseKinematics, ViconWalkOnTheScaledLhdlHip) {
   const auto& mb = engine.inverse_kinematics_model()->multibody;
   std::printf(
       "walking_1 IK on the scaled LHDL hip: %d frames, %zu coordinates, %zu markers, worst marker RMS %.1f mm, "
-      "hip_flexion_r %.1f..%.1f deg\n",
+      "hip_flexion_r %.1f..%.1f deg, %d frames retargeted\n",
       r.frames, mb.coordinates().size(), mb.markers().size(), r.worst_rms * 1e3, r.lo * 180 / std::numbers::pi,
-      r.hi * 180 / std::numbers::pi);
+      r.hi * 180 / std::numbers::pi, r.retargeted);
   ASSERT_TRUE(engine.calibration());
   EXPECT_EQ(r.unconverged, 0);
+  EXPECT_EQ(r.retargeted, r.frames);
   EXPECT_LT(r.worst_rms, 0.03);
   EXPECT_GT((r.hi - r.lo) * 180 / std::numbers::pi, 20);
   EXPECT_TRUE(mb.coordinate_index("pelvis_tx"));  // the root's six

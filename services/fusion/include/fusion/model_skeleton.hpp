@@ -27,13 +27,15 @@ struct ModelSkeleton {
 /// Options of the model skeleton.
 struct ModelSkeletonOptions {
   /// End point of a leaf region: the mean of these landmarks (region → names). Default: the
-  /// mean of the region's landmarks at ≥ 90 % of the largest distance from its proximal joint.
+  /// mean of the region's landmarks at ≥ 90 % of the largest distance from its proximal joint;
+  /// for a region without landmarks, of its bone meshes' vertices so; a leaf with neither has
+  /// no end point (and keeps its own motion when retargeted).
   std::map<std::string, std::vector<std::string>> end_landmarks;
 };
 
 /// Builds the skeleton of `model`.
-/// \throws std::invalid_argument when a region has no landmarks to place a point, or an end
-///   landmark is not on its region.
+/// \throws std::invalid_argument when the root region has no landmarks, or an end landmark is
+///   not on its region.
 ModelSkeleton make_model_skeleton(const model::PatientModel& model, const ModelSkeletonOptions& options = {});
 
 /// The source skeleton at a frame from the registered regions: owned points moved by their
