@@ -60,6 +60,7 @@ FusionCase gait2392_case(const fs::path& data) {
   FusionCase c{.name = "gait2392", .input = "subject01_simbody.osim with subject01_walk1.trc", .target_us = 100};
   c.model = msk::atlas::patient_model_from_osim(dir / "subject01_simbody.osim");
   c.trial = msk::io::read_trc(dir / "subject01_walk1.trc").trial;
+  c.ik_setup = (dir / "subject01_Setup_IK.xml").string();
   return c;
 }
 

@@ -32,6 +32,8 @@ struct FusionCase {
   /// Technical clusters calibrated from the first 20 frames (region → markers).
   std::map<std::string, std::vector<std::string>> clusters;
   double target_us = 0;  ///< the issue's per-frame registration target (0: none)
+  /// OpenSim's IK setup fusion solves the case with on the bus (empty: the patient model).
+  std::string ik_setup;
 };
 
 /// The frames of a trial as the registrar takes them: one point and one flag per marker

@@ -79,7 +79,12 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   app.add_flag("--same-vendor-only", same_vendor_only, "only cyclone->cyclone, fastdds->fastdds");
   app.add_option("--frames", co.min_frames, "timed frames per compute figure (at least)")->capture_default_str();
-  app.add_option("--bus-model", po.model, "model streamed through the bus: lhdl or phantom")->capture_default_str();
+  app.add_option("--bus-model", po.model,
+                 "model streamed through the bus: lhdl, gait2392 (solved with its OpenSim IK setup) or phantom")
+      ->capture_default_str();
+  app.add_option("--bus-solver", po.solver, "how the bus pipeline's fusion solves frames without an IK setup")
+      ->check(CLI::IsMember({"auto", "ik", "registration"}))
+      ->capture_default_str();
   app.add_option("--bus-frames", po.throughput_frames, "frames sent as fast as possible")->capture_default_str();
   app.add_option("--latency-frames", po.latency_frames, "frames sent paced for the latency")->capture_default_str();
   app.add_option("--latency-rate", po.latency_rate_hz, "rate of the paced frames (Hz)")->capture_default_str();
@@ -87,16 +92,19 @@ int main(int argc, char** argv) {
   app.add_flag("--no-bus", no_bus, "skip the bus pipeline");
 
   bench::Endpoint node_ep;
-  std::string node_vendor, mapping;
-  std::vector<std::string> clusters;
+  std::string node_vendor;
+  bench::NodeRoleOptions role;
   int lifetime_s = 600;
   CLI::App* node = app.add_subcommand("node", "(internal) the FusionNode of the bus pipeline");
   node->add_option("--vendor", node_vendor)->required();
   node->add_option("--domain", node_ep.domain)->required();
   node->add_option("--partition", node_ep.partition)->required();
   node->add_option("--deploy-dir", node_ep.deploy_dir)->required();
-  node->add_option("--mapping", mapping, "marker,landmark CSV for markers named differently");
-  node->add_option("--cluster", clusters, "REGION=M1,M2,...: technical cluster calibrated from the first 20 frames");
+  node->add_option("--mapping", role.mapping, "marker,landmark CSV for markers named differently");
+  node->add_option("--cluster", role.clusters,
+                   "REGION=M1,M2,...: technical cluster calibrated from the first 20 frames");
+  node->add_option("--ik-setup", role.ik_setup, "OpenSim IK setup to solve with");
+  node->add_option("--solver", role.solver, "without --ik-setup: auto, ik or registration");
   node->add_option("--lifetime", lifetime_s, "exit after this many seconds at the latest");
   CLI11_PARSE(app, argc, argv);
 
@@ -104,7 +112,7 @@ int main(int argc, char** argv) {
     if (node->parsed()) {
       bench::block_stop_signals();  // before any DDS thread exists, so all inherit the mask
       node_ep.vendor = bus::parse_vendor(node_vendor);
-      return bench::run_node_role(node_ep, mapping, clusters, std::chrono::seconds(lifetime_s));
+      return bench::run_node_role(node_ep, role, std::chrono::seconds(lifetime_s));
     }
     const std::filesystem::path data = data_root;
     po.domain = domain >= 0 ? static_cast<uint32_t>(domain) : 200 + static_cast<uint32_t>(getpid()) % 30;
@@ -147,14 +155,15 @@ int main(int argc, char** argv) {
       guarded("retargeting", ok, [&] { bench::bench_retargeting(co, 300, 0.8); });
     }
     if (!no_bus) {
-      if (po.model != "lhdl" && po.model != "phantom")
-        throw std::invalid_argument("--bus-model must be lhdl or phantom, not '" + po.model + "'");
-      std::optional<bench::FusionCase> phantom;
-      if (po.model == "phantom") phantom = bench::phantom_case(240, false);
+      if (po.model != "lhdl" && po.model != "phantom" && po.model != "gait2392")
+        throw std::invalid_argument("--bus-model must be lhdl, gait2392 or phantom, not '" + po.model + "'");
+      std::optional<bench::FusionCase> other;
+      if (po.model == "phantom") other = bench::phantom_case(240, false);
+      if (po.model == "gait2392") other = bench::gait2392_case(data);
       for (const auto& [w, r] : vendor_pairs(vendors, same_vendor_only)) {
         std::fprintf(stderr, "msk-bench-fusion: bus pipeline %s -> %s\n", std::string(bus::to_string(w)).c_str(),
                      std::string(bus::to_string(r)).c_str());
-        guarded("bus pipeline", ok, [&] { bench::run_pipeline_pair(po, phantom ? *phantom : lhdl_case(), w, r); });
+        guarded("bus pipeline", ok, [&] { bench::run_pipeline_pair(po, other ? *other : lhdl_case(), w, r); });
       }
     }
     return ok ? 0 : 1;

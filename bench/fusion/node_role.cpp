@@ -2,6 +2,7 @@
 /// FusionNode spinning on its own participant until it is told to stop.
 #include "pipeline.hpp"
 
+#include <fusion/inverse_kinematics_mode.hpp>
 #include <node/fusion_node.hpp>
 #include <scaling/patient_landmarks.hpp>
 
@@ -11,15 +12,14 @@
 
 namespace bench {
 
-int run_node_role(const Endpoint& endpoint, const std::string& mapping, const std::vector<std::string>& clusters,
-                  std::chrono::seconds lifetime) {
+int run_node_role(const Endpoint& endpoint, const NodeRoleOptions& options, std::chrono::seconds lifetime) {
   using Clock = std::chrono::steady_clock;
   const auto deadline = Clock::now() + lifetime;
   msk::fusion::FusionNodeOptions o;
-  if (!mapping.empty())
-    for (const auto& m : msk::scaling::read_marker_mapping(mapping))
+  if (!options.mapping.empty())
+    for (const auto& m : msk::scaling::read_marker_mapping(options.mapping))
       o.fusion.markers.assignments.push_back({m.marker, m.landmark, m.weight});
-  for (const auto& spec : clusters) {
+  for (const auto& spec : options.clusters) {
     const auto eq = spec.find('=');
     if (eq == std::string::npos) throw std::invalid_argument("--cluster '" + spec + "': expected REGION=M1,M2,...");
     auto& markers = o.fusion.calibration.clusters[spec.substr(0, eq)];
@@ -30,6 +30,10 @@ int run_node_role(const Endpoint& endpoint, const std::string& mapping, const st
     }
   }
   o.fusion.calibration.frame_count = 20;
+  o.fusion.inverse_kinematics = msk::fusion::load_inverse_kinematics(options.ik_setup, "");
+  o.fusion.solver = options.solver == "ik"             ? msk::fusion::FusionSolver::inverse_kinematics
+                    : options.solver == "registration" ? msk::fusion::FusionSolver::registration
+                                                       : msk::fusion::FusionSolver::automatic;
   bus::Participant participant(lossless(participant_options(endpoint, "msk-bench-fusion-node")));
   msk::fusion::FusionNode node(participant, std::move(o));
   const auto zero = std::chrono::milliseconds(0);
@@ -44,7 +48,7 @@ int run_node_role(const Endpoint& endpoint, const std::string& mapping, const st
     }
     ready = node.engine() != nullptr && node.wait_for_sources(1, zero) && node.wait_for_subscribers(1, zero);
   }
-  std::printf("ready\n");
+  std::printf("ready %s\n", node.engine()->inverse_kinematics() ? "inverse_kinematics" : "registration");
   std::fflush(stdout);
   while (!stop_requested() && Clock::now() < deadline) node.spin_once(std::chrono::milliseconds(50));
   const auto& c = node.counters();

@@ -94,6 +94,8 @@ void run_pipeline_pair(const PipelineOptions& o, const FusionCase& c, bus::Vendo
   std::vector<std::string> args{"node"};
   for (const auto& a : endpoint_args(fus_ep)) args.push_back(a);
   if (!c.mapping.empty()) args.insert(args.end(), {"--mapping", c.mapping});
+  if (!c.ik_setup.empty()) args.insert(args.end(), {"--ik-setup", c.ik_setup});
+  args.insert(args.end(), {"--solver", o.solver});
   for (const auto& [region, markers] : c.clusters) {
     std::string spec = region + "=";
     for (const auto& m : markers) spec += (spec.back() == '=' ? "" : ",") + m;
@@ -102,8 +104,10 @@ void run_pipeline_pair(const PipelineOptions& o, const FusionCase& c, bus::Vendo
   ChildProcess node(
       ChildSpec{.program = msk::process::self_executable(), .args = args, .out = msk::process::ChildStdout::capture});
   const auto t_match = Clock::now();
-  if (!node.wait_for_line("ready", o.match_timeout))
+  const auto ready = node.wait_for_line("ready", o.match_timeout);
+  if (!ready)
     throw std::runtime_error("the fusion node never became ready (model, marker set and both streams matched)");
+  const std::string solver = ready->substr(std::min(ready->size(), ready->find("ready") + 6));
   if (!source.wait_for_subscribers(1, o.match_timeout) || !poses.wait_for_matched(1, o.match_timeout))
     throw std::runtime_error("source or sink did not match the fusion node");
   const double match_s = std::chrono::duration<double>(Clock::now() - t_match).count();
@@ -150,7 +154,7 @@ void run_pipeline_pair(const PipelineOptions& o, const FusionCase& c, bus::Vendo
   auto line = [&](const char* metric) {
     JsonLine j;
     j.add("bench", "fusion").add("metric", metric).add("writer", bus::to_string(source_vendor));
-    j.add("reader", bus::to_string(fusion_vendor)).add("case", c.name);
+    j.add("reader", bus::to_string(fusion_vendor)).add("case", c.name).add("solver", solver);
     return j;
   };
   for (const bool is_median : {true, false}) {

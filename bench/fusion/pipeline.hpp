@@ -19,7 +19,10 @@ namespace bench {
 
 /// What one pipeline run streams and how.
 struct PipelineOptions {
-  std::string model = "lhdl";  ///< "lhdl" (the scaled LHDL hip + walking_1.c3d) or "phantom" (+ its walk)
+  /// "lhdl" (the scaled LHDL hip + walking_1.c3d), "gait2392" (its .osim and walk, solved by
+  /// inverse kinematics with its IK setup) or "phantom" (+ its walk)
+  std::string model = "lhdl";
+  std::string solver = "auto";  ///< without an IK setup: msk-fusion's --solver (auto, ik, registration)
   std::string deploy_dir;
   uint32_t domain = 0;
   int latency_frames = 2000;  ///< frames sent paced for the latency figures
@@ -35,11 +38,18 @@ struct PipelineOptions {
 /// does not match or nothing arrives.
 void run_pipeline_pair(const PipelineOptions& options, const FusionCase& c, bus::Vendor source, bus::Vendor fusion);
 
-/// The child role: a FusionNode on `endpoint` (markers mapped through `mapping` when not
-/// empty; `clusters` as REGION=M1,M2,... calibrated from the first 20 frames). Prints "ready" once it has a model and
-/// marker set and both its frame reader and its region-pose writer are matched, spins until SIGTERM/SIGINT or
-/// `lifetime`, then prints "counters <in> <out> <dropped> <bad>". Returns the exit code.
-int run_node_role(const Endpoint& endpoint, const std::string& mapping, const std::vector<std::string>& clusters,
-                  std::chrono::seconds lifetime);
+/// The child role: a FusionNode on `endpoint` (markers mapped through the mapping when given;
+/// clusters calibrated from the first 20 frames; solving as the options say). Prints
+/// "ready <solver>" (inverse_kinematics or registration) once it has a model and marker set
+/// and both its frame reader and its region-pose writer are matched, spins until
+/// SIGTERM/SIGINT or `lifetime`, then prints "counters <in> <out> <dropped> <bad>". Returns
+/// the exit code.
+struct NodeRoleOptions {
+  std::string mapping;                ///< marker,landmark CSV (empty: markers match by name)
+  std::vector<std::string> clusters;  ///< REGION=M1,M2,...
+  std::string ik_setup;               ///< OpenSim IK setup to solve with (empty: the patient model)
+  std::string solver = "auto";        ///< without ik_setup: auto, ik or registration
+};
+int run_node_role(const Endpoint& endpoint, const NodeRoleOptions& options, std::chrono::seconds lifetime);
 
 }  // namespace bench

@@ -8,18 +8,6 @@
 
 namespace msk::fusion::cli {
 
-std::shared_ptr<const InverseKinematicsModel> load_inverse_kinematics(const std::string& ik_setup,
-                                                                      const std::string& osim) {
-  if (ik_setup.empty() && osim.empty()) return nullptr;
-  std::optional<io::IkSetup> setup;
-  std::filesystem::path model_file = osim;
-  if (!ik_setup.empty()) {
-    setup = io::read_ik_setup(ik_setup);
-    if (model_file.empty()) model_file = std::filesystem::path(ik_setup).parent_path() / setup->model_file;
-  }
-  return std::make_shared<const InverseKinematicsModel>(io::read_osim(model_file), std::move(setup));
-}
-
 void IkFiles::add(const FusionFrame& frame, double rate_hz) {
   if (!frame.inverse_kinematics) return;
   const double t = static_cast<double>(frame.frame_index) / rate_hz;

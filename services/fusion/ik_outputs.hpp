@@ -1,7 +1,6 @@
 #pragma once
-// msk-fusion's inverse kinematics files: the model and setup named by --ik-setup / --osim,
-// and what it writes at exit (--write-mot with every coordinate, --write-marker-errors), as
-// OpenSim's IK tool writes them. Private to the program.
+// msk-fusion's inverse kinematics files: what it writes at exit (--write-mot with every coordinate,
+// --write-marker-errors), as OpenSim's IK tool writes them. Private to the program.
 #include <fusion/engine.hpp>
 #include <kinematics/ik_record.hpp>
 
@@ -10,12 +9,6 @@
 #include <string>
 
 namespace msk::fusion::cli {
-
-/// The OpenSim model for inverse kinematics: `osim` when given, else the setup's model_file
-/// (relative to the setup's folder, as OpenSim reads it); the setup's tasks when one is given.
-/// Null when neither is. \throws io::IoError, io::ParseError, kinematics::KinematicsError.
-std::shared_ptr<const InverseKinematicsModel> load_inverse_kinematics(const std::string& ik_setup,
-                                                                      const std::string& osim);
 
 /// The solved frames within the setup's time range (all without one), at frame_index / rate.
 class IkFiles {

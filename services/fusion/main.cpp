@@ -71,11 +71,12 @@ struct RegionSummary {
   std::vector<std::string> names;
   std::vector<uint64_t> solved, frames;
   std::vector<double> residual_sum;
-  uint64_t retargeted = 0, fused = 0;
+  uint64_t retargeted = 0, fused = 0, ik_frames = 0, ik_converged = 0;
   double length_error_sum = 0;
   void add(const msk::fusion::FusionFrame& f) {
     ++fused;
     if (f.retargeted) ++retargeted, length_error_sum += f.retarget_length_error_m;
+    if (f.inverse_kinematics) ++ik_frames, ik_converged += f.inverse_kinematics->converged ? 1 : 0;
     if (names.size() != f.regions.size()) {
       names.clear();
       for (const auto& r : f.regions) names.push_back(r.region);
@@ -94,6 +95,9 @@ struct RegionSummary {
                   static_cast<unsigned long long>(solved[i]), static_cast<unsigned long long>(frames[i]),
                   solved[i] ? residual_sum[i] / static_cast<double>(solved[i]) * 1e3 : 0.0);
     if (!engine) return;
+    if (ik_frames > 0)
+      std::printf("msk-fusion: inverse kinematics converged in %llu/%llu frames\n",
+                  static_cast<unsigned long long>(ik_converged), static_cast<unsigned long long>(ik_frames));
     if (const auto* skeleton = engine->skeleton())
       std::printf(
           "msk-fusion: retargeted %llu/%llu frames onto a skeleton of %zu points, largest segment length error per "
@@ -126,7 +130,8 @@ int main(int argc, char** argv) {
   std::string model_subject, stream_subject, mapping, static_trial, write_mot, ik_setup, osim, marker_errors;
   int functional_window = 0, calibration_frames = 20;
   std::vector<std::string> clusters, weights, feet;
-  bool include_anatomical = false, retarget = false, ik_of_model = false;
+  bool include_anatomical = false, retarget = false;
+  std::string solver = "auto";
   double outlier_mm = 15, step_scale = 1, functional_min_confidence = 0.5;
   msk::runtime::RunFlags run;
   b.add_to(app);
@@ -160,9 +165,13 @@ int main(int argc, char** argv) {
                  "solve each frame by inverse kinematics on this OpenSim model (every marker weighs 1 without "
                  "--ik-setup); the patient model on the bus must be the one made from it")
       ->check(CLI::ExistingFile);
-  app.add_flag("--ik", ik_of_model,
-               "solve each frame by whole-model inverse kinematics on the patient model from the bus (its joints, "
-               "the root free, the tracked markers and their weights)");
+  app.add_option("--solver", solver,
+                 "without --ik-setup/--osim: 'ik' solves each frame by whole-model inverse kinematics on the patient "
+                 "model from the bus (its joints, the root free, the tracked markers and their weights), "
+                 "'registration' each region by rigid registration, 'auto' by inverse kinematics for a model with "
+                 "joints unless --functional-window is given")
+      ->check(CLI::IsMember({"auto", "ik", "registration"}))
+      ->capture_default_str();
   app.add_option("--write-marker-errors", marker_errors,
                  "with inverse kinematics: write each frame's total squared, RMS and largest marker error to this "
                  ".sto at exit (OpenSim's _ik_marker_errors.sto)");
@@ -193,11 +202,13 @@ int main(int argc, char** argv) {
     o.fusion.retarget = retarget;
     o.fusion.foot_points = feet;
     o.fusion.step_length_scale = step_scale;
-    o.fusion.inverse_kinematics = msk::fusion::cli::load_inverse_kinematics(ik_setup, osim);
-    if (ik_of_model && o.fusion.inverse_kinematics)
-      throw std::invalid_argument(
-          "--ik solves on the bus model; --ik-setup and --osim on an OpenSim model: one of them");
-    o.fusion.inverse_kinematics_of_model = ik_of_model;
+    o.fusion.inverse_kinematics = msk::fusion::load_inverse_kinematics(ik_setup, osim);
+    if (solver != "auto" && o.fusion.inverse_kinematics)
+      throw std::invalid_argument("--solver " + solver +
+                                  " solves on the bus model; --ik-setup and --osim on an OpenSim model: one of them");
+    o.fusion.solver = solver == "ik"             ? msk::fusion::FusionSolver::inverse_kinematics
+                      : solver == "registration" ? msk::fusion::FusionSolver::registration
+                                                 : msk::fusion::FusionSolver::automatic;
     if (!marker_errors.empty() && !o.fusion.inverse_kinematics)
       throw std::invalid_argument("--write-marker-errors needs an OpenSim model (--ik-setup or --osim)");
     std::optional<msk::fusion::cli::IkFiles> ik_files;

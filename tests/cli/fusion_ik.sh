@@ -8,7 +8,8 @@
 # .sto has OpenSim's three columns with RMS errors below 3 cm. Then the round trip: that .mot
 # played through the model's own kinematics (msk-motion-source --mot --osim: its 39 markers as
 # the markers) and fused back by msk-fusion --osim gives every coordinate back within 0.01°
-# and 0.01 mm.
+# and 0.01 mm. Last, the walk with 10 % of its marker samples removed and two markers swapped
+# for 20 frames: every frame solved, no NaN, each coordinate's change from the clean run printed.
 # usage: fusion_ik.sh BUILD_DIR REPO DOMAIN DATA_ROOT
 set -euo pipefail
 build="$1" repo="$2" domain="$3" data="$4"
@@ -35,6 +36,7 @@ pids+=("$fusion")
   --wait-timeout 60 > "$work/source.out" 2>&1 || fail "the source failed"
 wait "$fusion" || fail "msk-fusion exited $?"
 [ "$(grep -c "solved 151/151 frames" "$work/fusion.out")" = 12 ] || fail "not every region solved in every frame"
+grep -q "inverse kinematics converged in 151/151 frames" "$work/fusion.out" || fail "not every frame converged"
 # The Kalman retargeting runs on this model too (its toes, without markers or geometry, keep
 # their solved motion), every frame.
 grep -q "retargeted 151/151 frames onto a skeleton of 13 points" "$work/fusion.out" ||
@@ -100,4 +102,35 @@ read -r rotation translation <<< "$worst"
 awk -v r="$rotation" -v t="$translation" 'BEGIN { exit !(r < 0.01 && t < 1e-5) }' ||
   fail "the round trip: rotations within $rotation deg, translations within $translation m"
 echo "$test_name: round trip through the model's markers: every coordinate within $rotation deg and $translation m"
+# Marker gaps and a labelling error through the bus: the same trial with 10 % of its marker
+# samples removed at random and two thigh markers swapped in rows 60..79 (1.0..1.3 s): no
+# NaN, every frame solved, and how far each coordinate moved from the clean run.
+"$bin/msk-fusion" "${fastdds[@]}" --ik-setup "$dir/subject01_Setup_IK.xml" --write-mot "$work/gaps.mot" \
+  --frames 151 --seconds 100 > "$work/gaps.out" 2>&1 &
+fusion=$!
+pids+=("$fusion")
+"$bin/msk-motion-source" "${cyclone[@]}" --trc "$dir/subject01_walk1.trc" --drop-fraction 0.1 --drop-seed 3 \
+  --swap R.Thigh.Upper,R.Thigh.Front:60:20 --fast --wait-subscribers 1 --wait-timeout 60 > "$work/source-gaps.out" 2>&1 ||
+  fail "the source with gaps failed"
+wait "$fusion" || fail "msk-fusion on the trial with gaps exited $?"
+grep -q "removed [0-9]* of [0-9]* marker samples at random" "$work/source-gaps.out" || fail "no samples removed"
+[ "$(grep -c "solved 151/151 frames" "$work/gaps.out")" = 12 ] || fail "with gaps, not every region solved in every frame"
+grep -q "inverse kinematics converged in 151/151 frames" "$work/gaps.out" || fail "with gaps, not every frame converged"
+grep -qi "nan" "$work/gaps.mot" && fail "NaN in the .mot of the trial with gaps"
+# Per coordinate, the largest change from the clean run over all rows and over rows from 1.45 s
+# on (past the swap); rotations in degrees, translations in mm.
+paste <(sed -n '/^time/,$p' "$mot") <(sed -n '/^time/,$p' "$work/gaps.mot") | awk -F'\t' '
+  NR == 1 { n = NF / 2; for (c = 2; c <= n; ++c) { name[c] = $c; tr[c] = ($c ~ /_t[xyz]$/) }; next }
+  { rows++; for (c = 2; c <= n; ++c) { d = $c - $(c + n); if (d < 0) d = -d; if (tr[c]) d *= 1000
+      if (d > all[c]) all[c] = d; if ($1 >= 1.45 && d > after[c]) after[c] = d } }
+  END { if (rows != 121) { print "rows " rows; exit 1 }
+    for (c = 2; c <= n; ++c) printf "%s %.3f %.3f %s\n", name[c], all[c], after[c], tr[c] ? "mm" : "deg" }' \
+  > "$work/gaps-change.txt" || fail "the .mot with gaps: $(cat "$work/gaps-change.txt")"
+echo "$test_name: 10 % of the samples removed, R.Thigh.Upper/R.Thigh.Front swapped in rows 60-79: largest change"
+echo "$test_name: from the clean run per coordinate (all rows; from 1.45 s on):"
+awk '{ printf "  %-18s %8.3f %8.3f %s\n", $1, $2, $3, $4 }' "$work/gaps-change.txt"
+# Reported, not bounded: with three pelvis markers, losing one leaves the pelvis's tilt to the
+# legs and trunk, and the acromia (about 80 mm from the model's) set the lumbar rotation; the
+# gaps must be seen, though.
+awk '$2 > 0 { seen = 1 } END { exit !seen }' "$work/gaps-change.txt" || fail "the gaps changed nothing"
 echo "$test_name: ok"

@@ -306,15 +306,14 @@ std::optional<std::string> ChildProcess::read_line(std::chrono::milliseconds tim
   }
 }
 
-bool ChildProcess::wait_for_line(const std::string& needle, std::chrono::milliseconds timeout) {
+std::optional<std::string> ChildProcess::wait_for_line(const std::string& needle, std::chrono::milliseconds timeout) {
   require_capture("wait_for_line");
   const auto deadline = Clock::now() + timeout;
   for (;;) {
-    const auto line = read_line(std::chrono::milliseconds(ms_until(deadline)));
-    if (!line) return false;
-    if (line->find(needle) != std::string::npos) return true;
+    auto line = read_line(std::chrono::milliseconds(ms_until(deadline)));
+    if (!line || line->find(needle) != std::string::npos) return line;
     // A child printing lines without pause would otherwise keep us here past the deadline.
-    if (Clock::now() >= deadline) return false;
+    if (Clock::now() >= deadline) return std::nullopt;
   }
 }
 

@@ -169,8 +169,10 @@ runtime::StatusReport FusionNode::report() const {
   if (!engine_) return report(runtime::State::degraded, last_error_);
   std::string message =
       "fusing '" + marker_set_->subject + "' (" + std::to_string(marker_set_->names.size()) + " markers) onto " + model;
-  if (options_.fusion.inverse_kinematics || options_.fusion.inverse_kinematics_of_model)
+  if (engine_->inverse_kinematics())
     message += " by inverse kinematics";
+  else if (!engine_->solver_note().empty())
+    message += " by " + engine_->solver_note();
   if (!retargeting_off_.empty()) return report(runtime::State::degraded, message + "; " + retargeting_off_);
   return report(runtime::State::ready, message);
 }

@@ -2,6 +2,7 @@
 // played through a model's joints) as live motion on motion/marker_set and motion/markers.
 #include <fusion/source/inputs.hpp>
 #include <fusion/source/motion_source.hpp>
+#include <fusion/source/perturb.hpp>
 
 #include <bus/errors.hpp>
 #include <bus/participant.hpp>
@@ -35,6 +36,15 @@ int main(int argc, char** argv) {
   app.add_option("--noise-mm", in.noise_mm, "phantom walk: marker noise amplitude per coordinate (mm)");
   app.add_option("--gap-every", in.gap_every, "phantom walk: one marker missing every N frames (0: none)");
   app.add_option("--phantom-frames", in.phantom_frames, "phantom walk: frames (default 240 at 100 Hz)");
+  src::MarkerPerturbation perturbation;
+  std::vector<std::string> swaps;
+  app.add_option("--drop-fraction", perturbation.drop_fraction,
+                 "remove each marker sample with this probability (0..1), as occlusions would")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_option("--drop-seed", perturbation.seed, "seed of --drop-fraction's draws (the same seed, the same samples)");
+  app.add_option("--swap", swaps,
+                 "A,B:FIRST:COUNT: markers A and B trade places in trial rows FIRST..FIRST+COUNT-1, as a labelling "
+                 "error would (repeatable)");
   app.add_option(
       "--mot", in.mot,
       "OpenSim .mot coordinates played through the model's joints (--phantom, --manifest, --bundle or --osim); "
@@ -69,6 +79,8 @@ int main(int argc, char** argv) {
   msk::runtime::install_stop_signals();
   try {
     src::LoadedInput input = src::load_input(in);
+    for (const auto& text : swaps) perturbation.swaps.push_back(src::parse_marker_swap(text));
+    for (auto& note : src::perturb_markers(input.trial, perturbation)) input.notes.push_back(std::move(note));
     if (!quiet)
       for (const auto& note : input.notes) std::fprintf(stderr, "msk-motion-source: %s\n", note.c_str());
     // Bad ranges and rates fail before anything joins the bus.

@@ -41,6 +41,7 @@ struct FusionEngine::State {
   kinematics::MultibodyPose ik_pose;
   std::vector<Eigen::Vector3d> ik_observed;
   std::vector<uint8_t> ik_valid;
+  std::string solver_note;
 
   bool needs_calibration() const { return !options.calibration.clusters.empty() && !calibration; }
   void calibrate(const io::MarkerTrial& trial);
@@ -48,6 +49,7 @@ struct FusionEngine::State {
   void collect_functional(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v);
   void fill_joints();
   void retarget();
+  void choose_solver();
   void set_up_inverse_kinematics();
   void solve_inverse_kinematics(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v);
 };
@@ -73,7 +75,7 @@ FusionEngine::FusionEngine(model::PatientModel model, std::vector<std::string> m
     if (p < 0 || c < 0) throw std::invalid_argument("joint " + j.name + " links regions that are not in the model");
     s.joint_regions.emplace_back(p, c);
   }
-  if (s.options.inverse_kinematics || s.options.inverse_kinematics_of_model) s.set_up_inverse_kinematics();
+  s.choose_solver();
   s.functional.resize(s.model.joints.size());
   s.functional_sphere.resize(s.model.joints.size());
   s.window.resize(s.model.joints.size());
@@ -183,6 +185,25 @@ void FusionEngine::State::fill_joints() {
     }
     const std::vector<double> previous = out.coordinates;
     out.coordinates = model::joint_coordinates(joint, parent.motion.inverse() * child.motion, previous);
+  }
+}
+
+void FusionEngine::State::choose_solver() {
+  if (options.inverse_kinematics || options.solver == FusionSolver::inverse_kinematics)
+    return set_up_inverse_kinematics();
+  if (options.solver == FusionSolver::registration) return;
+  const bool jointed =
+      std::any_of(joint_regions.begin(), joint_regions.end(), [](const auto& j) { return j.first >= 0; });
+  if (!jointed) return;
+  if (options.functional_window_frames > 0) {
+    solver_note = "per-region registration: functional joint centres are fitted from the regions' free motion";
+    return;
+  }
+  try {
+    set_up_inverse_kinematics();
+  } catch (const std::exception& e) {
+    ik.reset(), ik_model.reset();
+    solver_note = std::string("per-region registration: ") + e.what();
   }
 }
 
@@ -296,5 +317,6 @@ const std::vector<std::optional<JointCentreEstimate>>& FusionEngine::functional_
 const ModelSkeleton* FusionEngine::skeleton() const { return s_->skeleton ? &*s_->skeleton : nullptr; }
 const InverseKinematicsModel* FusionEngine::inverse_kinematics_model() const { return s_->ik_model.get(); }
 const kinematics::InverseKinematics* FusionEngine::inverse_kinematics() const { return s_->ik.get(); }
+const std::string& FusionEngine::solver_note() const { return s_->solver_note; }
 
 }  // namespace msk::fusion

@@ -1,8 +1,12 @@
 // A patient model as an OpenSim model for inverse kinematics (inverse_kinematics_mode.hpp).
 #include <fusion/inverse_kinematics_mode.hpp>
 
+#include <io/ik_setup.hpp>
+#include <io/osim.hpp>
+
 #include <Eigen/Geometry>
 
+#include <filesystem>
 #include <stdexcept>
 
 namespace msk::fusion {
@@ -88,6 +92,18 @@ InverseKinematicsModel inverse_kinematics_model_of(const model::PatientModel& m,
       setup.marker_tasks.push_back({.name = t.marker, .apply = true, .weight = t.weight});
     }
   return InverseKinematicsModel(osim, std::move(setup));
+}
+
+std::shared_ptr<const InverseKinematicsModel> load_inverse_kinematics(const std::string& ik_setup,
+                                                                      const std::string& osim) {
+  if (ik_setup.empty() && osim.empty()) return nullptr;
+  std::optional<io::IkSetup> setup;
+  std::filesystem::path model_file = osim;
+  if (!ik_setup.empty()) {
+    setup = io::read_ik_setup(ik_setup);
+    if (model_file.empty()) model_file = std::filesystem::path(ik_setup).parent_path() / setup->model_file;
+  }
+  return std::make_shared<const InverseKinematicsModel>(io::read_osim(model_file), std::move(setup));
 }
 
 }  // namespace msk::fusion

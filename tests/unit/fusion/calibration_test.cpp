@@ -20,7 +20,8 @@ io::MarkerTrial as_trial(const model::PhantomTrial& t) {
   for (size_t f = 0; f < t.positions.size(); ++f) {
     out.times_s[f] = t.times_s[f];
     for (size_t m = 0; m < t.marker_names.size(); ++m)
-      if (t.valid[f][m]) out.set_position(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(m), t.positions[f][m]);
+      if (t.valid[f][m])
+        out.set_position(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(m), t.positions[f][m]);
   }
   return out;
 }
@@ -60,6 +61,7 @@ TEST(Calibration, TheEngineCalibratesFromTheFirstFramesThenTracksByTheCluster) {
   for (size_t f = 30; f < 60; ++f) pt.valid[f][6] = pt.valid[f][7] = false;
   fusion::FusionOptions o;
   o.calibration = {.clusters = {{"femur_r", {"RTHU", "RTHD"}}}, .frame_count = 10};
+  o.solver = fusion::FusionSolver::registration;  // the cluster alone places the femur
   o.registration.joint_centre_fallback = true;
   fusion::FusionEngine engine(anatomical_only(), pt.marker_names, pt.rate_hz, o);
   for (size_t f = 0; f < 60; ++f) {
@@ -86,9 +88,11 @@ TEST(Calibration, BadClustersAreNamed) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("RTHX"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(fusion::calibrate_clusters(m, anatomical, trial, {.clusters = {{"tibia", {"RTHU"}}}}), std::invalid_argument);
-  EXPECT_THROW(fusion::calibrate_clusters(m, anatomical, trial, {.clusters = {{"femur_r", {"RTHU"}}}, .first_frame = 9}),
+  EXPECT_THROW(fusion::calibrate_clusters(m, anatomical, trial, {.clusters = {{"tibia", {"RTHU"}}}}),
                std::invalid_argument);
+  EXPECT_THROW(
+      fusion::calibrate_clusters(m, anatomical, trial, {.clusters = {{"femur_r", {"RTHU"}}}, .first_frame = 9}),
+      std::invalid_argument);
 }
 
 }  // namespace

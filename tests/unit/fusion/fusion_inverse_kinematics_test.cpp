@@ -3,7 +3,7 @@
 // placed in every frame (the talus and toes too, which carry no markers), the pelvis off the
 // origin, the ankle and knee moving, the joints' coordinates the solved ones, and the frame's
 // marker errors as OpenSim reports them. Then the same inverse kinematics on patient models
-// without an .osim (FusionOptions::inverse_kinematics_of_model): the phantom's exact walk, and
+// without an .osim (FusionSolver::inverse_kinematics): the phantom's exact walk, and
 // the Vicon walk on the LHDL hip scaled to it (pelvis and femur coordinates), both retargeted
 // by the Kalman filter on every frame.
 #include <fusion/engine.hpp>
@@ -148,7 +148,7 @@ TEST(FusionInverseKinematics, ThePhantomsExactWalkIsFitExactly) {
       if (t.valid[f][m])
         trial.set_position(static_cast<Eigen::Index>(f), static_cast<Eigen::Index>(m), t.positions[f][m]);
   fusion::FusionEngine engine(model, trial.marker_names, trial.frame_rate_hz,
-                              {.retarget = true, .inverse_kinematics_of_model = true});
+                              {.retarget = true, .solver = fusion::FusionSolver::inverse_kinematics});
   const auto r = run(engine, trial, "hip_flexion_r");
   EXPECT_EQ(r.retargeted, r.frames);  // the Kalman retargeting on the solved motion
   std::printf("phantom IK: %d frames, worst marker RMS %.2e m, hip_flexion_r %.1f..%.1f deg\n", r.frames, r.worst_rms,
@@ -172,7 +172,7 @@ TEST(FusionInverseKinematics, ViconWalkOnTheScaledLhdlHip) {
        .position = scaling::regression_hip_centre(at("R_ASIS"), at("L_ASIS"), at("R_PSIS"), at("L_PSIS"), true),
        .kind = scaling::LandmarkKind::derived});
   const auto scaled = scaling::scale_model(atlas_model, patient, {.method = scaling::Method::thin_plate_spline}).model;
-  fusion::FusionOptions o{.retarget = true, .inverse_kinematics_of_model = true};
+  fusion::FusionOptions o{.retarget = true, .solver = fusion::FusionSolver::inverse_kinematics};
   for (const auto& m : mapping) o.markers.assignments.push_back({m.marker, m.landmark, m.weight, m.skin_offset_m});
   o.calibration.clusters["femur_r"] = {"RTHU", "RTHD", "RTHL", "RTHC"};
   o.calibration.frame_count = 20;

@@ -86,11 +86,11 @@ class ChildProcess {
   /// \throws std::runtime_error when poll or read on the pipe fails.
   std::optional<std::string> read_line(std::chrono::milliseconds timeout);
 
-  /// Reads lines (consuming them) until one contains `needle`; true when it is seen within
-  /// `timeout`, false on timeout or end of output. Lines after the match stay unread.
+  /// Reads lines (consuming them) until one contains `needle`: that line when it is seen
+  /// within `timeout`, nothing on timeout or end of output. Lines after the match stay unread.
   /// Precondition: started with ChildStdout::capture, else std::logic_error.
   /// \throws std::runtime_error when poll or read on the pipe fails.
-  bool wait_for_line(const std::string& needle, std::chrono::milliseconds timeout);
+  std::optional<std::string> wait_for_line(const std::string& needle, std::chrono::milliseconds timeout);
 
  private:
   enum class Read { data, eof, timeout };

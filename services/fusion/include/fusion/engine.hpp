@@ -46,6 +46,21 @@ struct FusionFrame {
   std::optional<kinematics::InverseKinematicsFrame> inverse_kinematics;
 };
 
+/// How fusion solves each frame when no OpenSim model is given for inverse kinematics.
+enum class FusionSolver {
+  /// Inverse kinematics for a model with a joint between two regions, unless functional joint
+  /// centres are asked for (they are fitted from the regions' free relative motion, which
+  /// inverse kinematics does not have) or the model cannot be solved so (the reason is kept:
+  /// FusionEngine::solver_note); per-region registration otherwise.
+  automatic,
+  /// Per-region rigid registration (seed 000's first step); joints from the regions' poses.
+  registration,
+  /// Whole-model inverse kinematics on the patient model itself (inverse_kinematics_model_of:
+  /// its joints, the root free, the tracked markers and weights; made again once clusters are
+  /// calibrated).
+  inverse_kinematics,
+};
+
 /// Settings of the pipeline.
 struct FusionOptions {
   MarkerModelOptions markers;
@@ -70,10 +85,8 @@ struct FusionOptions {
   /// the regions' poses are the bodies' at the solved coordinates, the joints' coordinates
   /// are the solved ones. The patient model's regions must be the OpenSim model's bodies.
   std::shared_ptr<const InverseKinematicsModel> inverse_kinematics;
-  /// Without an OpenSim model: whole-model inverse kinematics on the patient model itself
-  /// (inverse_kinematics_model_of: its joints, the root free, the tracked markers and weights;
-  /// made again once clusters are calibrated).
-  bool inverse_kinematics_of_model = false;
+  /// Without an OpenSim model, how frames are solved (see FusionSolver).
+  FusionSolver solver = FusionSolver::automatic;
 };
 
 /// The fusion pipeline. Valid once constructed.
@@ -112,6 +125,8 @@ class FusionEngine {
   /// The model inverse kinematics solves on (the OpenSim model given, or the one made from the
   /// patient model), or null without inverse kinematics.
   const InverseKinematicsModel* inverse_kinematics_model() const;
+  /// Why an automatic choice is registration although the model has joints (empty otherwise).
+  const std::string& solver_note() const;
   /// The inverse kinematics solver (its tasks and model), or null without inverse kinematics.
   const kinematics::InverseKinematics* inverse_kinematics() const;
 

@@ -8,7 +8,9 @@
 #include <kinematics/multibody.hpp>
 #include <model/patient_model.hpp>
 
+#include <memory>
 #include <optional>
+#include <string>
 
 namespace msk::fusion {
 
@@ -30,5 +32,12 @@ struct InverseKinematicsModel {
 /// \throws std::invalid_argument naming the joint for more than three coordinates or a region
 ///   tree without a root; kinematics::KinematicsError as the Multibody does.
 InverseKinematicsModel inverse_kinematics_model_of(const model::PatientModel& model, const MarkerModel& markers);
+
+/// The OpenSim model for inverse kinematics, as msk-fusion's --ik-setup / --osim name it:
+/// `osim` when not empty, else the setup's model_file (relative to the setup's folder, as
+/// OpenSim reads it), with the setup's tasks when `ik_setup` is not empty. Null when both are
+/// empty. \throws io::IoError, io::ParseError naming the file; kinematics::KinematicsError.
+std::shared_ptr<const InverseKinematicsModel> load_inverse_kinematics(const std::string& ik_setup,
+                                                                      const std::string& osim);
 
 }  // namespace msk::fusion
