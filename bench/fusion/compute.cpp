@@ -91,11 +91,12 @@ void bench_registration(const FusionCase& c, const ComputeOptions& o) {
   j.emit();
 }
 
-void bench_engine(const FusionCase& c, const ComputeOptions& o) {
+void bench_engine(const FusionCase& c, const ComputeOptions& o, msk::fusion::FusionSolver solver) {
   msk::fusion::FusionOptions fo;
   fo.markers = c.markers;
   fo.calibration.clusters = c.clusters;
   fo.calibration.frame_count = 20;
+  fo.solver = solver;
   msk::fusion::FusionEngine engine(c.model, c.trial.marker_names, c.trial.frame_rate_hz, fo);
   const FrameData d = frame_data(c.trial);
   const auto us = time_frames(d.positions.size(), o,
@@ -103,9 +104,11 @@ void bench_engine(const FusionCase& c, const ComputeOptions& o) {
   JsonLine j = timing_line("engine_process_us", c.name, us);
   j.add("input", c.input).add("regions", static_cast<uint64_t>(c.model.regions.size()));
   j.add("joints", static_cast<uint64_t>(c.model.joints.size()));
+  j.add("solver", engine.inverse_kinematics() ? "inverse_kinematics" : "registration");
   j.add("note",
-        "FusionEngine::process: registration, joint centres and coordinates (cluster calibration over the "
-        "first 20 frames, in the warm-up); no functional centres or retargeting");
+        "FusionEngine::process: per-region registration or whole-model inverse kinematics of the patient model "
+        "(solver), joint centres and coordinates (cluster calibration over the first 20 frames, in the warm-up); "
+        "no functional centres or retargeting");
   j.emit();
 }
 

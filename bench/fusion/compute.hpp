@@ -5,6 +5,8 @@
 /// JSON lines; the trial is replayed until enough frames have been timed.
 #include "cases.hpp"
 
+#include <fusion/engine.hpp>
+
 #include <filesystem>
 
 namespace bench {
@@ -18,9 +20,10 @@ struct ComputeOptions {
 /// Times FrameRegistrar::solve on `c`; prints registration_us (median; p99 alongside).
 void bench_registration(const FusionCase& c, const ComputeOptions& o);
 
-/// Times FusionEngine::process (registration, joint centres and coordinates) on `c`; prints
-/// engine_process_us.
-void bench_engine(const FusionCase& c, const ComputeOptions& o);
+/// Times FusionEngine::process (solving as `solver` chooses, joint centres and coordinates)
+/// on `c`; prints engine_process_us with the solver used.
+void bench_engine(const FusionCase& c, const ComputeOptions& o,
+                  msk::fusion::FusionSolver solver = msk::fusion::FusionSolver::automatic);
 
 /// Times whole-model inverse kinematics on gait2392 subject01_walk1 with OpenSim's setup
 /// (libs/kinematics; data under `data`); prints inverse_kinematics_us.

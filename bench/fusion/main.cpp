@@ -138,11 +138,13 @@ int main(int argc, char** argv) {
         guarded("lhdl_hip", ok, [&] {
           bench::bench_registration(lhdl_case(), co);
           bench::bench_engine(lhdl_case(), co);
+          bench::bench_engine(lhdl_case(), co, msk::fusion::FusionSolver::registration);
         });
         guarded("gait2392", ok, [&] {
           const auto c = bench::gait2392_case(data);
           bench::bench_registration(c, co);
           bench::bench_engine(c, co);
+          bench::bench_engine(c, co, msk::fusion::FusionSolver::registration);
           bench::bench_inverse_kinematics(data, co);
         });
       }
