@@ -90,6 +90,11 @@ std::optional<Function> find_function(const Reader& reader, const XMLElement& ow
 /// Reads a function class element (e.g. <SimmSpline>).
 Function read_function(const Reader& reader, const XMLElement& e);
 
+// ---- constraints (osim_constraint.cpp) ----
+/// The model's ConstraintSet (3.x and 4.x spell it alike); a coupler without a dependent or an
+/// independent coordinate or a function is an error at its element.
+std::vector<Constraint> read_constraints(const Reader& reader, const XMLElement& model);
+
 // ---- bodies (osim_body.cpp) ----
 /// Mass, mass centre and inertia of a Body (3.x inertia_xx... or 4.x inertia).
 void read_body_inertial(const Reader& reader, const XMLElement& e, Body& body);

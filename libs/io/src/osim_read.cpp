@@ -172,8 +172,8 @@ OsimModel parse_osim(std::span<const std::byte> bytes, const std::string& name) 
   osim::Model m;
   m.name = model->Attribute("name") != nullptr ? model->Attribute("name") : "";
   // 4.x: Version 40000 on, or the JointSet / Ground of the 4.0 pre-releases (Version 305xx).
-  const bool layout_4x = version >= 40000 || Reader::child(*model, "JointSet") != nullptr ||
-                         Reader::child(*model, "Ground") != nullptr;
+  const bool layout_4x =
+      version >= 40000 || Reader::child(*model, "JointSet") != nullptr || Reader::child(*model, "Ground") != nullptr;
   m.document_version = version != 0 ? version : (layout_4x ? 40000 : 30000);
   m.credits = Reader::text_or(*model, "credits", "");
   m.publications = Reader::text_or(*model, "publications", "");
@@ -183,6 +183,7 @@ OsimModel parse_osim(std::span<const std::byte> bytes, const std::string& name) 
   } else {
     read_3x(reader, *model, m);
   }
+  m.constraints = osim::detail::read_constraints(reader, *model);
   return m;
 }
 

@@ -1,6 +1,6 @@
 // The .osim writer (OpenSim 4.x layout): document, ground, bodies, joints.
-#include "osim_write_internal.hpp"
 #include "file_write.hpp"
+#include "osim_write_internal.hpp"
 
 #include <array>
 #include <charconv>
@@ -15,7 +15,7 @@ using osim::Vec3;
 using osim::detail::XmlOut;
 
 constexpr std::array<const char*, 6> kAxisNames{"rotation1",    "rotation2",    "rotation3",
-                                                 "translation1", "translation2", "translation3"};
+                                                "translation1", "translation2", "translation3"};
 
 bool has_offset(const osim::Mesh& m) { return !m.orientation.isZero(0.0) || !m.translation.isZero(0.0); }
 
@@ -171,6 +171,7 @@ std::string format_osim(const OsimModel& model, const OsimWriteOptions& options)
   out.leaf("force_units", std::string("N"));
   write_set(out, "BodySet", "bodyset", model.bodies, [&](const osim::Body& b) { write_body(out, model, b); });
   write_set(out, "JointSet", "jointset", model.joints, [&](const osim::Joint& j) { write_joint(out, model, j); });
+  osim::detail::write_constraints(out, model);
   osim::detail::write_forces(out, model, options);
   osim::detail::write_markers(out, model);
   out.close();

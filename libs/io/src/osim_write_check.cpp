@@ -41,7 +41,8 @@ void check_point(const Model& model, const PathPoint& p, const std::string& wher
       any = true;
     }
     if (p.location_functions[k]) check_function(*p.location_functions[k], where);
-    if (p.location_functions[k] && p.moving_coordinates[k].empty()) refuse(where + ": a location function has no coordinate");
+    if (p.location_functions[k] && p.moving_coordinates[k].empty())
+      refuse(where + ": a location function has no coordinate");
   }
   if (!any) refuse(where + ": moving path point without coordinates");
 }
@@ -96,6 +97,9 @@ void check_writable(const Model& model) {
     unique(muscles, m.name, "muscle");
     check_muscle(model, m);
   }
+  for (const auto& c : model.constraints)
+    if (c.class_name != "CoordinateCouplerConstraint")
+      refuse("constraint '" + c.name + "': cannot write constraint class '" + c.class_name + "'");
 }
 
 }  // namespace msk::io::osim::detail

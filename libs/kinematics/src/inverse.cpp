@@ -33,9 +33,18 @@ InverseKinematics::InverseKinematics(const Multibody& multibody, std::vector<Mar
     if (t.coordinate < 0 || t.coordinate >= n_coordinates || !(t.weight >= 0) || !std::isfinite(t.value))
       throw KinematicsError("inverse kinematics: coordinate task " + std::to_string(t.coordinate) +
                             " names no coordinate of the model, or has a negative weight or no value");
-  for (int c = 0; c < n_coordinates; ++c)
-    if (!multibody.coordinates()[static_cast<size_t>(c)].locked) free_.push_back(c);
+  free_index_.assign(static_cast<size_t>(n_coordinates), -1);
+  for (int c = 0; c < n_coordinates; ++c) {
+    if (multibody.coordinates()[static_cast<size_t>(c)].locked) continue;
+    if (strict_couplings() && multibody.is_coupled(c)) continue;
+    free_index_[static_cast<size_t>(c)] = static_cast<int>(free_.size());
+    free_.push_back(c);
+  }
   point_jacobian_.resize(3, n_coordinates);
+}
+
+bool InverseKinematics::strict_couplings() const noexcept {
+  return !(options_.constraint_weight > 0) || std::isinf(options_.constraint_weight);
 }
 
 void InverseKinematics::set_start(const Eigen::VectorXd& q) { start_ = q; }
@@ -47,14 +56,20 @@ void InverseKinematics::keep_within_ranges(Eigen::VectorXd& q) const {
     if (cs[c].locked) q[i] = cs[c].default_value;
     if (cs[c].clamped) q[i] = std::clamp(q[i], cs[c].range_min, cs[c].range_max);
   }
+  if (strict_couplings()) multibody_.apply_couplings(q);
 }
 
 void InverseKinematics::residuals(const Eigen::VectorXd& q, std::span<const Eigen::Vector3d> observed,
                                   std::span<const uint8_t> valid, Eigen::VectorXd& r, Eigen::MatrixXd* jacobian) const {
   pose_at(multibody_, q, pose_);
-  const auto rows = static_cast<Eigen::Index>(3 * markers_.size() + coordinates_.size());
+  const auto& couplings = multibody_.couplings();
+  const bool strict = strict_couplings();
+  const auto rows =
+      static_cast<Eigen::Index>(3 * markers_.size() + coordinates_.size() + (strict ? 0 : couplings.size()));
   r.setZero(rows);
   if (jacobian) jacobian->setZero(rows, static_cast<Eigen::Index>(free_.size()));
+  // d q_dependent / d q_independent of each coupler, at q.
+  const auto slope = [&](const CoordinateCoupling& k) { return k.scale * k.function.derivative(q[k.independent]); };
   for (size_t i = 0; i < markers_.size(); ++i) {
     if (!observed_at(observed, valid, i)) continue;  // a dropped marker keeps zero rows
     const MultibodyMarker& m = multibody_.markers()[static_cast<size_t>(markers_[i].marker)];
@@ -66,14 +81,33 @@ void InverseKinematics::residuals(const Eigen::VectorXd& q, std::span<const Eige
     point_jacobian(multibody_, pose_, m.body, x, point_jacobian_);
     for (size_t f = 0; f < free_.size(); ++f)
       jacobian->block<3, 1>(row, static_cast<Eigen::Index>(f)) = w * point_jacobian_.col(free_[f]);
+    if (!strict) continue;
+    for (const auto& k : couplings)  // a coupled coordinate moves with its independent one
+      if (const int f = free_index_[static_cast<size_t>(k.independent)]; f >= 0)
+        jacobian->block<3, 1>(row, f) += w * slope(k) * point_jacobian_.col(k.dependent);
   }
   for (size_t k = 0; k < coordinates_.size(); ++k) {
     const auto row = static_cast<Eigen::Index>(3 * markers_.size() + k);
     const double w = std::sqrt(coordinates_[k].weight);
-    r[row] = w * (q[coordinates_[k].coordinate] - coordinates_[k].value);
+    const int c = coordinates_[k].coordinate;
+    r[row] = w * (q[c] - coordinates_[k].value);
     if (!jacobian) continue;
-    for (size_t f = 0; f < free_.size(); ++f)
-      if (free_[f] == coordinates_[k].coordinate) (*jacobian)(row, static_cast<Eigen::Index>(f)) = w;
+    if (const int f = free_index_[static_cast<size_t>(c)]; f >= 0) (*jacobian)(row, f) = w;
+    if (!strict) continue;
+    for (const auto& coupling : couplings)
+      if (const int f = free_index_[static_cast<size_t>(coupling.independent)]; coupling.dependent == c && f >= 0)
+        (*jacobian)(row, f) += w * slope(coupling);
+  }
+  if (strict) return;
+  const double w = std::sqrt(options_.constraint_weight);
+  for (size_t k = 0; k < couplings.size(); ++k) {
+    const auto row = static_cast<Eigen::Index>(3 * markers_.size() + coordinates_.size() + k);
+    const CoordinateCoupling& coupling = couplings[k];
+    r[row] = w * (q[coupling.dependent] - coupling.scale * coupling.function.value(q[coupling.independent]));
+    if (!jacobian) continue;
+    if (const int f = free_index_[static_cast<size_t>(coupling.dependent)]; f >= 0) (*jacobian)(row, f) += w;
+    if (const int f = free_index_[static_cast<size_t>(coupling.independent)]; f >= 0)
+      (*jacobian)(row, f) -= w * slope(coupling);
   }
 }
 

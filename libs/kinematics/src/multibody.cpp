@@ -122,6 +122,47 @@ Multibody::Multibody(const io::osim::Model& model) {
       throw KinematicsError("osim marker '" + m.name + "': its body '" + m.body + "' is not in the model");
     markers_.push_back({m.name, body->second, m.location});
   }
+  add_couplings(model);
+}
+
+void Multibody::add_couplings(const io::osim::Model& model) {
+  coupling_of_.assign(coordinates_.size(), -1);
+  for (const auto& c : model.constraints) {
+    if (!c.enforced) continue;
+    const std::string what = "osim constraint '" + c.name + "' (" + c.class_name + ")";
+    if (c.class_name != "CoordinateCouplerConstraint")
+      throw KinematicsError(what + ": only coordinate couplers are supported");
+    if (c.independent_coordinates.size() != 1)
+      throw KinematicsError(what + ": " + std::to_string(c.independent_coordinates.size()) +
+                            " independent coordinates; one is supported");
+    const auto dependent = coordinate_index(c.dependent_coordinate);
+    const auto independent = coordinate_index(c.independent_coordinates[0]);
+    if (!dependent || !independent)
+      throw KinematicsError(what + ": coordinate '" +
+                            (dependent ? c.independent_coordinates[0] : c.dependent_coordinate) +
+                            "' is not in the model");
+    if (coupling_of_[static_cast<size_t>(*dependent)] >= 0 || coupling_of_[static_cast<size_t>(*independent)] >= 0 ||
+        *dependent == *independent)
+      throw KinematicsError(what + ": '" + c.dependent_coordinate + "' or '" + c.independent_coordinates[0] +
+                            "' is already coupled");
+    CoordinateCoupling k{.name = c.name, .dependent = *dependent, .independent = *independent, .scale = c.scale_factor};
+    try {
+      k.function = Function(c.function);
+    } catch (const KinematicsError& e) {
+      throw KinematicsError(what + ": " + e.what());
+    }
+    coupling_of_[static_cast<size_t>(*dependent)] = static_cast<int>(couplings_.size());
+    couplings_.push_back(std::move(k));
+  }
+  // An independent coordinate that another coupler makes dependent would need an order.
+  for (const auto& k : couplings_)
+    if (coupling_of_[static_cast<size_t>(k.independent)] >= 0)
+      throw KinematicsError("osim constraint '" + k.name + "': its independent coordinate '" +
+                            coordinates_[static_cast<size_t>(k.independent)].name + "' is itself coupled");
+}
+
+void Multibody::apply_couplings(Eigen::VectorXd& q) const {
+  for (const auto& k : couplings_) q[k.dependent] = k.scale * k.function.value(q[k.independent]);
 }
 
 Eigen::VectorXd Multibody::default_coordinates() const {

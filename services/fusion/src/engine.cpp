@@ -5,6 +5,7 @@
 #include "model_index.hpp"
 
 #include <cmath>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -218,7 +219,9 @@ void FusionEngine::State::set_up_inverse_kinematics() {
     throw std::invalid_argument("inverse kinematics: no marker of the stream is a marker of the model");
   ik = std::make_unique<kinematics::InverseKinematics>(
       mb, tasks.markers, tasks.coordinates,
-      kinematics::InverseKinematicsOptions{.accuracy = m.setup ? m.setup->accuracy : 1e-5});
+      kinematics::InverseKinematicsOptions{
+          .accuracy = m.setup ? m.setup->accuracy : 1e-5,
+          .constraint_weight = m.setup ? m.setup->constraint_weight : std::numeric_limits<double>::infinity()});
   ik_stream_marker = tasks.trial_marker;
   ik_task_body.clear();
   for (const auto& t : tasks.markers) ik_task_body.push_back(mb.markers()[static_cast<size_t>(t.marker)].body);

@@ -34,9 +34,11 @@ void expect_same(const OsimModel& back, const OsimModel& expected) {
   EXPECT_EQ(back.credits, expected.credits);
   EXPECT_TRUE(back.ground == expected.ground);
   ASSERT_EQ(back.bodies.size(), expected.bodies.size());
-  for (std::size_t i = 0; i < back.bodies.size(); ++i) EXPECT_TRUE(back.bodies[i] == expected.bodies[i]) << expected.bodies[i].name;
+  for (std::size_t i = 0; i < back.bodies.size(); ++i)
+    EXPECT_TRUE(back.bodies[i] == expected.bodies[i]) << expected.bodies[i].name;
   ASSERT_EQ(back.joints.size(), expected.joints.size());
-  for (std::size_t i = 0; i < back.joints.size(); ++i) EXPECT_TRUE(back.joints[i] == expected.joints[i]) << expected.joints[i].name;
+  for (std::size_t i = 0; i < back.joints.size(); ++i)
+    EXPECT_TRUE(back.joints[i] == expected.joints[i]) << expected.joints[i].name;
   ASSERT_EQ(back.muscles.size(), expected.muscles.size());
   for (std::size_t i = 0; i < back.muscles.size(); ++i) {
     EXPECT_TRUE(back.muscles[i] == expected.muscles[i]) << expected.muscles[i].name;
@@ -70,6 +72,32 @@ TEST(OsimWrite, GaitRoundTrip) {
   expect_same(round_trip(m), as_written(m));
 }
 
+TEST(OsimWrite, CoordinateCouplersRoundTripAndOtherConstraintsAreRefused) {
+  MSK_REQUIRE_DATA(path, "gait2392-subject01/subject01_simbody.osim");
+  OsimModel m = read_osim(path);
+  m.constraints.push_back({.name = "trunk",
+                           .class_name = "CoordinateCouplerConstraint",
+                           .independent_coordinates = {"pelvis_rotation"},
+                           .dependent_coordinate = "lumbar_rotation",
+                           .function = {.type = FunctionType::simm_spline, .x = {-1, 0, 1}, .y = {0.5, 0, -0.5}},
+                           .scale_factor = 0.5});
+  m.constraints.push_back({.name = "off",
+                           .class_name = "CoordinateCouplerConstraint",
+                           .enforced = false,
+                           .independent_coordinates = {"hip_flexion_r"},
+                           .dependent_coordinate = "hip_flexion_l",
+                           .function = {.type = FunctionType::linear_function, .coefficients = {-1, 0}}});
+  expect_same(round_trip(m), as_written(m));
+  m.constraints.push_back({.name = "hand", .class_name = "WeldConstraint"});
+  try {
+    (void)format_osim(m);
+    FAIL() << "a WeldConstraint was written";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cannot write constraint class 'WeldConstraint'"), std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(OsimWrite, PathActuators) {
   MSK_REQUIRE_DATA(path, "lhdl-hip/LHDL_hip_r.osim");
   OsimModel m = read_osim(path);
@@ -82,8 +110,12 @@ TEST(OsimWrite, PathActuators) {
 }
 
 osim::WrapObject wrap(std::string name, osim::WrapObjectType type) {
-  osim::WrapObject w{.name = std::move(name), .type = type, .xyz_body_rotation = {0.1, -0.2, 0.3},
-                     .translation = {0.01, 0.02, -0.03}, .quadrant = "-y", .active = false};
+  osim::WrapObject w{.name = std::move(name),
+                     .type = type,
+                     .xyz_body_rotation = {0.1, -0.2, 0.3},
+                     .translation = {0.01, 0.02, -0.03},
+                     .quadrant = "-y",
+                     .active = false};
   w.radius = 0.025;
   w.length = 0.1;
   w.dimensions = {0.03, 0.04, 0.05};
@@ -105,43 +137,59 @@ OsimModel synthetic() {
   m.name = "synthetic";
   m.credits = "caf\xC3\xA9 <&> \"quoted\"";
   osim::Body a{.name = "a", .mass = 2.0, .mass_center = {0.1, 0.2, 0.3}, .inertia = {1, 2, 3, 0.1, 0.2, 0.3}};
-  a.attached_geometry = {{.name = "a_mesh", .mesh_file = "bones/a.vtp", .scale_factors = Vec3::Constant(0.001)},
-                         {.name = "a_shifted", .mesh_file = "a2.stl", .orientation = {0.1, 0.2, 0.3},
-                          .translation = {0.01, 0.02, 0.03}}};
+  a.attached_geometry = {
+      {.name = "a_mesh", .mesh_file = "bones/a.vtp", .scale_factors = Vec3::Constant(0.001)},
+      {.name = "a_shifted", .mesh_file = "a2.stl", .orientation = {0.1, 0.2, 0.3}, .translation = {0.01, 0.02, 0.03}}};
   a.wrap_objects = {wrap("ball", osim::WrapObjectType::wrap_sphere), wrap("drum", osim::WrapObjectType::wrap_cylinder),
                     wrap("egg", osim::WrapObjectType::wrap_ellipsoid), wrap("ring", osim::WrapObjectType::wrap_torus)};
   m.bodies = {a, {.name = "b", .mass = 1.0}, {.name = "c", .mass = 0.5}};
-  osim::Joint pin{.name = "pin", .type = "PinJoint", .parent_body = "ground", .child_body = "a",
-                  .location_in_parent = {0, 1, 0}, .orientation_in_parent = {0.5, 0, 0},
-                  .location_in_child = {0, -0.1, 0}, .orientation_in_child = {0, 0, -0.25}};
+  osim::Joint pin{.name = "pin",
+                  .type = "PinJoint",
+                  .parent_body = "ground",
+                  .child_body = "a",
+                  .location_in_parent = {0, 1, 0},
+                  .orientation_in_parent = {0.5, 0, 0},
+                  .location_in_child = {0, -0.1, 0},
+                  .orientation_in_child = {0, 0, -0.25}};
   pin.coordinates = {{.name = "q_pin", .default_value = 0.2, .range = {-1, 1}, .clamped = true, .locked = true}};
   osim::Joint custom{.name = "custom", .type = "CustomJoint", .parent_body = "a", .child_body = "b"};
   custom.coordinates = {{.name = "q_rot"}, {.name = "q_slide", .motion_type = osim::MotionType::translational}};
-  custom.spatial_transform[0] = {{"q_rot"}, Vec3::UnitZ(), {.type = FunctionType::linear_function, .coefficients = {2, 0.5}}};
+  custom.spatial_transform[0] = {
+      {"q_rot"}, Vec3::UnitZ(), {.type = FunctionType::linear_function, .coefficients = {2, 0.5}}};
   custom.spatial_transform[1] = {{}, Vec3::UnitX(), {.type = FunctionType::constant, .value = 0.1, .scale = 3.0}};
-  custom.spatial_transform[2] = {{"q_rot"}, Vec3::UnitY(), {.type = FunctionType::polynomial_function, .coefficients = {1, 0, -2}}};
+  custom.spatial_transform[2] = {
+      {"q_rot"}, Vec3::UnitY(), {.type = FunctionType::polynomial_function, .coefficients = {1, 0, -2}}};
   custom.spatial_transform[3] = {{"q_slide"}, Vec3::UnitX(), spline(FunctionType::simm_spline, 2.0)};
   custom.spatial_transform[4] = {{"q_slide"}, Vec3::UnitY(), spline(FunctionType::natural_cubic_spline)};
   custom.spatial_transform[5] = {{"q_slide"}, Vec3::UnitZ(), spline(FunctionType::piecewise_linear_function)};
   m.joints = {pin, custom, {.name = "weld", .type = "WeldJoint", .parent_body = "b", .child_body = "c"}};
   m.markers = {{.name = "on_ground", .body = "ground", .location = {1, 2, 3}, .fixed = true},
                {.name = "on_c", .body = "c", .location = {0.1, 0, 0}}};
-  osim::Muscle muscle{.name = "m1", .max_isometric_force = 500, .optimal_fiber_length = 0.08,
-                      .tendon_slack_length = 0.3, .pennation_angle_at_optimal = 0.2};
+  osim::Muscle muscle{.name = "m1",
+                      .max_isometric_force = 500,
+                      .optimal_fiber_length = 0.08,
+                      .tendon_slack_length = 0.3,
+                      .pennation_angle_at_optimal = 0.2};
   osim::PathPoint moving{.name = "p3", .type = PathPointType::moving_path_point, .body = "b"};
   moving.moving_coordinates = {"q_rot", "q_rot", "q_slide"};
   moving.location_functions = {spline(FunctionType::simm_spline, 0.5), Function{.value = 0.02},
                                spline(FunctionType::piecewise_constant_function)};
   muscle.path_points = {{.name = "p1", .body = "a", .location = {0.01, 0.02, 0.03}},
-                        {.name = "p2", .type = PathPointType::conditional_path_point, .body = "b",
-                         .location = {0.04, 0.05, 0.06}, .coordinate = "q_rot", .range = {-0.5, 0.7}},
+                        {.name = "p2",
+                         .type = PathPointType::conditional_path_point,
+                         .body = "b",
+                         .location = {0.04, 0.05, 0.06},
+                         .coordinate = "q_rot",
+                         .range = {-0.5, 0.7}},
                         moving};
   muscle.path_wraps = {{.wrap_object = "drum", .method = "midpoint", .range = {1, 2}}, {.wrap_object = "egg"}};
   m.muscles = {muscle};
   return m;
 }
 
-TEST(OsimWrite, SyntheticRoundTripCoversEveryWrittenClass) { expect_same(round_trip(synthetic()), as_written(synthetic())); }
+TEST(OsimWrite, SyntheticRoundTripCoversEveryWrittenClass) {
+  expect_same(round_trip(synthetic()), as_written(synthetic()));
+}
 
 TEST(OsimWrite, RefusesInconsistentModels) {
   const auto refuses = [](OsimModel m) { EXPECT_THROW((void)format_osim(m), std::invalid_argument); };

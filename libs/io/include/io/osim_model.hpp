@@ -180,6 +180,20 @@ struct Muscle {
 };
 
 /// A whole model. The ground is kept apart from the bodies (3.x: the jointless "ground" Body).
+/// A constraint of the model's ConstraintSet. A CoordinateCouplerConstraint makes the
+/// dependent coordinate scale_factor · f(independent coordinates); another class is kept by
+/// name and class only.
+struct Constraint {
+  std::string name;
+  std::string class_name;                            ///< e.g. CoordinateCouplerConstraint, WeldConstraint
+  bool enforced = true;                              ///< 4.x isEnforced, 3.x not isDisabled
+  std::vector<std::string> independent_coordinates;  ///< a coupler's
+  std::string dependent_coordinate;                  ///< a coupler's
+  Function function;                                 ///< a coupler's coupled_coordinates_function
+  double scale_factor = 1.0;
+  bool operator==(const Constraint&) const = default;
+};
+
 struct Model {
   std::string name;
   int document_version = 40000;  ///< OpenSimDocument Version as read (30000, 40000...).
@@ -191,6 +205,7 @@ struct Model {
   std::vector<Joint> joints;
   std::vector<Marker> markers;
   std::vector<Muscle> muscles;
+  std::vector<Constraint> constraints;  ///< the ConstraintSet, in file order
   bool operator==(const Model&) const = default;
 
   /// The body named `name` (the ground too), or nullptr.

@@ -1,7 +1,8 @@
 #pragma once
 /// \file Inverse kinematics as OpenSim defines it: per frame, the coordinates q minimising
 /// Σ wᵢ ‖xᵢ − x̂ᵢ(q)‖² over the observed markers plus Σ w_c (q_c − v_c)² over the coordinate
-/// tasks; locked coordinates held at their defaults, clamped ones kept within their ranges;
+/// tasks; locked coordinates held at their defaults, clamped ones kept within their ranges,
+/// coupled ones following their couplers (exactly, or weighted as the constraint weight says);
 /// a marker without an observation drops out of the sum. Levenberg–Marquardt on the analytic
 /// Jacobians (kinematics/forward.hpp), warm-started from the previous frame.
 #include <kinematics/forward.hpp>
@@ -10,6 +11,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -31,6 +33,11 @@ struct InverseKinematicsOptions {
   /// (m² per rad or per m) below this, and the last step shorter than this (rad or m).
   double accuracy = 1e-5;
   int max_iterations = 100;
+  /// OpenSim's constraint_weight: infinity (or not positive, as an unassigned one) enforces
+  /// the model's coordinate couplers exactly (each coupled coordinate follows its independent
+  /// one and is not free); a finite weight w adds w (q_dependent − s·f(q_independent))² per
+  /// coupler to the cost instead.
+  double constraint_weight = std::numeric_limits<double>::infinity();
 };
 
 /// One frame's solution and what OpenSim reports of it.
@@ -80,7 +87,10 @@ class InverseKinematics {
   std::vector<MarkerTask> markers_;
   std::vector<CoordinateTask> coordinates_;
   InverseKinematicsOptions options_;
-  std::vector<int> free_;  // coordinates that are not locked
+  bool strict_couplings() const noexcept;
+
+  std::vector<int> free_;        // coordinates neither locked nor (strictly) coupled
+  std::vector<int> free_index_;  // per coordinate: its index in free_, -1: not free
   Eigen::VectorXd start_;
   InverseKinematicsFrame frame_;
   mutable MultibodyPose pose_;

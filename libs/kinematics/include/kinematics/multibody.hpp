@@ -68,16 +68,34 @@ struct MultibodyMarker {
   Eigen::Vector3d location = Eigen::Vector3d::Zero();  ///< m, in the body frame
 };
 
+/// An enforced coordinate coupler (OpenSim's CoordinateCouplerConstraint): coordinate
+/// `dependent` is scale · f(q[independent]) and is not free.
+struct CoordinateCoupling {
+  std::string name;
+  int dependent = -1;    ///< index into Multibody::coordinates()
+  int independent = -1;  ///< index into Multibody::coordinates()
+  Function function;
+  double scale = 1;
+};
+
 class Multibody {
  public:
   /// \throws KinematicsError naming the joint for a joint class, axis or function it cannot
   /// evaluate, a reversed joint, a body no joint connects, a cycle, an axis driven by more than
-  /// one coordinate, a marker on a body that is not in the model.
+  /// one coordinate, a marker on a body that is not in the model; an enforced constraint other
+  /// than a coordinate coupler of one independent coordinate, or a coupler naming a coordinate
+  /// the model lacks, coupling a coordinate twice or to a coupled one.
   explicit Multibody(const io::osim::Model& model);
 
   const std::vector<MultibodyBody>& bodies() const noexcept { return bodies_; }
   const std::vector<MultibodyCoordinate>& coordinates() const noexcept { return coordinates_; }
   const std::vector<MultibodyMarker>& markers() const noexcept { return markers_; }
+  /// The enforced coordinate couplers, in the model's order.
+  const std::vector<CoordinateCoupling>& couplings() const noexcept { return couplings_; }
+  /// Sets each coupled coordinate of `q` from its independent one. \pre one value per coordinate.
+  void apply_couplings(Eigen::VectorXd& q) const;
+  /// Whether coordinate `c` is set by a coupler.
+  bool is_coupled(int c) const noexcept { return coupling_of_[static_cast<size_t>(c)] >= 0; }
   /// Every coordinate at its default value.
   Eigen::VectorXd default_coordinates() const;
   std::optional<int> coordinate_index(std::string_view name) const;
@@ -88,6 +106,9 @@ class Multibody {
   std::vector<MultibodyBody> bodies_;
   std::vector<MultibodyCoordinate> coordinates_;
   std::vector<MultibodyMarker> markers_;
+  std::vector<CoordinateCoupling> couplings_;
+  std::vector<int> coupling_of_;  // per coordinate: the coupling setting it, -1: none
+  void add_couplings(const io::osim::Model& model);
 };
 
 }  // namespace msk::kinematics
