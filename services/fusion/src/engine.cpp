@@ -36,6 +36,7 @@ struct FusionEngine::State {
   std::shared_ptr<const InverseKinematicsModel> ik_model;
   std::unique_ptr<kinematics::InverseKinematics> ik;
   std::vector<size_t> ik_stream_marker;            ///< per marker task, its stream position
+  std::vector<Eigen::Index> ik_file_column;        ///< per coordinate task, its coordinate file column (-1: none)
   std::vector<int> ik_task_body;                   ///< per marker task, the body its marker is on
   std::vector<int> region_body;                    ///< per region, its body in the multibody
   std::vector<std::vector<int>> joint_coordinate;  ///< per joint, per coordinate: its index in q (-1: none)
@@ -214,7 +215,9 @@ void FusionEngine::State::set_up_inverse_kinematics() {
                  : std::make_shared<const InverseKinematicsModel>(inverse_kinematics_model_of(model, markers));
   const InverseKinematicsModel& m = *ik_model;
   const auto& mb = m.multibody;
-  const auto tasks = kinematics::ik_tasks(mb, m.setup ? &*m.setup : nullptr, names);
+  const auto tasks =
+      kinematics::ik_tasks(mb, m.setup ? &*m.setup : nullptr, names, m.coordinate_file ? &*m.coordinate_file : nullptr);
+  ik_file_column = tasks.file_column;
   if (tasks.markers.empty())
     throw std::invalid_argument("inverse kinematics: no marker of the stream is a marker of the model");
   ik = std::make_unique<kinematics::InverseKinematics>(
@@ -245,6 +248,11 @@ void FusionEngine::State::solve_inverse_kinematics(std::span<const Eigen::Vector
     ik_observed[i] = p[ik_stream_marker[i]];
     ik_valid[i] = v[ik_stream_marker[i]];
   }
+  // A from_file task aims at the coordinate file's value at this frame's time.
+  for (size_t k = 0; k < ik_file_column.size(); ++k)
+    if (ik_file_column[k] >= 0)
+      ik->set_coordinate_value(k, kinematics::coordinate_file_value(*ik_model->coordinate_file, ik_file_column[k],
+                                                                    static_cast<double>(frame.frame_index) / rate_hz));
   const kinematics::InverseKinematicsFrame& solved = ik->solve(ik_observed, ik_valid);
   frame.inverse_kinematics = solved;
   const auto& mb = ik_model->multibody;

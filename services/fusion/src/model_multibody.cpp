@@ -2,10 +2,12 @@
 #include <fusion/inverse_kinematics_mode.hpp>
 
 #include <io/ik_setup.hpp>
+#include <io/mot.hpp>
 #include <io/osim.hpp>
 
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 
@@ -99,11 +101,20 @@ std::shared_ptr<const InverseKinematicsModel> load_inverse_kinematics(const std:
   if (ik_setup.empty() && osim.empty()) return nullptr;
   std::optional<io::IkSetup> setup;
   std::filesystem::path model_file = osim;
+  std::optional<io::CoordinateTrial> coordinate_file;
   if (!ik_setup.empty()) {
     setup = io::read_ik_setup(ik_setup);
-    if (model_file.empty()) model_file = std::filesystem::path(ik_setup).parent_path() / setup->model_file;
+    const std::filesystem::path folder = std::filesystem::path(ik_setup).parent_path();
+    if (model_file.empty()) model_file = folder / setup->model_file;
+    const bool from_file = std::any_of(
+        setup->coordinate_tasks.begin(), setup->coordinate_tasks.end(),
+        [](const auto& t) { return t.apply && t.value_type == io::IkCoordinateTask::ValueType::from_file; });
+    const std::string named = setup->coordinate_file.string();
+    if (from_file && !named.empty() && named != "Unassigned") coordinate_file = io::read_mot(folder / named);
   }
-  return std::make_shared<const InverseKinematicsModel>(io::read_osim(model_file), std::move(setup));
+  auto out = std::make_shared<InverseKinematicsModel>(io::read_osim(model_file), std::move(setup));
+  out->coordinate_file = std::move(coordinate_file);
+  return out;
 }
 
 }  // namespace msk::fusion

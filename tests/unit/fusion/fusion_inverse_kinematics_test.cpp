@@ -22,9 +22,13 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
+#include <cmath>
+#include <fstream>
 #include <map>
 #include <numbers>
+#include <sstream>
 
 namespace {
 
@@ -105,6 +109,67 @@ TEST(FusionInverseKinematics, AStreamWithoutTheModelsMarkersIsANamedError) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("no marker of the stream"), std::string::npos) << e.what();
   }
+}
+
+// OpenSim's from_file coordinate tasks: a setup whose lumbar_rotation task takes its values
+// from its coordinate_file (a .mot beside it, in degrees) draws the solution to the file's
+// value at each frame's time; without the task the trunk turns as the markers say.
+TEST(FusionInverseKinematics, AFromFileCoordinateTaskFollowsItsCoordinateFile) {
+  const fs::path dir = data_root() / "gait2392-subject01";
+  const fs::path tmp = fs::temp_directory_path() / ("msk_from_file_" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  const auto target = [](double t) { return 0.25 * std::sin(std::numbers::pi * t); };  // rad
+  {
+    std::ofstream mot(tmp / "trunk.mot");
+    mot << "Coordinates\nversion=1\nnRows=301\nnColumns=2\ninDegrees=yes\nendheader\ntime\tlumbar_rotation\n";
+    for (int i = 0; i <= 300; ++i) mot << i * 0.01 << '\t' << target(i * 0.01) * 180 / std::numbers::pi << '\n';
+    std::ifstream in(dir / "subject01_Setup_IK.xml");
+    std::stringstream text;
+    text << in.rdbuf();
+    std::string setup = text.str();
+    const auto replace = [&](const std::string& from, const std::string& to) {
+      const auto at = setup.find(from);
+      ASSERT_NE(at, std::string::npos) << from;
+      setup.replace(at, from.size(), to);
+    };
+    replace("<model_file>subject01_simbody.osim</model_file>",
+            "<model_file>" + (dir / "subject01_simbody.osim").string() + "</model_file>");
+    replace("<coordinate_file></coordinate_file>", "<coordinate_file>trunk.mot</coordinate_file>");
+    replace("<IKCoordinateTask name=\"subtalar_angle_r\">",
+            "<IKCoordinateTask name=\"lumbar_rotation\"><apply>true</apply><weight>100</weight>"
+            "<value_type>from_file</value_type></IKCoordinateTask><IKCoordinateTask name=\"subtalar_angle_r\">");
+    std::ofstream(tmp / "setup.xml") << setup;
+  }
+  const auto model = msk::atlas::patient_model_from_osim(dir / "subject01_simbody.osim");
+  const auto trial = io::read_trc(dir / "subject01_walk1.trc").trial;
+  const auto mean_distance = [&](std::shared_ptr<const fusion::InverseKinematicsModel> ik) {
+    fusion::FusionOptions options;
+    options.inverse_kinematics = ik;
+    fusion::FusionEngine engine(model, trial.marker_names, trial.frame_rate_hz, options);
+    const int c = *ik->multibody.coordinate_index("lumbar_rotation");
+    std::vector<Eigen::Vector3d> p(trial.marker_names.size());
+    std::vector<uint8_t> v(trial.marker_names.size());
+    double sum = 0;
+    for (Eigen::Index f = 0; f < trial.frame_count(); ++f) {
+      for (size_t m = 0; m < p.size(); ++m) {
+        p[m] = trial.position(f, static_cast<Eigen::Index>(m));
+        v[m] = trial.is_valid(f, static_cast<Eigen::Index>(m));
+      }
+      const auto& out = engine.process(static_cast<uint64_t>(f), p, v);
+      EXPECT_TRUE(out.inverse_kinematics->converged) << "frame " << f;
+      sum += std::abs(out.inverse_kinematics->q[c] - target(static_cast<double>(f) / trial.frame_rate_hz));
+    }
+    return sum / static_cast<double>(trial.frame_count());
+  };
+  const auto with_file = fusion::load_inverse_kinematics((tmp / "setup.xml").string(), "");
+  ASSERT_TRUE(with_file->coordinate_file.has_value());
+  const double following = mean_distance(with_file);
+  const double free = mean_distance(fusion::load_inverse_kinematics((dir / "subject01_Setup_IK.xml").string(), ""));
+  std::printf(
+      "lumbar_rotation from the distance to the coordinate file's: %.4f rad with the from_file task, %.4f without\n",
+      following, free);
+  EXPECT_LT(following, 0.2 * free);
+  fs::remove_all(tmp);
 }
 
 /// Every frame of `trial` through `engine`; the largest marker RMS, and the range of `coordinate`.

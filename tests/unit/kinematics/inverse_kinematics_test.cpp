@@ -116,9 +116,32 @@ TEST(IkTasks, TheSetupsTasksOnTheModelAndTheTrial) {
   io::IkSetup bad = w.setup;
   bad.coordinate_tasks[0].name = "no_such_angle";
   EXPECT_THROW(k::ik_tasks(mb, &bad, w.trial.marker_names), k::KinematicsError);
+  // A from_file task needs a coordinate file with its column.
   bad = w.setup;
   bad.coordinate_tasks[0].value_type = io::IkCoordinateTask::ValueType::from_file;
   EXPECT_THROW(k::ik_tasks(mb, &bad, w.trial.marker_names), k::KinematicsError);
+  io::CoordinateTrial file;
+  file.source = "coords.mot";
+  file.names = {"subtalar_angle_r"};
+  file.times_s = {0.0, 1.0, 2.0};
+  file.values.resize(3, 1);
+  file.values << 0.1, 0.3, -0.1;
+  const auto from_file = k::ik_tasks(mb, &bad, w.trial.marker_names, &file);
+  ASSERT_EQ(from_file.file_column.size(), 4u);
+  EXPECT_EQ(from_file.file_column[0], 0);
+  EXPECT_EQ(from_file.file_column[1], -1);
+  EXPECT_DOUBLE_EQ(from_file.coordinates[0].value, 0.1);
+  EXPECT_DOUBLE_EQ(k::coordinate_file_value(file, 0, -1), 0.1);  // held before the first row
+  EXPECT_DOUBLE_EQ(k::coordinate_file_value(file, 0, 0.5), 0.2);
+  EXPECT_NEAR(k::coordinate_file_value(file, 0, 1.75), 0.0, 1e-15);
+  EXPECT_DOUBLE_EQ(k::coordinate_file_value(file, 0, 9), -0.1);  // and after the last
+  file.names = {"other"};
+  try {
+    k::ik_tasks(mb, &bad, w.trial.marker_names, &file);
+    ADD_FAILURE() << "no error";
+  } catch (const k::KinematicsError& e) {
+    EXPECT_NE(std::string(e.what()).find("coords.mot has no column"), std::string::npos) << e.what();
+  }
 }
 
 TEST(InverseKinematicsGait2392, EveryFrameOfTheWalkIsAMinimum) {

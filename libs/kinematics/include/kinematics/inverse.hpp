@@ -68,6 +68,9 @@ class InverseKinematics {
   const InverseKinematicsFrame& solve(std::span<const Eigen::Vector3d> observed, std::span<const uint8_t> valid);
   /// The next solve starts from `q` (every coordinate).
   void set_start(const Eigen::VectorXd& q);
+  /// Coordinate task `task`'s target from now on (rad or m; a from_file task's per frame).
+  /// \pre task < the number of coordinate tasks.
+  void set_coordinate_value(size_t task, double value) { coordinates_[task].value = value; }
   /// The objective at `q` for these observations (what solve minimises).
   double cost(const Eigen::VectorXd& q, std::span<const Eigen::Vector3d> observed,
               std::span<const uint8_t> valid) const;

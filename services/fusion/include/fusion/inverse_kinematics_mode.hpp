@@ -4,6 +4,7 @@
 /// its generalised coordinates, and the IK setup whose tasks and weights it uses.
 #include <fusion/marker_model.hpp>
 #include <io/ik_setup.hpp>
+#include <io/mot.hpp>
 #include <io/osim_model.hpp>
 #include <kinematics/multibody.hpp>
 #include <model/patient_model.hpp>
@@ -22,6 +23,9 @@ struct InverseKinematicsModel {
   /// Marker weights, coordinate tasks and accuracy; without one every model marker the stream
   /// has weighs 1.
   std::optional<io::IkSetup> setup;
+  /// The setup's coordinate_file, read, when a coordinate task takes its values from it: the
+  /// task's target at each frame is the file's value at the frame's time (frame index / rate).
+  std::optional<io::CoordinateTrial> coordinate_file;
 };
 
 /// Any patient model with joints, for inverse kinematics: each region a body whose frame is the
@@ -35,7 +39,8 @@ InverseKinematicsModel inverse_kinematics_model_of(const model::PatientModel& mo
 
 /// The OpenSim model for inverse kinematics, as msk-fusion's --ik-setup / --osim name it:
 /// `osim` when not empty, else the setup's model_file (relative to the setup's folder, as
-/// OpenSim reads it), with the setup's tasks when `ik_setup` is not empty. Null when both are
+/// OpenSim reads it), with the setup's tasks when `ik_setup` is not empty and its
+/// coordinate_file (relative so too) when a task takes values from it. Null when both are
 /// empty. \throws io::IoError, io::ParseError naming the file; kinematics::KinematicsError.
 std::shared_ptr<const InverseKinematicsModel> load_inverse_kinematics(const std::string& ik_setup,
                                                                       const std::string& osim);
