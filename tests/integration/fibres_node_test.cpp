@@ -3,7 +3,8 @@
 // would) or the region poses (kinematic mode); the node publishes one fibre set per muscle per
 // frame. The rest frame reproduces the decomposition, a rigid motion of everything moves the
 // fibres rigidly, headers are carried through, and bad samples are named while the other
-// muscles and the next frames flow.
+// muscles and the next frames flow. In the lossless stream mode every frame of a burst is
+// evaluated, none superseded.
 //
 // The phantom's vertices are put on a 2^-20 m grid, so the surfaces (float on the wire) and
 // the rigid motion used (a quarter turn about z and a dyadic shift) are exact in float: the
@@ -209,6 +210,36 @@ TEST_P(FibresNodeOnBus, EmbeddedFibresAtRestAndUnderARigidMotion) {
 
 TEST_P(FibresNodeOnBus, KinematicFibresAtRestAndUnderARigidMotion) {
   check_rest_and_rigid(writer_side(), reader_side(), fibres::FibreMode::kinematic);
+}
+
+// A burst of frames, all at once, in kinematic mode: live, each muscle's worker keeps only the
+// newest (drops counted); lossless (both participants in the lossless stream mode), every
+// frame of every muscle is evaluated and published in order, none dropped.
+TEST_P(FibresNodeOnBus, LosslessEvaluatesEveryFrameOfABurst) {
+  const int frames = 60;  // within the live readers' depth (64): the bus keeps them all
+  for (const auto mode : {bus::StreamMode::live, bus::StreamMode::lossless}) {
+    const auto partition = unique_partition();
+    auto options = [&](bus::Vendor v) {
+      auto o = test_options(v, partition);
+      o.streams.mode = mode;
+      return o;
+    };
+    bus::Participant writer(options(GetParam().writer)), reader(options(GetParam().reader));
+    Rig rig(writer, reader, {.mode = fibres::FibreMode::kinematic});
+    ASSERT_TRUE(rig.start());
+    for (int f = 0; f < frames; ++f) rig.send(fibres::FibreMode::kinematic, static_cast<uint64_t>(f), rigid_motion());
+    ASSERT_TRUE(rig.settle(frames));
+    const size_t expected = rig.model.muscles.size() * frames;
+    const auto c = rig.node.counters();
+    if (mode == bus::StreamMode::live) {
+      EXPECT_GT(c.dropped, 0u) << "a burst the workers kept up with shows nothing";
+      continue;
+    }
+    ASSERT_TRUE(rig.receive(expected)) << rig.client.got.size() << " of " << expected << "; " << rig.node.last_error();
+    EXPECT_EQ(rig.client.received, expected);
+    EXPECT_EQ(c.dropped, 0u);
+    EXPECT_EQ(c.fibre_sets_out, expected);
+  }
 }
 
 // Frames 0-3 each spoil the first muscle's surface: too few vertices, a NaN vertex, a muscle

@@ -2,7 +2,8 @@
 // model and region poses of a hip sweep; the node publishes every muscle's lines of action
 // and deformed surface per frame. A frame with a bad pose gives named errors and the next
 // frames flow again. On the LHDL hip, muscle–muscle impenetrability keeps the iliacus and the
-// psoas out of each other's latest surfaces.
+// psoas out of each other's latest surfaces. In the lossless stream mode every frame of a
+// burst is deformed, none superseded.
 #include <harness/bus_fixture.hpp>
 
 #include <atlas/manifest.hpp>
@@ -14,6 +15,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -91,6 +93,52 @@ TEST_P(WrappingNodeOnBus, LinesAndDeformedMusclesForEveryFrame) {
   }
   EXPECT_EQ(node.counters().muscle_errors, 0u) << node.last_error();
   EXPECT_EQ(node.counters().meshes_dropped, 0u);
+}
+
+// A burst of frames, all at once: live, the muscle workers keep only the newest (drops are
+// counted); lossless (both participants in the lossless stream mode), every frame of every
+// muscle is deformed and published, in order, none dropped.
+TEST_P(WrappingNodeOnBus, LosslessDeformsEveryFrameOfABurst) {
+  const auto m = model::make_phantom_model();
+  const int frames = 60;
+  for (const auto mode : {bus::StreamMode::live, bus::StreamMode::lossless}) {
+    const auto partition = unique_partition();
+    auto options = [&](bus::Vendor v) {
+      auto o = test_options(v, partition);
+      o.streams.mode = mode;
+      return o;
+    };
+    bus::Participant writer(options(GetParam().writer)), reader(options(GetParam().reader));
+    Client client(writer);
+    wrapping::WrappingNode node(reader, {});
+    client.models.publish(m);
+    ASSERT_TRUE(client.poses.wait_for_matched(1, kWait));
+    ASSERT_TRUE(node.wait_for_sources(1, kWait));
+    ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.has_model(); }, kWait));
+    for (int f = 0; f < frames; ++f) client.poses.write(poses_at(m, static_cast<uint64_t>(f), f));
+    const size_t expected = m.muscles.size() * frames;
+    std::vector<uint64_t> order;
+    wait_until(
+        [&] {
+          node.spin_once(std::chrono::milliseconds(5));
+          while (auto s = client.meshes.try_take()) {
+            if (s->data.muscle == m.muscles[0].name) order.push_back(s->data.header.frame_index);
+            client.got_meshes[{s->data.muscle, s->data.header.frame_index}] = s->data;
+          }
+          return node.counters().frames_in == static_cast<uint64_t>(frames) && node.wait_idle(kWait) &&
+                 client.got_meshes.size() + node.counters().meshes_dropped >= expected;
+        },
+        kWait);
+    const auto c = node.counters();
+    if (mode == bus::StreamMode::live) {
+      EXPECT_GT(c.meshes_dropped, 0u) << "a burst the workers kept up with shows nothing";
+      continue;
+    }
+    EXPECT_EQ(client.got_meshes.size(), expected) << node.last_error();
+    EXPECT_EQ(c.meshes_dropped, 0u);
+    EXPECT_TRUE(std::is_sorted(order.begin(), order.end()));
+    EXPECT_EQ(order.size(), static_cast<size_t>(frames));
+  }
 }
 
 TEST_P(WrappingNodeOnBus, ABadPoseIsNamedAndTheNextFramesFlow) {

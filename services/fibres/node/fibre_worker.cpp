@@ -1,15 +1,17 @@
 #include "fibre_worker.hpp"
 
+#include <algorithm>
 #include <exception>
 
 namespace msk::fibres {
 
 FibreWorker::FibreWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle, FibresNodeOptions options,
-                         Done done)
+                         Done done, size_t queue)
     : model_(std::move(model)),
       muscle_(muscle),
       options_(std::move(options)),
       done_(std::move(done)),
+      mailbox_(queue),
       thread_([this](std::stop_token stop) { run(stop); }) {}
 
 FibreWorker::~FibreWorker() {
@@ -18,22 +20,21 @@ FibreWorker::~FibreWorker() {
 }
 
 void FibreWorker::stop() {
+  mailbox_.close();
   thread_.request_stop();
   if (thread_.joinable()) thread_.join();
 }
 
-void FibreWorker::post(FibreJob job) {
-  {
-    std::lock_guard lock(mutex_);
-    if (slot_) ++dropped_;
-    slot_ = std::move(job);
-  }
-  wake_.notify_one();
-}
+void FibreWorker::post(FibreJob job) { mailbox_.post(std::move(job)); }
 
 bool FibreWorker::wait_idle(std::chrono::milliseconds timeout) {
-  std::unique_lock lock(mutex_);
-  return idle_.wait_for(lock, timeout, [this] { return ready_ && !slot_ && !busy_; });
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  {
+    std::unique_lock lock(mutex_);
+    if (!ready_changed_.wait_until(lock, deadline, [this] { return ready_; })) return false;
+  }
+  return mailbox_.wait_idle(std::chrono::duration_cast<std::chrono::milliseconds>(
+      std::max(deadline - std::chrono::steady_clock::now(), std::chrono::steady_clock::duration::zero())));
 }
 
 std::shared_ptr<const MuscleDecomposition> FibreWorker::decomposition() const {
@@ -48,10 +49,10 @@ std::string FibreWorker::decomposition_error() const {
 
 void FibreWorker::run(std::stop_token stop) {
   decompose();
-  while (auto job = take_job(stop)) {
-    evaluate(*job);
+  while (mailbox_.wait(stop)) {
+    evaluate(mailbox_.take());
     ++completed_;
-    finish_job();
+    mailbox_.finish();
   }
 }
 
@@ -69,17 +70,7 @@ void FibreWorker::decompose() {
     error_ = std::move(error);
     ready_ = true;
   }
-  idle_.notify_all();
-}
-
-std::optional<FibreJob> FibreWorker::take_job(std::stop_token stop) {
-  std::unique_lock lock(mutex_);
-  if (!wake_.wait(lock, stop, [this] { return slot_.has_value(); }) || stop.stop_requested()) return std::nullopt;
-  // Marking busy in the same section as emptying the slot keeps wait_idle from seeing a gap.
-  std::optional<FibreJob> job = std::move(slot_);
-  slot_.reset();
-  busy_ = true;
-  return job;
+  ready_changed_.notify_all();
 }
 
 void FibreWorker::evaluate(const FibreJob& job) {
@@ -101,14 +92,6 @@ void FibreWorker::evaluate(const FibreJob& job) {
     }
   }
   done_(r);
-}
-
-void FibreWorker::finish_job() {
-  {
-    std::lock_guard lock(mutex_);
-    busy_ = false;
-  }
-  idle_.notify_all();
 }
 
 }  // namespace msk::fibres

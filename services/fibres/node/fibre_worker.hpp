@@ -1,11 +1,13 @@
 #pragma once
 // One muscle's fibres on its own thread: the thread first decomposes the muscle (once per model
 // revision, since a worker lives for one revision), then evaluates the frames the node posts
-// into a one-slot mailbox. A frame the worker has not started yet is replaced by a newer one
-// (counted as dropped), so a slow muscle never delays another and never queues up.
+// into its mailbox (runtime::FrameMailbox): live, a frame the worker has not started yet is
+// replaced by a newer one (counted as dropped), so a slow muscle never delays another and never
+// queues up; lossless, frames queue in order and posting waits for room.
 #include "muscle_decomposition.hpp"
 
 #include <model/patient_model.hpp>
+#include <runtime/frame_mailbox.hpp>
 #include <wire/types.hpp>
 
 #include <atomic>
@@ -45,8 +47,10 @@ class FibreWorker {
 
   /// Starts the thread, which decomposes muscle `muscle` of `model` first; a decomposition
   /// failure is kept and reported with every frame posted. `done` is called on the worker
-  /// thread for every frame. Precondition: muscle < model->muscles.size(), model not null.
-  FibreWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle, FibresNodeOptions options, Done done);
+  /// thread for every frame. `queue` 0: live; N: lossless with up to N frames waiting.
+  /// Precondition: muscle < model->muscles.size(), model not null.
+  FibreWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle, FibresNodeOptions options, Done done,
+              size_t queue = 0);
   /// Stops the thread (see stop()).
   ~FibreWorker();
   FibreWorker(const FibreWorker&) = delete;
@@ -56,10 +60,11 @@ class FibreWorker {
   /// decomposing or evaluating finishes that first; a frame still posted is left undone.
   /// Idempotent; frames posted afterwards are never evaluated.
   void stop();
-  /// Hands over the newest frame (replacing one not started yet, counted as dropped).
+  /// Hands over a frame: live, replacing one not started yet (counted as dropped); lossless,
+  /// waiting for room in the queue.
   void post(FibreJob job);
-  /// Frames replaced before they were started.
-  uint64_t dropped() const { return dropped_; }
+  /// Frames replaced before they were started (live).
+  uint64_t dropped() const { return mailbox_.dropped(); }
   /// Frames finished (fibres or error).
   uint64_t completed() const { return completed_; }
   /// Waits until the decomposition is over and no frame is waiting or running.
@@ -73,12 +78,8 @@ class FibreWorker {
   void run(std::stop_token stop);
   /// Decomposes the muscle; keeps the result or the error.
   void decompose();
-  /// Waits for a posted frame and takes it (marking the worker busy); nullopt when stopped.
-  std::optional<FibreJob> take_job(std::stop_token stop);
   /// Evaluates one frame and hands the result to `done_`.
   void evaluate(const FibreJob& job);
-  /// Marks the worker idle after a frame's result was handed over.
-  void finish_job();
 
   std::shared_ptr<const model::PatientModel> model_;
   size_t muscle_;
@@ -88,12 +89,10 @@ class FibreWorker {
   std::string error_;                                   ///< the decomposition's failure, under mutex_
   FibreFrame frame_;                                    ///< the thread's output buffer (allocated once)
   mutable std::mutex mutex_;
-  std::condition_variable_any wake_;  // _any: waits on the thread's stop token
-  std::condition_variable idle_;
-  std::optional<FibreJob> slot_;  ///< the posted frame not taken yet
-  bool ready_ = false;            ///< the decomposition is over (succeeded or failed)
-  bool busy_ = false;             ///< a frame was taken and its result is not handed over yet
-  std::atomic<uint64_t> dropped_{0}, completed_{0};
+  std::condition_variable ready_changed_;
+  bool ready_ = false;  ///< the decomposition is over (succeeded or failed)
+  runtime::FrameMailbox<FibreJob> mailbox_;
+  std::atomic<uint64_t> completed_{0};
   std::jthread thread_;  // last: starts once every other member exists
 };
 

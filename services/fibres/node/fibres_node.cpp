@@ -17,6 +17,7 @@ std::string describe(const msk::wire::RegionPoses& sample) {
 
 FibresNode::FibresNode(const bus::Participant& participant, FibresNodeOptions options)
     : options_(std::move(options)),
+      worker_queue_(runtime::mailbox_capacity(participant.options().streams.mode == bus::StreamMode::lossless)),
       assembler_(participant, options_.model_subject),
       failover_(participant, options_.replica.failover),
       fibres_(participant, topics::fibres, bus::qos_for(bus::QosProfile::stream, options_.stream_depth),
@@ -93,8 +94,8 @@ void FibresNode::rebuild(model::PatientModel m) {
   for (size_t k : options_.share.select(*model_)) {
     muscle_index_[model_->muscles[k].name] = workers.size();
     other_shares_.erase(model_->muscles[k].name);
-    workers.push_back(
-        std::make_unique<FibreWorker>(model_, k, options_, [this](const FibreResult& r) { finished(r); }));
+    workers.push_back(std::make_unique<FibreWorker>(
+        model_, k, options_, [this](const FibreResult& r) { finished(r); }, worker_queue_));
   }
   std::lock_guard lock(mutex_);
   workers_ = std::move(workers);

@@ -116,6 +116,8 @@ class FibresNode {
   runtime::StatusReport report(runtime::State state, std::string message) const;
 
   FibresNodeOptions options_;
+  /// Each worker's mailbox: live, or (a lossless participant) every frame kept in order.
+  size_t worker_queue_ = 0;
   model::ModelAssembler assembler_;
   std::optional<bus::Reader<msk::wire::DeformedMesh>> meshes_;
   std::optional<bus::Reader<msk::wire::RegionPoses>> poses_;

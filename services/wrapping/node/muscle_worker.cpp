@@ -22,7 +22,7 @@ DeformationOptions with_push_out(DeformationOptions o, const Impenetrability& ke
 MuscleWorker::MuscleWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle,
                            std::vector<std::vector<Eigen::Vector3d>> rest_lines, DeformationOptions options,
                            std::function<void(MuscleResult&&)> done, std::shared_ptr<FairSlots> slots,
-                           Impenetrability keep_out)
+                           Impenetrability keep_out, size_t queue)
     : model_(std::move(model)),
       muscle_(muscle),
       rest_lines_(std::move(rest_lines)),
@@ -30,37 +30,29 @@ MuscleWorker::MuscleWorker(std::shared_ptr<const model::PatientModel> model, siz
       done_(std::move(done)),
       slots_(std::move(slots)),
       keep_out_(std::move(keep_out)),
+      mailbox_(queue),
       thread_([this](std::stop_token stop) { run(stop); }) {}
 
 MuscleWorker::~MuscleWorker() {
   // The stop token wakes both waits (frame and CPU slot); the join must come before any
   // member the thread uses goes away.
+  mailbox_.close();
   thread_.request_stop();
   thread_.join();
 }
 
-void MuscleWorker::post(MuscleJob job) {
-  {
-    std::lock_guard lock(mutex_);
-    if (slot_) ++dropped_;
-    slot_ = std::move(job);
-  }
-  wake_.notify_one();
-}
+void MuscleWorker::post(MuscleJob job) { mailbox_.post(std::move(job)); }
 
-bool MuscleWorker::wait_idle(std::chrono::milliseconds timeout) {
-  std::unique_lock lock(mutex_);
-  return idle_.wait_for(lock, timeout, [this] { return !slot_ && !busy_; });
-}
+bool MuscleWorker::wait_idle(std::chrono::milliseconds timeout) { return mailbox_.wait_idle(timeout); }
 
 void MuscleWorker::run(std::stop_token stop) {
   setup();
-  while (wait_for_job(stop)) {
-    std::optional<MuscleResult> r = deform_newest(stop);
+  while (mailbox_.wait(stop)) {
+    std::optional<MuscleResult> r = deform_next(stop);
     if (!r) return;
     done_(std::move(*r));
     ++completed_;
-    finish_job();
+    mailbox_.finish();
   }
 }
 
@@ -84,36 +76,12 @@ void MuscleWorker::setup() {
   }
 }
 
-bool MuscleWorker::wait_for_job(std::stop_token stop) {
-  std::unique_lock lock(mutex_);
-  // The frame stays in the slot: only once a CPU slot is granted is the newest one taken.
-  return wake_.wait(lock, stop, [this] { return slot_.has_value(); }) && !stop.stop_requested();
-}
-
-std::optional<MuscleResult> MuscleWorker::deform_newest(std::stop_token stop) {
-  // Frames posted while this worker queues for the CPU replace the waiting one (and count
-  // as dropped), so the frame deformed is the newest at the moment the slot is granted.
+std::optional<MuscleResult> MuscleWorker::deform_next(std::stop_token stop) {
+  // The frame stays in the mailbox until a CPU slot is granted: live, frames posted meanwhile
+  // replace it (counted as dropped), so the frame deformed is the newest at that moment.
   FairSlots::Lease cpu(*slots_, stop);
   if (!cpu || stop.stop_requested()) return std::nullopt;
-  return deform(take_job());
-}
-
-MuscleJob MuscleWorker::take_job() {
-  std::lock_guard lock(mutex_);
-  // Only this thread empties the slot, so the frame wait_for_job saw (or a newer one) is
-  // still there; marking busy in the same section keeps wait_idle from seeing a gap.
-  MuscleJob job = std::move(*slot_);
-  slot_.reset();
-  busy_ = true;
-  return job;
-}
-
-void MuscleWorker::finish_job() {
-  {
-    std::lock_guard lock(mutex_);
-    busy_ = false;
-  }
-  idle_.notify_all();
+  return deform(mailbox_.take());
 }
 
 MuscleResult MuscleWorker::deform(const MuscleJob& job) {

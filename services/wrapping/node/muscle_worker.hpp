@@ -1,7 +1,8 @@
 #pragma once
-// One muscle's deformation on its own thread. The node posts the newest frame into a
-// one-slot mailbox; a frame the worker has not started yet is replaced (and counted as
-// dropped), so a slow muscle never delays another one and never falls behind the stream.
+// One muscle's deformation on its own thread. The node posts frames into its mailbox
+// (runtime::FrameMailbox): live, a frame the worker has not started yet is replaced (and
+// counted as dropped), so a slow muscle never delays another one and never falls behind the
+// stream; lossless, frames queue in order and posting waits for room.
 #include "fair_slots.hpp"
 #include "latest_surfaces.hpp"
 
@@ -9,6 +10,7 @@
 
 #include <geometry/aabb_tree.hpp>
 #include <model/patient_model.hpp>
+#include <runtime/frame_mailbox.hpp>
 
 #include <atomic>
 #include <condition_variable>
@@ -48,20 +50,22 @@ class MuscleWorker {
   /// muscles leave CPU for the rest of the pipeline on the same host; they take turns.
   /// `keep_out` names what the muscle is pushed out of (options.bone_impenetrability is set
   /// from it); with neighbours, every finished surface is also stored for them.
+  /// `queue` 0: live; N: lossless with up to N frames waiting.
   /// Precondition: `slots` is not null; with neighbours, keep_out.surfaces is not null.
   MuscleWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle,
                std::vector<std::vector<Eigen::Vector3d>> rest_lines, DeformationOptions options,
                std::function<void(MuscleResult&&)> done, std::shared_ptr<FairSlots> slots,
-               Impenetrability keep_out = {});
+               Impenetrability keep_out = {}, size_t queue = 0);
   /// Stops the thread: a worker waiting for a frame or a CPU slot leaves at once, one
   /// deforming finishes that frame first.
   ~MuscleWorker();
   MuscleWorker(const MuscleWorker&) = delete;
   MuscleWorker& operator=(const MuscleWorker&) = delete;
 
-  /// Hands over the newest frame (replacing one not started yet, counted as dropped).
+  /// Hands over a frame: live, replacing one not started yet (counted as dropped); lossless,
+  /// waiting for room in the queue.
   void post(MuscleJob job);
-  uint64_t dropped() const { return dropped_; }
+  uint64_t dropped() const { return mailbox_.dropped(); }
   uint64_t completed() const { return completed_; }
   /// Waits until no frame is waiting or running (for tests and orderly shutdown).
   bool wait_idle(std::chrono::milliseconds timeout);
@@ -70,14 +74,9 @@ class MuscleWorker {
   void run(std::stop_token stop);
   /// Builds the deformer and the bone trees; a failure is kept in setup_error_.
   void setup();
-  /// Waits for a posted frame; false when stopped first.
-  bool wait_for_job(std::stop_token stop);
-  /// Waits for a CPU slot, then deforms the newest posted frame; nullopt when stopped first.
-  std::optional<MuscleResult> deform_newest(std::stop_token stop);
-  /// Takes the posted frame and marks the worker busy. Precondition: a frame is posted.
-  MuscleJob take_job();
-  /// Marks the worker idle after a frame's result was handed over.
-  void finish_job();
+  /// Waits for a CPU slot, then deforms the next frame (live: the newest posted); nullopt when
+  /// stopped first. Precondition: a frame is waiting.
+  std::optional<MuscleResult> deform_next(std::stop_token stop);
   MuscleResult deform(const MuscleJob& job);
 
   std::shared_ptr<const model::PatientModel> model_;
@@ -97,12 +96,8 @@ class MuscleWorker {
   };
   std::vector<Bone> bones_;
   size_t origin_ = 0, insertion_ = 0;
-  std::mutex mutex_;
-  std::condition_variable_any wake_;  // _any: waits on the thread's stop token
-  std::condition_variable idle_;
-  std::optional<MuscleJob> slot_;  ///< the posted frame not taken yet
-  bool busy_ = false;              ///< a frame was taken and its result is not handed over yet
-  std::atomic<uint64_t> dropped_{0}, completed_{0};
+  runtime::FrameMailbox<MuscleJob> mailbox_;
+  std::atomic<uint64_t> completed_{0};
   std::jthread thread_;  // last: starts once every other member exists
 };
 

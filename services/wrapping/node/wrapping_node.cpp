@@ -26,6 +26,7 @@ wire::LineOfActionPaths to_wire(const MuscleLines& m, const std::string& subject
 
 WrappingNode::WrappingNode(const bus::Participant& participant, WrappingNodeOptions options)
     : options_(std::move(options)),
+      worker_queue_(runtime::mailbox_capacity(participant.options().streams.mode == bus::StreamMode::lossless)),
       assembler_(participant, options_.model_subject),
       poses_(participant, topics::regions, bus::QosProfile::stream, options_.stream_depth),
       failover_(participant, options_.replica.failover),
@@ -100,7 +101,7 @@ void WrappingNode::rebuild(model::PatientModel m) {
     for (const auto& l : at_rest[k].lines) lines.push_back(l.points);
     workers_.push_back(std::make_unique<MuscleWorker>(
         model_, k, std::move(lines), options_.deformation, [this](MuscleResult&& r) { finished(std::move(r)); }, slots,
-        keep_out[k]));
+        keep_out[k], worker_queue_));
   }
 }
 

@@ -101,6 +101,8 @@ class WrappingNode {
   runtime::StatusReport report(runtime::State state, std::string message) const;
 
   WrappingNodeOptions options_;
+  /// Each muscle worker's mailbox: live, or (a lossless participant) every frame kept in order.
+  size_t worker_queue_ = 0;
   model::ModelAssembler assembler_;
   bus::Reader<wire::RegionPoses> poses_;
   runtime::FailoverRole failover_;
