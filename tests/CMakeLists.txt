@@ -94,6 +94,12 @@ add_test(NAME fusion_ik
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/fusion_ik.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 176
                  ${MSK_DATA_ROOT})
 set_tests_properties(fusion_ik PROPERTIES TIMEOUT 200)
+# The phantom pipeline as processes in the lossless stream mode, its 240 frames as fast as the
+# slowest stage takes them: every muscle's line set, surface and fibre set of every frame
+# recorded; domain 177.
+add_test(NAME lossless_pipeline
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/lossless_pipeline.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 177)
+set_tests_properties(lossless_pipeline PROPERTIES TIMEOUT 300)
 # The viewer serving Foxglove's WebSocket protocol to Foxglove's own client, both vendors;
 # domains 174 and 175, ports 18474 and 18475.
 add_test(NAME foxglove_live
