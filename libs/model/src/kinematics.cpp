@@ -30,6 +30,13 @@ Pose joint_motion(const Joint& joint, std::span<const double> q) {
   return {r, joint.centre - r * joint.centre};
 }
 
+Eigen::Vector3d coordinate_axis(const Joint& joint, std::span<const double> q, size_t k) {
+  Eigen::Quaterniond before = Eigen::Quaterniond::Identity();
+  for (size_t i = 0; i < k; ++i)
+    before = before * Eigen::Quaterniond(Eigen::AngleAxisd(q[i], joint.coordinates[i].axis.normalized()));
+  return (before * joint.coordinates[k].axis.normalized()).normalized();
+}
+
 std::vector<Pose> region_motions(const PatientModel& model, const std::map<std::string, double>& coordinates) {
   const size_t n = model.regions.size();
   std::map<std::string, size_t> index;

@@ -46,6 +46,7 @@ MuscleLines LineOfActionSolver::solve_muscle(size_t m, const std::vector<model::
     for (size_t l = 0; l < muscle.lines.size(); ++l) {
       const auto& line = muscle.lines[l];
       std::vector<Eigen::Vector3d> points;
+      std::vector<size_t> regions;
       for (const auto& p : line.points) {
         if (!p.coordinate.empty()) {
           const auto q = coordinates.find(p.coordinate);
@@ -56,17 +57,21 @@ MuscleLines LineOfActionSolver::solve_muscle(size_t m, const std::vector<model::
         if (!motion.translation.allFinite() || !motion.rotation.coeffs().allFinite())
           throw std::invalid_argument("the pose of region " + p.region + " is not finite");
         points.push_back(motion * p.position);
+        regions.push_back(region_.at(p.region));
       }
       if (points.size() < 2) throw std::invalid_argument("line " + line.name + " has fewer than two active points");
       std::vector<WrapSurface> surfaces;
+      std::vector<size_t> surface_region;
       for (const auto& name : line.obstacles) {
         const auto& o = *std::find_if(muscle.obstacles.begin(), muscle.obstacles.end(),
                                       [&](const auto& x) { return x.name == name; });
         surfaces.push_back(WrapSurface::from_obstacle(o, motions[region_.at(o.region)]));
+        surface_region.push_back(region_.at(o.region));
       }
-      LinePath path{.name = line.name, .points = {points.front()}};
+      LinePath path{.name = line.name, .points = {points.front()}, .point_regions = {regions.front()}};
       for (size_t s = 0; s + 1 < points.size(); ++s) {
         WrapPath seg{.points = {points[s], points[s + 1]}, .length = (points[s + 1] - points[s]).norm()};
+        size_t on = 0;  // the region of the obstacle shaping the segment
         // The first obstacle the segment touches shapes it.
         for (size_t k = 0; k < surfaces.size(); ++k) {
           const auto key = std::make_tuple(m, l, s, k);
@@ -80,10 +85,13 @@ MuscleLines LineOfActionSolver::solve_muscle(size_t m, const std::vector<model::
           }
           winding_[key] = wrapped.winding;
           seg = std::move(wrapped);
+          on = surface_region[k];
           path.wrapped = true;
           break;
         }
         path.points.insert(path.points.end(), seg.points.begin() + 1, seg.points.end());
+        path.point_regions.insert(path.point_regions.end(), seg.points.size() - 2, on);
+        path.point_regions.push_back(regions[s + 1]);
         path.length += seg.length;
       }
       out.lines.push_back(std::move(path));

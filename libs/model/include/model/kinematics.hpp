@@ -19,6 +19,11 @@ Pose rotation_about(const Eigen::Vector3d& axis, double angle, const Eigen::Vect
 /// \throws std::invalid_argument when q.size() differs from the coordinate count.
 Pose joint_motion(const Joint& joint, std::span<const double> q);
 
+/// The unit axis coordinate `k` of `joint` turns about at `q`, in the parent's rest frame:
+/// R1(q1) … R(k−1)(q(k−1)) a_k (the rotations before it applied to its own axis), through the
+/// joint centre. \pre k < q.size() == the coordinate count.
+Eigen::Vector3d coordinate_axis(const Joint& joint, std::span<const double> q, size_t k);
+
 /// Whole-model forward kinematics: the motion (rest-pose model frame -> current model frame)
 /// of every region, in `model.regions` order, for the coordinate values `coordinates`
 /// (coordinate name -> value in rad; a coordinate of the model missing from the map takes its

@@ -20,6 +20,8 @@ namespace msk::wrapping {
 struct LinePath {
   std::string name;
   std::vector<Eigen::Vector3d> points;  ///< lab frame (m), including points on obstacles
+  /// Per point, the model region it moves with (an obstacle's region for a point on it).
+  std::vector<size_t> point_regions;
   double length = 0;                    ///< m
   bool wrapped = false;                 ///< an obstacle is touched
   /// Obstacles skipped because a segment endpoint lay inside them (the segment stays straight).
