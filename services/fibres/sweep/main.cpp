@@ -1,14 +1,19 @@
 // msk-fibres-sweep: decomposes a model's muscles into fibres and drives them through a joint sweep
 // (an OpenSim .mot) in kinematic mode; writes every fibre's length and moment arm as CSV, a plot
 // of moment arm against angle as SVG, and prints each muscle's min / max / mean (sd) moment arm
-// next to seed 001 Table 2 where the seed has the muscle and task.
+// next to seed 001 Table 2 where the seed has the muscle and task, and next to them its lines of
+// action's moment arms by OpenSim's definition (−∂l/∂q, wrapping::MomentArmSolver).
 #include <atlas/bundle.hpp>
 #include <atlas/manifest.hpp>
 #include <fibres/decomposition.hpp>
 #include <fibres/export.hpp>
 #include <fibres/joint_sweep.hpp>
 #include <io/mot.hpp>
+#include <model/joint_angles.hpp>
+#include <model/kinematics.hpp>
 #include <model/phantom.hpp>
+#include <wrapping/lines.hpp>
+#include <wrapping/moment_arms.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -47,12 +52,47 @@ void print_summary(const fibres::MuscleSweep& s) {
   std::printf("\n");
 }
 
+/// Per line of each muscle, its moment arm about `coordinate` at every pose (m).
+std::map<std::string, std::vector<double>> line_moment_arms(const model::PatientModel& model,
+                                                            const fibres::SweepPoses& poses,
+                                                            const std::string& coordinate) {
+  wrapping::LineOfActionSolver lines(model);
+  const wrapping::MomentArmSolver arms(model);
+  const auto& names = arms.coordinates();
+  const auto at = std::find(names.begin(), names.end(), coordinate);
+  if (at == names.end()) throw std::invalid_argument("coordinate " + coordinate + " is not of a joint of the model");
+  const auto k = static_cast<size_t>(at - names.begin());
+  std::map<std::string, std::vector<double>> out;
+  for (const auto& pose : poses) {
+    const auto motions = model::region_motions(model, pose);
+    const auto q = model::coordinate_values(model, motions);
+    for (const auto& mu : lines.solve(motions, q)) {
+      if (!mu.error.empty()) throw std::invalid_argument(mu.error);
+      for (const auto& l : mu.lines) out[mu.muscle + "/" + l.name].push_back(arms.moment_arms(l, motions, q)[k]);
+    }
+  }
+  return out;
+}
+
+/// The lines of `muscle`: min, max and mean of each line's moment arm over the sweep (cm).
+void print_lines(const std::map<std::string, std::vector<double>>& arms, const std::string& muscle) {
+  for (const auto& [key, r] : arms) {
+    if (key.rfind(muscle + "/", 0) != 0) continue;
+    double sum = 0;
+    for (const double x : r) sum += x;
+    std::printf("%-20s   line %-14s %6.1f %6.1f %6.1f   (-dl/dq)\n", "", key.substr(muscle.size() + 1).c_str(),
+                100 * *std::min_element(r.begin(), r.end()), 100 * *std::max_element(r.begin(), r.end()),
+                100 * sum / static_cast<double>(r.size()));
+  }
+}
+
 int run(const Inputs& in) {
   const auto model = load_model(in);
   const auto poses = fibres::sweep_poses(io::read_mot(in.mot));
   const auto kind = fibres::parse_template_kind(in.kind);
   std::vector<fibres::MuscleSweep> sweeps;
   std::vector<fibres::MuscleFibres> exported;
+  const auto lines = line_moment_arms(model, poses, in.coordinate);
   std::printf("%-20s %-18s moment arm (cm): min, max, mean (sd over fibres)\n", "coordinate", "muscle");
   for (const auto& muscle : model.muscles) {
     if (!in.muscles.empty() && std::find(in.muscles.begin(), in.muscles.end(), muscle.name) == in.muscles.end())
@@ -66,6 +106,7 @@ int run(const Inputs& in) {
     exported.push_back({.muscle = muscle.name, .rest = fibres::rest_frame(set), .blending_parameter = a});
     sweeps.push_back(fibres::sweep_muscle(model, muscle, exported.back().rest, a, poses, in.coordinate));
     print_summary(sweeps.back());
+    print_lines(lines, muscle.name);
   }
   if (sweeps.empty()) throw std::invalid_argument("no muscle to sweep");
   fs::create_directories(in.out_dir);
