@@ -7,11 +7,13 @@
 #include <harness/bus_fixture.hpp>
 
 #include <atlas/manifest.hpp>
+#include <model/joint_angles.hpp>
 #include <model/kinematics.hpp>
 #include <model/model_bus.hpp>
 #include <model/muscle_share.hpp>
 #include <model/phantom.hpp>
 #include <node/wrapping_node.hpp>
+#include <wrapping/moment_arms.hpp>
 
 #include <gtest/gtest.h>
 
@@ -87,9 +89,25 @@ TEST_P(WrappingNodeOnBus, LinesAndDeformedMusclesForEveryFrame) {
     EXPECT_LT(std::abs(mesh.diagnostics.volume_error_percent), 0.05) << key.first << " frame " << key.second;
     EXPECT_LT(mesh.diagnostics.attachment_drift, 1e-4) << key.first << " frame " << key.second;
   }
+  // Each line carries its moment arms about the hip's three coordinates (the phantom's
+  // muscles cross the hip), as the moment arm solver gives them at the frame's pose.
+  wrapping::LineOfActionSolver lines(m);
+  const wrapping::MomentArmSolver arms(m);
   for (const auto& [key, l] : client.got_lines) {
     ASSERT_FALSE(l.lines.empty());
     EXPECT_GT(l.lines[0].length, 0.05);
+    EXPECT_EQ(l.lines[0].moment_arm_coordinates,
+              (std::vector<std::string>{"hip_flexion_r", "hip_adduction_r", "hip_rotation_r"}));
+    if (key.second != 6) continue;
+    const auto motions = model::region_motions(m, {{"hip_flexion_r", 30.0 * std::numbers::pi / 180}});
+    const auto q = model::coordinate_values(m, motions);
+    const auto& solved = lines.solve(motions, q);
+    for (const auto& mu : solved)
+      if (mu.muscle == key.first) {
+        const auto r = arms.moment_arms(mu.lines[0], motions, q);
+        ASSERT_EQ(l.lines[0].moment_arms.size(), 3u);
+        for (size_t k = 0; k < 3; ++k) EXPECT_NEAR(l.lines[0].moment_arms[k], r[k], 1e-6) << key.first << " " << k;
+      }
   }
   EXPECT_EQ(node.counters().muscle_errors, 0u) << node.last_error();
   EXPECT_EQ(node.counters().meshes_dropped, 0u);

@@ -224,6 +224,8 @@ std::vector<SceneMessage> SceneBuilder::lines_of(const w::LineOfActionPaths& p, 
     for (const auto& v : l.points) points.push_back({v.x, v.y, v.z});
     e.lines.push_back(line_list(std::move(points), c, 3));
     values.push_back({l.name + "_length", l.length});
+    for (size_t k = 0; k < std::min(l.moment_arm_coordinates.size(), l.moment_arms.size()); ++k)
+      values.push_back({l.name + "_moment_arm_" + l.moment_arm_coordinates[k], l.moment_arms[k]});
   }
   return {scene_of(std::move(e)),
           series_of("muscle/lines", p.subject + "/" + p.muscle, p.header, receive_ns, std::move(values))};

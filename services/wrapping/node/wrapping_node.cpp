@@ -12,11 +12,18 @@
 namespace msk::wrapping {
 namespace {
 
-wire::LineOfActionPaths to_wire(const MuscleLines& m, const std::string& subject, const wire::FrameHeader& h) {
+/// The muscle's lines, each with its moment arms about the coordinates it crosses.
+wire::LineOfActionPaths to_wire(const MuscleLines& m, const std::string& subject, const wire::FrameHeader& h,
+                                const MomentArmSolver& arms, const std::vector<model::Pose>& motions,
+                                const std::map<std::string, double>& coordinates) {
   wire::LineOfActionPaths out{.subject = subject, .muscle = m.muscle, .header = h};
   for (const auto& l : m.lines) {
     wire::WrappedLine w{.name = l.name, .length = l.length, .wrapped = l.wrapped};
     for (const auto& p : l.points) w.points.push_back({p.x(), p.y(), p.z()});
+    const auto crossed = arms.crossed(l);
+    const auto r = arms.moment_arms(l, motions, coordinates);
+    for (size_t k = 0; k < r.size(); ++k)
+      if (crossed[k]) w.moment_arm_coordinates.push_back(arms.coordinates()[k]), w.moment_arms.push_back(r[k]);
     out.lines.push_back(std::move(w));
   }
   return out;
@@ -66,6 +73,7 @@ void WrappingNode::fail(const std::string& what, bool muscle) {
 void WrappingNode::rebuild(model::PatientModel m) {
   workers_.clear();
   solver_.reset();
+  arms_.reset();
   model_ = std::make_shared<const model::PatientModel>(std::move(m));
   {
     std::lock_guard lock(mutex_);
@@ -78,9 +86,11 @@ void WrappingNode::rebuild(model::PatientModel m) {
     fail("model '" + model_->subject + "' has no muscle " + model::join_names(missing), false);
   try {
     solver_ = std::make_unique<LineOfActionSolver>(*model_, options_.wrap);
+    arms_ = std::make_unique<MomentArmSolver>(*model_);
   } catch (const std::exception& e) {
     fail("model '" + model_->subject + "' revision " + std::to_string(model_->revision) + ": " + e.what(), false);
     solver_.reset();
+    arms_.reset();
     return;
   }
   if (!options_.deform) return;
@@ -175,7 +185,7 @@ void WrappingNode::handle(const wire::RegionPoses& sample) {
     }
     {
       std::lock_guard lock(mutex_);
-      lines_.write(to_wire(all[k], model_->subject, header));
+      lines_.write(to_wire(all[k], model_->subject, header, *arms_, motions, coordinates_));
       ++counters_.line_sets_out;
     }
     last_frame_ = std::max(last_frame_, header.frame_index);

@@ -7,6 +7,7 @@
 #include "muscle_worker.hpp"
 
 #include <wrapping/lines.hpp>
+#include <wrapping/moment_arms.hpp>
 
 #include <bus/participant.hpp>
 #include <bus/reader.hpp>
@@ -115,6 +116,7 @@ class WrappingNode {
   uint64_t last_frame_ = 0;
   std::shared_ptr<const model::PatientModel> model_;
   std::unique_ptr<LineOfActionSolver> solver_;
+  std::unique_ptr<MomentArmSolver> arms_;               ///< of the same revision as solver_
   std::vector<bool> in_share_;                          ///< per model muscle
   std::vector<std::unique_ptr<MuscleWorker>> workers_;  ///< per model muscle; null outside the share
   std::map<std::string, double> coordinates_;

@@ -360,6 +360,8 @@ TEST(recorder_scene, LinesOfActionAreOneLineEach) {
   b.points = {{1, 1, 1}, {1.5, 1, 1}};
   b.length = 0.5;
   b.wrapped = true;
+  b.moment_arm_coordinates = {"hip_flexion_r", "hip_rotation_r"};
+  b.moment_arms = {0.021, -0.004};
   p.lines = {a, b};
   const auto out = add(scene, "msk::LineOfActionPaths", p);
   ASSERT_EQ(out.size(), 2u);
@@ -372,7 +374,11 @@ TEST(recorder_scene, LinesOfActionAreOneLineEach) {
   EXPECT_EQ(e.lines[0].points, (std::vector<fx::Point3>{{0, 0, 0}, {0.1, 0.2, 0.3}, {0.2, 0.4, 0.5}}));
   EXPECT_EQ(e.lines[1].indices, (std::vector<uint32_t>{0, 1}));
   EXPECT_EQ(e.lines[1].points, (std::vector<fx::Point3>{{1, 1, 1}, {1.5, 1, 1}}));
-  expect_series(out[1], "muscle/lines", "S01/m2", {{"m2_anterior_length", 0.55}, {"m2_posterior_length", 0.5}});
+  expect_series(out[1], "muscle/lines", "S01/m2",
+                {{"m2_anterior_length", 0.55},
+                 {"m2_posterior_length", 0.5},
+                 {"m2_posterior_moment_arm_hip_flexion_r", 0.021},
+                 {"m2_posterior_moment_arm_hip_rotation_r", -0.004}});
 }
 
 TEST(recorder_scene, JointValuesAreNamedByTheJointsCoordinates) {
