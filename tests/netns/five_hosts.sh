@@ -12,7 +12,7 @@
 #   e: the recorder (motion/markers, regions, joints, muscle/lines), a recorder of the model and
 #      the marker set, and the viewer.
 # Checked: every frame fused, every muscle's lines of action on every frame in the recording
-# on e, the fibres of every muscle built there, the fusion .mot identical to the one of a
+# on e, a fibre set of every muscle for every frame on d (lossless: 1732 x 4), the fusion .mot identical to the one of a
 # single-host run of the same trial (scaling, fusion and source on this machine's loopback),
 # and every message of the recording (model, markers, poses, joint centres, lines) decoded by
 # Foxglove's OMG IDL libraries (tests/tools/mcap-validate/decode.mjs).
@@ -100,7 +100,8 @@ launcher=$!
 ip netns exec "$(ns e)" "$launch" wait "$deployment" --vendor cyclone --config "$work/cyclonedds-e.xml" --timeout 1500 \
   --until source.process==done --until "fusion.frames_out==$frames" \
   --until "wrapping-1.frames_in==$frames" --until "wrapping-2.frames_in==$frames" \
-  --until "recorder.frames_in==$((frames * (muscles + 3)))" --json > "$work/wait.out" 2> "$work/wait.err" ||
+  --until "recorder.frames_in==$((frames * (muscles + 3)))" --until "fibres.frames_out==$((frames * muscles))" \
+  --json > "$work/wait.out" 2> "$work/wait.err" ||
   fail "the pipeline across five hosts did not carry every frame"
 ip netns exec "$(ns e)" "$launch" status "$deployment" --vendor cyclone --config "$work/cyclonedds-e.xml" --json \
   > "$work/status.json"
@@ -109,7 +110,8 @@ for row in '"service":"fusion","host":"b"' '"service":"wrapping-1","host":"c"' '
   grep -q "$row,\"process\":\"ready\"" "$work/status.json" || fail "not ready: $row: $(cat "$work/status.json")"
 done
 fibre_sets=$(sed -n 's/.*"service":"fibres","host":"d".*"frames_out":\([0-9]*\),.*/\1/p' "$work/status.json")
-((${fibre_sets:-0} > 0)) || fail "no fibre sets on host d: $(cat "$work/status.json")"
+# Lossless: every muscle's surface of every frame deformed on c and d, and its fibres on d.
+((${fibre_sets:-0} == frames * muscles)) || fail "$fibre_sets of $((frames * muscles)) fibre sets on host d: $(cat "$work/status.json")"
 kill -TERM "$launcher"
 wait "$launcher" || fail "msk-launch exited $? (a service failed)"
 launcher=""
