@@ -68,12 +68,8 @@ wire::DeformedMesh rest_surface(const model::PatientModel& m, const model::Muscl
 TEST_P(BackPressure, AStoppedReaderNeverHoldsTheWriterUp) {
   const auto [pair, mode] = GetParam();
   const auto partition = unique_partition();
-  auto options = [&](bus::Vendor v) {
-    auto o = test_options(v, partition);
-    o.streams.mode = mode;
-    return o;
-  };
-  bus::Participant writer_side(options(pair.writer)), reader_side(options(pair.reader));
+  bus::Participant writer_side(test_options(pair.writer, partition, mode)),
+      reader_side(test_options(pair.reader, partition, mode));
   // Live: muscles of 8000 vertices (96 kB a frame), so the 300 frames a stopped reader misses
   // are far more than its socket buffers (4 MB) hold while it is stopped. Lossless: the
   // phantom's own 320 (4 kB); with 96 kB frames a Cyclone DDS writer gives up on a reader

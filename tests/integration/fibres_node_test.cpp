@@ -219,12 +219,8 @@ TEST_P(FibresNodeOnBus, LosslessEvaluatesEveryFrameOfABurst) {
   const int frames = 60;  // within the live readers' depth (64): the bus keeps them all
   for (const auto mode : {bus::StreamMode::live, bus::StreamMode::lossless}) {
     const auto partition = unique_partition();
-    auto options = [&](bus::Vendor v) {
-      auto o = test_options(v, partition);
-      o.streams.mode = mode;
-      return o;
-    };
-    bus::Participant writer(options(GetParam().writer)), reader(options(GetParam().reader));
+    bus::Participant writer(test_options(GetParam().writer, partition, mode)),
+        reader(test_options(GetParam().reader, partition, mode));
     Rig rig(writer, reader, {.mode = fibres::FibreMode::kinematic});
     ASSERT_TRUE(rig.start());
     for (int f = 0; f < frames; ++f) rig.send(fibres::FibreMode::kinematic, static_cast<uint64_t>(f), rigid_motion());

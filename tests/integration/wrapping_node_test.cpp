@@ -121,12 +121,8 @@ TEST_P(WrappingNodeOnBus, LosslessDeformsEveryFrameOfABurst) {
   const int frames = 60;
   for (const auto mode : {bus::StreamMode::live, bus::StreamMode::lossless}) {
     const auto partition = unique_partition();
-    auto options = [&](bus::Vendor v) {
-      auto o = test_options(v, partition);
-      o.streams.mode = mode;
-      return o;
-    };
-    bus::Participant writer(options(GetParam().writer)), reader(options(GetParam().reader));
+    bus::Participant writer(test_options(GetParam().writer, partition, mode)),
+        reader(test_options(GetParam().reader, partition, mode));
     Client client(writer);
     wrapping::WrappingNode node(reader, {});
     client.models.publish(m);

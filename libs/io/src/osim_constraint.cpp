@@ -1,5 +1,5 @@
 // The ConstraintSet of an OpenSim model, read and written: coordinate couplers in full, other
-// classes by name (written back only when they are couplers).
+// classes read by name (check_writable refuses to write them).
 #include "osim_internal.hpp"
 #include "osim_write_internal.hpp"
 
@@ -29,26 +29,17 @@ std::vector<Constraint> read_constraints(const Reader& reader, const XMLElement&
   return out;
 }
 
-void write_constraints(XmlOut& out, const Model& model) {
-  out.open("ConstraintSet", std::string("constraintset"));
-  out.open("objects");
-  for (const auto& c : model.constraints) {
-    if (c.class_name != "CoordinateCouplerConstraint") continue;
-    out.open("CoordinateCouplerConstraint", c.name);
-    out.leaf("isEnforced", c.enforced);
-    out.open("coupled_coordinates_function");
-    write_function(out, c.function, nullptr);
-    out.close();
-    std::string independent;
-    for (const auto& name : c.independent_coordinates) independent += (independent.empty() ? "" : " ") + name;
-    out.leaf("independent_coordinate_names", independent);
-    out.leaf("dependent_coordinate_name", c.dependent_coordinate);
-    out.leaf("scale_factor", c.scale_factor);
-    out.close();
-  }
+void write_coupler(XmlOut& out, const Constraint& c) {
+  out.open("CoordinateCouplerConstraint", c.name);
+  out.leaf("isEnforced", c.enforced);
+  out.open("coupled_coordinates_function");
+  write_function(out, c.function, nullptr);
   out.close();
-  out.open("groups");
-  out.close();
+  std::string independent;
+  for (const auto& name : c.independent_coordinates) independent += (independent.empty() ? "" : " ") + name;
+  out.leaf("independent_coordinate_names", independent);
+  out.leaf("dependent_coordinate_name", c.dependent_coordinate);
+  out.leaf("scale_factor", c.scale_factor);
   out.close();
 }
 

@@ -171,7 +171,8 @@ std::string format_osim(const OsimModel& model, const OsimWriteOptions& options)
   out.leaf("force_units", std::string("N"));
   write_set(out, "BodySet", "bodyset", model.bodies, [&](const osim::Body& b) { write_body(out, model, b); });
   write_set(out, "JointSet", "jointset", model.joints, [&](const osim::Joint& j) { write_joint(out, model, j); });
-  osim::detail::write_constraints(out, model);
+  write_set(out, "ConstraintSet", "constraintset", model.constraints,
+            [&](const osim::Constraint& c) { osim::detail::write_coupler(out, c); });
   osim::detail::write_forces(out, model, options);
   osim::detail::write_markers(out, model);
   out.close();

@@ -46,9 +46,8 @@ std::string coordinate_path(const Model& model, const std::string& coordinate);
 void write_function(XmlOut& out, const Function& f, const char* name);
 /// Writes the MarkerSet.
 void write_markers(XmlOut& out, const Model& model);
-/// Writes the ConstraintSet's coordinate couplers (osim_constraint.cpp; other classes are
-/// not written).
-void write_constraints(XmlOut& out, const Model& model);
+/// Writes one CoordinateCouplerConstraint (osim_constraint.cpp). \pre c is a coupler.
+void write_coupler(XmlOut& out, const Constraint& c);
 /// Writes the ForceSet (muscles as `options.muscle_class`).
 void write_forces(XmlOut& out, const Model& model, const OsimWriteOptions& options);
 /// Throws std::invalid_argument describing the first inconsistency write_osim cannot write.

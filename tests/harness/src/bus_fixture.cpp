@@ -36,15 +36,18 @@ std::string unique_partition() {
 }
 
 std::string loopback_config(bus::Vendor vendor) {
-  return std::string(MSK_DEPLOY_DIR) + (vendor == bus::Vendor::cyclone ? "/cyclonedds/loopback.xml" : "/fastdds/loopback.xml");
+  return std::string(MSK_DEPLOY_DIR) +
+         (vendor == bus::Vendor::cyclone ? "/cyclonedds/loopback.xml" : "/fastdds/loopback.xml");
 }
 
-bus::ParticipantOptions test_options(bus::Vendor vendor, const std::string& partition) {
-  return {.vendor = vendor,
-          .domain = test_domain(),
-          .name = "msk-test",
-          .config_file = loopback_config(vendor),
-          .partition = partition};
+bus::ParticipantOptions test_options(bus::Vendor vendor, const std::string& partition, bus::StreamMode mode) {
+  bus::ParticipantOptions o{.vendor = vendor,
+                            .domain = test_domain(),
+                            .name = "msk-test",
+                            .config_file = loopback_config(vendor),
+                            .partition = partition};
+  o.streams.mode = mode;
+  return o;
 }
 
 std::string topic_for_type(const std::string& prefix, const std::string& type_name) {

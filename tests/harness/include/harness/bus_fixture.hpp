@@ -41,8 +41,10 @@ std::string unique_partition();
 /// The loopback config file of `vendor` in deploy/ (compiled-in path).
 std::string loopback_config(bus::Vendor vendor);
 
-/// Options for a participant of `vendor` on the test domain, in `partition`, loopback only.
-bus::ParticipantOptions test_options(bus::Vendor vendor, const std::string& partition);
+/// Options for a participant of `vendor` on the test domain, in `partition`, loopback only,
+/// its frame streams in `mode`.
+bus::ParticipantOptions test_options(bus::Vendor vendor, const std::string& partition,
+                                     bus::StreamMode mode = bus::StreamMode::live);
 
 /// A topic name for type T under `prefix` ("::" is not allowed in DDS topic names).
 std::string topic_for_type(const std::string& prefix, const std::string& type_name);
