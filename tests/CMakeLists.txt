@@ -99,7 +99,7 @@ set_tests_properties(fusion_ik PROPERTIES TIMEOUT 200)
 # recorded; domain 177.
 add_test(NAME lossless_pipeline
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/lossless_pipeline.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 177)
-set_tests_properties(lossless_pipeline PROPERTIES TIMEOUT 300)
+set_tests_properties(lossless_pipeline PROPERTIES TIMEOUT 400)
 # The viewer serving Foxglove's WebSocket protocol to Foxglove's own client, both vendors;
 # domains 174 and 175, ports 18474 and 18475.
 add_test(NAME foxglove_live

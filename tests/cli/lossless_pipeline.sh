@@ -19,19 +19,24 @@ frames=240
   --topic muscle/fibres -o "$work/run.mcap" --quiet > "$work/record.out" 2>&1 &
 recorder=$!
 pids+=("$recorder")
-"$bin/msk-scaling" --phantom --phantom-patient --publish --seconds 300 "${cyclone[@]}" --quiet > "$work/scaling.out" 2>&1 &
+"$bin/msk-scaling" --phantom --phantom-patient --publish --seconds 200 "${cyclone[@]}" --quiet > "$work/scaling.out" 2>&1 &
 pids+=($!)
-"$bin/msk-fibres" "${fastdds[@]}" --model-subject phantom --seconds 280 > "$work/fibres.out" 2>&1 &
+"$bin/msk-fibres" "${fastdds[@]}" --model-subject phantom --seconds 180 > "$work/fibres.out" 2>&1 &
 fibres=$!
 pids+=("$fibres")
-"$bin/msk-wrapping" "${cyclone[@]}" --model-subject phantom --frames "$frames" --seconds 280 > "$work/wrapping.out" 2>&1 &
+"$bin/msk-wrapping" "${cyclone[@]}" --model-subject phantom --frames "$frames" --seconds 150 > "$work/wrapping.out" 2>&1 &
 wrapping=$!
 pids+=("$wrapping")
-"$bin/msk-fusion" "${fastdds[@]}" --model-subject phantom --frames "$frames" --seconds 280 > "$work/fusion.out" 2>&1 &
+# A volatile reader loses what is written before it has matched the writer: fusion waits for
+# its two readers of motion/regions (wrapping, the recorder), and the source settles 3 s after
+# fusion matched it, so every reader of every stage has matched before the first frame.
+"$bin/msk-fusion" "${fastdds[@]}" --model-subject phantom --frames "$frames" --seconds 150 --wait-subscribers 2 \
+  > "$work/fusion.out" 2>&1 &
 fusion=$!
 pids+=("$fusion")
 wait_for grep -q "msk-wrapping: following" "$work/wrapping.out" || fail "msk-wrapping did not get the model"
-"$bin/msk-motion-source" "${cyclone[@]}" --phantom --fast --wait-subscribers 1 --wait-timeout 120 \
+wait_for grep -q "msk-fibres: following" "$work/fibres.out" || fail "msk-fibres did not get the model"
+"$bin/msk-motion-source" "${cyclone[@]}" --phantom --fast --wait-subscribers 1 --wait-timeout 60 --settle 3 \
   > "$work/source.out" 2>&1 || fail "the source failed"
 wait "$fusion" || fail "msk-fusion exited $?"
 wait "$wrapping" || fail "msk-wrapping exited $?"
