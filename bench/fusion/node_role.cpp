@@ -31,9 +31,7 @@ int run_node_role(const Endpoint& endpoint, const NodeRoleOptions& options, std:
   }
   o.fusion.calibration.frame_count = 20;
   o.fusion.inverse_kinematics = msk::fusion::load_inverse_kinematics(options.ik_setup, "");
-  o.fusion.solver = options.solver == "ik"             ? msk::fusion::FusionSolver::inverse_kinematics
-                    : options.solver == "registration" ? msk::fusion::FusionSolver::registration
-                                                       : msk::fusion::FusionSolver::automatic;
+  o.fusion.solver = msk::fusion::parse_fusion_solver(options.solver);
   bus::Participant participant(lossless(participant_options(endpoint, "msk-bench-fusion-node")));
   msk::fusion::FusionNode node(participant, std::move(o));
   const auto zero = std::chrono::milliseconds(0);

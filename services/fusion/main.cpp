@@ -206,9 +206,7 @@ int main(int argc, char** argv) {
     if (solver != "auto" && o.fusion.inverse_kinematics)
       throw std::invalid_argument("--solver " + solver +
                                   " solves on the bus model; --ik-setup and --osim on an OpenSim model: one of them");
-    o.fusion.solver = solver == "ik"             ? msk::fusion::FusionSolver::inverse_kinematics
-                      : solver == "registration" ? msk::fusion::FusionSolver::registration
-                                                 : msk::fusion::FusionSolver::automatic;
+    o.fusion.solver = msk::fusion::parse_fusion_solver(solver);
     if (!marker_errors.empty() && !o.fusion.inverse_kinematics)
       throw std::invalid_argument("--write-marker-errors needs an OpenSim model (--ik-setup or --osim)");
     std::optional<msk::fusion::cli::IkFiles> ik_files;

@@ -56,6 +56,13 @@ struct FusionEngine::State {
   void solve_inverse_kinematics(std::span<const Eigen::Vector3d> p, std::span<const uint8_t> v);
 };
 
+FusionSolver parse_fusion_solver(std::string_view name) {
+  if (name == "auto") return FusionSolver::automatic;
+  if (name == "ik") return FusionSolver::inverse_kinematics;
+  if (name == "registration") return FusionSolver::registration;
+  throw std::invalid_argument("solver '" + std::string(name) + "': expected auto, ik or registration");
+}
+
 FusionEngine::FusionEngine(model::PatientModel model, std::vector<std::string> marker_names, double frame_rate_hz,
                            FusionOptions options, const io::MarkerTrial* static_trial)
     : s_(std::make_unique<State>()) {

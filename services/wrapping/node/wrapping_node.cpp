@@ -21,7 +21,7 @@ wire::LineOfActionPaths to_wire(const MuscleLines& m, const std::string& subject
     wire::WrappedLine w{.name = l.name, .length = l.length, .wrapped = l.wrapped};
     for (const auto& p : l.points) w.points.push_back({p.x(), p.y(), p.z()});
     const auto crossed = arms.crossed(l);
-    const auto r = arms.moment_arms(l, motions, coordinates);
+    const auto r = arms.moment_arms(l, motions, coordinates, crossed);
     for (size_t k = 0; k < r.size(); ++k)
       if (crossed[k]) w.moment_arm_coordinates.push_back(arms.coordinates()[k]), w.moment_arms.push_back(r[k]);
     out.lines.push_back(std::move(w));

@@ -58,7 +58,12 @@ std::vector<bool> MomentArmSolver::crossed(const LinePath& path) const {
 
 std::vector<double> MomentArmSolver::moment_arms(const LinePath& path, const std::vector<model::Pose>& motions,
                                                  const std::map<std::string, double>& coordinates) const {
-  const auto across = crossed(path);
+  return moment_arms(path, motions, coordinates, crossed(path));
+}
+
+std::vector<double> MomentArmSolver::moment_arms(const LinePath& path, const std::vector<model::Pose>& motions,
+                                                 const std::map<std::string, double>& coordinates,
+                                                 const std::vector<bool>& across) const {
   std::vector<double> out(axes_.size(), 0.0);
   for (size_t a = 0; a < axes_.size(); ++a) {
     if (!across[a]) continue;

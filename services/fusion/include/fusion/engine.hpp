@@ -18,6 +18,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace msk::fusion {
@@ -60,6 +61,10 @@ enum class FusionSolver {
   /// calibrated).
   inverse_kinematics,
 };
+
+/// "auto", "ik" or "registration" as a FusionSolver (msk-fusion's --solver).
+/// \throws std::invalid_argument naming anything else.
+FusionSolver parse_fusion_solver(std::string_view name);
 
 /// Settings of the pipeline.
 struct FusionOptions {

@@ -37,6 +37,10 @@ class MomentArmSolver {
   /// \pre the path came from a LineOfActionSolver of the same model at those motions.
   std::vector<double> moment_arms(const LinePath& path, const std::vector<model::Pose>& region_motions,
                                   const std::map<std::string, double>& coordinates) const;
+  /// The same with crossed(path) already at hand.
+  std::vector<double> moment_arms(const LinePath& path, const std::vector<model::Pose>& region_motions,
+                                  const std::map<std::string, double>& coordinates,
+                                  const std::vector<bool>& crossed) const;
 
  private:
   struct Axis {
