@@ -79,11 +79,13 @@ class Validator {
            "unknown stream_mode '" + m + "' (live or lossless)");
     hosts(out);
     std::vector<ServiceSpec> services;
+    std::vector<int> declared;  // per process: the index of the service block it came from
     std::map<std::string, std::vector<std::string>> instances;  // declared name -> process names
     for (int i = 0; i < d_.service_size(); ++i)
       for (auto& spec : replicate(i, service(i, out), out)) {
         instances[d_.service(i).name()].push_back(spec.name);
         services.push_back(std::move(spec));
+        declared.push_back(i);
       }
     if (services.empty()) fail(0, "no service");
     unique_names(services);
@@ -92,7 +94,7 @@ class Validator {
       for (const auto& dep : spec.after) after.insert(after.end(), instances[dep].begin(), instances[dep].end());
       spec.after = std::move(after);
     }
-    ports(services);
+    ports(services, declared);
     out.services = start_order(std::move(services));
     return out;
   }
@@ -331,14 +333,15 @@ class Validator {
     return out;
   }
 
-  void ports(const std::vector<ServiceSpec>& services) const {
+  // declared[k]: the service block process k came from (replicas make several of one).
+  void ports(const std::vector<ServiceSpec>& services, const std::vector<int>& declared) const {
     std::map<std::pair<std::string, uint32_t>, std::string> taken;
     for (size_t k = 0; k < services.size(); ++k) {
       const auto& s = services[k];
       if (!s.port) continue;
       const auto [it, fresh] = taken.emplace(std::make_pair(s.host, s.port), s.name);
       if (!fresh)
-        fail(line_in(nested(&tree_, d_, "service", int(k)), d_.service(int(k)), "port", -1, s.line),
+        fail(line_in(nested(&tree_, d_, "service", declared[k]), d_.service(declared[k]), "port", -1, s.line),
              "services '" + it->second + "' and '" + s.name + "' both listen on port " + std::to_string(s.port) +
                  " of host '" + s.host + "'");
     }
