@@ -100,6 +100,12 @@ std::string format_mot(const CoordinateTrial& trial, const MotWriteOptions& opti
       out += k + "=" + std::string(trim(value)) + "\n";
     }
   }
+  for (const auto& line : options.description) {
+    if (has_line_break(line) || line.find('=') != std::string::npos || to_lower(trim(line)) == "endheader")
+      throw std::invalid_argument(where + ": description line '" + line +
+                                  "' holds '=' or a line break, or is 'endheader'");
+    out += line + "\n";
+  }
   out += "endheader\n";
   out += "time";
   for (const auto& n : trial.names) out += "\t" + n;

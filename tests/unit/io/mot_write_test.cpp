@@ -44,6 +44,22 @@ TEST(mot_write, LayoutIsOpenSim4) {
   EXPECT_EQ(text.back(), '\n');
 }
 
+// OpenSim's analyses describe their results in free text between the keys and endheader;
+// the reader keeps the keys and skips the text.
+TEST(mot_write, DescriptionLinesSitBeforeEndheaderAndReadBack) {
+  const std::vector<std::string> text{"", "Units are S.I. units (second, meters, Newtons, ...)", ""};
+  const std::string out = format_mot(small_trial(), {.keep_header = false, .description = text});
+  const std::string head =
+      "walk\nversion=1\nnRows=3\nnColumns=4\ninDegrees=no\n\nUnits are S.I. units (second, meters, Newtons, "
+      "...)\n\nendheader\ntime\t";
+  EXPECT_EQ(out.substr(0, head.size()), head) << out;
+  const CoordinateTrial back = parse_mot(out, "described.sto");
+  EXPECT_TRUE(back.warnings.empty()) << back.warnings[0];
+  expect_same_values(small_trial(), back);
+  for (const std::string bad : {"a=b", "two\nlines", "endheader"})
+    EXPECT_THROW(format_mot(small_trial(), {.description = {bad}}), std::invalid_argument) << bad;
+}
+
 TEST(mot_write, RadiansRoundTripBitIdentical) {
   const CoordinateTrial t = small_trial();
   const CoordinateTrial back = parse_mot(format_mot(t), "back.mot");

@@ -95,6 +95,10 @@ struct MotWriteOptions {
   /// that write_mot always writes (version, nRows, nColumns, inDegrees: those of the trial are
   /// replaced).
   bool keep_header = true;
+  /// Free-text lines written after the header keys, before `endheader`, as OpenSim's analyses
+  /// describe their results (blank lines allowed). A line may not hold '=' (it would read as a
+  /// key) or a line break, nor be `endheader`.
+  std::vector<std::string> description = {};
 };
 
 /// Formats a trial as OpenSim 4 .mot text (LF endings): the name line, version=1,
@@ -107,7 +111,8 @@ struct MotWriteOptions {
 ///   or translational sizes differ from the values, a non-finite time), a column name is
 ///   empty, holds whitespace or a line break, or is "time", the name line is "endheader" or
 ///   holds '=' or a line break, a header key or value holds a line break or '=' in the key,
-///   or significant_digits is outside 0..17.
+///   or significant_digits is outside 0..17, or a description line holds '=' or a line break or
+///   is `endheader`.
 std::string format_mot(const CoordinateTrial& trial, const MotWriteOptions& options = {});
 
 /// Writes format_mot(trial, options) to `path`.
