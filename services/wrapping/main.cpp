@@ -23,29 +23,21 @@ namespace {
 // Deformed surfaces to <dir>/<muscle>/<frame>.vtp and <dir>/<muscle>.pvd.
 class SeriesWriter {
  public:
-  explicit SeriesWriter(std::filesystem::path dir) : dir_(std::move(dir)) {}
+  explicit SeriesWriter(std::filesystem::path dir) : series_(std::move(dir)) {}
   void add(const msk::wrapping::MuscleResult& r, const msk::model::PatientModel& model, double rate_hz) {
     if (!r.frame) return;
     const auto* muscle = model.find_muscle(r.muscle);
     const auto* part = muscle ? model.find_mesh(muscle->mesh_part) : nullptr;
     if (!part) return;
     std::lock_guard lock(mutex_);
-    const auto folder = dir_ / r.muscle;
-    std::filesystem::create_directories(folder);
-    const auto file = folder / (std::to_string(r.frame_index) + ".vtp");
-    msk::io::PolyData data{.mesh = {.vertices = r.frame->vertices, .triangles = part->mesh.triangles}};
-    msk::io::write_vtp(file, data);
-    series_[r.muscle].push_back({.timestep = static_cast<double>(r.frame_index) / rate_hz,
-                                 .file = std::filesystem::path(r.muscle) / file.filename()});
+    const auto file = series_.add(r.muscle, r.frame_index, static_cast<double>(r.frame_index) / rate_hz);
+    msk::io::write_vtp(file, {.mesh = {.vertices = r.frame->vertices, .triangles = part->mesh.triangles}});
   }
-  void finish() const {
-    for (const auto& [muscle, entries] : series_) msk::io::write_pvd(dir_ / (muscle + ".pvd"), entries);
-  }
+  void finish() const { series_.finish(); }
 
  private:
-  std::filesystem::path dir_;
   std::mutex mutex_;
-  std::map<std::string, std::vector<msk::io::PvdEntry>> series_;
+  msk::io::PvdSeries series_;
 };
 
 // Per-muscle worst figures over the run, printed at exit.

@@ -1,7 +1,7 @@
 // OpenSim 4 .mot writer (see io/mot.hpp).
 #include <io/error.hpp>
-#include "file_write.hpp"
 #include <io/mot.hpp>
+#include "file_write.hpp"
 
 #include "motion_text.hpp"
 
@@ -79,8 +79,8 @@ std::string format_mot(const CoordinateTrial& trial, const MotWriteOptions& opti
   if (!source_degrees && options.in_degrees) factor = 180.0 / std::numbers::pi;
   std::vector<double> scale(static_cast<size_t>(cols), 1.0);
   for (size_t c = 0; c < scale.size(); ++c) {
-    const bool translational = trial.translational.empty() ? is_translational_coordinate_name(trial.names[c])
-                                                           : trial.translational[c] != 0;
+    const bool translational =
+        trial.translational.empty() ? is_translational_coordinate_name(trial.names[c]) : trial.translational[c] != 0;
     if (!translational) scale[c] = factor;
   }
 

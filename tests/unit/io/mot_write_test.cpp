@@ -18,7 +18,7 @@ CoordinateTrial small_trial() {
   t.names = {"pelvis_tx", "hip_flexion_r", "knee_angle_r"};
   t.times_s = {0.0, 1.0 / 60.0, 2.0 / 60.0};
   t.values.resize(3, 3);
-  t.values << 0.1, 0.3, -1.0 / 3.0,  //
+  t.values << 0.1, 0.3, -1.0 / 3.0,       //
       0.2, std::numbers::pi / 7, -1e-17,  //
       -0.3, 1.23456789012345678, 2.0;
   t.translational = {1, 0, 0};

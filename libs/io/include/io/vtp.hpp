@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <map>
 #include <span>
 #include <string>
 #include <vector>
@@ -117,6 +118,30 @@ struct PvdEntry {
 /// exactly. Throws IoError when the file cannot be written, std::invalid_argument for a
 /// non-finite timestep.
 void write_pvd(const std::filesystem::path& path, const std::vector<PvdEntry>& entries);
+
+/// The bookkeeping of time series of VTP files for ParaView: series `name`'s frame `index`
+/// is the file <dir>/<name>/<index>.vtp, and finish() writes <dir>/<name>.pvd for every
+/// series, its frames in index order whatever order they were added in (so a series written
+/// from several threads or streams is the same file every time). Not thread-safe.
+class PvdSeries {
+ public:
+  /// \param dir the folder of the .pvd files and of one subfolder per series.
+  explicit PvdSeries(std::filesystem::path dir);
+  /// Records frame `index` of series `name`, shown at `timestep` (s), creates its folder and
+  /// returns the path the caller writes the frame to. A frame added again replaces the entry.
+  /// \throws std::invalid_argument for an empty name, one holding '/', or a non-finite
+  ///   timestep; std::filesystem::filesystem_error when the folder cannot be created.
+  std::filesystem::path add(const std::string& name, uint64_t index, double timestep);
+  /// Writes (or rewrites) every series' .pvd; returns their paths in name order.
+  /// \throws IoError when one cannot be written.
+  std::vector<std::filesystem::path> finish() const;
+  /// Frames recorded per series.
+  std::map<std::string, size_t> frame_counts() const;
+
+ private:
+  std::filesystem::path dir_;
+  std::map<std::string, std::map<uint64_t, double>> series_;  ///< name -> index -> timestep
+};
 
 /// Reads a .pvd collection's DataSet entries in file order (file paths as written).
 /// Throws IoError when the file cannot be read, ParseError for malformed XML, a missing

@@ -1,0 +1,126 @@
+#include "analysis_deployment.hpp"
+
+#include <google/protobuf/text_format.h>
+
+#include <algorithm>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace msk::analysis::cli {
+namespace {
+
+bool live_only(const deploy::proto::Service& s) {
+  return s.program() == "msk-viewer" || s.program() == "msk-motion-source" || s.program() == "msk-bag";
+}
+
+deploy::proto::Service* add_service(deploy::proto::Deployment& d, const std::string& name, const std::string& program,
+                                    std::vector<std::string> args) {
+  auto* s = d.add_service();
+  s->set_name(name);
+  s->set_program(program);
+  for (auto& a : args) s->add_args(std::move(a));
+  return s;
+}
+
+}  // namespace
+
+const std::vector<std::string>& recorded_topics() {
+  static const std::vector<std::string> topics{"model/info",        "model/meshes",   "model/muscles",
+                                               "motion/marker_set", "motion/regions", "motion/joints",
+                                               "muscle/lines",      "muscle/mesh",    "muscle/fibres"};
+  return topics;
+}
+
+deploy::proto::Deployment model_pipeline(const ModelPipeline& p) {
+  deploy::proto::Deployment d;
+  d.set_name("analysis");
+  d.add_host()->set_name("localhost");
+  deploy::proto::Service* model = nullptr;
+  if (p.model == "phantom") {
+    model = add_service(d, "model", "msk-scaling", {"--phantom", "--phantom-patient", "--publish", "--quiet"});
+  } else {
+    std::vector<std::string> args{"publish", std::filesystem::absolute(p.model).string()};
+    if (p.model.ends_with(".textproto"))
+      args.insert(args.end(), {"--data-root", p.data_root.empty() ? "${data}" : p.data_root});
+    model = add_service(d, "model", "msk-model", args);
+  }
+  model->set_ready_timeout_s(600);
+  std::vector<std::string> fusion{"--quiet"};
+  fusion.insert(fusion.end(), p.fusion_args.begin(), p.fusion_args.end());
+  for (const auto& [name, program, args] : std::vector<std::tuple<std::string, std::string, std::vector<std::string>>>{
+           {"fusion", "msk-fusion", fusion},
+           {"wrapping", "msk-wrapping", {"--quiet"}},
+           {"fibres", "msk-fibres", {"--quiet"}}}) {
+    auto* s = add_service(d, name, program, args);
+    s->add_after("model");
+    s->set_ready_timeout_s(600);
+  }
+  return d;
+}
+
+deploy::proto::Deployment analysis_deployment(deploy::proto::Deployment d, const TrialSource& trial,
+                                              const std::filesystem::path& recording, int domain,
+                                              const std::string& host) {
+  const auto ext = trial.file.extension().string();
+  if (!trial.phantom_walk && ext != ".c3d" && ext != ".trc")
+    throw std::invalid_argument("trial " + trial.file.string() + ": a .c3d or .trc file");
+  std::vector<std::string> input{"--phantom"};
+  if (!trial.phantom_walk) input = {ext == ".c3d" ? "--c3d" : "--trc", std::filesystem::absolute(trial.file).string()};
+  std::vector<std::string> removed;
+  auto* services = d.mutable_service();
+  for (int i = services->size(); i-- > 0;)
+    if (live_only(services->Get(i))) removed.push_back(services->Get(i).name()), services->DeleteSubrange(i, 1);
+  std::vector<std::string> kept;
+  for (auto& s : *services) {
+    auto* after = s.mutable_after();
+    for (int k = after->size(); k-- > 0;)
+      if (std::find(removed.begin(), removed.end(), after->Get(k)) != removed.end()) after->DeleteSubrange(k, 1);
+    kept.push_back(s.name());
+  }
+  d.mutable_bus()->set_stream_mode("lossless");
+  if (domain >= 0) d.set_domain(static_cast<uint32_t>(domain));
+  std::string on = host;
+  if (on.empty() && d.host_size() > 0) on = d.host(0).name();
+  if (!on.empty() && std::none_of(d.host().begin(), d.host().end(), [&](const auto& h) { return h.name() == on; }))
+    throw std::invalid_argument("host '" + on + "' is not in the deployment");
+  std::vector<std::string> record{"record", "-o",       std::filesystem::absolute(recording).string(),
+                                  "--name", "analysis", "--quiet"};
+  for (const auto& t : recorded_topics()) record.insert(record.end(), {"--topic", t});
+  auto* recorder = add_service(d, "analysis-recorder", "msk-bag", record);
+  recorder->set_finite(true);
+  // Every reader has matched its writer before the first frame: the source waits for fusion's
+  // reader of the markers, then 3 s for the stages downstream (a volatile reader misses what
+  // was written before it matched).
+  input.insert(input.end(), {"--fast", "--wait-subscribers", "1", "--wait-timeout", "120", "--settle", "3", "--quiet"});
+  auto* source = add_service(d, "analysis-source", "msk-motion-source", input);
+  source->set_finite(true);
+  source->add_after("analysis-recorder");
+  for (const auto& k : kept) source->add_after(k);
+  if (!on.empty()) recorder->set_host(on), source->set_host(on);
+  return d;
+}
+
+deploy::proto::Deployment read_deployment_text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw std::runtime_error(file.string() + ": cannot be read");
+  std::stringstream text;
+  text << in.rdbuf();
+  deploy::proto::Deployment d;
+  // The launcher's own check (msk-launch check) names the line of any fault; this only reads.
+  if (!google::protobuf::TextFormat::ParseFromString(text.str(), &d))
+    throw std::runtime_error(file.string() + ": not a deployment file (msk-launch check " + file.string() +
+                             " names the fault)");
+  return d;
+}
+
+void write_deployment_text(const std::filesystem::path& file, const deploy::proto::Deployment& d) {
+  std::string text;
+  google::protobuf::TextFormat::Printer printer;
+  if (!printer.PrintToString(d, &text)) throw std::runtime_error(file.string() + ": cannot be formatted");
+  std::ofstream out(file, std::ios::binary);
+  out << "# Made by msk-analyze: the pipeline, lossless, with the trial as source and a recorder.\n" << text;
+  if (!out.flush()) throw std::runtime_error(file.string() + ": cannot be written");
+}
+
+}  // namespace msk::analysis::cli

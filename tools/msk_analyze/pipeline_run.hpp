@@ -1,0 +1,39 @@
+#pragma once
+// Runs an analysis deployment under msk-launch until every frame of the trial has come out of
+// every stage, then stops the recorder and the launcher. Progress comes from the services' own
+// status (status/services); completion is counted, not timed.
+#include <bus/participant.hpp>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+namespace msk::analysis::cli {
+
+struct PipelineRun {
+  std::filesystem::path deployment;  ///< the file msk-analyze wrote
+  std::filesystem::path deploy_dir;  ///< ${deploy} and the base of relative config paths
+  std::filesystem::path log_dir;     ///< the services' logs and the launcher's
+  std::string data_root;             ///< ${data}; empty: the launcher's default
+  bus::ParticipantOptions bus;       ///< how msk-analyze itself joins the deployment's bus
+  uint64_t frames = 0;               ///< frames of the trial
+  std::chrono::seconds timeout{3600};
+  /// (frames through every stage, frames) as they advance.
+  std::function<void(uint64_t, uint64_t)> progress;
+};
+
+/// What the stages counted when every frame was through.
+struct PipelineCounts {
+  uint64_t sent = 0, fused = 0, surfaces = 0, fibre_sets = 0, dropped = 0;
+  size_t muscles = 0;
+  double seconds = 0;  ///< from the first frame sent to the last fibre set
+};
+
+/// Runs `run`. \throws std::runtime_error naming what did not happen (the launcher exited, a
+///   stage fell behind for longer than the timeout, the recorder did not stop), with the log
+///   folder to look in.
+PipelineCounts run_pipeline(const PipelineRun& run);
+
+}  // namespace msk::analysis::cli
