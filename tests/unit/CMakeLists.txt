@@ -2,7 +2,7 @@
 # linking msk::<lib>. Tests that read ../shared/data get MSK_DATA_ROOT in their environment.
 include(GoogleTest)
 set(MSK_DATA_ROOT "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Root of the real datasets")
-foreach(lib geometry io model atlas cli deploy launch process runtime scaling fusion wrapping fibres kinematics)
+foreach(lib geometry io model atlas cli deploy launch process runtime scaling fusion wrapping fibres kinematics analysis)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
   foreach(src ${tests})
     get_filename_component(name ${src} NAME_WE)

@@ -37,10 +37,13 @@ deploy::proto::Deployment model_pipeline(const ModelPipeline& p) {
   d.set_name("analysis");
   d.add_host()->set_name("localhost");
   deploy::proto::Service* model = nullptr;
+  // An OpenSim model has lines of action but no muscle surfaces: nothing to deform or decompose.
+  const bool lines_only = p.model.ends_with(".osim");
   if (p.model == "phantom") {
     model = add_service(d, "model", "msk-scaling", {"--phantom", "--phantom-patient", "--publish", "--quiet"});
   } else {
     std::vector<std::string> args{"publish", std::filesystem::absolute(p.model).string()};
+    if (lines_only) args.insert(args.begin() + 1, "--osim");
     if (p.model.ends_with(".textproto"))
       args.insert(args.end(), {"--data-root", p.data_root.empty() ? "${data}" : p.data_root});
     model = add_service(d, "model", "msk-model", args);
@@ -48,10 +51,13 @@ deploy::proto::Deployment model_pipeline(const ModelPipeline& p) {
   model->set_ready_timeout_s(600);
   std::vector<std::string> fusion{"--quiet"};
   fusion.insert(fusion.end(), p.fusion_args.begin(), p.fusion_args.end());
-  for (const auto& [name, program, args] : std::vector<std::tuple<std::string, std::string, std::vector<std::string>>>{
-           {"fusion", "msk-fusion", fusion},
-           {"wrapping", "msk-wrapping", {"--quiet"}},
-           {"fibres", "msk-fibres", {"--quiet"}}}) {
+  std::vector<std::tuple<std::string, std::string, std::vector<std::string>>> stages{
+      {"fusion", "msk-fusion", fusion}, {"wrapping", "msk-wrapping", {"--quiet"}}};
+  if (lines_only)
+    std::get<2>(stages.back()).push_back("--no-deform");
+  else
+    stages.push_back({"fibres", "msk-fibres", {"--quiet"}});
+  for (const auto& [name, program, args] : stages) {
     auto* s = add_service(d, name, program, args);
     s->add_after("model");
     s->set_ready_timeout_s(600);

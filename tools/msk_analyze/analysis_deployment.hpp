@@ -28,7 +28,8 @@ struct ModelPipeline {
 const std::vector<std::string>& recorded_topics();
 
 /// A pipeline of one host: the model published (msk-model publish, or the phantom scaled by
-/// msk-scaling), msk-fusion, msk-wrapping and msk-fibres.
+/// msk-scaling), msk-fusion, msk-wrapping and msk-fibres; for an OpenSim model (lines of action,
+/// no muscle surfaces) msk-wrapping without deformation and no msk-fibres.
 deploy::proto::Deployment model_pipeline(const ModelPipeline& pipeline);
 
 /// `pipeline` made into the analysis run: viewers, sources and recorders removed (and from

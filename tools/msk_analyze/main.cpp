@@ -135,24 +135,25 @@ int run_and_analyse(Inputs in) {
                                                    .frames = static_cast<uint64_t>(trial.frame_count()),
                                                    .timeout = std::chrono::seconds(in.timeout_s),
                                                    .progress = [&](uint64_t a, uint64_t b) { bar.show(a, b); }});
+  const double fps = counts.seconds > 0 ? static_cast<double>(counts.sent) / counts.seconds : 0.0;
   std::printf(
-      "msk-analyze: %llu frames sent, %llu fused, %llu surfaces and %llu fibre sets of %zu muscles in %.1f s "
-      "(%.1f frames/s), none dropped\n",
-      static_cast<unsigned long long>(counts.sent), static_cast<unsigned long long>(counts.fused),
-      static_cast<unsigned long long>(counts.surfaces), static_cast<unsigned long long>(counts.fibre_sets),
-      counts.muscles, counts.seconds, counts.seconds > 0 ? static_cast<double>(counts.sent) / counts.seconds : 0.0);
+      "msk-analyze: %llu frames sent, %llu fused; %zu muscles (%zu with surfaces): %llu %s, %llu fibre sets; "
+      "%.1f s (%.1f frames/s), none dropped\n",
+      static_cast<unsigned long long>(counts.sent), static_cast<unsigned long long>(counts.fused), counts.muscles,
+      counts.muscle_surfaces, static_cast<unsigned long long>(counts.surfaces),
+      counts.muscle_surfaces ? "deformed surfaces" : "line sets", static_cast<unsigned long long>(counts.fibre_sets),
+      counts.seconds, fps);
   in.recording = recording.string();
   if (in.trial.empty()) in.trial = trial_file.stem().string();
   if (in.rate_hz <= 0) in.rate_hz = trial.frame_rate_hz;
   if (!trial.times_s.empty()) in.start_s = trial.times_s.front();
-  const nlohmann::json run{
-      {"trial_file", in.phantom_walk ? "phantom walk" : fs::absolute(trial_file).string()},
-      {"deployment", file.string()},
-      {"pipeline", !in.deploy.empty() ? fs::absolute(in.deploy).string() : in.model},
-      {"frames_sent", counts.sent},
-      {"muscles", counts.muscles},
-      {"pipeline_s", counts.seconds},
-      {"frames_per_second", counts.seconds > 0 ? static_cast<double>(counts.sent) / counts.seconds : 0.0}};
+  const nlohmann::json run{{"trial_file", in.phantom_walk ? "phantom walk" : fs::absolute(trial_file).string()},
+                           {"deployment", file.string()},
+                           {"pipeline", !in.deploy.empty() ? fs::absolute(in.deploy).string() : in.model},
+                           {"frames_sent", counts.sent},
+                           {"muscles", counts.muscles},
+                           {"pipeline_s", counts.seconds},
+                           {"frames_per_second", fps}};
   return analyse(in, run);
 }
 

@@ -7,6 +7,7 @@
 #include <model/model_bus.hpp>
 #include <process/child_process.hpp>
 
+#include <algorithm>
 #include <stdexcept>
 #include <thread>
 
@@ -86,23 +87,29 @@ PipelineCounts run_pipeline(const PipelineRun& run) {
     if (Clock::now() > deadline) throw std::runtime_error("the pipeline did not finish in time" + logs);
     monitor.spin(std::chrono::milliseconds(200));
     if (c.muscles == 0)
-      if (auto m = model.poll()) c.muscles = m->muscles.size();
+      if (auto m = model.poll()) {
+        c.muscles = m->muscles.size();
+        c.muscle_surfaces = static_cast<size_t>(std::count_if(
+            m->muscles.begin(), m->muscles.end(), [&](const auto& mu) { return m->find_mesh(mu.mesh_part); }));
+      }
     const auto rows = monitor.rows();
     const auto source = totals(rows, "analysis-source"), fusion = totals(rows, "fusion"),
                wrapping = totals(rows, "wrapping"), fibres = totals(rows, "fibres");
     c.sent = source.out, c.fused = fusion.out, c.surfaces = wrapping.out, c.fibre_sets = fibres.out;
     c.dropped = fusion.dropped + wrapping.dropped + fibres.dropped;
     if (c.sent > 0 && !first) first = Clock::now();
-    const uint64_t done = c.muscles ? std::min(c.surfaces, c.fibre_sets) / c.muscles : 0;
+    // Per frame: a surface per muscle with one (else its line set), and its fibres.
+    const bool fibres_run =
+        std::any_of(rows.begin(), rows.end(), [](const auto& r) { return instance_of(r, "fibres"); });
+    const uint64_t per_frame = c.muscle_surfaces > 0 ? c.muscle_surfaces : c.muscles;
+    const uint64_t through = fibres_run && c.muscle_surfaces > 0 ? std::min(c.surfaces, c.fibre_sets) : c.surfaces;
+    const uint64_t done = per_frame ? through / per_frame : 0;
     if (run.progress) run.progress(std::min(done, run.frames), run.frames);
     if (done != last_done) last_done = done, last_advance = Clock::now();
     if (first && Clock::now() - last_advance > std::chrono::minutes(5))
       throw std::runtime_error("no frame through every stage for 5 minutes (" + std::to_string(done) + " of " +
                                std::to_string(run.frames) + ")" + logs);
-    const uint64_t expected = c.sent * c.muscles;
-    if (source.process == "done" && c.muscles > 0 && c.fused >= c.sent && c.surfaces >= expected &&
-        c.fibre_sets >= expected)
-      break;
+    if (source.process == "done" && per_frame > 0 && c.fused >= c.sent && through >= c.sent * per_frame) break;
     if (c.dropped > 0) throw std::runtime_error(std::to_string(c.dropped) + " frames dropped in a lossless run" + logs);
   }
   c.seconds = first ? std::chrono::duration<double>(Clock::now() - *first).count() : 0;

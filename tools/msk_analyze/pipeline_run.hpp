@@ -27,8 +27,9 @@ struct PipelineRun {
 /// What the stages counted when every frame was through.
 struct PipelineCounts {
   uint64_t sent = 0, fused = 0, surfaces = 0, fibre_sets = 0, dropped = 0;
-  size_t muscles = 0;
-  double seconds = 0;  ///< from the first frame sent to the last fibre set
+  size_t muscles = 0;          ///< muscles of the model (each has lines of action)
+  size_t muscle_surfaces = 0;  ///< of them, with a surface (deformed, decomposed into fibres)
+  double seconds = 0;          ///< from the first frame sent to the last fibre set
 };
 
 /// Runs `run`. \throws std::runtime_error naming what did not happen (the launcher exited, a

@@ -170,6 +170,7 @@ OsimPatient osim_patient(const io::OsimModel& osim, const std::filesystem::path&
     if (j.child_body == osim.ground.name) throw ModelError("osim joint '" + j.name + "': the ground is its child");
     m.joints.push_back(joint_of(osim, j, poses, values, out.warnings));
   }
+  if (options.muscles) m.muscles = detail::osim_line_muscles(osim, frames, values, out.warnings);
   if (options.load_meshes) {
     std::set<std::string> names;
     for (const auto& body : osim.bodies)

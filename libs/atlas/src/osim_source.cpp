@@ -251,22 +251,23 @@ std::vector<const io::osim::Body*> all_bodies(const io::OsimModel& osim) {
 
 }  // namespace
 
+std::vector<model::Obstacle> osim_wrap_obstacles(const io::OsimModel& osim, const OsimFrames& frames,
+                                                 const std::string& muscle, const std::string& wrap_object) {
+  std::vector<model::Obstacle> out;
+  for (const io::osim::Body* body : all_bodies(osim))
+    for (const auto& w : body->wrap_objects)
+      if (w.name == wrap_object) out.push_back(obstacle_of(w, body->name, frames));
+  if (out.empty()) throw ModelError("osim muscle '" + muscle + "': no wrap object named '" + wrap_object + "'");
+  return out;
+}
+
 std::vector<model::Obstacle> osim_obstacles(const io::OsimModel& osim, const OsimFrames& frames,
                                             const std::string& name) {
   const io::osim::Muscle* m = osim.find_muscle(name);
   if (m == nullptr) throw ModelError("osim: no muscle named '" + name + "'");
   std::vector<model::Obstacle> out;
-  for (const auto& wrap : m->path_wraps) {
-    bool found = false;
-    for (const io::osim::Body* body : all_bodies(osim)) {
-      for (const auto& w : body->wrap_objects)
-        if (w.name == wrap.wrap_object) {
-          out.push_back(obstacle_of(w, body->name, frames));
-          found = true;
-        }
-    }
-    if (!found) throw ModelError("osim muscle '" + name + "': no wrap object named '" + wrap.wrap_object + "'");
-  }
+  for (const auto& wrap : m->path_wraps)
+    for (auto& o : osim_wrap_obstacles(osim, frames, name, wrap.wrap_object)) out.push_back(std::move(o));
   return out;
 }
 

@@ -50,6 +50,21 @@ model::LineOfAction osim_line(const io::OsimModel& osim, const OsimFrames& frame
 
 /// The wrap objects muscle `name`'s path uses, as obstacles on their bodies' regions.
 /// \throws model::ModelError for a WrapTorus (no obstacle shape holds it).
+/// The obstacles of wrap object `wrap_object` (every body's of that name) used by `muscle`.
+/// \throws model::ModelError naming muscle and object when no body has it, or it is a torus.
+std::vector<model::Obstacle> osim_wrap_obstacles(const io::OsimModel& osim, const OsimFrames& frames,
+                                                 const std::string& muscle, const std::string& wrap_object);
+
+/// Every muscle of `osim` with at least two path points as a muscle of lines of action only (no
+/// mesh part): origin and insertion regions the first and last points' bodies, one line of its
+/// name; moving path points fixed where `values` (every coordinate at the pose) put them and
+/// wrap objects that cannot be obstacles left out, each said in `warnings`.
+/// \throws model::ModelError for a moving point whose coordinate the model lacks, or an
+///   unsupported location function.
+std::vector<model::Muscle> osim_line_muscles(const io::OsimModel& osim, const OsimFrames& frames,
+                                             const std::map<std::string, double>& values,
+                                             std::vector<std::string>& warnings);
+
 std::vector<model::Obstacle> osim_obstacles(const io::OsimModel& osim, const OsimFrames& frames,
                                             const std::string& name);
 

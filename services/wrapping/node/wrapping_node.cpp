@@ -256,7 +256,8 @@ runtime::StatusReport WrappingNode::report(runtime::State state, std::string mes
   runtime::StatusReport r{.state = state,
                           .model_revision = c.model_revision,
                           .frames_in = c.frames_in,
-                          .frames_out = c.meshes_out,
+                          // Its product: the deformed surfaces, or without deformation the line sets.
+                          .frames_out = options_.deform ? c.meshes_out : c.line_sets_out,
                           .frames_dropped = c.meshes_dropped,
                           .bad_samples = c.bad_samples + c.muscle_errors,
                           .message = std::move(message)};

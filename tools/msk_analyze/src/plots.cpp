@@ -57,7 +57,7 @@ std::filesystem::path moment_arm_plot(const TrialTables& t, const std::string& m
   const auto path = dir / (t.trial() + "_" + muscle + "_MomentArm_" + coordinate + ".svg");
   io::write_band_plot(path, {band},
                       {.title = t.trial() + ": " + muscle + " moment arm about " + coordinate + " (" +
-                                std::to_string(lines) + " lines of action)",
+                                std::to_string(lines) + (lines == 1 ? " line of action)" : " lines of action)"),
                        .x_label = "time (s)",
                        .y_label = "moment arm (cm, -dl/dq): lines' min-max band and mean"});
   return path;

@@ -14,6 +14,10 @@ namespace {
 
 namespace w = msk::wire;
 
+// The bus carries float coordinates: Float32 points lose nothing, and zlib (fastest) keeps a
+// trial's series to a fraction of its raw size.
+const io::VtpWriteOptions series_options{.compress = true, .point_precision = io::PointPrecision::float32};
+
 // The model part of a recording: the muscles' order and the rest meshes' triangles.
 struct RecordedModel {
   std::optional<w::ModelInfo> info;
@@ -100,7 +104,7 @@ struct FrameReader {
     data.mesh.triangles.resize(static_cast<Eigen::Index>(t.size() / 3), 3);
     for (size_t i = 0; i < t.size() / 3; ++i)
       for (int k = 0; k < 3; ++k) data.mesh.triangles(static_cast<Eigen::Index>(i), k) = static_cast<int>(t[3 * i + k]);
-    io::write_vtp(surfaces.add(m.muscle, m.header.frame_index, time(m.header.frame_index)), data);
+    io::write_vtp(surfaces.add(m.muscle, m.header.frame_index, time(m.header.frame_index)), data, series_options);
   }
 
   void fibre_set(const w::FibreSet& f) {
@@ -126,7 +130,7 @@ struct FrameReader {
         frame.points(k, static_cast<Eigen::Index>(c)) = f.points[3 * c + static_cast<size_t>(k)];
     frame.lengths = lengths;
     io::write_vtp_lines(fibres.add(f.muscle, f.header.frame_index, time(f.header.frame_index)),
-                        fibres::fibre_polylines(frame, rest));
+                        fibres::fibre_polylines(frame, rest), series_options);
   }
 };
 

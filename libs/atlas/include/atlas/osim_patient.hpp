@@ -19,7 +19,8 @@
 /// pose: a translation that follows a coordinate (the knee's SimmSpline-coupled translations,
 /// the ground joint's pelvis_tx/ty/tz) keeps its value at the pose, and a rotation whose
 /// function is not q or -q (plus a constant) keeps its angle at the pose. Each frozen degree of
-/// freedom is listed in OsimPatient::warnings. Muscles are not converted.
+/// freedom is listed in OsimPatient::warnings. Muscles become lines of action
+/// (OsimPatientOptions::muscles).
 #include <io/osim_model.hpp>
 #include <model/patient_model.hpp>
 
@@ -44,6 +45,10 @@ struct OsimPatientOptions {
   /// Where the mesh files are; empty (default): the .osim file's folder's `geometry`, then
   /// `Geometry`, then the folder itself (the first that holds the file).
   std::filesystem::path geometry_dir = {};
+  /// Convert the muscles: each a muscle of one line of action and no surface (its path points,
+  /// conditional points with their ranges, moving points fixed at the pose, wrap objects as
+  /// obstacles; a wrap the obstacles cannot hold, a torus, is left out with a warning).
+  bool muscles = true;
 };
 
 /// A converted model and what the conversion approximated or skipped.
