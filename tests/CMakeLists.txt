@@ -97,6 +97,10 @@ set_tests_properties(fusion_ik PROPERTIES TIMEOUT 200)
 # The phantom pipeline as processes in the lossless stream mode, its 240 frames as fast as the
 # slowest stage takes them: every muscle's line set, surface and fibre set of every frame
 # recorded; domain 177.
+# msk-analyze end to end: the phantom twice (byte-identical tables) and gait2392; domains 178-180.
+add_test(NAME msk_analyze
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/msk_analyze.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 178)
+set_tests_properties(msk_analyze PROPERTIES TIMEOUT 900 ENVIRONMENT "MSK_DATA_ROOT=${MSK_DATA_ROOT}")
 add_test(NAME lossless_pipeline
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/lossless_pipeline.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 177)
 set_tests_properties(lossless_pipeline PROPERTIES TIMEOUT 400)

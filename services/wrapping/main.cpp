@@ -97,6 +97,10 @@ int main(int argc, char** argv) {
   run.add_to(app, "stop after publishing the lines of this many frames");
   app.add_option("--model-subject", subject, "patient model to follow (default: the first announced)");
   app.add_flag("--no-deform", no_deform, "publish lines of action only");
+  bool derivatives = false;
+  app.add_flag("--surface-derivatives", derivatives,
+               "with each deformed surface its derivative along every coordinate its lines cross (for fibre moment "
+               "arms; two more deformations per coordinate)");
   app.add_flag("--impenetrable", impenetrable, "push muscle vertices out of the origin and insertion bones");
   app.add_flag("--impenetrable-muscles", impenetrable_muscles,
                "push muscle vertices out of neighbouring muscles (their latest deformed surfaces)");
@@ -109,7 +113,8 @@ int main(int argc, char** argv) {
   try {
     const bus::ParticipantOptions po = b.participant("msk-wrapping");
     bus::Participant participant(po);
-    msk::wrapping::WrappingNodeOptions o{.model_subject = subject, .deform = !no_deform};
+    msk::wrapping::WrappingNodeOptions o{
+        .model_subject = subject, .deform = !no_deform, .surface_derivatives = derivatives && !no_deform};
     o.deformation.bone_impenetrability = impenetrable;
     o.muscle_impenetrability = impenetrable_muscles;
     o.parallel_muscles = parallel;

@@ -85,6 +85,11 @@ deploy::proto::Deployment analysis_deployment(deploy::proto::Deployment d, const
     kept.push_back(s.name());
   }
   d.mutable_bus()->set_stream_mode("lossless");
+  // The deformed surfaces come with their derivatives, so the fibres get their moment arms.
+  for (auto& s : *services)
+    if (s.program() == "msk-wrapping" && std::find(s.args().begin(), s.args().end(), "--no-deform") == s.args().end() &&
+        std::find(s.args().begin(), s.args().end(), "--surface-derivatives") == s.args().end())
+      s.add_args("--surface-derivatives");
   if (domain >= 0) d.set_domain(static_cast<uint32_t>(domain));
   std::string on = host;
   if (on.empty() && d.host_size() > 0) on = d.host(0).name();
@@ -98,6 +103,7 @@ deploy::proto::Deployment analysis_deployment(deploy::proto::Deployment d, const
   // Every reader has matched its writer before the first frame: the source waits for fusion's
   // reader of the markers, then 3 s for the stages downstream (a volatile reader misses what
   // was written before it matched).
+  if (trial.frames > 0) input.insert(input.end(), {"--end-frame", std::to_string(trial.frames)});
   input.insert(input.end(), {"--fast", "--wait-subscribers", "1", "--wait-timeout", "120", "--settle", "3", "--quiet"});
   auto* source = add_service(d, "analysis-source", "msk-motion-source", input);
   source->set_finite(true);

@@ -5,6 +5,7 @@
 // the trial as the source, started once everything else is ready.
 #include <msk/deploy.pb.h>
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -15,6 +16,7 @@ namespace msk::analysis::cli {
 struct TrialSource {
   std::filesystem::path file;  ///< a .c3d or .trc file
   bool phantom_walk = false;   ///< instead, the phantom's built-in walk
+  uint64_t frames = 0;         ///< only the first this many frames (0: all)
 };
 
 /// What the pipeline is made of when no deployment file is given.

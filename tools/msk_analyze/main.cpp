@@ -25,11 +25,12 @@ using namespace msk;
 
 struct Inputs {
   std::string recording, out = "results", trial;
-  std::string c3d, trc, deploy, model, data_root, host, deploy_dir;
+  std::string c3d, trc, deploy, model, data_root, host, deploy_dir, vendor, cyclone_config, fastdds_config;
   std::vector<std::string> fusion_args;
   int domain = -1;
   double rate_hz = 0, start_s = 0;
   int timeout_s = 3600;
+  uint64_t frames = 0;
   bool no_surfaces = false, no_fibre_series = false, quiet = false, phantom_walk = false;
 };
 
@@ -106,6 +107,8 @@ int run_and_analyse(Inputs in) {
   if (in.deploy.empty() == in.model.empty()) throw std::invalid_argument("give --deploy FILE or --model FILE|phantom");
   const fs::path trial_file = !in.c3d.empty() ? fs::path(in.c3d) : !in.trc.empty() ? fs::path(in.trc) : "phantom_walk";
   const auto trial = read_trial(in);
+  const auto frames = in.frames > 0 ? std::min<uint64_t>(in.frames, static_cast<uint64_t>(trial.frame_count()))
+                                    : static_cast<uint64_t>(trial.frame_count());
   const fs::path run_dir = fs::absolute(fs::path(in.out) / "run");
   fs::create_directories(run_dir);
   const fs::path deploy_dir = !in.deploy_dir.empty() ? fs::path(in.deploy_dir)
@@ -115,16 +118,20 @@ int run_and_analyse(Inputs in) {
                       ? analysis::cli::read_deployment_text(in.deploy)
                       : analysis::cli::model_pipeline(
                             {.model = in.model, .data_root = in.data_root, .fusion_args = in.fusion_args});
+  if (!in.vendor.empty()) pipeline.mutable_bus()->set_vendor(in.vendor);
+  if (!in.cyclone_config.empty()) pipeline.mutable_bus()->set_cyclone_config(fs::absolute(in.cyclone_config).string());
+  if (!in.fastdds_config.empty()) pipeline.mutable_bus()->set_fastdds_config(fs::absolute(in.fastdds_config).string());
   const fs::path recording = run_dir / "run.mcap";
   fs::remove(recording);
   const auto d = analysis::cli::analysis_deployment(
-      std::move(pipeline), {.file = trial_file, .phantom_walk = in.phantom_walk}, recording, in.domain, in.host);
+      std::move(pipeline), {.file = trial_file, .phantom_walk = in.phantom_walk, .frames = in.frames}, recording,
+      in.domain, in.host);
   const fs::path file = run_dir / "analysis.textproto";
   analysis::cli::write_deployment_text(file, d);
   if (!in.quiet)
     std::printf("msk-analyze: %s: %lld frames at %g Hz through %s (lossless, domain %u); logs in %s\n",
-                trial_file.filename().c_str(), static_cast<long long>(trial.frame_count()), trial.frame_rate_hz,
-                file.c_str(), d.domain(), (run_dir / "logs").c_str());
+                trial_file.filename().c_str(), static_cast<long long>(frames), trial.frame_rate_hz, file.c_str(),
+                d.domain(), (run_dir / "logs").c_str());
   std::fflush(stdout);
   ProgressBar bar(in.quiet, "frames");
   const auto counts = analysis::cli::run_pipeline({.deployment = file,
@@ -132,7 +139,7 @@ int run_and_analyse(Inputs in) {
                                                    .log_dir = run_dir / "logs",
                                                    .data_root = in.data_root,
                                                    .bus = bus_of(d, deploy_dir),
-                                                   .frames = static_cast<uint64_t>(trial.frame_count()),
+                                                   .frames = frames,
                                                    .timeout = std::chrono::seconds(in.timeout_s),
                                                    .progress = [&](uint64_t a, uint64_t b) { bar.show(a, b); }});
   const double fps = counts.seconds > 0 ? static_cast<double>(counts.sent) / counts.seconds : 0.0;
@@ -182,8 +189,15 @@ int main(int argc, char** argv) {
                  "with --model: an msk-fusion argument (repeatable, e.g. --fusion-arg=--mapping)");
   app.add_option("--data-root", in.data_root, "${data} of the deployment and a manifest's data root");
   app.add_option("--deploy-dir", in.deploy_dir, "${deploy} (default: the deployment file's folder)");
+  app.add_option("--vendor", in.vendor, "the deployment's default vendor: cyclone or fastdds")
+      ->check(CLI::IsMember({"cyclone", "fastdds"}));
+  app.add_option("--cyclone-config", in.cyclone_config, "the Cyclone DDS config of the deployment's services")
+      ->check(CLI::ExistingFile);
+  app.add_option("--fastdds-config", in.fastdds_config, "the Fast DDS profiles of the deployment's services")
+      ->check(CLI::ExistingFile);
   app.add_option("--domain", in.domain, "run on this DDS domain (default: the deployment's)");
   app.add_option("--host", in.host, "the host the trial's source and the recorder run on (default: the first)");
+  app.add_option("--frames", in.frames, "only the trial's first this many frames (0: all)");
   app.add_option("--timeout", in.timeout_s, "give up after this many seconds")->capture_default_str();
   app.add_option("--out", in.out, "results folder")->capture_default_str();
   app.add_option("--trial", in.trial, "the files' name stem (default: the recording's)");

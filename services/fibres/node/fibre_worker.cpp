@@ -87,6 +87,12 @@ void FibreWorker::evaluate(const FibreJob& job) {
       else
         decomposition_->kinematic(job.motions, frame_);
       r.frame = &frame_;
+      if (options_.mode == FibreMode::embedded && !job.derivative_coordinates.empty()) {
+        moment_arms_ = decomposition_->embedded_moment_arms(job.vertices, job.vertex_derivatives,
+                                                            job.derivative_coordinates.size());
+        r.moment_arm_coordinates = &job.derivative_coordinates;
+        r.moment_arms = &moment_arms_;
+      }
     } catch (const std::exception& e) {
       r.error = where + e.what();
     }

@@ -29,6 +29,10 @@ struct FibreJob {
   msk::wire::FrameHeader header;     ///< the input sample's header, carried to the output
   std::vector<float> vertices;       ///< embedded: the deformed surface, x y z per vertex (m)
   std::vector<model::Pose> motions;  ///< kinematic: one motion per model region
+  /// embedded, when the surface came with them: its derivatives along these coordinates
+  /// (muscle/mesh's vertex_derivatives), for the fibres' moment arms.
+  std::vector<std::string> derivative_coordinates;
+  std::vector<float> vertex_derivatives;
 };
 
 /// A finished frame of one muscle: its fibres, or the error that stopped it. The pointers are
@@ -38,7 +42,11 @@ struct FibreResult {
   msk::wire::FrameHeader header;
   const FibreFrame* frame = nullptr;                   ///< null on error
   const MuscleDecomposition* decomposition = nullptr;  ///< null when the decomposition failed
-  std::string error;                                   ///< empty on success
+  /// Each fibre's moment arm about each of these coordinates (fibre by fibre), when the job
+  /// had the surface's derivatives; valid during the callback only.
+  const std::vector<std::string>* moment_arm_coordinates = nullptr;
+  const std::vector<float>* moment_arms = nullptr;
+  std::string error;  ///< empty on success
 };
 
 class FibreWorker {
@@ -87,7 +95,9 @@ class FibreWorker {
   Done done_;
   std::shared_ptr<MuscleDecomposition> decomposition_;  ///< written once by the thread, under mutex_
   std::string error_;                                   ///< the decomposition's failure, under mutex_
-  FibreFrame frame_;                                    ///< the thread's output buffer (allocated once)
+  FibreFrame frame_;
+  std::vector<float> moment_arms_;  ///< of the frame being published                                    ///< the
+                                    ///< thread's output buffer (allocated once)
   mutable std::mutex mutex_;
   std::condition_variable ready_changed_;
   bool ready_ = false;  ///< the decomposition is over (succeeded or failed)

@@ -132,7 +132,11 @@ void FibresNode::handle(msk::wire::DeformedMesh&& sample) {
       return fail(e.what(), false);
     }
   }
-  worker->post({.header = sample.header, .vertices = std::move(sample.vertices)});
+  worker->post({.header = sample.header,
+                .vertices = std::move(sample.vertices),
+                .motions = {},
+                .derivative_coordinates = std::move(sample.derivative_coordinates),
+                .vertex_derivatives = std::move(sample.vertex_derivatives)});
 }
 
 void FibresNode::handle(const msk::wire::RegionPoses& sample) {
@@ -230,7 +234,9 @@ void FibresNode::finished(const FibreResult& r) {
 }
 
 void FibresNode::publish(const FibreResult& r) {
-  fibres_.write(to_wire(*r.frame, r.decomposition->rest_lengths(), r.subject, r.muscle, r.header));
+  auto out = to_wire(*r.frame, r.decomposition->rest_lengths(), r.subject, r.muscle, r.header);
+  if (r.moment_arms) out.moment_arm_coordinates = *r.moment_arm_coordinates, out.moment_arms = *r.moment_arms;
+  fibres_.write(out);
   for (uint64_t seen = last_frame_.load(); r.header.frame_index > seen;)
     if (last_frame_.compare_exchange_weak(seen, r.header.frame_index)) break;
   std::lock_guard lock(mutex_);

@@ -32,6 +32,15 @@ void check_mesh_sample(const msk::wire::DeformedMesh& sample, Eigen::Index verte
   for (size_t i = 0; i < sample.vertices.size(); ++i)
     if (!std::isfinite(sample.vertices[i]))
       throw std::invalid_argument(describe(sample) + ": vertex " + std::to_string(i / 3) + " is not finite");
+  if (sample.vertex_derivatives.size() != sample.derivative_coordinates.size() * sample.vertices.size())
+    throw std::invalid_argument(describe(sample) + ": " + std::to_string(sample.vertex_derivatives.size()) +
+                                " derivative values for " + std::to_string(sample.derivative_coordinates.size()) +
+                                " coordinates of " + std::to_string(vertex_count) + " vertices");
+  for (size_t i = 0; i < sample.vertex_derivatives.size(); ++i)
+    if (!std::isfinite(sample.vertex_derivatives[i]))
+      throw std::invalid_argument(describe(sample) + ": the derivative along " +
+                                  sample.derivative_coordinates[i / sample.vertices.size()] + " of vertex " +
+                                  std::to_string((i % sample.vertices.size()) / 3) + " is not finite");
 }
 
 }  // namespace msk::fibres

@@ -22,9 +22,10 @@ msk::wire::FibreSet to_wire(const FibreFrame& frame, const std::vector<float>& r
 /// "muscle/mesh sample <muscle> frame <index>", naming a sample in messages.
 std::string describe(const msk::wire::DeformedMesh& sample);
 
-/// Checks that `sample` holds `vertex_count` finite vertices (x y z each).
-/// \throws std::invalid_argument naming the sample and what is wrong (the coordinate count, or
-///   the first vertex that is not finite).
+/// Checks that `sample` holds `vertex_count` finite vertices (x y z each), and as many finite
+/// derivative values as its derivative coordinates need.
+/// \throws std::invalid_argument naming the sample and what is wrong (the coordinate count, the
+///   first vertex that is not finite, the derivatives' count or first non-finite value).
 void check_mesh_sample(const msk::wire::DeformedMesh& sample, Eigen::Index vertex_count);
 
 }  // namespace msk::fibres

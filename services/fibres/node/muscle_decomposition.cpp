@@ -1,6 +1,7 @@
 #include "muscle_decomposition.hpp"
 
 #include <algorithm>
+#include <array>
 #include <stdexcept>
 #include <string>
 
@@ -57,6 +58,38 @@ void MuscleDecomposition::embedded(std::span<const float> vertices, FibreFrame& 
   if (!surface_.allFinite()) throw std::invalid_argument("a vertex coordinate is not finite");
   set_.binding.evaluate(surface_, out);
   if (!out.points.allFinite()) throw std::invalid_argument("a fibre point is not finite on this surface");
+}
+
+std::vector<float> MuscleDecomposition::embedded_moment_arms(std::span<const float> vertices,
+                                                             std::span<const float> derivatives, size_t coordinates) {
+  const Eigen::Index n = set_.binding.vertex_count();
+  if (static_cast<Eigen::Index>(vertices.size()) != 3 * n ||
+      derivatives.size() != coordinates * static_cast<size_t>(3 * n))
+    throw std::invalid_argument(std::to_string(derivatives.size()) + " surface derivative values for " +
+                                std::to_string(coordinates) + " coordinates of the " + std::to_string(n) +
+                                " vertices of the rest mesh");
+  // The step is small against the derivative's curvature and large against float rounding.
+  constexpr double h = 1e-4;
+  const auto fibres = static_cast<size_t>(set_.binding.fibres());
+  std::vector<float> out(fibres * coordinates);
+  for (size_t k = 0; k < coordinates; ++k) {
+    std::array<std::vector<double>, 2> lengths;
+    for (int side = 0; side < 2; ++side) {
+      const double s = side == 0 ? h : -h;
+      surface_.resize(n, 3);
+      for (Eigen::Index v = 0; v < n; ++v)
+        for (int c = 0; c < 3; ++c) {
+          const size_t i = static_cast<size_t>(3 * v + c);
+          surface_(v, c) = vertices[i] + s * derivatives[k * static_cast<size_t>(3 * n) + i];
+        }
+      if (!surface_.allFinite()) throw std::invalid_argument("a surface derivative is not finite");
+      set_.binding.evaluate(surface_, moved_);
+      lengths[size_t(side)] = moved_.lengths;
+    }
+    for (size_t f = 0; f < fibres; ++f)
+      out[f * coordinates + k] = static_cast<float>(-(lengths[0][f] - lengths[1][f]) / (2 * h));
+  }
+  return out;
 }
 
 void MuscleDecomposition::kinematic(const std::vector<model::Pose>& motions, FibreFrame& out) const {

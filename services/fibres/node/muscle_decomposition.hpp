@@ -32,6 +32,15 @@ class MuscleDecomposition {
   ///   coordinate or a resulting fibre point is not finite.
   void embedded(std::span<const float> vertices, FibreFrame& out);
 
+  /// Embedded mode's moment arms: per fibre f and coordinate k (at f·coordinates + k), −dl/dq
+  /// of the fibre's length on the surface `vertices` moved along its derivative `derivatives`
+  /// (coordinate by coordinate, x y z per vertex, m per unit of the coordinate), by central
+  /// differences of the binding at ±1e-4 of the coordinate (m).
+  /// \throws std::invalid_argument when the sizes do not fit the rest mesh, or a value is not
+  ///   finite.
+  std::vector<float> embedded_moment_arms(std::span<const float> vertices, std::span<const float> derivatives,
+                                          size_t coordinates);
+
   /// Kinematic mode: the rest fibres blended between the origin and insertion region motions
   /// (`motions`: one per model region, rest → current, as model::sample_motions gives them),
   /// lengths measured. `out` is resized as needed.
@@ -61,6 +70,7 @@ class MuscleDecomposition {
   std::vector<float> rest_lengths_;
   KinematicFibres blending_;
   geometry::VertexMatrix surface_;  ///< the embedded mode's deformed surface in double
+  FibreFrame moved_;                ///< the fibres on a surface moved along a derivative
 };
 
 }  // namespace msk::fibres

@@ -92,24 +92,34 @@ MuscleResult MuscleWorker::deform(const MuscleJob& job) {
     return r;
   }
   try {
-    std::vector<BoneObstacle> obstacles;
-    for (const auto& b : bones_) obstacles.push_back({b.tree.get(), job.motions[b.region], b.clearance});
-    std::vector<std::shared_ptr<const geometry::AabbTree>> neighbours;  // alive for the call
-    for (const size_t k : keep_out_.neighbours)
-      if (auto tree = keep_out_.surfaces->latest(k)) {
-        obstacles.push_back({tree.get(), {}});
-        neighbours.push_back(std::move(tree));
-      }
-    r.frame = deformer_->deform(job.lines, job.motions[origin_], job.motions[insertion_], obstacles);
+    r.frame = surface(job.motions, job.lines);
     if (keep_out_.surfaces) {
       geometry::TriangleMesh now = model_->find_mesh(model_->muscles[muscle_].mesh_part)->mesh;
       now.vertices = r.frame->vertices;
       keep_out_.surfaces->store(muscle_, std::make_shared<const geometry::AabbTree>(now));
     }
+    for (const auto& v : job.variations) {
+      const auto plus = surface(v.motions[0], v.lines[0]), minus = surface(v.motions[1], v.lines[1]);
+      r.derivative_coordinates.push_back(v.coordinate);
+      r.derivatives.push_back((plus.vertices - minus.vertices) / (2 * v.step));
+    }
   } catch (const std::exception& e) {
     r.error = "muscle " + r.muscle + " frame " + std::to_string(job.frame_index) + ": " + e.what();
   }
   return r;
+}
+
+DeformationFrame MuscleWorker::surface(const std::vector<model::Pose>& motions,
+                                       const std::vector<std::vector<Eigen::Vector3d>>& lines) const {
+  std::vector<BoneObstacle> obstacles;
+  for (const auto& b : bones_) obstacles.push_back({b.tree.get(), motions[b.region], b.clearance});
+  std::vector<std::shared_ptr<const geometry::AabbTree>> neighbours;  // alive for the call
+  for (const size_t k : keep_out_.neighbours)
+    if (auto tree = keep_out_.surfaces->latest(k)) {
+      obstacles.push_back({tree.get(), {}});
+      neighbours.push_back(std::move(tree));
+    }
+  return deformer_->deform(lines, motions[origin_], motions[insertion_], obstacles);
 }
 
 }  // namespace msk::wrapping

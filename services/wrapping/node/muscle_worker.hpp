@@ -12,6 +12,7 @@
 #include <model/patient_model.hpp>
 #include <runtime/frame_mailbox.hpp>
 
+#include <array>
 #include <atomic>
 #include <condition_variable>
 #include <functional>
@@ -26,11 +27,20 @@
 namespace msk::wrapping {
 
 /// What a worker needs of one frame.
+/// The frame moved on by ±step along one coordinate: its region motions and the muscle's lines.
+struct CoordinateVariation {
+  std::string coordinate;
+  double step = 0;                                  ///< rad (or m)
+  std::array<std::vector<model::Pose>, 2> motions;  ///< at +step, at -step
+  std::array<std::vector<std::vector<Eigen::Vector3d>>, 2> lines;
+};
+
 struct MuscleJob {
   uint64_t frame_index = 0;
   int64_t source_stamp_ns = 0;
   std::vector<model::Pose> motions;                 ///< per model region
   std::vector<std::vector<Eigen::Vector3d>> lines;  ///< the muscle's current lines
+  std::vector<CoordinateVariation> variations;      ///< for the surface's derivatives (none: not asked)
 };
 
 /// A finished frame of one muscle: the deformation, or the error that stopped it.
@@ -39,6 +49,10 @@ struct MuscleResult {
   uint64_t frame_index = 0;
   int64_t source_stamp_ns = 0;
   std::optional<DeformationFrame> frame;
+  /// Per job variation: its coordinate and the surface's derivative along it (central
+  /// differences of the deformation, m per unit of the coordinate).
+  std::vector<std::string> derivative_coordinates;
+  std::vector<geometry::VertexMatrix> derivatives;
   std::string error;
 };
 
@@ -78,6 +92,9 @@ class MuscleWorker {
   /// stopped first. Precondition: a frame is waiting.
   std::optional<MuscleResult> deform_next(std::stop_token stop);
   MuscleResult deform(const MuscleJob& job);
+  /// The surface at `motions` and `lines` (the obstacles moved with the bones).
+  DeformationFrame surface(const std::vector<model::Pose>& motions,
+                           const std::vector<std::vector<Eigen::Vector3d>>& lines) const;
 
   std::shared_ptr<const model::PatientModel> model_;
   size_t muscle_;

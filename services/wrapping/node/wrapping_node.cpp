@@ -152,6 +152,10 @@ void WrappingNode::finished(MuscleResult&& r) {
                      .attachment_drift = f.attachment_drift_m,
                      .solve_time_s = f.solve_time_s,
                      .iterations = static_cast<uint32_t>(f.iterations)};
+  out.derivative_coordinates = r.derivative_coordinates;
+  for (const auto& d : r.derivatives)
+    for (Eigen::Index i = 0; i < d.rows(); ++i)
+      for (int k = 0; k < 3; ++k) out.vertex_derivatives.push_back(static_cast<float>(d(i, k)));
   // Outside the node lock: the mesh writer is used only by the workers and each bus writer
   // serialises its own writes, so one muscle's (large) mesh write does not hold up the
   // node thread's lines writes and counters, nor the other muscles. Counted once written.
@@ -192,9 +196,36 @@ void WrappingNode::handle(const wire::RegionPoses& sample) {
     if (k < workers_.size() && workers_[k]) {
       MuscleJob job{.frame_index = header.frame_index, .source_stamp_ns = header.source_stamp_ns, .motions = motions};
       for (const auto& l : all[k].lines) job.lines.push_back(l.points);
+      if (options_.surface_derivatives) job.variations = variations(k, all[k], motions);
       workers_[k]->post(std::move(job));
     }
   }
+}
+
+std::vector<CoordinateVariation> WrappingNode::variations(size_t muscle, const MuscleLines& lines,
+                                                          const std::vector<model::Pose>& motions) {
+  std::vector<bool> crossed(arms_->coordinates().size(), false);
+  for (const auto& l : lines.lines) {
+    const auto c = arms_->crossed(l);
+    for (size_t a = 0; a < c.size(); ++a) crossed[a] = crossed[a] || c[a];
+  }
+  std::vector<CoordinateVariation> out;
+  const double h = options_.derivative_step;
+  for (size_t a = 0; a < crossed.size(); ++a) {
+    if (!crossed[a]) continue;
+    CoordinateVariation v{.coordinate = arms_->coordinates()[a], .step = h, .motions = {}, .lines = {}};
+    for (int side = 0; side < 2; ++side) {
+      auto m = motions;
+      auto q = coordinates_;
+      arms_->advance(a, side == 0 ? h : -h, m, q);
+      const auto moved = solver_->solve_muscle(muscle, m, q, false);
+      if (!moved.error.empty()) throw std::invalid_argument(moved.error);
+      for (const auto& l : moved.lines) v.lines[size_t(side)].push_back(l.points);
+      v.motions[size_t(side)] = std::move(m);
+    }
+    out.push_back(std::move(v));
+  }
+  return out;
 }
 
 int WrappingNode::spin_once(std::chrono::milliseconds timeout) {

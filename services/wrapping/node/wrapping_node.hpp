@@ -40,6 +40,11 @@ using bus::topics::status;   ///< out (runtime::StatusPublisher)
 struct WrappingNodeOptions {
   std::string model_subject;  ///< patient model to follow (empty: the first announced)
   bool deform = true;         ///< also deform the muscle surfaces
+  /// With each deformed surface, its derivative with respect to every coordinate the muscle's
+  /// lines cross (muscle/mesh's vertex_derivatives), by central differences of the deformation
+  /// at ±derivative_step along the coordinate: two more deformations per coordinate.
+  bool surface_derivatives = false;
+  double derivative_step = 1e-3;  ///< rad (or m)
   DeformationOptions deformation;
   WrapOptions wrap;
   int32_t stream_depth = 64;
@@ -94,6 +99,10 @@ class WrappingNode {
   void rebuild(model::PatientModel model);
   /// Per muscle what it keeps out of, from the options (neighbours found once per revision).
   std::vector<Impenetrability> impenetrability();
+  /// The frame moved on along each coordinate the muscle's lines cross, for its surface's
+  /// derivatives. \throws std::invalid_argument when the lines cannot be solved there.
+  std::vector<CoordinateVariation> variations(size_t muscle, const MuscleLines& lines,
+                                              const std::vector<model::Pose>& motions);
   void handle(const wire::RegionPoses& poses);
   void finished(MuscleResult&& r);
   void fail(const std::string& what, bool muscle);

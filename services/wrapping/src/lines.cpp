@@ -39,7 +39,7 @@ const std::vector<MuscleLines>& LineOfActionSolver::solve(const std::vector<mode
 }
 
 MuscleLines LineOfActionSolver::solve_muscle(size_t m, const std::vector<model::Pose>& motions,
-                                             const std::map<std::string, double>& coordinates) {
+                                             const std::map<std::string, double>& coordinates, bool remember) {
   const auto& muscle = model_->muscles[m];
   MuscleLines out{.muscle = muscle.name};
   try {
@@ -80,10 +80,10 @@ MuscleLines LineOfActionSolver::solve_muscle(size_t m, const std::vector<model::
           WrapPath wrapped = wrap_segment(points[s], points[s + 1], surfaces[k], o);
           if (wrapped.endpoint_inside) path.endpoint_inside.push_back(line.obstacles[k]);
           if (!wrapped.wrapped) {
-            winding_.erase(key);
+            if (remember) winding_.erase(key);
             continue;
           }
-          winding_[key] = wrapped.winding;
+          if (remember) winding_[key] = wrapped.winding;
           seg = std::move(wrapped);
           on = surface_region[k];
           path.wrapped = true;

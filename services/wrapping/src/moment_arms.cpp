@@ -68,15 +68,7 @@ std::vector<double> MomentArmSolver::moment_arms(const LinePath& path, const std
   for (size_t a = 0; a < axes_.size(); ++a) {
     if (!across[a]) continue;
     const Axis& axis = axes_[a];
-    const model::Joint& joint = model_->joints[axis.joint];
-    std::vector<double> q;
-    for (const auto& c : joint.coordinates) {
-      const auto it = coordinates.find(c.name);
-      q.push_back(it != coordinates.end() ? it->second : c.rest_value);
-    }
-    const model::Pose& parent = motions[axis.parent];
-    const Eigen::Vector3d omega = parent.rotation * model::coordinate_axis(joint, q, axis.index);
-    const Eigen::Vector3d centre = parent * joint.centre;
+    const auto [omega, centre] = axis_at(a, motions, coordinates);
     const auto velocity = [&](size_t i) -> Eigen::Vector3d {
       if (!axis.moves[path.point_regions[i]]) return Eigen::Vector3d::Zero();
       return omega.cross(path.points[i] - centre);
@@ -90,6 +82,31 @@ std::vector<double> MomentArmSolver::moment_arms(const LinePath& path, const std
     out[a] = -dl;
   }
   return out;
+}
+
+std::pair<Eigen::Vector3d, Eigen::Vector3d> MomentArmSolver::axis_at(
+    size_t a, const std::vector<model::Pose>& motions, const std::map<std::string, double>& coordinates) const {
+  const Axis& axis = axes_[a];
+  const model::Joint& joint = model_->joints[axis.joint];
+  std::vector<double> q;
+  for (const auto& c : joint.coordinates) {
+    const auto it = coordinates.find(c.name);
+    q.push_back(it != coordinates.end() ? it->second : c.rest_value);
+  }
+  const model::Pose& parent = motions[axis.parent];
+  return {parent.rotation * model::coordinate_axis(joint, q, axis.index), parent * joint.centre};
+}
+
+void MomentArmSolver::advance(size_t a, double h, std::vector<model::Pose>& motions,
+                              std::map<std::string, double>& coordinates) const {
+  const auto [omega, centre] = axis_at(a, motions, coordinates);
+  const Eigen::Quaterniond turn(Eigen::AngleAxisd(h * omega.norm(), omega.normalized()));
+  const model::Pose about{turn, centre - turn * centre};
+  for (size_t r = 0; r < motions.size() && r < axes_[a].moves.size(); ++r)
+    if (axes_[a].moves[r]) motions[r] = about * motions[r];
+  const auto& c = model_->joints[axes_[a].joint].coordinates[axes_[a].index];
+  const auto it = coordinates.find(c.name);
+  coordinates[c.name] = (it != coordinates.end() ? it->second : c.rest_value) + h;
 }
 
 }  // namespace msk::wrapping

@@ -41,6 +41,24 @@ std::filesystem::path strain_plot(const TrialTables& t, const std::string& muscl
   return path;
 }
 
+std::filesystem::path fibre_moment_arm_plot(const TrialTables& t, const std::string& muscle, const MuscleFigures& m,
+                                            const std::string& coordinate, const std::filesystem::path& dir) {
+  io::BandSeries band{.label = muscle, .x = {}, .low = {}, .mean = {}, .high = {}};
+  for (const auto& [frame, arms] : m.fibre_moment_arms) {
+    std::vector<double> cm;
+    if (const auto it = arms.find(coordinate); it != arms.end())
+      for (const double r : it->second) cm.push_back(100 * r);
+    add_point(band, t.time_of(frame), cm);
+  }
+  const auto path = dir / (t.trial() + "_" + muscle + "_FibreMomentArm_" + coordinate + ".svg");
+  io::write_band_plot(path, {band},
+                      {.title = t.trial() + ": " + muscle + " fibre moment arm about " + coordinate + " (" +
+                                std::to_string(m.rest_lengths.size()) + " fibres)",
+                       .x_label = "time (s)",
+                       .y_label = "moment arm (cm, -dl/dq): fibres' min-max band and mean"});
+  return path;
+}
+
 std::filesystem::path moment_arm_plot(const TrialTables& t, const std::string& muscle, const MuscleFigures& m,
                                       const std::string& coordinate, const std::filesystem::path& dir) {
   io::BandSeries band{.label = muscle, .x = {}, .low = {}, .mean = {}, .high = {}};
@@ -76,6 +94,10 @@ std::vector<std::filesystem::path> write_plots(const TrialTables& tables, const 
       for (const auto& l : lines)
         for (const auto& [q, r] : l.moment_arms_m) coordinates.insert(q);
     for (const auto& q : coordinates) out.push_back(moment_arm_plot(tables, muscle, *m, q, dir));
+    std::set<std::string> fibre_coordinates;
+    for (const auto& [frame, arms] : m->fibre_moment_arms)
+      for (const auto& [q, r] : arms) fibre_coordinates.insert(q);
+    for (const auto& q : fibre_coordinates) out.push_back(fibre_moment_arm_plot(tables, muscle, *m, q, dir));
   }
   return out;
 }

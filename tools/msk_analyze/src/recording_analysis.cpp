@@ -115,8 +115,16 @@ struct FrameReader {
       return out.problems.push_back(where + ": its counts, points and lengths disagree");
     const std::vector<double> lengths(f.lengths.begin(), f.lengths.end()),
         rest(f.rest_lengths.begin(), f.rest_lengths.end());
+    std::map<std::string, std::vector<double>> arms;
+    const size_t k = f.moment_arm_coordinates.size();
+    if (k > 0 && f.moment_arms.size() != k * f.fibre_count)
+      return out.problems.push_back(where + ": " + std::to_string(f.moment_arms.size()) + " moment arms for " +
+                                    std::to_string(f.fibre_count) + " fibres and " + std::to_string(k) +
+                                    " coordinates");
+    for (size_t c = 0; c < k; ++c)
+      for (size_t i = 0; i < f.fibre_count; ++i) arms[f.moment_arm_coordinates[c]].push_back(f.moment_arms[i * k + c]);
     try {
-      out.figures.add_fibres(f.header.frame_index, f.muscle, lengths, rest);
+      out.figures.add_fibres(f.header.frame_index, f.muscle, lengths, rest, std::move(arms));
     } catch (const std::invalid_argument& e) {
       return out.problems.push_back(where + ": " + e.what());
     }

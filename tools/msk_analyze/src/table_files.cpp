@@ -168,6 +168,25 @@ void TableWriter::fibres(const std::string& muscle, const MuscleFigures& figures
   written.files.push_back(e.csv(stem + "_FibreLength.csv", length));
   written.files.push_back(e.sto(stem + "_FibreStrain.sto", "FibreStrain", strain, strain_text, false));
   written.files.push_back(e.csv(stem + "_FibreStrain.csv", strain));
+  std::vector<std::string> coordinates;  // first seen first
+  for (const auto& [frame, arms] : figures.fibre_moment_arms)
+    for (const auto& [q, r] : arms)
+      if (std::find(coordinates.begin(), coordinates.end(), q) == coordinates.end()) coordinates.push_back(q);
+  for (const auto& q : coordinates) {
+    Table arms = empty_table(labels, rows.size());
+    for (const auto& [frame, by_coordinate] : figures.fibre_moment_arms)
+      if (const auto it = by_coordinate.find(q); it != by_coordinate.end())
+        for (size_t f = 0; f < std::min(n, it->second.size()); ++f)
+          arms.values(e.row_of(frame), static_cast<Eigen::Index>(f)) = it->second[f];
+    written.missing_cells += count_missing(arms);
+    const std::vector<std::string> arm_text{"",
+                                            "Fibre moment arms of muscle " + muscle + " about " + q +
+                                                " (m, -dl/dq through the deformation), one column per fibre.",
+                                            ""};
+    written.files.push_back(
+        e.sto(stem + "_FibreMomentArm_" + q + ".sto", "FibreMomentArm_" + q, arms, arm_text, false));
+    written.files.push_back(e.csv(stem + "_FibreMomentArm_" + q + ".csv", arms));
+  }
 }
 
 }  // namespace msk::analysis

@@ -51,16 +51,22 @@ void TrialTables::add_lines(uint64_t frame, const std::string& muscle, std::vect
 }
 
 void TrialTables::add_fibres(uint64_t frame, const std::string& muscle, std::vector<double> lengths,
-                             const std::vector<double>& rest_lengths) {
+                             const std::vector<double>& rest_lengths,
+                             std::map<std::string, std::vector<double>> moment_arms) {
   const std::string where = "muscle " + muscle + " frame " + std::to_string(frame);
   if (lengths.size() != rest_lengths.size())
     throw std::invalid_argument(where + ": " + std::to_string(lengths.size()) + " fibre lengths for " +
                                 std::to_string(rest_lengths.size()) + " rest lengths");
   for (const double r : rest_lengths)
     if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument(where + ": a rest length is not positive");
+  for (const auto& [q, r] : moment_arms)
+    if (r.size() != lengths.size())
+      throw std::invalid_argument(where + ": " + std::to_string(r.size()) + " moment arms about " + q + " for " +
+                                  std::to_string(lengths.size()) + " fibres");
   auto& m = muscles_[muscle];
   if (m.rest_lengths.empty()) m.rest_lengths = rest_lengths;
   m.fibres[frame] = std::move(lengths);
+  if (!moment_arms.empty()) m.fibre_moment_arms[frame] = std::move(moment_arms);
 }
 
 std::vector<uint64_t> TrialTables::frames() const {

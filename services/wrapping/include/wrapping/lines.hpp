@@ -22,8 +22,8 @@ struct LinePath {
   std::vector<Eigen::Vector3d> points;  ///< lab frame (m), including points on obstacles
   /// Per point, the model region it moves with (an obstacle's region for a point on it).
   std::vector<size_t> point_regions;
-  double length = 0;                    ///< m
-  bool wrapped = false;                 ///< an obstacle is touched
+  double length = 0;     ///< m
+  bool wrapped = false;  ///< an obstacle is touched
   /// Obstacles skipped because a segment endpoint lay inside them (the segment stays straight).
   std::vector<std::string> endpoint_inside;
 };
@@ -51,10 +51,14 @@ class LineOfActionSolver {
 
   const std::vector<MuscleLines>& last() const { return out_; }
 
- private:
+  /// Solves muscle `m` (index into the model's muscles) alone, as solve() does. Each wrap keeps
+  /// the side it wound round at the frame before; with `remember` false the solve leaves that
+  /// memory as it was (a look at a nearby pose that must not steer the next frame).
+  /// An error is returned in MuscleLines::error. Precondition: m < the model's muscles.
   MuscleLines solve_muscle(size_t m, const std::vector<model::Pose>& motions,
-                           const std::map<std::string, double>& coordinates);
+                           const std::map<std::string, double>& coordinates, bool remember = true);
 
+ private:
   const model::PatientModel* model_;
   WrapOptions options_;
   std::map<std::string, size_t> region_;

@@ -12,8 +12,11 @@
 
 #include <model/patient_model.hpp>
 
+#include <Eigen/Geometry>
+
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace msk::wrapping {
@@ -37,12 +40,26 @@ class MomentArmSolver {
   /// \pre the path came from a LineOfActionSolver of the same model at those motions.
   std::vector<double> moment_arms(const LinePath& path, const std::vector<model::Pose>& region_motions,
                                   const std::map<std::string, double>& coordinates) const;
+  /// Moves the frame (`region_motions`, one per model region, and `coordinates`, rad by name)
+  /// on by `h` (rad) along coordinate `a` (coordinates() order): every region below its joint
+  /// turned by h about the coordinate's current axis through the joint's current centre, and
+  /// coordinates[its name] += h. To first order in h this is the motion moment_arms
+  /// differentiates along, so quantities at ±h give the same derivative by central differences
+  /// (for what moment_arms cannot differentiate in closed form, a deformed surface).
+  /// \pre a < coordinates().size(); region_motions has one motion per model region.
+  void advance(size_t a, double h, std::vector<model::Pose>& region_motions,
+               std::map<std::string, double>& coordinates) const;
+
   /// The same with crossed(path) already at hand.
   std::vector<double> moment_arms(const LinePath& path, const std::vector<model::Pose>& region_motions,
                                   const std::map<std::string, double>& coordinates,
                                   const std::vector<bool>& crossed) const;
 
  private:
+  /// Coordinate a's axis and centre at the frame, in the model frame.
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> axis_at(size_t a, const std::vector<model::Pose>& motions,
+                                                      const std::map<std::string, double>& coordinates) const;
+
   struct Axis {
     size_t joint = 0, index = 0;  // the joint and the coordinate's place in it
     size_t parent = 0;            // the joint's parent region

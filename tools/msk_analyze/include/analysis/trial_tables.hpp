@@ -4,10 +4,9 @@
 /// coordinates as `<trial>_ik.mot`, the lines of action as MuscleAnalysis storage files
 /// (`<trial>_MuscleAnalysis_Length.sto`, one `<trial>_MuscleAnalysis_MomentArm_<coordinate>.sto`
 /// per coordinate a line crosses), and per muscle its fibres' lengths and strains, one column
-/// per fibre (`.sto` and `.csv`). Rows are frames in index order at time start + index / rate
-/// (the trial's own clock: a TRC's first time, say); values are
-/// written as the shortest text that reads back as the same double, so the same figures give
-/// byte-identical files however they arrived.
+/// per fibre (`.sto` and `.csv`), and the fibres' moment arms per coordinate when given. Rows are frames in index order
+/// at time start + index / rate (the trial's own clock: a TRC's first time, say); values are written as the shortest
+/// text that reads back as the same double, so the same figures give byte-identical files however they arrived.
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -34,6 +33,8 @@ struct MuscleFigures {
   std::map<uint64_t, std::vector<LineFigures>> lines;
   std::map<uint64_t, std::vector<double>> fibres;  ///< fibre lengths (m), one per fibre
   std::vector<double> rest_lengths;                ///< the fibres' rest lengths (m)
+  /// Per frame and coordinate, each fibre's moment arm −dl/dq (m), one per fibre.
+  std::map<uint64_t, std::map<std::string, std::vector<double>>> fibre_moment_arms;
 };
 
 /// What write() wrote, and what it found missing.
@@ -63,16 +64,18 @@ class TrialTables {
   /// Frame `frame`'s lines of action of `muscle` (replacing any given before).
   void add_lines(uint64_t frame, const std::string& muscle, std::vector<LineFigures> lines);
 
-  /// Frame `frame`'s fibre lengths of `muscle` and their rest lengths (m), one per fibre.
-  /// \throws std::invalid_argument when the two sizes differ or a rest length is not positive.
+  /// Frame `frame`'s fibre lengths of `muscle` and their rest lengths (m), one per fibre, and
+  /// per coordinate the fibres' moment arms (m, one per fibre; none when not computed).
+  /// \throws std::invalid_argument when the sizes differ or a rest length is not positive.
   void add_fibres(uint64_t frame, const std::string& muscle, std::vector<double> lengths,
-                  const std::vector<double>& rest_lengths);
+                  const std::vector<double>& rest_lengths, std::map<std::string, std::vector<double>> moment_arms = {});
 
   /// Writes every table into `dir` (created): `<trial>_ik.mot` when coordinates were given (in
   /// degrees for rotations, as OpenSim's IK tool writes it); `<trial>_MuscleAnalysis_Length.sto`
   /// and `..._MomentArm_<coordinate>.sto` when lines were given (one column per line, 0 where
   /// the line does not cross the coordinate, as OpenSim's MuscleAnalysis writes them); per
-  /// muscle with fibres `<trial>_<muscle>_FibreLength` and `_FibreStrain` (`.sto` and `.csv`).
+  /// muscle with fibres `<trial>_<muscle>_FibreLength`, `_FibreStrain` and, with moment arms,
+  /// `_FibreMomentArm_<coordinate>` (`.sto` and `.csv`).
   /// \throws io::IoError naming the file when one cannot be written.
   TablesWritten write(const std::filesystem::path& dir) const;
 

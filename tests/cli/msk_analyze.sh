@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# msk-analyze end to end, as processes under msk-launch:
+# 1. the phantom's walk through deploy/demo.textproto (vendors alternating), twice: every
+#    frame of every muscle through (the summary's samples), the storage files valid by OpenSim's
+#    format (tests/tools/sto_check.py, not our reader) and byte-identical between the two runs,
+#    a .pvd per muscle listing every frame, the fibres' moment arms about each hip coordinate;
+# 2. gait2392 subject01_walk1 on its .osim (lines of action only) with its IK setup: the
+#    MuscleAnalysis_MomentArm_hip_flexion_r.sto of its 92 muscles, flexors positive and
+#    extensors negative.
+# usage: msk_analyze.sh BUILD_DIR REPO DOMAIN (uses DOMAIN, DOMAIN+1, DOMAIN+2)
+set -euo pipefail
+build="$1" repo="$2" domain="$3"
+test_name=msk_analyze
+source "$repo/tests/cli/lib.sh"
+analyze="$build/bin/msk-analyze"
+check="$repo/tests/tools/sto_check.py"
+data="${MSK_DATA_ROOT:-$repo/../shared/data}"
+
+for run in a b; do
+  d=$((domain + $([ "$run" = a ] && echo 0 || echo 1)))
+  "$analyze" --deploy "$repo/deploy/demo.textproto" --phantom-walk --out "$work/$run" --domain "$d" --quiet \
+    --timeout 300 > "$work/analyze-$run.out" 2>&1 || fail "run $run failed: $(tail -5 "$work/analyze-$run.out")"
+done
+grep -q "240 frames sent, 240 fused; 3 muscles (3 with surfaces): 720 deformed surfaces, 720 fibre sets" \
+  "$work/analyze-a.out" || fail "not every frame through: $(cat "$work/analyze-a.out")"
+python3 "$check" "$work"/a/*.sto "$work"/a/*.mot > "$work/sto.json" || fail "a storage file breaks OpenSim's format"
+python3 - "$work/a" "$work/sto.json" <<'PY' || fail "the results are not what the run delivered"
+import json, sys, os, xml.etree.ElementTree as ET
+out = sys.argv[1]
+s = json.load(open(os.path.join(out, "phantom_walk_summary.json")))
+assert s["frames"] == 240 and s["missing_cells"] == 0 and not s["problems"], s
+assert s["samples"] == {"motion/joints": 240, "muscle/lines": 720, "muscle/mesh": 720, "muscle/fibres": 720}, s["samples"]
+files = {j["file"].rsplit("/", 1)[1]: j for j in map(json.loads, open(sys.argv[2]))}
+for q in ("hip_flexion_r", "hip_adduction_r", "hip_rotation_r"):
+    f = files["phantom_walk_MuscleAnalysis_MomentArm_%s.sto" % q]
+    assert f["rows"] == 240 and f["name"] == "MomentArm_" + q and len(f["labels"]) == 3, f
+    for m in s["muscles"]:
+        assert files["phantom_walk_%s_FibreMomentArm_%s.sto" % (m, q)]["rows"] == 240
+for m in s["muscles"]:
+    for kind in ("surfaces", "fibres"):
+        steps = ET.parse(os.path.join(out, kind, m + ".pvd")).getroot().findall(".//DataSet")
+        assert len(steps) == 240, (kind, m, len(steps))
+        assert all(os.path.exists(os.path.join(out, kind, d.get("file"))) for d in steps)
+PY
+for f in "$work"/a/*.sto "$work"/a/*.mot "$work"/a/*.csv; do
+  cmp -s "$f" "$work/b/$(basename "$f")" || fail "$(basename "$f") differs between two runs of the same trial"
+done
+
+osim="$data/gait2392-subject01"
+"$analyze" --model "$osim/subject01_simbody.osim" --trc "$osim/subject01_walk1.trc" \
+  --fusion-arg=--ik-setup --fusion-arg="$osim/subject01_Setup_IK.xml" --cyclone-config "$ccfg" \
+  --out "$work/g" --domain $((domain + 2)) --quiet --timeout 300 > "$work/analyze-g.out" 2>&1 ||
+  fail "gait2392 failed: $(tail -5 "$work/analyze-g.out")"
+python3 "$check" "$work/g/subject01_walk1_MuscleAnalysis_MomentArm_hip_flexion_r.sto" > "$work/g.json" ||
+  fail "gait2392's moment arm file breaks OpenSim's format"
+python3 - "$work/g" <<'PY' || fail "gait2392's hip flexion moment arms are wrong"
+import sys
+lines = open(sys.argv[1] + "/subject01_walk1_MuscleAnalysis_MomentArm_hip_flexion_r.sto").read().split("\n")
+i = lines.index("endheader")
+labels = lines[i + 1].split("\t")[1:]
+rows = [list(map(float, l.split("\t")))[1:] for l in lines[i + 2:] if l]
+assert len(labels) == 92 and len(rows) == 151, (len(labels), len(rows))
+mean = {m: sum(r[k] for r in rows) / len(rows) for k, m in enumerate(labels)}
+for flexor in ("psoas_r", "iliacus_r", "rect_fem_r", "sar_r"):
+    assert 0.02 < mean[flexor] < 0.07, (flexor, mean[flexor])
+for extensor in ("glut_max1_r", "glut_max3_r", "semimem_r", "bifemlh_r"):
+    assert -0.09 < mean[extensor] < -0.03, (extensor, mean[extensor])
+assert all(mean[m] == 0 for m in labels if m.endswith("_l")), "left muscles cross no right hip"
+PY
+echo "$test_name: phantom 240 frames x 3 muscles twice, byte-identical tables; gait2392 92 muscles"
