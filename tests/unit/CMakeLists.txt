@@ -49,7 +49,7 @@ target_link_libraries(scaling_scaling_lhdl_test PRIVATE msk::atlas)
 # The real-data fusion test builds its models from the atlas manifest, an .osim and scaling.
 target_link_libraries(fusion_fusion_real_data_test PRIVATE msk::atlas msk::scaling)
 # The inverse kinematics fusion test makes its patient model from the .osim.
-target_link_libraries(fusion_fusion_inverse_kinematics_test PRIVATE msk::atlas msk::scaling)
+target_link_libraries(fusion_fusion_inverse_kinematics_test PRIVATE msk::atlas msk::scaling msk::wrapping)
 # The LHDL lines-of-action test starts from the atlas manifest.
 target_link_libraries(wrapping_lines_lhdl_test PRIVATE msk::atlas)
 # The LHDL deformation test starts from the atlas manifest.

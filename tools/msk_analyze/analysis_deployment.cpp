@@ -26,9 +26,10 @@ deploy::proto::Service* add_service(deploy::proto::Deployment& d, const std::str
 }  // namespace
 
 const std::vector<std::string>& recorded_topics() {
-  static const std::vector<std::string> topics{"model/info",        "model/meshes",   "model/muscles",
-                                               "motion/marker_set", "motion/regions", "motion/joints",
-                                               "muscle/lines",      "muscle/mesh",    "muscle/fibres"};
+  // The whole model, so a recording alone can be analysed again.
+  static const std::vector<std::string> topics{"model/info",    "model/regions",     "model/joints",   "model/meshes",
+                                               "model/muscles", "motion/marker_set", "motion/regions", "motion/joints",
+                                               "muscle/lines",  "muscle/mesh",       "muscle/fibres"};
   return topics;
 }
 

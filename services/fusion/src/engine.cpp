@@ -270,7 +270,7 @@ void FusionEngine::State::solve_inverse_kinematics(std::span<const Eigen::Vector
     const model::Pose body{Eigen::Quaterniond(w.linear()).normalized(), w.translation()};
     RegionEstimate& e = frame.regions[r];
     e.region = model.regions[r].name;
-    e.motion = body * model.regions[r].rest_pose.inverse();
+    e.motion = ik_model->bodies_in_model_frame ? body : body * model.regions[r].rest_pose.inverse();
     e.residual_rms = solved.rms;
     e.markers_used = 0;
     for (size_t i = 0; i < ik_task_body.size(); ++i)

@@ -93,7 +93,9 @@ InverseKinematicsModel inverse_kinematics_model_of(const model::PatientModel& m,
       osim.markers.push_back({.name = t.marker, .body = r.region, .location = t.rest_position});
       setup.marker_tasks.push_back({.name = t.marker, .apply = true, .weight = t.weight});
     }
-  return InverseKinematicsModel(osim, std::move(setup));
+  InverseKinematicsModel out(osim, std::move(setup));
+  out.bodies_in_model_frame = true;
+  return out;
 }
 
 std::shared_ptr<const InverseKinematicsModel> load_inverse_kinematics(const std::string& ik_setup,

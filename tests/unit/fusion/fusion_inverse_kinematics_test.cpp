@@ -14,9 +14,12 @@
 #include <io/ik_setup.hpp>
 #include <io/osim.hpp>
 #include <io/trc.hpp>
+#include <model/joint_angles.hpp>
 #include <model/phantom.hpp>
 #include <scaling/patient_landmarks.hpp>
 #include <scaling/scaling.hpp>
+#include <wrapping/lines.hpp>
+#include <wrapping/moment_arms.hpp>
 
 #include "support/data_root.hpp"
 
@@ -221,6 +224,91 @@ TEST(FusionInverseKinematics, ThePhantomsExactWalkIsFitExactly) {
   EXPECT_EQ(r.unconverged, 0);
   EXPECT_LT(r.worst_rms, 1e-5);
   EXPECT_GT(r.hi - r.lo, 20 * std::numbers::pi / 180);
+}
+
+// The coordinates fusion reports are those of the region poses it publishes, as the model
+// defines them (model::coordinate_values, what wrapping differentiates the lines by): the
+// moment arms in the tables are about the coordinates in the .mot.
+TEST(FusionInverseKinematics, ThePublishedPosesHaveTheReportedCoordinates) {
+  auto model = msk::model::make_phantom_model();
+  // A rest pose that is not the coordinates' zero, and region frames that are not the model
+  // frame, as a scaled or CT-posed model has (the scaled phantom's femur frame sits 13 cm off).
+  for (auto& j : model.joints)
+    for (size_t k = 0; k < j.coordinates.size(); ++k) j.coordinates[k].rest_value = 0.3 - 0.2 * double(k);
+  for (size_t r = 0; r < model.regions.size(); ++r)
+    model.regions[r].rest_pose = {Eigen::Quaterniond(Eigen::AngleAxisd(0.05 * double(r + 1), Eigen::Vector3d::UnitX())),
+                                  Eigen::Vector3d(0.01, -0.02, -0.13 * double(r))};
+  const auto t = msk::model::make_phantom_trial(model, {.marker_noise_m = 0.002});
+  fusion::FusionEngine engine(model, t.marker_names, t.rate_hz, {.solver = fusion::FusionSolver::inverse_kinematics});
+  double worst = 0;
+  std::map<std::string, double> previous;
+  for (size_t f = 0; f < t.positions.size(); ++f) {
+    std::vector<Eigen::Vector3d> p(t.marker_names.size(), Eigen::Vector3d::Constant(std::nan("")));
+    std::vector<uint8_t> v(t.marker_names.size(), 0);
+    for (size_t m = 0; m < p.size(); ++m)
+      if (t.valid[f][m]) p[m] = t.positions[f][m], v[m] = 1;
+    const auto& frame = engine.process(f, p, v);
+    std::vector<msk::model::Pose> motions;
+    for (const auto& r : frame.regions) motions.push_back(r.motion);
+    previous = msk::model::coordinate_values(model, motions, previous);
+    for (const auto& j : frame.joints) {
+      const auto* joint = model.find_joint(j.joint);
+      for (size_t k = 0; k < j.coordinates.size(); ++k)
+        worst = std::max(worst, std::abs(previous.at(joint->coordinates[k].name) - j.coordinates[k]));
+    }
+  }
+  std::printf("phantom IK: largest difference between reported and pose coordinates %.2e rad\n", worst);
+  EXPECT_LT(worst, 1e-9);
+}
+
+// Along the fused walk, each line's length changes from frame to frame as its moment arms
+// about the reported coordinates say: dl = -sum_k r_k dq_k (midpoint arms) to second order.
+TEST(FusionInverseKinematics, TheLinesMomentArmsPredictTheirLengthChangesAlongTheWalk) {
+  const auto model = msk::model::make_phantom_model();
+  const auto t = msk::model::make_phantom_trial(model, {.marker_noise_m = 0.001});
+  fusion::FusionEngine engine(model, t.marker_names, t.rate_hz, {.solver = fusion::FusionSolver::inverse_kinematics});
+  msk::wrapping::LineOfActionSolver lines(model);
+  const msk::wrapping::MomentArmSolver arms(model);
+  struct At {
+    std::map<std::string, double> q;
+    std::vector<double> length;
+    std::vector<std::vector<double>> arm;
+  };
+  std::vector<At> walk;
+  for (size_t f = 0; f < t.positions.size(); ++f) {
+    std::vector<Eigen::Vector3d> p(t.marker_names.size(), Eigen::Vector3d::Constant(std::nan("")));
+    std::vector<uint8_t> v(t.marker_names.size(), 0);
+    for (size_t m = 0; m < p.size(); ++m)
+      if (t.valid[f][m]) p[m] = t.positions[f][m], v[m] = 1;
+    const auto& frame = engine.process(f, p, v);
+    std::vector<msk::model::Pose> motions;
+    for (const auto& r : frame.regions) motions.push_back(r.motion);
+    At at;
+    for (const auto& j : frame.joints)
+      for (size_t k = 0; k < j.coordinates.size(); ++k)
+        at.q[model.find_joint(j.joint)->coordinates[k].name] = j.coordinates[k];
+    for (const auto& mu : lines.solve(motions, at.q)) {
+      at.length.push_back(mu.lines.at(0).length);
+      at.arm.push_back(arms.moment_arms(mu.lines.at(0), motions, at.q));
+    }
+    walk.push_back(std::move(at));
+  }
+  double worst = 0, typical = 0;
+  for (size_t f = 0; f + 1 < walk.size(); ++f)
+    for (size_t mu = 0; mu < walk[f].length.size(); ++mu) {
+      double predicted = 0;
+      for (size_t a = 0; a < arms.coordinates().size(); ++a) {
+        const auto& name = arms.coordinates()[a];
+        predicted -=
+            0.5 * (walk[f].arm[mu][a] + walk[f + 1].arm[mu][a]) * (walk[f + 1].q.at(name) - walk[f].q.at(name));
+      }
+      const double dl = walk[f + 1].length[mu] - walk[f].length[mu];
+      worst = std::max(worst, std::abs(dl - predicted));
+      typical = std::max(typical, std::abs(dl));
+    }
+  std::printf("phantom walk: largest per-frame length change %.1f um, largest misprediction %.3f um\n", typical * 1e6,
+              worst * 1e6);
+  EXPECT_LT(worst, 0.01 * typical);
 }
 
 TEST(FusionInverseKinematics, ViconWalkOnTheScaledLhdlHip) {

@@ -7,6 +7,7 @@
 #include <wrapping/moment_arms.hpp>
 
 #include <model/kinematics.hpp>
+#include <model/phantom.hpp>
 
 #include <gtest/gtest.h>
 
@@ -100,6 +101,32 @@ TEST(MomentArms, ALineWrappingASphereOnTheAxisHasTheRadiusAsItsArm) {
     ASSERT_TRUE(s.wrapped) << "q " << q;
     EXPECT_NEAR(std::abs(s.arm), radius, 1e-9) << "q " << q;
     EXPECT_NEAR(s.arm, s.central, 1e-6) << "q " << q;
+  }
+}
+
+// A ball joint away from its rest pose: every coordinate of the phantom's hip at once, each
+// muscle's line against the central difference of its length along that coordinate alone
+// (the others held) through the model's kinematics.
+TEST(MomentArms, EveryCoordinateOfABallJointAwayFromRestIsTheCentralDifference) {
+  const auto m = model::make_phantom_model();
+  const wrapping::MomentArmSolver arms(m);
+  std::map<std::string, double> q{{"hip_flexion_r", 0.45}, {"hip_adduction_r", -0.25}, {"hip_rotation_r", 0.35}};
+  const auto length_at = [&](const std::map<std::string, double>& c, size_t muscle) {
+    wrapping::LineOfActionSolver lines(m);
+    return lines.solve(model::region_motions(m, c), c)[muscle].lines.at(0).length;
+  };
+  wrapping::LineOfActionSolver lines(m);
+  const auto motions = model::region_motions(m, q);
+  const auto& solved = lines.solve(motions, q);
+  const double h = 1e-6;
+  for (size_t mu = 0; mu < solved.size(); ++mu) {
+    const auto r = arms.moment_arms(solved[mu].lines.at(0), motions, q);
+    for (size_t a = 0; a < arms.coordinates().size(); ++a) {
+      auto plus = q, minus = q;
+      plus[arms.coordinates()[a]] += h, minus[arms.coordinates()[a]] -= h;
+      const double central = -(length_at(plus, mu) - length_at(minus, mu)) / (2 * h);
+      EXPECT_NEAR(r[a], central, 1e-7) << solved[mu].muscle << " about " << arms.coordinates()[a];
+    }
   }
 }
 

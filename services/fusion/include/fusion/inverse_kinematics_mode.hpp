@@ -26,6 +26,11 @@ struct InverseKinematicsModel {
   /// The setup's coordinate_file, read, when a coordinate task takes its values from it: the
   /// task's target at each frame is the file's value at the frame's time (frame index / rate).
   std::optional<io::CoordinateTrial> coordinate_file;
+  /// Whether each body's frame at rest is the model frame (a model made by
+  /// inverse_kinematics_model_of), so a body's pose is its region's motion; otherwise (an
+  /// OpenSim model) a body's frame at rest is its region's rest_pose, and the motion is the
+  /// body's pose times rest_pose⁻¹.
+  bool bodies_in_model_frame = false;
 };
 
 /// Any patient model with joints, for inverse kinematics: each region a body whose frame is the
