@@ -42,6 +42,34 @@ for m in s["muscles"]:
         assert len(steps) == 240, (kind, m, len(steps))
         assert all(os.path.exists(os.path.join(out, kind, d.get("file"))) for d in steps)
 PY
+# Moment arms by their definition, end to end: along the trial each line's and each fibre's
+# length changes from frame to frame by -sum_q r_q dq (midpoint arms, the .mot's coordinates).
+python3 - "$work/a" <<'PY' || fail "the moment arms do not predict the lengths along the trial"
+import math, statistics, sys
+d = sys.argv[1] + "/phantom_walk"
+def read(f):
+    lines = open(f).read().split("\n")
+    i = lines.index("endheader")
+    return lines[i + 1].split("\t"), [list(map(float, l.split("\t"))) for l in lines[i + 2:] if l]
+coords = ("hip_flexion_r", "hip_adduction_r", "hip_rotation_r")
+names, ik = read(d + "_ik.mot")
+q = {c: [r[names.index(c)] * math.pi / 180 for r in ik] for c in coords}
+def check(what, length_file, arm_file):
+    cols, L = read(length_file)
+    R = {c: read(arm_file(c))[1] for c in coords}
+    for k in range(1, len(cols)):
+        steps, errors = [], []
+        for t in range(len(L) - 1):
+            dl = L[t + 1][k] - L[t][k]
+            predicted = -sum(0.5 * (R[c][t][k] + R[c][t + 1][k]) * (q[c][t + 1] - q[c][t]) for c in coords)
+            steps.append(abs(dl)), errors.append(abs(dl - predicted))
+        step, error = statistics.median(steps), statistics.median(errors)
+        print(f"{what} {cols[k]}: median step {1e6 * step:.1f} um, misprediction {1e6 * error:.3f} um")
+        assert error < 0.002 * step, (what, cols[k], step, error)
+check("line", d + "_MuscleAnalysis_Length.sto", lambda c: d + "_MuscleAnalysis_MomentArm_" + c + ".sto")
+for m in ("iliopsoas_r", "gluteus_r", "adductor_r"):
+    check(m, d + "_" + m + "_FibreLength.sto", lambda c: d + "_" + m + "_FibreMomentArm_" + c + ".sto")
+PY
 for f in "$work"/a/*.sto "$work"/a/*.mot "$work"/a/*.csv; do
   cmp -s "$f" "$work/b/$(basename "$f")" || fail "$(basename "$f") differs between two runs of the same trial"
 done
