@@ -1,8 +1,12 @@
 // msk-fibres-sweep: decomposes a model's muscles into fibres and drives them through a joint sweep
-// (an OpenSim .mot) in kinematic mode; writes every fibre's length and moment arm as CSV, a plot
-// of moment arm against angle as SVG, and prints each muscle's min / max / mean (sd) moment arm
-// next to seed 001 Table 2 where the seed has the muscle and task, and next to them its lines of
-// action's moment arms by OpenSim's definition (−∂l/∂q, wrapping::MomentArmSolver).
+// (an OpenSim .mot): embedded in the surface deformed along the wrapped lines of action
+// (default; moment arms −∂l/∂q through the deformation at each pose), or in kinematic mode (the
+// two-bone blend, moment arms by tendon excursion); writes every fibre's length and moment arm
+// as CSV, a plot of moment arm against angle as SVG, and prints each muscle's min / max / mean
+// (sd) moment arm next to seed 001 Table 2 where the seed has the muscle and task, and next to
+// them its lines of action's moment arms by OpenSim's definition (−∂l/∂q, wrapping::MomentArmSolver).
+#include "embedded_sweep.hpp"
+
 #include <atlas/bundle.hpp>
 #include <atlas/manifest.hpp>
 #include <fibres/decomposition.hpp>
@@ -33,6 +37,7 @@ struct Inputs {
   std::vector<std::string> muscles;
   int fibres = 100, segments = 15;
   std::string kind = "parallel";
+  std::string mode = "embedded";
 };
 
 model::PatientModel load_model(const Inputs& in) {
@@ -104,8 +109,18 @@ int run(const Inputs& in) {
                                        {.fibres = in.fibres, .segments = in.segments, .kind = kind});
     const double a = fibres::seed_blending_parameter(muscle.name);
     exported.push_back({.muscle = muscle.name, .rest = fibres::rest_frame(set), .blending_parameter = a});
-    sweeps.push_back(fibres::sweep_muscle(model, muscle, exported.back().rest, a, poses, in.coordinate));
+    size_t steps = 0;
+    if (in.mode == "embedded") {
+      auto s = fibres::sweep::embedded_sweep(model, muscle, set, poses, in.coordinate);
+      steps = s.steps;
+      sweeps.push_back(std::move(s));
+    } else {
+      sweeps.push_back(fibres::sweep_muscle(model, muscle, exported.back().rest, a, poses, in.coordinate));
+    }
     print_summary(sweeps.back());
+    if (steps > 0)
+      std::printf("%-20s   %zu of %zu fibre-poses one-sided: the surface steps within +-1e-3 rad there\n", "", steps,
+                  static_cast<size_t>(sweeps.back().moment_arms_m.size()));
     print_lines(lines, muscle.name);
   }
   if (sweeps.empty()) throw std::invalid_argument("no muscle to sweep");
@@ -125,7 +140,7 @@ int run(const Inputs& in) {
 
 int main(int argc, char** argv) {
   Inputs in;
-  CLI::App app{"msk-fibres-sweep: fibre lengths and moment arms over a joint sweep (kinematic mode)"};
+  CLI::App app{"msk-fibres-sweep: fibre lengths and moment arms over a joint sweep"};
   app.add_option("--manifest", in.manifest, "atlas manifest (.textproto) of the model");
   app.add_option("--data-root", in.data_root, "the manifest's data root (default $MSK_DATA_ROOT)");
   app.add_option("--bundle", in.bundle, "model bundle (.mskb)");
@@ -135,6 +150,11 @@ int main(int argc, char** argv) {
   app.add_option("--muscle", in.muscles, "muscles to sweep (default: all)");
   app.add_option("--fibres", in.fibres, "fibres per muscle");
   app.add_option("--segments", in.segments, "segments per fibre");
+  app.add_option("--mode", in.mode,
+                 "embedded: the fibres on the surface deformed along the wrapped lines, moment arms -dl/dq through the "
+                 "deformation; kinematic: the two-bone blend of seed 001, moment arms by tendon excursion")
+      ->check(CLI::IsMember({"embedded", "kinematic"}))
+      ->capture_default_str();
   app.add_option("--template", in.kind, "fibre template: parallel, pennate, curved or fanned");
   app.add_option("--out-dir", in.out_dir, "where <mot stem>.csv and .svg go");
   app.add_option("--osim", in.osim, "also write the fibres as an OpenSim model (one PathActuator per fibre)");
