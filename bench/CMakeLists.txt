@@ -7,6 +7,7 @@ add_subdirectory(fusion)
 add_subdirectory(wrapping)
 add_subdirectory(fibres)
 add_subdirectory(pipeline)
+add_subdirectory(analyze)
 if(TARGET msk_recorder_node)  # services/recorder/node: the Recorder and Player
   add_subdirectory(recorder)
 endif()

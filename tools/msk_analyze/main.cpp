@@ -89,11 +89,15 @@ bus::Vendor vendor_of(const std::string& name) {
   return name == "fastdds" ? bus::Vendor::fastdds : bus::Vendor::cyclone;
 }
 
-// How msk-analyze joins the deployment's bus: its domain, partition, and the first vendor's config.
-bus::ParticipantOptions bus_of(const deploy::proto::Deployment& d, const fs::path& deploy_dir) {
+// How msk-analyze joins the deployment's bus: as a process of `host` (the recorder's and the
+// source's), with its domain, partition and the default vendor's config of that host.
+bus::ParticipantOptions bus_of(const deploy::proto::Deployment& d, const fs::path& deploy_dir, std::string host) {
+  if (host.empty() && d.host_size() > 0) host = d.host(0).name();
   bus::ParticipantOptions o{.vendor = vendor_of(d.bus().vendor()), .domain = d.domain(), .name = "msk-analyze"};
-  const auto& config = o.vendor == bus::Vendor::fastdds ? d.bus().fastdds_config() : d.bus().cyclone_config();
-  if (!config.empty() && config.find("${") == std::string::npos) o.config_file = (deploy_dir / config).string();
+  std::string config = o.vendor == bus::Vendor::fastdds ? d.bus().fastdds_config() : d.bus().cyclone_config();
+  for (auto at = config.find("${host}"); at != std::string::npos; at = config.find("${host}"))
+    config.replace(at, 7, host);
+  if (!config.empty()) o.config_file = (deploy_dir / config).string();
   o.partition = d.partition();
   return o;
 }
@@ -138,7 +142,7 @@ int run_and_analyse(Inputs in) {
                                                    .deploy_dir = deploy_dir,
                                                    .log_dir = run_dir / "logs",
                                                    .data_root = in.data_root,
-                                                   .bus = bus_of(d, deploy_dir),
+                                                   .bus = bus_of(d, deploy_dir, in.host),
                                                    .frames = frames,
                                                    .timeout = std::chrono::seconds(in.timeout_s),
                                                    .progress = [&](uint64_t a, uint64_t b) { bar.show(a, b); }});
