@@ -109,7 +109,9 @@ PipelineCounts run_pipeline(const PipelineRun& run) {
     if (first && Clock::now() - last_advance > std::chrono::minutes(5))
       throw std::runtime_error("no frame through every stage for 5 minutes (" + std::to_string(done) + " of " +
                                std::to_string(run.frames) + ")" + logs);
-    if (source.process == "done" && per_frame > 0 && c.fused >= c.sent && through >= c.sent * per_frame) break;
+    if (source.process == "done" && per_frame > 0 && c.sent >= run.frames && c.fused >= run.frames &&
+        through >= run.frames * per_frame)
+      break;
     if (c.dropped > 0) throw std::runtime_error(std::to_string(c.dropped) + " frames dropped in a lossless run" + logs);
   }
   c.seconds = first ? std::chrono::duration<double>(Clock::now() - *first).count() : 0;
