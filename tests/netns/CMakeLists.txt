@@ -47,11 +47,11 @@ set_tests_properties(five_hosts_netns PROPERTIES
   RUN_SERIAL TRUE
   LABELS "netns;real-data")
 # msk-analyze sharded over two namespace hosts writes the tables of a single-host run, byte for
-# byte (the first 200 frames of the real-data trial); domains 181 and 182.
+# byte (the phantom's walk; MSK_ANALYZE_REAL_DATA=1: the real-data trial); domains 181 and 182.
 add_test(NAME analyze_hosts_netns
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/analyze_hosts.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 181 ${MSK_DATA_ROOT})
 set_tests_properties(analyze_hosts_netns PROPERTIES
   SKIP_RETURN_CODE 77
-  TIMEOUT 1500
+  TIMEOUT 600
   RUN_SERIAL TRUE
-  LABELS "netns;real-data")
+  LABELS "netns")
