@@ -4,6 +4,7 @@
 #    frame of every muscle through (the summary's samples), the storage files valid by OpenSim's
 #    format (tests/tools/sto_check.py, not our reader) and byte-identical between the two runs,
 #    a .pvd per muscle listing every frame, the fibres' moment arms about each hip coordinate;
+#    and a recording of the walk's markers played as the trial gives the same tables;
 # 2. gait2392 subject01_walk1 on its .osim (lines of action only) with its IK setup: the
 #    MuscleAnalysis_MomentArm_hip_flexion_r.sto of its 92 muscles, flexors positive and
 #    extensors negative.
@@ -72,6 +73,23 @@ for m in ("iliopsoas_r", "gluteus_r", "adductor_r"):
 PY
 for f in "$work"/a/*.sto "$work"/a/*.mot "$work"/a/*.csv; do
   cmp -s "$f" "$work/b/$(basename "$f")" || fail "$(basename "$f") differs between two runs of the same trial"
+done
+
+# A recording of the same walk's markers (msk-bag) as the trial: the same tables, byte for byte.
+cyclone=(--vendor cyclone --domain $((domain + 2)) --config "$ccfg")
+"$build/bin/msk-bag" record "${cyclone[@]}" --topic motion/marker_set --topic motion/markers -o "$work/markers.mcap" \
+  --quiet > "$work/record.out" 2>&1 &
+recorder=$!
+pids+=("$recorder")
+"$build/bin/msk-motion-source" "${cyclone[@]}" --phantom --fast --wait-subscribers 1 --wait-timeout 60 --settle 1 \
+  --linger 1 --quiet > "$work/source.out" 2>&1 || fail "the marker source failed"
+kill -INT "$recorder"
+wait "$recorder" || fail "msk-bag record exited $?"
+"$analyze" --deploy "$repo/deploy/demo.textproto" --replay "$work/markers.mcap" --trial phantom_walk \
+  --out "$work/replay" --domain $((domain + 2)) --quiet --timeout 300 > "$work/analyze-replay.out" 2>&1 ||
+  fail "the replay failed: $(tail -5 "$work/analyze-replay.out")"
+for f in "$work"/a/*.sto "$work"/a/*.mot "$work"/a/*.csv; do
+  cmp -s "$f" "$work/replay/$(basename "$f")" || fail "$(basename "$f") of the replayed recording differs from the trial's"
 done
 
 osim="$data/gait2392-subject01"

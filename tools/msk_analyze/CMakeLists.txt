@@ -9,7 +9,7 @@ target_link_libraries(msk_analysis PUBLIC msk::io PRIVATE msk::recorder msk::wir
 find_package(CLI11 REQUIRED)
 add_executable(msk-analyze main.cpp run_summary.cpp analysis_deployment.cpp pipeline_run.cpp)
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(msk-analyze PRIVATE msk_analysis msk::recorder msk::cli msk_launch_node msk_deploy_proto msk::model msk::process msk::motion_source
+target_link_libraries(msk-analyze PRIVATE msk_analysis msk::recorder msk::cli msk_launch_node msk_deploy_proto msk::model msk::process msk::motion_source msk::wire_cdr
   msk::io nlohmann_json::nlohmann_json msk_warnings)
 msk_program(msk-analyze)
 target_compile_definitions(msk-analyze PRIVATE MSK_BUILD_BIN_DIR="${CMAKE_BINARY_DIR}/bin")

@@ -70,10 +70,21 @@ deploy::proto::Deployment analysis_deployment(deploy::proto::Deployment d, const
                                               const std::filesystem::path& recording, int domain,
                                               const std::string& host) {
   const auto ext = trial.file.extension().string();
-  if (!trial.phantom_walk && ext != ".c3d" && ext != ".trc")
-    throw std::invalid_argument("trial " + trial.file.string() + ": a .c3d or .trc file");
+  if (!trial.phantom_walk && ext != ".c3d" && ext != ".trc" && ext != ".mcap")
+    throw std::invalid_argument("trial " + trial.file.string() + ": a .c3d, .trc or .mcap file");
+  if (ext == ".mcap" && trial.frames > 0)
+    throw std::invalid_argument("trial " + trial.file.string() + ": a recording is played whole (no frame count)");
+  const std::string file = std::filesystem::absolute(trial.file).string();
+  std::string program = "msk-motion-source";
   std::vector<std::string> input{"--phantom"};
-  if (!trial.phantom_walk) input = {ext == ".c3d" ? "--c3d" : "--trc", std::filesystem::absolute(trial.file).string()};
+  if (ext == ".mcap") {
+    program = "msk-bag";
+    input = {
+        "play", file,        "--topic", "motion/marker_set", "--topic", "motion/markers", "--fast", "--wait-readers",
+        "120",  "--readers", "1",       "--settle",          "3"};
+  } else if (!trial.phantom_walk) {
+    input = {ext == ".c3d" ? "--c3d" : "--trc", file};
+  }
   std::vector<std::string> removed;
   auto* services = d.mutable_service();
   for (int i = services->size(); i-- > 0;)
@@ -105,8 +116,10 @@ deploy::proto::Deployment analysis_deployment(deploy::proto::Deployment d, const
   // reader of the markers, then 3 s for the stages downstream (a volatile reader misses what
   // was written before it matched).
   if (trial.frames > 0) input.insert(input.end(), {"--end-frame", std::to_string(trial.frames)});
-  input.insert(input.end(), {"--fast", "--wait-subscribers", "1", "--wait-timeout", "120", "--settle", "3", "--quiet"});
-  auto* source = add_service(d, "analysis-source", "msk-motion-source", input);
+  if (program == "msk-motion-source")
+    input.insert(input.end(),
+                 {"--fast", "--wait-subscribers", "1", "--wait-timeout", "120", "--settle", "3", "--quiet"});
+  auto* source = add_service(d, "analysis-source", program, input);
   source->set_finite(true);
   source->add_after("analysis-recorder");
   for (const auto& k : kept) source->add_after(k);

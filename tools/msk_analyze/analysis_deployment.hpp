@@ -14,7 +14,7 @@ namespace msk::analysis::cli {
 
 /// Where the trial's frames come from.
 struct TrialSource {
-  std::filesystem::path file;  ///< a .c3d or .trc file
+  std::filesystem::path file;  ///< a .c3d or .trc file, or an MCAP recording of the markers
   bool phantom_walk = false;   ///< instead, the phantom's built-in walk
   uint64_t frames = 0;         ///< only the first this many frames (0: all)
 };
@@ -39,8 +39,10 @@ deploy::proto::Deployment model_pipeline(const ModelPipeline& pipeline);
 /// "analysis-recorder" (msk-bag record of recorded_topics() into `recording`, named
 /// "analysis") and "analysis-source" (the trial, as fast as the pipeline takes it) added on
 /// host `host` (empty: the first host).
-/// \throws std::invalid_argument for a trial file that is neither .c3d nor .trc, or a host the
-///   deployment lacks.
+/// A recording (.mcap) is played by msk-bag (its motion/marker_set and motion/markers, as fast as
+/// the pipeline takes them).
+/// \throws std::invalid_argument for a trial file that is not .c3d, .trc or .mcap, a recording
+///   with `frames`, or a host the deployment lacks.
 deploy::proto::Deployment analysis_deployment(deploy::proto::Deployment pipeline, const TrialSource& trial,
                                               const std::filesystem::path& recording, int domain,
                                               const std::string& host);

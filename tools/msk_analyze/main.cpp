@@ -11,6 +11,7 @@
 #include <analysis/recording_analysis.hpp>
 #include <fusion/source/inputs.hpp>
 #include <recorder/recording.hpp>
+#include <wire/cdr.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -25,7 +26,7 @@ using namespace msk;
 
 struct Inputs {
   std::string recording, out = "results", trial;
-  std::string c3d, trc, deploy, model, data_root, host, deploy_dir, vendor, cyclone_config, fastdds_config;
+  std::string c3d, trc, replay, deploy, model, data_root, host, deploy_dir, vendor, cyclone_config, fastdds_config;
   std::vector<std::string> fusion_args;
   int domain = -1;
   double rate_hz = 0, start_s = 0;
@@ -102,17 +103,40 @@ bus::ParticipantOptions bus_of(const deploy::proto::Deployment& d, const fs::pat
   return o;
 }
 
-// The trial's frames, rate and first time, read as the source will read them.
-io::MarkerTrial read_trial(const Inputs& in) {
-  return fusion::source::load_input({.trc = in.trc, .c3d = in.c3d, .phantom = in.phantom_walk}).trial;
+// What the source will send: frames, rate, the first frame's time.
+struct TrialInfo {
+  uint64_t frames = 0;
+  double rate_hz = 0, start_s = 0;
+};
+
+// The trial read as the source will read it; a recording's markers counted.
+TrialInfo read_trial(const Inputs& in) {
+  if (!in.replay.empty()) {
+    TrialInfo t;
+    recorder::read_recording(recorder::recording_files(in.replay), [&](const recorder::PlaybackSample& s) {
+      if (s.stream->topic == "motion/markers") ++t.frames;
+      if (s.stream->topic == "motion/marker_set")
+        t.rate_hz = cdr::decode<wire::MarkerSet>(std::span<const std::byte>(s.message->data)).frame_rate_hz;
+      return true;
+    });
+    if (t.frames == 0 || !(t.rate_hz > 0))
+      throw std::invalid_argument(in.replay + ": no motion/marker_set and motion/markers to play");
+    return t;
+  }
+  const auto trial = fusion::source::load_input({.trc = in.trc, .c3d = in.c3d, .phantom = in.phantom_walk}).trial;
+  return {.frames = static_cast<uint64_t>(trial.frame_count()),
+          .rate_hz = trial.frame_rate_hz,
+          .start_s = trial.times_s.empty() ? 0.0 : trial.times_s.front()};
 }
 
 int run_and_analyse(Inputs in) {
   if (in.deploy.empty() == in.model.empty()) throw std::invalid_argument("give --deploy FILE or --model FILE|phantom");
-  const fs::path trial_file = !in.c3d.empty() ? fs::path(in.c3d) : !in.trc.empty() ? fs::path(in.trc) : "phantom_walk";
+  const fs::path trial_file = !in.c3d.empty()      ? fs::path(in.c3d)
+                              : !in.trc.empty()    ? fs::path(in.trc)
+                              : !in.replay.empty() ? fs::path(in.replay)
+                                                   : fs::path("phantom_walk");
   const auto trial = read_trial(in);
-  const auto frames = in.frames > 0 ? std::min<uint64_t>(in.frames, static_cast<uint64_t>(trial.frame_count()))
-                                    : static_cast<uint64_t>(trial.frame_count());
+  const auto frames = in.frames > 0 ? std::min<uint64_t>(in.frames, trial.frames) : trial.frames;
   const fs::path run_dir = fs::absolute(fs::path(in.out) / "run");
   fs::create_directories(run_dir);
   const fs::path deploy_dir = !in.deploy_dir.empty() ? fs::path(in.deploy_dir)
@@ -134,8 +158,8 @@ int run_and_analyse(Inputs in) {
   analysis::cli::write_deployment_text(file, d);
   if (!in.quiet)
     std::printf("msk-analyze: %s: %lld frames at %g Hz through %s (lossless, domain %u); logs in %s\n",
-                trial_file.filename().c_str(), static_cast<long long>(frames), trial.frame_rate_hz, file.c_str(),
-                d.domain(), (run_dir / "logs").c_str());
+                trial_file.filename().c_str(), static_cast<long long>(frames), trial.rate_hz, file.c_str(), d.domain(),
+                (run_dir / "logs").c_str());
   std::fflush(stdout);
   ProgressBar bar(in.quiet, "frames");
   const auto counts = analysis::cli::run_pipeline({.deployment = file,
@@ -156,8 +180,8 @@ int run_and_analyse(Inputs in) {
       counts.seconds, fps);
   in.recording = recording.string();
   if (in.trial.empty()) in.trial = trial_file.stem().string();
-  if (in.rate_hz <= 0) in.rate_hz = trial.frame_rate_hz;
-  if (!trial.times_s.empty()) in.start_s = trial.times_s.front();
+  if (in.rate_hz <= 0) in.rate_hz = trial.rate_hz;
+  in.start_s = trial.start_s;
   const nlohmann::json run{{"trial_file", in.phantom_walk ? "phantom walk" : fs::absolute(trial_file).string()},
                            {"deployment", file.string()},
                            {"pipeline", !in.deploy.empty() ? fs::absolute(in.deploy).string() : in.model},
@@ -179,11 +203,16 @@ int main(int argc, char** argv) {
                         ->check(CLI::ExistingFile);
   auto* c3d = app.add_option("--c3d", in.c3d, "the trial: a C3D file")->check(CLI::ExistingFile);
   auto* trc = app.add_option("--trc", in.trc, "the trial: a TRC file")->check(CLI::ExistingFile);
+  auto* replay = app.add_option("--replay", in.replay,
+                                "the trial: a recording (MCAP) of its motion/marker_set and motion/markers, played "
+                                "through the pipeline")
+                     ->check(CLI::ExistingFile);
   auto* walk =
       app.add_flag("--phantom-walk", in.phantom_walk, "the trial: the phantom's built-in walk (240 frames, 100 Hz)");
-  c3d->excludes(trc)->excludes(recording)->excludes(walk);
-  trc->excludes(recording)->excludes(walk);
-  walk->excludes(recording);
+  c3d->excludes(trc)->excludes(recording)->excludes(walk)->excludes(replay);
+  trc->excludes(recording)->excludes(walk)->excludes(replay);
+  walk->excludes(recording)->excludes(replay);
+  replay->excludes(recording);
   app.add_option("--deploy", in.deploy,
                  "the pipeline: a deployment file (its viewer, source and recorder are left out; e.g. "
                  "deploy/demo-real-data.textproto, or one sharded over hosts)")
@@ -211,8 +240,9 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", in.quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
   try {
-    if (in.recording.empty() && in.c3d.empty() && in.trc.empty() && !in.phantom_walk)
-      throw std::invalid_argument("give a trial (--c3d, --trc or --phantom-walk) and a pipeline, or --recording");
+    if (in.recording.empty() && in.c3d.empty() && in.trc.empty() && in.replay.empty() && !in.phantom_walk)
+      throw std::invalid_argument(
+          "give a trial (--c3d, --trc, --replay or --phantom-walk) and a pipeline, or --recording");
     return in.recording.empty() ? run_and_analyse(in) : analyse(in);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "msk-analyze: %s\n", e.what());

@@ -95,7 +95,9 @@ PipelineCounts run_pipeline(const PipelineRun& run) {
     const auto rows = monitor.rows();
     const auto source = totals(rows, "analysis-source"), fusion = totals(rows, "fusion"),
                wrapping = totals(rows, "wrapping"), fibres = totals(rows, "fibres");
-    c.sent = source.out, c.fused = fusion.out, c.surfaces = wrapping.out, c.fibre_sets = fibres.out;
+    // A recording's player also counts the marker set it publishes first.
+    c.sent = std::min(source.out, run.frames), c.fused = fusion.out, c.surfaces = wrapping.out,
+    c.fibre_sets = fibres.out;
     c.dropped = fusion.dropped + wrapping.dropped + fibres.dropped;
     if (c.sent > 0 && !first) first = Clock::now();
     // Per frame: a surface per muscle with one (else its line set), and its fibres.
@@ -109,7 +111,7 @@ PipelineCounts run_pipeline(const PipelineRun& run) {
     if (first && Clock::now() - last_advance > std::chrono::minutes(5))
       throw std::runtime_error("no frame through every stage for 5 minutes (" + std::to_string(done) + " of " +
                                std::to_string(run.frames) + ")" + logs);
-    if (source.process == "done" && per_frame > 0 && c.sent >= run.frames && c.fused >= run.frames &&
+    if (source.process == "done" && per_frame > 0 && source.out >= run.frames && c.fused >= run.frames &&
         through >= run.frames * per_frame)
       break;
     if (c.dropped > 0) throw std::runtime_error(std::to_string(c.dropped) + " frames dropped in a lossless run" + logs);

@@ -18,7 +18,7 @@ struct PlayFlags {
   TopicFlags topics;
   std::string input;
   std::vector<std::string> remap;
-  double rate = 1, start = 0, end = -1, wait_readers = 0, hold = 0;
+  double rate = 1, start = 0, end = -1, wait_readers = 0, hold = 0, settle = 0;
   size_t readers = 1;
   bool fast = false, loop = false;
 };
@@ -87,6 +87,7 @@ int run_play(const PlayFlags& f) {
       .remap = parse_remaps(f.remap),
       .wait_for_readers = std::chrono::milliseconds(static_cast<int64_t>(f.wait_readers * 1e3)),
       .readers = f.readers,
+      .settle = std::chrono::milliseconds(static_cast<int64_t>(f.settle * 1e3)),
   };
   if (f.end >= 0) options.end_offset = std::chrono::nanoseconds(static_cast<int64_t>(f.end * 1e9));
   Player player(participant, recording_files(f.input), options);
@@ -136,6 +137,9 @@ Verb add_play(CLI::App& app) {
   sub->add_option("--wait-readers", flags->wait_readers,
                   "wait up to S seconds for every writer to match --readers readers before playing");
   sub->add_option("--readers", flags->readers, "readers each writer waits for (with --wait-readers)");
+  sub->add_option("--settle", flags->settle,
+                  "then wait S seconds more before playing, so the stages behind those readers match too")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--hold", flags->hold,
                   "stay on the bus S seconds after the end, so late joiners still get the transient-local samples");
   return {sub, [flags] { return run_play(*flags); }};

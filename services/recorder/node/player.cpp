@@ -175,6 +175,7 @@ PlayReport Player::play(const std::atomic<bool>* stop) {
       if (!w->wait_for_matched(s.options.readers, left)) ++report.unmatched_writers;
     }
   }
+  if (s.options.settle.count() > 0) std::this_thread::sleep_for(s.options.settle);
   report.published = report.transient_local_first;
   std::vector<double> errors;
   const auto begin = Clock::now();

@@ -30,6 +30,9 @@ struct PlayOptions {
   /// long (for all writers together) until every writer has matched `readers` readers.
   std::chrono::milliseconds wait_for_readers{0};
   size_t readers = 1;
+  /// Then wait this long more, so the stages downstream of those readers match each other too
+  /// (a volatile reader misses what was written before it matched).
+  std::chrono::milliseconds settle{0};
 };
 
 /// What a playback did. Timing errors are (actual write time - scheduled time) of the timed
