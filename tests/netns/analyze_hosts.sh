@@ -51,6 +51,7 @@ service { name: "wrapping" program: "msk-wrapping" after: "scaling" ready_timeou
 service { name: "fibres" program: "msk-fibres" vendor: "fastdds" after: "scaling" ready_timeout_s: 900
           replicas { shards: 2 hosts: ["b", "a"] } args: ["--model-subject", "$subject", "--quiet"] }
 END
+mkdir -p "$work/hosts/run/logs" && ln -s "$work/hosts/run/logs" "$work/logs"  # shown by fail
 ip netns exec "$(ns a)" "$analyze" --deploy "$work/hosts.textproto" --host a "${input[@]}" \
   --data-root "$data" --out "$work/hosts" --domain $((domain + 1)) --quiet --timeout 1500 > "$work/hosts.out" 2>&1 ||
   fail "the analysis over two hosts failed"

@@ -127,6 +127,29 @@ deploy::proto::Deployment analysis_deployment(deploy::proto::Deployment d, const
   return d;
 }
 
+namespace {
+
+std::string anchor_config(const std::string& config, const std::filesystem::path& deploy_dir) {
+  if (config.empty() || std::filesystem::path(config).is_absolute()) return config;
+  return (deploy_dir / config).string();
+}
+
+}  // namespace
+
+deploy::proto::Deployment anchored(deploy::proto::Deployment d, const std::filesystem::path& deploy_dir) {
+  const std::string dir = std::filesystem::absolute(deploy_dir).string();
+  auto* bus = d.mutable_bus();
+  bus->set_cyclone_config(anchor_config(bus->cyclone_config(), dir));
+  bus->set_fastdds_config(anchor_config(bus->fastdds_config(), dir));
+  for (auto& s : *d.mutable_service()) {
+    s.set_config(anchor_config(s.config(), dir));
+    for (auto& a : *s.mutable_args())
+      for (auto at = a.find("${deploy}"); at != std::string::npos; at = a.find("${deploy}", at + dir.size()))
+        a.replace(at, 9, dir);
+  }
+  return d;
+}
+
 deploy::proto::Deployment read_deployment_text(const std::filesystem::path& file) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw std::runtime_error(file.string() + ": cannot be read");

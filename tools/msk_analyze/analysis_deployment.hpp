@@ -47,6 +47,11 @@ deploy::proto::Deployment analysis_deployment(deploy::proto::Deployment pipeline
                                               const std::filesystem::path& recording, int domain,
                                               const std::string& host);
 
+/// `d` with its paths made absolute: ${deploy} in arguments replaced by `deploy_dir`, and the
+/// vendor configs (the bus's and each service's) relative to it, so the file written elsewhere
+/// (and read by every host's launcher) means what it meant beside the original.
+deploy::proto::Deployment anchored(deploy::proto::Deployment d, const std::filesystem::path& deploy_dir);
+
 /// Reads a deployment file as protobuf text. \throws std::runtime_error naming the file.
 deploy::proto::Deployment read_deployment_text(const std::filesystem::path& file);
 

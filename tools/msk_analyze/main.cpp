@@ -151,6 +151,7 @@ int run_and_analyse(Inputs in) {
   if (!in.fastdds_config.empty()) pipeline.mutable_bus()->set_fastdds_config(fs::absolute(in.fastdds_config).string());
   const fs::path recording = run_dir / "run.mcap";
   fs::remove(recording);
+  pipeline = analysis::cli::anchored(std::move(pipeline), deploy_dir);
   const auto d = analysis::cli::analysis_deployment(
       std::move(pipeline), {.file = trial_file, .phantom_walk = in.phantom_walk, .frames = in.frames}, recording,
       in.domain, in.host);
