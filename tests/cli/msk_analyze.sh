@@ -4,7 +4,8 @@
 #    frame of every muscle through (the summary's samples), the storage files valid by OpenSim's
 #    format (tests/tools/sto_check.py, not our reader) and byte-identical between the two runs,
 #    a .pvd per muscle listing every frame, the fibres' moment arms about each hip coordinate;
-#    and a recording of the walk's markers played as the trial gives the same tables;
+#    and a recording of the walk's markers played as the trial gives the same tables; the
+#    fibres in kinematic mode get moment arms too;
 # 2. gait2392 subject01_walk1 on its .osim (lines of action only) with its IK setup: the
 #    MuscleAnalysis_MomentArm_hip_flexion_r.sto of its 92 muscles, flexors positive and
 #    extensors negative.
@@ -43,9 +44,16 @@ for m in s["muscles"]:
         assert len(steps) == 240, (kind, m, len(steps))
         assert all(os.path.exists(os.path.join(out, kind, d.get("file"))) for d in steps)
 PY
+# The fibres in kinematic mode (seed 001's blend) get their moment arms too.
+sed '/program: "msk-fibres"/{n;n;s/"--quiet"\]/"--mode", "kinematic", "--quiet"]/}' "$repo/deploy/demo.textproto" \
+  > "$work/kinematic.textproto"
+grep -q '"kinematic"' "$work/kinematic.textproto" || fail "no fibres service to put in kinematic mode"
+"$analyze" --deploy "$work/kinematic.textproto" --deploy-dir "$repo/deploy" --phantom-walk --out "$work/k" \
+  --domain $((domain + 1)) --quiet --timeout 300 > "$work/analyze-k.out" 2>&1 || fail "the kinematic run failed"
 # Moment arms by their definition, end to end: along the trial each line's and each fibre's
 # length changes from frame to frame by -sum_q r_q dq (midpoint arms, the .mot's coordinates).
-python3 - "$work/a" <<'PY' || fail "the moment arms do not predict the lengths along the trial"
+for run in a k; do
+python3 - "$work/$run" <<'PY' || fail "$run: the moment arms do not predict the lengths along the trial"
 import math, statistics, sys
 d = sys.argv[1] + "/phantom_walk"
 def read(f):
@@ -71,6 +79,7 @@ check("line", d + "_MuscleAnalysis_Length.sto", lambda c: d + "_MuscleAnalysis_M
 for m in ("iliopsoas_r", "gluteus_r", "adductor_r"):
     check(m, d + "_" + m + "_FibreLength.sto", lambda c: d + "_" + m + "_FibreMomentArm_" + c + ".sto")
 PY
+done
 for f in "$work"/a/*.sto "$work"/a/*.mot "$work"/a/*.csv; do
   cmp -s "$f" "$work/b/$(basename "$f")" || fail "$(basename "$f") differs between two runs of the same trial"
 done

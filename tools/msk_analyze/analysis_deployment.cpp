@@ -97,10 +97,15 @@ deploy::proto::Deployment analysis_deployment(deploy::proto::Deployment d, const
     kept.push_back(s.name());
   }
   d.mutable_bus()->set_stream_mode("lossless");
-  // The deformed surfaces come with their derivatives, so the fibres get their moment arms.
+  // The deformed surfaces come with their derivatives, so fibres embedded in them get their
+  // moment arms (kinematic fibres differentiate their blend themselves).
+  const auto has = [](const deploy::proto::Service& s, const std::string& arg) {
+    return std::find(s.args().begin(), s.args().end(), arg) != s.args().end();
+  };
+  const bool embedded = std::any_of(services->begin(), services->end(),
+                                    [&](const auto& s) { return s.program() == "msk-fibres" && !has(s, "kinematic"); });
   for (auto& s : *services)
-    if (s.program() == "msk-wrapping" && std::find(s.args().begin(), s.args().end(), "--no-deform") == s.args().end() &&
-        std::find(s.args().begin(), s.args().end(), "--surface-derivatives") == s.args().end())
+    if (embedded && s.program() == "msk-wrapping" && !has(s, "--no-deform") && !has(s, "--surface-derivatives"))
       s.add_args("--surface-derivatives");
   if (domain >= 0) d.set_domain(static_cast<uint32_t>(domain));
   std::string on = host;

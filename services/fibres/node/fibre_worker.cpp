@@ -87,6 +87,11 @@ void FibreWorker::evaluate(const FibreJob& job) {
       else
         decomposition_->kinematic(job.motions, frame_);
       r.frame = &frame_;
+      if (options_.mode == FibreMode::kinematic && !job.variations.empty()) {
+        kinematic_moment_arms(job);
+        r.moment_arm_coordinates = &coordinates_;
+        r.moment_arms = &moment_arms_;
+      }
       if (options_.mode == FibreMode::embedded && !job.derivative_coordinates.empty()) {
         moment_arms_ = decomposition_->embedded_moment_arms(job.vertices, job.vertex_derivatives,
                                                             job.derivative_coordinates.size());
@@ -98,6 +103,23 @@ void FibreWorker::evaluate(const FibreJob& job) {
     }
   }
   done_(r);
+}
+
+void FibreWorker::kinematic_moment_arms(const FibreJob& job) {
+  const size_t k = job.variations.size(), n = frame_.lengths.size();
+  coordinates_.clear();
+  moment_arms_.assign(n * k, 0.0f);
+  for (size_t c = 0; c < k; ++c) {
+    const auto& v = job.variations[c];
+    coordinates_.push_back(v.coordinate);
+    std::array<std::vector<double>, 2> lengths;
+    for (size_t side = 0; side < 2; ++side) {
+      decomposition_->kinematic(v.motions[side], moved_);
+      lengths[side] = moved_.lengths;
+    }
+    for (size_t f = 0; f < n; ++f)
+      moment_arms_[f * k + c] = static_cast<float>(-(lengths[0][f] - lengths[1][f]) / (2 * v.step));
+  }
 }
 
 }  // namespace msk::fibres

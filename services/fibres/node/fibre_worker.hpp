@@ -10,6 +10,7 @@
 #include <runtime/frame_mailbox.hpp>
 #include <wire/types.hpp>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -33,6 +34,14 @@ struct FibreJob {
   /// (muscle/mesh's vertex_derivatives), for the fibres' moment arms.
   std::vector<std::string> derivative_coordinates;
   std::vector<float> vertex_derivatives;
+  /// kinematic: the frame moved on by ±step along each coordinate the muscle crosses, for the
+  /// fibres' moment arms by central differences of the blend.
+  struct Variation {
+    std::string coordinate;
+    double step = 0;
+    std::array<std::vector<model::Pose>, 2> motions;  ///< at +step, at -step
+  };
+  std::vector<Variation> variations;
 };
 
 /// A finished frame of one muscle: its fibres, or the error that stopped it. The pointers are
@@ -73,6 +82,8 @@ class FibreWorker {
   void post(FibreJob job);
   /// Frames replaced before they were started (live).
   uint64_t dropped() const { return mailbox_.dropped(); }
+  /// The muscle's index in the model.
+  size_t muscle() const { return muscle_; }
   /// Frames finished (fibres or error).
   uint64_t completed() const { return completed_; }
   /// Waits until the decomposition is over and no frame is waiting or running.
@@ -88,6 +99,9 @@ class FibreWorker {
   void decompose();
   /// Evaluates one frame and hands the result to `done_`.
   void evaluate(const FibreJob& job);
+  /// Kinematic mode: the fibres' moment arms about the job's variations, from frame_'s lengths'
+  /// neighbours (central differences of the blend), into coordinates_ and moment_arms_.
+  void kinematic_moment_arms(const FibreJob& job);
 
   std::shared_ptr<const model::PatientModel> model_;
   size_t muscle_;
@@ -95,9 +109,10 @@ class FibreWorker {
   Done done_;
   std::shared_ptr<MuscleDecomposition> decomposition_;  ///< written once by the thread, under mutex_
   std::string error_;                                   ///< the decomposition's failure, under mutex_
-  FibreFrame frame_;
-  std::vector<float> moment_arms_;  ///< of the frame being published                                    ///< the
-                                    ///< thread's output buffer (allocated once)
+  FibreFrame frame_;                                    ///< the thread's output buffer (allocated once)
+  FibreFrame moved_;                                    ///< the fibres at a frame moved along a coordinate
+  std::vector<std::string> coordinates_;                ///< of the moment arms being published
+  std::vector<float> moment_arms_;                      ///< of the frame being published
   mutable std::mutex mutex_;
   std::condition_variable ready_changed_;
   bool ready_ = false;  ///< the decomposition is over (succeeded or failed)

@@ -1,5 +1,7 @@
 #include "fibres_node.hpp"
 
+#include <model/joint_angles.hpp>
+
 #include "fibres_wire.hpp"
 
 #include <model/region_poses.hpp>
@@ -85,6 +87,13 @@ void FibresNode::rebuild(model::PatientModel m) {
   }
   retired.clear();
   model_ = std::make_shared<const model::PatientModel>(std::move(m));
+  arms_.reset();
+  coordinates_.clear();
+  if (options_.mode == FibreMode::kinematic) try {
+      arms_ = std::make_unique<wrapping::MomentArmSolver>(*model_);
+    } catch (const std::invalid_argument& e) {
+      fail("model '" + model_->subject + "': no fibre moment arms: " + e.what(), false);
+    }
   muscle_index_.clear();
   other_shares_.clear();
   for (const auto& mu : model_->muscles) other_shares_.insert(mu.name);
@@ -147,7 +156,39 @@ void FibresNode::handle(const msk::wire::RegionPoses& sample) {
   auto motions = model::sample_motions(*model_, sample);
   // A muscle whose region has no pose reports it (naming the region) from its worker.
   if (!motions.missing.empty()) fail(name + ": no pose for region(s) " + model::join_names(motions.missing), false);
-  for (auto& w : workers_) w->post({.header = sample.header, .motions = motions.motions});
+  std::vector<FibreJob::Variation> none;
+  if (arms_ && motions.missing.empty()) coordinates_ = model::coordinate_values(*model_, motions.motions, coordinates_);
+  for (auto& w : workers_)
+    w->post({.header = sample.header,
+             .vertices = {},
+             .motions = motions.motions,
+             .derivative_coordinates = {},
+             .vertex_derivatives = {},
+             .variations = arms_ && motions.missing.empty() ? variations(w->muscle(), motions.motions) : none});
+}
+
+std::vector<FibreJob::Variation> FibresNode::variations(size_t muscle, const std::vector<model::Pose>& motions) const {
+  const auto& mu = model_->muscles[muscle];
+  wrapping::LinePath ends;  // the fibres' ends: their origin and insertion regions
+  for (size_t r = 0; r < model_->regions.size(); ++r)
+    if (model_->regions[r].name == mu.origin_region || model_->regions[r].name == mu.insertion_region)
+      ends.point_regions.push_back(r);
+  std::vector<FibreJob::Variation> out;
+  if (ends.point_regions.size() != 2) return out;
+  const auto crossed = arms_->crossed(ends);
+  constexpr double h = 1e-3;  // rad: the blend is smooth, so this is far inside its curvature
+  for (size_t a = 0; a < crossed.size(); ++a) {
+    if (!crossed[a]) continue;
+    FibreJob::Variation v{.coordinate = arms_->coordinates()[a], .step = h, .motions = {}};
+    for (size_t side = 0; side < 2; ++side) {
+      auto m = motions;
+      auto q = coordinates_;
+      arms_->advance(a, side == 0 ? h : -h, m, q);
+      v.motions[side] = std::move(m);
+    }
+    out.push_back(std::move(v));
+  }
+  return out;
 }
 
 template <class T>

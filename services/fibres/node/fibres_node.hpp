@@ -7,6 +7,8 @@
 // (status/services and last_error) and the next frames flow; status carries the counters.
 #include "fibre_series_writer.hpp"
 #include "fibre_worker.hpp"
+
+#include <wrapping/moment_arms.hpp>
 #include "fibres_options.hpp"
 
 #include <bus/participant.hpp>
@@ -104,6 +106,8 @@ class FibresNode {
   /// False (after reporting it) when the header is for another revision than the model's.
   bool same_revision(const msk::wire::FrameHeader& header, const std::string& sample);
   void handle(msk::wire::DeformedMesh&& sample);
+  /// Kinematic mode: the frame `motions` moved on along each coordinate muscle `muscle` crosses.
+  std::vector<FibreJob::Variation> variations(size_t muscle, const std::vector<model::Pose>& motions) const;
   void handle(const msk::wire::RegionPoses& sample);
   template <class T>
   int drain(std::optional<bus::Reader<T>>& reader, std::chrono::milliseconds timeout);
@@ -130,6 +134,10 @@ class FibresNode {
   std::atomic<uint64_t> last_frame_{0};  ///< newest frame index of a fibre set written (workers)
   std::optional<FibreSeriesWriter> series_;
   std::shared_ptr<const model::PatientModel> model_;
+  /// Kinematic mode: the coordinates the fibres' moment arms are about, and the last frame's
+  /// values (null when the model's joints cannot give them).
+  std::unique_ptr<wrapping::MomentArmSolver> arms_;
+  std::map<std::string, double> coordinates_;
   std::vector<std::unique_ptr<FibreWorker>> workers_;  ///< one per muscle of the share, model order
   std::map<std::string, size_t> muscle_index_;         ///< the share's muscles' workers
   std::set<std::string> other_shares_;                 ///< the model's muscles outside the share
