@@ -32,11 +32,11 @@ fi
 sed '/program: "msk-wrapping"/{n;s/"--quiet"\]/"--impenetrable", "--quiet"]/}' "$shipped" > "$work/impenetrable.textproto"
 grep -q -- '--impenetrable' "$work/impenetrable.textproto" || { echo "bench-analyze: no wrapping args to extend" >&2; exit 1; }
 for variant in plain impenetrable; do
-  file="$shipped"
-  [ "$variant" = impenetrable ] && file="$work/impenetrable.textproto"
+  file="$shipped" d=$domain
+  [ "$variant" = impenetrable ] && file="$work/impenetrable.textproto" d=$((domain + 1))
   start=$(date +%s.%N)
   "$build/bin/msk-analyze" --deploy "$file" --deploy-dir "$repo/deploy" "${trial[@]}" --data-root "$data" \
-    --out "$work/$variant" --domain "$domain" --quiet --timeout 3000 >&2
+    --out "$work/$variant" --domain "$d" --quiet --timeout 3000 >&2
   end=$(date +%s.%N)
   python3 - "$work/$variant/${name}_summary.json" "$variant" "$start" "$end" <<'PY'
 import json, sys

@@ -99,7 +99,7 @@ PipelineCounts run_pipeline(const PipelineRun& run) {
     c.sent = std::min(source.out, run.frames), c.fused = fusion.out, c.surfaces = wrapping.out,
     c.fibre_sets = fibres.out;
     c.dropped = fusion.dropped + wrapping.dropped + fibres.dropped;
-    if (c.sent > 0 && !first) first = Clock::now();
+    if (c.sent > 0 && !first) first = last_advance = Clock::now();
     // Per frame: a surface per muscle with one (else its line set), and its fibres.
     const bool fibres_run =
         std::any_of(rows.begin(), rows.end(), [](const auto& r) { return instance_of(r, "fibres"); });

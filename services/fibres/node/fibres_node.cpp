@@ -1,6 +1,7 @@
 #include "fibres_node.hpp"
 
 #include <model/joint_angles.hpp>
+#include <runtime/drain.hpp>
 
 #include "fibres_wire.hpp"
 
@@ -209,7 +210,8 @@ int FibresNode::drain(std::optional<bus::Reader<T>>& reader, std::chrono::millis
     }
   };
   if (auto first = reader->take(timeout)) process(std::move(first->data));
-  while (auto s = reader->try_take()) process(std::move(s->data));
+  // Within a budget: a lossless backlog must not starve the status and the model.
+  runtime::drain_within(*reader, std::chrono::milliseconds(200), process);
   return n;
 }
 

@@ -226,6 +226,16 @@ TEST(FusionInverseKinematics, ThePhantomsExactWalkIsFitExactly) {
   EXPECT_GT(r.hi - r.lo, 20 * std::numbers::pi / 180);
 }
 
+// Frame f of a phantom trial fused (a marker the trial lacks there is invalid).
+const fusion::FusionFrame& fuse_phantom_frame(fusion::FusionEngine& engine, const msk::model::PhantomTrial& t,
+                                              size_t f) {
+  std::vector<Eigen::Vector3d> p(t.marker_names.size(), Eigen::Vector3d::Constant(std::nan("")));
+  std::vector<uint8_t> v(t.marker_names.size(), 0);
+  for (size_t m = 0; m < p.size(); ++m)
+    if (t.valid[f][m]) p[m] = t.positions[f][m], v[m] = 1;
+  return engine.process(f, p, v);
+}
+
 // The coordinates fusion reports are those of the region poses it publishes, as the model
 // defines them (model::coordinate_values, what wrapping differentiates the lines by): the
 // moment arms in the tables are about the coordinates in the .mot.
@@ -243,11 +253,7 @@ TEST(FusionInverseKinematics, ThePublishedPosesHaveTheReportedCoordinates) {
   double worst = 0;
   std::map<std::string, double> previous;
   for (size_t f = 0; f < t.positions.size(); ++f) {
-    std::vector<Eigen::Vector3d> p(t.marker_names.size(), Eigen::Vector3d::Constant(std::nan("")));
-    std::vector<uint8_t> v(t.marker_names.size(), 0);
-    for (size_t m = 0; m < p.size(); ++m)
-      if (t.valid[f][m]) p[m] = t.positions[f][m], v[m] = 1;
-    const auto& frame = engine.process(f, p, v);
+    const auto& frame = fuse_phantom_frame(engine, t, f);
     std::vector<msk::model::Pose> motions;
     for (const auto& r : frame.regions) motions.push_back(r.motion);
     previous = msk::model::coordinate_values(model, motions, previous);
@@ -276,11 +282,7 @@ TEST(FusionInverseKinematics, TheLinesMomentArmsPredictTheirLengthChangesAlongTh
   };
   std::vector<At> walk;
   for (size_t f = 0; f < t.positions.size(); ++f) {
-    std::vector<Eigen::Vector3d> p(t.marker_names.size(), Eigen::Vector3d::Constant(std::nan("")));
-    std::vector<uint8_t> v(t.marker_names.size(), 0);
-    for (size_t m = 0; m < p.size(); ++m)
-      if (t.valid[f][m]) p[m] = t.positions[f][m], v[m] = 1;
-    const auto& frame = engine.process(f, p, v);
+    const auto& frame = fuse_phantom_frame(engine, t, f);
     std::vector<msk::model::Pose> motions;
     for (const auto& r : frame.regions) motions.push_back(r.motion);
     At at;
