@@ -7,7 +7,8 @@
 # Per run: frames per second through every stage (first frame sent to the last fibre set, from
 # the services' status, so to about a second), the seconds to turn the recording into the
 # results folder, and the whole command's wall time. One JSON object per line; logs to stderr.
-# --quick: the phantom's walk through deploy/demo.textproto (CI runs it).
+# --quick: the phantom's walk through deploy/demo.textproto, without bone impenetrability only
+# (CI runs it).
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${MSK_BUILD_DIR:-$repo/build}"
@@ -31,7 +32,9 @@ fi
 # The same deployment with the wrapping service keeping the muscles out of the bones.
 sed '/program: "msk-wrapping"/{n;s/"--quiet"\]/"--impenetrable", "--quiet"]/}' "$shipped" > "$work/impenetrable.textproto"
 grep -q -- '--impenetrable' "$work/impenetrable.textproto" || { echo "bench-analyze: no wrapping args to extend" >&2; exit 1; }
-for variant in plain impenetrable; do
+variants="plain impenetrable"
+((quick)) && variants=plain
+for variant in $variants; do
   file="$shipped" d=$domain
   [ "$variant" = impenetrable ] && file="$work/impenetrable.textproto" d=$((domain + 1))
   start=$(date +%s.%N)

@@ -12,15 +12,15 @@
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <iostream>
 #include <map>
-#include <filesystem>
 #include <numbers>
 #include <span>
 #include <utility>
-#include <algorithm>
 
 namespace msk::atlas {
 namespace {
@@ -208,9 +208,9 @@ TEST_F(gait2392, RegionsParentsLandmarksAndJoints) {
   EXPECT_EQ(m.subject, p.model.subject);
   ASSERT_EQ(m.regions.size(), 12U);
   const std::map<std::string, std::string> parents{
-      {"pelvis", ""},         {"femur_r", "pelvis"}, {"tibia_r", "femur_r"}, {"talus_r", "tibia_r"},
-      {"calcn_r", "talus_r"}, {"toes_r", "calcn_r"}, {"femur_l", "pelvis"},  {"tibia_l", "femur_l"},
-      {"talus_l", "tibia_l"}, {"calcn_l", "talus_l"}, {"toes_l", "calcn_l"}, {"torso", "pelvis"}};
+      {"pelvis", ""},         {"femur_r", "pelvis"},  {"tibia_r", "femur_r"}, {"talus_r", "tibia_r"},
+      {"calcn_r", "talus_r"}, {"toes_r", "calcn_r"},  {"femur_l", "pelvis"},  {"tibia_l", "femur_l"},
+      {"talus_l", "tibia_l"}, {"calcn_l", "talus_l"}, {"toes_l", "calcn_l"},  {"torso", "pelvis"}};
   size_t landmarks = 0;
   for (const auto& r : m.regions) {
     ASSERT_TRUE(parents.count(r.name)) << r.name;
@@ -226,8 +226,23 @@ TEST_F(gait2392, RegionsParentsLandmarksAndJoints) {
   size_t coordinates = 0;
   for (const auto& j : m.joints) coordinates += j.coordinates.size();
   EXPECT_EQ(coordinates, 20U);  // 23 less pelvis_tx/ty/tz
-  // Frozen: pelvis_tx/ty/tz and the two spline translations of each knee.
-  EXPECT_EQ(p.warnings.size(), 7U);
+  // Frozen: pelvis_tx/ty/tz and the two spline translations of each knee; and the knee
+  // extensors' moving path points (the patella's), fixed where the pose puts them.
+  const auto moving = std::count_if(p.warnings.begin(), p.warnings.end(),
+                                    [](const std::string& w) { return w.find("moving point") != std::string::npos; });
+  EXPECT_EQ(p.warnings.size() - static_cast<size_t>(moving), 7U);
+  EXPECT_EQ(moving, 8);
+  // Every muscle a line of action between its first and last point's bodies, no surface.
+  ASSERT_EQ(m.muscles.size(), 92U);
+  const auto* psoas = m.find_muscle("psoas_r");
+  ASSERT_NE(psoas, nullptr);
+  EXPECT_EQ(psoas->origin_region, "pelvis");
+  EXPECT_EQ(psoas->insertion_region, "femur_r");
+  EXPECT_TRUE(psoas->mesh_part.empty());
+  ASSERT_EQ(psoas->lines.size(), 1U);
+  // Over the pelvic brim by via points (this model has no wrap objects on its paths).
+  EXPECT_GT(psoas->lines[0].points.size(), 2U);
+  EXPECT_TRUE(psoas->lines[0].obstacles.empty());
   // The pelvis stands at pelvis_ty = 1.015 m; the knee centre lies below the hip centre.
   EXPECT_NEAR(m.find_region("pelvis")->rest_pose.translation.y(), 1.015, 1e-12);
   EXPECT_LT(m.find_joint("knee_r")->centre.y(), m.find_joint("hip_r")->centre.y() - 0.35);
