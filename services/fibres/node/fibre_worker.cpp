@@ -117,8 +117,7 @@ void FibreWorker::kinematic_moment_arms(const FibreJob& job) {
       decomposition_->kinematic(v.motions[side], moved_);
       lengths[side] = moved_.lengths;
     }
-    for (size_t f = 0; f < n; ++f)
-      moment_arms_[f * k + c] = static_cast<float>(-(lengths[0][f] - lengths[1][f]) / (2 * v.step));
+    store_moment_arms(lengths[0], lengths[1], v.step, c, k, moment_arms_);
   }
 }
 

@@ -86,10 +86,14 @@ std::vector<float> MuscleDecomposition::embedded_moment_arms(std::span<const flo
       set_.binding.evaluate(surface_, moved_);
       lengths[size_t(side)] = moved_.lengths;
     }
-    for (size_t f = 0; f < fibres; ++f)
-      out[f * coordinates + k] = static_cast<float>(-(lengths[0][f] - lengths[1][f]) / (2 * h));
+    store_moment_arms(lengths[0], lengths[1], h, k, coordinates, out);
   }
   return out;
+}
+
+void store_moment_arms(const std::vector<double>& plus, const std::vector<double>& minus, double step, size_t c,
+                       size_t k, std::vector<float>& out) {
+  for (size_t f = 0; f < plus.size(); ++f) out[f * k + c] = static_cast<float>(-(plus[f] - minus[f]) / (2 * step));
 }
 
 void MuscleDecomposition::kinematic(const std::vector<model::Pose>& motions, FibreFrame& out) const {

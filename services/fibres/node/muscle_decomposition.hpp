@@ -15,6 +15,12 @@
 
 namespace msk::fibres {
 
+/// The fibres' moment arms about coordinate `c` of `k` from their lengths at ±`step` along it:
+/// out[f·k + c] = −(plus[f] − minus[f]) / (2 step), the layout of muscle/fibres' moment_arms.
+/// Precondition: out holds plus.size() · k values; minus has plus's size.
+void store_moment_arms(const std::vector<double>& plus, const std::vector<double>& minus, double step, size_t c,
+                       size_t k, std::vector<float>& out);
+
 class MuscleDecomposition {
  public:
   /// Decomposes muscle `muscle` (index into model.muscles) with decomposition_options(its

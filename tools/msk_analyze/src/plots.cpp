@@ -23,62 +23,65 @@ void add_point(io::BandSeries& b, double x, const std::vector<double>& values) {
   b.high.push_back(n ? hi : gap);
 }
 
+// A muscle's band over the trial: per frame of `by_frame`, the values `values_of` gives for it.
+template <class Map, class Values>
+io::BandSeries band_over_trial(const TrialTables& t, const std::string& muscle, const Map& by_frame,
+                               Values&& values_of) {
+  io::BandSeries band{.label = muscle, .x = {}, .low = {}, .mean = {}, .high = {}};
+  for (const auto& [frame, figures] : by_frame) add_point(band, t.time_of(frame), values_of(figures));
+  return band;
+}
+
+std::filesystem::path plot(const TrialTables& t, const std::string& file, const io::BandSeries& band,
+                           const std::string& title, const std::string& y_label, const std::filesystem::path& dir) {
+  const auto path = dir / (t.trial() + "_" + file + ".svg");
+  io::write_band_plot(path, {band}, {.title = t.trial() + ": " + title, .x_label = "time (s)", .y_label = y_label});
+  return path;
+}
+
 std::filesystem::path strain_plot(const TrialTables& t, const std::string& muscle, const MuscleFigures& m,
                                   const std::filesystem::path& dir) {
-  io::BandSeries band{.label = muscle, .x = {}, .low = {}, .mean = {}, .high = {}};
-  for (const auto& [frame, lengths] : m.fibres) {
+  const auto band = band_over_trial(t, muscle, m.fibres, [&](const std::vector<double>& lengths) {
     std::vector<double> strain;
     for (size_t f = 0; f < std::min(lengths.size(), m.rest_lengths.size()); ++f)
       strain.push_back(100 * (lengths[f] / m.rest_lengths[f] - 1));
-    add_point(band, t.time_of(frame), strain);
-  }
-  const auto path = dir / (t.trial() + "_" + muscle + "_FibreStrain.svg");
-  io::write_band_plot(
-      path, {band},
-      {.title = t.trial() + ": " + muscle + " fibre strain (" + std::to_string(m.rest_lengths.size()) + " fibres)",
-       .x_label = "time (s)",
-       .y_label = "strain (%): fibres' min-max band and mean"});
-  return path;
+    return strain;
+  });
+  return plot(t, muscle + "_FibreStrain", band,
+              muscle + " fibre strain (" + std::to_string(m.rest_lengths.size()) + " fibres)",
+              "strain (%): fibres' min-max band and mean", dir);
 }
 
 std::filesystem::path fibre_moment_arm_plot(const TrialTables& t, const std::string& muscle, const MuscleFigures& m,
                                             const std::string& coordinate, const std::filesystem::path& dir) {
-  io::BandSeries band{.label = muscle, .x = {}, .low = {}, .mean = {}, .high = {}};
-  for (const auto& [frame, arms] : m.fibre_moment_arms) {
+  const auto band = band_over_trial(t, muscle, m.fibre_moment_arms, [&](const auto& arms) {
     std::vector<double> cm;
     if (const auto it = arms.find(coordinate); it != arms.end())
       for (const double r : it->second) cm.push_back(100 * r);
-    add_point(band, t.time_of(frame), cm);
-  }
-  const auto path = dir / (t.trial() + "_" + muscle + "_FibreMomentArm_" + coordinate + ".svg");
-  io::write_band_plot(path, {band},
-                      {.title = t.trial() + ": " + muscle + " fibre moment arm about " + coordinate + " (" +
-                                std::to_string(m.rest_lengths.size()) + " fibres)",
-                       .x_label = "time (s)",
-                       .y_label = "moment arm (cm, -dl/dq): fibres' min-max band and mean"});
-  return path;
+    return cm;
+  });
+  return plot(
+      t, muscle + "_FibreMomentArm_" + coordinate, band,
+      muscle + " fibre moment arm about " + coordinate + " (" + std::to_string(m.rest_lengths.size()) + " fibres)",
+      "moment arm (cm, -dl/dq): fibres' min-max band and mean", dir);
 }
 
 std::filesystem::path moment_arm_plot(const TrialTables& t, const std::string& muscle, const MuscleFigures& m,
                                       const std::string& coordinate, const std::filesystem::path& dir) {
-  io::BandSeries band{.label = muscle, .x = {}, .low = {}, .mean = {}, .high = {}};
   size_t lines = 0;
-  for (const auto& [frame, figures] : m.lines) {
+  const auto band = band_over_trial(t, muscle, m.lines, [&](const std::vector<LineFigures>& figures) {
     std::vector<double> arms;
     for (const auto& l : figures) {
       const auto it = l.moment_arms_m.find(coordinate);
       arms.push_back(it == l.moment_arms_m.end() ? 0.0 : 100 * it->second);
     }
     lines = std::max(lines, figures.size());
-    add_point(band, t.time_of(frame), arms);
-  }
-  const auto path = dir / (t.trial() + "_" + muscle + "_MomentArm_" + coordinate + ".svg");
-  io::write_band_plot(path, {band},
-                      {.title = t.trial() + ": " + muscle + " moment arm about " + coordinate + " (" +
-                                std::to_string(lines) + (lines == 1 ? " line of action)" : " lines of action)"),
-                       .x_label = "time (s)",
-                       .y_label = "moment arm (cm, -dl/dq): lines' min-max band and mean"});
-  return path;
+    return arms;
+  });
+  return plot(t, muscle + "_MomentArm_" + coordinate, band,
+              muscle + " moment arm about " + coordinate + " (" + std::to_string(lines) +
+                  (lines == 1 ? " line of action)" : " lines of action)"),
+              "moment arm (cm, -dl/dq): lines' min-max band and mean", dir);
 }
 
 }  // namespace
