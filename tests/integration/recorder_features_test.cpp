@@ -94,6 +94,23 @@ TEST_P(RecorderFeatures, SelectionAndControlTopic) {
   EXPECT_EQ(recording_files(files[0]), files);
 }
 
+TEST_P(RecorderFeatures, AStopKeepsEverySampleItsReadersReceived) {
+  msk::test_data::TempDir dir("recorder-stop");
+  bus::Writer<MarkerFrame> w(writer_side(), "stop/burst", kStream);
+  bus::Participant recorder_side(test_options(GetParam().reader, partition()));
+  Recorder recorder(recorder_side, RecorderOptions{.name = "burst",
+                                                   .bag = {.path = dir / "burst.mcap"},
+                                                   .discovery_period = std::chrono::milliseconds(20),
+                                                   .publish_status = false});
+  ASSERT_TRUE(wait_until([&] { return recorder.counters().matched_writers >= 1; }, kWait));
+  ASSERT_TRUE(w.wait_for_matched(1, kWait));
+  write_frames(w, 1000, 1);
+  // Acknowledged: every sample is in the recorder's reader, taken or not, when it is stopped.
+  ASSERT_TRUE(w.wait_for_acknowledgments(kWait));
+  recorder.stop();
+  EXPECT_EQ(counts(recorder.files()), (std::map<std::string, size_t>{{"stop/burst", 1000}}));
+}
+
 TEST_P(RecorderFeatures, SnapshotKeepsTheNewestWindow) {
   msk::test_data::TempDir dir("recorder-snapshot");
   bus::Writer<MarkerFrame> w(writer_side(), "rec/snap", kStream);

@@ -141,6 +141,13 @@ std::string anchor_config(const std::string& config, const std::filesystem::path
 
 }  // namespace
 
+bool deforms_surfaces(const deploy::proto::Deployment& d) {
+  return std::any_of(d.service().begin(), d.service().end(), [](const auto& s) {
+    return s.program() == "msk-wrapping" &&
+           std::find(s.args().begin(), s.args().end(), "--no-deform") == s.args().end();
+  });
+}
+
 deploy::proto::Deployment anchored(deploy::proto::Deployment d, const std::filesystem::path& deploy_dir) {
   const std::string dir = std::filesystem::absolute(deploy_dir).string();
   auto* bus = d.mutable_bus();

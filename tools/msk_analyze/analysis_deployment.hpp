@@ -47,6 +47,9 @@ deploy::proto::Deployment analysis_deployment(deploy::proto::Deployment pipeline
                                               const std::filesystem::path& recording, int domain,
                                               const std::string& host);
 
+/// Whether a service of `d` deforms muscle surfaces (an msk-wrapping without --no-deform).
+bool deforms_surfaces(const deploy::proto::Deployment& d);
+
 /// `d` with its paths made absolute: ${deploy} in arguments replaced by `deploy_dir`, and the
 /// vendor configs (the bus's and each service's) relative to it, so the file written elsewhere
 /// (and read by every host's launcher) means what it meant beside the original.

@@ -169,6 +169,7 @@ int run_and_analyse(Inputs in) {
                                                    .data_root = in.data_root,
                                                    .bus = bus_of(d, deploy_dir, in.host),
                                                    .frames = frames,
+                                                   .surfaces_deformed = analysis::cli::deforms_surfaces(d),
                                                    .timeout = std::chrono::seconds(in.timeout_s),
                                                    .progress = [&](uint64_t a, uint64_t b) { bar.show(a, b); }});
   const double fps = counts.seconds > 0 ? static_cast<double>(counts.sent) / counts.seconds : 0.0;

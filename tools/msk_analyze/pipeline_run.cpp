@@ -8,6 +8,7 @@
 #include <process/child_process.hpp>
 
 #include <algorithm>
+#include <map>
 #include <stdexcept>
 #include <thread>
 
@@ -59,6 +60,30 @@ void stop_recorder(const bus::Participant& participant) {
     throw std::runtime_error("the analysis recorder does not listen on " + std::string(bus::topics::recorder_control));
   control.write({.recorder = "analysis", .request_id = 1, .command = "stop", .argument = ""});
   control.wait_for_acknowledgments(std::chrono::seconds(5));
+}
+
+// What the stages wrote, per topic. The status saying a stage is done can overtake that
+// stage's last samples on their way to the recorder, so it is stopped only once these arrived.
+std::map<std::string, uint64_t> samples_written(const PipelineCounts& c, bool surfaces_deformed) {
+  std::map<std::string, uint64_t> written{
+      {"motion/regions", c.fused}, {"motion/joints", c.fused}, {"muscle/lines", c.fused * c.muscles}};
+  if (surfaces_deformed) written["muscle/mesh"] = c.surfaces;
+  if (c.fibre_sets > 0) written["muscle/fibres"] = c.fibre_sets;
+  return written;
+}
+
+// The first topic of `written` the recorder's status says fewer samples of, as "topic: n of m";
+// empty when every sample arrived.
+std::string recording_short_of(const std::vector<launch::Row>& rows, const std::map<std::string, uint64_t>& written) {
+  const auto r = std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.service == "analysis-recorder"; });
+  for (const auto& [topic, n] : written) {
+    uint64_t got = 0;
+    if (r != rows.end())
+      for (const auto& f : r->figures)
+        if (f.name == topic) got = static_cast<uint64_t>(f.value);
+    if (got < n) return topic + ": " + std::to_string(got) + " of " + std::to_string(n);
+  }
+  return {};
 }
 
 }  // namespace
@@ -117,8 +142,14 @@ PipelineCounts run_pipeline(const PipelineRun& run) {
     if (c.dropped > 0) throw std::runtime_error(std::to_string(c.dropped) + " frames dropped in a lossless run" + logs);
   }
   c.seconds = first ? std::chrono::duration<double>(Clock::now() - *first).count() : 0;
-  stop_recorder(participant);
+  const auto written = samples_written(c, run.surfaces_deformed);
   const auto recorder_deadline = Clock::now() + std::chrono::seconds(120);
+  for (std::string short_of; !(short_of = recording_short_of(monitor.rows(), written)).empty();) {
+    if (Clock::now() > recorder_deadline)
+      throw std::runtime_error("the analysis recorder did not receive every sample written (" + short_of + ")" + logs);
+    monitor.spin(std::chrono::milliseconds(200));
+  }
+  stop_recorder(participant);
   while (totals(monitor.rows(), "analysis-recorder").process != "done") {
     if (Clock::now() > recorder_deadline) throw std::runtime_error("the analysis recorder did not finish" + logs);
     monitor.spin(std::chrono::milliseconds(200));

@@ -19,6 +19,7 @@ struct PipelineRun {
   std::string data_root;             ///< ${data}; empty: the launcher's default
   bus::ParticipantOptions bus;       ///< how msk-analyze itself joins the deployment's bus
   uint64_t frames = 0;               ///< frames of the trial
+  bool surfaces_deformed = true;     ///< whether muscle/mesh is written (msk-wrapping deforms)
   std::chrono::seconds timeout{3600};
   /// (frames through every stage, frames) as they advance.
   std::function<void(uint64_t, uint64_t)> progress;
@@ -33,8 +34,8 @@ struct PipelineCounts {
 };
 
 /// Runs `run`. \throws std::runtime_error naming what did not happen (the launcher exited, a
-///   stage fell behind for longer than the timeout, the recorder did not stop), with the log
-///   folder to look in.
+///   stage fell behind for longer than the timeout, the recorder did not receive what the
+///   stages wrote or did not stop), with the log folder to look in.
 PipelineCounts run_pipeline(const PipelineRun& run);
 
 }  // namespace msk::analysis::cli

@@ -92,14 +92,16 @@ void Recorder::State::disk_loop() {
   auto next_flush = std::chrono::steady_clock::now() + options.flush_period;
   try {
     for (;;) {
+      // Read before the pop: once the bus thread has ended, an empty pop means nothing is left.
+      const bool bus_ended = bus_done;
       auto item = queue.pop(std::chrono::milliseconds(50));
       if (item) {
         if (auto* s = std::get_if<RecordedSample>(&*item))
           write_sample(std::move(*s));
         else
           act(std::get<DiskCommand>(*item));
-      } else if (stopping) {
-        break;  // the bus thread has ended and the queue is empty
+      } else if (bus_ended) {
+        break;
       }
       if (bag && std::chrono::steady_clock::now() >= next_flush) {
         bag->flush();

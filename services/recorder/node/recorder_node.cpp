@@ -20,6 +20,15 @@ std::optional<DiskCommand::Kind> command_kind(const std::string& c) {
 void Recorder::State::bus_loop() {
   auto next_discovery = std::chrono::steady_clock::now();
   const auto note = [](const std::string& n) { spdlog::warn("msk-bag: {}", n); };
+  const auto record = [&](uint32_t stream, uint32_t seq, bus::SerializedSample&& s) {
+    ++received;
+    RecordedSample r{.stream = stream,
+                     .receive_ns = s.info.receive_stamp_ns,
+                     .source_ns = s.info.source_stamp_ns,
+                     .sequence = seq,
+                     .cdr = std::move(s.cdr)};
+    if (!queue.push(std::move(r))) ++dropped;
+  };
   while (!stopping) {
     const auto now = std::chrono::steady_clock::now();
     if (now >= next_discovery) {
@@ -27,18 +36,15 @@ void Recorder::State::bus_loop() {
       next_discovery = now + options.discovery_period;
     }
     readers.wait(std::chrono::milliseconds(20));
-    readers.take_all([&](uint32_t stream, uint32_t seq, bus::SerializedSample&& s) {
-      ++received;
-      RecordedSample r{.stream = stream,
-                       .receive_ns = s.info.receive_stamp_ns,
-                       .source_ns = s.info.source_stamp_ns,
-                       .sequence = seq,
-                       .cdr = std::move(s.cdr)};
-      if (!queue.push(std::move(r))) ++dropped;
-    });
+    readers.take_all(record);
     if (control) handle_commands();
     if (status) publish_status();
   }
+  // What the readers hold at the stop has reached this recorder (and was acknowledged to its
+  // writers): it belongs to the recording.
+  readers.take_all(record);
+  if (status) publish_status();
+  bus_done = true;
 }
 
 void Recorder::State::handle_commands() {
@@ -64,13 +70,18 @@ void Recorder::State::publish_status() {
     err = error;
   }
   const bool degraded = err.has_value() || dropped > 0;
+  // Per topic, so a run's driver can tell that everything the stages wrote has arrived.
+  std::vector<runtime::StatusFigure> figures;
+  for (const auto& [topic, n] : readers.samples_by_topic())
+    figures.push_back({.name = topic, .value = static_cast<double>(n), .unit = "samples"});
   status->update({.state = degraded ? runtime::State::degraded : runtime::State::ready,
                   .frames_in = received,
                   .frames_out = written,
                   .frames_dropped = dropped,
                   .message = err ? *err
                                  : std::to_string(readers.topics()) + " topics" + (paused ? ", paused" : "") +
-                                       (window ? ", snapshot mode" : "")});
+                                       (window ? ", snapshot mode" : ""),
+                  .figures = std::move(figures)});
 }
 
 }  // namespace msk::recorder

@@ -74,6 +74,7 @@ struct Recorder::State {
   size_t snapshot_count = 0;               // disk thread
 
   std::atomic<bool> stopping{false};
+  std::atomic<bool> bus_done{false};  // the bus thread has pushed its last sample
   std::atomic<bool> disk_done{false};
   std::atomic<bool> paused;
   std::atomic<uint64_t> received{0}, written{0}, skipped{0}, dropped{0}, commands{0}, snapshots{0}, disk_bytes{0},

@@ -111,6 +111,13 @@ size_t TopicReaders::take_all(const std::function<void(uint32_t, uint32_t, bus::
   return n;
 }
 
+std::map<std::string, uint64_t> TopicReaders::samples_by_topic() const {
+  std::lock_guard lock(streams_mutex_);
+  std::map<std::string, uint64_t> by_topic;
+  for (size_t i = 0; i < counts_.size(); ++i) by_topic[streams_[i].topic] += counts_[i];
+  return by_topic;
+}
+
 size_t TopicReaders::matched_writers() const {
   std::lock_guard lock(readers_mutex_);
   size_t n = 0;

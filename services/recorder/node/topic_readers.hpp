@@ -39,6 +39,8 @@ class TopicReaders {
   /// Waits until a reader may have data or `timeout` passes.
   bool wait(std::chrono::milliseconds timeout) { return waitset_.wait(timeout); }
 
+  /// Samples taken so far per topic, over its writers (bus thread only).
+  std::map<std::string, uint64_t> samples_by_topic() const;
   /// Topics with a reader (thread-safe).
   size_t topics() const noexcept { return topic_count_; }
   /// Writers matched by the readers, summed over topics (thread-safe: polled by other threads).
