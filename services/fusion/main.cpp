@@ -2,43 +2,23 @@
 // publishes region poses and joint centres for every frame; optionally writes the joint
 // coordinates of the run to an OpenSim .mot at exit.
 #include "ik_outputs.hpp"
+#include "node/fusion_flags.hpp"
 #include "node/fusion_node.hpp"
 
 #include <bus/errors.hpp>
 #include <cli/bus_flags.hpp>
 #include <cli/replica_flags.hpp>
-#include <io/c3d.hpp>
 #include <io/error.hpp>
 #include <io/mot.hpp>
-#include <io/trc.hpp>
 #include <runtime/run_loop.hpp>
-#include <scaling/patient_landmarks.hpp>
 
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
 #include <iostream>
-#include <sstream>
 #include <thread>
 
 namespace {
-
-// "REGION=M1,M2,M3" → region and markers.
-std::pair<std::string, std::vector<std::string>> parse_cluster(const std::string& text) {
-  const auto eq = text.find('=');
-  if (eq == std::string::npos || eq == 0)
-    throw std::invalid_argument("--cluster '" + text + "': expected REGION=M1,M2,M3");
-  std::vector<std::string> markers;
-  std::stringstream ss(text.substr(eq + 1));
-  for (std::string m; std::getline(ss, m, ',');)
-    if (!m.empty()) markers.push_back(m);
-  return {text.substr(0, eq), markers};
-}
-
-msk::io::MarkerTrial read_trial(const std::string& path) {
-  if (path.ends_with(".c3d")) return msk::io::read_c3d(path).trial;
-  return msk::io::read_trc(path).trial;
-}
 
 // The joint coordinates of every fused frame, for the .mot.
 struct CoordinateLog {
@@ -127,51 +107,16 @@ int main(int argc, char** argv) {
       "functional joint centres, Kalman retargeting)"};
   msk::cli::BusFlags b;
   msk::cli::ReplicaFlags replica;
-  std::string model_subject, stream_subject, mapping, static_trial, write_mot, ik_setup, osim, marker_errors;
-  int functional_window = 0, calibration_frames = 20;
-  std::vector<std::string> clusters, weights, feet;
-  bool include_anatomical = false, retarget = false;
-  std::string solver = "auto";
-  double outlier_mm = 15, step_scale = 1, functional_min_confidence = 0.5;
+  msk::fusion::FusionFlags fusion;
+  std::string write_mot, marker_errors;
   msk::runtime::RunFlags run;
   b.add_to(app);
   replica.add_to(app);
   run.add_to(app, "stop after fusing this many frames");
-  app.add_option("--model-subject", model_subject, "patient model to follow (default: the first announced)");
-  app.add_option("--stream-subject", stream_subject, "marker stream to fuse (default: any)");
-  app.add_option("--mapping", mapping, "CSV marker,landmark[,kind,offset_mm,weight]: markers named differently");
-  app.add_option("--weight", weights, "NAME=W: weight of a marker in the fit (repeatable)");
-  app.add_flag("--include-anatomical", include_anatomical,
-               "also track anatomical landmarks that markers are named after");
-  app.add_option("--cluster", clusters, "REGION=M1,M2,M3: technical cluster calibrated onto REGION (repeatable)");
-  app.add_option("--static-trial", static_trial, "calibrate clusters from this TRC/C3D instead of the first frames");
-  app.add_option("--calibration-frames", calibration_frames, "frames used for cluster calibration");
-  app.add_option("--functional-window", functional_window,
-                 "fit functional joint centres after this many frames (0: off)");
-  app.add_option("--functional-min-confidence", functional_min_confidence,
-                 "use a functional centre instead of the model's only above this confidence");
-  app.add_flag("--retarget", retarget, "retarget the motion onto the model's skeleton (Kalman filter)");
-  app.add_option("--foot", feet, "skeleton point kept on its footprint while in contact (repeatable)");
-  app.add_option("--step-scale", step_scale, "step length scale of the retargeted motion");
-  app.add_option("--outlier-mm", outlier_mm, "marker residual above which a marker is an outlier (mm)");
+  fusion.add_to(app);
   app.add_option("--write-mot", write_mot,
                  "write the joint coordinates of every fused frame to this .mot at exit (with inverse kinematics: "
                  "every coordinate of the OpenSim model, as OpenSim's IK tool writes it)");
-  app.add_option("--ik-setup", ik_setup,
-                 "solve each frame by whole-model inverse kinematics with this OpenSim IK setup (its marker weights, "
-                 "coordinate tasks, accuracy, time range for the files; its model_file unless --osim)")
-      ->check(CLI::ExistingFile);
-  app.add_option("--osim", osim,
-                 "solve each frame by inverse kinematics on this OpenSim model (every marker weighs 1 without "
-                 "--ik-setup); the patient model on the bus must be the one made from it")
-      ->check(CLI::ExistingFile);
-  app.add_option("--solver", solver,
-                 "without --ik-setup/--osim: 'ik' solves each frame by whole-model inverse kinematics on the patient "
-                 "model from the bus (its joints, the root free, the tracked markers and their weights), "
-                 "'registration' each region by rigid registration, 'auto' by inverse kinematics for a model with "
-                 "joints unless --functional-window is given")
-      ->check(CLI::IsMember({"auto", "ik", "registration"}))
-      ->capture_default_str();
   app.add_option("--write-marker-errors", marker_errors,
                  "with inverse kinematics: write each frame's total squared, RMS and largest marker error to this "
                  ".sto at exit (OpenSim's _ik_marker_errors.sto)");
@@ -182,31 +127,8 @@ int main(int argc, char** argv) {
   msk::runtime::install_stop_signals();
 
   try {
-    msk::fusion::FusionNodeOptions o{.model_subject = model_subject, .stream_subject = stream_subject};
+    msk::fusion::FusionNodeOptions o = fusion.node_options();
     o.replica = replica.options();
-    o.fusion.registration.outlier_threshold_m = outlier_mm * 1e-3;
-    o.fusion.markers.include_anatomical = include_anatomical;
-    if (!mapping.empty())
-      for (const auto& m : msk::scaling::read_marker_mapping(mapping))
-        o.fusion.markers.assignments.push_back({m.marker, m.landmark, m.weight, m.skin_offset_m});
-    for (const auto& w : weights) {
-      const auto eq = w.find('=');
-      if (eq == std::string::npos) throw std::invalid_argument("--weight '" + w + "': expected NAME=W");
-      o.fusion.markers.weights[w.substr(0, eq)] = std::stod(w.substr(eq + 1));
-    }
-    for (const auto& c : clusters) o.fusion.calibration.clusters.insert(parse_cluster(c));
-    o.fusion.calibration.frame_count = calibration_frames;
-    if (!static_trial.empty()) o.static_trial = read_trial(static_trial);
-    o.fusion.functional_window_frames = functional_window;
-    o.fusion.functional_min_confidence = functional_min_confidence;
-    o.fusion.retarget = retarget;
-    o.fusion.foot_points = feet;
-    o.fusion.step_length_scale = step_scale;
-    o.fusion.inverse_kinematics = msk::fusion::load_inverse_kinematics(ik_setup, osim);
-    if (solver != "auto" && o.fusion.inverse_kinematics)
-      throw std::invalid_argument("--solver " + solver +
-                                  " solves on the bus model; --ik-setup and --osim on an OpenSim model: one of them");
-    o.fusion.solver = msk::fusion::parse_fusion_solver(solver);
     if (!marker_errors.empty() && !o.fusion.inverse_kinematics)
       throw std::invalid_argument("--write-marker-errors needs an OpenSim model (--ik-setup or --osim)");
     std::optional<msk::fusion::cli::IkFiles> ik_files;

@@ -6,9 +6,10 @@
 #    a .pvd per muscle listing every frame, the fibres' moment arms about each hip coordinate;
 #    and a recording of the walk's markers played as the trial gives the same tables; the
 #    fibres in kinematic mode get moment arms too;
+#    the quick run (--in-process, the phantom model) gives the same tables;
 # 2. gait2392 subject01_walk1 on its .osim (lines of action only) with its IK setup: the
 #    MuscleAnalysis_MomentArm_hip_flexion_r.sto of its 92 muscles, flexors positive and
-#    extensors negative.
+#    extensors negative; in process the same tables.
 # usage: msk_analyze.sh BUILD_DIR REPO DOMAIN (uses DOMAIN, DOMAIN+1, DOMAIN+2)
 set -euo pipefail
 build="$1" repo="$2" domain="$3"
@@ -84,6 +85,16 @@ for f in "$work"/a/*.sto "$work"/a/*.mot "$work"/a/*.csv; do
   cmp -s "$f" "$work/b/$(basename "$f")" || fail "$(basename "$f") differs between two runs of the same trial"
 done
 
+# The quick run: the same nodes in msk-analyze's own process (Fast DDS here; the deployment
+# alternates vendors) give the same tables, byte for byte.
+"$analyze" --model phantom --phantom-walk --in-process --vendor fastdds --fastdds-config "$fcfg" --out "$work/i" \
+  --domain "$domain" --quiet --timeout 300 > "$work/analyze-i.out" 2>&1 || fail "the in-process run failed"
+grep -q "240 frames sent, 240 fused; 3 muscles (3 with surfaces): 720 deformed surfaces, 720 fibre sets" \
+  "$work/analyze-i.out" || fail "not every frame through in process: $(cat "$work/analyze-i.out")"
+for f in "$work"/a/*.sto "$work"/a/*.mot "$work"/a/*.csv; do
+  cmp -s "$f" "$work/i/$(basename "$f")" || fail "$(basename "$f") of the in-process run differs from the launched run's"
+done
+
 # A recording of the same walk's markers (msk-bag) as the trial: the same tables, byte for byte.
 cyclone=(--vendor cyclone --domain $((domain + 2)) --config "$ccfg")
 "$build/bin/msk-bag" record "${cyclone[@]}" --topic motion/marker_set --topic motion/markers -o "$work/markers.mcap" \
@@ -106,6 +117,13 @@ osim="$data/gait2392-subject01"
   --fusion-arg=--ik-setup --fusion-arg="$osim/subject01_Setup_IK.xml" --cyclone-config "$ccfg" \
   --out "$work/g" --domain $((domain + 2)) --quiet --timeout 300 > "$work/analyze-g.out" 2>&1 ||
   fail "gait2392 failed: $(tail -5 "$work/analyze-g.out")"
+"$analyze" --model "$osim/subject01_simbody.osim" --trc "$osim/subject01_walk1.trc" --in-process \
+  --fusion-arg=--ik-setup --fusion-arg="$osim/subject01_Setup_IK.xml" --cyclone-config "$ccfg" \
+  --out "$work/gi" --domain $((domain + 2)) --quiet --timeout 300 > "$work/analyze-gi.out" 2>&1 ||
+  fail "gait2392 in process failed: $(tail -5 "$work/analyze-gi.out")"
+for f in "$work"/g/*.sto "$work"/g/*.mot; do
+  cmp -s "$f" "$work/gi/$(basename "$f")" || fail "gait2392: $(basename "$f") in process differs from the launched run's"
+done
 python3 "$check" "$work/g/subject01_walk1_MuscleAnalysis_MomentArm_hip_flexion_r.sto" > "$work/g.json" ||
   fail "gait2392's moment arm file breaks OpenSim's format"
 python3 - "$work/g" <<'PY' || fail "gait2392's hip flexion moment arms are wrong"
@@ -122,4 +140,4 @@ for extensor in ("glut_max1_r", "glut_max3_r", "semimem_r", "bifemlh_r"):
     assert -0.09 < mean[extensor] < -0.03, (extensor, mean[extensor])
 assert all(mean[m] == 0 for m in labels if m.endswith("_l")), "left muscles cross no right hip"
 PY
-echo "$test_name: phantom 240 frames x 3 muscles twice, byte-identical tables; gait2392 92 muscles"
+echo "$test_name: phantom 240 frames x 3 muscles twice and in process, byte-identical tables; gait2392 92 muscles"

@@ -4,6 +4,7 @@
 // (--recording). From the recording it writes the tables (OpenSim's IK and MuscleAnalysis storage
 // files, the fibres' lengths and strains), the VTP series, the plots and a JSON summary.
 #include "analysis_deployment.hpp"
+#include "in_process_run.hpp"
 #include "pipeline_run.hpp"
 #include "run_summary.hpp"
 
@@ -32,7 +33,7 @@ struct Inputs {
   double rate_hz = 0, start_s = 0;
   int timeout_s = 3600;
   uint64_t frames = 0;
-  bool no_surfaces = false, no_fibre_series = false, quiet = false, phantom_walk = false;
+  bool no_surfaces = false, no_fibre_series = false, quiet = false, phantom_walk = false, in_process = false;
 };
 
 // "[#####.....] 40 % 692/1732 frames, 12 s left" on one line, redrawn.
@@ -131,6 +132,8 @@ TrialInfo read_trial(const Inputs& in) {
 
 int run_and_analyse(Inputs in) {
   if (in.deploy.empty() == in.model.empty()) throw std::invalid_argument("give --deploy FILE or --model FILE|phantom");
+  if (in.in_process && in.model.empty())
+    throw std::invalid_argument("--in-process runs the pipeline made from --model (a deployment runs under msk-launch)");
   const fs::path trial_file = !in.c3d.empty()      ? fs::path(in.c3d)
                               : !in.trc.empty()    ? fs::path(in.trc)
                               : !in.replay.empty() ? fs::path(in.replay)
@@ -155,15 +158,25 @@ int run_and_analyse(Inputs in) {
   const auto d = analysis::cli::analysis_deployment(
       std::move(pipeline), {.file = trial_file, .phantom_walk = in.phantom_walk, .frames = in.frames}, recording,
       in.domain, in.host);
-  const fs::path file = run_dir / "analysis.textproto";
-  analysis::cli::write_deployment_text(file, d);
+  // The quick run's stages are this process's nodes: no deployment file, no logs.
+  const fs::path file = in.in_process ? fs::path("in process") : run_dir / "analysis.textproto";
+  if (!in.in_process) analysis::cli::write_deployment_text(file, d);
   if (!in.quiet)
-    std::printf("msk-analyze: %s: %lld frames at %g Hz through %s (lossless, domain %u); logs in %s\n",
+    std::printf("msk-analyze: %s: %lld frames at %g Hz through %s (lossless, domain %u)%s\n",
                 trial_file.filename().c_str(), static_cast<long long>(frames), trial.rate_hz, file.c_str(), d.domain(),
-                (run_dir / "logs").c_str());
+                in.in_process ? "" : ("; logs in " + (run_dir / "logs").string()).c_str());
   std::fflush(stdout);
   ProgressBar bar(in.quiet, "frames");
-  const auto counts = analysis::cli::run_pipeline({.deployment = file,
+  const auto counts = in.in_process ? analysis::cli::run_in_process({
+                                          .pipeline = {.model = in.model, .data_root = in.data_root,
+                                                       .fusion_args = in.fusion_args},
+                                          .trial = {.file = trial_file, .phantom_walk = in.phantom_walk,
+                                                    .frames = in.frames},
+                                          .recording = recording,
+                                          .bus = bus_of(d, deploy_dir, in.host),
+                                          .timeout = std::chrono::seconds(in.timeout_s),
+                                          .progress = [&](uint64_t a, uint64_t b) { bar.show(a, b); }})
+                                    : analysis::cli::run_pipeline({.deployment = file,
                                                    .deploy_dir = deploy_dir,
                                                    .log_dir = run_dir / "logs",
                                                    .data_root = in.data_root,
@@ -239,6 +252,9 @@ int main(int argc, char** argv) {
   app.add_option("--rate", in.rate_hz, "frames per second (default: the recorded marker set's)");
   app.add_flag("--no-surfaces", in.no_surfaces, "do not write the deformed surfaces' VTP series");
   app.add_flag("--no-fibre-series", in.no_fibre_series, "do not write the fibres' VTP series");
+  app.add_flag("--in-process", in.in_process,
+               "with --model: run the stages as nodes of this process (a quick run, no launcher; the same "
+               "nodes, so the same tables)");
   app.add_flag("--quiet", in.quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
   try {

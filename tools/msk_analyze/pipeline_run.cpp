@@ -62,8 +62,17 @@ void stop_recorder(const bus::Participant& participant) {
   control.wait_for_acknowledgments(std::chrono::seconds(5));
 }
 
-// What the stages wrote, per topic. The status saying a stage is done can overtake that
-// stage's last samples on their way to the recorder, so it is stopped only once these arrived.
+// The recorder's samples per topic, from its status figures.
+std::map<std::string, uint64_t> recorded_samples(const std::vector<launch::Row>& rows) {
+  std::map<std::string, uint64_t> got;
+  const auto r = std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.service == "analysis-recorder"; });
+  if (r != rows.end())
+    for (const auto& f : r->figures) got[f.name] = static_cast<uint64_t>(f.value);
+  return got;
+}
+
+}  // namespace
+
 std::map<std::string, uint64_t> samples_written(const PipelineCounts& c, bool surfaces_deformed) {
   std::map<std::string, uint64_t> written{
       {"motion/regions", c.fused}, {"motion/joints", c.fused}, {"muscle/lines", c.fused * c.muscles}};
@@ -72,21 +81,15 @@ std::map<std::string, uint64_t> samples_written(const PipelineCounts& c, bool su
   return written;
 }
 
-// The first topic of `written` the recorder's status says fewer samples of, as "topic: n of m";
-// empty when every sample arrived.
-std::string recording_short_of(const std::vector<launch::Row>& rows, const std::map<std::string, uint64_t>& written) {
-  const auto r = std::find_if(rows.begin(), rows.end(), [](const auto& r) { return r.service == "analysis-recorder"; });
+std::string recording_short_of(const std::map<std::string, uint64_t>& recorded,
+                               const std::map<std::string, uint64_t>& written) {
   for (const auto& [topic, n] : written) {
-    uint64_t got = 0;
-    if (r != rows.end())
-      for (const auto& f : r->figures)
-        if (f.name == topic) got = static_cast<uint64_t>(f.value);
+    const auto it = recorded.find(topic);
+    const uint64_t got = it == recorded.end() ? 0 : it->second;
     if (got < n) return topic + ": " + std::to_string(got) + " of " + std::to_string(n);
   }
   return {};
 }
-
-}  // namespace
 
 PipelineCounts run_pipeline(const PipelineRun& run) {
   std::filesystem::create_directories(run.log_dir);
@@ -144,7 +147,7 @@ PipelineCounts run_pipeline(const PipelineRun& run) {
   c.seconds = first ? std::chrono::duration<double>(Clock::now() - *first).count() : 0;
   const auto written = samples_written(c, run.surfaces_deformed);
   const auto recorder_deadline = Clock::now() + std::chrono::seconds(120);
-  for (std::string short_of; !(short_of = recording_short_of(monitor.rows(), written)).empty();) {
+  for (std::string short_of; !(short_of = recording_short_of(recorded_samples(monitor.rows()), written)).empty();) {
     if (Clock::now() > recorder_deadline)
       throw std::runtime_error("the analysis recorder did not receive every sample written (" + short_of + ")" + logs);
     monitor.spin(std::chrono::milliseconds(200));

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <string>
 
 namespace msk::analysis::cli {
@@ -32,6 +33,17 @@ struct PipelineCounts {
   size_t muscle_surfaces = 0;  ///< of them, with a surface (deformed, decomposed into fibres)
   double seconds = 0;          ///< from the first frame sent to the last fibre set
 };
+
+/// What the stages wrote per topic when they counted `c`: region poses and joints per frame
+/// fused, lines per muscle and frame, the deformed surfaces (when `surfaces_deformed`) and the
+/// fibre sets. The status saying a stage is done can overtake that stage's last samples on
+/// their way to the recorder, so a run stops its recorder only once these have arrived.
+std::map<std::string, uint64_t> samples_written(const PipelineCounts& c, bool surfaces_deformed);
+
+/// The first topic of `written` of which `recorded` has fewer samples, as "topic: n of m";
+/// empty when every sample arrived.
+std::string recording_short_of(const std::map<std::string, uint64_t>& recorded,
+                               const std::map<std::string, uint64_t>& written);
 
 /// Runs `run`. \throws std::runtime_error naming what did not happen (the launcher exited, a
 ///   stage fell behind for longer than the timeout, the recorder did not receive what the

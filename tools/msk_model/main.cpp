@@ -2,7 +2,7 @@
 #include "inspect.hpp"
 #include "publish.hpp"
 #include "receive.hpp"
-#include "sources.hpp"
+#include <model_sources/model_source.hpp>
 
 #include <atlas/bundle.hpp>
 #include <atlas/manifest.hpp>

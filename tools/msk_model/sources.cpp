@@ -1,4 +1,4 @@
-#include "sources.hpp"
+#include <model_sources/model_source.hpp>
 
 #include <atlas/bundle.hpp>
 #include <atlas/manifest.hpp>

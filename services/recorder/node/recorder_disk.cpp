@@ -165,7 +165,8 @@ RecorderCounters Recorder::counters() const {
                           .scene_messages = s_->scene_messages,
                           .scene_failures = s_->scene_failures,
                           .paused = s_->paused,
-                          .stopped = s_->disk_done};
+                          .stopped = s_->disk_done,
+                          .samples_by_topic = s_->readers.samples_by_topic()};
 }
 
 std::vector<std::filesystem::path> Recorder::files() const {

@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -56,6 +57,7 @@ struct RecorderCounters {
   uint64_t scene_failures = 0;  ///< samples no scene could be made of (logged once)
   bool paused = false;
   bool stopped = false;
+  std::map<std::string, uint64_t> samples_by_topic;  ///< samples taken per topic, over its writers
 };
 
 /// A running recorder. Valid once constructed (its threads run until stop() or destruction).

@@ -102,7 +102,11 @@ size_t TopicReaders::take_all(const std::function<void(uint32_t, uint32_t, bus::
     });
     for (auto& s : batch) {
       const uint32_t id = stream_of(*r, s.info);
-      const uint32_t count = ++counts_[id];
+      uint32_t count = 0;
+      {
+        std::lock_guard lock(streams_mutex_);
+        count = ++counts_[id];
+      }
       const uint32_t seq = s.info.sequence_number != 0 ? static_cast<uint32_t>(s.info.sequence_number) : count;
       on_sample(id, seq, std::move(s));
       ++n;

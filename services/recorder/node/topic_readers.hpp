@@ -39,7 +39,7 @@ class TopicReaders {
   /// Waits until a reader may have data or `timeout` passes.
   bool wait(std::chrono::milliseconds timeout) { return waitset_.wait(timeout); }
 
-  /// Samples taken so far per topic, over its writers (bus thread only).
+  /// Samples taken so far per topic, over its writers (thread-safe).
   std::map<std::string, uint64_t> samples_by_topic() const;
   /// Topics with a reader (thread-safe).
   size_t topics() const noexcept { return topic_count_; }
@@ -70,7 +70,7 @@ class TopicReaders {
   bus::WaitSet waitset_;
   mutable std::mutex streams_mutex_;
   std::vector<StreamInfo> streams_;
-  std::vector<uint32_t> counts_;  // samples per stream (bus thread only)
+  std::vector<uint32_t> counts_;  // samples per stream (written by the bus thread under streams_mutex_)
   std::map<std::tuple<std::string, std::array<uint8_t, 16>>, uint32_t> stream_ids_;
 };
 
