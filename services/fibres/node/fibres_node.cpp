@@ -171,11 +171,10 @@ void FibresNode::handle(const msk::wire::RegionPoses& sample) {
 std::vector<FibreJob::Variation> FibresNode::variations(size_t muscle, const std::vector<model::Pose>& motions) const {
   const auto& mu = model_->muscles[muscle];
   wrapping::LinePath ends;  // the fibres' ends: their origin and insertion regions
-  for (size_t r = 0; r < model_->regions.size(); ++r)
-    if (model_->regions[r].name == mu.origin_region || model_->regions[r].name == mu.insertion_region)
-      ends.point_regions.push_back(r);
   std::vector<FibreJob::Variation> out;
-  if (ends.point_regions.size() != 2) return out;
+  const auto origin = model_->region_index(mu.origin_region), insertion = model_->region_index(mu.insertion_region);
+  if (!origin || !insertion || *origin == *insertion) return out;
+  ends.point_regions = {*origin, *insertion};
   const auto crossed = arms_->crossed(ends);
   constexpr double h = 1e-3;  // rad: the blend is smooth, so this is far inside its curvature
   for (size_t a = 0; a < crossed.size(); ++a) {

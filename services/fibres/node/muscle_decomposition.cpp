@@ -8,12 +8,6 @@
 namespace msk::fibres {
 namespace {
 
-size_t region_index(const model::PatientModel& m, const std::string& name, const std::string& muscle) {
-  for (size_t i = 0; i < m.regions.size(); ++i)
-    if (m.regions[i].name == name) return i;
-  throw std::invalid_argument("muscle " + muscle + ": region " + name + " is not in the model");
-}
-
 FibreSet decompose_muscle(const model::PatientModel& m, const model::Muscle& muscle, const FibresNodeOptions& o) {
   const model::MeshPart* part = m.find_mesh(muscle.mesh_part);
   if (!part)
@@ -40,8 +34,8 @@ MuscleDecomposition::MuscleDecomposition(const model::PatientModel& model, size_
     : name_(model.muscles.at(muscle).name),
       origin_name_(model.muscles[muscle].origin_region),
       insertion_name_(model.muscles[muscle].insertion_region),
-      origin_(region_index(model, origin_name_, name_)),
-      insertion_(region_index(model, insertion_name_, name_)),
+      origin_(model.required_region_index(origin_name_, "muscle " + name_)),
+      insertion_(model.required_region_index(insertion_name_, "muscle " + name_)),
       set_(decompose_muscle(model, model.muscles[muscle], options)),
       rest_(rest_frame(set_)),
       rest_lengths_(as_floats(rest_.lengths)),

@@ -8,15 +8,6 @@
 #include <stdexcept>
 
 namespace msk::fibres {
-namespace {
-
-size_t region_index(const model::PatientModel& model, const std::string& name, const std::string& muscle) {
-  for (size_t i = 0; i < model.regions.size(); ++i)
-    if (model.regions[i].name == name) return i;
-  throw std::invalid_argument("sweep: region '" + name + "' of muscle '" + muscle + "' is not in the model");
-}
-
-}  // namespace
 
 SweepPoses sweep_poses(const io::CoordinateTrial& trial) {
   SweepPoses out(trial.times_s.size());
@@ -28,8 +19,8 @@ SweepPoses sweep_poses(const io::CoordinateTrial& trial) {
 
 MuscleSweep sweep_muscle(const model::PatientModel& model, const model::Muscle& muscle, const FibreFrame& fibres,
                          double a, const SweepPoses& poses, const std::string& coordinate) {
-  const size_t origin = region_index(model, muscle.origin_region, muscle.name);
-  const size_t insertion = region_index(model, muscle.insertion_region, muscle.name);
+  const size_t origin = model.required_region_index(muscle.origin_region, "sweep: muscle " + muscle.name);
+  const size_t insertion = model.required_region_index(muscle.insertion_region, "sweep: muscle " + muscle.name);
   const KinematicFibres blend(fibres, a);
   MuscleSweep out{.muscle = muscle.name, .coordinate = coordinate};
   out.lengths_m.resize(static_cast<Eigen::Index>(poses.size()), fibres.fibres);

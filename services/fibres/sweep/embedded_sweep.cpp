@@ -54,17 +54,16 @@ EmbeddedSweep embedded_sweep(const model::PatientModel& model, const model::Musc
                              const SweepPoses& poses, const std::string& coordinate) {
   const auto* part = model.find_mesh(muscle.mesh_part);
   if (!part) throw std::invalid_argument("muscle " + muscle.name + " has no surface '" + muscle.mesh_part + "'");
-  std::vector<std::string> muscles, regions;
+  std::vector<std::string> muscles;
   for (const auto& mu : model.muscles) muscles.push_back(mu.name);
-  for (const auto& r : model.regions) regions.push_back(r.name);
   const size_t k = index_of(muscles, muscle.name, "a muscle of the model");
   const wrapping::MomentArmSolver arms(model);
   const size_t a = index_of(arms.coordinates(), coordinate, "a coordinate of a joint between two regions");
   MuscleAtPose at{
       .model = model,
       .muscle = k,
-      .origin = index_of(regions, muscle.origin_region, "a region"),
-      .insertion = index_of(regions, muscle.insertion_region, "a region"),
+      .origin = model.required_region_index(muscle.origin_region, "muscle " + muscle.name),
+      .insertion = model.required_region_index(muscle.insertion_region, "muscle " + muscle.name),
       .lines = wrapping::LineOfActionSolver(model),
       .deformer = wrapping::MuscleDeformer(part->mesh, rest_lines(model, k), muscle.origin_area, muscle.insertion_area),
       .binding = set.binding,

@@ -8,9 +8,8 @@ namespace msk::fusion::detail {
 
 /// The index of region `name` in model.regions, or -1.
 inline int region_index(const model::PatientModel& m, const std::string& name) {
-  for (size_t i = 0; i < m.regions.size(); ++i)
-    if (m.regions[i].name == name) return static_cast<int>(i);
-  return -1;
+  const auto i = m.region_index(name);
+  return i ? static_cast<int>(*i) : -1;
 }
 
 }  // namespace msk::fusion::detail

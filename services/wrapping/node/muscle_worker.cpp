@@ -5,12 +5,6 @@
 namespace msk::wrapping {
 namespace {
 
-size_t region_index(const model::PatientModel& m, const std::string& name) {
-  for (size_t i = 0; i < m.regions.size(); ++i)
-    if (m.regions[i].name == name) return i;
-  throw std::invalid_argument("region " + name + " is not in the model");
-}
-
 /// The options with push-out on exactly when the muscle keeps out of something.
 DeformationOptions with_push_out(DeformationOptions o, const Impenetrability& keep_out) {
   o.bone_impenetrability = keep_out.bones || !keep_out.neighbours.empty();
@@ -61,15 +55,15 @@ void MuscleWorker::setup() {
   try {
     const model::MeshPart* part = model_->find_mesh(m.mesh_part);
     if (!part) throw std::invalid_argument("mesh part " + m.mesh_part + " is not in the model");
-    origin_ = region_index(*model_, m.origin_region);
-    insertion_ = region_index(*model_, m.insertion_region);
+    origin_ = model_->required_region_index(m.origin_region, "muscle " + m.name);
+    insertion_ = model_->required_region_index(m.insertion_region, "muscle " + m.name);
     deformer_ = std::make_unique<MuscleDeformer>(part->mesh, rest_lines_, m.origin_area, m.insertion_area, options_);
     if (keep_out_.bones)
       for (const auto& b : model_->meshes)
         if (b.kind == model::PartKind::bone && (b.region == m.origin_region || b.region == m.insertion_region)) {
           auto tree = std::make_unique<geometry::AabbTree>(b.mesh);
           auto clearance = deformer_->clearance(*tree);  // throws for an open bone: a setup error
-          bones_.push_back({std::move(tree), region_index(*model_, b.region), std::move(clearance)});
+          bones_.push_back({std::move(tree), model_->required_region_index(b.region, "muscle " + m.name), std::move(clearance)});
         }
   } catch (const std::exception& e) {
     setup_error_ = "muscle " + m.name + ": " + e.what();

@@ -7,12 +7,6 @@
 namespace msk::wrapping {
 namespace {
 
-size_t region_of(const model::PatientModel& m, const std::string& name, const std::string& joint) {
-  for (size_t i = 0; i < m.regions.size(); ++i)
-    if (m.regions[i].name == name) return i;
-  throw std::invalid_argument("moment arms: joint " + joint + " names region " + name + ", which is not in the model");
-}
-
 // Per region: whether it is `child` or below it (its parent chain reaches `child`).
 std::vector<bool> subtree(const model::PatientModel& m, size_t child) {
   std::vector<bool> out(m.regions.size(), false);
@@ -25,7 +19,7 @@ std::vector<bool> subtree(const model::PatientModel& m, size_t child) {
       }
       const std::string& parent = m.regions[at].parent;
       if (parent.empty()) break;
-      at = region_of(m, parent, "of region " + m.regions[at].name);
+      at = m.required_region_index(parent, "moment arms: the parent of region " + m.regions[at].name);
     }
   }
   return out;
@@ -37,8 +31,8 @@ MomentArmSolver::MomentArmSolver(const model::PatientModel& model) : model_(&mod
   for (size_t j = 0; j < model.joints.size(); ++j) {
     const auto& joint = model.joints[j];
     if (joint.parent_region.empty()) continue;  // to the ground: not between two regions
-    const size_t parent = region_of(model, joint.parent_region, joint.name);
-    const auto moves = subtree(model, region_of(model, joint.child_region, joint.name));
+    const size_t parent = model.required_region_index(joint.parent_region, "moment arms: joint " + joint.name);
+    const auto moves = subtree(model, model.required_region_index(joint.child_region, "moment arms: joint " + joint.name));
     for (size_t k = 0; k < joint.coordinates.size(); ++k) {
       names_.push_back(joint.coordinates[k].name);
       axes_.push_back({.joint = j, .index = k, .parent = parent, .moves = moves});

@@ -133,6 +133,11 @@ struct PatientModel {
   const MeshPart* find_mesh(const std::string& name) const;
   const Muscle* find_muscle(const std::string& name) const;
   const Joint* find_joint(const std::string& name) const;
+  /// The index of region `name` in `regions` (the solvers work by index per frame), or none.
+  std::optional<size_t> region_index(const std::string& name) const;
+  /// The index of region `name`. \throws std::invalid_argument "<user>: region <name> is not
+  ///   in the model" when it is not.
+  size_t required_region_index(const std::string& name, const std::string& user) const;
 };
 
 }  // namespace msk::model
