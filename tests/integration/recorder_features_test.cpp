@@ -11,11 +11,13 @@
 
 #include <support/temp_dir.hpp>
 
+#include <bus/reader.hpp>
 #include <bus/untyped.hpp>
 #include <bus/writer.hpp>
 
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <thread>
 
 namespace {
@@ -109,6 +111,32 @@ TEST_P(RecorderFeatures, AStopKeepsEverySampleItsReadersReceived) {
   ASSERT_TRUE(w.wait_for_acknowledgments(kWait));
   recorder.stop();
   EXPECT_EQ(counts(recorder.files()), (std::map<std::string, size_t>{{"stop/burst", 1000}}));
+}
+
+TEST_P(RecorderFeatures, ReadyOnlyOnceTheNamedTopicsHaveAWriter) {
+  msk::test_data::TempDir dir("recorder-ready");
+  bus::Reader<msk::wire::ServiceStatus> statuses(writer_side(), "status/services", bus::QosProfile::status);
+  bus::Participant recorder_side(test_options(GetParam().reader, partition()));
+  Recorder recorder(recorder_side, RecorderOptions{.name = "gate",
+                                                   .topics = {.topics = {"gate/frames"}},
+                                                   .bag = {.path = dir / "gate.mcap"},
+                                                   .discovery_period = std::chrono::milliseconds(20),
+                                                   .ready_when_matched = {"gate/frames"},
+                                                   .control = false});
+  std::optional<msk::wire::ServiceStatus> newest;
+  const auto state_is = [&](msk::wire::ServiceState state) {
+    return wait_until(
+        [&] {
+          while (auto s = statuses.try_take())
+            if (s->data.service == "recorder") newest = s->data;
+          return newest && newest->state == state;
+        },
+        kWait);
+  };
+  ASSERT_TRUE(state_is(msk::wire::ServiceState::SERVICE_STARTING));
+  EXPECT_EQ(newest->message, "waiting for writers of gate/frames");
+  bus::Writer<MarkerFrame> w(writer_side(), "gate/frames", kStream);
+  ASSERT_TRUE(state_is(msk::wire::ServiceState::SERVICE_READY)) << newest->message;
 }
 
 TEST_P(RecorderFeatures, SnapshotKeepsTheNewestWindow) {

@@ -115,8 +115,14 @@ deploy::proto::Deployment analysis_deployment(deploy::proto::Deployment d, const
   std::vector<std::string> record{"record", "-o",       std::filesystem::absolute(recording).string(),
                                   "--name", "analysis", "--quiet"};
   for (const auto& t : recorded_topics()) record.insert(record.end(), {"--topic", t});
+  // Ready (and the source started) only once the stages' volatile streams have a writer matched.
+  std::vector<std::string> streams{"motion/regions", "motion/joints", "muscle/lines", "muscle/mesh"};
+  if (std::any_of(services->begin(), services->end(), [](const auto& s) { return s.program() == "msk-fibres"; }))
+    streams.push_back("muscle/fibres");
+  for (const auto& t : streams) record.insert(record.end(), {"--ready-when-matched", t});
   auto* recorder = add_service(d, "analysis-recorder", "msk-bag", record);
   recorder->set_finite(true);
+  recorder->set_ready_timeout_s(600);  // the stages come up after the model, which may take minutes
   // Every reader has matched its writer before the first frame: the source waits for fusion's
   // reader of the markers, then 3 s for the stages downstream (a volatile reader misses what
   // was written before it matched).

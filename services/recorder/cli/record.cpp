@@ -16,6 +16,7 @@ struct RecordFlags {
   BusFlags bus;
   TopicFlags topics;
   std::string output = "recording.mcap", compression = "zstd", name = "msk-bag";
+  std::vector<std::string> ready_when_matched;
   int level = 1;
   uint64_t chunk_size = 4u << 20, max_messages = 0;
   double split_mb = 0, split_seconds = 0, snapshot_seconds = 0, seconds = 0;
@@ -38,6 +39,7 @@ int run_record(const RecordFlags& f) {
                                .foxglove_scene = f.foxglove_scene},
                        .snapshot_window = std::chrono::nanoseconds(static_cast<int64_t>(f.snapshot_seconds * 1e9)),
                        .start_paused = f.paused,
+                       .ready_when_matched = f.ready_when_matched,
                    });
   std::printf(
       "msk-bag: recording %s on domain %u (%s) to %s%s\n",
@@ -103,6 +105,9 @@ Verb add_record(CLI::App& app) {
                 "also write Foxglove's 3D scene made from the samples (foxglove/scene, foxglove/transforms, "
                 "foxglove/series)");
   sub->add_option("--name", flags->name, "the recorder's name on recorder/control");
+  sub->add_option("--ready-when-matched", flags->ready_when_matched,
+                  "the status says starting until this topic's reader has matched a writer (repeatable; a "
+                  "deployment starts a source after the recorder so)");
   sub->add_option("--seconds", flags->seconds, "stop after this long (default: until SIGINT or 'stop')");
   sub->add_option("--max-messages", flags->max_messages, "stop after this many samples");
   sub->add_flag("--quiet", flags->quiet, "print only the summary");

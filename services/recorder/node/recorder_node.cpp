@@ -70,17 +70,23 @@ void Recorder::State::publish_status() {
     err = error;
   }
   const bool degraded = err.has_value() || dropped > 0;
+  std::string unmatched;
+  for (const auto& t : options.ready_when_matched)
+    if (readers.matched_writers(t) == 0) unmatched += (unmatched.empty() ? "" : ", ") + t;
   // Per topic, so a run's driver can tell that everything the stages wrote has arrived.
   std::vector<runtime::StatusFigure> figures;
   for (const auto& [topic, n] : readers.samples_by_topic())
     figures.push_back({.name = topic, .value = static_cast<double>(n), .unit = "samples"});
-  status->update({.state = degraded ? runtime::State::degraded : runtime::State::ready,
+  status->update({.state = degraded             ? runtime::State::degraded
+                           : !unmatched.empty() ? runtime::State::starting
+                                                : runtime::State::ready,
                   .frames_in = received,
                   .frames_out = written,
                   .frames_dropped = dropped,
-                  .message = err ? *err
-                                 : std::to_string(readers.topics()) + " topics" + (paused ? ", paused" : "") +
-                                       (window ? ", snapshot mode" : ""),
+                  .message = err                  ? *err
+                             : !unmatched.empty() ? "waiting for writers of " + unmatched
+                                                  : std::to_string(readers.topics()) + " topics" +
+                                                        (paused ? ", paused" : "") + (window ? ", snapshot mode" : ""),
                   .figures = std::move(figures)});
 }
 

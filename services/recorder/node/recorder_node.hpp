@@ -36,6 +36,10 @@ struct RecorderOptions {
   std::chrono::milliseconds discovery_period{100};
   std::chrono::milliseconds flush_period{1000};  ///< the open chunk reaches the disk at least this often
   uint64_t max_queue_bytes = 4ull << 30;  ///< samples waiting for the disk; beyond it samples are dropped (counted)
+  /// Topics that must each have a reader matched with a writer before the status says ready
+  /// (starting until then), so a source started after the recorder is ready loses nothing of
+  /// their volatile streams.
+  std::vector<std::string> ready_when_matched;
   bool control = true;                    ///< obey recorder/control
   bool publish_status = true;             ///< publish status/services once a second
 };

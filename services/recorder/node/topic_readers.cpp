@@ -122,6 +122,13 @@ std::map<std::string, uint64_t> TopicReaders::samples_by_topic() const {
   return by_topic;
 }
 
+size_t TopicReaders::matched_writers(const std::string& topic) const {
+  std::lock_guard lock(readers_mutex_);
+  for (const auto& r : readers_)
+    if (r->topic == topic) return r->reader->matched();
+  return 0;
+}
+
 size_t TopicReaders::matched_writers() const {
   std::lock_guard lock(readers_mutex_);
   size_t n = 0;

@@ -45,6 +45,8 @@ class TopicReaders {
   size_t topics() const noexcept { return topic_count_; }
   /// Writers matched by the readers, summed over topics (thread-safe: polled by other threads).
   size_t matched_writers() const;
+  /// Writers matched by the reader of `topic` (0 without one; thread-safe).
+  size_t matched_writers(const std::string& topic) const;
   /// The streams seen so far (thread-safe copy of one).
   StreamInfo stream(uint32_t id) const;
   size_t streams() const;
