@@ -7,8 +7,8 @@
 # Per run: frames per second through every stage (first frame sent to the last fibre set, from
 # the services' status, so to about a second), the seconds to turn the recording into the
 # results folder, and the whole command's wall time. One JSON object per line; logs to stderr.
-# --quick: the phantom's walk through deploy/demo.textproto, without bone impenetrability only
-# (CI runs it).
+# --quick: the phantom's walk through deploy/demo.textproto, without bone impenetrability, and
+# the same walk in process (--model phantom --in-process, the same tables) beside it (CI runs it).
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${MSK_BUILD_DIR:-$repo/build}"
@@ -33,12 +33,13 @@ fi
 sed '/program: "msk-wrapping"/{n;s/"--quiet"\]/"--impenetrable", "--quiet"]/}' "$shipped" > "$work/impenetrable.textproto"
 grep -q -- '--impenetrable' "$work/impenetrable.textproto" || { echo "bench-analyze: no wrapping args to extend" >&2; exit 1; }
 variants="plain impenetrable"
-((quick)) && variants=plain
+((quick)) && variants="plain in_process"
 for variant in $variants; do
-  file="$shipped" d=$domain
-  [ "$variant" = impenetrable ] && file="$work/impenetrable.textproto" d=$((domain + 1))
+  pipeline=(--deploy "$shipped" --deploy-dir "$repo/deploy") d=$domain
+  [ "$variant" = impenetrable ] && pipeline=(--deploy "$work/impenetrable.textproto" --deploy-dir "$repo/deploy") d=$((domain + 1))
+  [ "$variant" = in_process ] && pipeline=(--model phantom --in-process --cyclone-config "$repo/deploy/cyclonedds/loopback.xml")
   start=$(date +%s.%N)
-  "$build/bin/msk-analyze" --deploy "$file" --deploy-dir "$repo/deploy" "${trial[@]}" --data-root "$data" \
+  "$build/bin/msk-analyze" "${pipeline[@]}" "${trial[@]}" --data-root "$data" \
     --out "$work/$variant" --domain "$d" --quiet --timeout 3000 >&2
   end=$(date +%s.%N)
   python3 - "$work/$variant/${name}_summary.json" "$variant" "$start" "$end" <<'PY'
@@ -46,7 +47,8 @@ import json, sys
 s = json.load(open(sys.argv[1]))
 r, variant = s["run"], sys.argv[2]
 common = {"bench": "analyze", "trial": s["trial"], "frames": s["frames"], "muscles": len(s["muscles"]),
-          "bone_impenetrability": variant == "impenetrable", "host": "one (loopback)"}
+          "bone_impenetrability": variant == "impenetrable",
+          "host": "one process" if variant == "in_process" else "one (loopback)"}
 for metric, value, unit in (("pipeline_frames_per_second", r["frames_per_second"], "frames/s"),
                             ("pipeline_seconds", r["pipeline_s"], "s"),
                             ("results_folder_seconds", r["analysis_s"], "s"),
