@@ -132,7 +132,10 @@ lines = open(sys.argv[1] + "/subject01_walk1_MuscleAnalysis_MomentArm_hip_flexio
 i = lines.index("endheader")
 labels = lines[i + 1].split("\t")[1:]
 rows = [list(map(float, l.split("\t")))[1:] for l in lines[i + 2:] if l]
-assert len(labels) == 92 and len(rows) == 151, (len(labels), len(rows))
+# The setup's time_range (0.5 to 2.5 s) keeps 121 of the 151 frames, as OpenSim's IK tool does.
+assert len(labels) == 92 and len(rows) == 121, (len(labels), len(rows))
+times = [float(l.split("\t")[0]) for l in lines[i + 2:] if l]
+assert abs(times[0] - 0.5) < 1e-9 and abs(times[-1] - 2.5) < 1e-9, (times[0], times[-1])
 mean = {m: sum(r[k] for r in rows) / len(rows) for k, m in enumerate(labels)}
 for flexor in ("psoas_r", "iliacus_r", "rect_fem_r", "sar_r"):
     assert 0.02 < mean[flexor] < 0.07, (flexor, mean[flexor])

@@ -11,6 +11,7 @@
 #include <analysis/plots.hpp>
 #include <analysis/recording_analysis.hpp>
 #include <fusion/source/inputs.hpp>
+#include <io/ik_setup.hpp>
 #include <recorder/recording.hpp>
 #include <wire/cdr.hpp>
 
@@ -29,6 +30,7 @@ struct Inputs {
   std::string recording, out = "results", trial;
   std::string c3d, trc, replay, deploy, model, data_root, host, deploy_dir, vendor, cyclone_config, fastdds_config;
   std::vector<std::string> fusion_args;
+  std::vector<double> time_range;  // [first, last] s; empty: the IK setup's among fusion_args, else all
   int domain = -1;
   double rate_hz = 0, start_s = 0;
   int timeout_s = 3600;
@@ -60,6 +62,19 @@ class ProgressBar {
   std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now(), last_{};
 };
 
+// The frames the tables keep: --time-range, else the time_range of an IK setup msk-fusion was
+// given (OpenSim's IK tool writes only those), else all.
+std::optional<std::array<double, 2>> time_range_of(const Inputs& in) {
+  if (in.time_range.size() == 2) return std::array<double, 2>{in.time_range[0], in.time_range[1]};
+  for (size_t i = 0; i < in.fusion_args.size(); ++i) {
+    std::string setup;
+    if (in.fusion_args[i] == "--ik-setup" && i + 1 < in.fusion_args.size()) setup = in.fusion_args[i + 1];
+    if (in.fusion_args[i].starts_with("--ik-setup=")) setup = in.fusion_args[i].substr(11);
+    if (!setup.empty()) return io::read_ik_setup(setup).time_range;
+  }
+  return std::nullopt;
+}
+
 int analyse(const Inputs& in, const nlohmann::json& run = {}) {
   const auto started = std::chrono::steady_clock::now();
   const auto files = recorder::recording_files(in.recording);
@@ -71,12 +86,14 @@ int analyse(const Inputs& in, const nlohmann::json& run = {}) {
                                               .start_s = in.start_s,
                                               .surfaces = !in.no_surfaces,
                                               .fibres = !in.no_fibre_series,
+                                              .time_range = time_range_of(in),
                                               .progress = [&](uint64_t d, uint64_t t) { bar.show(d, t); }});
   const auto plots = analysis::write_plots(r.figures, fs::path(in.out) / "plots");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   nlohmann::json settings = run;
   settings["recording"] = in.recording;
   settings["analysis_s"] = seconds;
+  if (const auto range = time_range_of(in)) settings["time_range_s"] = *range;
   analysis::cli::write_summary(fs::path(in.out) / (trial + "_summary.json"), r, plots, settings);
   std::printf("msk-analyze: %zu frames of %zu muscles from %s: %zu tables, %zu series, %zu plots in %s (%.1f s)\n",
               r.tables.frames, r.figures.muscles().size(), in.recording.c_str(), r.tables.files.size(), r.series.size(),
@@ -246,6 +263,10 @@ int main(int argc, char** argv) {
   app.add_option("--domain", in.domain, "run on this DDS domain (default: the deployment's)");
   app.add_option("--host", in.host, "the host the trial's source and the recorder run on (default: the first)");
   app.add_option("--frames", in.frames, "only the trial's first this many frames (0: all)");
+  app.add_option("--time-range", in.time_range,
+                 "the tables keep the frames from T0 to T1 s (default: the time_range of an --ik-setup given to "
+                 "msk-fusion, as OpenSim's IK tool; else every frame)")
+      ->expected(2);
   app.add_option("--timeout", in.timeout_s, "give up after this many seconds")->capture_default_str();
   app.add_option("--out", in.out, "results folder")->capture_default_str();
   app.add_option("--trial", in.trial, "the files' name stem (default: the recording's)");

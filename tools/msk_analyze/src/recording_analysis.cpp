@@ -65,21 +65,31 @@ struct FrameReader {
   io::PvdSeries surfaces, fibres;
 
   double time(uint64_t frame) const { return out.figures.time_of(frame); }
+  bool kept(uint64_t frame) const {
+    if (!options.time_range) return true;
+    const double t = time(frame), tolerance = 1e-6 / out.rate_hz;
+    return t >= (*options.time_range)[0] - tolerance && t <= (*options.time_range)[1] + tolerance;
+  }
 
   void read(const recorder::PlaybackSample& s) {
     const auto& type = s.stream->type_name;
     const auto bytes = std::span<const std::byte>(s.message->data);
     if (type == "msk::JointCentres") {
       const auto j = cdr::decode<w::JointCentres>(bytes);
-      if (j.coordinate_names.empty()) return;
+      if (j.coordinate_names.empty() || !kept(j.header.frame_index)) return;
       out.figures.add_coordinates(j.header.frame_index, j.coordinate_names, j.coordinate_values);
     } else if (type == "msk::LineOfActionPaths") {
       const auto p = cdr::decode<w::LineOfActionPaths>(bytes);
+      if (!kept(p.header.frame_index)) return;
       out.figures.add_lines(p.header.frame_index, p.muscle, line_figures(p));
     } else if (type == "msk::DeformedMesh") {
-      surface(cdr::decode<w::DeformedMesh>(bytes));
+      const auto m = cdr::decode<w::DeformedMesh>(bytes);
+      if (!kept(m.header.frame_index)) return;
+      surface(m);
     } else if (type == "msk::FibreSet") {
-      fibre_set(cdr::decode<w::FibreSet>(bytes));
+      const auto f = cdr::decode<w::FibreSet>(bytes);
+      if (!kept(f.header.frame_index)) return;
+      fibre_set(f);
     } else {
       return;
     }

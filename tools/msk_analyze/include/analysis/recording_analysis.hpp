@@ -7,10 +7,12 @@
 /// them in does not matter.
 #include <analysis/trial_tables.hpp>
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -23,6 +25,9 @@ struct RecordingAnalysisOptions {
   double start_s = 0;    ///< the time of frame 0 (s)
   bool surfaces = true;  ///< write the deformed surfaces' VTP series
   bool fibres = true;    ///< write the fibres' VTP series
+  /// Only frames whose time lies in [first, last] (s, inclusive; an OpenSim IK setup's
+  /// time_range); none: every frame.
+  std::optional<std::array<double, 2>> time_range = {};
   /// Called after each message of the second pass with (messages read, messages in the recording).
   std::function<void(uint64_t, uint64_t)> progress = {};
 };
