@@ -86,12 +86,13 @@ TEST_P(BackPressure, AStoppedReaderNeverHoldsTheWriterUp) {
                bus::to_string(mode), "--model-subject", model.subject, "--quiet"},
       .env = {"MSK_SERVICE_NAME=stalled-fibres"},
       .out = ChildStdout::to_stderr});
+  // Lossless, msk-fibres is ready only once its reader has matched this writer.
+  bus::Writer<wire::DeformedMesh> writer(writer_side, bus::topics::meshes, bus::QosProfile::stream, 64);
   StatusBoard board(reader_side);
   auto status = [&] { return board.get("stalled-fibres"); };
   ASSERT_TRUE(wait_until([&] { return status() && status()->state == wire::ServiceState::SERVICE_READY; }, kWait))
       << "msk-fibres never decomposed the phantom";
 
-  bus::Writer<wire::DeformedMesh> writer(writer_side, bus::topics::meshes, bus::QosProfile::stream, 64);
   bus::Reader<wire::DeformedMesh> healthy(reader_side, bus::topics::meshes,
                                           bus::keep_all(bus::qos_for(bus::QosProfile::stream)));
   ASSERT_TRUE(writer.wait_for_matched(2, kWait));

@@ -155,6 +155,27 @@ TEST_P(WrappingNodeOnBus, LosslessDeformsEveryFrameOfABurst) {
   }
 }
 
+// Lossless, no frame may come before the node listens: it says starting until its reader of
+// the poses has matched a writer, so a supervisor starts the source after it.
+TEST_P(WrappingNodeOnBus, LosslessItIsReadyOnlyOnceAPosesWriterMatched) {
+  const auto m = model::make_phantom_model();
+  const auto partition = unique_partition();
+  bus::Participant writer(test_options(GetParam().writer, partition, bus::StreamMode::lossless)),
+      reader(test_options(GetParam().reader, partition, bus::StreamMode::lossless));
+  model::ModelPublisher models(writer);
+  wrapping::WrappingNode node(reader, {});
+  models.publish(m);
+  ASSERT_TRUE(wait_until([&] { return node.spin_once(std::chrono::milliseconds(5)), node.has_model(); }, kWait));
+  EXPECT_EQ(node.report().state, runtime::State::starting);
+  EXPECT_NE(node.report().message.find("lossless: waiting for a writer of motion/regions"), std::string::npos)
+      << node.report().message;
+  bus::Writer<wire::RegionPoses> poses(writer, bus::topics::regions, bus::QosProfile::stream, 64);
+  EXPECT_TRUE(wait_until(
+      [&] { return node.spin_once(std::chrono::milliseconds(5)), node.report().state == runtime::State::ready; },
+      kWait))
+      << node.report().message;
+}
+
 TEST_P(WrappingNodeOnBus, ABadPoseIsNamedAndTheNextFramesFlow) {
   const auto m = model::make_phantom_model();
   Client client(writer_side());

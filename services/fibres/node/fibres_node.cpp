@@ -28,7 +28,8 @@ FibresNode::FibresNode(const bus::Participant& participant, FibresNodeOptions op
       status_(participant, "fibres"),
       frame_file_(options_.replica.frame_file(status_.service())),
       gaps_(frame_file_.previous()),
-      resume_(frame_file_.previous_readers()) {
+      resume_(frame_file_.previous_readers()),
+      lossless_(participant.options().streams.mode == bus::StreamMode::lossless) {
   if (options_.mode == FibreMode::embedded)
     meshes_.emplace(participant, topics::meshes, bus::QosProfile::stream, options_.stream_depth);
   else
@@ -246,6 +247,9 @@ runtime::StatusReport FibresNode::report() const {
   const std::string done = std::string(to_string(options_.mode)) + " mode, " + options_.share.describe() + ": " +
                            std::to_string(decomposed) + " of " + std::to_string(muscle_index_.size()) +
                            " muscles decomposed (model has " + std::to_string(model_->muscles.size()) + ")";
+  if (decomposed == muscle_index_.size() && lossless_ && (meshes_ ? meshes_->matched() : poses_->matched()) == 0)
+    return report(runtime::State::starting, done + "; lossless: waiting for a writer of " +
+                                                (meshes_ ? topics::meshes : topics::regions));
   return report(decomposed == muscle_index_.size() ? runtime::State::ready : runtime::State::starting, done);
 }
 

@@ -131,6 +131,9 @@ class FibresNode {
   runtime::LastFrameFile frame_file_;
   runtime::FrameGaps gaps_;
   runtime::ResumeGate resume_;           ///< after a restart: output held until the readers are back
+  /// Lossless streams: starting until the input reader has matched a writer, so a supervisor
+  /// starts the source only when no frame can come before this stage listens.
+  bool lossless_ = false;
   std::atomic<uint64_t> last_frame_{0};  ///< newest frame index of a fibre set written (workers)
   std::optional<FibreSeriesWriter> series_;
   std::shared_ptr<const model::PatientModel> model_;

@@ -49,7 +49,8 @@ WrappingNode::WrappingNode(const bus::Participant& participant, WrappingNodeOpti
       status_(participant, "wrapping"),
       frame_file_(options_.replica.frame_file(status_.service())),
       gaps_(frame_file_.previous()),
-      resume_(frame_file_.previous_readers()) {}
+      resume_(frame_file_.previous_readers()),
+      lossless_(participant.options().streams.mode == bus::StreamMode::lossless) {}
 
 WrappingNode::~WrappingNode() { workers_.clear(); }
 
@@ -276,7 +277,11 @@ bool WrappingNode::wait_idle(std::chrono::milliseconds timeout) {
   return true;
 }
 
-runtime::State WrappingNode::ready_state() const { return solver_ ? runtime::State::ready : runtime::State::starting; }
+bool WrappingNode::awaiting_source() const { return lossless_ && poses_.matched() == 0; }
+
+runtime::State WrappingNode::ready_state() const {
+  return solver_ && !awaiting_source() ? runtime::State::ready : runtime::State::starting;
+}
 
 std::string WrappingNode::ready_message() const {
   if (!model_) return "waiting for a model";
@@ -284,7 +289,7 @@ std::string WrappingNode::ready_message() const {
   const auto taken = static_cast<size_t>(std::count(in_share_.begin(), in_share_.end(), true));
   return "following '" + model_->subject + "' revision " + std::to_string(model_->revision) + ", " +
          options_.share.describe() + ": " + std::to_string(taken) + " of " + std::to_string(model_->muscles.size()) +
-         " muscles";
+         " muscles" + (awaiting_source() ? std::string("; lossless: waiting for a writer of ") + topics::regions : "");
 }
 
 runtime::StatusReport WrappingNode::report(runtime::State state, std::string message) const {

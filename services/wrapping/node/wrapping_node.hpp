@@ -106,6 +106,7 @@ class WrappingNode {
   void handle(const wire::RegionPoses& poses);
   void finished(MuscleResult&& r);
   void fail(const std::string& what, bool muscle);
+  bool awaiting_source() const;
   runtime::State ready_state() const;
   std::string ready_message() const;
   runtime::StatusReport report(runtime::State state, std::string message) const;
@@ -122,6 +123,9 @@ class WrappingNode {
   runtime::LastFrameFile frame_file_;
   runtime::FrameGaps gaps_;
   runtime::ResumeGate resume_;  ///< after a restart: output held until the readers are back
+  /// Lossless streams: starting until the poses reader has matched a writer, so a supervisor
+  /// starts the source only when no frame can come before this stage listens.
+  bool lossless_ = false;
   uint64_t last_frame_ = 0;
   std::shared_ptr<const model::PatientModel> model_;
   std::unique_ptr<LineOfActionSolver> solver_;
