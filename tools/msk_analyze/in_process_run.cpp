@@ -19,6 +19,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <exception>
+#include <map>
 #include <mutex>
 #include <optional>
 #include <stdexcept>
@@ -144,6 +145,37 @@ void wait_matched(const char* what, Ready ready) {
   if (!ready()) throw std::runtime_error(std::string("in-process run: ") + what + " did not match in 2 minutes");
 }
 
+// Every reader has matched its writer before the first frame: a volatile reader misses what
+// was written before. The recorder's readers: one writer per recorded topic (the model's five).
+void wait_for_links(const fusion::source::MotionSource& source, const fusion::FusionNode& fusion,
+                    const wrapping::WrappingNode& wrapping, const fibres::FibresNode* fibres,
+                    const recorder::Recorder& recorder, Progress& progress) {
+  const size_t recorded_writers = 10 + (fibres ? 1 : 0);
+  wait_matched("fusion and the trial's source", [&] { return source.wait_for_subscribers(1, kMatchTimeout); });
+  wait_matched("wrapping and the recorder with fusion", [&] { return fusion.wait_for_subscribers(2, kMatchTimeout); });
+  wait_matched("wrapping with fusion", [&] { return wrapping.wait_for_sources(1, kMatchTimeout); });
+  if (fibres) wait_matched("fibres with wrapping", [&] { return fibres->wait_for_sources(1, kMatchTimeout); });
+  wait_matched("the recorder with every stage", [&] {
+    const auto until = Clock::now() + kMatchTimeout;
+    while (recorder.counters().matched_writers < recorded_writers)
+      if (Clock::now() > until) return false;
+      else progress.wait(std::chrono::milliseconds(20));
+    return true;
+  });
+}
+
+// Waits until the recorder has taken every sample the stages wrote, then closes the recording.
+void close_recording(recorder::Recorder& recorder, const std::map<std::string, uint64_t>& written,
+                     Clock::time_point deadline, Progress& progress) {
+  for (std::string short_of; !(short_of = recording_short_of(recorder.counters().samples_by_topic, written)).empty();)
+    if (Clock::now() > deadline)
+      throw std::runtime_error("the recorder did not receive every sample written (" + short_of + ")");
+    else
+      progress.wait(std::chrono::milliseconds(20));
+  recorder.stop();
+  if (const auto e = recorder.error()) throw std::runtime_error("the recording failed: " + *e);
+}
+
 }  // namespace
 
 PipelineCounts run_in_process(const InProcessRun& run) {
@@ -169,6 +201,13 @@ PipelineCounts run_in_process(const InProcessRun& run) {
                                            .control = false,
                                            .publish_status = false});
   const PublishedModel published(model_p, run.pipeline);
+  PipelineCounts c{.muscles = published.model().muscles.size()};
+  const auto& muscles = published.model().muscles;
+  if (!lines_only)
+    c.muscle_surfaces = static_cast<size_t>(std::count_if(
+        muscles.begin(), muscles.end(), [&](const auto& m) { return published.model().find_mesh(m.mesh_part); }));
+  const uint64_t per_frame = c.muscle_surfaces > 0 ? c.muscle_surfaces : c.muscles;
+  if (per_frame == 0) throw std::invalid_argument("model " + run.pipeline.model + ": no muscles to analyse");
   fusion::FusionNode fusion(fusion_p, std::move(fusion_opts));
   wrapping::WrappingNode wrapping(wrapping_p, {.deform = !lines_only, .surface_derivatives = !lines_only});
   std::optional<fibres::FibresNode> fibres;
@@ -192,20 +231,7 @@ PipelineCounts run_in_process(const InProcessRun& run) {
 
   fusion::source::MotionSource source(source_p, std::move(input.trial),
                                       {.subject = input.subject, .source = input.source, .fast = true});
-  // Every reader has matched its writer before the first frame: a volatile reader misses what
-  // was written before. The recorder's readers: one writer per recorded topic (the model's five).
-  const size_t recorded_writers = 10 + (fibres ? 1 : 0);
-  wait_matched("fusion and the trial's source", [&] { return source.wait_for_subscribers(1, kMatchTimeout); });
-  wait_matched("wrapping and the recorder with fusion", [&] { return fusion.wait_for_subscribers(2, kMatchTimeout); });
-  wait_matched("wrapping with fusion", [&] { return wrapping.wait_for_sources(1, kMatchTimeout); });
-  if (fibres) wait_matched("fibres with wrapping", [&] { return fibres->wait_for_sources(1, kMatchTimeout); });
-  wait_matched("the recorder with every stage", [&] {
-    const auto until = Clock::now() + kMatchTimeout;
-    while (recorder.counters().matched_writers < recorded_writers)
-      if (Clock::now() > until) return false;
-      else progress.wait(std::chrono::milliseconds(20));
-    return true;
-  });
+  wait_for_links(source, fusion, wrapping, fibres ? &*fibres : nullptr, recorder, progress);
 
   std::atomic<bool> sent{false};
   std::exception_ptr source_error;
@@ -225,13 +251,6 @@ PipelineCounts run_in_process(const InProcessRun& run) {
     }
   } join{streaming};
 
-  PipelineCounts c{.muscles = published.model().muscles.size()};
-  const auto& muscles = published.model().muscles;
-  if (!lines_only)
-    c.muscle_surfaces = static_cast<size_t>(std::count_if(
-        muscles.begin(), muscles.end(), [&](const auto& m) { return published.model().find_mesh(m.mesh_part); }));
-  const uint64_t per_frame = c.muscle_surfaces > 0 ? c.muscle_surfaces : c.muscles;
-  if (per_frame == 0) throw std::invalid_argument("model " + run.pipeline.model + ": no muscles to analyse");
   const auto started = Clock::now(), deadline = started + run.timeout;
   for (;;) {
     progress.wait(std::chrono::milliseconds(200));
@@ -249,14 +268,7 @@ PipelineCounts run_in_process(const InProcessRun& run) {
   }
   c.seconds = std::chrono::duration<double>(Clock::now() - started).count();
   for (auto& s : stages) s->stop();
-  const auto written = samples_written(c, !lines_only);
-  for (std::string short_of; !(short_of = recording_short_of(recorder.counters().samples_by_topic, written)).empty();)
-    if (Clock::now() > deadline)
-      throw std::runtime_error("the recorder did not receive every sample written (" + short_of + ")");
-    else
-      progress.wait(std::chrono::milliseconds(20));
-  recorder.stop();
-  if (const auto e = recorder.error()) throw std::runtime_error("the recording failed: " + *e);
+  close_recording(recorder, samples_written(c, !lines_only), deadline, progress);
   return c;
 }
 
