@@ -2,8 +2,7 @@
 
 #include <atlas/bundle.hpp>
 #include <atlas/manifest.hpp>
-#include <io/c3d.hpp>
-#include <io/trc.hpp>
+#include <io/marker_file.hpp>
 #include <model/phantom.hpp>
 #include <scaling/phantom_patient.hpp>
 
@@ -22,12 +21,6 @@ model::PatientModel load_atlas(const AtlasSource& s) {
 }
 
 namespace {
-
-io::MarkerTrial read_trial(const std::filesystem::path& path) {
-  if (path.extension() == ".c3d" || path.extension() == ".C3D") return io::read_c3d(path).trial;
-  if (path.extension() == ".trc" || path.extension() == ".TRC") return io::read_trc(path).trial;
-  throw std::invalid_argument("--static-trial: '" + path.string() + "' is neither .c3d nor .trc");
-}
 
 const PatientLandmark& need(const PatientLandmarks& p, const std::string& name) {
   const PatientLandmark* l = p.find(name);
@@ -72,7 +65,7 @@ PatientLandmarks load_patient(const PatientSource& s, const model::PatientModel&
     p = ext == ".json" ? read_slicer_markups(s.landmarks) : read_landmarks_csv(s.landmarks, s.unit_m);
   } else if (!s.static_trial.empty()) {
     if (s.mapping.empty()) throw std::invalid_argument("--static-trial needs --mapping (marker,landmark CSV)");
-    p = landmarks_from_static_trial(read_trial(s.static_trial), read_marker_mapping(s.mapping),
+    p = landmarks_from_static_trial(io::read_marker_file(s.static_trial), read_marker_mapping(s.mapping),
                                     {.first_frame = s.first_frame, .frame_count = s.frames});
   } else {
     throw std::invalid_argument(

@@ -25,6 +25,8 @@ deploy::proto::Service* add_service(deploy::proto::Deployment& d, const std::str
 
 }  // namespace
 
+bool lines_only(const ModelPipeline& pipeline) { return pipeline.model.ends_with(".osim"); }
+
 const std::vector<std::string>& recorded_topics() {
   // The whole model, so a recording alone can be analysed again.
   static const std::vector<std::string> topics{"model/info",    "model/regions",     "model/joints",   "model/meshes",
@@ -38,8 +40,7 @@ deploy::proto::Deployment model_pipeline(const ModelPipeline& p) {
   d.set_name("analysis");
   d.add_host()->set_name("localhost");
   deploy::proto::Service* model = nullptr;
-  // An OpenSim model has lines of action but no muscle surfaces: nothing to deform or decompose.
-  const bool lines_only = p.model.ends_with(".osim");
+  const bool lines_only = cli::lines_only(p);
   if (p.model == "phantom") {
     model = add_service(d, "model", "msk-scaling", {"--phantom", "--phantom-patient", "--publish", "--quiet"});
   } else {

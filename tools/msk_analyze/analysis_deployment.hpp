@@ -26,6 +26,10 @@ struct ModelPipeline {
   std::vector<std::string> fusion_args;  ///< extra msk-fusion arguments (e.g. --mapping F)
 };
 
+/// Whether the pipeline made from `pipeline` has lines of action only: an OpenSim model has no
+/// muscle surfaces to deform or decompose.
+bool lines_only(const ModelPipeline& pipeline);
+
 /// The topics the results are made from, recorded.
 const std::vector<std::string>& recorded_topics();
 

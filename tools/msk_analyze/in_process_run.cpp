@@ -183,7 +183,7 @@ PipelineCounts run_in_process(const InProcessRun& run) {
   if (!trial.phantom_walk && trial.file.extension() == ".mcap")
     throw std::invalid_argument("--in-process plays a C3D or TRC file or the phantom's walk; a recording (" +
                                 trial.file.string() + ") is played through the launcher");
-  const bool lines_only = run.pipeline.model.ends_with(".osim");
+  const bool lines_only = analysis::cli::lines_only(run.pipeline);
   auto fusion_opts = fusion_options(run.pipeline.fusion_args);
   const std::string file = trial.file.string();
   auto input = fusion::source::load_input({.trc = file.ends_with(".trc") ? file : "",
@@ -206,8 +206,7 @@ PipelineCounts run_in_process(const InProcessRun& run) {
   if (!lines_only)
     c.muscle_surfaces = static_cast<size_t>(std::count_if(
         muscles.begin(), muscles.end(), [&](const auto& m) { return published.model().find_mesh(m.mesh_part); }));
-  const uint64_t per_frame = c.muscle_surfaces > 0 ? c.muscle_surfaces : c.muscles;
-  if (per_frame == 0) throw std::invalid_argument("model " + run.pipeline.model + ": no muscles to analyse");
+  if (c.muscles == 0) throw std::invalid_argument("model " + run.pipeline.model + ": no muscles to analyse");
   fusion::FusionNode fusion(fusion_p, std::move(fusion_opts));
   wrapping::WrappingNode wrapping(wrapping_p, {.deform = !lines_only, .surface_derivatives = !lines_only});
   std::optional<fibres::FibresNode> fibres;
@@ -261,9 +260,9 @@ PipelineCounts run_in_process(const InProcessRun& run) {
     c.sent = sent ? frames : 0, c.fused = f.out, c.surfaces = w.out, c.fibre_sets = b.out;
     c.dropped = f.dropped + w.dropped + b.dropped;
     if (c.dropped > 0) throw std::runtime_error(std::to_string(c.dropped) + " frames dropped in a lossless run");
-    const uint64_t through = fibres ? std::min(c.surfaces, c.fibre_sets) : c.surfaces;
-    if (run.progress) run.progress(std::min(through / per_frame, frames), frames);
-    if (sent && c.fused >= frames && through >= frames * per_frame) break;
+    const uint64_t through = frames_through(c, fibres.has_value());
+    if (run.progress) run.progress(std::min(through, frames), frames);
+    if (sent && c.fused >= frames && through >= frames) break;
     if (Clock::now() > deadline) throw std::runtime_error("the in-process pipeline did not finish in time");
   }
   c.seconds = std::chrono::duration<double>(Clock::now() - started).count();

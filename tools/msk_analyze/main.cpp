@@ -80,20 +80,21 @@ int analyse(const Inputs& in, const nlohmann::json& run = {}) {
   const auto files = recorder::recording_files(in.recording);
   const std::string trial = !in.trial.empty() ? in.trial : fs::path(in.recording).stem().string();
   ProgressBar bar(in.quiet, "messages");
+  const auto time_range = time_range_of(in);
   const auto r = analysis::analyse_recording(files, in.out,
                                              {.trial = trial,
                                               .rate_hz = in.rate_hz,
                                               .start_s = in.start_s,
                                               .surfaces = !in.no_surfaces,
                                               .fibres = !in.no_fibre_series,
-                                              .time_range = time_range_of(in),
+                                              .time_range = time_range,
                                               .progress = [&](uint64_t d, uint64_t t) { bar.show(d, t); }});
   const auto plots = analysis::write_plots(r.figures, fs::path(in.out) / "plots");
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   nlohmann::json settings = run;
   settings["recording"] = in.recording;
   settings["analysis_s"] = seconds;
-  if (const auto range = time_range_of(in)) settings["time_range_s"] = *range;
+  if (time_range) settings["time_range_s"] = *time_range;
   analysis::cli::write_summary(fs::path(in.out) / (trial + "_summary.json"), r, plots, settings);
   std::printf("msk-analyze: %zu frames of %zu muscles from %s: %zu tables, %zu series, %zu plots in %s (%.1f s)\n",
               r.tables.frames, r.figures.muscles().size(), in.recording.c_str(), r.tables.files.size(), r.series.size(),

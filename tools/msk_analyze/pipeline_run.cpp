@@ -73,6 +73,12 @@ std::map<std::string, uint64_t> recorded_samples(const std::vector<launch::Row>&
 
 }  // namespace
 
+uint64_t frames_through(const PipelineCounts& c, bool fibres_run) {
+  const uint64_t per_frame = c.muscle_surfaces > 0 ? c.muscle_surfaces : c.muscles;
+  const uint64_t through = fibres_run && c.muscle_surfaces > 0 ? std::min(c.surfaces, c.fibre_sets) : c.surfaces;
+  return per_frame ? through / per_frame : 0;
+}
+
 std::map<std::string, uint64_t> samples_written(const PipelineCounts& c, bool surfaces_deformed) {
   std::map<std::string, uint64_t> written{
       {"motion/regions", c.fused}, {"motion/joints", c.fused}, {"muscle/lines", c.fused * c.muscles}};
@@ -128,19 +134,16 @@ PipelineCounts run_pipeline(const PipelineRun& run) {
     c.fibre_sets = fibres.out;
     c.dropped = fusion.dropped + wrapping.dropped + fibres.dropped;
     if (c.sent > 0 && !first) first = last_advance = Clock::now();
-    // Per frame: a surface per muscle with one (else its line set), and its fibres.
     const bool fibres_run =
         std::any_of(rows.begin(), rows.end(), [](const auto& r) { return instance_of(r, "fibres"); });
-    const uint64_t per_frame = c.muscle_surfaces > 0 ? c.muscle_surfaces : c.muscles;
-    const uint64_t through = fibres_run && c.muscle_surfaces > 0 ? std::min(c.surfaces, c.fibre_sets) : c.surfaces;
-    const uint64_t done = per_frame ? through / per_frame : 0;
+    const uint64_t done = frames_through(c, fibres_run);
     if (run.progress) run.progress(std::min(done, run.frames), run.frames);
     if (done != last_done) last_done = done, last_advance = Clock::now();
     if (first && Clock::now() - last_advance > std::chrono::minutes(5))
       throw std::runtime_error("no frame through every stage for 5 minutes (" + std::to_string(done) + " of " +
                                std::to_string(run.frames) + ")" + logs);
-    if (source.process == "done" && per_frame > 0 && source.out >= run.frames && c.fused >= run.frames &&
-        through >= run.frames * per_frame)
+    if (source.process == "done" && c.muscles > 0 && source.out >= run.frames && c.fused >= run.frames &&
+        done >= run.frames)
       break;
     if (c.dropped > 0) throw std::runtime_error(std::to_string(c.dropped) + " frames dropped in a lossless run" + logs);
   }

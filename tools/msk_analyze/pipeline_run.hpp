@@ -34,6 +34,10 @@ struct PipelineCounts {
   double seconds = 0;          ///< from the first frame sent to the last fibre set
 };
 
+/// Frames through every stage when they counted `c`: per frame a deformed surface per muscle
+/// with one (else its line set), and, when fibres run on surfaces, its fibre set.
+uint64_t frames_through(const PipelineCounts& c, bool fibres_run);
+
 /// What the stages wrote per topic when they counted `c`: region poses and joints per frame
 /// fused, lines per muscle and frame, the deformed surfaces (when `surfaces_deformed`) and the
 /// fibre sets. The status saying a stage is done can overtake that stage's last samples on

@@ -210,8 +210,7 @@ int FibresNode::drain(std::optional<bus::Reader<T>>& reader, std::chrono::millis
     }
   };
   if (auto first = reader->take(timeout)) process(std::move(first->data));
-  // Within a budget: a lossless backlog must not starve the status and the model.
-  runtime::drain_within(*reader, std::chrono::milliseconds(200), process);
+  runtime::drain_within(*reader, process);
   return n;
 }
 

@@ -1,7 +1,6 @@
 #include "fusion_flags.hpp"
 
-#include <io/c3d.hpp>
-#include <io/trc.hpp>
+#include <io/marker_file.hpp>
 #include <scaling/patient_landmarks.hpp>
 
 #include <sstream>
@@ -20,11 +19,6 @@ std::pair<std::string, std::vector<std::string>> parse_cluster(const std::string
   for (std::string m; std::getline(ss, m, ',');)
     if (!m.empty()) markers.push_back(m);
   return {text.substr(0, eq), markers};
-}
-
-io::MarkerTrial read_trial(const std::string& path) {
-  if (path.ends_with(".c3d")) return io::read_c3d(path).trial;
-  return io::read_trc(path).trial;
 }
 
 }  // namespace
@@ -78,7 +72,7 @@ FusionNodeOptions FusionFlags::node_options() const {
   }
   for (const auto& c : clusters_) o.fusion.calibration.clusters.insert(parse_cluster(c));
   o.fusion.calibration.frame_count = calibration_frames_;
-  if (!static_trial_.empty()) o.static_trial = read_trial(static_trial_);
+  if (!static_trial_.empty()) o.static_trial = io::read_marker_file(static_trial_);
   o.fusion.functional_window_frames = functional_window_;
   o.fusion.functional_min_confidence = functional_min_confidence_;
   o.fusion.retarget = retarget_;

@@ -154,8 +154,7 @@ int FusionNode::spin_once(std::chrono::milliseconds timeout) {
       pending_.pop_front();
     }
   if (first) handle(std::move(first->data));
-  // Within a budget: a lossless backlog must not starve the status and the model.
-  runtime::drain_within(frames_, std::chrono::milliseconds(200), [&](auto&& frame) { handle(std::move(frame)); });
+  runtime::drain_within(frames_, [&](auto&& frame) { handle(std::move(frame)); });
   frame_file_.store(last_frame_, runtime::matched_readers(regions_, joints_));
   if (const auto from = failover_.poll(runtime::newest_frame_of(regions_, joints_))) {
     regions_.resend_from(*from);

@@ -57,10 +57,15 @@ void TopicReaders::discover(const std::function<void(const std::string&)>& on_no
   }
 }
 
-uint32_t TopicReaders::stream_of(const TopicReader& r, const bus::SampleInfo& info) {
+std::pair<uint32_t, uint32_t> TopicReaders::count_sample(const TopicReader& r, const bus::SampleInfo& info) {
   const auto key = std::make_tuple(r.topic, info.writer.bytes);
   std::lock_guard lock(streams_mutex_);
-  if (const auto it = stream_ids_.find(key); it != stream_ids_.end()) return it->second;
+  const auto it = stream_ids_.find(key);
+  const uint32_t id = it != stream_ids_.end() ? it->second : add_stream_locked(r, info);
+  return {id, ++counts_[id]};
+}
+
+uint32_t TopicReaders::add_stream_locked(const TopicReader& r, const bus::SampleInfo& info) {
   StreamInfo s{.topic = r.topic,
                .type_name = r.type_name,
                .writer = info.writer,
@@ -81,7 +86,7 @@ uint32_t TopicReaders::stream_of(const TopicReader& r, const bus::SampleInfo& in
   const auto id = static_cast<uint32_t>(streams_.size());
   streams_.push_back(std::move(s));
   counts_.push_back(0);
-  stream_ids_.emplace(key, id);
+  stream_ids_.emplace(std::make_tuple(r.topic, info.writer.bytes), id);
   return id;
 }
 
@@ -101,12 +106,7 @@ size_t TopicReaders::take_all(const std::function<void(uint32_t, uint32_t, bus::
       return a.info.source_stamp_ns < b.info.source_stamp_ns;
     });
     for (auto& s : batch) {
-      const uint32_t id = stream_of(*r, s.info);
-      uint32_t count = 0;
-      {
-        std::lock_guard lock(streams_mutex_);
-        count = ++counts_[id];
-      }
+      const auto [id, count] = count_sample(*r, s.info);
       const uint32_t seq = s.info.sequence_number != 0 ? static_cast<uint32_t>(s.info.sequence_number) : count;
       on_sample(id, seq, std::move(s));
       ++n;

@@ -16,6 +16,7 @@
 #include <set>
 #include <string>
 #include <tuple>
+#include <utility>
 #include <vector>
 
 namespace msk::recorder {
@@ -57,7 +58,9 @@ class TopicReaders {
     bus::QosSettings qos;
     std::unique_ptr<bus::UntypedReader> reader;
   };
-  uint32_t stream_of(const TopicReader& reader, const bus::SampleInfo& info);
+  /// The sample's stream (made on its writer's first sample) and the sample's count in it.
+  std::pair<uint32_t, uint32_t> count_sample(const TopicReader& reader, const bus::SampleInfo& info);
+  uint32_t add_stream_locked(const TopicReader& reader, const bus::SampleInfo& info);  // streams_mutex_ held
 
   const bus::Participant& participant_;
   TopicSelection selection_;
@@ -72,7 +75,7 @@ class TopicReaders {
   bus::WaitSet waitset_;
   mutable std::mutex streams_mutex_;
   std::vector<StreamInfo> streams_;
-  std::vector<uint32_t> counts_;  // samples per stream (written by the bus thread under streams_mutex_)
+  std::vector<uint32_t> counts_;  // samples per stream (under streams_mutex_)
   std::map<std::tuple<std::string, std::array<uint8_t, 16>>, uint32_t> stream_ids_;
 };
 

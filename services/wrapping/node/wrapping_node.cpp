@@ -13,10 +13,6 @@
 namespace msk::wrapping {
 namespace {
 
-// Long enough to batch a burst, short enough that status and the model keep flowing under a
-// lossless backlog.
-constexpr std::chrono::milliseconds kDrainBudget{200};
-
 /// The muscle's lines, each with its moment arms about the coordinates it crosses.
 wire::LineOfActionPaths to_wire(const MuscleLines& m, const std::string& subject, const wire::FrameHeader& h,
                                 const MomentArmSolver& arms, const std::vector<model::Pose>& motions,
@@ -252,7 +248,7 @@ int WrappingNode::spin_once(std::chrono::milliseconds timeout) {
     }
   };
   if (first) process(first->data);
-  runtime::drain_within(poses_, kDrainBudget, [&](const wire::RegionPoses& s) { process(s); });
+  runtime::drain_within(poses_, [&](const wire::RegionPoses& s) { process(s); });
   frame_file_.store(last_frame_, runtime::matched_readers(lines_, meshes_));
   if (const auto from = failover_.poll(runtime::newest_frame_of(lines_, meshes_))) {
     std::lock_guard lock(mutex_);
