@@ -129,8 +129,10 @@ PipelineCounts run_pipeline(const PipelineRun& run) {
     const auto rows = monitor.rows();
     const auto source = totals(rows, "analysis-source"), fusion = totals(rows, "fusion"),
                wrapping = totals(rows, "wrapping"), fibres = totals(rows, "fibres");
-    // A recording's player also counts the marker set it publishes first.
-    c.sent = std::min(source.out, run.frames), c.fused = fusion.out, c.surfaces = wrapping.out,
+    // A finite source's own last status can be lost: status is best effort, and a player
+    // plays a recording in milliseconds and exits. Its supervisor's "done" (republished every
+    // second) and the frames fusion took say as much. A player also counts the marker set.
+    c.sent = std::min(std::max(source.out, fusion.in), run.frames), c.fused = fusion.out, c.surfaces = wrapping.out,
     c.fibre_sets = fibres.out;
     c.dropped = fusion.dropped + wrapping.dropped + fibres.dropped;
     if (c.sent > 0 && !first) first = last_advance = Clock::now();
@@ -142,9 +144,7 @@ PipelineCounts run_pipeline(const PipelineRun& run) {
     if (first && Clock::now() - last_advance > std::chrono::minutes(5))
       throw std::runtime_error("no frame through every stage for 5 minutes (" + std::to_string(done) + " of " +
                                std::to_string(run.frames) + ")" + logs);
-    if (source.process == "done" && c.muscles > 0 && source.out >= run.frames && c.fused >= run.frames &&
-        done >= run.frames)
-      break;
+    if (source.process == "done" && c.muscles > 0 && c.fused >= run.frames && done >= run.frames) break;
     if (c.dropped > 0) throw std::runtime_error(std::to_string(c.dropped) + " frames dropped in a lossless run" + logs);
   }
   c.seconds = first ? std::chrono::duration<double>(Clock::now() - *first).count() : 0;
