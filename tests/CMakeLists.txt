@@ -43,6 +43,11 @@ msk_integration_test(recorder_features_test msk_recorder_node)
 target_include_directories(recorder_features_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/unit)
 msk_integration_test(viewer_bridge_test msk_viewer_node msk::model)
 msk_integration_test(runtime_status_test msk::runtime)
+msk_integration_test(security_test msk::deploy_security msk::process)
+add_executable(msk-secure-peer tools/secure_peer.cpp)
+target_link_libraries(msk-secure-peer PRIVATE msk::bus msk_warnings)
+target_compile_definitions(security_test PRIVATE MSK_SECURE_PEER="$<TARGET_FILE:msk-secure-peer>")
+add_dependencies(security_test msk-secure-peer)
 
 set(MSK_DATA_ROOT "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Root of the real datasets")
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/netns/CMakeLists.txt)
@@ -149,3 +154,13 @@ msk_integration_test(failover_test msk_motion_source msk::model)
 target_compile_definitions(failover_test PRIVATE MSK_FUSION="$<TARGET_FILE:msk-fusion>"
                                                  MSK_WRAPPING="$<TARGET_FILE:msk-wrapping>")
 add_dependencies(failover_test msk-fusion msk-wrapping)
+# The phantom pipeline with DDS Security from a deployment's security section, vendors
+# alternating; a secured player and recorder; domain 184, port 18484.
+add_test(NAME secure_pipeline COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/secure_pipeline.sh ${PROJECT_BINARY_DIR}
+                                      ${PROJECT_SOURCE_DIR} 184 18484)
+set_tests_properties(secure_pipeline PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE)
+# The wire of a secured run, captured with tcpdump on the loopback, next to a plain one;
+# domain 185.
+add_test(NAME secure_wire COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/secure_wire.sh ${PROJECT_BINARY_DIR}
+                                  ${PROJECT_SOURCE_DIR} 185)
+set_tests_properties(secure_wire PROPERTIES TIMEOUT 300 RUN_SERIAL TRUE)

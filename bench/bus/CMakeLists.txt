@@ -11,13 +11,13 @@ add_executable(msk-bench-bus
   stats.cpp
   suite.cpp
   throughput.cpp)
-target_link_libraries(msk-bench-bus PRIVATE msk::bus msk::process CLI11::CLI11 msk_warnings)
+target_link_libraries(msk-bench-bus PRIVATE msk::bus msk::process msk::deploy_security CLI11::CLI11 msk_warnings)
 target_compile_definitions(msk-bench-bus PRIVATE MSK_BENCH_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
 
 if(BUILD_TESTING OR MSK_BUILD_TESTS)
   # Checks that the bench runs and prints valid JSON lines; no timing thresholds.
   add_test(NAME bench_bus_quick
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json_lines.py
-                   $<TARGET_FILE:msk-bench-bus> --quick)
+                   $<TARGET_FILE:msk-bench-bus> --quick --secure)
   set_tests_properties(bench_bus_quick PROPERTIES TIMEOUT 120 LABELS bench)
 endif()

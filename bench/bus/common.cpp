@@ -31,18 +31,20 @@ std::string loopback_config(const std::string& deploy_dir, bus::Vendor vendor) {
 }
 
 bus::ParticipantOptions participant_options(const Endpoint& endpoint, const std::string& name) {
-  return {.vendor = endpoint.vendor,
-          .domain = endpoint.domain,
-          .name = name,
-          .config_file = loopback_config(endpoint.deploy_dir, endpoint.vendor),
-          .partition = endpoint.partition};
+  bus::ParticipantOptions o{.vendor = endpoint.vendor,
+                            .domain = endpoint.domain,
+                            .name = name,
+                            .config_file = loopback_config(endpoint.deploy_dir, endpoint.vendor),
+                            .partition = endpoint.partition};
+  if (!endpoint.security.empty()) o.security = msk::security::files_in(endpoint.security);
+  return o;
 }
 
 std::vector<std::string> endpoint_args(const Endpoint& endpoint) {
   return {"--vendor",     std::string(bus::to_string(endpoint.vendor)),
           "--domain",     std::to_string(endpoint.domain),
           "--partition",  endpoint.partition,
-          "--deploy-dir", endpoint.deploy_dir};
+          "--deploy-dir", endpoint.deploy_dir, "--security", endpoint.security};
 }
 
 void log(const char* format, ...) {

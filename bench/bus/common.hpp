@@ -28,6 +28,7 @@ struct Endpoint {
   uint32_t domain = 0;
   std::string partition;   ///< isolates one sub-benchmark from the others on the domain
   std::string deploy_dir;  ///< holds cyclonedds/loopback.xml and fastdds/loopback.xml
+  std::string security;    ///< DDS Security identity folder (msk-security); empty: plain
 };
 
 /// The loopback-only config file of `vendor` under `deploy_dir`.

@@ -35,6 +35,7 @@ void add_child_options(CLI::App* cmd, ChildOptions& o) {
   cmd->add_option("--partition", o.endpoint.partition, "DDS partition")->required();
   cmd->add_option("--deploy-dir", o.endpoint.deploy_dir, "directory with the loopback configs")->required();
   cmd->add_option("--lifetime", o.lifetime_s, "exit after this many seconds at the latest");
+  cmd->add_option("--security", o.endpoint.security, "DDS Security identity folder (empty: plain)");
 }
 
 /// Applies --quick: tiny counts, one size, short ddsperf run; for CI, a few seconds in all.
@@ -102,6 +103,9 @@ int main(int argc, char** argv) {
   app.add_flag("--no-rtt", no_rtt, "skip the round trips");
   app.add_flag("--no-throughput", no_tp, "skip the throughput runs");
   app.add_flag("--no-ddsperf", no_ddsperf, "skip the ddsperf reference");
+  app.add_flag("--secure", c.secure,
+               "also measure every pair with DDS Security (builtin plugins, the patient topics' ENCRYPT "
+               "protection), next to the plain figures of the same run");
   app.add_flag("--malloc-retain", c.malloc_retain,
                "keep freed heap memory mapped (glibc trim/mmap thresholds), here and in the children: shows "
                "what page faults on fresh large sample buffers cost");

@@ -3,12 +3,14 @@
 #include "json_line.hpp"
 #include "stats.hpp"
 
+#include <deploy_security/material.hpp>
 #include <process/child_process.hpp>
 
 #include <malloc.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <cstdlib>
 #include <exception>
 #include <map>
@@ -43,11 +45,12 @@ std::string partition(const std::string& what, bus::Vendor w, bus::Vendor r) {
          std::string(bus::to_string(r));
 }
 
-/// The fields every line of a vendor pair starts with.
-JsonLine pair_line(const SuiteConfig& c, const char* metric, bus::Vendor w, bus::Vendor r) {
+/// The fields every line of a vendor pair starts with; `secured`: measured with DDS Security.
+JsonLine pair_line(const SuiteConfig& c, const char* metric, bus::Vendor w, bus::Vendor r, bool secured = false) {
   JsonLine j;
   j.add("bench", "bus").add("metric", metric);
   j.add("writer", bus::to_string(w)).add("reader", bus::to_string(r));
+  j.add("security", secured ? "secured" : "plain");
   if (c.malloc_retain) j.add("malloc", "retain");
   return j;
 }
@@ -90,16 +93,33 @@ bool ddsperf_part(const SuiteConfig& c, PeerTable& peers) {
   return ok;
 }
 
-/// Round trips of one vendor pair; prints median and p99 per size.
-void rtt_pair(const SuiteConfig& c, bus::Vendor w, bus::Vendor r, const PeerTable& peers) {
-  const std::string part = partition("rtt", w, r);
-  const Endpoint ping{w, c.domain, part, c.deploy_dir};
-  const Endpoint pong{r, c.domain, part, c.deploy_dir};
-  log("round trips %s -> %s", std::string(bus::to_string(w)).c_str(), std::string(bus::to_string(r)).c_str());
+/// The identity folder of `vendor`'s side under the run's security folder (empty: plain).
+std::string identity(const std::string& security, bus::Vendor vendor) {
+  return security.empty() ? std::string() : security + "/bench-" + std::string(bus::to_string(vendor));
+}
+
+/// The security material of a secured run in `dir`: one identity per vendor that may publish
+/// and subscribe every bench/ topic, under the product's governance (their data encrypted, as
+/// the patient topics' are).
+void make_security(const SuiteConfig& c, const std::string& dir) {
+  namespace ds = msk::deploy_security;
+  const msk::deploy::Deployment d{.name = "bench", .domain = c.domain};
+  ds::create(d, dir, {}, true);
+  for (const char* v : {"cyclone", "fastdds"}) ds::issue(d, dir, {std::string("bench-") + v, v, {{"bench/*"}, {"bench/*"}}});
+}
+
+/// Round trips of one vendor pair; prints median and p99 per size. `security`: the run's
+/// security folder (empty: plain).
+void rtt_pair(const SuiteConfig& c, bus::Vendor w, bus::Vendor r, const PeerTable& peers, const std::string& security) {
+  const std::string part = partition(security.empty() ? "rtt" : "rtt-secured", w, r);
+  const Endpoint ping{w, c.domain, part, c.deploy_dir, identity(security, w)};
+  const Endpoint pong{r, c.domain, part, c.deploy_dir, identity(security, r)};
+  log("round trips %s -> %s%s", std::string(bus::to_string(w)).c_str(), std::string(bus::to_string(r)).c_str(),
+      security.empty() ? "" : ", secured");
   for (const RttResult& res : run_rtt_pair(ping, pong, c.rtt)) {
     for (const bool is_median : {true, false}) {
       const double v = is_median ? median(res.rtt_us) : quantile(res.rtt_us, 0.99);
-      JsonLine j = pair_line(c, "bus_rtt_us", w, r);
+      JsonLine j = pair_line(c, "bus_rtt_us", w, r, !security.empty());
       j.add("stat", is_median ? "median" : "p99").add("size_bytes", static_cast<uint64_t>(res.size_bytes));
       j.add("value", v).add("unit", "us");
       j.add("samples", static_cast<uint64_t>(res.rtt_us.size())).add("retries", res.retries);
@@ -112,14 +132,15 @@ void rtt_pair(const SuiteConfig& c, bus::Vendor w, bus::Vendor r, const PeerTabl
   }
 }
 
-/// Throughput of one vendor pair; prints one line.
-void throughput_pair(const SuiteConfig& c, bus::Vendor w, bus::Vendor r) {
-  const std::string part = partition("tp", w, r);
-  const Endpoint source{w, c.domain, part, c.deploy_dir};
-  const Endpoint sink{r, c.domain, part, c.deploy_dir};
-  log("throughput %s -> %s", std::string(bus::to_string(w)).c_str(), std::string(bus::to_string(r)).c_str());
+/// Throughput of one vendor pair; prints one line. `security` as for rtt_pair.
+void throughput_pair(const SuiteConfig& c, bus::Vendor w, bus::Vendor r, const std::string& security) {
+  const std::string part = partition(security.empty() ? "tp" : "tp-secured", w, r);
+  const Endpoint source{w, c.domain, part, c.deploy_dir, identity(security, w)};
+  const Endpoint sink{r, c.domain, part, c.deploy_dir, identity(security, r)};
+  log("throughput %s -> %s%s", std::string(bus::to_string(w)).c_str(), std::string(bus::to_string(r)).c_str(),
+      security.empty() ? "" : ", secured");
   const ThroughputResult res = run_throughput_pair(source, sink, c.throughput);
-  JsonLine j = pair_line(c, "bus_throughput", w, r);
+  JsonLine j = pair_line(c, "bus_throughput", w, r, !security.empty());
   j.add("size_bytes", static_cast<uint64_t>(res.size_bytes)).add("vertices", static_cast<uint64_t>(c.throughput.vertices));
   j.add("value", res.samples_per_s).add("unit", "samples/s").add("lost", res.lost);
   j.add("received", res.received).add("sent", static_cast<int64_t>(c.throughput.count));
@@ -158,12 +179,20 @@ int run_suite(const SuiteConfig& c) {
   bool ok = true;
   PeerTable peers;
   if (c.run_ddsperf && !c.rtt.sizes.empty() && !ddsperf_part(c, peers)) ok = false;
-  if (c.run_rtt && !c.rtt.sizes.empty())
-    for (bus::Vendor w : c.vendors)
-      for (bus::Vendor r : c.vendors) guarded("round trips", ok, [&] { rtt_pair(c, w, r, peers); });
-  if (c.run_throughput)
-    for (bus::Vendor w : c.vendors)
-      for (bus::Vendor r : c.vendors) guarded("throughput", ok, [&] { throughput_pair(c, w, r); });
+  std::vector<std::string> modes{""};  // plain, then (--secure) secured with the material made here
+  const std::string dir = (std::filesystem::temp_directory_path() / ("msk-bench-security-" + std::to_string(getpid()))).string();
+  if (c.secure) {
+    guarded("security material", ok, [&] { make_security(c, dir); });
+    modes.push_back(dir);
+  }
+  // Each pair plain and secured one after the other, so both meet the same machine load.
+  for (bus::Vendor w : c.vendors)
+    for (bus::Vendor r : c.vendors)
+      for (const auto& security : modes) {
+        if (c.run_rtt && !c.rtt.sizes.empty()) guarded("round trips", ok, [&] { rtt_pair(c, w, r, peers, security); });
+        if (c.run_throughput) guarded("throughput", ok, [&] { throughput_pair(c, w, r, security); });
+      }
+  if (c.secure) std::filesystem::remove_all(dir);
   return ok ? 0 : 1;
 }
 

@@ -24,6 +24,8 @@ struct SuiteConfig {
   bool ddsperf_all_sizes = true;      ///< also run ddsperf for the sizes above the smallest
   bool ddsperf_waitset = true;        ///< also run ddsperf in waitset mode for the smallest size
   bool malloc_retain = false;         ///< retain_freed_memory() is in effect (noted in the lines)
+  /// Also measure every pair secured (the lines say "security":"secured", the others "plain").
+  bool secure = false;
   RttOptions rtt;
   ThroughputOptions throughput;
   DdsperfOptions ddsperf;

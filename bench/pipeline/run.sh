@@ -13,17 +13,18 @@
 # in/out/dropped and the CPU time per frame put out (from /proc over the streaming window).
 # The namespaces share this machine's cores: CPU per muscle-frame is what projects to real
 # hosts. Prints one JSON object per line (bench/pipeline/summarise.py); logs to stderr.
-# --quick: the phantom instead of the real data, 2 shards only, a 10 s soak (CI runs it).
+# --quick: the phantom instead of the real data, 2 shards only, without impenetrability, a 10 s
+# soak (CI runs it).
 # Needs root (network namespaces); exit 77 otherwise.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/../.." && pwd)"
 build="${MSK_BUILD_DIR:-$repo/build}"
 data="${MSK_DATA_ROOT:-$repo/../shared/data}"
-quick=0 shard_counts="1 2 4" soak_s=600 domain=170
+quick=0 shard_counts="1 2 4" soak_s=600 domain=170 impenetrables="0 1"
 while (($#)); do
   case "$1" in
-    --quick) quick=1 shard_counts="2" soak_s=10; shift ;;
-    -h | --help) sed -n '2,18p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
+    --quick) quick=1 shard_counts="2" soak_s=10 impenetrables="0"; shift ;;
+    -h | --help) sed -n '2,19p' "$0" | sed 's/^# \{0,1\}//'; exit 0 ;;
     --shards) shard_counts=$2; shift 2 ;;
     --soak-minutes) soak_s=$(awk -v m="$2" 'BEGIN { printf "%d", m * 60 }'); shift 2 ;;
     --no-soak) soak_s=0; shift ;;
@@ -140,7 +141,7 @@ run() { # LAYOUT SHARDS IMPENETRABLE
     --cpu0 "$work/cpu0.txt" --cpu1 "$work/cpu1.txt" --recording "$work/frames.json" --peers "$work/peers.json"
 }
 
-for impenetrable in 0 1; do
+for impenetrable in $impenetrables; do
   run single 1 "$impenetrable"
   for n in $shard_counts; do run netns "$n" "$impenetrable"; done
 done

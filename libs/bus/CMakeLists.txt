@@ -11,7 +11,7 @@ add_dependencies(msk_bus msk_wire_gen)
 target_include_directories(msk_bus
   PUBLIC include ${MSK_WIRE_GEN_DIR}/wire
   PRIVATE src)
-target_link_libraries(msk_bus PUBLIC Threads::Threads PRIVATE msk_warnings)
+target_link_libraries(msk_bus PUBLIC Threads::Threads msk::security PRIVATE msk_warnings)
 
 if(MSK_WITH_CYCLONE)
   # Generated C is compiled in its own object library so our warnings do not apply to it.

@@ -18,6 +18,14 @@ set_tests_properties(launch_hosts_netns PROPERTIES
   TIMEOUT 300
   RUN_SERIAL TRUE
   LABELS "netns")
+# The same with DDS Security on every participant of both hosts, the link captured; domain 183.
+add_test(NAME launch_hosts_secure_netns
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/launch_hosts.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 183 secure)
+set_tests_properties(launch_hosts_secure_netns PROPERTIES
+  SKIP_RETURN_CODE 77
+  TIMEOUT 300
+  RUN_SERIAL TRUE
+  LABELS "netns")
 # Hot standby across three namespace hosts: the primary fusion killed, every frame recorded;
 # domain 165.
 add_test(NAME failover_hosts_netns

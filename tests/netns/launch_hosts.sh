@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# launch_hosts.sh BUILD_DIR REPO DOMAIN
+# launch_hosts.sh BUILD_DIR REPO DOMAIN [secure]
 #
 # msk-launch across two hosts: two network namespaces joined by a veth pair (unicast
 # discovery only, as in two_hosts.sh) stand for hosts "a" and "b" of one deployment file.
@@ -9,11 +9,14 @@
 # what they wait for is ready, across the link. Checked from inside host a, on the bus:
 # every frame fused on a is wrapped on b and turned into fibres there; the rows name the
 # hosts. SIGTERM to the top launcher stops both hosts; exit 0.
+# With "secure": the deployment has a security section (msk-security creates its material),
+# every participant on both hosts runs with DDS Security, and tcpdump on host b's veth finds
+# none of the patient topics' names or the patient subject in what crossed the link.
 # Exit 77 (skip) when not root or namespaces are unavailable; MSK_NETNS_REQUIRED=1 fails instead.
 set -euo pipefail
 readonly SELF=launch_hosts TAG=lh
-[[ $# -eq 3 ]] || { echo "usage: $0 BUILD_DIR REPO DOMAIN" >&2; exit 2; }
-build=$1 repo=$2 domain=$3
+[[ $# -eq 3 || $# -eq 4 ]] || { echo "usage: $0 BUILD_DIR REPO DOMAIN [secure]" >&2; exit 2; }
+build=$1 repo=$2 domain=$3 secure=${4:-}
 launch="$build/bin/msk-launch" bag="$build/bin/msk-bag"
 source "$repo/tests/netns/lib.sh"
 netns_hosts a=10.78.0.1 b=10.78.0.2
@@ -35,6 +38,14 @@ service { name: "source" program: "msk-motion-source" host: "a" config: "cyclone
           after: ["fusion", "wrapping", "fibres"]
           args: ["--phantom", "--wait-subscribers", "1", "--wait-timeout", "60", "--depth", "4096", "--quiet"] }
 END
+if [[ -n "$secure" ]]; then
+  echo 'security { dir: "sec" }' >> "$deployment"
+  "$build/bin/msk-security" create "$deployment" > "$work/security.out" || fail "msk-security create failed"
+  ip netns exec "$(ns b)" tcpdump -i veth-b -U -n -w "$work/link.pcap" udp 2> "$work/tcpdump.err" &
+  capture=$!
+  for _ in $(seq 100); do grep -q "listening on" "$work/tcpdump.err" && break; sleep 0.1; done
+  grep -q "listening on" "$work/tcpdump.err" || fail "tcpdump did not start on veth-b"
+fi
 "$launch" check "$deployment" > "$work/check.out" || fail "check refused the deployment"
 "$launch" run "$deployment" --log-dir "$work/logs" --quiet > "$work/launch.out" 2> "$work/launch.err" &
 launcher=$!
@@ -55,5 +66,14 @@ launcher=""
 grep -q "launch@a \[a\] stopped" "$work/launch.out" || fail "host a's launcher was not stopped"
 grep -q "launch@b \[b\] stopped" "$work/launch.out" || fail "host b's launcher was not stopped"
 grep -q "fibres \[b\] stopped" "$work/logs/launch@b.log" || fail "host b's services were not stopped"
+if [[ -n "$secure" ]]; then
+  kill -INT "$capture"
+  wait "$capture" || true
+  for s in motion/regions muscle/lines model/meshes phantom; do
+    n=$(grep -c -a -F -- "$s" "$work/link.pcap" || true)
+    ((n == 0)) || fail "'$s' crossed the link in clear text ($n times)"
+  done
+  echo "$SELF: secured: $(stat -c %s "$work/link.pcap") bytes crossed the link, no patient topic name or subject in clear"
+fi
 echo "$SELF: 240 frames fused on host a, wrapped and turned into fibres on host b ($rx packets into b); both hosts stopped"
 echo "$SELF: ok"

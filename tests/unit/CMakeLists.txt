@@ -2,7 +2,7 @@
 # linking msk::<lib>. Tests that read ../shared/data get MSK_DATA_ROOT in their environment.
 include(GoogleTest)
 set(MSK_DATA_ROOT "${PROJECT_SOURCE_DIR}/../shared/data" CACHE PATH "Root of the real datasets")
-foreach(lib geometry io model atlas cli deploy launch process runtime scaling fusion wrapping fibres kinematics analysis)
+foreach(lib geometry io security model atlas cli deploy launch process runtime scaling fusion wrapping fibres kinematics analysis)
   file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
   foreach(src ${tests})
     get_filename_component(name ${src} NAME_WE)
@@ -44,6 +44,9 @@ target_include_directories(viewer_unit_test PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 gtest_discover_tests(viewer_unit_test PROPERTIES TIMEOUT 300 DISCOVERY_TIMEOUT 60)
 # The kinematics tests check the bodies' frames against the atlas's forward kinematics.
 target_link_libraries(kinematics_kinematics_test PRIVATE msk::atlas)
+# The PKI test looks into the keys and certificates with OpenSSL itself.
+find_package(OpenSSL REQUIRED)
+target_link_libraries(security_pki_test PRIVATE OpenSSL::Crypto)
 # The LHDL scaling test starts from the atlas manifest.
 target_link_libraries(scaling_scaling_lhdl_test PRIVATE msk::atlas)
 # The real-data fusion test builds its models from the atlas manifest, an .osim and scaling.

@@ -32,11 +32,13 @@ std::optional<bus::ParticipantOptions> bus_options(const deploy::Deployment& d, 
     if (s->vendor == "cyclone") vendor = "cyclone";
   for (const auto* s : candidates)
     if (s->vendor == vendor && !s->config.empty()) config = s->config.string();
-  return bus::ParticipantOptions{.vendor = bus::parse_vendor(vendor),
-                                 .domain = d.domain,
-                                 .name = "msk-launch",
-                                 .config_file = config,
-                                 .partition = d.partition};
+  bus::ParticipantOptions o{.vendor = bus::parse_vendor(vendor),
+                            .domain = d.domain,
+                            .name = "msk-launch",
+                            .config_file = config,
+                            .partition = d.partition};
+  if (!d.security_dir.empty()) o.security = msk::security::files_in(d.security_dir / ("launcher-" + vendor));
+  return o;
 }
 
 }  // namespace

@@ -25,6 +25,8 @@ struct BusChoice {
     const auto d = deploy::read_deployment(file, {.check_files = false, .deploy_dir_as = deploy_dir});
     if (bus.domain < 0) o.domain = d.domain;
     if (bus.partition.empty()) o.partition = d.partition;
+    if (bus.security.empty() && !d.security_dir.empty())
+      o.security = msk::security::files_in(d.security_dir / ("monitor-" + std::string(bus::to_string(o.vendor))));
     if (bus.config.empty())
       for (const auto& s : d.services)
         if (s.vendor == std::string(bus::to_string(o.vendor)) && !s.config.empty()) o.config_file = s.config.string();

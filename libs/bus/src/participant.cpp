@@ -2,6 +2,7 @@
 
 #include <bus/errors.hpp>
 #include <bus/participant.hpp>
+#include <security/check.hpp>
 
 #include <charconv>
 #include <cstdlib>
@@ -94,6 +95,8 @@ ParticipantOptions options_from_environment(ParticipantOptions defaults) {
     defaults.streams.ownership_strength = static_cast<int32_t>(env_number("MSK_OWNERSHIP_STRENGTH", s, 1'000'000));
   if (const char* l = std::getenv("MSK_STREAM_LEASE_MS"); l != nullptr && *l != '\0')
     defaults.streams.lease = std::chrono::milliseconds(env_number("MSK_STREAM_LEASE_MS", l, 3'600'000));
+  if (const char* d = std::getenv("MSK_DDS_SECURITY"); d != nullptr && *d != '\0')
+    defaults.security = msk::security::files_in(d);
   return defaults;
 }
 
@@ -134,6 +137,15 @@ Participant::Participant(const ParticipantOptions& options) : options_(options) 
     throw ConfigError("DDS vendor '" + std::string(to_string(options_.vendor)) + "' is not built into this binary");
   if (options_.config_file.empty()) options_.config_file = config_from_environment(options_.vendor);
   if (!options_.config_file.empty()) detail::require_readable_file(options_.config_file, "DDS config file");
+  // A vendor given a bad identity makes a participant that silently matches nobody; the
+  // files are checked here so the fault is an error at start, naming the file.
+  if (options_.security.enabled()) {
+    try {
+      msk::security::check_security_files(options_.security);
+    } catch (const msk::security::SecurityError& e) {
+      throw ConfigError(std::string("DDS Security: ") + e.what());
+    }
+  }
 #ifdef MSK_BUS_WITH_CYCLONE
   if (options_.vendor == Vendor::cyclone) backend_ = detail::make_cyclone_participant(options_);
 #endif

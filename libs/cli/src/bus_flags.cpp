@@ -23,6 +23,9 @@ void BusFlags::add_to(CLI::App& app) {
                  "liveliness lease of the frame stream writers: how soon readers move to a standby after a "
                  "crash (default: MSK_STREAM_LEASE_MS, else the participant lease)")
       ->check(CLI::Range(0, 3600000));
+  app.add_option("--security", security,
+                 "DDS Security: this participant's identity folder, as msk-security writes it (certificate, key, "
+                 "permissions, the CAs, governance) (default: MSK_DDS_SECURITY, else unsecured)");
 }
 
 bus::ParticipantOptions BusFlags::participant(const std::string& name) const {
@@ -35,6 +38,7 @@ bus::ParticipantOptions BusFlags::participant(const std::string& name) const {
   if (!stream_ownership.empty()) po.streams.ownership = bus::parse_ownership(stream_ownership);
   if (ownership_strength >= 0) po.streams.ownership_strength = ownership_strength;
   if (stream_lease_ms >= 0) po.streams.lease = std::chrono::milliseconds(stream_lease_ms);
+  if (!security.empty()) po.security = msk::security::files_in(security);
   return po;
 }
 

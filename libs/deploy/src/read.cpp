@@ -64,6 +64,8 @@ std::vector<std::string> service_environment(const Deployment& deployment, const
   if (!deployment.partition.empty()) env.push_back("MSK_DDS_PARTITION=" + deployment.partition);
   if (!deployment.stream_mode.empty()) env.push_back("MSK_STREAM_MODE=" + deployment.stream_mode);
   if (deployment.exclusive_streams) env.push_back("MSK_STREAM_OWNERSHIP=exclusive");
+  if (!deployment.security_dir.empty())
+    env.push_back("MSK_DDS_SECURITY=" + (deployment.security_dir / service.name).string());
   env.insert(env.end(), service.env.begin(), service.env.end());
   return env;
 }

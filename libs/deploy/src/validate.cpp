@@ -46,7 +46,7 @@ bool ip_address(const std::string& s) {
 
 // Options the launcher sets from the deployment itself.
 const std::set<std::string>& reserved_flags() {
-  static const std::set<std::string> flags{"--vendor", "--domain", "--config", "--partition", "--port"};
+  static const std::set<std::string> flags{"--vendor", "--domain", "--config", "--partition", "--port", "--security"};
   return flags;
 }
 
@@ -77,6 +77,10 @@ class Validator {
     if (const auto& m = d_.bus().stream_mode(); !m.empty() && m != "live" && m != "lossless")
       fail(line_in(nested(&tree_, d_, "bus", 0), d_.bus(), "stream_mode"),
            "unknown stream_mode '" + m + "' (live or lossless)");
+    if (d_.has_security()) {
+      if (d_.security().dir().empty()) fail(line("security"), "security { dir } is empty");
+      out.security_dir = (folder_ / d_.security().dir()).lexically_normal();
+    }
     hosts(out);
     std::vector<ServiceSpec> services;
     std::vector<int> declared;  // per process: the index of the service block it came from
@@ -89,6 +93,7 @@ class Validator {
       }
     if (services.empty()) fail(0, "no service");
     unique_names(services);
+    if (!out.security_dir.empty()) reserved_identities(services, declared);
     for (auto& spec : services) {
       std::vector<std::string> after;
       for (const auto& dep : spec.after) after.insert(after.end(), instances[dep].begin(), instances[dep].end());
@@ -306,11 +311,21 @@ class Validator {
     return entry;
   }
 
+  // The tools' identities and the CAs live beside the services' in the security folder.
+  void reserved_identities(const std::vector<ServiceSpec>& services, const std::vector<int>& declared) const {
+    static const std::set<std::string> reserved{"ca", "launcher-cyclone", "launcher-fastdds", "monitor-cyclone",
+                                                "monitor-fastdds"};
+    for (size_t i = 0; i < services.size(); ++i)
+      if (reserved.count(services[i].name))
+        fail(line("service", declared[i]), "service name '" + services[i].name +
+                                               "' is the name of a tool identity or the CA folder in a secured deployment");
+  }
+
   std::string argument(const std::string& arg, const std::string& service, int at) const {
     const auto flag = arg.substr(0, arg.find('='));
     if (reserved_flags().count(flag))
       fail(at, "service '" + service + "': " + flag +
-                   " is set from the deployment (vendor, domain, config, partition, port)");
+                   " is set from the deployment (vendor, domain, config, partition, port, security)");
     std::string out;
     for (size_t pos = 0; pos < arg.size();) {
       const auto open = arg.find("${", pos);

@@ -3,6 +3,7 @@
 #include <bus/detail/backend.hpp>
 #include <bus/qos.hpp>
 #include <bus/vendor.hpp>
+#include <security/files.hpp>
 
 #include <array>
 #include <chrono>
@@ -64,6 +65,10 @@ struct ParticipantOptions {
   /// participant only (Fast DDS under exclusive ownership) hands over as soon.
   std::chrono::milliseconds lease{2000};
   StreamSettings streams;  ///< per-frame streams: mode, ownership strength, lease
+  /// DDS Security (builtin PKI-DH authentication, Access-Permissions, AES-GCM-GMAC on both
+  /// vendors): the identity's files, checked before the participant is made. Not enabled():
+  /// an unsecured participant, which authenticates with nobody secured.
+  msk::security::SecurityFiles security;
 };
 
 /// The lease a participant made with `options` announces: options.lease, at most the stream
@@ -72,7 +77,8 @@ std::chrono::milliseconds participant_lease(const ParticipantOptions& options) n
 
 /// Options from the environment: MSK_DDS_VENDOR, MSK_DDS_DOMAIN, MSK_DDS_PARTITION,
 /// MSK_STREAM_MODE (live, lossless), MSK_STREAM_OWNERSHIP (shared, exclusive),
-/// MSK_OWNERSHIP_STRENGTH, MSK_STREAM_LEASE_MS (the config
+/// MSK_OWNERSHIP_STRENGTH, MSK_STREAM_LEASE_MS, MSK_DDS_SECURITY (an identity folder as
+/// msk-security writes it; see msk::security::files_in) (the config
 /// file, MSK_DDS_CONFIG or MSK_DDS_CONFIG_DIR, is looked up when the participant is made).
 /// \throws ConfigError on an unknown vendor or mode, or a malformed number.
 ParticipantOptions options_from_environment(ParticipantOptions defaults = {});
@@ -81,7 +87,8 @@ ParticipantOptions options_from_environment(ParticipantOptions defaults = {});
 class Participant {
  public:
   /// Joins the domain. \throws ConfigError (unknown/unbuilt vendor, unreadable or invalid
-  /// config file), VendorError (the vendor refused).
+  /// config file; security files missing, expired, not signed by their CA or not matching
+  /// each other, naming the file), VendorError (the vendor refused).
   explicit Participant(const ParticipantOptions& options);
 
   Vendor vendor() const noexcept { return backend_->vendor(); }

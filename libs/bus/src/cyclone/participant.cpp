@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 
 namespace bus::cyclone {
 namespace {
@@ -14,6 +15,29 @@ std::string guid_text(const dds_guid_t& g) {
   WriterGuid w;
   std::memcpy(w.bytes.data(), g.v, 16);
   return w.to_string();
+}
+
+/// The builtin security plugins (Debian's build finds them by these short names) and the
+/// identity's files, as participant QoS properties: each participant of a process may have
+/// its own identity, where a domain config would give one to all.
+void set_security(dds_qos_t* qos, const msk::security::SecurityFiles& f) {
+  auto prop = [qos](const char* name, const std::string& value) { dds_qset_prop(qos, name, value.c_str()); };
+  auto uri = [](const std::filesystem::path& p) { return "file:" + p.string(); };
+  prop("dds.sec.auth.library.path", "dds_security_auth");
+  prop("dds.sec.auth.library.init", "init_authentication");
+  prop("dds.sec.auth.library.finalize", "finalize_authentication");
+  prop("dds.sec.access.library.path", "dds_security_ac");
+  prop("dds.sec.access.library.init", "init_access_control");
+  prop("dds.sec.access.library.finalize", "finalize_access_control");
+  prop("dds.sec.crypto.library.path", "dds_security_crypto");
+  prop("dds.sec.crypto.library.init", "init_crypto");
+  prop("dds.sec.crypto.library.finalize", "finalize_crypto");
+  prop("dds.sec.auth.identity_ca", uri(f.identity_ca));
+  prop("dds.sec.auth.identity_certificate", uri(f.identity_certificate));
+  prop("dds.sec.auth.private_key", uri(f.private_key));
+  prop("dds.sec.access.permissions_ca", uri(f.permissions_ca));
+  prop("dds.sec.access.governance", uri(f.governance));
+  prop("dds.sec.access.permissions", uri(f.permissions));
 }
 
 }  // namespace
@@ -57,6 +81,7 @@ CycloneParticipant::CycloneParticipant(const ParticipantOptions& options)
     : domain_(Domain::acquire(options.domain, options.config_file)) {
   Qos pqos;
   dds_qset_liveliness(pqos.get(), DDS_LIVELINESS_AUTOMATIC, DDS_MSECS(participant_lease(options).count()));
+  if (options.security.enabled()) set_security(pqos.get(), options.security);
   participant_ = Entity(dds_create_participant(options.domain, pqos.get(), nullptr), "create participant");
   Qos group;
   if (!options.partition.empty()) dds_qset_partition1(group.get(), options.partition.c_str());

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <filesystem>
 #include <sstream>
 
 namespace bus::fastdds {
@@ -22,6 +23,25 @@ std::string guid_text(const eprosima::fastrtps::rtps::GUID_t& g) {
   std::ostringstream s;
   s << g;
   return s.str();
+}
+
+/// The builtin security plugins and the identity's files, as participant properties.
+void set_security(dds::DomainParticipantQos& qos, const msk::security::SecurityFiles& f) {
+  auto& props = qos.properties().properties();
+  auto prop = [&props](const std::string& name, const std::string& value) { props.emplace_back(name, value); };
+  // Fast DDS takes only file:// URIs with an absolute path.
+  auto uri = [](const std::filesystem::path& p) { return "file://" + p.string(); };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  prop("dds.sec.auth.plugin", "builtin.PKI-DH");
+  prop(auth + "identity_ca", uri(f.identity_ca));
+  prop(auth + "identity_certificate", uri(f.identity_certificate));
+  prop(auth + "private_key", uri(f.private_key));
+  prop("dds.sec.access.plugin", "builtin.Access-Permissions");
+  prop(access + "permissions_ca", uri(f.permissions_ca));
+  prop(access + "governance", uri(f.governance));
+  prop(access + "permissions", uri(f.permissions));
+  prop("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
 dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
@@ -39,6 +59,7 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
     qos.transport().listen_socket_buffer_size = 4 << 20;
   }
   qos.name(options.name);
+  if (options.security.enabled()) set_security(qos, options.security);
   auto& disc = qos.wire_protocol().builtin.discovery_config;
   const double lease_s = static_cast<double>(participant_lease(options).count()) / 1000.0;
   disc.leaseDuration = Duration_t(lease_s);

@@ -12,7 +12,7 @@
 namespace msk::cli {
 
 /// The values of --vendor, --domain, --config, --partition, --stream-mode, --ownership-strength
-/// and --stream-lease-ms as given (empty / -1: not given).
+/// --stream-lease-ms and --security as given (empty / -1: not given).
 struct BusFlags {
   std::string vendor;            ///< "cyclone" or "fastdds"
   int domain = -1;               ///< DDS domain id
@@ -22,6 +22,7 @@ struct BusFlags {
   std::string stream_ownership;  ///< "shared" or "exclusive"
   int ownership_strength = -1;   ///< of the frame stream writers
   int stream_lease_ms = -1;      ///< liveliness lease of the frame stream writers
+  std::string security;          ///< DDS Security identity folder (msk-security)
 
   /// Adds the options to `app` (or a subcommand), bound to this object, which must
   /// outlive the parsing.

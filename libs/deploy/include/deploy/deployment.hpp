@@ -79,6 +79,9 @@ struct Deployment {
   /// Frame streams live or lossless (bus { stream_mode }); empty: the programs' default (live).
   std::string stream_mode;
   std::filesystem::path file;  ///< the file it was read from (absolute)
+  /// The security folder (security { dir }), absolute as on the hosts that run it; empty:
+  /// the bus runs unsecured. Service NAME's identity is security_dir/NAME.
+  std::filesystem::path security_dir;
 
   /// The service or host called `name`, or null.
   const ServiceSpec* find_service(const std::string& name) const;
@@ -101,7 +104,8 @@ struct ReadOptions {
 /// The environment a service's process gets, before its own `env`: the bus settings
 /// (MSK_DDS_VENDOR, MSK_DDS_DOMAIN, MSK_DDS_CONFIG, MSK_DDS_PARTITION, MSK_STREAM_MODE when the
 /// deployment sets one, and MSK_STREAM_OWNERSHIP=exclusive in a deployment with standbys) and its instance and host
-/// names (MSK_SERVICE_NAME, MSK_HOST_NAME), then `service.env` (where a replicated service's
+/// names (MSK_SERVICE_NAME, MSK_HOST_NAME), MSK_DDS_SECURITY=security_dir/NAME in a secured
+/// deployment, then `service.env` (where a replicated service's
 /// failover settings are: MSK_FAILOVER_GROUP, MSK_OWNERSHIP_STRENGTH, MSK_STREAM_LEASE_MS);
 /// "NAME=value" each.
 std::vector<std::string> service_environment(const Deployment& deployment, const ServiceSpec& service);

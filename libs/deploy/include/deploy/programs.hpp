@@ -16,6 +16,29 @@ struct Program {
   bool failover = false;    ///< may have hot standbys (--failover-group and the stream settings)
 };
 
+/// The topics a process reads and writes: DDS topic names or fnmatch patterns ("model/*").
+/// Its DDS Security permissions allow these and nothing else.
+struct TopicAccess {
+  std::vector<std::string> publish;
+  std::vector<std::string> subscribe;
+};
+
+struct ServiceSpec;
+struct Deployment;
+
+/// What service `service` of `deployment` reads and writes, from its program (and, for msk-bag,
+/// its verb: record reads whatever the deployment's services publish, play writes whatever
+/// they read). Every service writes status/services; failover replicas also read and write
+/// status/failover. \throws std::invalid_argument for a program not in programs().
+TopicAccess topic_access(const Deployment& deployment, const ServiceSpec& service);
+
+/// The supervisor's (msk-launch run): it reads status/services and status/failover and
+/// writes status/launch and its own status.
+TopicAccess launcher_access();
+
+/// A monitor's (msk-launch status, wait): it reads status/* and writes nothing.
+TopicAccess monitor_access();
+
 /// Every program a deployment may name.
 const std::vector<Program>& programs();
 /// The program called `name`, or null.
