@@ -47,16 +47,9 @@ run() {
     fail "$name: the recorder did not get the $frames frames: $(cat "$work/$name-frames.json")"
 }
 config_of() { if [ "$1" = cyclone ]; then echo "$ccfg"; else echo "$fcfg"; fi; }
-in_capture() { grep -c -a -F -- "$2" "$work/$1.pcap" || true; }
-# The same, outside the permissions documents that the authentication handshake carries in
-# clear text by the specification (they list the topics an identity may use).
-outside_permissions() {
-  python3 - "$work/$1.pcap" "$2" <<'PY'
-import re, sys
-data = re.sub(rb"<\?xml.*?</dds>", b"", open(sys.argv[1], "rb").read(), flags=re.S)
-print(data.count(sys.argv[2].encode()))
-PY
-}
+in_capture() { python3 "$repo/tests/tools/clear_text.py" "$work/$1.pcap" "$2"; }
+# Outside the permissions documents the handshake carries in clear (tests/tools/clear_text.py).
+outside_permissions() { python3 "$repo/tests/tools/clear_text.py" "$work/$1.pcap" --outside-permissions "$2"; }
 
 cat > "$work/wire.textproto" <<END
 name: "wiretest"

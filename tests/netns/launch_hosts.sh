@@ -11,7 +11,8 @@
 # hosts. SIGTERM to the top launcher stops both hosts; exit 0.
 # With "secure": the deployment has a security section (msk-security creates its material),
 # every participant on both hosts runs with DDS Security, and tcpdump on host b's veth finds
-# none of the patient topics' names or the patient subject in what crossed the link.
+# neither the patient subject nor, outside the permissions documents of the handshakes, the
+# patient topics' names in what crossed the link.
 # Exit 77 (skip) when not root or namespaces are unavailable; MSK_NETNS_REQUIRED=1 fails instead.
 set -euo pipefail
 readonly SELF=launch_hosts TAG=lh
@@ -70,10 +71,12 @@ if [[ -n "$secure" ]]; then
   kill -INT "$capture"
   wait "$capture" || true
   for s in motion/regions muscle/lines model/meshes phantom; do
-    n=$(grep -c -a -F -- "$s" "$work/link.pcap" || true)
+    n=$(python3 "$repo/tests/tools/clear_text.py" "$work/link.pcap" --outside-permissions "$s")
     ((n == 0)) || fail "'$s' crossed the link in clear text ($n times)"
   done
-  echo "$SELF: secured: $(stat -c %s "$work/link.pcap") bytes crossed the link, no patient topic name or subject in clear"
+  n=$(python3 "$repo/tests/tools/clear_text.py" "$work/link.pcap" phantom)
+  ((n == 0)) || fail "the patient subject crossed the link in clear text ($n times)"
+  echo "$SELF: secured: $(stat -c %s "$work/link.pcap") bytes crossed the link, no patient topic name (outside the handshakes' permissions documents) or subject in clear"
 fi
 echo "$SELF: 240 frames fused on host a, wrapped and turned into fibres on host b ($rx packets into b); both hosts stopped"
 echo "$SELF: ok"
