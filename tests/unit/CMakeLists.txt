@@ -47,6 +47,8 @@ target_link_libraries(kinematics_kinematics_test PRIVATE msk::atlas)
 # The PKI test looks into the keys and certificates with OpenSSL itself.
 find_package(OpenSSL REQUIRED)
 target_link_libraries(security_pki_test PRIVATE OpenSSL::Crypto)
+# The material test makes a deployment's security material (tools/msk_security's library).
+target_link_libraries(security_material_test PRIVATE msk::deploy_security)
 # The LHDL scaling test starts from the atlas manifest.
 target_link_libraries(scaling_scaling_lhdl_test PRIVATE msk::atlas)
 # The real-data fusion test builds its models from the atlas manifest, an .osim and scaling.

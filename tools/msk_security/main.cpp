@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   auto* add = app.add_subcommand("add", "an identity outside the deployment's services");
   add_flags.add_to(*add);
   add->add_option("name", name, "its name (the folder and the certificate's CN)")->required();
-  add->add_option("--as", role, "its permissions: a program's (msk-viewer, ...), monitor or launcher")->required();
+  add->add_option("--as", role, "its permissions: a program's (msk-viewer, \"msk-bag play\", ...), monitor, operator (msk-bag control) or launcher")->required();
   add->add_option("--vendor", vendor, "the vendor it will run on (cyclone, fastdds)");
   auto* check = app.add_subcommand("check", "check an identity folder as a participant would at start");
   check->add_option("dir", check_dir, "the identity folder")->required();

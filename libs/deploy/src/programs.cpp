@@ -80,6 +80,8 @@ TopicAccess launcher_access() { return {{"status/launch"}, {"status/services", "
 
 TopicAccess monitor_access() { return {{}, {"status/*"}}; }
 
+TopicAccess operator_access() { return {{"recorder/control"}, {"status/*"}}; }
+
 const Program* find_program(const std::string& name) {
   for (const auto& p : programs())
     if (p.name == name) return &p;

@@ -30,12 +30,13 @@ Identity identity_as(const deploy::Deployment& d, const std::string& name, const
   if (vendor != "cyclone" && vendor != "fastdds") throw std::invalid_argument("unknown vendor '" + vendor + "'");
   if (role == "monitor") return {name, vendor, deploy::monitor_access()};
   if (role == "launcher") return {name, vendor, deploy::launcher_access()};
+  if (role == "operator") return {name, vendor, deploy::operator_access()};
   // "msk-bag play": a program and its verb.
   const auto space = role.find(' ');
   deploy::ServiceSpec as{.name = name, .program = role.substr(0, space), .vendor = vendor};
   if (space != std::string::npos) as.args = {role.substr(space + 1)};
   if (deploy::find_program(as.program) == nullptr)
-    throw std::invalid_argument("unknown role '" + role + "' (a program, with its verb for msk-bag, monitor or launcher)");
+    throw std::invalid_argument("unknown role '" + role + "' (a program, with its verb for msk-bag, monitor, operator or launcher)");
   return {name, vendor, deploy::topic_access(d, as)};
 }
 

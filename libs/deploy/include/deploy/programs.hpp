@@ -39,6 +39,9 @@ TopicAccess launcher_access();
 /// A monitor's (msk-launch status, wait): it reads status/* and writes nothing.
 TopicAccess monitor_access();
 
+/// An operator's (msk-bag control): it writes recorder/control and reads status/*.
+TopicAccess operator_access();
+
 /// Every program a deployment may name.
 const std::vector<Program>& programs();
 /// The program called `name`, or null.

@@ -30,7 +30,7 @@ std::vector<Identity> deployment_identities(const deploy::Deployment& deployment
 
 /// The identity of a participant outside the deployment's services that acts as `role`: a
 /// program of the deployment (its permissions as a service of it; "msk-bag play" or "msk-bag
-/// record" for the player or recorder), "monitor" or "launcher".
+/// record" for the player or recorder), "monitor", "operator" (msk-bag control) or "launcher".
 /// \throws std::invalid_argument for another role or vendor.
 Identity identity_as(const deploy::Deployment& deployment, const std::string& name, const std::string& role,
                      const std::string& vendor);
