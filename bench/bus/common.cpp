@@ -41,10 +41,13 @@ bus::ParticipantOptions participant_options(const Endpoint& endpoint, const std:
 }
 
 std::vector<std::string> endpoint_args(const Endpoint& endpoint) {
-  return {"--vendor",     std::string(bus::to_string(endpoint.vendor)),
-          "--domain",     std::to_string(endpoint.domain),
-          "--partition",  endpoint.partition,
-          "--deploy-dir", endpoint.deploy_dir, "--security", endpoint.security};
+  std::vector<std::string> args{"--vendor",    std::string(bus::to_string(endpoint.vendor)),
+                                "--domain",    std::to_string(endpoint.domain),
+                                "--partition", endpoint.partition,
+                                "--deploy-dir", endpoint.deploy_dir};
+  // Only the bus bench's roles take --security; the other benches' children never are secured.
+  if (!endpoint.security.empty()) args.insert(args.end(), {"--security", endpoint.security});
+  return args;
 }
 
 void log(const char* format, ...) {

@@ -13,6 +13,8 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/temp_dir.hpp"
+
 namespace msk::security {
 namespace {
 
@@ -23,17 +25,7 @@ using Clock = std::chrono::system_clock;
 const std::string kSubject = "CN=fusion,OU=c17,O=MSK,C=DE";
 
 /// A fresh directory for one test, removed with everything in it.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path = fs::temp_directory_path() / ("msk_security_check_" + std::string(info->name()) + "_" +
-                                        std::to_string(::getpid()));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
+using msk::test_data::TempDir;
 
 std::string slurp(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -86,7 +78,7 @@ const std::string kGovernance =
 /// A complete, good identity folder; each test breaks one thing.
 struct Check : ::testing::Test {
   TempDir dir;
-  SecurityFiles files = files_in(dir.path);
+  SecurityFiles files = files_in(dir.path());
   Clock::time_point now = Clock::now();
   PrivateKey identity_ca_key = PrivateKey::generate();
   Certificate identity_ca = make_ca(identity_ca_key, "CN=MSK Identity CA,O=MSK,C=DE", valid_for(24h * 365, now - 1h));
@@ -145,7 +137,7 @@ TEST_F(Check, MissingFileIsNamedWithItsRole) {
       {files.governance, "governance document not found"},
       {files.permissions, "permissions document not found"}};
   for (const auto& [file, message] : roles) {
-    const fs::path kept = dir.path / "kept";
+    const fs::path kept = dir.path() / "kept";
     fs::rename(file, kept);
     expect_failure(file, message);
     fs::rename(kept, file);

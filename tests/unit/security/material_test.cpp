@@ -15,6 +15,8 @@
 #include <fstream>
 #include <set>
 
+#include "support/temp_dir.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -33,12 +35,6 @@ service { name: "wrapping" program: "msk-wrapping" replicas { shards: 2 } }
 
 class Material : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("msk-material-" + std::to_string(getpid()) + "-" +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   static std::string read(const fs::path& p) {
     std::ifstream in(p, std::ios::binary);
     return {std::istreambuf_iterator<char>(in), {}};
@@ -47,7 +43,8 @@ class Material : public ::testing::Test {
     struct stat st {};
     return ::stat(p.c_str(), &st) == 0 ? (st.st_mode & 0777) : 0;
   }
-  fs::path dir_;
+  msk::test_data::TempDir tmp_{"msk-material-"};
+  fs::path dir_ = tmp_.path() / "sec";
 };
 
 TEST(Subjects, CycloneIdentitiesDigestBelowEveryFastDdsOne) {

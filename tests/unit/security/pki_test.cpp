@@ -15,6 +15,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "support/temp_dir.hpp"
+
 namespace msk::security {
 namespace {
 
@@ -24,17 +26,7 @@ using namespace std::chrono_literals;
 const std::string kSubject = "CN=fusion,OU=c17,O=MSK,C=DE";
 
 /// A fresh directory for one test, removed with everything in it.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    path = fs::temp_directory_path() /
-           ("msk_security_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-};
+using msk::test_data::TempDir;
 
 std::string slurp(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);
@@ -62,12 +54,12 @@ struct Pki : ::testing::Test {
 };
 
 TEST_F(Pki, KeyPemRoundTripWithMode0600) {
-  const fs::path file = dir.path / "key.pem";
+  const fs::path file = dir.path() / "key.pem";
   spit(file, "old key");
   ASSERT_EQ(::chmod(file.c_str(), 0644), 0);
   key.write_pem(file);
   EXPECT_EQ(mode_of(file), 0600u);
-  EXPECT_FALSE(fs::exists(dir.path / "key.pem.tmp"));
+  EXPECT_FALSE(fs::exists(dir.path() / "key.pem.tmp"));
   EXPECT_NE(slurp(file).find("-----BEGIN PRIVATE KEY-----"), std::string::npos);  // PKCS#8, unencrypted
   const PrivateKey read = PrivateKey::read_pem(file);
   EXPECT_TRUE(cert.matches(read));
@@ -75,7 +67,7 @@ TEST_F(Pki, KeyPemRoundTripWithMode0600) {
 }
 
 TEST_F(Pki, CertificatePemRoundTripWithMode0644) {
-  const fs::path file = dir.path / "cert.pem";
+  const fs::path file = dir.path() / "cert.pem";
   cert.write_pem(file);
   EXPECT_EQ(mode_of(file), 0644u);
   const Certificate read = Certificate::read_pem(file);
@@ -83,13 +75,13 @@ TEST_F(Pki, CertificatePemRoundTripWithMode0644) {
   EXPECT_EQ(read.serial(), cert.serial());
   EXPECT_EQ(read.validity(), cert.validity());
   EXPECT_EQ(X509_cmp(read.get(), cert.get()), 0);
-  ca.write_pem(dir.path / "ca.pem");
-  EXPECT_EQ(run("/usr/bin/openssl verify -CAfile " + (dir.path / "ca.pem").string() + " " + file.string()), 0);
+  ca.write_pem(dir.path() / "ca.pem");
+  EXPECT_EQ(run("/usr/bin/openssl verify -CAfile " + (dir.path() / "ca.pem").string() + " " + file.string()), 0);
 }
 
 TEST_F(Pki, ReadErrorsNameTheFile) {
-  const fs::path missing = dir.path / "missing.pem";
-  const fs::path garbage = dir.path / "garbage.pem";
+  const fs::path missing = dir.path() / "missing.pem";
+  const fs::path garbage = dir.path() / "garbage.pem";
   spit(garbage, "not pem\n");
   for (const fs::path& file : {missing, garbage}) {
     try {
@@ -213,9 +205,9 @@ TEST_F(Pki, TamperedOrOtherCaFailsToVerify) {
 }
 
 TEST_F(Pki, OpensslCommandLineAgrees) {
-  const fs::path ca_pem = dir.path / "ca.pem", ca_key_pem = dir.path / "ca_key.pem";
-  const fs::path signed_p7s = dir.path / "signed.p7s", out = dir.path / "out.txt";
-  const fs::path doc = dir.path / "doc.xml", cli_p7s = dir.path / "cli.p7s";
+  const fs::path ca_pem = dir.path() / "ca.pem", ca_key_pem = dir.path() / "ca_key.pem";
+  const fs::path signed_p7s = dir.path() / "signed.p7s", out = dir.path() / "out.txt";
+  const fs::path doc = dir.path() / "doc.xml", cli_p7s = dir.path() / "cli.p7s";
   ca.write_pem(ca_pem);
   ca_key.write_pem(ca_key_pem);
   spit(signed_p7s, sign_smime(kDocument, ca, ca_key));

@@ -22,6 +22,8 @@ class TempDir {
   }
   TempDir(const TempDir&) = delete;
   TempDir& operator=(const TempDir&) = delete;
+  /// The folder.
+  const std::filesystem::path& path() const noexcept { return path_; }
   /// A path inside the folder.
   std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
 
