@@ -17,8 +17,11 @@ function(msk_integration_test name)
   target_link_libraries(${name} PRIVATE msk_test_harness GTest::gtest_main msk_warnings ${ARGN})
   target_compile_definitions(${name} PRIVATE MSK_WIRE_ECHO="$<TARGET_FILE:msk-wire-echo>")
   add_dependencies(${name} msk-wire-echo)
+  # The cases of one binary share its domain (each in a partition of its own, but discovery
+  # spans the domain): they never run at the same time under ctest -j; other binaries may.
   gtest_discover_tests(${name}
     PROPERTIES ENVIRONMENT "MSK_TEST_DOMAIN=${MSK_TEST_DOMAIN_NEXT}" TIMEOUT 300
+               RESOURCE_LOCK "dds_domain_${MSK_TEST_DOMAIN_NEXT}"
     DISCOVERY_TIMEOUT 60)
   math(EXPR next "${MSK_TEST_DOMAIN_NEXT} + 1")
   set(MSK_TEST_DOMAIN_NEXT ${next} PARENT_SCOPE)

@@ -20,6 +20,9 @@ source "$repo/tests/cli/lib.sh"
 bin="$build/bin"
 deployment="$work/secure.textproto"
 frames=240 muscles=3
+# In about 1 run of 9 a Fast DDS service never authenticated with its Cyclone peers (README,
+# "Limits"): as in any deployment, the launcher restarts a service not ready in time.
+retry='restart { policy: ON_FAILURE max_restarts: 2 } ready_timeout_s: 30'
 cat > "$deployment" <<END
 name: "securetest"
 domain: $domain
@@ -27,10 +30,11 @@ bus { vendor: "cyclone" cyclone_config: "$ccfg" fastdds_config: "$fcfg" stream_m
 security { dir: "sec" }
 service { name: "scaling" program: "msk-scaling" args: ["--phantom", "--phantom-patient", "--publish", "--quiet"] }
 service { name: "fusion" program: "msk-fusion" vendor: "fastdds" args: ["--model-subject", "phantom", "--quiet"]
-          after: "scaling" }
-service { name: "wrapping" program: "msk-wrapping" args: ["--model-subject", "phantom", "--quiet"] after: "scaling" }
+          after: "scaling" $retry }
+service { name: "wrapping" program: "msk-wrapping" args: ["--model-subject", "phantom", "--quiet"] after: "scaling"
+          $retry }
 service { name: "fibres" program: "msk-fibres" vendor: "fastdds" args: ["--model-subject", "phantom", "--quiet"]
-          after: "scaling" }
+          after: "scaling" $retry }
 service { name: "viewer" program: "msk-viewer" port: $port args: ["--model-subject", "phantom", "--quiet"] }
 service { name: "recorder" program: "msk-bag" vendor: "fastdds"
           args: ["record", "--topic", "motion/regions", "--topic", "muscle/lines", "--topic", "muscle/mesh",
@@ -59,7 +63,7 @@ pids+=("$launcher")
 "$bin/msk-launch" wait "$deployment" --timeout 240 --until source.process==done --until fusion.frames_out==$frames \
   --until wrapping.frames_out==$((frames * muscles)) --until fibres.frames_out==$((frames * muscles)) \
   --until recorder.frames_in==$((frames * (1 + 3 * muscles))) > "$work/wait.out" 2> "$work/wait.err" ||
-  fail "the secured pipeline did not carry every frame (see wait.err; logs: $(tail -3 "$work"/logs/*.log | tr '\n' ' '))"
+  fail "the secured pipeline did not carry every frame (see wait.err; logs: $(tail -n 3 "$work"/logs/*.log | tr '\n' ' '))"
 "$bin/msk-launch" status "$deployment" --json > "$work/status.json"
 # 4. A plain monitor of the same domain sees none of it.
 "$bin/msk-launch" status --domain "$domain" --vendor cyclone --config "$ccfg" --json --listen 3 > "$work/plain.json" \
