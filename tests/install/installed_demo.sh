@@ -29,7 +29,7 @@ fail() {
 # 1. Install.
 cmake --install "$build" --prefix "$prefix" > "$work/install.out" || fail "cmake --install failed"
 programs=(msk-launch msk-scaling msk-model msk-motion-source msk-fusion msk-wrapping msk-fibres msk-fibres-sweep
-          msk-viewer msk-bag msk-bus-demo)
+          msk-viewer msk-bag msk-bus-demo msk-security)
 for p in "${programs[@]}"; do [ -x "$prefix/bin/$p" ] || fail "not installed: bin/$p"; done
 for f in share/msk/viewer/www/index.html share/msk/viewer/www/three/build/three.module.js \
          share/msk/deploy/demo.textproto share/msk/deploy/demo-real-data.textproto \
