@@ -65,6 +65,31 @@ pids+=("$launcher")
   --until recorder.frames_in==$((frames * (1 + 3 * muscles))) > "$work/wait.out" 2> "$work/wait.err" ||
   fail "the secured pipeline did not carry every frame (see wait.err; logs: $(tail -n 3 "$work"/logs/*.log | tr '\n' ' '))"
 "$bin/msk-launch" status "$deployment" --json > "$work/status.json"
+# The permissions are the table of what each program really does: every service's participant
+# writes a topic of each pattern its grant allows, and nothing else (the writers side; a grant
+# missing a topic would have failed the service at start).
+"$bin/msk-security" add "$deployment" observer --as "msk-bag record" --vendor fastdds > /dev/null || fail "add observer"
+MSK_DDS_SECURITY="$sec/observer" "$build/tests/msk-secure-peer" fastdds "$domain" "" "$fcfg" writers 3 \
+  > "$work/writers.out" 2> "$work/writers.err" || fail "msk-secure-peer writers failed"
+for s in scaling fusion wrapping fibres viewer recorder; do
+  openssl smime -verify -text -in "$sec/$s/permissions.p7s" -CAfile "$sec/$s/permissions_ca.pem" \
+    > "$work/$s-permissions.xml" 2> /dev/null || fail "$s's permissions do not verify"
+done
+python3 - "$work" scaling fusion wrapping fibres viewer recorder <<'PY' || fail "writers and grants differ: $(cat "$work/writers.out")"
+import fnmatch, re, sys
+work, services = sys.argv[1], sys.argv[2:]
+writes = {l.split()[1]: set(l.split()[2].split(",")) for l in open(work + "/writers.out") if l.startswith("writes ")}
+for s in services:
+    xml = open("%s/%s-permissions.xml" % (work, s)).read()
+    grants = re.findall(r"<topic>([^<]*)</topic>", re.search(r"<publish>(.*?)</publish>", xml, re.S).group(1))
+    actual = writes.get(s, set())
+    assert actual, (s, "no writer seen")
+    for t in actual:
+        assert any(fnmatch.fnmatchcase(t, g) for g in grants), (s, t, "written but not granted", grants)
+    for g in grants:
+        assert any(fnmatch.fnmatchcase(t, g) for t in actual), (s, g, "granted but never written", sorted(actual))
+    print("secure_pipeline: %s writes %s, as its grant allows (%s)" % (s, ",".join(sorted(actual)), ",".join(grants)))
+PY
 # 4. A plain monitor of the same domain sees none of it.
 "$bin/msk-launch" status --domain "$domain" --vendor cyclone --config "$ccfg" --json --listen 3 > "$work/plain.json" \
   2> "$work/plain.err" || true

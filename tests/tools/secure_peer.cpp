@@ -7,6 +7,10 @@
 //       writers=W topics=T1,T2" (the writers and topics it discovered from other participants).
 //   msk-secure-peer VENDOR DOMAIN PARTITION CONFIG create-reader|create-writer TOPIC
 //       prints "result: created" or "result: refused: WHY" and exits 0.
+//   msk-secure-peer VENDOR DOMAIN PARTITION CONFIG writers SECONDS
+//       reads status/services for SECONDS, then prints "writes SERVICE TOPIC,TOPIC,..." for each
+//       service whose status it got: the topics of the writers its participant has (the
+//       status writer's GUID prefix is the participant's).
 // TOPIC is motion/regions, status/services, muscle/mesh or model/meshes (their wire types).
 #include <bus/errors.hpp>
 #include <bus/participant.hpp>
@@ -18,7 +22,10 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <array>
+#include <chrono>
 #include <functional>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -65,6 +72,31 @@ int try_create(bus::Participant& p, const std::string& topic, bus::QosProfile qo
   return 0;
 }
 
+// The topics each service's participant writes, found by the GUID prefix of its status writer.
+int print_writers(bus::Participant& p, int seconds) {
+  bus::Reader<msk::wire::ServiceStatus> status(p, "status/services", bus::QosProfile::status);
+  std::map<std::array<uint8_t, 12>, std::string> service_of;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
+  while (std::chrono::steady_clock::now() < end)
+    if (auto s = status.take(std::chrono::milliseconds(100))) {
+      std::array<uint8_t, 12> prefix{};
+      std::copy(s->info.writer.bytes.begin(), s->info.writer.bytes.begin() + 12, prefix.begin());
+      service_of[prefix] = s->data.service;
+    }
+  std::map<std::string, std::set<std::string>> topics;
+  for (const auto& w : p.discovered_writers()) {
+    std::array<uint8_t, 12> prefix{};
+    std::copy(w.guid.bytes.begin(), w.guid.bytes.begin() + 12, prefix.begin());
+    if (auto it = service_of.find(prefix); it != service_of.end()) topics[it->second].insert(w.topic);
+  }
+  for (const auto& [service, list] : topics) {
+    std::string line;
+    for (const auto& t : list) line += (line.empty() ? "" : ",") + t;
+    std::printf("writes %s %s\n", service.c_str(), line.c_str());
+  }
+  return 0;
+}
+
 template <class T>
 int act(bus::Participant& p, const std::string& what, const std::string& topic, bus::QosProfile qos) {
   if (what == "read") return read_until_stopped<T>(p, topic, qos);
@@ -75,7 +107,8 @@ int act(bus::Participant& p, const std::string& what, const std::string& topic, 
 
 int main(int argc, char** argv) {
   if (argc != 7) {
-    std::fprintf(stderr, "usage: msk-secure-peer VENDOR DOMAIN PARTITION CONFIG read|create-reader|create-writer TOPIC\n");
+    std::fprintf(stderr, "usage: msk-secure-peer VENDOR DOMAIN PARTITION CONFIG read|create-reader|create-writer TOPIC\n"
+                         "       msk-secure-peer VENDOR DOMAIN PARTITION CONFIG writers SECONDS\n");
     return 2;
   }
   std::signal(SIGTERM, [](int) { g_stop = 1; });
@@ -87,6 +120,7 @@ int main(int argc, char** argv) {
                                             .partition = argv[3]});
     bus::Participant p(o);
     const std::string what = argv[5], topic = argv[6];
+    if (what == "writers") return print_writers(p, std::atoi(argv[6]));
     if (topic == "motion/regions") return act<msk::wire::RegionPoses>(p, what, topic, bus::QosProfile::stream);
     if (topic == "status/services") return act<msk::wire::ServiceStatus>(p, what, topic, bus::QosProfile::status);
     if (topic == "muscle/mesh") return act<msk::wire::DeformedMesh>(p, what, topic, bus::QosProfile::stream);
