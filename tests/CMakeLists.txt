@@ -111,7 +111,7 @@ add_test(NAME msk_analyze
 set_tests_properties(msk_analyze PROPERTIES TIMEOUT 900 ENVIRONMENT "MSK_DATA_ROOT=${MSK_DATA_ROOT}")
 add_test(NAME lossless_pipeline
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/lossless_pipeline.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 177)
-set_tests_properties(lossless_pipeline PROPERTIES TIMEOUT 400)
+set_tests_properties(lossless_pipeline PROPERTIES TIMEOUT 400 RUN_SERIAL TRUE)
 # The viewer serving Foxglove's WebSocket protocol to Foxglove's own client, both vendors;
 # domains 174 and 175, ports 18474 and 18475.
 add_test(NAME foxglove_live

@@ -171,6 +171,8 @@ int main(int argc, char** argv) {
              },
          .last_error = [&] { return node.last_error(); },
          .status = &node.status()});
+    if (!node.flush(std::chrono::seconds(5)))
+      std::fprintf(stderr, "msk-fusion: some reader had not acknowledged every frame after 5 s\n");
     const auto& c = node.counters();
     std::printf("msk-fusion: done: %llu frames fused, %llu dropped, %llu bad samples, mean latency %.3f ms\n",
                 static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(c.frames_dropped),

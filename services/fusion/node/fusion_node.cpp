@@ -30,6 +30,11 @@ bool FusionNode::wait_for_subscribers(size_t n, std::chrono::milliseconds timeou
   return regions_.writer().wait_for_matched(n, timeout);
 }
 
+bool FusionNode::flush(std::chrono::milliseconds timeout) {
+  const bool regions = regions_.writer().wait_for_acknowledgments(timeout);
+  return joints_.writer().wait_for_acknowledgments(timeout) && regions;
+}
+
 void FusionNode::fail(const std::string& what) {
   ++counters_.bad_samples;
   last_error_ = what;

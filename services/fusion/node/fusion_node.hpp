@@ -78,6 +78,10 @@ class FusionNode {
   const runtime::FailoverRole& failover() const { return failover_; }
   /// Waits until `n` readers of motion/regions are matched.
   bool wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const;
+  /// Waits up to `timeout` until every matched reader acknowledged every region-pose and
+  /// joint-centre frame written, so a finite run that exits next loses none still in flight
+  /// to a slower reader (a recorder). False on timeout.
+  bool flush(std::chrono::milliseconds timeout);
   /// Calls `observer` after every fused frame (on the thread of spin_once).
   void on_frame(std::function<void(const FusionFrame&, const FusionEngine&)> observer) {
     observer_ = std::move(observer);
