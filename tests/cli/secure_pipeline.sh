@@ -60,16 +60,26 @@ grep -q "CN=fusion,OU=fastdds-" "$work/create.out" || fail "fusion's subject: $(
 "$bin/msk-launch" run "$deployment" --log-dir "$work/logs" --quiet > "$work/launch.out" 2> "$work/launch.err" &
 launcher=$!
 pids+=("$launcher")
-"$bin/msk-launch" wait "$deployment" --timeout 240 --until source.process==done --until fusion.frames_out==$frames \
-  --until wrapping.frames_out==$((frames * muscles)) --until fibres.frames_out==$((frames * muscles)) \
-  --until recorder.frames_in==$((frames * (1 + 3 * muscles))) > "$work/wait.out" 2> "$work/wait.err" ||
+# Each wait is a new monitor participant: a secured status stream from a Fast DDS service
+# sometimes stops reaching one monitor for good while it reaches a new one (README, "Limits").
+carried=""
+for _ in 1 2 3 4 5 6 7 8; do
+  if "$bin/msk-launch" wait "$deployment" --timeout 30 --until source.process==done --until fusion.frames_out==$frames \
+    --until wrapping.frames_out==$((frames * muscles)) --until fibres.frames_out==$((frames * muscles)) \
+    --until recorder.frames_in==$((frames * (1 + 3 * muscles))) > "$work/wait.out" 2> "$work/wait.err"; then
+    carried=1
+    break
+  fi
+done
+[ -n "$carried" ] ||
   fail "the secured pipeline did not carry every frame (see wait.err; logs: $(tail -n 3 "$work"/logs/*.log | tr '\n' ' '))"
 "$bin/msk-launch" status "$deployment" --json > "$work/status.json"
 # The permissions are the table of what each program really does: every service's participant
 # writes a topic of each pattern its grant allows, and nothing else (the writers side; a grant
 # missing a topic would have failed the service at start).
 "$bin/msk-security" add "$deployment" observer --as "msk-bag record" --vendor fastdds > /dev/null || fail "add observer"
-MSK_DDS_SECURITY="$sec/observer" "$build/tests/msk-secure-peer" fastdds "$domain" "" "$fcfg" writers 3 \
+MSK_DDS_SECURITY="$sec/observer" "$build/tests/msk-secure-peer" fastdds "$domain" "" "$fcfg" writers 60 \
+  scaling fusion wrapping fibres viewer recorder \
   > "$work/writers.out" 2> "$work/writers.err" || fail "msk-secure-peer writers failed"
 for s in scaling fusion wrapping fibres viewer recorder; do
   openssl smime -verify -text -in "$sec/$s/permissions.p7s" -CAfile "$sec/$s/permissions_ca.pem" \

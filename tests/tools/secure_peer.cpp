@@ -7,8 +7,8 @@
 //       writers=W topics=T1,T2" (the writers and topics it discovered from other participants).
 //   msk-secure-peer VENDOR DOMAIN PARTITION CONFIG create-reader|create-writer TOPIC
 //       prints "result: created" or "result: refused: WHY" and exits 0.
-//   msk-secure-peer VENDOR DOMAIN PARTITION CONFIG writers SECONDS
-//       reads status/services for SECONDS, then prints "writes SERVICE TOPIC,TOPIC,..." for each
+//   msk-secure-peer VENDOR DOMAIN PARTITION CONFIG writers SECONDS SERVICE...
+//       reads status/services until it has every SERVICE's (at most SECONDS), then prints "writes SERVICE TOPIC,TOPIC,..." for each
 //       service whose status it got: the topics of the writers its participant has (the
 //       status writer's GUID prefix is the participant's).
 // TOPIC is motion/regions, status/services, muscle/mesh or model/meshes (their wire types).
@@ -22,6 +22,7 @@
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <functional>
@@ -73,15 +74,17 @@ int try_create(bus::Participant& p, const std::string& topic, bus::QosProfile qo
 }
 
 // The topics each service's participant writes, found by the GUID prefix of its status writer.
-int print_writers(bus::Participant& p, int seconds) {
+int print_writers(bus::Participant& p, int seconds, const std::set<std::string>& services) {
   bus::Reader<msk::wire::ServiceStatus> status(p, "status/services", bus::QosProfile::status);
   std::map<std::array<uint8_t, 12>, std::string> service_of;
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(seconds);
-  while (std::chrono::steady_clock::now() < end)
+  std::set<std::string> seen;
+  while (std::chrono::steady_clock::now() < end && !std::includes(seen.begin(), seen.end(), services.begin(), services.end()))
     if (auto s = status.take(std::chrono::milliseconds(100))) {
       std::array<uint8_t, 12> prefix{};
       std::copy(s->info.writer.bytes.begin(), s->info.writer.bytes.begin() + 12, prefix.begin());
       service_of[prefix] = s->data.service;
+      seen.insert(s->data.service);
     }
   std::map<std::string, std::set<std::string>> topics;
   for (const auto& w : p.discovered_writers()) {
@@ -106,9 +109,9 @@ int act(bus::Participant& p, const std::string& what, const std::string& topic, 
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc != 7) {
+  if (argc < 7 || (argc > 7 && std::string(argv[5]) != "writers")) {
     std::fprintf(stderr, "usage: msk-secure-peer VENDOR DOMAIN PARTITION CONFIG read|create-reader|create-writer TOPIC\n"
-                         "       msk-secure-peer VENDOR DOMAIN PARTITION CONFIG writers SECONDS\n");
+                         "       msk-secure-peer VENDOR DOMAIN PARTITION CONFIG writers SECONDS SERVICE...\n");
     return 2;
   }
   std::signal(SIGTERM, [](int) { g_stop = 1; });
@@ -120,7 +123,7 @@ int main(int argc, char** argv) {
                                             .partition = argv[3]});
     bus::Participant p(o);
     const std::string what = argv[5], topic = argv[6];
-    if (what == "writers") return print_writers(p, std::atoi(argv[6]));
+    if (what == "writers") return print_writers(p, std::atoi(argv[6]), std::set<std::string>(argv + 7, argv + argc));
     if (topic == "motion/regions") return act<msk::wire::RegionPoses>(p, what, topic, bus::QosProfile::stream);
     if (topic == "status/services") return act<msk::wire::ServiceStatus>(p, what, topic, bus::QosProfile::status);
     if (topic == "muscle/mesh") return act<msk::wire::DeformedMesh>(p, what, topic, bus::QosProfile::stream);
