@@ -20,7 +20,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <thread>
 
 namespace {
 
@@ -80,20 +79,17 @@ msk::wire::RegionPoses poses(uint32_t frame) {
   return p;
 }
 
-// Calls write_one(frame) every 5 ms on a thread of its own while it lives.
-class KeepWriting {
- public:
-  explicit KeepWriting(std::function<void(uint32_t)> write_one)
-      : thread_([write_one = std::move(write_one)](std::stop_token stop) {
-          for (uint32_t frame = 0; !stop.stop_requested(); ++frame) {
-            write_one(frame);
-            std::this_thread::sleep_for(milliseconds(5));
-          }
-        }) {}
-
- private:
-  std::jthread thread_;
-};
+// Writes one frame (write_one(frame)) each time `peer` has printed no line holding `needle`
+// for 5 ms; true once it has, false after kWait.
+bool write_until_line(msk::process::ChildProcess& peer, const std::string& needle,
+                      const std::function<void(uint32_t)>& write_one) {
+  const auto deadline = std::chrono::steady_clock::now() + kWait;
+  for (uint32_t frame = 0; std::chrono::steady_clock::now() < deadline; ++frame) {
+    write_one(frame);
+    if (peer.wait_for_line(needle, milliseconds(5))) return true;
+  }
+  return false;
+}
 
 TEST_P(Secured, AnUnauthenticatedParticipantDiscoversNoTopicAndReceivesNothing) {
   bus::Participant fusion(options(GetParam().writer, "fusion"));
@@ -102,10 +98,8 @@ TEST_P(Secured, AnUnauthenticatedParticipantDiscoversNoTopicAndReceivesNothing) 
   auto outsider = peer(GetParam().reader, "", "read", bus::topics::regions);
   ASSERT_TRUE(wrapping.wait_for_line("ready", kWait));
   ASSERT_TRUE(outsider.wait_for_line("ready", kWait));
-  {
-    KeepWriting frames([&](uint32_t f) { writer.write(poses(f)); });
-    ASSERT_TRUE(wrapping.wait_for_line("sample 20", kWait)) << "the secured pair never exchanged 20 frames";
-  }
+  ASSERT_TRUE(write_until_line(wrapping, "sample 20", [&](uint32_t f) { writer.write(poses(f)); }))
+      << "the secured pair never exchanged 20 frames";
   outsider.terminate();
   const auto end = outsider.wait_for_line("end", kWait);
   ASSERT_TRUE(end.has_value());
@@ -118,18 +112,15 @@ TEST_P(Secured, AStatusOnlyIdentityReadsStatusAndIsRefusedMuscleSurfaces) {
   bus::Writer<msk::wire::ServiceStatus> writer(fusion, bus::topics::status, bus::QosProfile::status);
   auto monitor = peer(GetParam().reader, "status-only", "read", bus::topics::status);
   ASSERT_TRUE(monitor.wait_for_line("ready", kWait));
-  {
-    // A status as fusion writes it while it fuses: a message and its figures.
-    KeepWriting statuses([&](uint32_t f) {
+  // A status as fusion writes it while it fuses: a message and its figures.
+  ASSERT_TRUE(write_until_line(monitor, "sample 1", [&](uint32_t f) {
       writer.write(msk::wire::ServiceStatus{
           .service = "fusion",
           .host = "here",
           .frames_out = f,
           .message = "fusing 'phantom' (8 markers) onto 'phantom' revision 2 by inverse kinematics",
           .figures = {{.name = "markers_used", .value = 8, .unit = ""}, {.name = "marker_error_rms", .value = 0.02, .unit = "m"}}});
-    });
-    ASSERT_TRUE(monitor.wait_for_line("sample 1", kWait)) << "the status-only identity received no status";
-  }
+  })) << "the status-only identity received no status";
   auto meshes = peer(GetParam().reader, "status-only", "create-reader", bus::topics::meshes);
   const auto line = meshes.wait_for_line("result: ", kWait);
   ASSERT_TRUE(line.has_value());
@@ -160,8 +151,8 @@ TEST_P(Secured, ARotatedIdentityStillTalksToTheOthers) {
   bus::Writer<msk::wire::RegionPoses> writer(fusion, bus::topics::regions, bus::QosProfile::stream);
   auto wrapping = peer(GetParam().reader, "wrapping", "read", bus::topics::regions);
   ASSERT_TRUE(wrapping.wait_for_line("ready", kWait));
-  KeepWriting frames([&](uint32_t f) { writer.write(poses(f)); });
-  EXPECT_TRUE(wrapping.wait_for_line("sample 1", kWait)) << "the rotated identity received nothing";
+  EXPECT_TRUE(write_until_line(wrapping, "sample 1", [&](uint32_t f) { writer.write(poses(f)); }))
+      << "the rotated identity received nothing";
 }
 
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, Secured, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);

@@ -44,8 +44,8 @@ if [[ -n "$secure" ]]; then
   "$build/bin/msk-security" create "$deployment" > "$work/security.out" || fail "msk-security create failed"
   ip netns exec "$(ns b)" tcpdump -i veth-b -U -n -w "$work/link.pcap" udp 2> "$work/tcpdump.err" &
   capture=$!
-  for _ in $(seq 100); do grep -q "listening on" "$work/tcpdump.err" && break; sleep 0.1; done
-  grep -q "listening on" "$work/tcpdump.err" || fail "tcpdump did not start on veth-b"
+  # tcpdump says "listening on" once it captures; wait for that line (at most 10 s).
+  grep -q -m1 "listening on" < <(timeout 10 tail -n +1 -f "$work/tcpdump.err") || fail "tcpdump did not start on veth-b"
 fi
 "$launch" check "$deployment" > "$work/check.out" || fail "check refused the deployment"
 "$launch" run "$deployment" --log-dir "$work/logs" --quiet > "$work/launch.out" 2> "$work/launch.err" &

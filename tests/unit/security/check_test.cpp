@@ -14,6 +14,7 @@
 #include <sstream>
 
 #include "support/temp_dir.hpp"
+#include "support/text_file.hpp"
 
 namespace msk::security {
 namespace {
@@ -27,14 +28,8 @@ const std::string kSubject = "CN=fusion,OU=c17,O=MSK,C=DE";
 /// A fresh directory for one test, removed with everything in it.
 using msk::test_data::TempDir;
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-void spit(const fs::path& file, const std::string& text) { std::ofstream(file, std::ios::binary) << text; }
+using msk::test_data::read_text_file;
+using msk::test_data::write_text_file;
 
 std::string iso8601(Clock::time_point t) {
   const std::time_t seconds = Clock::to_time_t(t);
@@ -92,7 +87,7 @@ struct Check : ::testing::Test {
     permissions_ca.write_pem(files.permissions_ca);
     key.write_pem(files.private_key);
     write_certificate(valid_for(24h * 30, now - 1h));
-    spit(files.governance, sign_smime(kGovernance, permissions_ca, permissions_ca_key));
+    write_text_file(files.governance, sign_smime(kGovernance, permissions_ca, permissions_ca_key));
     write_permissions(kSubject, now - 1h, now + 24h * 30);
   }
 
@@ -102,7 +97,7 @@ struct Check : ::testing::Test {
 
   void write_permissions(const std::string& subject, Clock::time_point from, Clock::time_point to,
                          const std::string& zone = "") {
-    spit(files.permissions, sign_smime(permissions_xml(subject, from, to, zone), permissions_ca, permissions_ca_key));
+    write_text_file(files.permissions, sign_smime(permissions_xml(subject, from, to, zone), permissions_ca, permissions_ca_key));
   }
 
   /// check_security_files fails naming \p file, its message containing \p text.
@@ -186,7 +181,7 @@ TEST_F(Check, KeyReadableByOthers) {
 TEST_F(Check, PermissionsSignedByAnotherCa) {
   const PrivateKey other_key = PrivateKey::generate();
   const Certificate other = make_ca(other_key, "CN=Other CA,O=MSK,C=DE", valid_for(24h, now - 1h));
-  spit(files.permissions, sign_smime(permissions_xml(kSubject, now - 1h, now + 1h), other, other_key));
+  write_text_file(files.permissions, sign_smime(permissions_xml(kSubject, now - 1h, now + 1h), other, other_key));
   expect_failure(files.permissions,
                  "signature does not verify against the permissions CA CN=MSK Permissions CA,O=MSK,C=DE");
 }
@@ -194,21 +189,21 @@ TEST_F(Check, PermissionsSignedByAnotherCa) {
 TEST_F(Check, GovernanceSignedByAnotherCa) {
   const PrivateKey other_key = PrivateKey::generate();
   const Certificate other = make_ca(other_key, "CN=Other CA,O=MSK,C=DE", valid_for(24h, now - 1h));
-  spit(files.governance, sign_smime(kGovernance, other, other_key));
+  write_text_file(files.governance, sign_smime(kGovernance, other, other_key));
   expect_failure(files.governance, "signature does not verify against the permissions CA");
 }
 
 TEST_F(Check, TamperedPermissions) {
-  std::string smime = slurp(files.permissions);
+  std::string smime = read_text_file(files.permissions);
   const auto at = smime.find("<default>DENY</default>\r\n    </grant>\r\n  </permissions>");
   ASSERT_NE(at, std::string::npos);
   smime.replace(at, 23, "<default>ALLOW</default>");
-  spit(files.permissions, smime);
+  write_text_file(files.permissions, smime);
   expect_failure(files.permissions, "signature does not verify against the permissions CA");
 }
 
 TEST_F(Check, PermissionsNotSmime) {
-  spit(files.permissions, permissions_xml(kSubject, now - 1h, now + 1h));
+  write_text_file(files.permissions, permissions_xml(kSubject, now - 1h, now + 1h));
   expect_failure(files.permissions, "not an S/MIME document");
 }
 

@@ -16,6 +16,7 @@
 #include <set>
 
 #include "support/temp_dir.hpp"
+#include "support/text_file.hpp"
 
 namespace {
 
@@ -35,10 +36,6 @@ service { name: "wrapping" program: "msk-wrapping" replicas { shards: 2 } }
 
 class Material : public ::testing::Test {
  protected:
-  static std::string read(const fs::path& p) {
-    std::ifstream in(p, std::ios::binary);
-    return {std::istreambuf_iterator<char>(in), {}};
-  }
   static unsigned mode(const fs::path& p) {
     struct stat st {};
     return ::stat(p.c_str(), &st) == 0 ? (st.st_mode & 0777) : 0;
@@ -86,12 +83,12 @@ TEST_F(Material, OpenSslVerifiesTheDocumentsAndTheCertificates) {
               0)
         << doc;
   EXPECT_EQ(std::system(("openssl verify -CAfile " + (f / "identity_ca.pem").string() + " " + (f / "cert.pem").string() + quiet).c_str()), 0);
-  const std::string permissions = read(f / "permissions.p7s");
+  const std::string permissions = msk::test_data::read_text_file(f / "permissions.p7s");
   EXPECT_NE(permissions.find("<topic>motion/regions</topic>"), std::string::npos);
   EXPECT_EQ(permissions.find("<topic>model/*</topic>\r\n          </topics>\r\n          <partitions><partition>*</partition></partitions>\r\n        </publish>"),
             std::string::npos)
       << "fusion may publish the model";
-  const std::string governance = read(dir_ / "governance.p7s");
+  const std::string governance = msk::test_data::read_text_file(dir_ / "governance.p7s");
   EXPECT_NE(governance.find("<id>12</id>"), std::string::npos);
   EXPECT_NE(governance.find("<allow_unauthenticated_participants>false"), std::string::npos);
 }
@@ -100,12 +97,12 @@ TEST_F(Material, RotatingOneIdentityLeavesTheOthersAsTheyWere) {
   const auto d = lab();
   ds::create(d, dir_);
   const auto before = msk::security::Certificate::read_pem(dir_ / "fusion" / "cert.pem").serial();
-  const std::string wrapping_cert = read(dir_ / "wrapping-1" / "cert.pem"), ca = read(dir_ / "ca" / "identity_ca.pem");
+  const std::string wrapping_cert = msk::test_data::read_text_file(dir_ / "wrapping-1" / "cert.pem"), ca = msk::test_data::read_text_file(dir_ / "ca" / "identity_ca.pem");
   ds::issue(d, dir_, ds::find_identity(d, "fusion"));
   EXPECT_NE(msk::security::Certificate::read_pem(dir_ / "fusion" / "cert.pem").serial(), before);
   EXPECT_NO_THROW(msk::security::check_security_files(msk::security::files_in(dir_ / "fusion")));
-  EXPECT_EQ(read(dir_ / "wrapping-1" / "cert.pem"), wrapping_cert);
-  EXPECT_EQ(read(dir_ / "ca" / "identity_ca.pem"), ca);
+  EXPECT_EQ(msk::test_data::read_text_file(dir_ / "wrapping-1" / "cert.pem"), wrapping_cert);
+  EXPECT_EQ(msk::test_data::read_text_file(dir_ / "ca" / "identity_ca.pem"), ca);
   EXPECT_THROW(ds::find_identity(d, "nobody"), std::invalid_argument);
 }
 

@@ -16,6 +16,7 @@
 #include <stdexcept>
 
 #include "support/temp_dir.hpp"
+#include "support/text_file.hpp"
 
 namespace msk::security {
 namespace {
@@ -28,14 +29,8 @@ const std::string kSubject = "CN=fusion,OU=c17,O=MSK,C=DE";
 /// A fresh directory for one test, removed with everything in it.
 using msk::test_data::TempDir;
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream out;
-  out << in.rdbuf();
-  return out.str();
-}
-
-void spit(const fs::path& file, const std::string& text) { std::ofstream(file, std::ios::binary) << text; }
+using msk::test_data::read_text_file;
+using msk::test_data::write_text_file;
 
 unsigned mode_of(const fs::path& file) {
   struct stat st{};
@@ -55,12 +50,12 @@ struct Pki : ::testing::Test {
 
 TEST_F(Pki, KeyPemRoundTripWithMode0600) {
   const fs::path file = dir.path() / "key.pem";
-  spit(file, "old key");
+  write_text_file(file, "old key");
   ASSERT_EQ(::chmod(file.c_str(), 0644), 0);
   key.write_pem(file);
   EXPECT_EQ(mode_of(file), 0600u);
   EXPECT_FALSE(fs::exists(dir.path() / "key.pem.tmp"));
-  EXPECT_NE(slurp(file).find("-----BEGIN PRIVATE KEY-----"), std::string::npos);  // PKCS#8, unencrypted
+  EXPECT_NE(read_text_file(file).find("-----BEGIN PRIVATE KEY-----"), std::string::npos);  // PKCS#8, unencrypted
   const PrivateKey read = PrivateKey::read_pem(file);
   EXPECT_TRUE(cert.matches(read));
   EXPECT_EQ(EVP_PKEY_eq(read.get(), key.get()), 1);
@@ -82,7 +77,7 @@ TEST_F(Pki, CertificatePemRoundTripWithMode0644) {
 TEST_F(Pki, ReadErrorsNameTheFile) {
   const fs::path missing = dir.path() / "missing.pem";
   const fs::path garbage = dir.path() / "garbage.pem";
-  spit(garbage, "not pem\n");
+  write_text_file(garbage, "not pem\n");
   for (const fs::path& file : {missing, garbage}) {
     try {
       (void)Certificate::read_pem(file);
@@ -210,19 +205,19 @@ TEST_F(Pki, OpensslCommandLineAgrees) {
   const fs::path doc = dir.path() / "doc.xml", cli_p7s = dir.path() / "cli.p7s";
   ca.write_pem(ca_pem);
   ca_key.write_pem(ca_key_pem);
-  spit(signed_p7s, sign_smime(kDocument, ca, ca_key));
+  write_text_file(signed_p7s, sign_smime(kDocument, ca, ca_key));
   ASSERT_EQ(run("/usr/bin/openssl smime -verify -text -CAfile " + ca_pem.string() + " -in " + signed_p7s.string() +
                 " -out " + out.string()),
             0);
-  std::string verified = slurp(out);
+  std::string verified = read_text_file(out);
   std::erase(verified, '\r');
   EXPECT_EQ(verified, kDocument);
   // And what the command line signs, verify_smime reads.
-  spit(doc, kDocument);
+  write_text_file(doc, kDocument);
   ASSERT_EQ(run("/usr/bin/openssl smime -sign -text -md sha256 -signer " + ca_pem.string() + " -inkey " +
                 ca_key_pem.string() + " -in " + doc.string() + " -out " + cli_p7s.string()),
             0);
-  EXPECT_EQ(verify_smime(slurp(cli_p7s), ca, cli_p7s), kDocument);
+  EXPECT_EQ(verify_smime(read_text_file(cli_p7s), ca, cli_p7s), kDocument);
 }
 
 }  // namespace

@@ -119,21 +119,19 @@ class CycloneWriter final : public detail::WriterBackend {
   ddsi_serdata* probe_sertype() {
     const std::string name = "msk_sertype_probe_" + std::to_string(reinterpret_cast<uintptr_t>(this));
     dds_entity_t participant = dds_get_participant(writer_.get());
-    probe_topic_ = Entity(dds_create_topic(participant, ops_of(type_).descriptor, name.c_str(), nullptr, nullptr),
-                          "create sertype probe topic");
+    Entity topic(dds_create_topic(participant, ops_of(type_).descriptor, name.c_str(), nullptr, nullptr),
+                 "create sertype probe topic");
     Qos qos;
     dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE, DDS_SECS(1));
-    probe_reader_ = Entity(dds_create_reader(participant, probe_topic_.get(), qos.get(), nullptr),
-                           "create sertype probe reader");
-    probe_writer_ = Entity(dds_create_writer(participant, probe_topic_.get(), qos.get(), nullptr),
-                           "create sertype probe writer");
+    Entity reader(dds_create_reader(participant, topic.get(), qos.get(), nullptr), "create sertype probe reader");
+    Entity writer(dds_create_writer(participant, topic.get(), qos.get(), nullptr), "create sertype probe writer");
     CSample empty(ops_of(type_).c_sample_size);
     detail::CycloneArena arena;
     ops_of(type_).to_c_default(empty.get(), arena);
-    check(dds_write(probe_writer_.get(), empty.get()), "write sertype probe");
+    check(dds_write(writer.get(), empty.get()), "write sertype probe");
     ddsi_serdata* sd = nullptr;
     dds_sample_info_t si;
-    if (check(dds_takecdr(probe_reader_.get(), &sd, 1, &si, 0), "take sertype probe") != 1 || sd == nullptr)
+    if (check(dds_takecdr(reader.get(), &sd, 1, &si, 0), "take sertype probe") != 1 || sd == nullptr)
       throw VendorError("Cyclone DDS: sertype probe for " + std::string(type_.type_name) + " returned no sample", -1);
     return sd;
   }
@@ -144,9 +142,6 @@ class CycloneWriter final : public detail::WriterBackend {
   std::mutex scratch_mutex_;
   CSample scratch_;                  // the C sample of a write, reused so a write allocates nothing for it
   ddsi_serdata* sertype_ = nullptr;  // a serdata of this type, held for its sertype
-  // The probe's entities live as long as the writer: with DDS Security, deleting them while
-  // a handshake with a Fast DDS peer is under way crashes Cyclone 0.10.2's handshake thread.
-  Entity probe_topic_, probe_reader_, probe_writer_;
   Entity writer_;
 };
 
