@@ -22,7 +22,8 @@ class BindingBuilder {
     b_.segments_ = segments;
   }
   /// The next section: samples (K × vertices) and fibre weights (fibres × K).
-  void add_section(Eigen::SparseMatrix<double, Eigen::RowMajor> samples, Eigen::MatrixXd weights) {
+  void add_section(Eigen::SparseMatrix<double, Eigen::RowMajor> samples,
+                   const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>& weights) {
     b_.samples_.push_back(std::move(samples));
     b_.weights_.push_back(weights.cast<float>());
   }

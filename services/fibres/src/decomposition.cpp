@@ -1,14 +1,13 @@
 // The decomposition pipeline of seed 001: areas → field → contours → template mapping →
-// attachment ends → smoothing.
+// attachment ends → containment and smoothing. The per-surface steps are the basis's; the
+// template's mean value weights do not depend on the surface and are computed beside them.
 #include <fibres/decomposition.hpp>
 
-#include <fibres/attachment.hpp>
-#include <fibres/harmonic_field.hpp>
-#include <fibres/isolines.hpp>
 #include <fibres/mean_value.hpp>
-#include <geometry/aabb_tree.hpp>
 
 #include "binding_builder.hpp"
+#include "decomposition_steps.hpp"
+#include "parallel.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCore>
@@ -16,6 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -80,15 +80,22 @@ std::vector<Eigen::Vector3d> positions(const Eigen::SparseMatrix<double, Eigen::
   return out;
 }
 
-/// The longest isoline at every level (several loops are counted), resampled evenly.
-std::vector<Section> contours(const geometry::TriangleMesh& mesh, const Eigen::VectorXd& field,
-                              const std::vector<double>& levels, int samples, int& multi_loop) {
+/// Throws unless `samples` is a positive multiple of 4 up to max_polygon_samples.
+void check_contour_samples(int samples) {
   if (samples < 4 || samples % 4 != 0 || samples > max_polygon_samples)
     throw std::invalid_argument("decompose: contour_samples = " + std::to_string(samples) +
                                 " must be a positive multiple of 4 up to " + std::to_string(max_polygon_samples));
+}
+
+/// The longest isoline at every level (several loops are counted), resampled evenly.
+std::vector<Section> contours(const DecompositionBasis& basis, const std::vector<double>& levels, int samples,
+                              int& multi_loop) {
+  const auto& mesh = basis.mesh();
+  const auto all = basis.tracer().trace(basis.field(), levels);
   std::vector<Section> out;
-  for (const double level : levels) {
-    const auto loops = isolines(mesh, field, level);
+  for (size_t l = 0; l < levels.size(); ++l) {
+    const auto& loops = all[l];
+    const double level = levels[l];
     if (loops.empty()) throw std::invalid_argument("decompose: no contour at field level " + std::to_string(level));
     multi_loop += loops.size() > 1;
     Section s;
@@ -192,155 +199,88 @@ void bind_ends(const geometry::TriangleMesh& mesh, const std::vector<Eigen::Inde
   builder.set_ends(std::move(o), std::move(i));
 }
 
-/// The barycentric coordinates of x (in the triangle's plane) in triangle (a, b, c).
-Eigen::Vector3d barycentric(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
-                            const Eigen::Vector3d& x) {
-  const Eigen::Vector3d n = (b - a).cross(c - a);
-  const double area2 = n.squaredNorm();
-  if (!(area2 > 0)) return Eigen::Vector3d(1, 0, 0);
-  const double u = (c - b).cross(x - b).dot(n) / area2, v = (a - c).cross(x - c).dot(n) / area2;
-  return {u, v, 1 - u - v};
-}
+/// Each template section's mean value weights (fibres × K, row-major) in the unit square
+/// polygon of K samples. Consecutive sections with the same points (every section of a
+/// parallel template) share one matrix; `of_section[i]` indexes `unique`.
+struct SectionWeights {
+  std::vector<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> unique;
+  std::vector<size_t> of_section;
+};
 
-/// The anchor of the point in `column`, outside the muscle with nearest surface point `closest`.
-SurfaceAnchor anchor(const geometry::TriangleMesh& mesh, const geometry::AabbTree& tree, Eigen::Index column,
-                     const geometry::ClosestPoint& closest) {
-  SurfaceAnchor a{.column = column, .triangle = mesh.triangles.row(closest.triangle).transpose()};
-  const Eigen::Vector3d p0 = mesh.vertices.row(a.triangle(0)).transpose(),
-                        p1 = mesh.vertices.row(a.triangle(1)).transpose(),
-                        p2 = mesh.vertices.row(a.triangle(2)).transpose();
-  a.barycentric = barycentric(p0, p1, p2, closest.point);
-  const Eigen::Vector3d inward = -(p1 - p0).cross(p2 - p0).normalized();
-  for (const double depth : {1e-3, 5e-4, 2.5e-4, 1e-4})
-    if (tree.signed_distance(closest.point + depth * inward).value < 0) {
-      a.depth = depth;
-      break;
+SectionWeights section_weights(const TemplateSections& sections, int samples) {
+  SectionWeights out;
+  std::vector<std::vector<Eigen::Vector2d>> points;
+  for (int i = 0; i <= sections.segments; ++i) {
+    auto p = sections.section(i);
+    if (points.empty() || p != points.back()) points.push_back(std::move(p));
+    out.of_section.push_back(points.size() - 1);
+  }
+  out.unique.resize(points.size());
+  const auto polygon = unit_square_polygon(samples);
+  detail::in_two_halves(static_cast<int>(points.size()), [&](int first, int last) {
+    MeanValueMap map(polygon);
+    for (int u = first; u < last; ++u) {
+      const auto& section = points[static_cast<size_t>(u)];
+      auto& w = out.unique[static_cast<size_t>(u)];
+      w.resize(static_cast<Eigen::Index>(section.size()), samples);
+      for (size_t f = 0; f < section.size(); ++f) map.coordinates(section[f], w.row(static_cast<Eigen::Index>(f)).data());
     }
-  return a;
-}
-
-/// Anchors every interior fibre point the mapping left outside the muscle (thin, curved
-/// contours put mean value images of the square on chords that leave the section) just inside
-/// the surface at its nearest point: the largest of 1, 0.5, 0.25, 0.1 mm along the inward
-/// normal that is inside. `clearance` gets each point's known distance inside the muscle (0
-/// for the anchored ones and the ends), for the smoothing's inside tests.
-std::vector<SurfaceAnchor> contain(const geometry::TriangleMesh& mesh, const FibreFrame& frame,
-                                   const geometry::AabbTree& tree, std::vector<double>& clearance) {
-  struct Known {
-    Eigen::Vector3d point;
-    double clearance;
-  };
-  std::vector<SurfaceAnchor> out;
-  clearance.assign(static_cast<size_t>(frame.points.cols()), 0.0);
-  // Section by section, a point within a queried neighbour's clearance is inside without a
-  // query (the distance is 1-Lipschitz); the neighbours are this and the previous section's.
-  std::vector<Known> previous, current;
-  for (int k = 1; k < frame.segments; ++k, previous = std::move(current), current.clear())
-    for (int f = 0; f < frame.fibres; ++f) {
-      const Eigen::Index column = static_cast<Eigen::Index>(f) * (frame.segments + 1) + k;
-      const Eigen::Vector3d p = frame.points.col(column);
-      double bound = 0;
-      for (const auto* known : {&previous, &current})
-        for (const auto& q : *known) bound = std::max(bound, q.clearance - (p - q.point).norm());
-      if (bound > 0) {
-        clearance[static_cast<size_t>(column)] = bound;
-        continue;
-      }
-      const auto d = tree.signed_distance(p);
-      if (d.value <= 0) {
-        clearance[static_cast<size_t>(column)] = -d.value;
-        current.push_back({p, -d.value});
-        continue;
-      }
-      out.push_back(anchor(mesh, tree, column, d.closest));
-    }
+  });
   return out;
 }
 
-/// (¼, ½, ¼) passes over the points between the first and last contour points (the ends lie on
-/// the bones, and averaging towards them would pull the next points out of the muscle); a
-/// point that smoothing would move out of the muscle stays where it was. A move shorter than
-/// the point's known clearance cannot leave the muscle (the distance is 1-Lipschitz), so only
-/// longer moves are queried. Each pass's choices are recorded in the binding so a deformed
-/// frame replays them.
-void smooth(FibreFrame& frame, int iterations, const geometry::AabbTree& muscle, std::vector<double> clearance,
-            BindingBuilder& builder) {
-  const int m = frame.segments;
-  for (int it = 0; it < iterations; ++it) {
-    std::vector<char> kept(static_cast<size_t>(frame.points.cols()), 0);
-    for (int f = 0; f < frame.fibres; ++f)
-      for (int k = 2; k + 2 <= m; ++k) {
-        const auto column = static_cast<size_t>(f) * static_cast<size_t>(m + 1) + static_cast<size_t>(k);
-        const Eigen::Vector3d q = frame.point(f, k);
-        const Eigen::Vector3d p = 0.25 * frame.point(f, k - 1) + 0.5 * q + 0.25 * frame.point(f, k + 1);
-        const double move = (p - q).norm();
-        if (move < clearance[column]) {
-          clearance[column] -= move;
-          continue;
-        }
-        const double d = muscle.signed_distance(p).value;
-        kept[column] = d > 0;
-        if (d <= 0) clearance[column] = -d;
-      }
-    replay_smoothing(frame, kept);
-    builder.add_smoothing_pass(std::move(kept));
-  }
+/// The template of `options`, after checking the options that need no slicing (N, the shape
+/// options, the smoothing passes, the contour samples).
+FibreTemplate checked_template(const DecompositionOptions& options) {
+  if (options.smoothing_iterations < 0) throw std::invalid_argument("decompose: smoothing_iterations is negative");
+  check_contour_samples(options.contour_samples);
+  return FibreTemplate(options.kind, options.fibres, options.template_options);
 }
 
-/// Builds each section's samples and mean value weights, and returns the fibres' first and last
-/// mapped points (for binding the ends).
+/// The template sliced into M + 1 sections (checks M) and its sections' weights.
+SectionWeights template_weights(const FibreTemplate& fibre_template, const DecompositionOptions& options) {
+  return section_weights(fibre_template.slice(options.segments), options.contour_samples);
+}
+
+/// Adds each section's samples and weights to the binding, and returns the fibres' first and
+/// last mapped points (for binding the ends).
 std::pair<std::vector<Eigen::Vector3d>, std::vector<Eigen::Vector3d>> map_sections(
-    const std::vector<Section>& sections, const TemplateSections& template_sections, int samples,
-    const geometry::VertexMatrix& vertices, BindingBuilder& builder) {
-  const auto polygon = unit_square_polygon(samples);
+    const std::vector<Section>& sections, const SectionWeights& weights, const geometry::VertexMatrix& vertices,
+    BindingBuilder& builder) {
   std::vector<Eigen::Vector3d> first, last;
   for (size_t i = 0; i < sections.size(); ++i) {
-    const auto& points = template_sections.section(static_cast<int>(i));
-    Eigen::MatrixXd weights(static_cast<Eigen::Index>(points.size()), samples);
-    for (size_t f = 0; f < points.size(); ++f)
-      weights.row(static_cast<Eigen::Index>(f)) = mean_value_coordinates(polygon, points[f]).transpose();
+    const auto& w = weights.unique[weights.of_section[i]];
     auto rows = mapping_samples(sections[i]);
     if (i == 0 || i + 1 == sections.size()) {
-      const Eigen::Matrix<double, Eigen::Dynamic, 3> mapped = weights * (rows * vertices);
+      const Eigen::Matrix<double, Eigen::Dynamic, 3> mapped = w * (rows * vertices);
       auto& out = i == 0 ? first : last;
       for (Eigen::Index f = 0; f < mapped.rows(); ++f) out.emplace_back(mapped.row(f).transpose());
     }
-    builder.add_section(std::move(rows), std::move(weights));
+    builder.add_section(std::move(rows), w);
   }
   return {first, last};
 }
 
-}  // namespace
-
-FibreSet decompose(const geometry::TriangleMesh& muscle, const std::vector<model::Landmark>& origin_area,
-                   const std::vector<model::Landmark>& insertion_area, const DecompositionOptions& options) {
-  const auto start = std::chrono::steady_clock::now();
-  if (options.smoothing_iterations < 0) throw std::invalid_argument("decompose: smoothing_iterations is negative");
-  const FibreTemplate fibre_template(options.kind, options.fibres, options.template_options);  // checks N, options
-  const TemplateSections template_sections = fibre_template.slice(options.segments);           // checks M
-  const auto origin = attachment_vertices(muscle, origin_area, options.attachment_radius_m);
-  const auto insertion = attachment_vertices(muscle, insertion_area, options.attachment_radius_m);
-  check_attachments_disjoint(origin, insertion);
-  const Eigen::VectorXd field = harmonic_field(muscle, origin, insertion);
-
+/// The decomposition proper, from the basis and the template's weights.
+FibreSet decompose_with(const DecompositionBasis& basis, const DecompositionOptions& options,
+                        const SectionWeights& weights, std::chrono::steady_clock::time_point start) {
+  const auto& muscle = basis.mesh();
   FibreSet out;
   out.segments = options.segments;
-  out.origin_vertices = static_cast<int>(origin.size());
-  out.insertion_vertices = static_cast<int>(insertion.size());
-  auto sections =
-      contours(muscle, field, isoline_levels(options.segments), options.contour_samples, out.multi_loop_levels);
+  out.origin_vertices = static_cast<int>(basis.origin_vertices().size());
+  out.insertion_vertices = static_cast<int>(basis.insertion_vertices().size());
+  auto sections = contours(basis, isoline_levels(options.segments), options.contour_samples, out.multi_loop_levels);
   align(sections);
   BindingBuilder builder(muscle.vertex_count(), options.fibres, options.segments);
-  const auto [first, last] =
-      map_sections(sections, template_sections, options.contour_samples, muscle.vertices, builder);
-  bind_ends(muscle, origin, insertion, origin_area, insertion_area, first, last, builder);
+  const auto [first, last] = map_sections(sections, weights, muscle.vertices, builder);
+  bind_ends(muscle, basis.origin_vertices(), basis.insertion_vertices(), basis.origin_area(), basis.insertion_area(),
+            first, last, builder);
   FibreFrame frame;
   builder.binding().evaluate(muscle.vertices, frame);
-  const geometry::AabbTree tree(muscle);
   std::vector<double> clearance;
-  builder.set_anchors(contain(muscle, frame, tree, clearance));
+  builder.set_anchors(detail::contain(muscle, frame, basis.distance(), clearance));
   builder.binding().evaluate(muscle.vertices, frame);
-  smooth(frame, options.smoothing_iterations, tree, std::move(clearance), builder);
+  detail::smooth(frame, options.smoothing_iterations, basis.distance(), std::move(clearance), builder);
   out.binding = builder.take();
   out.binding.evaluate(muscle.vertices, frame);  // the same arithmetic as above: the fibres are the binding's
   out.fibres.resize(static_cast<size_t>(options.fibres));
@@ -351,6 +291,32 @@ FibreSet decompose(const geometry::TriangleMesh& muscle, const std::vector<model
   }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return out;
+}
+
+}  // namespace
+
+FibreSet decompose(const DecompositionBasis& basis, const DecompositionOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  if (options.attachment_radius_m != basis.attachment_radius_m())
+    throw std::invalid_argument("decompose: attachment_radius_m = " + std::to_string(options.attachment_radius_m) +
+                                " differs from the basis's " + std::to_string(basis.attachment_radius_m()));
+  return decompose_with(basis, options, template_weights(checked_template(options), options), start);
+}
+
+FibreSet decompose(const geometry::TriangleMesh& muscle, const std::vector<model::Landmark>& origin_area,
+                   const std::vector<model::Landmark>& insertion_area, const DecompositionOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  // The template's weights need no surface: they are computed while the basis is built.
+  const FibreTemplate fibre_template = checked_template(options);
+  auto weights = detail::start_beside([&] { return template_weights(fibre_template, options); });
+  std::optional<DecompositionBasis> basis;
+  try {
+    basis.emplace(muscle, origin_area, insertion_area, options.attachment_radius_m);
+  } catch (...) {
+    weights.wait();
+    throw;
+  }
+  return decompose_with(*basis, options, weights.get(), start);
 }
 
 }  // namespace msk::fibres

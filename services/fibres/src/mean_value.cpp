@@ -32,23 +32,23 @@ void check_polygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vec
   if (!p.allFinite()) throw std::invalid_argument("mean_value_coordinates: the point is not finite");
 }
 
-/// Vertex or edge case: fills `w` and returns true when p lies on the polygon's boundary.
-bool on_boundary(const std::vector<Eigen::Vector2d>& s, const std::vector<double>& r, double scale,
-                 Eigen::VectorXd& w) {
+/// Vertex or edge case: fills `w` (n values) and returns true when p lies on the polygon's
+/// boundary.
+bool on_boundary(const std::vector<Eigen::Vector2d>& s, const std::vector<double>& r, double scale, double* w) {
   const size_t n = s.size();
   for (size_t i = 0; i < n; ++i) {
     if (r[i] <= relative_tolerance * scale) {
-      w.setZero();
-      w[static_cast<Eigen::Index>(i)] = 1;
+      std::fill(w, w + n, 0.0);
+      w[i] = 1;
       return true;
     }
   }
   for (size_t i = 0; i < n; ++i) {
     const size_t j = (i + 1) % n;
     if (std::abs(cross(s[i], s[j])) <= relative_tolerance * r[i] * r[j] && s[i].dot(s[j]) < 0) {
-      w.setZero();
-      w[static_cast<Eigen::Index>(i)] = r[j] / (r[i] + r[j]);
-      w[static_cast<Eigen::Index>(j)] = r[i] / (r[i] + r[j]);
+      std::fill(w, w + n, 0.0);
+      w[i] = r[j] / (r[i] + r[j]);
+      w[j] = r[i] / (r[i] + r[j]);
       return true;
     }
   }
@@ -64,31 +64,40 @@ void check_samples(const char* who, int samples, int lo) {
 
 }  // namespace
 
-Eigen::VectorXd mean_value_coordinates(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
-  check_polygon(polygon, p);
-  const size_t n = polygon.size();
-  std::vector<Eigen::Vector2d> s(n);
-  std::vector<double> r(n);
+MeanValueMap::MeanValueMap(std::vector<Eigen::Vector2d> polygon) : polygon_(std::move(polygon)) {
+  check_polygon(polygon_, Eigen::Vector2d::Zero());
+  s_.resize(polygon_.size());
+  r_.resize(polygon_.size());
+  tan_half_.resize(polygon_.size());
+}
+
+void MeanValueMap::coordinates(const Eigen::Vector2d& p, double* w) {
+  if (!p.allFinite()) throw std::invalid_argument("mean_value_coordinates: the point is not finite");
+  const size_t n = polygon_.size();
   double scale = 0;
   for (size_t i = 0; i < n; ++i) {
-    s[i] = polygon[i] - p;
-    r[i] = s[i].norm();
-    scale = std::max(scale, r[i]);
+    s_[i] = polygon_[i] - p;
+    r_[i] = s_[i].norm();
+    scale = std::max(scale, r_[i]);
   }
-  Eigen::VectorXd w(static_cast<Eigen::Index>(n));
-  if (on_boundary(s, r, scale, w)) return w;
-  std::vector<double> tan_half(n);  // tan(α_i/2), α_i the angle at p between s_i and s_{i+1}
-  for (size_t i = 0; i < n; ++i) {
-    const size_t j = (i + 1) % n;
-    tan_half[i] = half_angle_tangent(s[i], s[j], r[i], r[j]);
-  }
-  for (size_t i = 0; i < n; ++i) w[static_cast<Eigen::Index>(i)] = (tan_half[(i + n - 1) % n] + tan_half[i]) / r[i];
-  const double sum = w.sum();
-  if (!std::isfinite(sum) || std::abs(sum) <= relative_tolerance * w.cwiseAbs().sum())
+  if (on_boundary(s_, r_, scale, w)) return;
+  // tan(α_i/2), α_i the angle at p between s_i and s_{i+1}
+  for (size_t i = 0; i < n; ++i) tan_half_[i] = half_angle_tangent(s_[i], s_[(i + 1) % n], r_[i], r_[(i + 1) % n]);
+  for (size_t i = 0; i < n; ++i) w[i] = (tan_half_[(i + n - 1) % n] + tan_half_[i]) / r_[i];
+  Eigen::Map<Eigen::VectorXd> weights(w, static_cast<Eigen::Index>(n));
+  const double sum = weights.sum();
+  if (!std::isfinite(sum) || std::abs(sum) <= relative_tolerance * weights.cwiseAbs().sum())
     throw std::invalid_argument(
         "mean_value_coordinates: the coordinates are undefined at this point "
         "(degenerate polygon)");
-  return w / sum;
+  weights /= sum;
+}
+
+Eigen::VectorXd mean_value_coordinates(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
+  check_polygon(polygon, p);
+  Eigen::VectorXd w(static_cast<Eigen::Index>(polygon.size()));
+  MeanValueMap(polygon).coordinates(p, w.data());
+  return w;
 }
 
 std::vector<Eigen::Vector2d> unit_square_polygon(int samples) {

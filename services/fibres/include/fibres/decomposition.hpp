@@ -4,6 +4,7 @@
 /// harmonic field between them, M+1 isoline contours, a fibre template sliced into M+1
 /// sections each mapped onto its contour with mean value coordinates, the fibre ends moved
 /// onto the attachment areas, and a smoothing pass.
+#include <fibres/decomposition_basis.hpp>
 #include <fibres/fibre_template.hpp>
 #include <fibres/surface_binding.hpp>
 
@@ -47,12 +48,21 @@ struct FibreSet {
 };
 
 /// Decomposes `muscle` (closed, outward oriented, m) with its origin and insertion attachment
-/// areas (landmark clouds on the bones, m).
+/// areas (landmark clouds on the bones, m): decompose(DecompositionBasis(muscle, origin_area,
+/// insertion_area, options.attachment_radius_m), options), with the template's weights
+/// computed on a second thread while the basis is built.
 /// \throws std::invalid_argument naming the problem: an open or invalid mesh, an empty or
 ///   non-finite area, areas whose surface vertices overlap, N or M out of range, bad template
 ///   options, a level with no contour.
 /// \throws std::runtime_error when the field cannot be solved.
 FibreSet decompose(const geometry::TriangleMesh& muscle, const std::vector<model::Landmark>& origin_area,
                    const std::vector<model::Landmark>& insertion_area, const DecompositionOptions& options = {});
+
+/// Decomposes the basis's muscle with `options` (the per-surface work done once in the basis;
+/// the result equals the one-off form's exactly). Several calls may share one basis
+/// concurrently.
+/// \throws std::invalid_argument when options.attachment_radius_m differs from the basis's,
+///   N or M is out of range, the template options are bad, or a level has no contour.
+FibreSet decompose(const DecompositionBasis& basis, const DecompositionOptions& options = {});
 
 }  // namespace msk::fibres

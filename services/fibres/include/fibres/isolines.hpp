@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <cstdint>
 #include <vector>
 
 namespace msk::fibres {
@@ -42,6 +43,29 @@ struct Contour {
 ///   wrong size or a non-finite value (named), `value` is not finite, or a loop does not close
 ///   (an open, non-manifold or inconsistently oriented mesh; the edge is named).
 std::vector<Contour> isolines(const geometry::TriangleMesh& mesh, const Eigen::VectorXd& field, double value);
+
+/// The isolines of fields over one mesh, with the mesh's edge adjacency found once (O(T)), so
+/// each loop is followed from triangle to neighbouring triangle, and all levels come from one
+/// pass over the triangles. Gives exactly what isolines() gives, level by level. Immutable
+/// after construction; trace() may run concurrently.
+class IsolineTracer {
+ public:
+  /// Copies `mesh` and finds which triangles share each edge.
+  /// 	hrows std::invalid_argument when `mesh` fails check(). An open, non-manifold or
+  ///   inconsistently oriented mesh is accepted; trace() throws when a loop crosses such an edge.
+  explicit IsolineTracer(const geometry::TriangleMesh& mesh);
+
+  /// isolines(mesh, field, value) for each of `values` (any order, repeats allowed): element i
+  /// holds the loops at values[i], longest first. Same preconditions and exceptions as
+  /// isolines(), for the first bad level.
+  std::vector<std::vector<Contour>> trace(const Eigen::VectorXd& field, const std::vector<double>& values) const;
+  /// One level: trace(field, {value}).front().
+  std::vector<Contour> trace(const Eigen::VectorXd& field, double value) const;
+
+ private:
+  geometry::TriangleMesh mesh_;
+  std::vector<int32_t> partner_;  ///< per side 3·f + k, the facing side or -1
+};
 
 /// The fraction of the field range left out at each end by isoline_levels().
 inline constexpr double kIsolineLevelInset = 0.01;

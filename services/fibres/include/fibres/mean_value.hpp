@@ -14,6 +14,7 @@
 #include <Eigen/Core>
 
 #include <cstddef>
+#include <utility>
 #include <vector>
 
 namespace msk::fibres {
@@ -31,6 +32,25 @@ inline constexpr int max_polygon_samples = 100000;
 ///   max_polygon_samples, a coordinate is not finite, or the weights' sum vanishes (a
 ///   degenerate polygon, e.g. all vertices collinear with p).
 Eigen::VectorXd mean_value_coordinates(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p);
+
+/// mean_value_coordinates() against one polygon for many points: the polygon is checked once
+/// and the per-point work needs no allocation. Holds scratch space, so one object serves one
+/// thread at a time.
+class MeanValueMap {
+ public:
+  /// 	hrows std::invalid_argument as mean_value_coordinates() does for the polygon.
+  explicit MeanValueMap(std::vector<Eigen::Vector2d> polygon);
+  /// Writes the coordinates of `p` into w[0, size()), the same values
+  /// mean_value_coordinates(polygon, p) gives.
+  /// 	hrows std::invalid_argument as mean_value_coordinates() does for the point.
+  void coordinates(const Eigen::Vector2d& p, double* w);
+  size_t size() const { return polygon_.size(); }
+
+ private:
+  std::vector<Eigen::Vector2d> polygon_;
+  std::vector<Eigen::Vector2d> s_;
+  std::vector<double> r_, tan_half_;
+};
 
 /// The boundary of [0,1]² as `samples` points spaced 4/samples apart by arc length, from the
 /// corner (0, 0) counter-clockwise; `samples` must be a multiple of 4 so the corners are
