@@ -1,4 +1,5 @@
-// Wall time of fibres::decompose on one muscle, with the harmonic field's share.
+// Wall time of fibres::decompose on one muscle, with the harmonic field's share, and of a
+// decomposition from a kept DecompositionBasis (the warm figure).
 #include "decomposition_bench.hpp"
 
 #include "json_line.hpp"
@@ -7,6 +8,7 @@
 
 #include <fibres/attachment.hpp>
 #include <fibres/decomposition.hpp>
+#include <fibres/decomposition_basis.hpp>
 #include <fibres/harmonic_field.hpp>
 
 #include <algorithm>
@@ -58,6 +60,28 @@ std::vector<double> time_decompose(const msk::geometry::TriangleMesh& mesh, cons
   return ms;
 }
 
+/// The basis built `repetitions` times, then decompose(basis) `repetitions` times after one
+/// untimed run: what a new model revision that left the muscle's surface and areas as they
+/// were, or another N × M or template of the same muscle, costs.
+struct WarmTimes {
+  std::vector<double> basis_ms, decompose_ms;
+};
+
+WarmTimes time_warm(const msk::geometry::TriangleMesh& mesh, const msk::model::Muscle& muscle,
+                    const DecompositionOptions& options, int repetitions) {
+  WarmTimes t;
+  std::unique_ptr<msk::fibres::DecompositionBasis> basis;
+  for (int r = 0; r < repetitions; ++r)
+    t.basis_ms.push_back(elapsed_ms([&] {
+      basis = std::make_unique<msk::fibres::DecompositionBasis>(mesh, muscle.origin_area, muscle.insertion_area,
+                                                                options.attachment_radius_m);
+    }));
+  keep(msk::fibres::decompose(*basis, options).fibres.front().length_m);
+  for (int r = 0; r < repetitions; ++r)
+    t.decompose_ms.push_back(elapsed_ms([&] { keep(msk::fibres::decompose(*basis, options).fibres.front().length_m); }));
+  return t;
+}
+
 /// The smallest and largest of `v` (0 when empty).
 double min_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::min_element(v.begin(), v.end()); }
 double max_of(const std::vector<double>& v) { return v.empty() ? 0.0 : *std::max_element(v.begin(), v.end()); }
@@ -95,6 +119,19 @@ void run_decomposition_bench(const msk::model::PatientModel& model, const std::s
         "medians over the repetitions; field_share = (attachment + field_factorise + field_solve) / median, "
         "the same steps decompose() takes, timed alone");
   j.emit();
+  const auto warm = time_warm(mesh, *muscle, options, repetitions);
+  JsonLine w;
+  w.add("bench", "fibres").add("metric", "decompose_warm_ms").add("value", median(warm.decompose_ms));
+  w.add("unit", "ms").add("stat", "median").add("input", input).add("muscle", muscle->name);
+  w.add("fibres", c.fibres).add("segments", c.segments).add("repetitions", repetitions);
+  w.add("min_ms", min_of(warm.decompose_ms)).add("max_ms", max_of(warm.decompose_ms));
+  w.add("basis_ms", median(warm.basis_ms)).add("cold_ms", med);
+  w.add("note",
+        "decompose(basis, options) with the DecompositionBasis (attachment vertices, harmonic field, isoline tracer, "
+        "signed distance) built once beforehand: a model revision that left this muscle's surface and areas unchanged, "
+        "or another N x M or template of it; basis_ms is the basis's own median build time; cold_ms is decompose_ms "
+        "of the same run");
+  w.emit();
 }
 
 }  // namespace bench

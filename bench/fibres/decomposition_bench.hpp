@@ -17,8 +17,10 @@ struct DecompositionCase {
   double target_ms = 0;  ///< the issue's target for the median, or 0 for none
 };
 
-/// Emits one JSON line: the median decompose() time of `c` (ms) with its min and max, the
-/// field's figures and the decomposition's own counts. `input` names the model.
+/// Emits two JSON lines: decompose_ms, the median one-off decompose() time of `c` (ms) with its
+/// min and max, the field's figures and the decomposition's own counts; and
+/// decompose_warm_ms, the median decompose(basis, options) time with the basis built
+/// beforehand, and the basis's build time. `input` names the model.
 /// \throws std::invalid_argument when the model has no such muscle; what decompose() throws.
 void run_decomposition_bench(const msk::model::PatientModel& model, const std::string& input,
                              const DecompositionCase& c);

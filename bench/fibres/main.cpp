@@ -1,8 +1,9 @@
-// msk-bench-fibres: the fibres service's cost (issue 7).
+// msk-bench-fibres: the fibres service's cost (issues 7 and 24).
 //   decompose  fibres::decompose of one LHDL muscle (--muscle, default the gluteus maximus,
-//              15K triangles) at 100 × 15 (target ≤ 10 ms) and 256 × 50 (target ≤ 30 ms),
+//              15K triangles) at 100 × 15 (target ≤ 5 ms) and 256 × 50 (target ≤ 15 ms),
 //              and of every other LHDL muscle at 100 × 15: median and min of --repetitions
-//              runs, with the harmonic field's share
+//              runs, with the harmonic field's share (decompose_ms, cold); and the same from a
+//              DecompositionBasis built beforehand (decompose_warm_ms)
 //   per frame  every LHDL muscle decomposed at 100 × 15 once, then over hip_flexion.mot: the
 //              embedded update (SurfaceBinding::evaluate on the deformed surfaces of the
 //              frame; 4 muscles × 100 fibres × 16 points, target ≤ 0.5 ms) and the kinematic
@@ -43,8 +44,8 @@ void guarded(const char* what, bool& ok, F&& part) {
 /// other muscle of `model` at 100 × 15.
 std::vector<bench::DecompositionCase> decomposition_cases(const msk::model::PatientModel& model,
                                                           const std::string& primary, int repetitions, bool quick) {
-  std::vector<bench::DecompositionCase> cases{{primary, 100, 15, repetitions, 10.0}};
-  if (!quick) cases.push_back({primary, 256, 50, repetitions, 30.0});
+  std::vector<bench::DecompositionCase> cases{{primary, 100, 15, repetitions, 5.0}};
+  if (!quick) cases.push_back({primary, 256, 50, repetitions, 15.0});
   for (const auto& m : model.muscles)
     if (m.name != primary) cases.push_back({m.name, 100, 15, repetitions, 0.0});
   return cases;

@@ -62,6 +62,8 @@ target_link_libraries(wrapping_deformation_test PRIVATE msk::atlas)
 # The LHDL harmonic-field test starts from the atlas manifest.
 target_link_libraries(fibres_field_lhdl_test PRIVATE msk::atlas)
 target_link_libraries(fibres_decomposition_lhdl_test PRIVATE msk::atlas)
+# The per-surface precomputations are checked on the LHDL muscles too.
+target_link_libraries(fibres_basis_lhdl_test PRIVATE msk::atlas)
 # The fibre export tests read the written .osim back with tinyxml2, the .osim reader and the
 # atlas's OpenSim kinematics; the LHDL one starts from the atlas manifest.
 find_package(tinyxml2 REQUIRED)
