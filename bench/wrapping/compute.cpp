@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -69,8 +70,10 @@ void emit(const Sweep& s, const std::string& muscle, const char* metric, const W
 
 }  // namespace
 
-void run_deformation_bench(const Sweep& s, bool peer, int frame_stride) {
-  const auto stride = static_cast<size_t>(std::max(frame_stride, 1));
+void run_deformation_bench(const Sweep& s, const DeformBenchOptions& options) {
+  const auto stride = static_cast<size_t>(std::max(options.frame_stride, 1));
+  const bool peer = options.peer;
+  bool found = options.muscle.empty();
   std::vector<BoneObstacle> bone_slots;
   std::vector<size_t> bone_regions;
   for (const auto& [region, tree] : s.bones) {
@@ -79,6 +82,8 @@ void run_deformation_bench(const Sweep& s, bool peer, int frame_stride) {
   }
   for (size_t m = 0; m < s.model.muscles.size(); ++m) {
     const auto& muscle = s.model.muscles[m];
+    if (!options.muscle.empty() && muscle.name != options.muscle) continue;
+    found = true;
     const auto& mesh = s.model.find_mesh(muscle.mesh_part)->mesh;
     const size_t o = s.region(muscle.origin_region), in = s.region(muscle.insertion_region);
     const MuscleDeformer off(mesh, s.rest_lines[m], muscle.origin_area, muscle.insertion_area);
@@ -94,8 +99,8 @@ void run_deformation_bench(const Sweep& s, bool peer, int frame_stride) {
     for (size_t i = 0; i < off.attachment().size(); ++i)
       if (off.attachment()[i] >= 0) handles.push_back(static_cast<Eigen::Index>(i));
     std::vector<std::vector<Eigen::Vector3d>> targets;
-    for (size_t k = 0; k < s.frames.size(); k += stride) {
-      const auto& f = s.frames[k];
+    for (size_t k = 0; k < s.frames.size() * static_cast<size_t>(std::max(options.repeat, 1)); k += stride) {
+      const auto& f = s.frames[k % s.frames.size()];
       w_off.add(off.deform(f.lines[m], f.region_motions[o], f.region_motions[in]), mesh.vertex_count());
       for (size_t b = 0; b < bone_slots.size(); ++b) bone_slots[b].motion = f.region_motions[bone_regions[b]];
       const auto g = on.deform(f.lines[m], f.region_motions[o], f.region_motions[in], bone_slots);
@@ -118,6 +123,7 @@ void run_deformation_bench(const Sweep& s, bool peer, int frame_stride) {
          peer && peer_error.empty() ? &arap : nullptr, peer_error);
     emit(s, muscle.name, "deform_impenetrable_ms_per_frame", w_on, mesh.vertex_count(), 50.0, nullptr);
   }
+  if (!found) throw std::invalid_argument("no muscle '" + options.muscle + "' in the sweep's model");
 }
 
 }  // namespace bench

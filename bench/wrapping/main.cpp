@@ -41,13 +41,16 @@ int main(int argc, char** argv) {
   CLI::App app{"msk-bench-wrapping: deformation per frame and the wrapping service's sustained rate"};
   bool quick = false, no_peer = false, no_deform = false, no_service = false;
   std::string data_root = bench::default_data_root(repo).string();
-  int stride = 1, domain = -1;
+  int domain = -1;
+  bench::DeformBenchOptions deform;
   bench::ServiceBenchOptions so;
   std::vector<std::string> vendors{"cyclonedds", "fastdds"};
   app.add_flag("--quick", quick, "the phantom, few frames");
   app.add_option("--data-root", data_root, "the shared data folder")->capture_default_str();
-  app.add_option("--stride", stride, "use every n-th frame of the sweep for the per-frame timings")
+  app.add_option("--stride", deform.frame_stride, "use every n-th frame of the sweep for the per-frame timings")
       ->capture_default_str();
+  app.add_option("--repeat", deform.repeat, "passes over the sweep for the per-frame timings")->capture_default_str();
+  app.add_option("--muscle", deform.muscle, "time only this muscle's deformation");
   app.add_flag("--no-peer", no_peer, "skip CGAL's ARAP");
   app.add_flag("--no-deform", no_deform, "skip the per-frame timings");
   app.add_flag("--no-service", no_service, "skip the service on the bus");
@@ -60,7 +63,10 @@ int main(int argc, char** argv) {
     const bench::Sweep sweep = quick ? bench::phantom_sweep(24) : bench::lhdl_sweep(data_root, repo);
     so.domain = domain >= 0 ? domain : 200 + static_cast<int>(getpid() % 30);
     if (quick && app.count("--service-frames") == 0) so.frames = 60;
-    if (!no_deform) guarded("deformation", ok, [&] { bench::run_deformation_bench(sweep, !no_peer, stride); });
+    if (!no_deform) guarded("deformation", ok, [&] { 
+      deform.peer = !no_peer;
+      bench::run_deformation_bench(sweep, deform);
+     });
     if (!no_service)
       for (const auto& v : vendors)
         for (const bool impenetrable : {false, true}) {

@@ -59,6 +59,8 @@ target_link_libraries(fusion_fusion_inverse_kinematics_test PRIVATE msk::atlas m
 target_link_libraries(wrapping_lines_lhdl_test PRIVATE msk::atlas)
 # The LHDL deformation test starts from the atlas manifest.
 target_link_libraries(wrapping_deformation_test PRIVATE msk::atlas)
+# The line evaluator is private to the deformation: its test reads the library's own headers.
+target_include_directories(wrapping_line_evaluator_test PRIVATE ${PROJECT_SOURCE_DIR}/services/wrapping/src)
 # The LHDL harmonic-field test starts from the atlas manifest.
 target_link_libraries(fibres_field_lhdl_test PRIVATE msk::atlas)
 target_link_libraries(fibres_decomposition_lhdl_test PRIVATE msk::atlas)

@@ -75,7 +75,8 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
   const auto nv = static_cast<size_t>(m.n());
   m.line_of.resize(nv);
   m.u.resize(nv);
-  m.rest_frame.resize(nv);
+  m.rest_frame_transposed.resize(nv);
+  m.rest_tangent.resize(nv);
   m.offset.resize(nv);
   m.attachment.assign(nv, -1);
   m.near_bone.assign(nv, 0);
@@ -95,8 +96,11 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
     }
     m.u[i] = best.u;
     Eigen::Vector3d p;
-    detail::evaluate(m.lines[static_cast<size_t>(m.line_of[i])], best.u, p, m.rest_frame[i]);
-    m.offset[i] = m.rest_frame[i].transpose() * (x - p);
+    Eigen::Matrix3d frame;
+    detail::evaluate(m.lines[static_cast<size_t>(m.line_of[i])], best.u, p, frame);
+    m.rest_frame_transposed[i] = frame.transpose();
+    m.rest_tangent[i] = frame.col(0);
+    m.offset[i] = frame.transpose() * (x - p);
     double d_o = std::numeric_limits<double>::infinity(), d_i = d_o;
     for (size_t a = 0; a < origin_area.size(); ++a) {
       const double d = (origin_area[a].position - x).norm();
@@ -124,6 +128,7 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
       if (a > b) std::swap(a, b);
       if (seen.emplace(std::make_pair(a, b), 0).second) m.edges.push_back({a, b});
     }
+  for (const auto& [a, b] : m.edges) m.edge_vector.push_back((m.rest.row(a) - m.rest.row(b)).transpose());
   m.rest_normals = detail::triangle_normals(m.rest, m.triangles);
   m.neighbours.resize(nv);
   for (const auto& [a, b] : m.edges) {
@@ -145,10 +150,11 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
   }
   Eigen::SparseMatrix<double> a(m.n(), m.n());
   a.setFromTriplets(t.begin(), t.end());
-  m.ldlt.compute(a);
-  if (m.ldlt.info() != Eigen::Success)
-    throw std::runtime_error("MuscleDeformer: the factorisation of the " + std::to_string(m.n()) +
-                             "-vertex system failed");
+  try {
+    m.system.emplace(a);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("MuscleDeformer: the " + std::to_string(m.n()) + "-vertex system: " + e.what());
+  }
 }
 
 void MuscleDeformer::Impl::blend_band() {

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -84,12 +85,20 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
   const Impl& m = *impl_;
   const auto& o = m.options;
   check_frame_inputs(m.lines.size(), m.n(), current_lines, origin_motion, insertion_motion, bones);
-  const auto [rotation, target, rhs] = m.guidance(current_lines, origin_motion, insertion_motion);
+  const auto [guided_normal, target, rhs] = m.guidance(current_lines, origin_motion, insertion_motion);
   const auto nv = static_cast<size_t>(m.n());
 
   DeformationFrame out;
-  VertexMatrix x = m.ldlt.solve(rhs);
-  if (o.preserve_volume) out.iterations += m.restore_volume(x, nullptr);
+  VertexMatrix x = m.system->solve(rhs);
+  // The volume of x when the last restoration left it unchanged, so that it is not summed again.
+  std::optional<double> known_volume;
+  const auto restore = [&](const Impl::PushOut* held) {
+    if (!o.preserve_volume) return;
+    const auto r = m.restore_volume(x, held);
+    out.iterations += r.searches;
+    known_volume = r.volume_m3;
+  };
+  restore(nullptr);
   // Detection and push-out passes: each pass finds the vertices inside a bone (their count is
   // penetrating_before on the first pass, penetrating_vertices on the last) and, when pushing
   // out, re-solves their neighbourhood with them pulled to targets outside.
@@ -132,31 +141,39 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
     out.penetrating_vertices = inside;
     if (!resolve || inside == 0) break;
     m.solve_local(x, rhs, push);
-    if (o.preserve_volume) out.iterations += m.restore_volume(x, &push);
+    known_volume.reset();
+    restore(&push);
     // Unfold what the push-out folded before the next pass pushes out what that moved back in.
-    if (m.untangle(x, rotation, {}) && o.preserve_volume) out.iterations += m.restore_volume(x, &push);
+    if (m.untangle(x, guided_normal, {})) {
+      known_volume.reset();
+      restore(&push);
+    }
     ++out.iterations;
   }
 
-  out.inverted_triangles_before = static_cast<int>(m.inverted(x, rotation).size());
+  auto folded_now = m.inverted(x, guided_normal);
+  out.inverted_triangles_before = static_cast<int>(folded_now.size());
   out.inverted_triangles = out.inverted_triangles_before;
   if (out.inverted_triangles_before > 0) {
     // With impenetrability asked for, an untangling that moves vertices back into a bone is
     // undone: the push-out has priority over the folds.
     const VertexMatrix folded = x;
-    if (m.untangle(x, rotation, {})) {
-      if (o.preserve_volume) out.iterations += m.restore_volume(x, &push);
+    const std::optional<double> folded_volume = known_volume;
+    if (m.untangle(x, guided_normal, {}, std::move(folded_now))) {
+      known_volume.reset();
+      restore(&push);
       const int inside = bones.empty() ? -1 : count_inside(x);
       if (o.bone_impenetrability && inside > out.penetrating_vertices) {
         x = folded;
+        known_volume = folded_volume;
       } else {
         out.penetrating_vertices = inside;
-        out.inverted_triangles = static_cast<int>(m.inverted(x, rotation).size());
+        out.inverted_triangles = static_cast<int>(m.inverted(x, guided_normal).size());
       }
     }
   }
 
-  out.volume_m3 = detail::volume(x, m.triangles, x.colwise().mean().transpose());
+  out.volume_m3 = known_volume ? *known_volume : detail::volume(x, m.triangles, x.colwise().mean().transpose());
   out.volume_error_percent = 100 * (out.volume_m3 - m.rest_volume) / m.rest_volume;
   for (size_t i = 0; i < nv; ++i)
     if (m.attachment[i] >= 0) {

@@ -11,54 +11,80 @@ MuscleDeformer::Impl::Guidance MuscleDeformer::Impl::guidance(
     const model::Pose& insertion_motion) const {
   constexpr const char* kWhere = "MuscleDeformer::deform";
   std::vector<detail::FramedLine> now;
-  std::vector<double> stretch;
+  now.reserve(current_lines.size());
+  std::vector<detail::LineEvaluator> at;
+  at.reserve(current_lines.size());
+  std::vector<double> along, across;  // per line: stretch along it and the volume-keeping one across
   for (size_t l = 0; l < current_lines.size(); ++l) {
     now.push_back(detail::current_line(detail::resampled(current_lines[l], options.line_points, l, kWhere), lines[l],
                                        origin_motion.rotation, insertion_motion.rotation));
-    stretch.push_back(now.back().length / lines[l].length);
+    at.emplace_back(now.back());
+    along.push_back(now.back().length / lines[l].length);
+    across.push_back(1 / std::sqrt(along.back()));
   }
+  const std::array<const model::Pose*, 2> bone{&origin_motion, &insertion_motion};
+  const std::array<Eigen::Matrix3d, 2> bone_rotation{origin_motion.rotation.toRotationMatrix(),
+                                                     insertion_motion.rotation.toRotationMatrix()};
 
   const Eigen::Index count = n();
   const auto nv = static_cast<size_t>(count);
   std::vector<Eigen::Matrix3d> local(nv), rotation(nv);
-  VertexMatrix guide(count, 3), target(count, 3);
+  // Rows are read and written through the row-major arrays: Eigen's row blocks of dynamic
+  // matrices cost more than the arithmetic in loops this short.
+  VertexMatrix guide(count, 3), target = VertexMatrix::Zero(count, 3);
+  const auto put = [](VertexMatrix& m, size_t i, const Eigen::Vector3d& v) {
+    double* d = m.data() + 3 * i;
+    d[0] = v.x(), d[1] = v.y(), d[2] = v.z();
+  };
+  const auto rest_at = [&](size_t i) {
+    const double* d = rest.data() + 3 * i;
+    return Eigen::Vector3d(d[0], d[1], d[2]);
+  };
   for (size_t i = 0; i < nv; ++i) {
-    const auto r = static_cast<Eigen::Index>(i);
     if (attachment[i] >= 0) {
-      const model::Pose& bone = attachment[i] == 0 ? origin_motion : insertion_motion;
-      rotation[i] = local[i] = bone.rotation.toRotationMatrix();
-      target.row(r) = (bone * Eigen::Vector3d(rest.row(r).transpose())).transpose();
-      guide.row(r) = target.row(r);
+      const auto b = static_cast<size_t>(attachment[i]);
+      rotation[i] = local[i] = bone_rotation[b];
+      const Eigen::Vector3d t = bone_rotation[b] * rest_at(i) + bone[b]->translation;
+      put(target, i, t);
+      put(guide, i, t);
       continue;
     }
     const auto l = static_cast<size_t>(line_of[i]);
     Eigen::Vector3d p;
     Eigen::Matrix3d f;
-    detail::evaluate(now[l], u[i], p, f);
-    const double s = stretch[l];
-    const Eigen::Vector3d scale(s, 1 / std::sqrt(s), 1 / std::sqrt(s));
-    rotation[i] = f * rest_frame[i].transpose();
-    local[i] = f * scale.asDiagonal() * rest_frame[i].transpose();
-    guide.row(r) = (p + f * scale.cwiseProduct(offset[i])).transpose();
-    target.row(r).setZero();
+    at[l].at(u[i], p, f);
+    const double s = along[l], c = across[l];
+    rotation[i] = f * rest_frame_transposed[i];
+    // f diag(s, c, c) Rᵀ = c f Rᵀ + (s − c) f e₁ (R e₁)ᵀ
+    local[i] = c * rotation[i] + (s - c) * f.col(0) * rest_tangent[i].transpose();
+    const Eigen::Vector3d scaled(s * offset[i].x(), c * offset[i].y(), c * offset[i].z());
+    Eigen::Vector3d g = p + f * scaled;
     if (const double w = bone_blend[i]; w > 0) {
-      const model::Pose& bone = near_bone[i] == 0 ? origin_motion : insertion_motion;
-      const Eigen::Matrix3d rb = bone.rotation.toRotationMatrix();
-      rotation[i] = (1 - w) * rotation[i] + w * rb;
-      local[i] = (1 - w) * local[i] + w * rb;
-      guide.row(r) = (1 - w) * guide.row(r) + w * (bone * Eigen::Vector3d(rest.row(r).transpose())).transpose();
+      const auto b = static_cast<size_t>(near_bone[i]);
+      rotation[i] = (1 - w) * rotation[i] + w * bone_rotation[b];
+      local[i] = (1 - w) * local[i] + w * bone_rotation[b];
+      g = (1 - w) * g + w * (bone_rotation[b] * rest_at(i) + bone[b]->translation);
     }
+    put(guide, i, g);
   }
-  Eigen::MatrixXd rhs =
-      options.guidance_weight * Eigen::MatrixXd(guide) + options.attachment_weight * Eigen::MatrixXd(target);
-  for (const auto& [a, b] : edges) {
-    const Eigen::Vector3d e = 0.5 * (local[static_cast<size_t>(a)] + local[static_cast<size_t>(b)]) *
-                              Eigen::Vector3d((rest.row(a) - rest.row(b)).transpose());
-    rhs.row(a) += e.transpose();
-    rhs.row(b) -= e.transpose();
+  std::vector<Eigen::Vector3d> guided_normal(static_cast<size_t>(triangles.rows()));
+  const int32_t* tri = triangles.data();
+  for (size_t f = 0; f < guided_normal.size(); ++f) {
+    const auto i = static_cast<size_t>(tri[3 * f]), j = static_cast<size_t>(tri[3 * f + 1]),
+               k = static_cast<size_t>(tri[3 * f + 2]);
+    guided_normal[f] = (rotation[i] + rotation[j] + rotation[k]) * rest_normals[f];
+  }
+  VertexMatrix rhs = options.guidance_weight * guide + options.attachment_weight * target;
+  double* out = rhs.data();
+  for (size_t e = 0; e < edges.size(); ++e) {
+    const auto a = static_cast<size_t>(edges[e][0]), b = static_cast<size_t>(edges[e][1]);
+    const Eigen::Vector3d v = 0.5 * ((local[a] + local[b]) * edge_vector[e]);
+    double *ra = out + 3 * a, *rb = out + 3 * b;
+    ra[0] += v.x(), ra[1] += v.y(), ra[2] += v.z();
+    rb[0] -= v.x(), rb[1] -= v.y(), rb[2] -= v.z();
   }
 
-  return {std::move(rotation), std::move(target), std::move(rhs)};
+  return {std::move(guided_normal), std::move(target), std::move(rhs)};
 }
 
 }  // namespace msk::wrapping

@@ -2,10 +2,10 @@
 // The state of a MuscleDeformer, shared by its construction (deformation.cpp) and its
 // per-frame solve (deformation_frame.cpp).
 #include "deformation_internal.hpp"
+#include <geometry/sparse_ldlt.hpp>
 
 #include <wrapping/deformation.hpp>
 
-#include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
 #include <array>
@@ -13,6 +13,7 @@
 #include <functional>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 namespace msk::wrapping {
@@ -43,14 +44,16 @@ struct MuscleDeformer::Impl {
   std::vector<detail::FramedLine> lines;
   std::vector<int> line_of;  ///< per vertex: bound line
   std::vector<double> u;     ///< per vertex: arc-length fraction on it
-  std::vector<Eigen::Matrix3d> rest_frame;
-  std::vector<Eigen::Vector3d> offset;  ///< in the rest frame's coordinates
+  std::vector<Eigen::Matrix3d> rest_frame_transposed;  ///< per vertex: its line's frame at u, transposed
+  std::vector<Eigen::Vector3d> rest_tangent;           ///< per vertex: that frame's first column
+  std::vector<Eigen::Vector3d> offset;                 ///< in the rest frame's coordinates
   std::vector<int> attachment;          ///< -1 free, 0 origin, 1 insertion
   std::vector<int> near_bone;           ///< per vertex: nearer attachment bone (0, 1)
   std::vector<double> bone_blend;       ///< per free vertex: weight of that bone's motion
   std::vector<std::array<Eigen::Index, 2>> edges;
+  std::vector<Eigen::Vector3d> edge_vector;  ///< per edge {a, b}: rest a − rest b
   std::vector<Eigen::Vector3d> rest_normals;
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  std::optional<geometry::SparseLdlt> system;  ///< the energy's matrix, factorised once
 
   std::vector<std::vector<Eigen::Index>> neighbours;  ///< one-ring per vertex
 
@@ -66,16 +69,17 @@ struct MuscleDeformer::Impl {
   /// vertex is held where x has it. A small sparse system factorised per call: the influence
   /// of a constraint decays within a few rings, and the pushed regions are a small part of
   /// the surface. `rhs` is the full system's right-hand side of the frame.
-  void solve_local(VertexMatrix& x, const Eigen::MatrixXd& rhs, const PushOut& push) const;
+  void solve_local(VertexMatrix& x, const VertexMatrix& rhs, const PushOut& push) const;
 
   Eigen::Index n() const { return rest.rows(); }
 
-  /// A frame's guidance: per vertex the rotation of its local map, the attachment targets
-  /// (zero rows for free vertices) and the system's right-hand side.
+  /// A frame's guidance: per triangle its rest normal turned by the rotations of its corners'
+  /// local maps (summed, not normalised), the attachment targets (zero rows for free vertices)
+  /// and the system's right-hand side.
   struct Guidance {
-    std::vector<Eigen::Matrix3d> rotation;
+    std::vector<Eigen::Vector3d> guided_normal;
     VertexMatrix target;
-    Eigen::MatrixXd rhs;
+    VertexMatrix rhs;
   };
   /// The guidance of the current lines (resampled, framed with the bones' twist) and bone
   /// motions. \throws std::invalid_argument for a degenerate or non-finite line.
@@ -86,48 +90,31 @@ struct MuscleDeformer::Impl {
   /// vertex and a smoothstep weight from 1 there to 0 at options.attachment_band_m.
   void blend_band();
 
-  /// The triangles whose normal turned more than 90° from their guidance rotation applied to
-  /// the rest normal (rotation: per vertex).
-  std::vector<Eigen::Index> inverted(const VertexMatrix& x, const std::vector<Eigen::Matrix3d>& rotation) const;
+  /// The triangles whose normal turned more than 90° from their guided normal.
+  std::vector<Eigen::Index> inverted(const VertexMatrix& x, const std::vector<Eigen::Vector3d>& guided_normal) const;
 
   /// Moves the listed vertices of x that are inside a bone back out of it.
   using KeepOut = std::function<void(VertexMatrix& x, const std::vector<Eigen::Index>& vertices)>;
 
   /// Up to options.untangle_iterations umbrella steps on the free vertices around inverted
   /// triangles, each followed by keep_out (when set) on the moved vertices; returns whether
-  /// any vertex moved.
-  bool untangle(VertexMatrix& x, const std::vector<Eigen::Matrix3d>& rotation, const KeepOut& keep_out) const;
+  /// any vertex moved. `folded_now`, when not empty, is inverted(x, guided_normal), already known.
+  bool untangle(VertexMatrix& x, const std::vector<Eigen::Vector3d>& guided_normal, const KeepOut& keep_out,
+                std::vector<Eigen::Index> folded_now = {}) const;
 
   /// The last frame's memory, reused by the next frame whose call gets the lock (a concurrent
   /// call works from the rest clearances instead; the results are the same either way).
   mutable std::mutex memory_mutex;
   mutable std::vector<detail::BoneMemory> memory;
 
-  /// Moves x along M⁻¹∂V/∂x (zero at attachments and at pushed-out vertices) to the rest
-  /// volume; returns the searches.
-  int restore_volume(VertexMatrix& x, const PushOut* push) const {
-    const auto held = [&](Eigen::Index i) {
-      return attachment[static_cast<size_t>(i)] >= 0 ||
-             (push != nullptr && !push->slot.empty() && push->slot[static_cast<size_t>(i)] >= 0);
-    };
+  /// What restore_volume did: the line searches taken and the volume of the result (m³).
+  struct VolumeRestored {
     int searches = 0;
-    for (; searches < options.volume_iterations; ++searches) {
-      const double v = detail::volume(x, triangles, x.colwise().mean().transpose());
-      if (std::abs(100 * (v - rest_volume) / rest_volume) <= options.volume_tolerance_percent) break;
-      VertexMatrix g = detail::volume_gradient(x, triangles);
-      for (Eigen::Index i = 0; i < n(); ++i)
-        if (held(i)) g.row(i).setZero();
-      VertexMatrix d = ldlt.solve(g);
-      for (Eigen::Index i = 0; i < n(); ++i)
-        if (held(i)) d.row(i).setZero();
-      auto c = detail::volume_cubic(x, d, triangles);
-      c[0] -= rest_volume;
-      const double lambda = detail::cubic_root_nearest_zero(c);
-      if (!std::isfinite(lambda)) break;
-      x += lambda * d;
-    }
-    return searches;
-  }
+    double volume_m3 = 0;
+  };
+  /// Moves x along M⁻¹∂V/∂x (zero at attachments and at pushed-out vertices) to the rest
+  /// volume (deformation_restore.cpp).
+  VolumeRestored restore_volume(VertexMatrix& x, const PushOut* push) const;
 };
 
 }  // namespace msk::wrapping

@@ -33,6 +33,25 @@ FramedLine current_line(const std::vector<Eigen::Vector3d>& resampled, const Fra
 /// Position and frame at arc-length fraction u (linear / slerp between samples).
 void evaluate(const FramedLine& line, double u, Eigen::Vector3d& position, Eigen::Matrix3d& frame);
 
+/// evaluate() for many parameters on one line: the slerp angle between consecutive frames is
+/// found once per segment, so a parameter costs one sine and cosine. Valid while `line` lives.
+class LineEvaluator {
+ public:
+  explicit LineEvaluator(const FramedLine& line);
+  /// As evaluate(line, u, position, frame), equal to it up to rounding.
+  void at(double u, Eigen::Vector3d& position, Eigen::Matrix3d& frame) const;
+
+ private:
+  struct Segment {
+    double theta = 0;      ///< angle of the shorter arc between the end frames (0: lerp)
+    double cot_theta = 0;  ///< cos θ / sin θ
+    double inv_sin = 0;    ///< 1 / sin θ
+    double sign = 1;       ///< −1 when the end quaternions lie in opposite hemispheres
+  };
+  const FramedLine* line_;
+  std::vector<Segment> segments_;
+};
+
 /// Closest point of the polyline to x: its arc-length fraction and distance.
 struct LineProjection {
   double u = 0;
@@ -43,8 +62,10 @@ LineProjection project(const FramedLine& line, const Eigen::Vector3d& x);
 /// Enclosed volume of (vertices, triangles) about `centre` (m³).
 double volume(const geometry::VertexMatrix& x, const geometry::TriangleMatrix& t, const Eigen::Vector3d& centre);
 
-/// ∂V/∂x: per vertex the sum of (b − a) × (c − a) / 6 over its triangles.
-geometry::VertexMatrix volume_gradient(const geometry::VertexMatrix& x, const geometry::TriangleMatrix& t);
+/// The enclosed volume about `centre` (m³), and into `gradient` ∂V/∂x: per vertex the sum of
+/// (b − a) × (c − a) / 6 over its triangles; one pass over the triangles.
+double volume_and_gradient(const geometry::VertexMatrix& x, const geometry::TriangleMatrix& t,
+                           const Eigen::Vector3d& centre, geometry::VertexMatrix& gradient);
 
 /// Coefficients c0..c3 of V(x + λ d) = c0 + c1 λ + c2 λ² + c3 λ³.
 std::array<double, 4> volume_cubic(const geometry::VertexMatrix& x, const geometry::VertexMatrix& d,

@@ -156,6 +156,46 @@ void evaluate(const FramedLine& line, double u, Eigen::Vector3d& position, Eigen
   frame = line.frames[k].slerp(s, line.frames[k + 1]).toRotationMatrix();
 }
 
+LineEvaluator::LineEvaluator(const FramedLine& line) : line_(&line) {
+  // The same branches as Eigen's Quaternion::slerp, so at() agrees with evaluate().
+  const double one = 1 - std::numeric_limits<double>::epsilon();
+  for (size_t k = 0; k + 1 < line.frames.size(); ++k) {
+    const double d = line.frames[k].dot(line.frames[k + 1]);
+    Segment s;
+    s.sign = d < 0 ? -1 : 1;
+    if (std::abs(d) < one) {
+      s.theta = std::acos(std::abs(d));
+      const double sin_theta = std::sin(s.theta);
+      s.inv_sin = 1 / sin_theta;
+      s.cot_theta = std::cos(s.theta) / sin_theta;
+    }
+    segments_.push_back(s);
+  }
+}
+
+void LineEvaluator::at(double u, Eigen::Vector3d& position, Eigen::Matrix3d& frame) const {
+  const FramedLine& line = *line_;
+  // The points are nearly evenly spaced, so the segment is found a step or two from u's
+  // share of the count: the last k with u[k] <= u, as upper_bound would give, within [0, n − 2].
+  const size_t last = line.u.size() - 2;
+  auto k = static_cast<size_t>(std::clamp(u * static_cast<double>(last + 1), 0.0, static_cast<double>(last)));
+  while (k > 0 && line.u[k] > u) --k;
+  while (k < last && line.u[k + 1] <= u) ++k;
+  const double du = line.u[k + 1] - line.u[k];
+  const double t = du > 0 ? std::clamp((u - line.u[k]) / du, 0.0, 1.0) : 0.0;
+  position = line.points[k] + t * (line.points[k + 1] - line.points[k]);
+  const Segment& s = segments_[k];
+  double scale0 = 1 - t, scale1 = t;
+  if (s.theta > 0) {
+    // sin((1 − t)θ) / sin θ = cos tθ − cot θ sin tθ: one sine and cosine per call.
+    const double st = std::sin(t * s.theta), ct = std::cos(t * s.theta);
+    scale0 = ct - s.cot_theta * st;
+    scale1 = st * s.inv_sin;
+  }
+  const Eigen::Quaterniond q(scale0 * line.frames[k].coeffs() + s.sign * scale1 * line.frames[k + 1].coeffs());
+  frame = q.toRotationMatrix();
+}
+
 LineProjection project(const FramedLine& line, const Eigen::Vector3d& x) {
   LineProjection best{0, std::numeric_limits<double>::infinity()};
   for (size_t i = 0; i + 1 < line.points.size(); ++i) {

@@ -7,7 +7,7 @@
 
 namespace msk::wrapping {
 
-void MuscleDeformer::Impl::solve_local(VertexMatrix& x, const Eigen::MatrixXd& rhs, const PushOut& push) const {
+void MuscleDeformer::Impl::solve_local(VertexMatrix& x, const VertexMatrix& rhs, const PushOut& push) const {
   // The free region: breadth-first from the pushed vertices, attachments left fixed.
   std::vector<Eigen::Index> local(static_cast<size_t>(n()), -1);
   std::vector<Eigen::Index> free;
@@ -32,7 +32,7 @@ void MuscleDeformer::Impl::solve_local(VertexMatrix& x, const Eigen::MatrixXd& r
   // w_c t_i + Σ_fixed x_j (the full system's rows with the fixed neighbours moved right).
   const auto k = static_cast<Eigen::Index>(free.size());
   std::vector<Eigen::Triplet<double>> t;
-  Eigen::MatrixXd b(k, 3);
+  VertexMatrix b(k, 3);
   for (Eigen::Index r = 0; r < k; ++r) {
     const Eigen::Index v = free[static_cast<size_t>(r)];
     const auto& ring = neighbours[static_cast<size_t>(v)];
@@ -52,11 +52,13 @@ void MuscleDeformer::Impl::solve_local(VertexMatrix& x, const Eigen::MatrixXd& r
   }
   Eigen::SparseMatrix<double> a(k, k);
   a.setFromTriplets(t.begin(), t.end());
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(a);
-  if (solver.info() != Eigen::Success)
-    throw std::runtime_error("MuscleDeformer::deform: the push-out system of " + std::to_string(k) +
-                             " vertices could not be factorised");
-  const Eigen::MatrixXd y = solver.solve(b);
+  VertexMatrix y;
+  try {
+    y = geometry::SparseLdlt(a).solve(b);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error("MuscleDeformer::deform: the push-out system of " + std::to_string(k) + " vertices: " +
+                             e.what());
+  }
   for (Eigen::Index r = 0; r < k; ++r) x.row(free[static_cast<size_t>(r)]) = y.row(r);
 }
 

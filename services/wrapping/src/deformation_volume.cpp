@@ -10,8 +10,6 @@
 namespace msk::wrapping::detail {
 namespace {
 
-Eigen::Vector3d row(const geometry::VertexMatrix& x, Eigen::Index i) { return x.row(i).transpose(); }
-
 /// Neumaier-compensated sum.
 struct Sum {
   double s = 0, c = 0;
@@ -23,40 +21,73 @@ struct Sum {
   double value() const { return s + c; }
 };
 
+/// A corner of a triangle about a centre, by value: plain arithmetic on the row-major arrays
+/// compiles to far less than Eigen maps do in these loops.
+struct Corner {
+  double x, y, z;
+};
+Corner corner(const double* p, int32_t vertex, const Eigen::Vector3d& centre) {
+  const double* v = p + 3 * static_cast<Eigen::Index>(vertex);
+  return {v[0] - centre.x(), v[1] - centre.y(), v[2] - centre.z()};
+}
+Corner cross(const Corner& a, const Corner& b) {
+  return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x};
+}
+double dot(const Corner& a, const Corner& b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+Corner plus(const Corner& a, const Corner& b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+
 }  // namespace
 
 double volume(const geometry::VertexMatrix& x, const geometry::TriangleMatrix& t, const Eigen::Vector3d& centre) {
   Sum v;
+  const int32_t* tri = t.data();
   for (Eigen::Index f = 0; f < t.rows(); ++f) {
-    const Eigen::Vector3d a = row(x, t(f, 0)) - centre, b = row(x, t(f, 1)) - centre, c = row(x, t(f, 2)) - centre;
-    v.add(a.dot(b.cross(c)));
+    const Corner a = corner(x.data(), tri[3 * f], centre), b = corner(x.data(), tri[3 * f + 1], centre),
+                 c = corner(x.data(), tri[3 * f + 2], centre);
+    v.add(dot(a, cross(b, c)));
   }
   return v.value() / 6;
 }
 
-geometry::VertexMatrix volume_gradient(const geometry::VertexMatrix& x, const geometry::TriangleMatrix& t) {
-  geometry::VertexMatrix g = geometry::VertexMatrix::Zero(x.rows(), 3);
+double volume_and_gradient(const geometry::VertexMatrix& x, const geometry::TriangleMatrix& t,
+                           const Eigen::Vector3d& centre, geometry::VertexMatrix& gradient) {
+  gradient.setZero(x.rows(), 3);
+  double* g = gradient.data();
+  Sum v;
+  const int32_t* tri = t.data();
   for (Eigen::Index f = 0; f < t.rows(); ++f) {
-    const Eigen::Vector3d a = row(x, t(f, 0)), b = row(x, t(f, 1)), c = row(x, t(f, 2));
-    const Eigen::Vector3d n = (b - a).cross(c - a) / 6;  // area normal / 3
-    for (int k = 0; k < 3; ++k) g.row(t(f, k)) += n.transpose();
+    const Corner a = corner(x.data(), tri[3 * f], centre), b = corner(x.data(), tri[3 * f + 1], centre),
+                 c = corner(x.data(), tri[3 * f + 2], centre);
+    v.add(dot(a, cross(b, c)));
+    // The area normal (b − a) × (c − a); a third of its half per corner.
+    const Corner n = cross({b.x - a.x, b.y - a.y, b.z - a.z}, {c.x - a.x, c.y - a.y, c.z - a.z});
+    for (int k = 0; k < 3; ++k) {
+      double* gk = g + 3 * static_cast<Eigen::Index>(tri[3 * f + k]);
+      gk[0] += n.x / 6, gk[1] += n.y / 6, gk[2] += n.z / 6;
+    }
   }
-  return g;
+  return v.value() / 6;
 }
 
 std::array<double, 4> volume_cubic(const geometry::VertexMatrix& x, const geometry::VertexMatrix& d,
                                    const geometry::TriangleMatrix& t) {
   const Eigen::Vector3d centre = x.colwise().mean().transpose();
-  Sum c0, c1, c2, c3;
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+  // Only c0 meets the rest volume in a difference that cancels; the others are summed plainly.
+  Sum c0;
+  double c1 = 0, c2 = 0, c3 = 0;
+  const int32_t* tri = t.data();
   for (Eigen::Index f = 0; f < t.rows(); ++f) {
-    const Eigen::Vector3d a = row(x, t(f, 0)) - centre, b = row(x, t(f, 1)) - centre, c = row(x, t(f, 2)) - centre;
-    const Eigen::Vector3d da = row(d, t(f, 0)), db = row(d, t(f, 1)), dc = row(d, t(f, 2));
-    c0.add(a.dot(b.cross(c)));
-    c1.add(da.dot(b.cross(c)) + a.dot(db.cross(c)) + a.dot(b.cross(dc)));
-    c2.add(a.dot(db.cross(dc)) + da.dot(b.cross(dc)) + da.dot(db.cross(c)));
-    c3.add(da.dot(db.cross(dc)));
+    const int32_t i = tri[3 * f], j = tri[3 * f + 1], k = tri[3 * f + 2];
+    const Corner a = corner(x.data(), i, centre), b = corner(x.data(), j, centre), c = corner(x.data(), k, centre);
+    const Corner da = corner(d.data(), i, zero), db = corner(d.data(), j, zero), dc = corner(d.data(), k, zero);
+    const Corner bc = cross(b, c), dbdc = cross(db, dc), dbc = cross(db, c), bdc = cross(b, dc);
+    c0.add(dot(a, bc));
+    c1 += dot(da, bc) + dot(a, plus(dbc, bdc));
+    c2 += dot(a, dbdc) + dot(da, plus(bdc, dbc));
+    c3 += dot(da, dbdc);
   }
-  return {c0.value() / 6, c1.value() / 6, c2.value() / 6, c3.value() / 6};
+  return {c0.value() / 6, c1 / 6, c2 / 6, c3 / 6};
 }
 
 double cubic_root_nearest_zero(const std::array<double, 4>& c) {
@@ -108,7 +139,7 @@ double cubic_root_nearest_zero(const std::array<double, 4>& c) {
 std::vector<Eigen::Vector3d> triangle_normals(const geometry::VertexMatrix& x, const geometry::TriangleMatrix& t) {
   std::vector<Eigen::Vector3d> n(static_cast<size_t>(t.rows()));
   for (Eigen::Index f = 0; f < t.rows(); ++f) {
-    const Eigen::Vector3d a = row(x, t(f, 0)), b = row(x, t(f, 1)), c = row(x, t(f, 2));
+    const Eigen::Vector3d a = x.row(t(f, 0)).transpose(), b = x.row(t(f, 1)).transpose(), c = x.row(t(f, 2)).transpose();
     const Eigen::Vector3d m = (b - a).cross(c - a);
     const double l = m.norm();
     n[static_cast<size_t>(f)] = l > 0 ? Eigen::Vector3d(m / l) : Eigen::Vector3d::Zero();

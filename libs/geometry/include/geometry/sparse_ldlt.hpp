@@ -1,0 +1,44 @@
+#pragma once
+/// \file An LDLᵀ factorisation of a sparse symmetric positive definite matrix over the vertices
+/// of a mesh, whose solve takes a vertex block (n × 3, row-major: the three coordinates of every
+/// vertex as right-hand sides) in one sweep of the factor. The factor is read once per direction
+/// instead of once per column, and each of its entries updates a vertex's three coordinates,
+/// which lie next to each other in memory. Factorise once, solve per frame.
+#include <geometry/triangle_mesh.hpp>
+
+#include <Eigen/SparseCore>
+
+#include <cstdint>
+#include <vector>
+
+namespace msk::geometry {
+
+class SparseLdlt {
+ public:
+  /// Factorises `a` (square, symmetric positive definite; only its lower triangle is read)
+  /// with a fill-reducing ordering (AMD).
+  /// \throws std::invalid_argument when `a` is not square; std::runtime_error naming the size
+  ///   when the factorisation fails (`a` is not positive definite).
+  explicit SparseLdlt(const Eigen::SparseMatrix<double>& a);
+
+  /// a⁻¹ b, every column of b a right-hand side (b.rows() == size()); units those of b over a's.
+  /// \throws std::invalid_argument for a row count mismatch.
+  VertexMatrix solve(const VertexMatrix& b) const;
+
+  /// Rows (and columns) of the matrix.
+  Eigen::Index size() const noexcept { return static_cast<Eigen::Index>(inverse_diagonal_.size()); }
+  /// Stored entries of the strictly lower factor: its fill, which a solve's time follows.
+  Eigen::Index factor_entries() const noexcept { return static_cast<Eigen::Index>(value_.size()); }
+
+ private:
+  std::vector<int32_t> permuted_;      ///< position in the factor's order of each row of b
+  std::vector<int32_t> column_start_;  ///< strictly lower factor, compressed by column
+  std::vector<int32_t> row_;
+  std::vector<double> value_;
+  std::vector<double> inverse_diagonal_;
+};
+
+/// a⁻¹ b for one right-hand side block: SparseLdlt(a).solve(b). Throws as those do.
+VertexMatrix solve_spd(const Eigen::SparseMatrix<double>& a, const VertexMatrix& b);
+
+}  // namespace msk::geometry
