@@ -334,6 +334,58 @@ TEST_P(FibresNodeOnBus, TwoShardsTogetherPublishEveryMuscleOnce) {
   EXPECT_NE(first.report().message.find("shard 1/2"), std::string::npos) << first.report().message;
 }
 
+// A second model revision that changes only the first muscle's fibre count and moves the
+// second muscle (its surface and areas, by a dyadic shift): the first and every untouched
+// muscle are decomposed again from the very basis kept from revision 1 (the same object), the
+// moved one from a new basis, and every decomposition equals a cold one exactly.
+TEST_P(FibresNodeOnBus, ANewRevisionReusesTheBasesOfUnchangedMuscles) {
+  const fibres::FibresNodeOptions options{};
+  Rig rig(writer_side(), reader_side(), options);
+  ASSERT_TRUE(rig.start());
+  ASSERT_GE(rig.model.muscles.size(), 3u);
+  std::map<std::string, std::shared_ptr<const fibres::DecompositionBasis>> kept;
+  for (const auto& mu : rig.model.muscles) {
+    const auto d = rig.node.decomposition(mu.name);
+    ASSERT_NE(d, nullptr) << mu.name;
+    EXPECT_FALSE(d->reused_basis()) << mu.name;
+    kept[mu.name] = d->basis();
+  }
+  EXPECT_EQ(rig.node.counters().bases_reused, 0u);
+
+  auto next = rig.model;
+  next.revision += 1;
+  auto& recounted = next.muscles[0];
+  recounted.fibre_count += 7;
+  auto& moved = next.muscles[1];
+  const Eigen::RowVector3d shift(0x1p-8, -0x1p-9, 0x1p-10);
+  for (auto& part : next.meshes)
+    if (part.name == moved.mesh_part) part.mesh.vertices.rowwise() += shift;
+  for (auto* area : {&moved.origin_area, &moved.insertion_area})
+    for (auto& l : *area) l.position += shift.transpose();
+  rig.client.models.publish(next);
+  ASSERT_TRUE(wait_until(
+      [&] { return rig.node.spin_once(std::chrono::milliseconds(5)), rig.node.model()->revision == next.revision; },
+      kWait));
+  ASSERT_TRUE(rig.node.wait_idle(kWait));
+
+  for (const auto& mu : rig.node.model()->muscles) {
+    const auto d = rig.node.decomposition(mu.name);
+    ASSERT_NE(d, nullptr) << mu.name << ": " << rig.node.last_error();
+    const bool same_surface = mu.name != moved.name;
+    EXPECT_EQ(d->reused_basis(), same_surface) << mu.name;
+    EXPECT_EQ(d->basis() == kept.at(mu.name), same_surface) << mu.name;
+    const auto cold = reference(*rig.node.model(), mu, options);
+    EXPECT_EQ(d->rest().fibres, cold.fibres) << mu.name;
+    EXPECT_EQ(d->rest().points, cold.points) << mu.name;
+    EXPECT_EQ(d->rest().lengths, cold.lengths) << mu.name;
+  }
+  EXPECT_EQ(rig.node.decomposition(recounted.name)->rest().fibres, static_cast<int>(recounted.fibre_count));
+  const auto c = rig.node.counters();
+  EXPECT_EQ(c.bases_reused, rig.model.muscles.size() - 1);
+  EXPECT_EQ(c.decompositions, 2 * rig.model.muscles.size());
+  EXPECT_EQ(c.muscle_errors + c.bad_samples, 0u) << rig.node.last_error();
+}
+
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, FibresNodeOnBus, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);
 
 }  // namespace

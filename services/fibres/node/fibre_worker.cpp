@@ -6,11 +6,12 @@
 namespace msk::fibres {
 
 FibreWorker::FibreWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle, FibresNodeOptions options,
-                         Done done, size_t queue)
+                         Done done, size_t queue, std::shared_ptr<BasisCache> bases)
     : model_(std::move(model)),
       muscle_(muscle),
       options_(std::move(options)),
       done_(std::move(done)),
+      bases_(std::move(bases)),
       mailbox_(queue),
       thread_([this](std::stop_token stop) { run(stop); }) {}
 
@@ -60,7 +61,7 @@ void FibreWorker::decompose() {
   std::shared_ptr<MuscleDecomposition> decomposition;
   std::string error;
   try {
-    decomposition = std::make_shared<MuscleDecomposition>(*model_, muscle_, options_);
+    decomposition = std::make_shared<MuscleDecomposition>(*model_, muscle_, options_, bases_.get());
   } catch (const std::exception& e) {
     error = e.what();  // names the muscle
   }

@@ -62,12 +62,14 @@ class FibreWorker {
  public:
   using Done = std::function<void(const FibreResult&)>;
 
-  /// Starts the thread, which decomposes muscle `muscle` of `model` first; a decomposition
-  /// failure is kept and reported with every frame posted. `done` is called on the worker
-  /// thread for every frame. `queue` 0: live; N: lossless with up to N frames waiting.
-  /// Precondition: muscle < model->muscles.size(), model not null.
+  /// Starts the thread, which decomposes muscle `muscle` of `model` first (from the basis
+  /// `bases` kept for its surface and areas when there is one, else storing the one it builds
+  /// there; null: no reuse); a decomposition failure is kept and reported with every frame
+  /// posted. `done` is called on the worker thread for every frame. `queue` 0: live; N:
+  /// lossless with up to N frames waiting. Precondition: muscle < model->muscles.size(), model
+  /// not null.
   FibreWorker(std::shared_ptr<const model::PatientModel> model, size_t muscle, FibresNodeOptions options, Done done,
-              size_t queue = 0);
+              size_t queue = 0, std::shared_ptr<BasisCache> bases = nullptr);
   /// Stops the thread (see stop()).
   ~FibreWorker();
   FibreWorker(const FibreWorker&) = delete;
@@ -107,6 +109,7 @@ class FibreWorker {
   size_t muscle_;
   FibresNodeOptions options_;
   Done done_;
+  std::shared_ptr<BasisCache> bases_;
   std::shared_ptr<MuscleDecomposition> decomposition_;  ///< written once by the thread, under mutex_
   std::string error_;                                   ///< the decomposition's failure, under mutex_
   FibreFrame frame_;                                    ///< the thread's output buffer (allocated once)

@@ -44,6 +44,7 @@ FibresCounters FibresNode::counters() const {
   FibresCounters c = counters_;
   c.decompositions = retired_decompositions_;
   c.dropped = retired_dropped_;
+  c.bases_reused = bases_->reuses();
   for (const auto& w : workers_) {
     c.decompositions += w->decomposition() ? 1 : 0;
     c.dropped += w->dropped();
@@ -102,11 +103,15 @@ void FibresNode::rebuild(model::PatientModel m) {
   if (const auto missing = options_.share.missing(*model_); !missing.empty())
     fail("model '" + model_->subject + "' has no muscle " + model::join_names(missing), false);
   std::vector<std::unique_ptr<FibreWorker>> workers;
-  for (size_t k : options_.share.select(*model_)) {
+  const auto selected = options_.share.select(*model_);
+  std::set<std::string> names;
+  for (size_t k : selected) names.insert(model_->muscles[k].name);
+  bases_->keep_only(names);
+  for (size_t k : selected) {
     muscle_index_[model_->muscles[k].name] = workers.size();
     other_shares_.erase(model_->muscles[k].name);
     workers.push_back(std::make_unique<FibreWorker>(
-        model_, k, options_, [this](const FibreResult& r) { finished(r); }, worker_queue_));
+        model_, k, options_, [this](const FibreResult& r) { finished(r); }, worker_queue_, bases_));
   }
   std::lock_guard lock(mutex_);
   workers_ = std::move(workers);

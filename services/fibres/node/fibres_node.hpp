@@ -1,6 +1,8 @@
 #pragma once
 // The fibres service on the bus: follows the patient model (model/*), decomposes each muscle
-// once per model revision (on the muscle's own worker thread, off the bus threads), and for
+// once per model revision (on the muscle's own worker thread, off the bus threads; a muscle
+// whose rest surface and areas a new revision left as they were reuses its kept harmonic
+// field, tracer and signed distance, so only its contours and mapping are redone), and for
 // every input frame publishes each muscle's fibres on muscle/fibres: in the embedded mode from
 // the deformed surfaces on muscle/mesh (as the wrapping service publishes them), in the
 // kinematic mode from the region poses on motion/regions. A bad sample is reported by name
@@ -46,6 +48,8 @@ struct FibresCounters {
   uint64_t fibre_sets_out = 0;  ///< muscle/fibres samples written
   uint64_t dropped = 0;         ///< frames a newer one replaced before they were evaluated
   uint64_t decompositions = 0;  ///< muscles decomposed (every revision followed)
+  /// Of them, decomposed from the basis kept for an unchanged rest surface and areas.
+  uint64_t bases_reused = 0;
   uint64_t muscle_errors = 0;   ///< frames a muscle could not evaluate (or not decompose)
   uint64_t bad_samples = 0;     ///< input samples refused before evaluation
   double mean_latency_s = 0;    ///< source stamp to fibre set written, over the sets written
@@ -141,6 +145,8 @@ class FibresNode {
   /// values (null when the model's joints cannot give them).
   std::unique_ptr<wrapping::MomentArmSolver> arms_;
   std::map<std::string, double> coordinates_;
+  /// The share's muscles' bases, kept across revisions (the workers look up and store).
+  std::shared_ptr<BasisCache> bases_ = std::make_shared<BasisCache>();
   std::vector<std::unique_ptr<FibreWorker>> workers_;  ///< one per muscle of the share, model order
   std::map<std::string, size_t> muscle_index_;         ///< the share's muscles' workers
   std::set<std::string> other_shares_;                 ///< the model's muscles outside the share

@@ -8,13 +8,23 @@
 namespace msk::fibres {
 namespace {
 
-FibreSet decompose_muscle(const model::PatientModel& m, const model::Muscle& muscle, const FibresNodeOptions& o) {
+/// The muscle's decomposition under `o`: from the basis `cache` kept for this surface and these
+/// areas when there is one (`basis` gets it, `reused` is set), else built and stored there.
+FibreSet decompose_muscle(const model::PatientModel& m, const model::Muscle& muscle, const FibresNodeOptions& o,
+                          BasisCache* cache, std::shared_ptr<const DecompositionBasis>& basis, bool& reused) {
   const model::MeshPart* part = m.find_mesh(muscle.mesh_part);
   if (!part)
     throw std::invalid_argument("muscle " + muscle.name + ": mesh part " + muscle.mesh_part + " is not in the model");
   const DecompositionOptions options = decomposition_options(muscle, o);
   try {
-    return decompose(part->mesh, muscle.origin_area, muscle.insertion_area, options);
+    if (cache)
+      basis =
+          cache->find(muscle.name, part->mesh, muscle.origin_area, muscle.insertion_area, options.attachment_radius_m);
+    reused = basis != nullptr;
+    if (reused) return decompose(*basis, options);
+    auto set = decompose(part->mesh, muscle.origin_area, muscle.insertion_area, options, basis);
+    if (cache) cache->store(muscle.name, basis);
+    return set;
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument("muscle " + muscle.name + ": decomposition into " + std::to_string(options.fibres) +
                                 " x " + std::to_string(options.segments) + " failed: " + e.what());
@@ -30,13 +40,13 @@ bool finite(const model::Pose& p) { return p.rotation.coeffs().allFinite() && p.
 }  // namespace
 
 MuscleDecomposition::MuscleDecomposition(const model::PatientModel& model, size_t muscle,
-                                         const FibresNodeOptions& options)
+                                         const FibresNodeOptions& options, BasisCache* cache)
     : name_(model.muscles.at(muscle).name),
       origin_name_(model.muscles[muscle].origin_region),
       insertion_name_(model.muscles[muscle].insertion_region),
       origin_(model.required_region_index(origin_name_, "muscle " + name_)),
       insertion_(model.required_region_index(insertion_name_, "muscle " + name_)),
-      set_(decompose_muscle(model, model.muscles[muscle], options)),
+      set_(decompose_muscle(model, model.muscles[muscle], options, cache, basis_, reused_basis_)),
       rest_(rest_frame(set_)),
       rest_lengths_(as_floats(rest_.lengths)),
       blending_(rest_, seed_blending_parameter(name_)) {}

@@ -1,6 +1,7 @@
 #pragma once
 // One muscle of one model revision decomposed into fibres once, and its fibres at any frame in
 // either mode: embedded in the deformed surface, or by two-bone blending of the region motions.
+#include "basis_cache.hpp"
 #include "fibres_options.hpp"
 
 #include <fibres/decomposition.hpp>
@@ -9,6 +10,7 @@
 
 #include <model/patient_model.hpp>
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -29,7 +31,11 @@ class MuscleDecomposition {
   /// \throws std::invalid_argument naming the muscle when its mesh part or a region is not in
   ///   the model, a count is out of range, or decompose() refuses the surface or the areas;
   ///   std::runtime_error (named) when the harmonic field cannot be solved.
-  MuscleDecomposition(const model::PatientModel& model, size_t muscle, const FibresNodeOptions& options);
+  /// With `cache`, the muscle's basis is taken from it when one was kept for exactly this rest
+  /// surface, these areas and this attachment radius (the result equals a cold decomposition's
+  /// exactly), and the basis built otherwise is stored there.
+  MuscleDecomposition(const model::PatientModel& model, size_t muscle, const FibresNodeOptions& options,
+                      BasisCache* cache = nullptr);
 
   /// Embedded mode: the fibres on the deformed surface `vertices` (x y z per vertex of the
   /// rest mesh, m, model frame, as muscle/mesh carries them), lengths measured. `out` is
@@ -64,6 +70,10 @@ class MuscleDecomposition {
   double seconds() const { return set_.seconds; }
   /// Levels whose isoline had several loops (the decomposition's own diagnostic).
   int multi_loop_levels() const { return set_.multi_loop_levels; }
+  /// The per-surface part of the decomposition (kept in a BasisCache across revisions).
+  const std::shared_ptr<const DecompositionBasis>& basis() const { return basis_; }
+  /// Whether the basis came from the cache instead of being built for this decomposition.
+  bool reused_basis() const { return reused_basis_; }
   /// Vertices of the rest mesh (what an embedded-mode surface must have).
   Eigen::Index vertex_count() const { return set_.binding.vertex_count(); }
 
@@ -71,6 +81,8 @@ class MuscleDecomposition {
   std::string name_;
   std::string origin_name_, insertion_name_;
   size_t origin_ = 0, insertion_ = 0;  ///< region indices
+  std::shared_ptr<const DecompositionBasis> basis_;
+  bool reused_basis_ = false;
   FibreSet set_;
   FibreFrame rest_;
   std::vector<float> rest_lengths_;

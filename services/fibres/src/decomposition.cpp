@@ -15,7 +15,7 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
-#include <optional>
+#include <memory>
 #include <stdexcept>
 #include <string>
 
@@ -304,19 +304,29 @@ FibreSet decompose(const DecompositionBasis& basis, const DecompositionOptions& 
 }
 
 FibreSet decompose(const geometry::TriangleMesh& muscle, const std::vector<model::Landmark>& origin_area,
-                   const std::vector<model::Landmark>& insertion_area, const DecompositionOptions& options) {
+                   const std::vector<model::Landmark>& insertion_area, const DecompositionOptions& options,
+                   std::shared_ptr<const DecompositionBasis>& kept) {
   const auto start = std::chrono::steady_clock::now();
   // The template's weights need no surface: they are computed while the basis is built.
   const FibreTemplate fibre_template = checked_template(options);
   auto weights = detail::start_beside([&] { return template_weights(fibre_template, options); });
-  std::optional<DecompositionBasis> basis;
+  std::shared_ptr<const DecompositionBasis> basis;
   try {
-    basis.emplace(muscle, origin_area, insertion_area, options.attachment_radius_m);
+    basis =
+        std::make_shared<const DecompositionBasis>(muscle, origin_area, insertion_area, options.attachment_radius_m);
   } catch (...) {
     weights.wait();
     throw;
   }
-  return decompose_with(*basis, options, weights.get(), start);
+  auto out = decompose_with(*basis, options, weights.get(), start);
+  kept = std::move(basis);
+  return out;
+}
+
+FibreSet decompose(const geometry::TriangleMesh& muscle, const std::vector<model::Landmark>& origin_area,
+                   const std::vector<model::Landmark>& insertion_area, const DecompositionOptions& options) {
+  std::shared_ptr<const DecompositionBasis> dropped;
+  return decompose(muscle, origin_area, insertion_area, options, dropped);
 }
 
 }  // namespace msk::fibres

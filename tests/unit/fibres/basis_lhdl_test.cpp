@@ -61,6 +61,24 @@ TEST(DecompositionBasis, KeptBasisGivesTheOneOffDecompositionExactly) {
   EXPECT_THROW(fibres::decompose(basis, {.fibres = 0}), std::invalid_argument);
 }
 
+TEST(DecompositionBasis, TheOneOffFormKeepsTheBasisItBuilt) {
+  const auto& model = test_data::lhdl_model();
+  const auto& muscle = *model.find_muscle("iliacus_r");
+  const auto& mesh = model.find_mesh(muscle.mesh_part)->mesh;
+  std::shared_ptr<const fibres::DecompositionBasis> kept;
+  const fibres::DecompositionOptions options{.fibres = 100, .segments = 15};
+  const auto first = fibres::decompose(mesh, muscle.origin_area, muscle.insertion_area, options, kept);
+  ASSERT_NE(kept, nullptr);
+  EXPECT_TRUE(kept->built_from(mesh, muscle.origin_area, muscle.insertion_area, options.attachment_radius_m));
+  expect_same(first, fibres::decompose(mesh, muscle.origin_area, muscle.insertion_area, options));
+  expect_same(fibres::decompose(*kept, options), first);
+  // A refused decomposition leaves what was kept.
+  const auto* before = kept.get();
+  EXPECT_THROW(fibres::decompose(mesh, muscle.origin_area, muscle.insertion_area, {.fibres = 0}, kept),
+               std::invalid_argument);
+  EXPECT_EQ(kept.get(), before);
+}
+
 TEST(IsolineTracer, AllLevelsAtOnceGiveIsolinesLoops) {
   const auto c = test_data::make_cylinder(kRadius, kLength, 24, 40, true);
   const auto& model = test_data::lhdl_model();

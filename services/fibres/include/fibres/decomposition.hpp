@@ -13,6 +13,7 @@
 
 #include <Eigen/Core>
 
+#include <memory>
 #include <vector>
 
 namespace msk::fibres {
@@ -57,6 +58,14 @@ struct FibreSet {
 /// \throws std::runtime_error when the field cannot be solved.
 FibreSet decompose(const geometry::TriangleMesh& muscle, const std::vector<model::Landmark>& origin_area,
                    const std::vector<model::Landmark>& insertion_area, const DecompositionOptions& options = {});
+
+/// As the one-off form above, and leaves the basis it built in `kept` (replacing what `kept`
+/// held), so a caller can decompose the same surface and areas again from it (decompose(*kept,
+/// …)) after checking kept->built_from(…). `kept` is left as it was when this throws.
+/// \throws what the one-off form throws.
+FibreSet decompose(const geometry::TriangleMesh& muscle, const std::vector<model::Landmark>& origin_area,
+                   const std::vector<model::Landmark>& insertion_area, const DecompositionOptions& options,
+                   std::shared_ptr<const DecompositionBasis>& kept);
 
 /// Decomposes the basis's muscle with `options` (the per-surface work done once in the basis;
 /// the result equals the one-off form's exactly). Several calls may share one basis
