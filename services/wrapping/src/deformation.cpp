@@ -45,6 +45,7 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
   const auto& o = options;
   if (!(o.attachment_radius_m >= 0) || !(o.attachment_weight > 0) || !(o.guidance_weight > 0) ||
       !(o.collision_weight > 0) || !(o.collision_margin_m >= 0) || !(o.attachment_band_m >= 0) || o.line_points < 2 ||
+      !(o.obstacle_grid_m >= 0) ||
       o.volume_iterations < 0 || o.collision_passes < 0 || o.collision_rings < 0 || o.untangle_iterations < 0 ||
       !(o.volume_tolerance_percent >= 0))
     throw std::invalid_argument(

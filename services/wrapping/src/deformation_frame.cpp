@@ -15,22 +15,47 @@ using geometry::VertexMatrix;
 
 namespace {
 
+/// The signed distance of p from the bone, or nothing when p is certainly outside; what is
+/// known is remembered. A point the bone's distance grid puts certainly outside needs no
+/// query; one it puts certainly inside needs none either unless `exact` (a push-out target
+/// needs its nearest point), and then no side test.
+std::optional<geometry::SignedDistance> distance_from(const geometry::AabbTree& tree, detail::BoneMemory& known,
+                                                      size_t vertex, const Eigen::Vector3d& p, bool exact) {
+  known.point[vertex] = p;
+  geometry::SignedDistance d;
+  if (known.grid) {
+    const auto bound = known.grid->bounds(p);
+    if (bound.lower > 0) {
+      known.value[vertex] = bound.lower;  // a lower bound serves the Lipschitz skip as well
+      return std::nullopt;
+    }
+    if (bound.upper < 0) {
+      if (exact) d.closest = tree.closest_point(p);
+      d.value = exact ? -d.closest.distance : bound.upper;
+      known.value[vertex] = d.value;
+      return d;
+    }
+  }
+  d = tree.signed_distance(p);
+  known.value[vertex] = d.value;
+  return d;
+}
+
 /// The bone containing vertex `vertex` at x (its index) and the pushed-out target, or -1;
-/// what each query finds is remembered.
+/// what each query finds is remembered. `to_bone[b]` is bones[b].motion's inverse.
 int inside_bone(const Eigen::Vector3d& x, size_t vertex, std::span<const BoneObstacle> bones,
-                std::vector<detail::BoneMemory>& memory, double margin, Eigen::Vector3d* target) {
+                const std::vector<Eigen::Isometry3d>& to_bone, std::vector<detail::BoneMemory>& memory, double margin,
+                Eigen::Vector3d* target) {
   for (size_t b = 0; b < bones.size(); ++b) {
-    const Eigen::Vector3d p = bones[b].motion.inverse() * x;
+    const Eigen::Vector3d p = to_bone[b] * x;
     if (!bones[b].tree->bounds().contains(p)) continue;
     auto& known = memory[b];
-    if ((p - known.point[vertex]).norm() < known.clearance[vertex]) continue;
-    const auto d = bones[b].tree->signed_distance(p);
-    known.point[vertex] = p;
-    known.clearance[vertex] = std::max(d.value, 0.0);
-    if (!(d.value < 0)) continue;
+    if (const double v = known.value[vertex]; v > 0 && (p - known.point[vertex]).squaredNorm() < v * v) continue;
+    const auto d = distance_from(*bones[b].tree, known, vertex, p, target != nullptr);
+    if (!d || !(d->value < 0)) continue;
     if (target != nullptr) {
-      const Eigen::Vector3d out = (d.closest.point - p) / d.closest.distance;
-      *target = bones[b].motion * Eigen::Vector3d(d.closest.point + margin * out);
+      const Eigen::Vector3d out = (d->closest.point - p) / d->closest.distance;
+      *target = bones[b].motion * Eigen::Vector3d(d->closest.point + margin * out);
     }
     return static_cast<int>(b);
   }
@@ -38,18 +63,24 @@ int inside_bone(const Eigen::Vector3d& x, size_t vertex, std::span<const BoneObs
 }
 
 /// Seeds the memory of bones it does not hold from the rest clearances (or nothing known).
+/// Only an obstacle given with clearances (a bone's rest tree, kept for the muscle's life) is
+/// remembered from call to call: a neighbour's surface is a new tree every frame, which may
+/// come at the address of the last one.
 void seed_memory(std::vector<detail::BoneMemory>& memory, std::span<const BoneObstacle> bones,
-                 const geometry::VertexMatrix& rest) {
+                 const geometry::VertexMatrix& rest, double grid_m) {
   const auto nv = static_cast<size_t>(rest.rows());
   memory.resize(bones.size());
   for (size_t b = 0; b < bones.size(); ++b) {
     auto& known = memory[b];
-    if (known.tree == bones[b].tree && known.point.size() == nv) continue;
+    if (known.tree == bones[b].tree && known.point.size() == nv && !bones[b].clearance_m.empty()) continue;
     known.tree = bones[b].tree;
+    known.grid.reset();
+    if (grid_m > 0 && !bones[b].clearance_m.empty())
+      known.grid = std::make_unique<geometry::DistanceGrid>(*bones[b].tree, grid_m);
     known.point.resize(nv);
     for (size_t i = 0; i < nv; ++i) known.point[i] = rest.row(static_cast<Eigen::Index>(i)).transpose();
-    known.clearance.assign(nv, 0.0);
-    if (!bones[b].clearance_m.empty()) known.clearance.assign(bones[b].clearance_m.begin(), bones[b].clearance_m.end());
+    known.value.assign(nv, 0.0);
+    if (!bones[b].clearance_m.empty()) known.value.assign(bones[b].clearance_m.begin(), bones[b].clearance_m.end());
   }
 }
 
@@ -106,15 +137,20 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
   std::unique_lock memory_lock(m.memory_mutex, std::try_to_lock);
   std::vector<detail::BoneMemory> own_memory;
   auto& memory = memory_lock.owns_lock() ? m.memory : own_memory;
+  std::vector<Eigen::Isometry3d> to_bone;  // as matrices: applied to every vertex, often
   if (!bones.empty()) {
     push.slot.assign(nv, -1);
-    seed_memory(memory, bones, m.rest);
+    seed_memory(memory, bones, m.rest, o.obstacle_grid_m);
+    for (const auto& b : bones) {
+      const model::Pose inverse = b.motion.inverse();
+      to_bone.push_back(Eigen::Translation3d(inverse.translation) * inverse.rotation);
+    }
   }
   const auto count_inside = [&](const VertexMatrix& v) {
     int count = 0;
     for (size_t i = 0; i < nv; ++i)
       if (m.attachment[i] < 0 &&
-          inside_bone(v.row(static_cast<Eigen::Index>(i)).transpose(), i, bones, memory, 0, nullptr) >= 0)
+          inside_bone(v.row(static_cast<Eigen::Index>(i)).transpose(), i, bones, to_bone, memory, 0, nullptr) >= 0)
         ++count;
     return count;
   };
@@ -125,7 +161,7 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
       Eigen::Vector3d t;
       const auto row = static_cast<Eigen::Index>(i);
       if (m.attachment[i] >= 0 ||
-          inside_bone(x.row(row).transpose(), i, bones, memory, o.collision_margin_m, resolve ? &t : nullptr) < 0)
+          inside_bone(x.row(row).transpose(), i, bones, to_bone, memory, o.collision_margin_m, resolve ? &t : nullptr) < 0)
         continue;
       ++inside;
       if (!resolve) continue;

@@ -2,6 +2,7 @@
 // The state of a MuscleDeformer, shared by its construction (deformation.cpp) and its
 // per-frame solve (deformation_frame.cpp).
 #include "deformation_internal.hpp"
+#include <geometry/distance_grid.hpp>
 #include <geometry/sparse_ldlt.hpp>
 
 #include <wrapping/deformation.hpp>
@@ -24,13 +25,14 @@ void check_pose(const model::Pose& p, const char* what);
 /// resample_polyline with the error prefixed by `where` and the line index.
 std::vector<Eigen::Vector3d> resampled(const std::vector<Eigen::Vector3d>& line, int n, size_t index,
                                        const char* where);
-/// What is known of each vertex's distance from one bone: at `point` (bone rest frame) it
-/// was `clearance` outside (0: unknown or inside). A vertex now less than its clearance
-/// from that point is outside without a query (the distance is 1-Lipschitz).
+/// What is known of each vertex's signed distance from one bone: at `point` (bone rest frame)
+/// it was at least `value` (> 0 outside; ≤ 0 inside or unknown). The distance is
+/// 1-Lipschitz, so a vertex now nearer than `value` to that point is outside without a query.
 struct BoneMemory {
   const geometry::AabbTree* tree = nullptr;
+  std::unique_ptr<geometry::DistanceGrid> grid;  ///< of a bone kept from frame to frame, or none
   std::vector<Eigen::Vector3d> point;
-  std::vector<double> clearance;
+  std::vector<double> value;
 };
 }  // namespace detail
 

@@ -56,6 +56,10 @@ struct DeformationOptions {
   double collision_margin_m = 0.002;
   double collision_weight = 1e3;  ///< of |x_c − pushed-out target|²
   int collision_rings = 4;        ///< rings around pushed vertices re-solved with them
+  /// Node spacing (m) of the signed-distance grid kept per bone obstacle given with clearances
+  /// (0: none). Its nodes are computed when first needed and bound the distance of the points
+  /// near them, which then need no query; the push-out is the same with or without it.
+  double obstacle_grid_m = 0.001;
   /// Umbrella-smoothing steps on the neighbourhood of inverted triangles after the solve (0:
   /// none); the volume is restored after them.
   int untangle_iterations = 4;
