@@ -8,6 +8,7 @@
 #include "binding_builder.hpp"
 #include "decomposition_steps.hpp"
 #include "parallel.hpp"
+#include "row_matrix.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SparseCore>
@@ -53,10 +54,10 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> resampling(const Contour& loop, int
   const size_t n = loop.points.size();
   std::vector<double> cumulative(n + 1, 0.0);
   for (size_t e = 0; e < n; ++e) cumulative[e + 1] = cumulative[e] + (loop.points[(e + 1) % n] - loop.points[e]).norm();
-  std::vector<Eigen::Triplet<double>> triplets;
-  const auto add = [&](int row, const EdgePoint& p, double weight) {
-    triplets.emplace_back(row, static_cast<int>(p.below), weight * (1 - p.t));
-    triplets.emplace_back(row, static_cast<int>(p.above), weight * p.t);
+  detail::RowMatrixBuilder out(vertices);
+  const auto add = [&](const EdgePoint& p, double weight) {
+    out.add(p.below, weight * (1 - p.t));
+    out.add(p.above, weight * p.t);
   };
   size_t e = 0;
   for (int j = 0; j < samples; ++j) {
@@ -64,12 +65,11 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> resampling(const Contour& loop, int
     while (e + 1 < n && cumulative[e + 1] <= target) ++e;
     const double span = cumulative[e + 1] - cumulative[e];
     const double f = span > 0 ? (target - cumulative[e]) / span : 0.0;
-    add(j, loop.edges[e], 1 - f);
-    add(j, loop.edges[(e + 1) % n], f);
+    out.next_row();
+    add(loop.edges[e], 1 - f);
+    add(loop.edges[(e + 1) % n], f);
   }
-  Eigen::SparseMatrix<double, Eigen::RowMajor> out(samples, vertices);
-  out.setFromTriplets(triplets.begin(), triplets.end());
-  return out;
+  return out.build();
 }
 
 std::vector<Eigen::Vector3d> positions(const Eigen::SparseMatrix<double, Eigen::RowMajor>& samples,
@@ -112,13 +112,12 @@ std::vector<Section> contours(const DecompositionBasis& basis, const std::vector
 Eigen::SparseMatrix<double, Eigen::RowMajor> mapping_samples(const Section& s) {
   using Matrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
   const size_t k = s.rows.size();
-  std::vector<Eigen::Triplet<double>> triplets;
-  for (size_t j = 0; j < k; ++j)
-    for (Matrix::InnerIterator it(s.samples, s.rows[(s.start + j) % k]); it; ++it)
-      triplets.emplace_back(static_cast<int>(j), static_cast<int>(it.col()), it.value());
-  Matrix out(s.samples.rows(), s.samples.cols());
-  out.setFromTriplets(triplets.begin(), triplets.end());
-  return out;
+  detail::RowMatrixBuilder out(s.samples.cols());
+  for (size_t j = 0; j < k; ++j) {
+    out.next_row();
+    for (Matrix::InnerIterator it(s.samples, s.rows[(s.start + j) % k]); it; ++it) out.add(it.col(), it.value());
+  }
+  return out.build();
 }
 
 /// Gives every contour the same orientation about the muscle's axis and a start point on a

@@ -1,5 +1,5 @@
-// The per-surface part of a decomposition: the signed distance is built on a second thread
-// while the areas are projected and the field is solved on this one.
+// The per-surface part of a decomposition: the signed distance and the isoline tracer are built
+// on a second thread while the areas are projected and the field is solved on this one.
 #include <fibres/decomposition_basis.hpp>
 
 #include <fibres/attachment.hpp>
@@ -11,6 +11,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace msk::fibres {
 
@@ -42,18 +43,20 @@ DecompositionBasis::DecompositionBasis(const geometry::TriangleMesh& muscle,
         muscle.check();
         Parts p{.mesh = muscle, .origin_area = origin_area, .insertion_area = insertion_area,
                 .radius = attachment_radius_m};
-        auto distance = detail::start_beside([&] { return SurfaceDistance(p.mesh); });
+        // Neither needs the field: both are built beside it, off its critical path.
+        auto beside = detail::start_beside([&] { return std::pair{SurfaceDistance(p.mesh), IsolineTracer(p.mesh)}; });
         try {
           p.origin = attachment_vertices(p.mesh, origin_area, attachment_radius_m);
           p.insertion = attachment_vertices(p.mesh, insertion_area, attachment_radius_m);
           check_attachments_disjoint(p.origin, p.insertion);
           p.field = harmonic_field(p.mesh, p.origin, p.insertion);
-          p.tracer.emplace(p.mesh);
         } catch (...) {
-          distance.wait();
+          beside.wait();
           throw;
         }
-        p.distance.emplace(distance.get());
+        auto [distance, tracer] = beside.get();
+        p.distance.emplace(std::move(distance));
+        p.tracer.emplace(std::move(tracer));
         return p;
       }()) {}
 

@@ -16,13 +16,6 @@ constexpr double relative_tolerance = 1e-12;
 /// 2D cross product (twice the signed area of the triangle 0, a, b).
 double cross(const Eigen::Vector2d& a, const Eigen::Vector2d& b) { return a.x() * b.y() - a.y() * b.x(); }
 
-/// tan(α/2) of the signed angle α between s and t (lengths r and q), stable for all α ≠ ±π:
-/// sin α / (1 + cos α) when cos α ≥ 0, (1 − cos α) / sin α otherwise.
-double half_angle_tangent(const Eigen::Vector2d& s, const Eigen::Vector2d& t, double r, double q) {
-  const double det = cross(s, t), dot = s.dot(t), rq = r * q;
-  return dot >= 0 ? det / (rq + dot) : (rq - dot) / det;
-}
-
 void check_polygon(const std::vector<Eigen::Vector2d>& polygon, const Eigen::Vector2d& p) {
   if (polygon.size() < 3 || polygon.size() > static_cast<size_t>(max_polygon_samples))
     throw std::invalid_argument("mean_value_coordinates: the polygon has " + std::to_string(polygon.size()) +
@@ -66,24 +59,42 @@ void check_samples(const char* who, int samples, int lo) {
 
 MeanValueMap::MeanValueMap(std::vector<Eigen::Vector2d> polygon) : polygon_(std::move(polygon)) {
   check_polygon(polygon_, Eigen::Vector2d::Zero());
-  s_.resize(polygon_.size());
-  r_.resize(polygon_.size());
-  tan_half_.resize(polygon_.size());
+  const size_t n = polygon_.size();
+  for (auto* v : {&x_, &y_, &sx_, &sy_, &r_, &tan_half_}) v->resize(n + 1);
+  for (size_t i = 0; i < n; ++i) x_[i] = polygon_[i].x(), y_[i] = polygon_[i].y();
+  x_[n] = x_[0], y_[n] = y_[0];
+  s_.resize(n);
 }
 
 void MeanValueMap::coordinates(const Eigen::Vector2d& p, double* w) {
   if (!p.allFinite()) throw std::invalid_argument("mean_value_coordinates: the point is not finite");
   const size_t n = polygon_.size();
+  // Flat arrays with the first vertex repeated at the end, so each loop below has no modulo
+  // and no branch the compiler cannot turn into a select: the loops vectorise. Every value is
+  // the same IEEE operations as Eigen's norm() and dot() of the 2D vectors, so the weights are
+  // those of mean_value_coordinates() bit for bit.
+  const double px = p.x(), py = p.y();
+  double* const sx = sx_.data();
+  double* const sy = sy_.data();
+  double* const r = r_.data();
+  double* const th = tan_half_.data();
+  for (size_t i = 0; i <= n; ++i) sx[i] = x_[i] - px, sy[i] = y_[i] - py;
+  for (size_t i = 0; i <= n; ++i) r[i] = std::sqrt(sx[i] * sx[i] + sy[i] * sy[i]);
   double scale = 0;
-  for (size_t i = 0; i < n; ++i) {
-    s_[i] = polygon_[i] - p;
-    r_[i] = s_[i].norm();
-    scale = std::max(scale, r_[i]);
-  }
+  for (size_t i = 0; i < n; ++i) scale = std::max(scale, r[i]);
+  for (size_t i = 0; i < n; ++i) s_[i] = Eigen::Vector2d(sx[i], sy[i]);
   if (on_boundary(s_, r_, scale, w)) return;
-  // tan(α_i/2), α_i the angle at p between s_i and s_{i+1}
-  for (size_t i = 0; i < n; ++i) tan_half_[i] = half_angle_tangent(s_[i], s_[(i + 1) % n], r_[i], r_[(i + 1) % n]);
-  for (size_t i = 0; i < n; ++i) w[i] = (tan_half_[(i + n - 1) % n] + tan_half_[i]) / r_[i];
+  // tan(α_i/2), α_i the signed angle at p between s_i and s_{i+1} (lengths r_i, r_{i+1}), stable
+  // for all α ≠ ±π: sin α / (1 + cos α) when cos α ≥ 0, (1 − cos α) / sin α otherwise (both
+  // computed and one kept, so the loop has no branch).
+  for (size_t i = 0; i < n; ++i) {
+    const double det = sx[i] * sy[i + 1] - sy[i] * sx[i + 1], dot = sx[i] * sx[i + 1] + sy[i] * sy[i + 1];
+    const double rq = r[i] * r[i + 1];
+    const double acute = det / (rq + dot), obtuse = (rq - dot) / det;
+    th[i + 1] = dot >= 0 ? acute : obtuse;
+  }
+  th[0] = th[n];
+  for (size_t i = 0; i < n; ++i) w[i] = (th[i] + th[i + 1]) / r[i];
   Eigen::Map<Eigen::VectorXd> weights(w, static_cast<Eigen::Index>(n));
   const double sum = weights.sum();
   if (!std::isfinite(sum) || std::abs(sum) <= relative_tolerance * weights.cwiseAbs().sum())

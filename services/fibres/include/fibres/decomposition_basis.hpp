@@ -23,7 +23,7 @@ class DecompositionBasis {
  public:
   /// Projects the areas onto `muscle` (attachment_vertices() with `attachment_radius_m`),
   /// solves the harmonic field between them, and builds the tracer and the signed distance
-  /// (the latter on a second thread while the field is solved). The mesh and areas are copied.
+  /// (those two on a second thread while the field is solved). The mesh and areas are copied.
   /// \throws std::invalid_argument naming the problem: an invalid or open mesh, an empty or
   ///   non-finite area, a bad radius, areas whose surface vertices overlap (as decompose()).
   /// \throws std::runtime_error when the field cannot be solved.

@@ -38,18 +38,20 @@ Eigen::VectorXd mean_value_coordinates(const std::vector<Eigen::Vector2d>& polyg
 /// thread at a time.
 class MeanValueMap {
  public:
-  /// 	hrows std::invalid_argument as mean_value_coordinates() does for the polygon.
+  /// \throws std::invalid_argument as mean_value_coordinates() does for the polygon.
   explicit MeanValueMap(std::vector<Eigen::Vector2d> polygon);
   /// Writes the coordinates of `p` into w[0, size()), the same values
   /// mean_value_coordinates(polygon, p) gives.
-  /// 	hrows std::invalid_argument as mean_value_coordinates() does for the point.
+  /// \throws std::invalid_argument as mean_value_coordinates() does for the point.
   void coordinates(const Eigen::Vector2d& p, double* w);
   size_t size() const { return polygon_.size(); }
 
  private:
   std::vector<Eigen::Vector2d> polygon_;
-  std::vector<Eigen::Vector2d> s_;
-  std::vector<double> r_, tan_half_;
+  std::vector<Eigen::Vector2d> s_;  ///< for the boundary cases
+  /// The polygon's coordinates, p's offsets to them, their lengths and tan(α/2) of each
+  /// corner at p, flat with one slot more than the polygon (see coordinates()).
+  std::vector<double> x_, y_, sx_, sy_, r_, tan_half_;
 };
 
 /// The boundary of [0,1]² as `samples` points spaced 4/samples apart by arc length, from the
