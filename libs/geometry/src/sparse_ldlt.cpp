@@ -37,55 +37,78 @@ SparseLdlt::SparseLdlt(const Eigen::SparseMatrix<double>& a) {
   for (size_t i = 0; i < n; ++i) inverse_diagonal_[i] = 1 / d[static_cast<Eigen::Index>(i)];
 }
 
-VertexMatrix SparseLdlt::solve(const VertexMatrix& b) const {
-  const Eigen::Index n = size();
-  if (b.rows() != n)
-    throw std::invalid_argument("SparseLdlt::solve: " + std::to_string(b.rows()) + " rows for a " +
-                                std::to_string(n) + "-row system");
-  VertexMatrix y(n, 3);
-  for (Eigen::Index i = 0; i < n; ++i) y.row(permuted_[static_cast<size_t>(i)]) = b.row(i);
-  double* v = y.data();
-  const int32_t* start = column_start_.data();
-  const int32_t* rows = row_.data();
-  const double* values = value_.data();
+namespace {
+
+/// The forward and backward sweeps of L D Lᵀ over C interleaved right-hand sides (row j's C
+/// values at v[C j]), in the factor's order.
+template <int C>
+void sweep(double* v, Eigen::Index n, const int32_t* start, const int32_t* rows, const double* values,
+           const double* inverse_diagonal) {
   // L z = P b: once row j of z is final it is scattered into the rows below.
   for (Eigen::Index j = 0; j < n; ++j) {
-    const double z0 = v[3 * j], z1 = v[3 * j + 1], z2 = v[3 * j + 2];
+    double z[C];
+    for (int c = 0; c < C; ++c) z[c] = v[C * j + c];
     for (int32_t k = start[j]; k < start[j + 1]; ++k) {
-      double* r = v + 3 * static_cast<Eigen::Index>(rows[k]);
-      r[0] -= values[k] * z0;
-      r[1] -= values[k] * z1;
-      r[2] -= values[k] * z2;
+      double* r = v + C * static_cast<Eigen::Index>(rows[k]);
+      for (int c = 0; c < C; ++c) r[c] -= values[k] * z[c];
     }
   }
-  // Lᵀ w = D⁻¹ z, from the last row up: row j gathers the rows below it; two sums per
-  // coordinate (even and odd entries) halve the chain of dependent additions.
+  // Lᵀ w = D⁻¹ z, from the last row up: row j gathers the rows below it; two sums per value
+  // (even and odd entries) halve the chain of dependent additions.
   for (Eigen::Index j = n - 1; j >= 0; --j) {
-    const double s = inverse_diagonal_[static_cast<size_t>(j)];
-    double w0 = v[3 * j] * s, w1 = v[3 * j + 1] * s, w2 = v[3 * j + 2] * s, u0 = 0, u1 = 0, u2 = 0;
+    double w[C], u[C];
+    for (int c = 0; c < C; ++c) w[c] = v[C * j + c] * inverse_diagonal[j], u[c] = 0;
     int32_t k = start[j];
     for (; k + 1 < start[j + 1]; k += 2) {
-      const double* r = v + 3 * static_cast<Eigen::Index>(rows[k]);
-      const double* q = v + 3 * static_cast<Eigen::Index>(rows[k + 1]);
-      w0 -= values[k] * r[0];
-      w1 -= values[k] * r[1];
-      w2 -= values[k] * r[2];
-      u0 -= values[k + 1] * q[0];
-      u1 -= values[k + 1] * q[1];
-      u2 -= values[k + 1] * q[2];
+      const double* r = v + C * static_cast<Eigen::Index>(rows[k]);
+      const double* q = v + C * static_cast<Eigen::Index>(rows[k + 1]);
+      for (int c = 0; c < C; ++c) {
+        w[c] -= values[k] * r[c];
+        u[c] -= values[k + 1] * q[c];
+      }
     }
     if (k < start[j + 1]) {
-      const double* r = v + 3 * static_cast<Eigen::Index>(rows[k]);
-      w0 -= values[k] * r[0];
-      w1 -= values[k] * r[1];
-      w2 -= values[k] * r[2];
+      const double* r = v + C * static_cast<Eigen::Index>(rows[k]);
+      for (int c = 0; c < C; ++c) w[c] -= values[k] * r[c];
     }
-    v[3 * j] = w0 + u0;
-    v[3 * j + 1] = w1 + u1;
-    v[3 * j + 2] = w2 + u2;
+    for (int c = 0; c < C; ++c) v[C * j + c] = w[c] + u[c];
   }
+}
+
+}  // namespace
+
+void SparseLdlt::check_rows(const VertexMatrix& b) const {
+  if (b.rows() != size())
+    throw std::invalid_argument("SparseLdlt::solve: " + std::to_string(b.rows()) + " rows for a " +
+                                std::to_string(size()) + "-row system");
+}
+
+VertexMatrix SparseLdlt::solve(const VertexMatrix& b) const {
+  check_rows(b);
+  const Eigen::Index n = size();
+  VertexMatrix y(n, 3);
+  for (Eigen::Index i = 0; i < n; ++i) y.row(permuted_[static_cast<size_t>(i)]) = b.row(i);
+  sweep<3>(y.data(), n, column_start_.data(), row_.data(), value_.data(), inverse_diagonal_.data());
   VertexMatrix x(n, 3);
   for (Eigen::Index i = 0; i < n; ++i) x.row(i) = y.row(permuted_[static_cast<size_t>(i)]);
+  return x;
+}
+
+std::array<VertexMatrix, 2> SparseLdlt::solve(const VertexMatrix& b, const VertexMatrix& c) const {
+  check_rows(b);
+  check_rows(c);
+  const Eigen::Index n = size();
+  std::vector<double> y(static_cast<size_t>(6 * n));
+  for (Eigen::Index i = 0; i < n; ++i) {
+    double* r = y.data() + 6 * static_cast<Eigen::Index>(permuted_[static_cast<size_t>(i)]);
+    for (int k = 0; k < 3; ++k) r[k] = b(i, k), r[3 + k] = c(i, k);
+  }
+  sweep<6>(y.data(), n, column_start_.data(), row_.data(), value_.data(), inverse_diagonal_.data());
+  std::array<VertexMatrix, 2> x{VertexMatrix(n, 3), VertexMatrix(n, 3)};
+  for (Eigen::Index i = 0; i < n; ++i) {
+    const double* r = y.data() + 6 * static_cast<Eigen::Index>(permuted_[static_cast<size_t>(i)]);
+    for (int k = 0; k < 3; ++k) x[0](i, k) = r[k], x[1](i, k) = r[3 + k];
+  }
   return x;
 }
 

@@ -116,20 +116,33 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
   const Impl& m = *impl_;
   const auto& o = m.options;
   check_frame_inputs(m.lines.size(), m.n(), current_lines, origin_motion, insertion_motion, bones);
-  const auto [guided_normal, target, rhs] = m.guidance(current_lines, origin_motion, insertion_motion);
+  // Without obstacles the first volume search runs along the system's image of the volume
+  // gradient at the guidance positions, solved with the right-hand side in one sweep of the
+  // factor. With obstacles it runs along the gradient at the solved surface, as every later
+  // search does: the push-out passes start from that surface and keep out more of it so.
+  const bool one_sweep = o.preserve_volume && bones.empty();
+  const auto [guided_normal, target, rhs, volume_gradient] =
+      m.guidance(current_lines, origin_motion, insertion_motion, one_sweep);
   const auto nv = static_cast<size_t>(m.n());
 
   DeformationFrame out;
-  VertexMatrix x = m.system->solve(rhs);
+  VertexMatrix x, first_direction;
+  if (one_sweep) {
+    auto both = m.system->solve(rhs, volume_gradient);
+    x = std::move(both[0]);
+    first_direction = std::move(both[1]);
+  } else {
+    x = m.system->solve(rhs);
+  }
   // The volume of x when the last restoration left it unchanged, so that it is not summed again.
   std::optional<double> known_volume;
-  const auto restore = [&](const Impl::PushOut* held) {
+  const auto restore = [&](const Impl::PushOut* held, const VertexMatrix* first = nullptr) {
     if (!o.preserve_volume) return;
-    const auto r = m.restore_volume(x, held);
+    const auto r = m.restore_volume(x, held, first);
     out.iterations += r.searches;
     known_volume = r.volume_m3;
   };
-  restore(nullptr);
+  restore(nullptr, one_sweep ? &first_direction : nullptr);
   // Detection and push-out passes: each pass finds the vertices inside a bone (their count is
   // penetrating_before on the first pass, penetrating_vertices on the last) and, when pushing
   // out, re-solves their neighbourhood with them pulled to targets outside.

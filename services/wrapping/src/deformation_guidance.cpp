@@ -8,7 +8,7 @@ namespace msk::wrapping {
 
 MuscleDeformer::Impl::Guidance MuscleDeformer::Impl::guidance(
     const std::vector<std::vector<Eigen::Vector3d>>& current_lines, const model::Pose& origin_motion,
-    const model::Pose& insertion_motion) const {
+    const model::Pose& insertion_motion, bool with_volume_gradient) const {
   constexpr const char* kWhere = "MuscleDeformer::deform";
   std::vector<detail::FramedLine> now;
   now.reserve(current_lines.size());
@@ -84,7 +84,13 @@ MuscleDeformer::Impl::Guidance MuscleDeformer::Impl::guidance(
     rb[0] -= v.x(), rb[1] -= v.y(), rb[2] -= v.z();
   }
 
-  return {std::move(guided_normal), std::move(target), std::move(rhs)};
+  VertexMatrix gradient;
+  if (with_volume_gradient) {
+    detail::volume_and_gradient(guide, triangles, guide.colwise().mean().transpose(), gradient);
+    for (size_t i = 0; i < nv; ++i)
+      if (attachment[i] >= 0) gradient.row(static_cast<Eigen::Index>(i)).setZero();
+  }
+  return {std::move(guided_normal), std::move(target), std::move(rhs), std::move(gradient)};
 }
 
 }  // namespace msk::wrapping

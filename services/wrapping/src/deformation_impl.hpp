@@ -76,17 +76,20 @@ struct MuscleDeformer::Impl {
   Eigen::Index n() const { return rest.rows(); }
 
   /// A frame's guidance: per triangle its rest normal turned by the rotations of its corners'
-  /// local maps (summed, not normalised), the attachment targets (zero rows for free vertices)
-  /// and the system's right-hand side.
+  /// local maps (summed, not normalised), the attachment targets (zero rows for free vertices),
+  /// the system's right-hand side and, when asked for, the volume's gradient at the guidance
+  /// positions (zero at attachments; else empty), whose image under the system's inverse can
+  /// be the first volume search's direction, solved with the right-hand side in one sweep.
   struct Guidance {
     std::vector<Eigen::Vector3d> guided_normal;
     VertexMatrix target;
     VertexMatrix rhs;
+    VertexMatrix volume_gradient;
   };
   /// The guidance of the current lines (resampled, framed with the bones' twist) and bone
   /// motions. \throws std::invalid_argument for a degenerate or non-finite line.
   Guidance guidance(const std::vector<std::vector<Eigen::Vector3d>>& current_lines, const model::Pose& origin_motion,
-                    const model::Pose& insertion_motion) const;
+                    const model::Pose& insertion_motion, bool with_volume_gradient) const;
 
   /// Fills near_bone and bone_blend of the free vertices: the bone of the nearest attached
   /// vertex and a smoothstep weight from 1 there to 0 at options.attachment_band_m.
@@ -115,8 +118,9 @@ struct MuscleDeformer::Impl {
     double volume_m3 = 0;
   };
   /// Moves x along M⁻¹∂V/∂x (zero at attachments and at pushed-out vertices) to the rest
-  /// volume (deformation_restore.cpp).
-  VolumeRestored restore_volume(VertexMatrix& x, const PushOut* push) const;
+  /// volume (deformation_restore.cpp); the first search along `first` instead when given
+  /// (zero at the held vertices).
+  VolumeRestored restore_volume(VertexMatrix& x, const PushOut* push, const VertexMatrix* first = nullptr) const;
 };
 
 }  // namespace msk::wrapping

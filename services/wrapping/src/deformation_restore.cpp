@@ -6,7 +6,8 @@
 
 namespace msk::wrapping {
 
-MuscleDeformer::Impl::VolumeRestored MuscleDeformer::Impl::restore_volume(VertexMatrix& x, const PushOut* push) const {
+MuscleDeformer::Impl::VolumeRestored MuscleDeformer::Impl::restore_volume(VertexMatrix& x, const PushOut* push,
+                                                                         const VertexMatrix* first) const {
   const auto held = [&](Eigen::Index i) {
     return attachment[static_cast<size_t>(i)] >= 0 ||
            (push != nullptr && !push->slot.empty() && push->slot[static_cast<size_t>(i)] >= 0);
@@ -16,14 +17,22 @@ MuscleDeformer::Impl::VolumeRestored MuscleDeformer::Impl::restore_volume(Vertex
   };
   VolumeRestored out;
   VertexMatrix g;
-  // The gradient comes with the volume in one pass; the volume alone is enough to see that a
-  // search has reached the tolerance, which the first one nearly always does.
-  out.volume_m3 = detail::volume_and_gradient(x, triangles, x.colwise().mean().transpose(), g);
+  // Without a first direction the gradient comes with the volume in one pass; after a search
+  // the volume alone tells whether it reached the tolerance, which the first one nearly
+  // always does.
+  out.volume_m3 = first != nullptr ? detail::volume(x, triangles, x.colwise().mean().transpose())
+                                   : detail::volume_and_gradient(x, triangles, x.colwise().mean().transpose(), g);
   while (out.searches < options.volume_iterations && !within(out.volume_m3)) {
-    if (out.searches > 0) detail::volume_and_gradient(x, triangles, x.colwise().mean().transpose(), g);
-    for (Eigen::Index i = 0; i < n(); ++i)
-      if (held(i)) g.row(i).setZero();
-    VertexMatrix d = system->solve(g);
+    VertexMatrix d;
+    if (out.searches == 0 && first != nullptr) {
+      d = *first;
+    } else {
+      if (out.searches > 0 || first != nullptr)
+        detail::volume_and_gradient(x, triangles, x.colwise().mean().transpose(), g);
+      for (Eigen::Index i = 0; i < n(); ++i)
+        if (held(i)) g.row(i).setZero();
+      d = system->solve(g);
+    }
     for (Eigen::Index i = 0; i < n(); ++i)
       if (held(i)) d.row(i).setZero();
     auto c = detail::volume_cubic(x, d, triangles);

@@ -8,6 +8,7 @@
 
 #include <Eigen/SparseCore>
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -24,6 +25,9 @@ class SparseLdlt {
   /// a⁻¹ b, every column of b a right-hand side (b.rows() == size()); units those of b over a's.
   /// \throws std::invalid_argument for a row count mismatch.
   VertexMatrix solve(const VertexMatrix& b) const;
+  /// {a⁻¹ b, a⁻¹ c} in one sweep of the factor, which costs little more than one solve: the
+  /// factor is read once for all six columns. \throws as solve(b).
+  std::array<VertexMatrix, 2> solve(const VertexMatrix& b, const VertexMatrix& c) const;
 
   /// Rows (and columns) of the matrix.
   Eigen::Index size() const noexcept { return static_cast<Eigen::Index>(inverse_diagonal_.size()); }
@@ -31,6 +35,9 @@ class SparseLdlt {
   Eigen::Index factor_entries() const noexcept { return static_cast<Eigen::Index>(value_.size()); }
 
  private:
+  /// \throws std::invalid_argument unless b.rows() == size().
+  void check_rows(const VertexMatrix& b) const;
+
   std::vector<int32_t> permuted_;      ///< position in the factor's order of each row of b
   std::vector<int32_t> column_start_;  ///< strictly lower factor, compressed by column
   std::vector<int32_t> row_;
