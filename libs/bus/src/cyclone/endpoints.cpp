@@ -32,6 +32,22 @@ const detail::CycloneTypeOps& ops_of(const TypeSupport& type) {
   return *type.cyclone;
 }
 
+/// The C sample a reader takes into, kept for the reader's life so the buffers Cyclone
+/// allocates in it (sequences, strings) are reused by the next take. It comes from dds_alloc:
+/// reused storage of our own allocation corrupted the heap.
+class TakeBuffer {
+ public:
+  explicit TakeBuffer(const TypeSupport& type) : type_(type), sample_(dds_alloc(ops_of(type).c_sample_size)) {}
+  ~TakeBuffer() { dds_sample_free(sample_, ops_of(type_).descriptor, DDS_FREE_ALL); }
+  TakeBuffer(const TakeBuffer&) = delete;
+  TakeBuffer& operator=(const TakeBuffer&) = delete;
+  void* get() const noexcept { return sample_; }
+
+ private:
+  const TypeSupport& type_;
+  void* sample_;
+};
+
 Entity make_topic(dds_entity_t participant, const TypeSupport& type, const std::string& name) {
   return Entity(dds_create_topic(participant, ops_of(type).descriptor, name.c_str(), nullptr, nullptr),
                 "create topic '" + name + "' of type " + type.type_name);
@@ -149,7 +165,7 @@ class CycloneReader final : public detail::ReaderBackend {
  public:
   CycloneReader(dds_entity_t participant, dds_entity_t subscriber, const TypeSupport& type, const std::string& topic,
                 const QosSettings& settings)
-      : type_(type), topic_name_(topic), topic_(make_topic(participant, type, topic)) {
+      : type_(type), topic_name_(topic), topic_(make_topic(participant, type, topic)), take_buffer_(type) {
     Qos qos;
     apply_endpoint_qos(qos.get(), settings);
     dds_listener_t* listener = dds_create_listener(signal_.get());
@@ -160,15 +176,17 @@ class CycloneReader final : public detail::ReaderBackend {
   }
 
   bool take(void* sample, SampleInfo& info) override {
+    std::lock_guard lock(take_mutex_);
     for (;;) {
-      void* loan[1] = {nullptr};
+      // Into the kept C sample, whose sequences and strings Cyclone reuses; a loan has its
+      // contents freed on return, so a large sample would cost fresh memory (page faults)
+      // on every take.
+      void* buffers[1] = {take_buffer_.get()};
       dds_sample_info_t si;
-      const int n = check(dds_take(reader_.get(), loan, &si, 1, 1), "take on", topic_name_);
+      const int n = check(dds_take(reader_.get(), buffers, &si, 1, 1), "take on", topic_name_);
       if (n == 0) return false;
-      const bool valid = si.valid_data;
-      if (valid) ops_of(type_).from_c(loan[0], sample);
-      dds_return_loan(reader_.get(), loan, n);
-      if (valid) {
+      if (si.valid_data) {
+        ops_of(type_).from_c(take_buffer_.get(), sample);
         fill(si, info);
         return true;
       }
@@ -223,6 +241,8 @@ class CycloneReader final : public detail::ReaderBackend {
   const TypeSupport& type_;
   std::string topic_name_;
   Entity topic_;
+  std::mutex take_mutex_;
+  TakeBuffer take_buffer_;  // the C sample every take deserializes into
   std::mutex guid_mutex_;
   std::map<dds_instance_handle_t, WriterGuid> guids_;
   Entity reader_;  // last: deleted first, so no listener call sees a half-destroyed reader
