@@ -191,12 +191,10 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
     if (!resolve || inside == 0) break;
     m.solve_local(x, rhs, push);
     known_volume.reset();
+    // Unfold what the push-out folded, then restore the volume once for both, before the next
+    // pass pushes out what they moved back in.
+    m.untangle(x, guided_normal, {});
     restore(&push);
-    // Unfold what the push-out folded before the next pass pushes out what that moved back in.
-    if (m.untangle(x, guided_normal, {})) {
-      known_volume.reset();
-      restore(&push);
-    }
     ++out.iterations;
   }
 
