@@ -134,7 +134,8 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
   } else {
     x = m.system->solve(rhs);
   }
-  // The volume of x when the last restoration left it unchanged, so that it is not summed again.
+  // The volume of x as the last restoration left it (every change to x is followed by one), so
+  // that it is not summed again.
   std::optional<double> known_volume;
   const auto restore = [&](const Impl::PushOut* held, const VertexMatrix* first = nullptr) {
     if (!o.preserve_volume) return;
@@ -190,7 +191,6 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
     out.penetrating_vertices = inside;
     if (!resolve || inside == 0) break;
     m.solve_local(x, rhs, push);
-    known_volume.reset();
     // Unfold what the push-out folded, then restore the volume once for both, before the next
     // pass pushes out what they moved back in.
     m.untangle(x, guided_normal, {});
@@ -207,7 +207,6 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
     const VertexMatrix folded = x;
     const std::optional<double> folded_volume = known_volume;
     if (m.untangle(x, guided_normal, {}, std::move(folded_now))) {
-      known_volume.reset();
       restore(&push);
       const int inside = bones.empty() ? -1 : count_inside(x);
       if (o.bone_impenetrability && inside > out.penetrating_vertices) {

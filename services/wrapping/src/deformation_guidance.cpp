@@ -22,9 +22,9 @@ MuscleDeformer::Impl::Guidance MuscleDeformer::Impl::guidance(
     along.push_back(now.back().length / lines[l].length);
     across.push_back(1 / std::sqrt(along.back()));
   }
-  const std::array<const model::Pose*, 2> bone{&origin_motion, &insertion_motion};
   const std::array<Eigen::Matrix3d, 2> bone_rotation{origin_motion.rotation.toRotationMatrix(),
                                                      insertion_motion.rotation.toRotationMatrix()};
+  const std::array<Eigen::Vector3d, 2> bone_translation{origin_motion.translation, insertion_motion.translation};
 
   const Eigen::Index count = n();
   const auto nv = static_cast<size_t>(count);
@@ -36,15 +36,16 @@ MuscleDeformer::Impl::Guidance MuscleDeformer::Impl::guidance(
     double* d = m.data() + 3 * i;
     d[0] = v.x(), d[1] = v.y(), d[2] = v.z();
   };
-  const auto rest_at = [&](size_t i) {
+  // Rest vertex i carried by bone b (0 origin, 1 insertion).
+  const auto with_bone = [&](size_t b, size_t i) {
     const double* d = rest.data() + 3 * i;
-    return Eigen::Vector3d(d[0], d[1], d[2]);
+    return Eigen::Vector3d(bone_rotation[b] * Eigen::Vector3d(d[0], d[1], d[2]) + bone_translation[b]);
   };
   for (size_t i = 0; i < nv; ++i) {
     if (attachment[i] >= 0) {
       const auto b = static_cast<size_t>(attachment[i]);
       rotation[i] = local[i] = bone_rotation[b];
-      const Eigen::Vector3d t = bone_rotation[b] * rest_at(i) + bone[b]->translation;
+      const Eigen::Vector3d t = with_bone(b, i);
       put(target, i, t);
       put(guide, i, t);
       continue;
@@ -63,7 +64,7 @@ MuscleDeformer::Impl::Guidance MuscleDeformer::Impl::guidance(
       const auto b = static_cast<size_t>(near_bone[i]);
       rotation[i] = (1 - w) * rotation[i] + w * bone_rotation[b];
       local[i] = (1 - w) * local[i] + w * bone_rotation[b];
-      g = (1 - w) * g + w * (bone_rotation[b] * rest_at(i) + bone[b]->translation);
+      g = (1 - w) * g + w * with_bone(b, i);
     }
     put(guide, i, g);
   }

@@ -146,14 +146,31 @@ FramedLine current_line(const std::vector<Eigen::Vector3d>& resampled, const Fra
   return line;
 }
 
-void evaluate(const FramedLine& line, double u, Eigen::Vector3d& position, Eigen::Matrix3d& frame) {
-  const auto it = std::upper_bound(line.u.begin(), line.u.end(), u);
-  size_t k = it == line.u.begin() ? 0 : static_cast<size_t>(it - line.u.begin()) - 1;
-  k = std::min(k, line.u.size() - 2);
+namespace {
+
+/// Where arc-length fraction u lies on the line: segment k (the last with u[k] <= u, within
+/// [0, n − 2]) and the fraction t of the way along it, clamped to [0, 1].
+struct Place {
+  size_t k = 0;
+  double t = 0;
+};
+Place locate(const FramedLine& line, double u) {
+  // The points are nearly evenly spaced, so the segment is a step or two from u's share of
+  // the count.
+  const size_t last = line.u.size() - 2;
+  auto k = static_cast<size_t>(std::clamp(u * static_cast<double>(last + 1), 0.0, static_cast<double>(last)));
+  while (k > 0 && line.u[k] > u) --k;
+  while (k < last && line.u[k + 1] <= u) ++k;
   const double du = line.u[k + 1] - line.u[k];
-  const double s = du > 0 ? std::clamp((u - line.u[k]) / du, 0.0, 1.0) : 0.0;
-  position = line.points[k] + s * (line.points[k + 1] - line.points[k]);
-  frame = line.frames[k].slerp(s, line.frames[k + 1]).toRotationMatrix();
+  return {k, du > 0 ? std::clamp((u - line.u[k]) / du, 0.0, 1.0) : 0.0};
+}
+
+}  // namespace
+
+void evaluate(const FramedLine& line, double u, Eigen::Vector3d& position, Eigen::Matrix3d& frame) {
+  const auto [k, t] = locate(line, u);
+  position = line.points[k] + t * (line.points[k + 1] - line.points[k]);
+  frame = line.frames[k].slerp(t, line.frames[k + 1]).toRotationMatrix();
 }
 
 LineEvaluator::LineEvaluator(const FramedLine& line) : line_(&line) {
@@ -175,14 +192,7 @@ LineEvaluator::LineEvaluator(const FramedLine& line) : line_(&line) {
 
 void LineEvaluator::at(double u, Eigen::Vector3d& position, Eigen::Matrix3d& frame) const {
   const FramedLine& line = *line_;
-  // The points are nearly evenly spaced, so the segment is found a step or two from u's
-  // share of the count: the last k with u[k] <= u, as upper_bound would give, within [0, n − 2].
-  const size_t last = line.u.size() - 2;
-  auto k = static_cast<size_t>(std::clamp(u * static_cast<double>(last + 1), 0.0, static_cast<double>(last)));
-  while (k > 0 && line.u[k] > u) --k;
-  while (k < last && line.u[k + 1] <= u) ++k;
-  const double du = line.u[k + 1] - line.u[k];
-  const double t = du > 0 ? std::clamp((u - line.u[k]) / du, 0.0, 1.0) : 0.0;
+  const auto [k, t] = locate(line, u);
   position = line.points[k] + t * (line.points[k + 1] - line.points[k]);
   const Segment& s = segments_[k];
   double scale0 = 1 - t, scale1 = t;

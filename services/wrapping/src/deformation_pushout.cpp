@@ -54,7 +54,7 @@ void MuscleDeformer::Impl::solve_local(VertexMatrix& x, const VertexMatrix& rhs,
   a.setFromTriplets(t.begin(), t.end());
   VertexMatrix y;
   try {
-    y = geometry::SparseLdlt(a).solve(b);
+    y = geometry::solve_spd(a, b);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error("MuscleDeformer::deform: the push-out system of " + std::to_string(k) + " vertices: " +
                              e.what());

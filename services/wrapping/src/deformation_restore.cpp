@@ -3,6 +3,7 @@
 #include "deformation_impl.hpp"
 
 #include <cmath>
+#include <utility>
 
 namespace msk::wrapping {
 
@@ -16,22 +17,21 @@ MuscleDeformer::Impl::VolumeRestored MuscleDeformer::Impl::restore_volume(Vertex
     return std::abs(100 * (v - rest_volume) / rest_volume) <= options.volume_tolerance_percent;
   };
   VolumeRestored out;
+  // The gradient at x when it came with the volume in the same pass (no first direction); after
+  // a search the volume alone tells whether it reached the tolerance, which it nearly always does.
   VertexMatrix g;
-  // Without a first direction the gradient comes with the volume in one pass; after a search
-  // the volume alone tells whether it reached the tolerance, which the first one nearly
-  // always does.
   out.volume_m3 = first != nullptr ? detail::volume(x, triangles, x.colwise().mean().transpose())
                                    : detail::volume_and_gradient(x, triangles, x.colwise().mean().transpose(), g);
   while (out.searches < options.volume_iterations && !within(out.volume_m3)) {
     VertexMatrix d;
-    if (out.searches == 0 && first != nullptr) {
-      d = *first;
+    if (first != nullptr) {
+      d = *std::exchange(first, nullptr);
     } else {
-      if (out.searches > 0 || first != nullptr)
-        detail::volume_and_gradient(x, triangles, x.colwise().mean().transpose(), g);
+      if (g.rows() == 0) detail::volume_and_gradient(x, triangles, x.colwise().mean().transpose(), g);
       for (Eigen::Index i = 0; i < n(); ++i)
         if (held(i)) g.row(i).setZero();
       d = system->solve(g);
+      g.resize(0, 3);  // x moves along d next: the gradient is of the old x
     }
     for (Eigen::Index i = 0; i < n(); ++i)
       if (held(i)) d.row(i).setZero();

@@ -31,8 +31,6 @@ class DistanceGrid {
   };
   Bounds bounds(const Eigen::Vector3d& p);
 
-  const AabbTree& tree() const noexcept { return *tree_; }
-  double spacing_m() const noexcept { return spacing_; }
   /// Nodes computed so far.
   size_t nodes() const noexcept { return value_.size(); }
 
