@@ -19,10 +19,14 @@ MuscleDeformer::Impl::VolumeRestored MuscleDeformer::Impl::restore_volume(Vertex
   VolumeRestored out;
   // The gradient at x when it came with the volume in the same pass (no first direction); after
   // a search the volume alone tells whether it reached the tolerance, which it nearly always does.
+  // With a first direction its cubic's constant term is the volume of x (the same centre and
+  // sum), so the volume is not summed separately before the first search.
   VertexMatrix g;
-  out.volume_m3 = first != nullptr ? detail::volume(x, triangles, x.colwise().mean().transpose())
-                                   : detail::volume_and_gradient(x, triangles, x.colwise().mean().transpose(), g);
-  while (out.searches < options.volume_iterations && !within(out.volume_m3)) {
+  if (first == nullptr)
+    out.volume_m3 = detail::volume_and_gradient(x, triangles, x.colwise().mean().transpose(), g);
+  else if (options.volume_iterations <= 0)
+    out.volume_m3 = detail::volume(x, triangles, x.colwise().mean().transpose());
+  while (out.searches < options.volume_iterations && (first != nullptr || !within(out.volume_m3))) {
     VertexMatrix d;
     if (first != nullptr) {
       d = *std::exchange(first, nullptr);
@@ -36,6 +40,8 @@ MuscleDeformer::Impl::VolumeRestored MuscleDeformer::Impl::restore_volume(Vertex
     for (Eigen::Index i = 0; i < n(); ++i)
       if (held(i)) d.row(i).setZero();
     auto c = detail::volume_cubic(x, d, triangles);
+    out.volume_m3 = c[0];
+    if (within(c[0])) break;
     c[0] -= rest_volume;
     const double lambda = detail::cubic_root_nearest_zero(c);
     if (!std::isfinite(lambda)) break;
