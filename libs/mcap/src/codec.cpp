@@ -111,25 +111,55 @@ Compression compression_named(const std::string& name) {
   throw Malformed("unknown compression \"" + name + "\"");
 }
 
-Bytes compress(Compression c, int level, ByteSpan data) {
-  Bytes out;
-  if (c == Compression::none) {
-    out.assign(data.begin(), data.end());
-  } else if (c == Compression::lz4) {
+struct Compressor::Contexts {
+  ZSTD_CCtx* zstd = nullptr;
+  LZ4F_cctx* lz4 = nullptr;
+  ~Contexts() {
+    ZSTD_freeCCtx(zstd);
+    LZ4F_freeCompressionContext(lz4);
+  }
+};
+
+Compressor::Compressor(Compression c, int level) : c_(c), level_(level), ctx_(std::make_unique<Contexts>()) {
+  if (c_ == Compression::zstd) {
+    ctx_->zstd = ZSTD_createCCtx();
+    if (ctx_->zstd == nullptr) throw std::bad_alloc();
+    ZSTD_CCtx_setParameter(ctx_->zstd, ZSTD_c_compressionLevel, level_);
+  } else if (c_ == Compression::lz4) {
+    if (LZ4F_isError(LZ4F_createCompressionContext(&ctx_->lz4, LZ4F_VERSION))) throw std::bad_alloc();
+  }
+}
+
+Compressor::~Compressor() = default;
+
+ByteSpan Compressor::compress(ByteSpan data) {
+  const auto reserve = [&](size_t bound) {
+    if (out_.size < bound) out_ = Buffer::uninitialised(bound);
+  };
+  size_t r = 0;
+  if (c_ == Compression::none) {
+    return data;
+  } else if (c_ == Compression::lz4) {
     LZ4F_preferences_t prefs{};
     prefs.frameInfo.contentSize = data.size();
-    prefs.compressionLevel = level;
-    out.resize(LZ4F_compressFrameBound(data.size(), &prefs));
-    const size_t r = LZ4F_compressFrame(out.data(), out.size(), data.data(), data.size(), &prefs);
-    if (LZ4F_isError(r)) throw std::runtime_error(std::string("lz4 compression failed: ") + LZ4F_getErrorName(r));
-    out.resize(r);
+    prefs.compressionLevel = level_;
+    prefs.autoFlush = 1;  // as LZ4F_compressFrame: nothing stays buffered between the calls
+    reserve(LZ4F_HEADER_SIZE_MAX + LZ4F_compressBound(data.size(), &prefs));
+    // One frame, as LZ4F_compressFrame makes it, but on the kept context.
+    auto* dst = reinterpret_cast<char*>(out_.data.get());
+    const auto step = [&](size_t n) {
+      if (LZ4F_isError(n)) throw std::runtime_error(std::string("lz4 compression failed: ") + LZ4F_getErrorName(n));
+      r += n;
+    };
+    step(LZ4F_compressBegin(ctx_->lz4, dst, out_.size, &prefs));
+    step(LZ4F_compressUpdate(ctx_->lz4, dst + r, out_.size - r, data.data(), data.size(), nullptr));
+    step(LZ4F_compressEnd(ctx_->lz4, dst + r, out_.size - r, nullptr));
   } else {
-    out.resize(ZSTD_compressBound(data.size()));
-    const size_t r = ZSTD_compress(out.data(), out.size(), data.data(), data.size(), level);
+    reserve(ZSTD_compressBound(data.size()));
+    r = ZSTD_compress2(ctx_->zstd, out_.data.get(), out_.size, data.data(), data.size());
     if (ZSTD_isError(r)) throw std::runtime_error(std::string("zstd compression failed: ") + ZSTD_getErrorName(r));
-    out.resize(r);
   }
-  return out;
+  return {out_.data.get(), r};
 }
 
 uint64_t max_uncompressed_size(Compression c, uint64_t compressed_size) noexcept {

@@ -5,6 +5,7 @@
 #include <mcap/records.hpp>
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace mcap::detail {
@@ -19,9 +20,27 @@ uint32_t crc32_combine(uint32_t crc_a, uint32_t crc_b, uint64_t length_b) noexce
 /// The compression named `name`. \throws Malformed for an unknown name.
 Compression compression_named(const std::string& name);
 
-/// `data` compressed as `c` (level as in WriterOptions). \throws std::runtime_error when the
-/// compressor fails (it does not for valid arguments).
-Bytes compress(Compression c, int level, ByteSpan data);
+/// Compresses chunks one after another as `c` at `level` (as in WriterOptions), keeping the
+/// codec's context and its output buffer: a fresh zstd context per chunk costs its tables'
+/// allocation and page faults every time, and a fresh output buffer its zero fill.
+class Compressor {
+ public:
+  Compressor(Compression c, int level);
+  ~Compressor();
+  Compressor(const Compressor&) = delete;
+  Compressor& operator=(const Compressor&) = delete;
+
+  /// `data` compressed (a whole LZ4 or zstd frame), valid until the next call.
+  /// \throws std::runtime_error when the codec fails (it does not for valid arguments).
+  ByteSpan compress(ByteSpan data);
+
+ private:
+  struct Contexts;
+  Compression c_;
+  int level_;
+  std::unique_ptr<Contexts> ctx_;
+  Buffer out_;
+};
 
 /// The largest uncompressed size a chunk of `compressed_size` bytes may claim under `c`:
 /// the codec's maximum expansion, never more than kMaxRecordBytes.

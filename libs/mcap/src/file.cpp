@@ -4,8 +4,10 @@
 
 #include <fcntl.h>
 #include <sys/stat.h>
+#include <sys/uio.h>
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <cstring>
 #include <limits>
@@ -93,6 +95,34 @@ int write_all(const Fd& fd, ByteSpan data) noexcept {
     if (n == 0) return ENOSPC;  // no progress without an error: treat as full
     p += n;
     left -= static_cast<size_t>(n);
+  }
+  return 0;
+}
+
+int write_all(const Fd& fd, std::span<const ByteSpan> pieces) noexcept {
+  std::array<iovec, 8> iov{};
+  size_t first = 0, skip = 0;  // the first piece not yet written whole, and its bytes written
+  while (first < pieces.size()) {
+    size_t n = 0;
+    for (size_t i = first; i < pieces.size() && n < iov.size(); ++i) {
+      const ByteSpan p = pieces[i].subspan(i == first ? skip : 0);
+      if (p.empty()) continue;
+      iov[n++] = {const_cast<std::byte*>(p.data()), p.size()};  // NOLINT(cppcoreguidelines-pro-type-const-cast)
+    }
+    if (n == 0) return 0;
+    const ssize_t w = ::writev(fd.get(), iov.data(), static_cast<int>(n));
+    if (w < 0) {
+      if (errno == EINTR) continue;
+      return errno;
+    }
+    if (w == 0) return ENOSPC;  // as write_all
+    auto left = static_cast<size_t>(w);
+    while (first < pieces.size() && left >= pieces[first].size() - skip) {
+      left -= pieces[first].size() - skip;
+      ++first;
+      skip = 0;
+    }
+    skip += left;
   }
   return 0;
 }

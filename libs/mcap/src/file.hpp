@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <string>
 
 namespace mcap::detail {
@@ -50,6 +51,8 @@ Buffer read_buffer(const Fd& fd, const std::filesystem::path& file, uint64_t off
 /// Writes all of `data` at the file position, looping over partial writes. Returns 0 or
 /// the errno of the write that failed (part of `data` may then be in the file).
 int write_all(const Fd& fd, ByteSpan data) noexcept;
+/// Writes `pieces` one after another with writev(2), as write_all does one buffer.
+int write_all(const Fd& fd, std::span<const ByteSpan> pieces) noexcept;
 /// Cuts the file to `size` bytes and moves the file position there. Returns 0 or errno.
 int truncate_to(const Fd& fd, uint64_t size) noexcept;
 

@@ -70,7 +70,7 @@ void put_message(Builder& b, const MessageView& m) {
   b.end_record(r);
 }
 
-void put_chunk(Builder& b, const ChunkRecord& c) {
+void put_chunk_head(Builder& b, const ChunkRecord& c) {
   const size_t r = b.begin_record(Op::chunk);
   b.u64(c.message_start_time);
   b.u64(c.message_end_time);
@@ -78,8 +78,10 @@ void put_chunk(Builder& b, const ChunkRecord& c) {
   b.u32(c.uncompressed_crc);
   b.string(c.compression);
   b.u64(c.records.size());
-  b.raw(c.records);
   b.end_record(r);
+  // The length covers the records that follow in the file, not in `b`.
+  const uint64_t length = b.size() - r - kRecordPrefix + c.records.size();
+  for (int i = 0; i < 8; ++i) b.bytes()[r + 1 + i] = std::byte(static_cast<uint8_t>(length >> (8 * i)));
 }
 
 void put_message_index(Builder& b, uint16_t channel_id, const MessageIndexEntries& entries) {

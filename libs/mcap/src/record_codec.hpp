@@ -63,8 +63,9 @@ void put_footer(Builder& b, const Footer& f);
 void put_schema(Builder& b, const Schema& s);
 void put_channel(Builder& b, const Channel& c);
 void put_message(Builder& b, const MessageView& m);
-/// A Chunk record around already compressed `records`.
-void put_chunk(Builder& b, const ChunkRecord& c);
+/// A Chunk record up to its (already compressed) `records`, which the caller writes right
+/// after it: a chunk is megabytes, and copying it behind its header would cost a pass.
+void put_chunk_head(Builder& b, const ChunkRecord& c);
 void put_message_index(Builder& b, uint16_t channel_id, const MessageIndexEntries& entries);
 void put_chunk_index(Builder& b, const ChunkIndex& c);
 void put_statistics(Builder& b, const Statistics& s);

@@ -74,18 +74,21 @@ void Writer::write(const MessageView& message) {
   if (message.channel_id >= s.channels.size()) {
     throw std::invalid_argument("mcap::Writer: unknown channel id " + std::to_string(message.channel_id));
   }
-  const uint64_t at = s.chunk.size();
-  detail::put_message(s.chunk, message);
-  const bool first_in_chunk = s.chunk_messages.empty();
-  s.chunk_messages[message.channel_id].emplace_back(message.log_time, at);
-  if (first_in_chunk || message.log_time < s.chunk_start_time) s.chunk_start_time = message.log_time;
-  if (first_in_chunk || message.log_time > s.chunk_end_time) s.chunk_end_time = message.log_time;
+  // A failure of the chunk before this one is reported now (the file is then closed).
+  if (s.failed.load(std::memory_order_relaxed)) s.settle();
+  PendingChunk& c = s.chunk;
+  const uint64_t at = c.records.size();
+  detail::put_message(c.records, message);
+  const bool first_in_chunk = c.messages.empty();
+  c.messages[message.channel_id].emplace_back(message.log_time, at);
+  if (first_in_chunk || message.log_time < c.start_time) c.start_time = message.log_time;
+  if (first_in_chunk || message.log_time > c.end_time) c.end_time = message.log_time;
   Statistics& st = s.live;
   if (st.message_count == 0 || message.log_time < st.message_start_time) st.message_start_time = message.log_time;
   if (st.message_count == 0 || message.log_time > st.message_end_time) st.message_end_time = message.log_time;
   ++st.message_count;
   ++st.channel_message_counts[message.channel_id];
-  if (s.chunk.size() >= s.options.chunk_size) s.write_chunk();
+  if (c.records.size() >= s.options.chunk_size) s.hand_off();
 }
 
 void Writer::write_metadata(const Metadata& metadata) {
@@ -93,6 +96,7 @@ void Writer::write_metadata(const Metadata& metadata) {
   s_->ensure_open();
   detail::Builder b;
   detail::put_metadata(b, metadata);
+  s_->settle();  // the pending chunk comes before it in the file
   const uint64_t at = s_->offset;
   s_->append(b.bytes(), "metadata " + metadata.name);
   s_->metadata_indexes.push_back({at, b.size(), metadata.name});
@@ -103,13 +107,15 @@ void Writer::write_metadata(const Metadata& metadata) {
 void Writer::flush() {
   if (!s_) throw std::logic_error("mcap::Writer: moved from");
   s_->ensure_open();
-  s_->write_chunk();
+  s_->hand_off();
+  s_->settle();
 }
 
 void Writer::close() {
   if (!s_ || !s_->open) return;
   State& s = *s_;
-  s.write_chunk();
+  s.hand_off();
+  s.settle();
   const detail::Bytes tail = s.tail();
   if (const int err = detail::write_all(s.fd, tail)) s.fail(err, "the summary");
   // A closed recording is on the disk, not only in the page cache (one sync per file).
@@ -122,9 +128,11 @@ void Writer::close() {
 
 bool Writer::is_open() const noexcept { return s_ && s_->open; }
 
-uint64_t Writer::bytes_written() const noexcept { return s_ ? s_->offset : 0; }
+uint64_t Writer::bytes_written() const noexcept { return s_ ? s_->offset.load() : 0; }
 
-uint64_t Writer::open_chunk_bytes() const noexcept { return s_ ? s_->chunk.size() : 0; }
+uint64_t Writer::open_chunk_bytes() const noexcept {
+  return s_ ? s_->chunk.records.size() + s_->pending_bytes : 0;
+}
 
 const Statistics& Writer::statistics() const noexcept {
   static const Statistics kNone;

@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <cerrno>
 #include <stdexcept>
 
@@ -33,6 +34,7 @@ void Writer::State::start() {
 }
 
 void Writer::State::write_out(const Bytes& bytes, const std::string& what) {
+  settle();  // a record written straight to the file goes after the chunk before it
   if (const int err = detail::write_all(fd, bytes)) fail(err, what);
   offset += bytes.size();
 }
@@ -42,49 +44,116 @@ void Writer::State::append(const Bytes& bytes, const std::string& what) {
   if (options.data_section_crc) data_crc = detail::crc32_update(data_crc, bytes);
 }
 
-void Writer::State::write_chunk() {
-  if (chunk_messages.empty()) return;
-  const Bytes& records = chunk.bytes();
-  // Uncompressed chunks go out without an intermediate copy, and the output is sized once
-  // (a chunk is megabytes: every copy and regrowth shows in the record throughput).
-  Bytes compressed;
-  if (options.compression != Compression::none)
-    compressed = detail::compress(options.compression, options.compression_level, records);
-  const detail::ByteSpan body = options.compression == Compression::none ? detail::ByteSpan(records) : compressed;
-  size_t index_bytes = 0;
-  for (const auto& [channel, entries] : chunk_messages) index_bytes += 15 + 16 * entries.size();
-  Builder& out = chunk_out;
-  out.bytes().clear();
-  out.bytes().reserve(body.size() + 64 + index_bytes);
+Writer::State::~State() {
+  {
+    std::lock_guard lock(mutex);
+    quit = true;
+  }
+  changed.notify_all();
+  if (worker.joinable()) worker.join();
+}
+
+void Writer::State::hand_off() {
+  if (chunk.messages.empty()) return;
+  settle();
+  ++live.chunk_count;
+  chunk.stats = live;
+  std::swap(chunk, pending);
+  chunk.records.bytes().clear();
+  chunk.messages.clear();
+  pending_bytes = pending.records.size();
+  if (!options.background_chunks) {
+    std::string what;
+    if (const int err = write_pending(what)) fail(err, what);
+    return;
+  }
+  if (!worker.joinable()) worker = std::thread([this] { worker_loop(); });
+  {
+    std::lock_guard lock(mutex);
+    busy = true;
+  }
+  changed.notify_all();
+}
+
+void Writer::State::settle() {
+  std::unique_lock lock(mutex);
+  changed.wait(lock, [&] { return !busy; });
+  if (!failed) return;
+  failed = false;
+  const int err = failed_errno;
+  const std::string what = failed_what;
+  lock.unlock();
+  fail(err, what);
+}
+
+void Writer::State::worker_loop() {
+  std::unique_lock lock(mutex);
+  for (;;) {
+    changed.wait(lock, [&] { return busy || quit; });
+    if (!busy) return;
+    lock.unlock();
+    int err = 0;
+    std::string what;
+    try {
+      err = write_pending(what);
+    } catch (const std::exception& e) {  // the codec: out of memory; closed as after a write error
+      err = EIO;
+      what = std::string("a chunk (") + e.what() + ")";
+    }
+    lock.lock();
+    if (err != 0) {
+      failed_errno = err;
+      failed_what = std::move(what);
+      failed = true;
+    }
+    busy = false;
+    changed.notify_all();
+  }
+}
+
+int Writer::State::write_pending(std::string& what) {
+  const Bytes& records = pending.records.bytes();
+  if (!compressor) compressor = std::make_unique<detail::Compressor>(options.compression, options.compression_level);
+  // The body goes out from where it lies (the records themselves when uncompressed), between
+  // a head and the message indexes: one writev, no copy of the megabytes behind a header.
+  const detail::ByteSpan body = compressor->compress(records);
   const uint32_t records_crc = detail::crc32(records);
-  detail::put_chunk(out, {chunk_start_time, chunk_end_time, records.size(), records_crc,
-                          compression_name(options.compression), body});
-  ChunkIndex index{chunk_start_time, chunk_end_time, offset, out.size(), {}, 0, compression_name(options.compression),
-                   body.size(),      records.size()};
-  for (const auto& [channel, entries] : chunk_messages) {
-    index.message_index_offsets[channel] = offset + out.size();
+  Builder& head = chunk_head;
+  head.bytes().clear();
+  detail::put_chunk_head(head, {pending.start_time, pending.end_time, records.size(), records_crc,
+                                compression_name(options.compression), body});
+  const uint64_t at = offset;
+  const uint64_t chunk_length = head.size() + body.size();
+  ChunkIndex index{pending.start_time, pending.end_time, at, chunk_length, {}, 0, compression_name(options.compression),
+                   body.size(),        records.size()};
+  Builder& out = chunk_tail;
+  out.bytes().clear();
+  for (const auto& [channel, entries] : pending.messages) {
+    index.message_index_offsets[channel] = at + chunk_length + out.size();
     detail::put_message_index(out, channel, entries);
   }
-  index.message_index_length = out.size() - index.chunk_length;
-  if (options.compression == Compression::none && options.data_section_crc) {
-    // The data-section CRC reuses the records' CRC instead of reading them a second time.
-    const detail::ByteSpan all = out.bytes();
-    const size_t head = index.chunk_length - records.size();
-    uint32_t crc = detail::crc32_update(data_crc, all.first(head));
-    crc = detail::crc32_combine(crc, records_crc, records.size());
-    crc = detail::crc32_update(crc, all.subspan(index.chunk_length));
-    write_out(out.bytes(), "a chunk");
-    data_crc = crc;
-  } else {
-    append(out.bytes(), "a chunk");
+  index.message_index_length = out.size();
+  const std::array<detail::ByteSpan, 3> pieces{head.bytes(), body, out.bytes()};
+  if (const int err = detail::write_all(fd, pieces)) {
+    what = "a chunk";
+    return err;
   }
-
+  if (options.data_section_crc) {
+    uint32_t crc = detail::crc32_update(data_crc, head.bytes());
+    // Uncompressed, the body is the records, whose CRC is known: not read a second time.
+    crc = options.compression == Compression::none ? detail::crc32_combine(crc, records_crc, records.size())
+                                                   : detail::crc32_update(crc, body);
+    data_crc = detail::crc32_update(crc, out.bytes());
+  }
+  offset += chunk_length + out.size();
   chunk_indexes.push_back(std::move(index));
-  ++live.chunk_count;
-  committed = live;  // the chunk's messages are in the file now
-  chunk.bytes().clear();
-  chunk_messages.clear();
-  if (options.fsync_chunks && ::fdatasync(fd.get()) != 0) fail(errno, "a chunk (fdatasync)");
+  committed = pending.stats;  // the chunk's messages are in the file now
+  pending_bytes = 0;
+  if (options.fsync_chunks && ::fdatasync(fd.get()) != 0) {
+    what = "a chunk (fdatasync)";
+    return errno;
+  }
+  return 0;
 }
 
 Bytes Writer::State::tail() const {
@@ -124,8 +193,9 @@ Bytes Writer::State::tail() const {
 
 void Writer::State::fail(int err, const std::string& what) {
   open = false;
-  chunk.bytes().clear();
-  chunk_messages.clear();
+  chunk.records.bytes().clear();
+  chunk.messages.clear();
+  pending_bytes = 0;
   live = committed;
   std::string outcome;
   if (detail::truncate_to(fd, offset) != 0) {

@@ -1,24 +1,47 @@
 #pragma once
-// The Writer's state: what is in the file (committed) and what is buffered (the open chunk).
+// The Writer's state: what is in the file (committed), the open chunk the caller fills, and
+// the full chunk the background thread compresses and writes meanwhile.
+#include "codec.hpp"
 #include "file.hpp"
 #include "record_codec.hpp"
 
 #include <mcap/writer.hpp>
 
+#include <atomic>
+#include <condition_variable>
 #include <cstdint>
 #include <filesystem>
 #include <map>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace mcap {
 
+/// A chunk's uncompressed records and per-channel message indexes. The open chunk and the
+/// one being written swap, so each keeps the other's grown buffers.
+struct PendingChunk {
+  detail::Builder records;
+  std::map<uint16_t, detail::MessageIndexEntries> messages;
+  uint64_t start_time = 0;
+  uint64_t end_time = 0;
+  Statistics stats;  ///< the file's statistics once this chunk is in it
+};
+
 struct Writer::State {
+  State() = default;
+  ~State();  ///< ends the background thread (close() has written what it held)
+  State(const State&) = delete;
+  State& operator=(const State&) = delete;
+
   std::filesystem::path path;
   WriterOptions options;
   detail::Fd fd;
   bool open = false;
-  uint64_t offset = 0;    ///< end of the last complete record in the file
+  /// End of the last complete record in the file. Atomic: bytes_written() reads it while
+  /// the background thread writes; everything else reads it only with that thread idle.
+  std::atomic<uint64_t> offset{0};
   uint32_t data_crc = 0;  ///< crc32 of the bytes [0, offset) (when options.data_section_crc)
 
   // In the file.
@@ -27,24 +50,35 @@ struct Writer::State {
   std::vector<detail::MetadataIndex> metadata_indexes;
   std::vector<ChunkIndex> chunk_indexes;
   Statistics committed;  ///< the statistics of what the file holds
-  Statistics live;       ///< committed plus the open chunk
+  Statistics live;       ///< committed plus the open and the pending chunk
 
-  // The open chunk: its uncompressed records and per-channel message indexes.
-  detail::Builder chunk;
-  detail::Builder chunk_out;  ///< the chunk record and its indexes as written; kept so its pages are reused
-  std::map<uint16_t, detail::MessageIndexEntries> chunk_messages;
-  uint64_t chunk_start_time = 0;
-  uint64_t chunk_end_time = 0;
+  PendingChunk chunk;  ///< the open chunk (the caller's)
+  // ---- the chunk being compressed and written (the background thread's while busy) ----
+  PendingChunk pending;
+  std::atomic<uint64_t> pending_bytes{0};  ///< its uncompressed size, until it is in the file
+  std::unique_ptr<detail::Compressor> compressor;
+  detail::Builder chunk_head, chunk_tail;  ///< around the chunk's records; kept so their pages are reused
+  std::thread worker;
+  std::mutex mutex;  // busy, quit, the failure below
+  std::condition_variable changed;
+  bool busy = false, quit = false;
+  std::atomic<bool> failed{false};  ///< the pending chunk could not be written (checked without the lock)
+  int failed_errno = 0;
+  std::string failed_what;
 
   /// Writes the magic and the header. \throws IoError, DiskFullError.
   void start();
-  /// Writes `bytes` (complete records of the data section) with one write; on failure
-  /// finishes the file as well as it can and throws (see fail()).
+  /// Writes `bytes` (complete records of the data section) with one write, once the pending
+  /// chunk is in the file; on failure finishes the file as well as it can and throws (fail()).
   void append(const detail::Bytes& bytes, const std::string& what);
   /// Writes `bytes` without updating data_crc (the caller does).
   void write_out(const detail::Bytes& bytes, const std::string& what);
-  /// Writes the open chunk and its message indexes, if it holds any message.
-  void write_chunk();
+  /// Hands the open chunk, if it holds any message, to the background thread (first waiting
+  /// for the one before); with options.background_chunks false, writes it at once.
+  void hand_off();
+  /// Waits until the pending chunk is in the file; throws as fail() when it could not be
+  /// written (the file is then closed, valid up to the chunk before).
+  void settle();
   /// The Data End record, summary, summary offsets, footer and magic for the committed state
   /// (the file is `offset` bytes long).
   detail::Bytes tail() const;
@@ -54,6 +88,12 @@ struct Writer::State {
   [[noreturn]] void fail(int err, const std::string& what);
   /// \throws std::logic_error when closed.
   void ensure_open() const;
+
+ private:
+  void worker_loop();
+  /// Compresses and writes `pending` with its message indexes; 0 or the errno of the failed
+  /// write (with `what` set).
+  int write_pending(std::string& what);
 };
 
 }  // namespace mcap

@@ -109,6 +109,20 @@ TEST_P(mcap_roundtrip, ManyChunksByteExact) {
   EXPECT_GT(uncompressed, 0u);
 }
 
+// A chunk compressed and written on the writer's thread makes the same file as one written
+// inside write(): only the time it is written differs.
+TEST_P(mcap_roundtrip, BackgroundChunksMakeTheSameFile) {
+  msk::test_data::TempDir dir("msk-mcap-");
+  const std::vector<Sample> samples = mcap_test::make_samples(3000, 3, 17, 2000);
+  const auto background = dir / "background.mcap", inline_ = dir / "inline.mcap";
+  mcap_test::write_samples(background, {.compression = GetParam(), .chunk_size = 4096}, samples, 3);
+  mcap_test::write_samples(inline_, {.compression = GetParam(), .chunk_size = 4096, .background_chunks = false},
+                           samples, 3);
+  EXPECT_EQ(mcap_test::read_all(background), samples);
+  EXPECT_GT(mcap::Reader(background).summary().chunk_indexes.size(), 100u);
+  EXPECT_TRUE(mcap_test::read_bytes(background) == mcap_test::read_bytes(inline_));
+}
+
 INSTANTIATE_TEST_SUITE_P(compressions, mcap_roundtrip,
                          ::testing::Values(Compression::none, Compression::lz4, Compression::zstd),
                          [](const auto& info) { return mcap_test::name_of(info.param); });

@@ -5,8 +5,12 @@
 ///
 /// Crash safety: schema and channel records are written straight to the file (outside
 /// chunks) before the first message that uses them, and each chunk is written with one
-/// write(2) call as soon as it is full, so a process killed at any moment leaves every
-/// completed chunk on disk, readable by mcap::scan and mcap::recover.
+/// writev(2) call as soon as it is full and compressed, so a process killed at any moment
+/// leaves every completed chunk on disk, readable by mcap::scan and mcap::recover.
+///
+/// A full chunk is compressed and written on the writer's background thread while the
+/// caller fills the next one (at most one chunk waits; write() then waits for it). A write
+/// error of that chunk is thrown by the next call (write, flush, close, add_*).
 #include <mcap/errors.hpp>
 #include <mcap/records.hpp>
 
@@ -29,6 +33,9 @@ struct WriterOptions {
   bool fsync_chunks = false;       ///< fdatasync after every chunk (survives power loss, not just a crash)
   bool sync_on_close = true;       ///< fdatasync once when the file is closed (a closed recording is on the disk)
   bool data_section_crc = true;    ///< compute the Data End record's CRC of the data section
+  /// Compress and write each full chunk on a thread of the writer's own while the caller
+  /// fills the next (false: in the calling thread, inside write()).
+  bool background_chunks = true;
 };
 
 /// An MCAP file being written. Valid once constructed; close() (or the destructor) writes
