@@ -41,6 +41,7 @@ if(MSK_WITH_FASTDDS)
   set_target_properties(msk_wire_fastdds_gen PROPERTIES POSITION_INDEPENDENT_CODE ON)
   target_sources(msk_bus PRIVATE
     src/fastdds/check.cpp src/fastdds/endpoints.cpp src/fastdds/participant.cpp src/fastdds/raw_type.cpp
+    src/fastdds/reader.cpp
     ${MSK_WIRE_GEN_DIR}/wire/wire_fastdds.cpp $<TARGET_OBJECTS:msk_wire_fastdds_gen>)
   set_source_files_properties(${MSK_WIRE_GEN_DIR}/wire/wire_fastdds.cpp PROPERTIES
     INCLUDE_DIRECTORIES ${MSK_WIRE_GEN_DIR}/fastdds

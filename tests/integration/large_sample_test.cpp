@@ -1,4 +1,5 @@
-// Large samples: a 4 MB mesh and the late-joining reader of a transient-local model part.
+// Large samples: a 4 MB mesh, the late-joining reader of a transient-local model part, keep-all
+// streams of large samples and a reader's long backlog.
 #include <harness/bus_fixture.hpp>
 
 #include <bus/reader.hpp>
@@ -6,6 +7,10 @@
 #include <wire/types.hpp>
 
 #include <gtest/gtest.h>
+
+#include <map>
+#include <numeric>
+#include <thread>
 
 namespace {
 
@@ -79,6 +84,67 @@ TEST_P(LargeSample, StreamDeliversFramesInOrder) {
   EXPECT_TRUE(std::is_sorted(frames.begin(), frames.end()));
   EXPECT_EQ(frames.back(), kFrames - 1);
   EXPECT_EQ(frames.size(), kFrames) << "first frame received: " << frames.front();
+}
+
+// A keep-all stream of large samples over several instances, written as fast as the writer
+// lets it: nothing lost, each instance in order (a writer bounds what it has in flight).
+TEST_P(LargeSample, KeepAllStreamOfSeveralInstancesLosesNothing) {
+  const auto qos = bus::keep_all(bus::qos_for(bus::QosProfile::stream));
+  bus::Writer<msk::wire::MeshPart> writer(writer_side(), "muscle/surfaces", qos);
+  bus::Reader<msk::wire::MeshPart> reader(reader_side(), "muscle/surfaces", qos);
+  ASSERT_TRUE(writer.wait_for_matched(1, kWait));
+  ASSERT_TRUE(reader.wait_for_matched(1, kWait));
+  const std::vector<std::string> parts{"gluteus_maximus", "gluteus_medius", "iliacus"};
+  constexpr uint32_t kRevisions = 30;
+  auto mesh = big_mesh(540u << 10);
+  std::thread write([&] {
+    for (uint32_t r = 0; r < kRevisions; ++r)
+      for (const auto& p : parts) {
+        mesh.part = p;
+        mesh.revision = r;
+        writer.write(mesh);
+      }
+  });
+  std::map<std::string, std::vector<uint32_t>> got;
+  size_t n = 0;
+  while (n < parts.size() * kRevisions) {
+    auto r = reader.take(std::chrono::seconds(30));
+    if (!r) break;
+    EXPECT_EQ(r->data.vertices.size(), mesh.vertices.size());
+    got[r->data.part].push_back(r->data.revision);
+    ++n;
+  }
+  write.join();
+  std::vector<uint32_t> all(kRevisions);
+  std::iota(all.begin(), all.end(), 0u);
+  for (const auto& p : parts) EXPECT_EQ(got[p], all) << p;
+}
+
+// A reader that takes nothing while a keep-all stream arrives, then takes it all: every frame,
+// in order (Fast DDS readers move a long backlog out of the DDS history as it arrives).
+TEST_P(LargeSample, KeepAllBacklogIsTakenWholeAndInOrder) {
+  const auto qos = bus::keep_all(bus::qos_for(bus::QosProfile::stream));
+  bus::Writer<msk::wire::MarkerFrame> writer(writer_side(), "motion/markers", qos);
+  bus::Reader<msk::wire::MarkerFrame> reader(reader_side(), "motion/markers", qos);
+  ASSERT_TRUE(writer.wait_for_matched(1, kWait));
+  ASSERT_TRUE(reader.wait_for_matched(1, kWait));
+  constexpr uint64_t kFrames = 2000;
+  for (uint64_t i = 0; i < kFrames; ++i) {
+    msk::wire::MarkerFrame f{.subject = "phantom", .header = {.frame_index = i, .source_stamp_ns = bus::now_ns()}};
+    f.positions.assign(30, static_cast<float>(i));
+    f.valid.assign(10, true);
+    writer.write(f);
+  }
+  ASSERT_TRUE(writer.wait_for_acknowledgments(std::chrono::seconds(30)));
+  std::vector<uint64_t> frames;
+  while (auto r = reader.take(std::chrono::seconds(5))) {
+    EXPECT_EQ(r->data.positions.front(), static_cast<float>(r->data.header.frame_index));
+    frames.push_back(r->data.header.frame_index);
+    if (frames.size() == kFrames) break;
+  }
+  std::vector<uint64_t> all(kFrames);
+  std::iota(all.begin(), all.end(), uint64_t{0});
+  EXPECT_EQ(frames, all);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, LargeSample, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);

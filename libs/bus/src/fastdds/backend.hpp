@@ -9,7 +9,9 @@
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 
 #include <map>
@@ -65,6 +67,11 @@ class FastddsParticipant final : public detail::ParticipantBackend {
   std::mutex mutex_;
   std::map<std::string, detail::EndpointMode> registered_;  // type name -> how it was registered
 };
+
+/// The bus QoS `s` on the publisher's default writer QoS, with the interop settings.
+dds::DataWriterQos writer_qos(dds::Publisher* publisher, const QosSettings& s);
+/// The bus QoS `s` on the subscriber's default reader QoS, with the interop settings.
+dds::DataReaderQos reader_qos(dds::Subscriber* subscriber, const QosSettings& s);
 
 std::unique_ptr<detail::WriterBackend> make_writer(dds::Publisher* publisher, dds::Topic* topic,
                                                    const TypeSupport& type, const QosSettings& qos,

@@ -1,14 +1,11 @@
 #include "backend.hpp"
+#include "fd_sample.hpp"
 #include "raw_type.hpp"
 
 #include <bus/errors.hpp>
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/subscriber/DataReader.hpp>
-#include <fastdds/dds/subscriber/DataReaderListener.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include <algorithm>
 #include <cstring>
@@ -53,6 +50,8 @@ void apply_common(Q& q, const QosSettings& s) {
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
 
+}  // namespace
+
 dds::DataWriterQos writer_qos(dds::Publisher* publisher, const QosSettings& s) {
   dds::DataWriterQos q = publisher->get_default_datawriter_qos();
   apply_common(q, s);
@@ -73,24 +72,12 @@ dds::DataReaderQos reader_qos(dds::Subscriber* subscriber, const QosSettings& s)
   return q;
 }
 
+namespace {
+
 eprosima::fastrtps::Time_t to_time(int64_t ns) {
   return eprosima::fastrtps::Time_t(static_cast<int32_t>(ns / 1'000'000'000),
                                     static_cast<uint32_t>(ns % 1'000'000'000));
 }
-
-/// A generated sample owned through the type's ops.
-class FdSample {
- public:
-  explicit FdSample(const detail::FastddsTypeOps& ops) : ops_(ops), sample_(ops.create_sample()) {}
-  ~FdSample() { ops_.destroy_sample(sample_); }
-  FdSample(const FdSample&) = delete;
-  FdSample& operator=(const FdSample&) = delete;
-  void* get() const noexcept { return sample_; }
-
- private:
-  const detail::FastddsTypeOps& ops_;
-  void* sample_;
-};
 
 class FastddsWriter final : public detail::WriterBackend {
  public:
@@ -144,78 +131,12 @@ class FastddsWriter final : public detail::WriterBackend {
   dds::DataWriter* writer_ = nullptr;
 };
 
-class FastddsReader final : public detail::ReaderBackend, private dds::DataReaderListener {
- public:
-  FastddsReader(dds::Subscriber* subscriber, dds::Topic* topic, const TypeSupport& type, const QosSettings& qos)
-      : subscriber_(subscriber), type_(type), topic_name_(topic->get_name()) {
-    reader_ = check_created(
-        subscriber->create_datareader(topic, reader_qos(subscriber, qos), this, dds::StatusMask::data_available()),
-        "create reader on", topic_name_);
-  }
-  ~FastddsReader() override {
-    reader_->set_listener(nullptr);
-    subscriber_->delete_datareader(reader_);
-  }
-
-  bool take(void* sample, SampleInfo& info) override {
-    FdSample fd(*type_.fastdds);
-    if (!take_into(fd.get(), info)) return false;
-    type_.fastdds->from_fd(fd.get(), sample);
-    return true;
-  }
-
-  bool take_serialized(std::vector<std::byte>& cdr, SampleInfo& info) override {
-    RawSample raw;
-    if (!take_into(&raw, info)) return false;
-    cdr = std::move(raw.cdr);
-    return true;
-  }
-
-  size_t matched_count() const override {
-    dds::SubscriptionMatchedStatus st;
-    check(reader_->get_subscription_matched_status(st), "subscription matched status");
-    return static_cast<size_t>(st.current_count);
-  }
-
- private:
-  void on_data_available(dds::DataReader*) override { signal_->notify(); }
-
-  bool take_into(void* data, SampleInfo& info) {
-    for (;;) {
-      dds::SampleInfo si;
-      const ReturnCode_t rc = reader_->take_next_sample(data, &si);
-      if (rc == ReturnCode_t::RETCODE_NO_DATA) return false;
-      check(rc, "take on", topic_name_);
-      if (!si.valid_data) continue;
-      info.source_stamp_ns =
-          static_cast<int64_t>(si.source_timestamp.seconds()) * 1000000000 + si.source_timestamp.nanosec();
-      info.receive_stamp_ns = now_ns();
-      const auto& guid = si.sample_identity.writer_guid();
-      std::memcpy(info.writer.bytes.data(), guid.guidPrefix.value, 12);
-      std::memcpy(info.writer.bytes.data() + 12, guid.entityId.value, 4);
-      info.sequence_number = static_cast<uint64_t>(si.sample_identity.sequence_number().to64long());
-      return true;
-    }
-  }
-
-  dds::Subscriber* subscriber_;
-  const TypeSupport& type_;
-  std::string topic_name_;
-  dds::DataReader* reader_ = nullptr;
-};
-
 }  // namespace
 
 std::unique_ptr<detail::WriterBackend> make_writer(dds::Publisher* publisher, dds::Topic* topic,
                                                    const TypeSupport& type, const QosSettings& qos,
                                                    detail::EndpointMode mode) {
   return std::make_unique<FastddsWriter>(publisher, topic, type, qos, mode);
-}
-
-std::unique_ptr<detail::ReaderBackend> make_reader(dds::Subscriber* subscriber, dds::Topic* topic,
-                                                   const TypeSupport& type, const QosSettings& qos,
-                                                   detail::EndpointMode) {
-  return std::make_unique<FastddsReader>(subscriber, topic, type, qos);
 }
 
 }  // namespace bus::fastdds

@@ -1,0 +1,164 @@
+#include "backend.hpp"
+#include "fd_sample.hpp"
+#include "raw_type.hpp"
+
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <cstring>
+#include <deque>
+#include <mutex>
+#include <variant>
+
+namespace bus::fastdds {
+namespace {
+
+/// Untaken samples above which a keep-all reader's listener moves them out of the DDS history.
+/// Fast DDS 2.9 searches that history linearly on every heartbeat and acknack it handles
+/// (ReaderHistory::remove_fragmented_changes_until, History::get_change_nts from
+/// StatefulReader::send_acknack), so a backlog of n untaken samples costs O(n) per control
+/// message: a fast keep-all source into a busy reader spent more than half its CPU there.
+/// Below the threshold the application's thread takes (and deserializes) as before.
+constexpr uint64_t kSpillAbove = 32;
+
+/// The reader whose listener this thread is running (Fast DDS calls it holding that reader's
+/// own lock): a take from there must not wait for the spill lock (see FastddsReader::take_one).
+thread_local const void* t_listening = nullptr;
+
+void fill_info(const dds::SampleInfo& si, SampleInfo& info) {
+  info.source_stamp_ns =
+      static_cast<int64_t>(si.source_timestamp.seconds()) * 1000000000 + si.source_timestamp.nanosec();
+  info.receive_stamp_ns = now_ns();
+  const auto& guid = si.sample_identity.writer_guid();
+  std::memcpy(info.writer.bytes.data(), guid.guidPrefix.value, 12);
+  std::memcpy(info.writer.bytes.data() + 12, guid.entityId.value, 4);
+  info.sequence_number = static_cast<uint64_t>(si.sample_identity.sequence_number().to64long());
+}
+
+class FastddsReader final : public detail::ReaderBackend, private dds::DataReaderListener {
+ public:
+  FastddsReader(dds::Subscriber* subscriber, dds::Topic* topic, const TypeSupport& type, const dds::DataReaderQos& qos,
+                bool keep_all, detail::EndpointMode mode)
+      : subscriber_(subscriber), type_(type), topic_name_(topic->get_name()), spills_(keep_all), mode_(mode) {
+    reader_ = check_created(subscriber->create_datareader(topic, qos, this, dds::StatusMask::data_available()),
+                            "create reader on", topic_name_);
+  }
+  ~FastddsReader() override {
+    reader_->set_listener(nullptr);
+    subscriber_->delete_datareader(reader_);
+  }
+
+  bool take(void* sample, SampleInfo& info) override {
+    Taken t;
+    if (!take_one(t, info)) return false;
+    type_.fastdds->from_fd(std::get<std::unique_ptr<FdSample>>(t)->get(), sample);
+    return true;
+  }
+
+  bool take_serialized(std::vector<std::byte>& cdr, SampleInfo& info) override {
+    Taken t;
+    if (!take_one(t, info)) return false;
+    cdr = std::move(std::get<RawSample>(t).cdr);
+    return true;
+  }
+
+  size_t matched_count() const override {
+    dds::SubscriptionMatchedStatus st;
+    check(reader_->get_subscription_matched_status(st), "subscription matched status");
+    return static_cast<size_t>(st.current_count);
+  }
+
+ private:
+  /// A sample as the reader's mode takes it: a generated sample, or CDR bytes.
+  using Taken = std::variant<std::unique_ptr<FdSample>, RawSample>;
+  struct Spilled {
+    Taken sample;
+    SampleInfo info;
+  };
+
+  void on_data_available(dds::DataReader*) override {
+    t_listening = this;
+    if (spills_) spill();
+    signal_->notify();  // may run an inline callback that takes on this thread
+    t_listening = nullptr;
+  }
+
+  /// Moves every untaken sample into spilled_ once more than kSpillAbove wait. Never waits for
+  /// spill_mutex_: a consumer holding it may be waiting for the reader lock this thread holds.
+  void spill() {
+    std::unique_lock lock(spill_mutex_, std::try_to_lock);
+    if (!lock.owns_lock() || reader_->get_unread_count() <= kSpillAbove) return;
+    for (;;) {
+      Spilled s;
+      if (!take_from_history(s.sample, s.info)) break;
+      spilled_.push_back(std::move(s));
+    }
+  }
+
+  /// The oldest sample: spilled ones were taken from the history before anything still in it.
+  bool take_one(Taken& out, SampleInfo& info) {
+    std::unique_lock lock(spill_mutex_, std::defer_lock);
+    if (t_listening == this) {
+      // An inline callback holds the reader lock: waiting here could deadlock with a
+      // consumer on another thread that holds spill_mutex_ and waits for that lock.
+      if (!lock.try_lock()) return false;
+    } else {
+      lock.lock();
+    }
+    if (!spilled_.empty()) {
+      out = std::move(spilled_.front().sample);
+      info = spilled_.front().info;
+      spilled_.pop_front();
+      return true;
+    }
+    return take_from_history(out, info);
+  }
+
+  /// Takes the next valid sample out of the DDS history; false when none is there.
+  bool take_from_history(Taken& out, SampleInfo& info) {
+    if (mode_ == detail::EndpointMode::typed) {
+      auto fd = std::make_unique<FdSample>(*type_.fastdds);
+      if (!take_into(fd->get(), info)) return false;
+      out = std::move(fd);
+    } else {
+      RawSample raw;
+      if (!take_into(&raw, info)) return false;
+      out = std::move(raw);
+    }
+    return true;
+  }
+
+  bool take_into(void* data, SampleInfo& info) {
+    for (;;) {
+      dds::SampleInfo si;
+      const ReturnCode_t rc = reader_->take_next_sample(data, &si);
+      if (rc == ReturnCode_t::RETCODE_NO_DATA) return false;
+      check(rc, "take on", topic_name_);
+      if (!si.valid_data) continue;
+      fill_info(si, info);
+      return true;
+    }
+  }
+
+  dds::Subscriber* subscriber_;
+  const TypeSupport& type_;
+  std::string topic_name_;
+  const bool spills_;  // keep-all only: a keep-last history must keep dropping its oldest
+  const detail::EndpointMode mode_;
+  std::mutex spill_mutex_;  // orders takes from spilled_ and from the history
+  std::deque<Spilled> spilled_;
+  dds::DataReader* reader_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<detail::ReaderBackend> make_reader(dds::Subscriber* subscriber, dds::Topic* topic,
+                                                   const TypeSupport& type, const QosSettings& qos,
+                                                   detail::EndpointMode mode) {
+  return std::make_unique<FastddsReader>(subscriber, topic, type, reader_qos(subscriber, qos), qos.history_depth == 0,
+                                         mode);
+}
+
+}  // namespace bus::fastdds
