@@ -97,6 +97,8 @@ void set_endpoints(bench::RecorderBenchConfig& c, const std::string& vendor, con
 }  // namespace
 
 int main(int argc, char** argv) {
+  // As msk-bag does: the figures are the recorder process's (recorder_node.hpp says why).
+  msk::recorder::share_one_malloc_arena();
   CLI::App app{"msk-bench-recorder: disk bandwidth, recording throughput (BagWriter and bus) and replay timing"};
   bench::RecorderBenchConfig c;
   bool quick = false, no_disk = false, no_record = false, no_replay = false;

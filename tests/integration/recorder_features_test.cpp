@@ -113,6 +113,42 @@ TEST_P(RecorderFeatures, AStopKeepsEverySampleItsReadersReceived) {
   EXPECT_EQ(counts(recorder.files()), (std::map<std::string, size_t>{{"stop/burst", 1000}}));
 }
 
+// The recorder takes samples into the buffers of samples it has written (per topic): samples
+// whose sizes go up and down still come out byte for byte, each with its own bytes.
+TEST_P(RecorderFeatures, ReusedBuffersKeepEachSampleItsOwnBytes) {
+  msk::test_data::TempDir dir("recorder-reuse");
+  const TestTopic topic{.topic = "reuse/frames", .type_name = bus::type_support<MarkerFrame>().type_name};
+  bus::Writer<MarkerFrame> w(writer_side(), topic.topic, kStream);
+  Tap tap(reader_side(), {topic});
+  bus::Participant recorder_side(test_options(GetParam().reader, partition()));
+  Recorder recorder(recorder_side, RecorderOptions{.name = "reuse",
+                                                   .bag = {.path = dir / "reuse.mcap", .chunk_size = 8 * 1024},
+                                                   .discovery_period = std::chrono::milliseconds(20),
+                                                   .publish_status = false});
+  ASSERT_TRUE(wait_until([&] { return recorder.counters().matched_writers >= 1; }, kWait));
+  ASSERT_TRUE(w.wait_for_matched(2, kWait));
+  ASSERT_TRUE(tap.wait_for_writers(1, kWait));
+  constexpr uint32_t kSamples = 3000;
+  for (uint32_t i = 0; i < kSamples; ++i) {
+    w.write(msk::wire::testing::make_sample<MarkerFrame>(i, (i * 37) % 97));
+    // Written so far, so their buffers are back for the samples that follow.
+    if (i % 500 == 499) {
+      ASSERT_TRUE(recorder.wait_for_written(i + 1, kWait)) << recorder.counters().written;
+    }
+  }
+  ASSERT_TRUE(tap.wait_for(kSamples, kWait)) << tap.count();
+  ASSERT_TRUE(recorder.wait_for_written(kSamples, kWait)) << recorder.counters().written;
+  recorder.stop();
+  msk::recorder::testing::ByteLog recorded;
+  read_recording(recorder.files(), [&](const PlaybackSample& s) {
+    recorded.add(s.stream->topic, s.stream->writer, s.message->data, static_cast<int64_t>(s.message->log_time),
+                 false, static_cast<int64_t>(s.message->publish_time));
+    return true;
+  });
+  EXPECT_EQ(recorded.total(), kSamples);
+  EXPECT_TRUE(recorded.same_streams_as(tap.log())) << recorded.difference(tap.log());
+}
+
 TEST_P(RecorderFeatures, ReadyOnlyOnceTheNamedTopicsHaveAWriter) {
   msk::test_data::TempDir dir("recorder-ready");
   bus::Reader<msk::wire::ServiceStatus> statuses(writer_side(), "status/services", bus::QosProfile::status);

@@ -2,12 +2,15 @@
 // and filter recording files. `msk-bag <verb> --help` lists each verb's options.
 #include "verbs.hpp"
 
+#include <node/recorder_node.hpp>
+
 #include <csignal>
 #include <cstdio>
 #include <exception>
 #include <vector>
 
 int main(int argc, char** argv) {
+  msk::recorder::share_one_malloc_arena();  // before any thread (recorder_node.hpp says why)
   using namespace msk::recorder::cli;
   CLI::App app{"msk-bag: record topics to MCAP and play them back"};
   app.require_subcommand(1);

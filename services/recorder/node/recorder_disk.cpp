@@ -24,7 +24,7 @@ void Recorder::State::fail(const std::string& message) {
   progress.notify_all();
 }
 
-void Recorder::State::write_sample(RecordedSample&& s) {
+void Recorder::State::write_sample(RecordedSample&& s, std::vector<SpareBuffer>& spares) {
   if (paused) {
     ++skipped;
     return;
@@ -32,16 +32,22 @@ void Recorder::State::write_sample(RecordedSample&& s) {
   if (window) {
     window->push(std::move(s));
   } else if (bag) {
-    add_new_streams(*bag);
+    if (s.stream >= bag->streams()) add_new_streams(*bag);
     bag->write(s);
-    disk_bytes = bag->bytes_written();
-    scene_messages = bag->scene_messages();
     if (bag->scene_failures() > 0 && scene_failures.exchange(bag->scene_failures()) == 0)
       spdlog::warn("msk-bag: {} (further such samples are counted)", bag->first_scene_error());
+    spares.emplace_back(s.stream, std::move(s.cdr));
   } else {
     return;
   }
   ++written;
+}
+
+void Recorder::State::notify_progress() {
+  if (bag) {
+    disk_bytes = bag->bytes_written();
+    scene_messages = bag->scene_messages();
+  }
   { std::lock_guard lock(mutex); }  // so a waiter between its check and its wait sees the notification
   progress.notify_all();
 }
@@ -91,15 +97,32 @@ void Recorder::State::act(const DiskCommand& c) {
 void Recorder::State::disk_loop() {
   auto next_flush = std::chrono::steady_clock::now() + options.flush_period;
   try {
+    std::deque<QueueItem> items;
+    std::vector<SpareBuffer> spares;
     for (;;) {
       // Read before the pop: once the bus thread has ended, an empty pop means nothing is left.
       const bool bus_ended = bus_done;
-      auto item = queue.pop(std::chrono::milliseconds(50));
-      if (item) {
-        if (auto* s = std::get_if<RecordedSample>(&*item))
-          write_sample(std::move(*s));
-        else
-          act(std::get<DiskCommand>(*item));
+      if (queue.pop_all(items, std::chrono::milliseconds(50))) {
+        // Samples are released in slices, so the bus thread gets buffers back and the queue's
+        // cap frees up while a long backlog is written.
+        uint64_t bytes = 0;
+        size_t n = 0;
+        for (QueueItem& item : items) {
+          if (auto* s = std::get_if<RecordedSample>(&item)) {
+            bytes += s->cdr.size();
+            write_sample(std::move(*s), spares);
+          } else {
+            act(std::get<DiskCommand>(item));
+          }
+          if (++n % 256 == 0) {
+            queue.release(bytes, spares);
+            bytes = 0;
+            notify_progress();
+          }
+        }
+        items.clear();
+        queue.release(bytes, spares);
+        notify_progress();
       } else if (bus_ended) {
         break;
       }

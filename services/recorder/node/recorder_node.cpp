@@ -2,6 +2,8 @@
 
 #include <spdlog/spdlog.h>
 
+#include <malloc.h>
+
 namespace msk::recorder {
 namespace {
 
@@ -17,17 +19,18 @@ std::optional<DiskCommand::Kind> command_kind(const std::string& c) {
 
 }  // namespace
 
+void share_one_malloc_arena() noexcept { mallopt(M_ARENA_MAX, 1); }
+
 void Recorder::State::bus_loop() {
   auto next_discovery = std::chrono::steady_clock::now();
   const auto note = [](const std::string& n) { spdlog::warn("msk-bag: {}", n); };
-  const auto record = [&](uint32_t stream, uint32_t seq, bus::SerializedSample&& s) {
-    ++received;
-    RecordedSample r{.stream = stream,
-                     .receive_ns = s.info.receive_stamp_ns,
-                     .source_ns = s.info.source_stamp_ns,
-                     .sequence = seq,
-                     .cdr = std::move(s.cdr)};
-    if (!queue.push(std::move(r))) ++dropped;
+  std::vector<SpareBuffer> spares;
+  const auto take = [&] {
+    queue.take_spares(spares);
+    return readers.take_all(spares, [&](std::vector<RecordedSample>& batch) {
+      received += batch.size();
+      dropped += queue.push(batch);
+    });
   };
   while (!stopping) {
     const auto now = std::chrono::steady_clock::now();
@@ -36,13 +39,13 @@ void Recorder::State::bus_loop() {
       next_discovery = now + options.discovery_period;
     }
     readers.wait(std::chrono::milliseconds(20));
-    readers.take_all(record);
+    take();
     if (control) handle_commands();
     if (status) publish_status();
   }
   // What the readers hold at the stop has reached this recorder (and was acknowledged to its
   // writers): it belongs to the recording.
-  readers.take_all(record);
+  take();
   if (status) publish_status();
   bus_done = true;
 }

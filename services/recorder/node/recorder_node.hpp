@@ -64,6 +64,14 @@ struct RecorderCounters {
   std::map<std::string, uint64_t> samples_by_topic;  ///< samples taken per topic, over its writers
 };
 
+/// Makes every thread of this process allocate from one malloc arena. A recorder's bus
+/// thread allocates each sample's buffer and its disk thread frees it; with an arena per
+/// thread, glibc grows the bus thread's arena a page at a time with an mprotect each (no top
+/// pad outside the main arena), and once a backlog builds those calls (and the page faults
+/// they hold up) made the recorder slower than its writers, so the backlog only grew. Call it
+/// first in a recorder process's main, before any thread starts.
+void share_one_malloc_arena() noexcept;
+
 /// A running recorder. Valid once constructed (its threads run until stop() or destruction).
 class Recorder {
  public:

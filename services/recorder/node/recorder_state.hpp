@@ -57,7 +57,10 @@ struct Recorder::State {
   void publish_status();
   // ---- disk thread ----
   void disk_loop();
-  void write_sample(RecordedSample&& s);
+  /// Writes `s` (to the file or the window); a buffer the file is done with goes to `spares`.
+  void write_sample(RecordedSample&& s, std::vector<SpareBuffer>& spares);
+  /// Publishes the disk figures and wakes the waiters on `written`.
+  void notify_progress();
   void act(const DiskCommand& c);
   void add_new_streams(BagWriter& b);
   void fail(const std::string& message);

@@ -57,11 +57,14 @@ void TopicReaders::discover(const std::function<void(const std::string&)>& on_no
   }
 }
 
-std::pair<uint32_t, uint32_t> TopicReaders::count_sample(const TopicReader& r, const bus::SampleInfo& info) {
+std::pair<uint32_t, uint32_t> TopicReaders::count_sample_locked(TopicReader& r, const bus::SampleInfo& info) {
+  // A topic has a writer or a few: a scan of them beats a map keyed by topic text per sample.
+  for (const auto& [writer, id] : r.stream_of_writer)
+    if (writer == info.writer.bytes) return {id, ++counts_[id]};
   const auto key = std::make_tuple(r.topic, info.writer.bytes);
-  std::lock_guard lock(streams_mutex_);
   const auto it = stream_ids_.find(key);
   const uint32_t id = it != stream_ids_.end() ? it->second : add_stream_locked(r, info);
+  r.stream_of_writer.emplace_back(info.writer.bytes, id);
   return {id, ++counts_[id]};
 }
 
@@ -86,33 +89,76 @@ uint32_t TopicReaders::add_stream_locked(const TopicReader& r, const bus::Sample
   const auto id = static_cast<uint32_t>(streams_.size());
   streams_.push_back(std::move(s));
   counts_.push_back(0);
+  uint32_t reader = 0;
+  while (readers_[reader].get() != &r) ++reader;
+  reader_of_stream_.push_back(reader);
   stream_ids_.emplace(std::make_tuple(r.topic, info.writer.bytes), id);
   return id;
 }
 
-size_t TopicReaders::take_all(const std::function<void(uint32_t, uint32_t, bus::SerializedSample&&)>& on_sample) {
+size_t TopicReaders::take_reader(TopicReader& r) {
   size_t n = 0;
-  std::vector<bus::SerializedSample> batch;
-  for (auto& r : readers_) {
-    batch.clear();
-    while (auto s = r->reader->try_take())
-      if (!is_own(s->info.writer)) batch.push_back(std::move(*s));
-    // A take hands out a keyed topic's samples instance by instance; each writer's own order
-    // is its sequence numbers (or, where the vendor does not tell them, its source stamps).
-    std::stable_sort(batch.begin(), batch.end(), [](const bus::SerializedSample& a, const bus::SerializedSample& b) {
-      if (a.info.writer.bytes != b.info.writer.bytes) return a.info.writer.bytes < b.info.writer.bytes;
-      if (a.info.sequence_number != 0 && b.info.sequence_number != 0)
-        return a.info.sequence_number < b.info.sequence_number;
-      return a.info.source_stamp_ns < b.info.source_stamp_ns;
-    });
-    for (auto& s : batch) {
-      const auto [id, count] = count_sample(*r, s.info);
-      const uint32_t seq = s.info.sequence_number != 0 ? static_cast<uint32_t>(s.info.sequence_number) : count;
-      on_sample(id, seq, std::move(s));
-      ++n;
+  for (;;) {
+    if (r.taken.size() == n) r.taken.emplace_back();
+    Taken& t = r.taken[n];
+    if (t.cdr.capacity() == 0 && !r.spares.empty()) {
+      t.cdr = std::move(r.spares.back());
+      r.spares.pop_back();
+    }
+    if (!r.reader->try_take_into(t.cdr, t.info)) break;
+    if (!is_own(t.info.writer)) ++n;  // else its slot (and buffer) is taken into again
+  }
+  // A take hands out a keyed topic's samples instance by instance; each writer's own order
+  // is its sequence numbers (or, where the vendor does not tell them, its source stamps).
+  const auto before = [](const Taken& a, const Taken& b) {
+    if (a.info.writer.bytes != b.info.writer.bytes) return a.info.writer.bytes < b.info.writer.bytes;
+    if (a.info.sequence_number != 0 && b.info.sequence_number != 0)
+      return a.info.sequence_number < b.info.sequence_number;
+    return a.info.source_stamp_ns < b.info.source_stamp_ns;
+  };
+  const auto end = r.taken.begin() + static_cast<std::ptrdiff_t>(n);
+  if (!std::is_sorted(r.taken.begin(), end, before)) std::stable_sort(r.taken.begin(), end, before);
+  return n;
+}
+
+size_t TopicReaders::take_all(std::vector<SpareBuffer>& spares,
+                              const std::function<void(std::vector<RecordedSample>&)>& on_batch) {
+  // Small enough that the disk thread starts on a backlog early, large enough that the
+  // hand-over's lock and wake-up are paid per batch, not per sample.
+  constexpr size_t kBatch = 256;
+  {
+    std::lock_guard lock(streams_mutex_);
+    for (SpareBuffer& b : spares) {
+      auto& pool = readers_[reader_of_stream_.at(b.first)]->spares;
+      if (pool.size() < kBatch) pool.push_back(std::move(b.second));
     }
   }
-  return n;
+  spares.clear();
+  size_t total = 0;
+  std::vector<RecordedSample> batch;
+  for (auto& r : readers_) {
+    const size_t n = take_reader(*r);
+    for (size_t i = 0; i < n;) {
+      const size_t end = std::min(n, i + kBatch);
+      {
+        std::lock_guard lock(streams_mutex_);
+        for (; i < end; ++i) {
+          Taken& t = r->taken[i];
+          const auto [id, count] = count_sample_locked(*r, t.info);
+          batch.push_back({.stream = id,
+                           .receive_ns = t.info.receive_stamp_ns,
+                           .source_ns = t.info.source_stamp_ns,
+                           .sequence = t.info.sequence_number != 0 ? static_cast<uint32_t>(t.info.sequence_number)
+                                                                   : count,
+                           .cdr = std::move(t.cdr)});
+        }
+      }
+      total += batch.size();
+      on_batch(batch);
+      batch.clear();
+    }
+  }
+  return total;
 }
 
 std::map<std::string, uint64_t> TopicReaders::samples_by_topic() const {

@@ -1,6 +1,9 @@
 #pragma once
 /// \file The recorder's side of the bus: one untyped keep-all reader per selected topic,
 /// created as the topic's writers are discovered, and the streams (topic, writer) seen.
+#include "sample_queue.hpp"
+
+#include <recorder/bag_writer.hpp>
 #include <recorder/stream.hpp>
 #include <recorder/topic_selection.hpp>
 
@@ -8,6 +11,7 @@
 #include <bus/untyped.hpp>
 #include <bus/waitset.hpp>
 
+#include <array>
 #include <atomic>
 #include <functional>
 #include <map>
@@ -33,10 +37,12 @@ class TopicReaders {
   /// Creates readers for selected topics whose writers appeared since the last call. A
   /// topic whose type is not in the wire contract is reported once through `on_note`.
   void discover(const std::function<void(const std::string&)>& on_note);
-  /// Takes every waiting sample of every reader; returns how many.
-  /// `sequence` is the writer's DDS sequence number when the vendor tells it, else the
-  /// stream's own count from 1.
-  size_t take_all(const std::function<void(uint32_t stream, uint32_t sequence, bus::SerializedSample&&)>& on_sample);
+  /// Takes every waiting sample of every reader, reader by reader, each reader's in its
+  /// writers' order, handing them to `on_batch` a few at a time (cleared after each call);
+  /// returns how many. A sample's sequence is the writer's DDS sequence number when the vendor
+  /// tells it, else the stream's own count from 1. `spares` (consumed) are written samples'
+  /// buffers: taken into again, so a sample's bytes land in memory already faulted in.
+  size_t take_all(std::vector<SpareBuffer>& spares, const std::function<void(std::vector<RecordedSample>&)>& on_batch);
   /// Waits until a reader may have data or `timeout` passes.
   bool wait(std::chrono::milliseconds timeout) { return waitset_.wait(timeout); }
 
@@ -53,13 +59,24 @@ class TopicReaders {
   size_t streams() const;
 
  private:
+  /// A sample as taken, before it is put in its writer's order.
+  struct Taken {
+    std::vector<std::byte> cdr;
+    bus::SampleInfo info;
+  };
   struct TopicReader {
     std::string topic, type_name;
     bus::QosSettings qos;
     std::unique_ptr<bus::UntypedReader> reader;
+    std::vector<std::pair<std::array<uint8_t, 16>, uint32_t>> stream_of_writer;  // bus thread's cache
+    std::vector<std::vector<std::byte>> spares;                                 // buffers to take into
+    std::vector<Taken> taken;                                                   // kept for its capacity
   };
-  /// The sample's stream (made on its writer's first sample) and the sample's count in it.
-  std::pair<uint32_t, uint32_t> count_sample(const TopicReader& reader, const bus::SampleInfo& info);
+  /// The sample's stream (made on its writer's first sample) and the sample's count in it;
+  /// streams_mutex_ held.
+  std::pair<uint32_t, uint32_t> count_sample_locked(TopicReader& reader, const bus::SampleInfo& info);
+  /// Takes what `r` holds into r.taken (in its writers' order); returns how many.
+  size_t take_reader(TopicReader& r);
   uint32_t add_stream_locked(const TopicReader& reader, const bus::SampleInfo& info);  // streams_mutex_ held
 
   const bus::Participant& participant_;
@@ -75,7 +92,8 @@ class TopicReaders {
   bus::WaitSet waitset_;
   mutable std::mutex streams_mutex_;
   std::vector<StreamInfo> streams_;
-  std::vector<uint32_t> counts_;  // samples per stream (under streams_mutex_)
+  std::vector<uint32_t> counts_;        // samples per stream (under streams_mutex_)
+  std::vector<uint32_t> reader_of_stream_;  // index in readers_ (under streams_mutex_)
   std::map<std::tuple<std::string, std::array<uint8_t, 16>>, uint32_t> stream_ids_;
 };
 

@@ -49,6 +49,9 @@ class UntypedReader {
   UntypedReader(const Participant& participant, const std::string& topic, const std::string& type_name,
                 const QosSettings& qos);
   std::optional<SerializedSample> try_take();
+  /// Takes one sample's CDR into `cdr`, whose capacity is reused (a recorder's buffers go
+  /// round instead of being allocated, faulted in and freed per sample); false when none waits.
+  bool try_take_into(std::vector<std::byte>& cdr, SampleInfo& info) { return impl_->take_serialized(cdr, info); }
   std::optional<SerializedSample> take(std::chrono::milliseconds timeout);
   size_t matched() const { return impl_->matched_count(); }
   bool wait_for_matched(size_t n, std::chrono::milliseconds timeout) const;

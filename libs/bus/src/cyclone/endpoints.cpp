@@ -5,9 +5,11 @@
 #include <dds/ddsi/ddsi_cdrstream.h>
 #include <dds/ddsi/ddsi_serdata.h>
 
+#include <array>
 #include <cstring>
 #include <map>
 #include <mutex>
+#include <utility>
 
 namespace bus::cyclone {
 namespace {
@@ -194,11 +196,20 @@ class CycloneReader final : public detail::ReaderBackend {
   }
 
   bool take_serialized(std::vector<std::byte>& cdr, SampleInfo& info) override {
+    std::lock_guard lock(serialized_mutex_);
     for (;;) {
-      ddsi_serdata* sd = nullptr;
-      dds_sample_info_t si;
-      const int n = check(dds_takecdr(reader_.get(), &sd, 1, &si, 0), "take serialized on", topic_name_);
-      if (n == 0) return false;
+      if (next_ == taken_) {
+        // Many at once: a take holds the reader's history lock, which the delivering thread
+        // (a local writer's) needs for every sample; taking one per call made the two take
+        // turns on that lock, a context switch per sample.
+        serdata_.fill(nullptr);
+        next_ = 0;
+        taken_ = static_cast<size_t>(check(dds_takecdr(reader_.get(), serdata_.data(), kTakeBatch, infos_.data(), 0),
+                                           "take serialized on", topic_name_));
+        if (taken_ == 0) return false;
+      }
+      ddsi_serdata* sd = std::exchange(serdata_[next_], nullptr);
+      const dds_sample_info_t& si = infos_[next_++];
       if (si.valid_data) {
         cdr.resize(ddsi_serdata_size(sd));
         ddsi_serdata_to_ser(sd, 0, cdr.size(), cdr.data());
@@ -210,6 +221,12 @@ class CycloneReader final : public detail::ReaderBackend {
       }
     }
   }
+
+  ~CycloneReader() override {
+    for (size_t i = next_; i < taken_; ++i) ddsi_serdata_unref(serdata_[i]);
+  }
+  CycloneReader(const CycloneReader&) = delete;
+  CycloneReader& operator=(const CycloneReader&) = delete;
 
   size_t matched_count() const override {
     dds_subscription_matched_status_t st{};
@@ -245,6 +262,11 @@ class CycloneReader final : public detail::ReaderBackend {
   TakeBuffer take_buffer_;  // the C sample every take deserializes into
   std::mutex guid_mutex_;
   std::map<dds_instance_handle_t, WriterGuid> guids_;
+  static constexpr uint32_t kTakeBatch = 64;
+  std::mutex serialized_mutex_;  // the serialized takes below, handed out one per call
+  std::array<ddsi_serdata*, kTakeBatch> serdata_{};
+  std::array<dds_sample_info_t, kTakeBatch> infos_{};
+  size_t next_ = 0, taken_ = 0;
   Entity reader_;  // last: deleted first, so no listener call sees a half-destroyed reader
 };
 
