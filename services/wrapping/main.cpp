@@ -1,12 +1,12 @@
 // msk-wrapping: the wrapping service. Follows the patient model and the region poses on the
 // bus, publishes every muscle's wrapped lines of action and deformed surface per frame;
 // optionally writes the deformed surfaces as a VTP series with one .pvd per muscle.
+#include "node/series_writer.hpp"
 #include "node/wrapping_node.hpp"
 
 #include <cli/bus_flags.hpp>
 #include <cli/replica_flags.hpp>
 #include <cli/share_flags.hpp>
-#include <io/vtp.hpp>
 #include <runtime/run_loop.hpp>
 
 #include <CLI/CLI.hpp>
@@ -19,26 +19,6 @@
 #include <optional>
 
 namespace {
-
-// Deformed surfaces to <dir>/<muscle>/<frame>.vtp and <dir>/<muscle>.pvd.
-class SeriesWriter {
- public:
-  explicit SeriesWriter(std::filesystem::path dir) : series_(std::move(dir)) {}
-  void add(const msk::wrapping::MuscleResult& r, const msk::model::PatientModel& model, double rate_hz) {
-    if (!r.frame) return;
-    const auto* muscle = model.find_muscle(r.muscle);
-    const auto* part = muscle ? model.find_mesh(muscle->mesh_part) : nullptr;
-    if (!part) return;
-    std::lock_guard lock(mutex_);
-    const auto file = series_.add(r.muscle, r.frame_index, static_cast<double>(r.frame_index) / rate_hz);
-    msk::io::write_vtp(file, {.mesh = {.vertices = r.frame->vertices, .triangles = part->mesh.triangles}});
-  }
-  void finish() const { series_.finish(); }
-
- private:
-  std::mutex mutex_;
-  msk::io::PvdSeries series_;
-};
 
 // Per-muscle worst figures over the run, printed at exit.
 class WorstFigures {
@@ -105,9 +85,9 @@ int main(int argc, char** argv) {
   app.add_flag("--impenetrable-muscles", impenetrable_muscles,
                "push muscle vertices out of neighbouring muscles (their latest deformed surfaces)");
   app.add_option("--vtp-dir", vtp_dir, "write the deformed surfaces as a VTP series with one .pvd per muscle");
-  app.add_option("--rate", rate_hz, "frame rate used for the .pvd time steps (Hz)");
+  app.add_option("--rate", rate_hz, "frame rate used for the .pvd time steps (Hz)")->check(CLI::PositiveNumber);
   int parallel = 0;
-  app.add_option("--parallel", parallel, "muscles deformed at once (0: hardware threads - 1)");
+  app.add_option("--parallel", parallel, "muscles deformed at once (0: hardware threads - 1, at least 2)");
   CLI11_PARSE(app, argc, argv);
   msk::runtime::install_stop_signals();
   try {
@@ -121,13 +101,13 @@ int main(int argc, char** argv) {
     o.share = share.share();
     o.replica = replica.options();
     msk::wrapping::WrappingNode node(participant, o);
-    std::optional<SeriesWriter> series;
-    if (!vtp_dir.empty()) series.emplace(vtp_dir);
+    std::optional<msk::wrapping::SeriesWriter> series;
+    if (!vtp_dir.empty()) series.emplace(vtp_dir, rate_hz);
     WorstFigures worst;
     node.on_mesh([&](const msk::wrapping::MuscleResult& r) {
       if (!r.frame) return;
       worst.add(r);
-      if (series) series->add(r, *node.model(), rate_hz);
+      if (series) series->add(r, node.model());
     });
     std::printf("msk-wrapping: waiting for a model and region poses on domain %u\n", po.domain);
     std::fflush(stdout);
@@ -149,7 +129,11 @@ int main(int argc, char** argv) {
     node.wait_idle(std::chrono::seconds(30));
     std::printf("msk-wrapping: done: %s\n", counters_text(node.counters()).c_str());
     worst.print();
-    if (series) series->finish();
+    if (series) {
+      series->finish();
+      if (const auto e = series->last_error(); !e.empty())
+        std::fprintf(stderr, "msk-wrapping: VTP series: %s\n", e.c_str());
+    }
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "msk-wrapping: %s\n", e.what());

@@ -7,11 +7,13 @@
 #include <harness/bus_fixture.hpp>
 
 #include <atlas/manifest.hpp>
+#include <io/vtp.hpp>
 #include <model/joint_angles.hpp>
 #include <model/kinematics.hpp>
 #include <model/model_bus.hpp>
 #include <model/muscle_share.hpp>
 #include <model/phantom.hpp>
+#include <node/series_writer.hpp>
 #include <node/wrapping_node.hpp>
 #include <wrapping/moment_arms.hpp>
 
@@ -67,6 +69,11 @@ TEST_P(WrappingNodeOnBus, LinesAndDeformedMusclesForEveryFrame) {
   const auto m = model::make_phantom_model();
   Client client(writer_side());
   wrapping::WrappingNode node(reader_side(), {});
+  // The surfaces also go to a VTP series, written on the series writer's own thread.
+  const auto series_dir = std::filesystem::temp_directory_path() / ("msk-wrapping-series-" + unique_partition());
+  std::filesystem::remove_all(series_dir);
+  wrapping::SeriesWriter series(series_dir, 100);
+  node.on_mesh([&](const wrapping::MuscleResult& r) { series.add(r, node.model()); });
   client.models.publish(m);
   ASSERT_TRUE(client.poses.wait_for_matched(1, kWait));
   ASSERT_TRUE(node.wait_for_sources(1, kWait));
@@ -111,6 +118,20 @@ TEST_P(WrappingNodeOnBus, LinesAndDeformedMusclesForEveryFrame) {
   }
   EXPECT_EQ(node.counters().muscle_errors, 0u) << node.last_error();
   EXPECT_EQ(node.counters().meshes_dropped, 0u);
+  // Every surface is in its muscle's series, as published (the bus carries single precision).
+  series.finish();
+  EXPECT_EQ(series.last_error(), "");
+  for (const auto& mu : m.muscles) {
+    const auto entries = io::read_pvd(series_dir / (mu.name + ".pvd"));
+    ASSERT_EQ(entries.size(), static_cast<size_t>(frames)) << mu.name;
+    const auto written = io::read_vtp(series_dir / entries[6].file);
+    const auto& published = client.got_meshes.at({mu.name, 6}).vertices;
+    ASSERT_EQ(static_cast<size_t>(written.mesh.vertices.size()), published.size()) << mu.name;
+    for (Eigen::Index i = 0; i < written.mesh.vertices.rows(); ++i)
+      for (int k = 0; k < 3; ++k)
+        ASSERT_NEAR(written.mesh.vertices(i, k), published[static_cast<size_t>(3 * i + k)], 1e-6) << mu.name;
+  }
+  std::filesystem::remove_all(series_dir);
 }
 
 // A burst of frames, all at once: live, the muscle workers keep only the newest (drops are

@@ -1,5 +1,7 @@
 #include "fibre_worker.hpp"
 
+#include <runtime/worker_priority.hpp>
+
 #include <algorithm>
 #include <exception>
 
@@ -49,6 +51,7 @@ std::string FibreWorker::decomposition_error() const {
 }
 
 void FibreWorker::run(std::stop_token stop) {
+  runtime::lower_worker_priority();
   decompose();
   while (mailbox_.wait(stop)) {
     evaluate(mailbox_.take());

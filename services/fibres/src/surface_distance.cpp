@@ -4,6 +4,8 @@
 
 #include "surface_topology.hpp"
 
+#include <geometry/closest_point.hpp>
+
 #include <algorithm>
 #include <array>
 #include <bit>
@@ -20,37 +22,10 @@ using Vector = Eigen::Vector3d;
 
 constexpr int kLeafSize = 4;
 
-/// Where on a triangle its nearest point to a query lies: corner k (0–2), side k from corner k
-/// to k + 1 (3–5), or inside the face (6).
-enum Feature : int { corner0 = 0, side0 = 3, face = 6 };
-
-struct Nearest {
-  Vector point;
-  int feature;
-};
-
-/// The nearest point of triangle (a, b, c) to p, by the Voronoi region p falls in: the region
-/// tests are the signs of the barycentric coordinates of p's projection and of its position
-/// along each side.
-Nearest nearest_on_triangle(const Vector& p, const Vector& a, const Vector& b, const Vector& c) {
-  const Vector ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return {a, corner0};
-  const Vector bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return {b, corner0 + 1};
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return {a + (d1 / (d1 - d3)) * ab, side0};
-  const Vector cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return {c, corner0 + 2};
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return {a + (d2 / (d2 - d6)) * ac, side0 + 2};
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && d4 - d3 >= 0 && d5 - d6 >= 0) return {b + ((d4 - d3) / ((d4 - d3) + (d5 - d6))) * (c - b), side0 + 1};
-  const double scale = 1 / (va + vb + vc);
-  return {a + (vb * scale) * ab + (vc * scale) * ac, face};
-}
+using geometry::face;
+using geometry::nearest_on_triangle;
+using geometry::side0;
+using Nearest = geometry::TriangleNearest;
 
 struct Node {
   Vector lo, hi;
@@ -127,10 +102,10 @@ struct SurfaceDistance::Impl {
   geometry::TriangleMesh mesh;
   std::vector<Node> nodes;
   std::vector<Stored> stored;
-  std::vector<Vector> normal;      ///< per mesh row: unit face normal (zero for left-out rows)
-  std::vector<int32_t> partner;    ///< per side: the facing side
-  std::vector<int32_t> start;      ///< per vertex: its corners' range in `corners`
-  std::vector<int32_t> corners;    ///< 3·f + k for the corners at each vertex
+  std::vector<Vector> normal;    ///< per mesh row: unit face normal (zero for left-out rows)
+  std::vector<int32_t> partner;  ///< per side: the facing side
+  std::vector<int32_t> start;    ///< per vertex: its corners' range in `corners`
+  std::vector<int32_t> corners;  ///< 3·f + k for the corners at each vertex
   /// Answers every query on a surface that is not a closed 2-manifold.
   std::unique_ptr<geometry::AabbTree> fallback;
 
@@ -173,8 +148,8 @@ void SurfaceDistance::Impl::build(int32_t slot, const std::vector<Item>& items, 
   build(left, items, first, split);
   build(left + 1, items, first + split, count - split);
   const Node &l = nodes[static_cast<size_t>(left)], &r = nodes[static_cast<size_t>(left + 1)];
-  nodes[static_cast<size_t>(slot)] = {.lo = l.lo.cwiseMin(r.lo), .hi = l.hi.cwiseMax(r.hi), .first = 0, .count = 0,
-                                      .left = left};
+  nodes[static_cast<size_t>(slot)] = {
+      .lo = l.lo.cwiseMin(r.lo), .hi = l.hi.cwiseMax(r.hi), .first = 0, .count = 0, .left = left};
 }
 
 Vector SurfaceDistance::Impl::pseudo_normal(int32_t row, int feature) const {
@@ -228,7 +203,8 @@ SurfaceDistance::SurfaceDistance(const geometry::TriangleMesh& mesh) : impl_(std
   std::vector<int32_t> fill(m.start.begin(), m.start.end() - 1);
   for (Index f = 0; f < rows; ++f)
     for (int k = 0; k < 3; ++k)
-      m.corners[static_cast<size_t>(fill[static_cast<size_t>(mesh.triangles(f, k))]++)] = static_cast<int32_t>(3 * f + k);
+      m.corners[static_cast<size_t>(fill[static_cast<size_t>(mesh.triangles(f, k))]++)] =
+          static_cast<int32_t>(3 * f + k);
   // A surface that is not a 2-manifold everywhere may also overlap itself, where the
   // pseudo-normal and the ray parity disagree (on the LHDL psoas they do): such a surface
   // keeps the parity's answers throughout.

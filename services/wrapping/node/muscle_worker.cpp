@@ -1,5 +1,7 @@
 #include "muscle_worker.hpp"
 
+#include <runtime/worker_priority.hpp>
+
 #include <chrono>
 
 namespace msk::wrapping {
@@ -40,6 +42,7 @@ void MuscleWorker::post(MuscleJob job) { mailbox_.post(std::move(job)); }
 bool MuscleWorker::wait_idle(std::chrono::milliseconds timeout) { return mailbox_.wait_idle(timeout); }
 
 void MuscleWorker::run(std::stop_token stop) {
+  runtime::lower_worker_priority();
   setup();
   while (mailbox_.wait(stop)) {
     std::optional<MuscleResult> r = deform_next(stop);

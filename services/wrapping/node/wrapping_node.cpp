@@ -97,7 +97,7 @@ void WrappingNode::rebuild(model::PatientModel m) {
   }
   if (!options_.deform) return;
   const int hw = static_cast<int>(std::thread::hardware_concurrency());
-  const int parallel = options_.parallel_muscles > 0 ? options_.parallel_muscles : std::max(1, hw - 1);
+  const int parallel = options_.parallel_muscles > 0 ? options_.parallel_muscles : std::max(2, hw - 1);
   // FIFO-fair: with fewer slots than muscles every muscle still gets its turn.
   auto slots = std::make_shared<FairSlots>(parallel);
   // The rest lines: the lines with every region at rest.

@@ -51,7 +51,9 @@ struct WrappingNodeOptions {
   /// Keep each muscle out of its neighbours' latest deformed surfaces (neighbouring_muscles:
   /// rest surfaces within 3 mm); deformation.bone_impenetrability keeps them out of bones.
   bool muscle_impenetrability = false;
-  /// Muscles deformed at the same time; 0: one less than the hardware threads (at least 1).
+  /// Muscles deformed at the same time; 0: one less than the hardware threads, at least 2
+  /// (on a two-core PC one slot cannot keep up with four muscles at 200 Hz while the other
+  /// core has time to spare).
   int parallel_muscles = 0;
   /// The muscles this replica publishes lines and surfaces of (the others are another
   /// shard's). Muscle impenetrability avoids only neighbours of the same share.
