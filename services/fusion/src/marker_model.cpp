@@ -1,11 +1,10 @@
 #include <fusion/marker_model.hpp>
 
-#include <geometry/aabb_tree.hpp>
+#include <geometry/closest_point.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <memory>
 #include <set>
 #include <stdexcept>
 
@@ -45,19 +44,16 @@ LandmarkRef find_landmark(const model::PatientModel& m, const std::string& name,
   return {};
 }
 
-// Bone trees built once per make_marker_model call, by mesh part.
-using BoneTrees = std::map<const model::MeshPart*, std::unique_ptr<geometry::AabbTree>>;
-
-// The landmark moved `offset` outward from the nearest bone surface of its region.
+// The landmark moved `offset` outward from the nearest bone surface of its region. A marker set
+// has a few skin markers and a bone many triangles: visiting each triangle once per marker
+// costs a fraction of building a tree over them.
 Eigen::Vector3d skin_position(const model::PatientModel& m, const model::Region& region, const model::Landmark& l,
-                              double offset, BoneTrees& trees) {
+                              double offset) {
   geometry::ClosestPoint best{.distance = std::numeric_limits<double>::infinity()};
   const model::MeshPart* part = nullptr;
   for (const auto& mesh : m.meshes) {
     if (mesh.kind != model::PartKind::bone || mesh.region != region.name) continue;
-    auto& tree = trees[&mesh];
-    if (!tree) tree = std::make_unique<geometry::AabbTree>(mesh.mesh);
-    const auto c = tree->closest_point(l.position);
+    const auto c = geometry::closest_point(mesh.mesh, l.position);
     if (c.distance < best.distance) best = c, part = &mesh;
   }
   if (!part)
@@ -97,7 +93,6 @@ MarkerModel make_marker_model(const model::PatientModel& model, std::span<const 
   MarkerModel out;
   for (const auto& r : model.regions) out.regions.push_back({.region = r.name});
   std::set<std::string> taken;
-  BoneTrees trees;
   for (const auto& marker : marker_names) {
     const auto a = assigned.find(marker);
     const std::string landmark = a != assigned.end() ? a->second->landmark : marker;
@@ -108,7 +103,7 @@ MarkerModel make_marker_model(const model::PatientModel& model, std::span<const 
     if (const auto w = options.weights.find(marker); w != options.weights.end()) weight = w->second;
     const double offset = a != assigned.end() ? a->second->skin_offset_m : 0.0;
     const Eigen::Vector3d at =
-        offset > 0 ? skin_position(model, *ref.region, *ref.landmark, offset, trees) : ref.landmark->position;
+        offset > 0 ? skin_position(model, *ref.region, *ref.landmark, offset) : ref.landmark->position;
     out.find(ref.region->name)->markers.push_back({marker, at, weight});
   }
   for (const auto& [name, w] : options.weights)
