@@ -5,9 +5,9 @@
 
 namespace msk::wrapping {
 namespace {
-// Frames queued before a worker handing one over waits: about a second of four muscles at
-// 200 Hz, so a slow moment of the disk does not reach the workers.
-constexpr size_t kQueuedSurfaces = 1024;
+// Surfaces queued before a worker handing one over waits: a third of a second of four muscles at
+// 200 Hz (about 46 MB of LHDL surfaces), so a slow moment of the disk does not reach the workers.
+constexpr size_t kQueuedSurfaces = 256;
 }  // namespace
 
 SeriesWriter::SeriesWriter(std::filesystem::path dir, double rate_hz)
