@@ -119,9 +119,10 @@ void run_deformation_bench(const Sweep& s, const DeformBenchOptions& options) {
       } catch (const std::exception& e) {
         peer_error = e.what();  // CGAL's Surface_mesh refuses some meshes ours takes (non-manifold vertices)
       }
-    emit(s, muscle.name, "deform_ms_per_frame", w_off, mesh.vertex_count(), 5.0,
+    // The targets of issue 24: 4 muscles x 200 Hz on one core, and 5 ms with impenetrability.
+    emit(s, muscle.name, "deform_ms_per_frame", w_off, mesh.vertex_count(), 1.0,
          peer && peer_error.empty() ? &arap : nullptr, peer_error);
-    emit(s, muscle.name, "deform_impenetrable_ms_per_frame", w_on, mesh.vertex_count(), 50.0, nullptr);
+    emit(s, muscle.name, "deform_impenetrable_ms_per_frame", w_on, mesh.vertex_count(), 5.0, nullptr);
   }
   if (!found) throw std::invalid_argument("no muscle '" + options.muscle + "' in the sweep's model");
 }
