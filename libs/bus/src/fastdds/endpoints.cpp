@@ -17,6 +17,40 @@ namespace {
 using eprosima::fastrtps::Duration_t;
 
 const Duration_t kHeartbeatPeriod(0, 100000000);  // Cyclone acks only on heartbeats
+// A paced writer (see Pacer) waits for acknowledgements, which readers send on a heartbeat: a
+// piggybacked one comes only every send-buffer's worth of data, so the periodic one must be
+// prompt. Fast DDS sends it only while something is unacknowledged.
+const Duration_t kPacedHeartbeatPeriod(0, 1000000);
+
+/// Keeps a keep-all writer's large samples from overrunning its readers' socket buffers: Fast
+/// DDS sends each sample's fragments at once and never waits for readers, so a fast writer of
+/// 540 KB samples filled a 4 MB receive buffer within eight samples, and the NACK repairs of
+/// the fragments dropped held it to ~700 samples/s (Cyclone's writer holds back at its WhcHigh
+/// instead). Once kWindow bytes of large samples went out, the next waits until every reader
+/// has acknowledged them, for at most kPatience (a reader that does not answer delays the
+/// writer, never fails it). Small samples never wait.
+class Pacer {
+ public:
+  explicit Pacer(bool enabled) : enabled_(enabled) {}
+  /// Before writing a sample of `size` serialized bytes.
+  void before_write(dds::DataWriter& writer, size_t size) {
+    if (!enabled_ || size < kLarge) return;
+    if (in_flight_ > 0 && in_flight_ + size > kWindow) {
+      (void)writer.wait_for_acknowledgments(kPatience);  // timed out: go on regardless
+      in_flight_ = 0;
+    }
+    in_flight_ += size;
+  }
+
+ private:
+  static constexpr size_t kLarge = 64 << 10;    // fragmented: more than one datagram
+  static constexpr size_t kWindow = 2 << 20;    // half the 4 MB receive buffers of both vendors
+  static inline const Duration_t kPatience{0, 100000000};
+  const bool enabled_;
+  size_t in_flight_ = 0;  // large-sample bytes written since every reader last acknowledged
+};
+
+bool paced(const QosSettings& s) { return s.reliability == Reliability::reliable && s.history_depth == 0; }
 
 template <class Q>
 void apply_common(Q& q, const QosSettings& s) {
@@ -56,7 +90,7 @@ dds::DataWriterQos writer_qos(dds::Publisher* publisher, const QosSettings& s) {
   dds::DataWriterQos q = publisher->get_default_datawriter_qos();
   apply_common(q, s);
   q.reliability().max_blocking_time = Duration_t(1, 0);
-  q.reliable_writer_qos().times.heartbeatPeriod = kHeartbeatPeriod;
+  q.reliable_writer_qos().times.heartbeatPeriod = paced(s) ? kPacedHeartbeatPeriod : kHeartbeatPeriod;
   q.ownership_strength().value = static_cast<uint32_t>(std::max(0, s.ownership_strength));
   // As for Cyclone (apply_endpoint_qos): going away unregisters, never disposes.
   if (s.ownership == Ownership::exclusive) q.writer_data_lifecycle().autodispose_unregistered_instances = false;
@@ -83,9 +117,10 @@ class FastddsWriter final : public detail::WriterBackend {
  public:
   FastddsWriter(dds::Publisher* publisher, dds::Topic* topic, const TypeSupport& type, const QosSettings& qos,
                 detail::EndpointMode mode)
-      : publisher_(publisher), type_(type), topic_name_(topic->get_name()), scratch_(*type.fastdds) {
+      : publisher_(publisher), type_(type), topic_name_(topic->get_name()), scratch_(*type.fastdds), pacer_(paced(qos)) {
     writer_ =
         check_created(publisher->create_datawriter(topic, writer_qos(publisher, qos)), "create writer on", topic_name_);
+    type_support_ = writer_->get_type();
     if (mode == detail::EndpointMode::serialized) validator_ = std::make_unique<RawPubSubType>(*type.fastdds);
   }
   ~FastddsWriter() override { publisher_->delete_datawriter(writer_); }
@@ -93,6 +128,7 @@ class FastddsWriter final : public detail::WriterBackend {
   void write(const void* sample, int64_t stamp) override {
     std::lock_guard lock(mutex_);
     type_.fastdds->to_fd(sample, scratch_.get());
+    pacer_.before_write(*writer_, type_support_.get_serialized_size_provider(scratch_.get())());
     check(
         writer_->write_w_timestamp(scratch_.get(), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown, to_time(stamp)),
         "write on", topic_name_);
@@ -102,6 +138,8 @@ class FastddsWriter final : public detail::WriterBackend {
     RawSample raw{std::vector<std::byte>(cdr.begin(), cdr.end())};
     if (!validator_ || !validator_->valid(raw))
       throw SampleError("serialized sample for '" + topic_name_ + "' is not valid CDR for " + type_.type_name);
+    std::lock_guard lock(mutex_);
+    pacer_.before_write(*writer_, cdr.size());
     check(writer_->write_w_timestamp(&raw, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown, to_time(stamp)),
           "write serialized on", topic_name_);
   }
@@ -127,8 +165,10 @@ class FastddsWriter final : public detail::WriterBackend {
   std::string topic_name_;
   std::mutex mutex_;
   FdSample scratch_;  // reused per write so vectors keep their capacity
+  Pacer pacer_;        // under mutex_
   std::unique_ptr<RawPubSubType> validator_;
   dds::DataWriter* writer_ = nullptr;
+  dds::TypeSupport type_support_;  // the registered type: sizes samples for the pacer
 };
 
 }  // namespace
