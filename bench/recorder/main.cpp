@@ -7,7 +7,8 @@
 //             bus (bus::Writer, reliable keep-all -> Recorder in another participant of this
 //             process); every figure includes closing the file and an fdatasync
 //   replay    a 200 Hz MarkerFrame recording played at rate 1 onto the bus: the Player's
-//             timing error (target p99 <= 1 ms) and the gap error a reader sees
+//             timing error (target p99 <= 1 ms) and the gap error a reader sees; run
+//             first, in a child process (the player's process is not the recorder's)
 //   --quick   small disk probe and counts, a few seconds in all (CI's correctness run)
 // Results are JSON lines on stdout; diagnostics go to stderr.
 #include "config.hpp"
@@ -20,11 +21,13 @@
 
 #include <CLI/CLI.hpp>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <exception>
+#include <stdexcept>
 
 #ifndef MSK_BENCH_DEPLOY_DIR
 #define MSK_BENCH_DEPLOY_DIR "deploy"
@@ -94,11 +97,33 @@ void set_endpoints(bench::RecorderBenchConfig& c, const std::string& vendor, con
   c.recorder = {bus::parse_vendor(recorder_vendor.empty() ? vendor : recorder_vendor), d, partition, deploy_dir};
 }
 
+/// Runs the replay timing in a child process, as `msk-bag play` runs apart from the recorder:
+/// the recording side of this process then allocates from one malloc arena as `msk-bag
+/// record` does, which the player's timing must not share. Returns whether it succeeded.
+bool run_replay_in_child(const bench::RecorderBenchConfig& c) {
+  std::fflush(stdout);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error("fork failed");
+  if (pid == 0) {
+    bool ok = true;
+    try {
+      bench::Rig rig(c);
+      guarded("replay", ok, [&] { bench::run_replay_bench(c, rig); });
+    } catch (const std::exception& e) {
+      bench::log("replay failed: %s", e.what());
+      ok = false;
+    }
+    std::fflush(stdout);
+    ::_exit(ok ? 0 : 1);  // the scratch directory is the parent's to remove
+  }
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  // As msk-bag does: the figures are the recorder process's (recorder_node.hpp says why).
-  msk::recorder::share_one_malloc_arena();
   CLI::App app{"msk-bench-recorder: disk bandwidth, recording throughput (BagWriter and bus) and replay timing"};
   bench::RecorderBenchConfig c;
   bool quick = false, no_disk = false, no_record = false, no_replay = false;
@@ -127,11 +152,16 @@ int main(int argc, char** argv) {
     const bench::ScratchDir scratch(dir);
     c.dir = scratch.path();
     bool ok = true;
+    // First, while this process has no thread: forking later would copy the DDS threads' locks.
+    if (!no_replay) ok = run_replay_in_child(c);
+    // As msk-bag record does: the figures are the recorder process's (recorder_node.hpp says why).
+    msk::recorder::share_one_malloc_arena();
     double disk = 0;
     if (!no_disk) guarded("disk probe", ok, [&] { disk = run_disk_bench(c); });
-    bench::Rig rig(c);
-    if (!no_record) bench::run_record_bench(c, rig, disk, ok);
-    if (!no_replay) guarded("replay", ok, [&] { bench::run_replay_bench(c, rig); });
+    if (!no_record) {
+      bench::Rig rig(c);
+      bench::run_record_bench(c, rig, disk, ok);
+    }
     return ok ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "msk-bench-recorder: %s\n", e.what());

@@ -10,7 +10,6 @@
 #include <vector>
 
 int main(int argc, char** argv) {
-  msk::recorder::share_one_malloc_arena();  // before any thread (recorder_node.hpp says why)
   using namespace msk::recorder::cli;
   CLI::App app{"msk-bag: record topics to MCAP and play them back"};
   app.require_subcommand(1);
@@ -18,6 +17,9 @@ int main(int argc, char** argv) {
                                 add_verify(app), add_frames(app),       add_recover(app),
                                 add_filter(app), add_export_scene(app), add_control(app)};
   CLI11_PARSE(app, argc, argv);
+  // Recording only, before any thread (recorder_node.hpp says why); a player's timing does
+  // better with an arena per thread.
+  if (verbs.front().command->parsed()) msk::recorder::share_one_malloc_arena();
   msk::runtime::install_stop_signals();
   // Past a file-size limit (ulimit -f) writes fail with EFBIG, which ends the recording like
   // a full disk, instead of the signal killing the process mid-chunk.
