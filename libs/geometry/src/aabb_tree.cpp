@@ -1,4 +1,5 @@
 #include <geometry/aabb_tree.hpp>
+#include <geometry/triangle_bvh.hpp>
 
 #include "mesh_topology.hpp"
 #include "pseudo_normals.hpp"
@@ -36,7 +37,10 @@ Point to_point(const Eigen::Vector3d& p, const char* what) {
 struct AabbTree::Impl {
   Triangles triangles;
   std::vector<Eigen::Index> source;  // mesh row of triangles[i]
-  Tree tree;
+  Tree tree;                         ///< for the ray casts of side()
+  /// For the closest points: built in a fraction of the time of CGAL's distance acceleration,
+  /// and queried faster.
+  std::optional<TriangleBvh> bvh;
   bool closed = false;
   Point centre{0, 0, 0};
   Eigen::AlignedBox3d bounds;
@@ -64,7 +68,7 @@ AabbTree::AabbTree(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
   if (m.triangles.empty()) return;
   m.tree.insert(m.triangles.cbegin(), m.triangles.cend());
   m.tree.build();
-  m.tree.accelerate_distance_queries();
+  m.bvh.emplace(mesh);
   // A mesh with pseudo-normals is closed and 2-manifold, so its edges are all even; only the
   // others need the parity check for the ray-casting fallback.
   m.normals = detail::pseudo_normals(mesh);
@@ -90,14 +94,10 @@ Eigen::Index AabbTree::size() const noexcept { return static_cast<Eigen::Index>(
 bool AabbTree::closed() const noexcept { return impl_->closed; }
 
 ClosestPoint AabbTree::closest_point(const Eigen::Vector3d& p) const {
-  const Point query = to_point(p, "closest_point");
-  if (impl_->triangles.empty()) throw std::logic_error("AabbTree::closest_point: the tree has no triangles");
-  const auto [nearest, id] = impl_->tree.closest_point_and_primitive(query);
-  ClosestPoint result;
-  result.point = {nearest.x(), nearest.y(), nearest.z()};
-  result.triangle = impl_->source[static_cast<size_t>(id - impl_->triangles.cbegin())];
-  result.distance = std::sqrt(CGAL::squared_distance(query, nearest));
-  return result;
+  to_point(p, "closest_point");
+  if (!impl_->bvh || impl_->bvh->empty()) throw std::logic_error("AabbTree::closest_point: the tree has no triangles");
+  const auto nearest = impl_->bvh->nearest(p);
+  return {.point = nearest.point, .triangle = nearest.row, .distance = nearest.distance};
 }
 
 SignedDistance AabbTree::signed_distance(const Eigen::Vector3d& p) const {

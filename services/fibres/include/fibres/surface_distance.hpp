@@ -1,11 +1,9 @@
 #pragma once
-/// \file Signed distance to a closed muscle surface for the decomposition's inside tests: a
-/// bounding volume hierarchy over the triangles (median splits of the centroids, built in
-/// O(T log T)), the nearest point found by a best-first descent, and the sign from the
-/// angle-weighted pseudo-normal of the nearest feature (face, edge or vertex; Bærentzen &
-/// Aanæs 2005), exact for a closed, consistently oriented 2-manifold enclosing a positive
-/// volume. Built in about a tenth of geometry::AabbTree's time (no exact predicates, no
-/// ray-casting structures), which is the whole point: a decomposition builds one per call.
+/// \file Signed distance to a closed muscle surface for the decomposition's inside tests: the
+/// nearest point from a geometry::TriangleBvh, and the sign from the angle-weighted
+/// pseudo-normal of the nearest feature (face, edge or vertex; Bærentzen & Aanæs 2005), exact
+/// for a closed, consistently oriented 2-manifold enclosing a positive volume. No ray-casting
+/// structures are built for such a surface, which is the point: a decomposition builds one per call.
 #include <geometry/aabb_tree.hpp>
 #include <geometry/triangle_mesh.hpp>
 
