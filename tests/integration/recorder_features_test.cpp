@@ -141,8 +141,8 @@ TEST_P(RecorderFeatures, ReusedBuffersKeepEachSampleItsOwnBytes) {
   recorder.stop();
   msk::recorder::testing::ByteLog recorded;
   read_recording(recorder.files(), [&](const PlaybackSample& s) {
-    recorded.add(s.stream->topic, s.stream->writer, s.message->data, static_cast<int64_t>(s.message->log_time),
-                 false, static_cast<int64_t>(s.message->publish_time));
+    recorded.add(s.stream->topic, s.stream->writer, s.message->data, static_cast<int64_t>(s.message->log_time), false,
+                 static_cast<int64_t>(s.message->publish_time));
     return true;
   });
   EXPECT_EQ(recorded.total(), kSamples);

@@ -130,9 +130,7 @@ bool Writer::is_open() const noexcept { return s_ && s_->open; }
 
 uint64_t Writer::bytes_written() const noexcept { return s_ ? s_->offset.load() : 0; }
 
-uint64_t Writer::open_chunk_bytes() const noexcept {
-  return s_ ? s_->chunk.records.size() + s_->pending_bytes : 0;
-}
+uint64_t Writer::open_chunk_bytes() const noexcept { return s_ ? s_->chunk.records.size() + s_->pending_bytes : 0; }
 
 const Statistics& Writer::statistics() const noexcept {
   static const Statistics kNone;

@@ -145,12 +145,12 @@ size_t TopicReaders::take_all(std::vector<SpareBuffer>& spares,
         for (; i < end; ++i) {
           Taken& t = r->taken[i];
           const auto [id, count] = count_sample_locked(*r, t.info);
-          batch.push_back({.stream = id,
-                           .receive_ns = t.info.receive_stamp_ns,
-                           .source_ns = t.info.source_stamp_ns,
-                           .sequence = t.info.sequence_number != 0 ? static_cast<uint32_t>(t.info.sequence_number)
-                                                                   : count,
-                           .cdr = std::move(t.cdr)});
+          batch.push_back(
+              {.stream = id,
+               .receive_ns = t.info.receive_stamp_ns,
+               .source_ns = t.info.source_stamp_ns,
+               .sequence = t.info.sequence_number != 0 ? static_cast<uint32_t>(t.info.sequence_number) : count,
+               .cdr = std::move(t.cdr)});
         }
       }
       total += batch.size();

@@ -69,8 +69,8 @@ class TopicReaders {
     bus::QosSettings qos;
     std::unique_ptr<bus::UntypedReader> reader;
     std::vector<std::pair<std::array<uint8_t, 16>, uint32_t>> stream_of_writer;  // bus thread's cache
-    std::vector<std::vector<std::byte>> spares;                                 // buffers to take into
-    std::vector<Taken> taken;                                                   // kept for its capacity
+    std::vector<std::vector<std::byte>> spares;                                  // buffers to take into
+    std::vector<Taken> taken;                                                    // kept for its capacity
   };
   /// The sample's stream (made on its writer's first sample) and the sample's count in it;
   /// streams_mutex_ held.
@@ -92,7 +92,7 @@ class TopicReaders {
   bus::WaitSet waitset_;
   mutable std::mutex streams_mutex_;
   std::vector<StreamInfo> streams_;
-  std::vector<uint32_t> counts_;        // samples per stream (under streams_mutex_)
+  std::vector<uint32_t> counts_;            // samples per stream (under streams_mutex_)
   std::vector<uint32_t> reader_of_stream_;  // index in readers_ (under streams_mutex_)
   std::map<std::tuple<std::string, std::array<uint8_t, 16>>, uint32_t> stream_ids_;
 };
