@@ -43,8 +43,8 @@ class Pacer {
   }
 
  private:
-  static constexpr size_t kLarge = 64 << 10;    // fragmented: more than one datagram
-  static constexpr size_t kWindow = 2 << 20;    // half the 4 MB receive buffers of both vendors
+  static constexpr size_t kLarge = 64 << 10;  // fragmented: more than one datagram
+  static constexpr size_t kWindow = 2 << 20;  // half the 4 MB receive buffers of both vendors
   static inline const Duration_t kPatience{0, 100000000};
   const bool enabled_;
   size_t in_flight_ = 0;  // large-sample bytes written since every reader last acknowledged
@@ -117,7 +117,11 @@ class FastddsWriter final : public detail::WriterBackend {
  public:
   FastddsWriter(dds::Publisher* publisher, dds::Topic* topic, const TypeSupport& type, const QosSettings& qos,
                 detail::EndpointMode mode)
-      : publisher_(publisher), type_(type), topic_name_(topic->get_name()), scratch_(*type.fastdds), pacer_(paced(qos)) {
+      : publisher_(publisher),
+        type_(type),
+        topic_name_(topic->get_name()),
+        scratch_(*type.fastdds),
+        pacer_(paced(qos)) {
     writer_ =
         check_created(publisher->create_datawriter(topic, writer_qos(publisher, qos)), "create writer on", topic_name_);
     type_support_ = writer_->get_type();
@@ -165,7 +169,7 @@ class FastddsWriter final : public detail::WriterBackend {
   std::string topic_name_;
   std::mutex mutex_;
   FdSample scratch_;  // reused per write so vectors keep their capacity
-  Pacer pacer_;        // under mutex_
+  Pacer pacer_;       // under mutex_
   std::unique_ptr<RawPubSubType> validator_;
   dds::DataWriter* writer_ = nullptr;
   dds::TypeSupport type_support_;  // the registered type: sizes samples for the pacer
