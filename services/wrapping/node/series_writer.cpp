@@ -1,5 +1,7 @@
 #include "series_writer.hpp"
 
+#include <runtime/worker_priority.hpp>
+
 #include <chrono>
 #include <exception>
 
@@ -35,6 +37,8 @@ void SeriesWriter::add(const MuscleResult& r, std::shared_ptr<const model::Patie
 }
 
 void SeriesWriter::run(std::stop_token stop) {
+  // Bulk output: it shares the workers' priority rather than taking the CPU from them.
+  runtime::lower_worker_priority();
   while (queue_.wait(stop)) {
     const Surface s = queue_.take();
     try {
