@@ -1,6 +1,7 @@
 #pragma once
-/// \file Closest-point and inside/outside queries against a triangle mesh (CGAL AABB tree,
-/// hidden behind a pimpl so this header needs no CGAL).
+/// \file Closest-point and inside/outside queries against a triangle mesh: closest points from a
+/// geometry::TriangleBvh, ray casts for the side through a CGAL AABB tree (hidden behind a pimpl
+/// so this header needs no CGAL).
 #include <geometry/triangle_mesh.hpp>
 
 #include <Eigen/Core>
