@@ -25,7 +25,8 @@ msk::wire::MeshPart big_mesh(size_t bytes) {
   m.region = "femur_r";
   const size_t floats = bytes / sizeof(float) / 4 * 3;
   m.vertices.resize(floats);
-  for (size_t i = 0; i < floats; ++i) m.vertices[i] = static_cast<float>(i % 1000) * 1e-3f + static_cast<float>(i) * 1e-7f;
+  for (size_t i = 0; i < floats; ++i)
+    m.vertices[i] = static_cast<float>(i % 1000) * 1e-3f + static_cast<float>(i) * 1e-7f;
   m.triangles.resize(bytes / sizeof(uint32_t) / 4);
   for (size_t i = 0; i < m.triangles.size(); ++i) m.triangles[i] = static_cast<uint32_t>(i * 7 % (floats / 3));
   return m;
@@ -63,18 +64,21 @@ TEST_P(LargeSample, LateJoinerGetsTransientLocalModel) {
   EXPECT_EQ(parts, (std::vector<std::string>{"femur_r", "tibia_r"}));
 }
 
+/// Frame i of ten markers, each at (i, i, i).
+msk::wire::MarkerFrame marker_frame(uint64_t i) {
+  msk::wire::MarkerFrame f{.subject = "phantom", .header = {.frame_index = i, .source_stamp_ns = bus::now_ns()}};
+  f.positions.assign(30, static_cast<float>(i));
+  f.valid.assign(10, true);
+  return f;
+}
+
 TEST_P(LargeSample, StreamDeliversFramesInOrder) {
   bus::Writer<msk::wire::MarkerFrame> writer(writer_side(), "motion/markers", bus::QosProfile::stream, 64);
   bus::Reader<msk::wire::MarkerFrame> reader(reader_side(), "motion/markers", bus::QosProfile::stream, 64);
   ASSERT_TRUE(writer.wait_for_matched(1, kWait));
   ASSERT_TRUE(reader.wait_for_matched(1, kWait));
   constexpr uint64_t kFrames = 50;
-  for (uint64_t i = 0; i < kFrames; ++i) {
-    msk::wire::MarkerFrame f{.subject = "phantom", .header = {.frame_index = i, .source_stamp_ns = bus::now_ns()}};
-    f.positions.assign(30, static_cast<float>(i));
-    f.valid.assign(10, true);
-    writer.write(f);
-  }
+  for (uint64_t i = 0; i < kFrames; ++i) writer.write(marker_frame(i));
   std::vector<uint64_t> frames;
   while (auto r = reader.take(std::chrono::seconds(5))) {
     frames.push_back(r->data.header.frame_index);
@@ -129,12 +133,7 @@ TEST_P(LargeSample, KeepAllBacklogIsTakenWholeAndInOrder) {
   ASSERT_TRUE(writer.wait_for_matched(1, kWait));
   ASSERT_TRUE(reader.wait_for_matched(1, kWait));
   constexpr uint64_t kFrames = 2000;
-  for (uint64_t i = 0; i < kFrames; ++i) {
-    msk::wire::MarkerFrame f{.subject = "phantom", .header = {.frame_index = i, .source_stamp_ns = bus::now_ns()}};
-    f.positions.assign(30, static_cast<float>(i));
-    f.valid.assign(10, true);
-    writer.write(f);
-  }
+  for (uint64_t i = 0; i < kFrames; ++i) writer.write(marker_frame(i));
   ASSERT_TRUE(writer.wait_for_acknowledgments(std::chrono::seconds(30)));
   std::vector<uint64_t> frames;
   while (auto r = reader.take(std::chrono::seconds(5))) {

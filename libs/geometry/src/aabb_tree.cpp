@@ -27,8 +27,12 @@ using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
 
 constexpr int kMaxRayAttempts = 64;
 
-Point to_point(const Eigen::Vector3d& p, const char* what) {
+void require_finite(const Eigen::Vector3d& p, const char* what) {
   if (!p.allFinite()) throw std::invalid_argument(std::string("AabbTree::") + what + ": query point is not finite");
+}
+
+Point to_point(const Eigen::Vector3d& p, const char* what) {
+  require_finite(p, what);
   return {p.x(), p.y(), p.z()};
 }
 
@@ -36,8 +40,7 @@ Point to_point(const Eigen::Vector3d& p, const char* what) {
 
 struct AabbTree::Impl {
   Triangles triangles;
-  std::vector<Eigen::Index> source;  // mesh row of triangles[i]
-  Tree tree;                         ///< for the ray casts of side()
+  Tree tree;  ///< for the ray casts of side()
   /// For the closest points: built in a fraction of the time of CGAL's distance acceleration,
   /// and queried faster.
   std::optional<TriangleBvh> bvh;
@@ -63,7 +66,6 @@ AabbTree::AabbTree(const TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
     const auto& t = mesh.triangles;
     if (t(i, 0) == t(i, 1) || t(i, 1) == t(i, 2) || t(i, 0) == t(i, 2) || CGAL::collinear(a, b, c)) continue;
     m.triangles.emplace_back(a, b, c);
-    m.source.push_back(i);
   }
   if (m.triangles.empty()) return;
   m.tree.insert(m.triangles.cbegin(), m.triangles.cend());
@@ -94,7 +96,7 @@ Eigen::Index AabbTree::size() const noexcept { return static_cast<Eigen::Index>(
 bool AabbTree::closed() const noexcept { return impl_->closed; }
 
 ClosestPoint AabbTree::closest_point(const Eigen::Vector3d& p) const {
-  to_point(p, "closest_point");
+  require_finite(p, "closest_point");
   if (!impl_->bvh || impl_->bvh->empty()) throw std::logic_error("AabbTree::closest_point: the tree has no triangles");
   const auto nearest = impl_->bvh->nearest(p);
   return {.point = nearest.point, .triangle = nearest.row, .distance = nearest.distance};

@@ -32,9 +32,13 @@ const Duration_t kPacedHeartbeatPeriod(0, 1000000);
 class Pacer {
  public:
   explicit Pacer(bool enabled) : enabled_(enabled) {}
-  /// Before writing a sample of `size` serialized bytes.
-  void before_write(dds::DataWriter& writer, size_t size) {
-    if (!enabled_ || size < kLarge) return;
+  /// Before writing a sample of size_of() serialized bytes; size_of is asked only by a paced writer
+  /// (sizing a generated sample walks it).
+  template <class Size>
+  void before_write(dds::DataWriter& writer, const Size& size_of) {
+    if (!enabled_) return;
+    const size_t size = size_of();
+    if (size < kLarge) return;
     if (in_flight_ > 0 && in_flight_ + size > kWindow) {
       (void)writer.wait_for_acknowledgments(kPatience);  // timed out: go on regardless
       in_flight_ = 0;
@@ -132,7 +136,7 @@ class FastddsWriter final : public detail::WriterBackend {
   void write(const void* sample, int64_t stamp) override {
     std::lock_guard lock(mutex_);
     type_.fastdds->to_fd(sample, scratch_.get());
-    pacer_.before_write(*writer_, type_support_.get_serialized_size_provider(scratch_.get())());
+    pacer_.before_write(*writer_, [&] { return type_support_.get_serialized_size_provider(scratch_.get())(); });
     check(
         writer_->write_w_timestamp(scratch_.get(), eprosima::fastrtps::rtps::c_InstanceHandle_Unknown, to_time(stamp)),
         "write on", topic_name_);
@@ -143,7 +147,7 @@ class FastddsWriter final : public detail::WriterBackend {
     if (!validator_ || !validator_->valid(raw))
       throw SampleError("serialized sample for '" + topic_name_ + "' is not valid CDR for " + type_.type_name);
     std::lock_guard lock(mutex_);
-    pacer_.before_write(*writer_, cdr.size());
+    pacer_.before_write(*writer_, [&] { return cdr.size(); });
     check(writer_->write_w_timestamp(&raw, eprosima::fastrtps::rtps::c_InstanceHandle_Unknown, to_time(stamp)),
           "write serialized on", topic_name_);
   }
