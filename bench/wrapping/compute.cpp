@@ -101,10 +101,11 @@ void run_deformation_bench(const Sweep& s, const DeformBenchOptions& options) {
     std::vector<std::vector<Eigen::Vector3d>> targets;
     for (size_t k = 0; k < s.frames.size() * static_cast<size_t>(std::max(options.repeat, 1)); k += stride) {
       const auto& f = s.frames[k % s.frames.size()];
-      w_off.add(off.deform(f.lines[m], f.region_motions[o], f.region_motions[in]), mesh.vertex_count());
+      if (options.plain)
+        w_off.add(off.deform(f.lines[m], f.region_motions[o], f.region_motions[in]), mesh.vertex_count());
       for (size_t b = 0; b < bone_slots.size(); ++b) bone_slots[b].motion = f.region_motions[bone_regions[b]];
-      const auto g = on.deform(f.lines[m], f.region_motions[o], f.region_motions[in], bone_slots);
-      w_on.add(g, mesh.vertex_count());
+      if (options.impenetrable)
+        w_on.add(on.deform(f.lines[m], f.region_motions[o], f.region_motions[in], bone_slots), mesh.vertex_count());
       std::vector<Eigen::Vector3d> t;
       for (const Eigen::Index h : handles) {
         const auto& motion = off.attachment()[static_cast<size_t>(h)] == 0 ? f.region_motions[o] : f.region_motions[in];
@@ -120,9 +121,11 @@ void run_deformation_bench(const Sweep& s, const DeformBenchOptions& options) {
         peer_error = e.what();  // CGAL's Surface_mesh refuses some meshes ours takes (non-manifold vertices)
       }
     // The targets of issue 24: 4 muscles x 200 Hz on one core, and 5 ms with impenetrability.
-    emit(s, muscle.name, "deform_ms_per_frame", w_off, mesh.vertex_count(), 1.0,
-         peer && peer_error.empty() ? &arap : nullptr, peer_error);
-    emit(s, muscle.name, "deform_impenetrable_ms_per_frame", w_on, mesh.vertex_count(), 5.0, nullptr);
+    if (options.plain)
+      emit(s, muscle.name, "deform_ms_per_frame", w_off, mesh.vertex_count(), 1.0,
+           peer && peer_error.empty() ? &arap : nullptr, peer_error);
+    if (options.impenetrable)
+      emit(s, muscle.name, "deform_impenetrable_ms_per_frame", w_on, mesh.vertex_count(), 5.0, nullptr);
   }
   if (!found) throw std::invalid_argument("no muscle '" + options.muscle + "' in the sweep's model");
 }

@@ -13,6 +13,8 @@ struct DeformBenchOptions {
   int frame_stride = 1;     ///< > 1: every n-th frame of the sweep
   int repeat = 1;           ///< passes over the sweep (more samples for the medians)
   std::string muscle;       ///< only this muscle (empty: every muscle)
+  bool plain = true;        ///< time the deformation without bone impenetrability
+  bool impenetrable = true; ///< time it with bone impenetrability
 };
 
 /// Emits one JSON line per muscle and mode (ms per frame, with the frame's worst volume

@@ -51,6 +51,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--repeat", deform.repeat, "passes over the sweep for the per-frame timings")->capture_default_str();
   app.add_option("--muscle", deform.muscle, "time only this muscle's deformation");
+  std::string mode = "both";
+  app.add_option("--mode", mode, "the deformation timed: plain, impenetrable or both")
+      ->check(CLI::IsMember({"plain", "impenetrable", "both"}))
+      ->capture_default_str();
   app.add_flag("--no-peer", no_peer, "skip CGAL's ARAP");
   app.add_flag("--no-deform", no_deform, "skip the per-frame timings");
   app.add_flag("--no-service", no_service, "skip the service on the bus");
@@ -64,7 +68,9 @@ int main(int argc, char** argv) {
     so.domain = domain >= 0 ? domain : 200 + static_cast<int>(getpid() % 30);
     if (quick && app.count("--service-frames") == 0) so.frames = 60;
     if (!no_deform) guarded("deformation", ok, [&] { 
-      deform.peer = !no_peer;
+      deform.peer = !no_peer && mode != "impenetrable";
+      deform.plain = mode != "impenetrable";
+      deform.impenetrable = mode != "plain";
       bench::run_deformation_bench(sweep, deform);
      });
     if (!no_service)

@@ -30,19 +30,26 @@ class SparseLdlt {
   std::array<VertexMatrix, 2> solve(const VertexMatrix& b, const VertexMatrix& c) const;
 
   /// Rows (and columns) of the matrix.
-  Eigen::Index size() const noexcept { return static_cast<Eigen::Index>(inverse_diagonal_.size()); }
+  Eigen::Index size() const noexcept { return static_cast<Eigen::Index>(factor_.inverse_diagonal.size()); }
   /// Stored entries of the strictly lower factor: its fill, which a solve's time follows.
-  Eigen::Index factor_entries() const noexcept { return static_cast<Eigen::Index>(value_.size()); }
+  Eigen::Index factor_entries() const noexcept { return static_cast<Eigen::Index>(factor_.row.size()); }
+
+  /// The strictly lower unit factor L, stored twice: compressed by column for the backward
+  /// sweep and by row for the forward one, each a gather; and D⁻¹.
+  struct Factor {
+    std::vector<int32_t> column_start, row;  ///< by column: rows of column j at [column_start[j], column_start[j+1])
+    std::vector<double> column_value;
+    std::vector<int32_t> row_start, column;  ///< by row, columns ascending
+    std::vector<double> row_value;
+    std::vector<double> inverse_diagonal;
+  };
 
  private:
   /// \throws std::invalid_argument unless b.rows() == size().
   void check_rows(const VertexMatrix& b) const;
 
-  std::vector<int32_t> permuted_;      ///< position in the factor's order of each row of b
-  std::vector<int32_t> column_start_;  ///< strictly lower factor, compressed by column
-  std::vector<int32_t> row_;
-  std::vector<double> value_;
-  std::vector<double> inverse_diagonal_;
+  std::vector<int32_t> permuted_;  ///< position in the factor's order of each row of b
+  Factor factor_;
 };
 
 /// a⁻¹ b for one right-hand side block: SparseLdlt(a).solve(b). Throws as those do.
