@@ -116,18 +116,20 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
   const Impl& m = *impl_;
   const auto& o = m.options;
   check_frame_inputs(m.lines.size(), m.n(), current_lines, origin_motion, insertion_motion, bones);
-  // Without obstacles the first volume search runs along the system's image of the volume
-  // gradient at the guidance positions, solved with the right-hand side in one sweep of the
-  // factor. With obstacles it runs along the gradient at the solved surface, as every later
-  // search does: the push-out passes start from that surface and keep out more of it so.
-  const bool one_sweep = o.preserve_volume && bones.empty();
+  // Every volume search first runs along the system's image of the volume gradient at the
+  // guidance positions, solved with the right-hand side in one sweep of the factor, and masked
+  // to the vertices free to move at that search. The push-outs move a small part of the
+  // surface by millimetres, so that direction stays a smooth, volume-changing one through the
+  // passes; the cubic search along it restores the volume exactly, and a search that leaves
+  // the volume outside the tolerance is followed by one along the gradient at the new surface.
+  const bool with_direction = o.preserve_volume;
   const auto [guided_normal, target, rhs, volume_gradient] =
-      m.guidance(current_lines, origin_motion, insertion_motion, one_sweep);
+      m.guidance(current_lines, origin_motion, insertion_motion, with_direction);
   const auto nv = static_cast<size_t>(m.n());
 
   DeformationFrame out;
   VertexMatrix x, first_direction;
-  if (one_sweep) {
+  if (with_direction) {
     auto both = m.system->solve(rhs, volume_gradient);
     x = std::move(both[0]);
     first_direction = std::move(both[1]);
@@ -137,13 +139,13 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
   // The volume of x as the last restoration left it (every change to x is followed by one), so
   // that it is not summed again.
   std::optional<double> known_volume;
-  const auto restore = [&](const Impl::PushOut* held, const VertexMatrix* first = nullptr) {
+  const auto restore = [&](const Impl::PushOut* held) {
     if (!o.preserve_volume) return;
-    const auto r = m.restore_volume(x, held, first);
+    const auto r = m.restore_volume(x, held, &first_direction);
     out.iterations += r.searches;
     known_volume = r.volume_m3;
   };
-  restore(nullptr, one_sweep ? &first_direction : nullptr);
+  restore(nullptr);
   // Detection and push-out passes: each pass finds the vertices inside a bone (their count is
   // penetrating_before on the first pass, penetrating_vertices on the last) and, when pushing
   // out, re-solves their neighbourhood with them pulled to targets outside.
