@@ -9,18 +9,38 @@
 
 namespace msk::geometry {
 
-SparseLdlt::SparseLdlt(const Eigen::SparseMatrix<double>& a) {
+namespace {
+
+/// Eigen's simplicial LDLᵀ of `a` with the ordering `Order`, handed to `take`. \throws as
+/// SparseLdlt's constructor.
+template <typename Order, typename Take>
+void factorise(const Eigen::SparseMatrix<double>& a, Take&& take) {
   if (a.rows() != a.cols())
     throw std::invalid_argument("SparseLdlt: the matrix is " + std::to_string(a.rows()) + " x " +
-                             std::to_string(a.cols()) + ", not square");
-  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt(a);
+                                std::to_string(a.cols()) + ", not square");
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Order> ldlt(a);
   if (ldlt.info() != Eigen::Success)
     throw std::runtime_error("SparseLdlt: the factorisation of the " + std::to_string(a.rows()) +
                              "-row system failed (not positive definite)");
-  const auto n = static_cast<size_t>(a.rows());
+  take(ldlt);
+}
+
+}  // namespace
+
+SparseLdlt::SparseLdlt(const Eigen::SparseMatrix<double>& a, Ordering ordering) {
+  const auto keep = [this](const auto& ldlt) { take(ldlt); };
+  if (ordering == Ordering::amd)
+    factorise<Eigen::AMDOrdering<int>>(a, keep);
+  else
+    factorise<Eigen::NaturalOrdering<int>>(a, keep);
+}
+
+template <typename Ldlt>
+void SparseLdlt::take(const Ldlt& ldlt) {
+  const auto n = static_cast<size_t>(ldlt.rows());
   const auto& p = ldlt.permutationP().indices();
   permuted_.resize(n);
-  for (size_t i = 0; i < n; ++i) permuted_[i] = p[static_cast<Eigen::Index>(i)];
+  for (size_t i = 0; i < n; ++i) permuted_[i] = p.size() == 0 ? static_cast<int32_t>(i) : p[static_cast<Eigen::Index>(i)];
   const Eigen::SparseMatrix<double>& l = ldlt.matrixL().nestedExpression();
   Factor& f = factor_;
   f.column_start.reserve(n + 1);
@@ -134,6 +154,8 @@ std::array<VertexMatrix, 2> SparseLdlt::solve(const VertexMatrix& b, const Verte
   return x;
 }
 
-VertexMatrix solve_spd(const Eigen::SparseMatrix<double>& a, const VertexMatrix& b) { return SparseLdlt(a).solve(b); }
+VertexMatrix solve_spd(const Eigen::SparseMatrix<double>& a, const VertexMatrix& b, SparseLdlt::Ordering ordering) {
+  return SparseLdlt(a, ordering).solve(b);
+}
 
 }  // namespace msk::geometry

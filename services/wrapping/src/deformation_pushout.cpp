@@ -2,6 +2,7 @@
 // penetrating vertices to targets outside the bones, solved over their neighbourhood only.
 #include "deformation_impl.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 
@@ -28,6 +29,11 @@ void MuscleDeformer::Impl::solve_local(VertexMatrix& x, const VertexMatrix& rhs,
         }
     front = std::move(next);
   }
+  // Numbered in the full system's elimination order, which is a good order for this part of
+  // it too: the factorisation needs no ordering of its own, which would cost more than it.
+  std::sort(free.begin(), free.end(),
+            [&](Eigen::Index p, Eigen::Index q) { return system->elimination_position(p) < system->elimination_position(q); });
+  for (size_t r = 0; r < free.size(); ++r) local[static_cast<size_t>(free[r])] = static_cast<Eigen::Index>(r);
   // Normal equations of the free vertices: (deg + w_g + w_c) x_i − Σ_free x_j = rhs_i +
   // w_c t_i + Σ_fixed x_j (the full system's rows with the fixed neighbours moved right).
   const auto k = static_cast<Eigen::Index>(free.size());
@@ -54,7 +60,7 @@ void MuscleDeformer::Impl::solve_local(VertexMatrix& x, const VertexMatrix& rhs,
   a.setFromTriplets(t.begin(), t.end());
   VertexMatrix y;
   try {
-    y = geometry::solve_spd(a, b);
+    y = geometry::solve_spd(a, b, geometry::SparseLdlt::Ordering::as_given);
   } catch (const std::runtime_error& e) {
     throw std::runtime_error("MuscleDeformer::deform: the push-out system of " + std::to_string(k) + " vertices: " +
                              e.what());

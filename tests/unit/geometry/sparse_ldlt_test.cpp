@@ -4,6 +4,7 @@
 
 #include <Eigen/SparseCholesky>
 
+#include <algorithm>
 #include <random>
 #include <stdexcept>
 #include <vector>
@@ -57,6 +58,39 @@ TEST(SparseLdlt, SolvesAsEigensLdltDoes) {
   }
   const VertexMatrix b = random_block(a.rows(), 9);
   EXPECT_EQ(solve_spd(a, b), ldlt.solve(b));
+}
+
+TEST(SparseLdlt, ASubmatrixInTheFullFactorsOrderSolvesAsGiven) {
+  const TriangleMesh mesh = test::torus(2.0, 1.0, 40, 24);
+  const auto a = shifted_laplacian(mesh, 1e-3);
+  const SparseLdlt full(a);
+  std::vector<char> seen(static_cast<size_t>(a.rows()), 0);
+  for (Eigen::Index i = 0; i < a.rows(); ++i) {
+    const int32_t p = full.elimination_position(i);
+    ASSERT_GE(p, 0);
+    ASSERT_LT(p, a.rows());
+    EXPECT_EQ(seen[static_cast<size_t>(p)]++, 0) << "position " << p << " taken twice";
+  }
+  // The first 300 vertices, numbered by where the full factor eliminates them.
+  std::vector<Eigen::Index> part(300);
+  for (Eigen::Index i = 0; i < 300; ++i) part[static_cast<size_t>(i)] = i;
+  std::sort(part.begin(), part.end(),
+            [&](Eigen::Index p, Eigen::Index q) { return full.elimination_position(p) < full.elimination_position(q); });
+  Eigen::SparseMatrix<double> sub(300, 300);
+  std::vector<Eigen::Triplet<double>> t;
+  for (Eigen::Index r = 0; r < 300; ++r)
+    for (Eigen::Index c = 0; c < 300; ++c)
+      if (const double v = a.coeff(part[static_cast<size_t>(r)], part[static_cast<size_t>(c)]); v != 0)
+        t.emplace_back(r, c, v);
+  sub.setFromTriplets(t.begin(), t.end());
+  const VertexMatrix b = random_block(300, 4);
+  const VertexMatrix given = solve_spd(sub, b, SparseLdlt::Ordering::as_given);
+  const VertexMatrix amd = solve_spd(sub, b);
+  EXPECT_LE((given - amd).norm(), 1e-10 * amd.norm());
+  EXPECT_LE((Eigen::MatrixXd(sub * Eigen::MatrixXd(given)) - Eigen::MatrixXd(b)).norm(), 1e-9 * b.norm());
+  // Its own row order is kept: the elimination positions are the rows.
+  const SparseLdlt as_given(sub, SparseLdlt::Ordering::as_given);
+  for (Eigen::Index i = 0; i < 300; ++i) EXPECT_EQ(as_given.elimination_position(i), i);
 }
 
 TEST(SparseLdlt, RefusesWhatItCannotFactorise) {

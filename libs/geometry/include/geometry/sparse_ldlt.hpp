@@ -16,11 +16,17 @@ namespace msk::geometry {
 
 class SparseLdlt {
  public:
+  /// The elimination order of the factorisation.
+  enum class Ordering {
+    amd,      ///< a fill-reducing one computed from a's pattern (approximate minimum degree)
+    as_given  ///< a's own row order, for a matrix whose rows are already in a good one
+  };
+
   /// Factorises `a` (square, symmetric positive definite; only its lower triangle is read)
-  /// with a fill-reducing ordering (AMD).
+  /// in the elimination order `ordering`.
   /// \throws std::invalid_argument when `a` is not square; std::runtime_error naming the size
   ///   when the factorisation fails (`a` is not positive definite).
-  explicit SparseLdlt(const Eigen::SparseMatrix<double>& a);
+  explicit SparseLdlt(const Eigen::SparseMatrix<double>& a, Ordering ordering = Ordering::amd);
 
   /// a⁻¹ b, every column of b a right-hand side (b.rows() == size()); units those of b over a's.
   /// \throws std::invalid_argument for a row count mismatch.
@@ -31,6 +37,9 @@ class SparseLdlt {
 
   /// Rows (and columns) of the matrix.
   Eigen::Index size() const noexcept { return static_cast<Eigen::Index>(factor_.inverse_diagonal.size()); }
+  /// Where row `i` (0 ≤ i < size()) is eliminated in the factor's order: a permutation of
+  /// the rows. Rows of a submatrix numbered by it make a good order for the submatrix as well.
+  int32_t elimination_position(Eigen::Index i) const { return permuted_[static_cast<size_t>(i)]; }
   /// Stored entries of the strictly lower factor: its fill, which a solve's time follows.
   Eigen::Index factor_entries() const noexcept { return static_cast<Eigen::Index>(factor_.row.size()); }
 
@@ -47,12 +56,16 @@ class SparseLdlt {
  private:
   /// \throws std::invalid_argument unless b.rows() == size().
   void check_rows(const VertexMatrix& b) const;
+  /// Copies the ordering and the factor of Eigen's `ldlt`.
+  template <typename Ldlt>
+  void take(const Ldlt& ldlt);
 
   std::vector<int32_t> permuted_;  ///< position in the factor's order of each row of b
   Factor factor_;
 };
 
-/// a⁻¹ b for one right-hand side block: SparseLdlt(a).solve(b). Throws as those do.
-VertexMatrix solve_spd(const Eigen::SparseMatrix<double>& a, const VertexMatrix& b);
+/// a⁻¹ b for one right-hand side block: SparseLdlt(a, ordering).solve(b). Throws as those do.
+VertexMatrix solve_spd(const Eigen::SparseMatrix<double>& a, const VertexMatrix& b,
+                       SparseLdlt::Ordering ordering = SparseLdlt::Ordering::amd);
 
 }  // namespace msk::geometry
