@@ -115,6 +115,20 @@ SignedDistance AabbTree::signed_distance(const Eigen::Vector3d& p) const {
   return out;
 }
 
+SignedDistance AabbTree::signed_distance(const Eigen::Vector3d& p, double lower, double upper) const {
+  SignedDistance out{closest_point(p), 0};
+  const double d = out.closest.distance;
+  if (d == 0) return out;
+  if (-d < lower) {
+    out.value = d;
+  } else if (d > upper) {
+    out.value = -d;
+  } else {
+    out = signed_distance(p);
+  }
+  return out;
+}
+
 Side AabbTree::side(const Eigen::Vector3d& p) const {
   const Point o = to_point(p, "side");
   const Impl& m = *impl_;

@@ -18,7 +18,8 @@ namespace {
 /// The signed distance of p from the bone, or nothing when p is certainly outside; what is
 /// known is remembered. A point the bone's distance grid puts certainly outside needs no
 /// query; one it puts certainly inside needs none either unless `exact` (a push-out target
-/// needs its nearest point), and then no side test.
+/// needs its nearest point), and then no side test; for one in between, the grid's bounds
+/// give the side unless the point lies nearer the surface than they can tell.
 std::optional<geometry::SignedDistance> distance_from(const geometry::AabbTree& tree, detail::BoneMemory& known,
                                                       size_t vertex, const Eigen::Vector3d& p, bool exact) {
   known.point[vertex] = p;
@@ -32,11 +33,12 @@ std::optional<geometry::SignedDistance> distance_from(const geometry::AabbTree& 
     if (bound.upper < 0) {
       if (exact) d.closest = tree.closest_point(p);
       d.value = exact ? -d.closest.distance : bound.upper;
-      known.value[vertex] = d.value;
-      return d;
+    } else {
+      d = tree.signed_distance(p, bound.lower, bound.upper);
     }
+  } else {
+    d = tree.signed_distance(p);
   }
-  d = tree.signed_distance(p);
   known.value[vertex] = d.value;
   return d;
 }

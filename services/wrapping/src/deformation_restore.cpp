@@ -47,7 +47,9 @@ MuscleDeformer::Impl::VolumeRestored MuscleDeformer::Impl::restore_volume(Vertex
     if (!std::isfinite(lambda)) break;
     x += lambda * d;
     ++out.searches;
-    out.volume_m3 = detail::volume(x, triangles, x.colwise().mean().transpose());
+    // V(x + λ d) is the cubic: its value at the root is the volume the vertices now enclose,
+    // to rounding, as a sum over the triangles again would give it.
+    out.volume_m3 = rest_volume + (c[0] + lambda * (c[1] + lambda * (c[2] + lambda * c[3])));
   }
   return out;
 }

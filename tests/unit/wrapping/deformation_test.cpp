@@ -3,6 +3,7 @@
 // Current lines are the straight polylines through the moved path points.
 #include <atlas/manifest.hpp>
 #include <geometry/aabb_tree.hpp>
+#include <geometry/validation.hpp>
 #include <io/mot.hpp>
 #include <model/kinematics.hpp>
 #include <model/phantom.hpp>
@@ -65,6 +66,15 @@ Lines current_lines(const model::PatientModel& m, const model::Muscle& muscle, c
   return out;
 }
 
+/// 100 (V − V_rest) / V_rest of the frame's vertices, summed here over the rest mesh's
+/// triangles: the deformer's own volume_error_percent checked from what it returns.
+double measured_volume_error_percent(const wrapping::DeformationFrame& f, const geometry::TriangleMesh& rest) {
+  geometry::TriangleMesh now = rest;
+  now.vertices = f.vertices;
+  const double v_rest = geometry::enclosed_volume(rest);
+  return 100 * (geometry::enclosed_volume(now) - v_rest) / v_rest;
+}
+
 /// Worst figures of a sweep.
 struct Worst {
   double volume_percent = 0, drift_m = 0, ms = 0;
@@ -113,6 +123,7 @@ TEST(MuscleDeformation, PhantomIdentityAndHipFlexion) {
       w.add(f, mesh.vertex_count());
       pen_off = std::max(pen_off, f.penetrating_vertices);
       EXPECT_LE(std::abs(f.volume_error_percent), 0.05) << muscle.name << " at " << deg << " deg";
+      EXPECT_NEAR(measured_volume_error_percent(f, mesh), f.volume_error_percent, 1e-6) << muscle.name;
       EXPECT_LE(f.attachment_drift_m, 1e-4) << muscle.name << " at " << deg << " deg";
       EXPECT_EQ(f.inverted_triangles, 0) << muscle.name << " at " << deg << " deg";
     }
@@ -128,6 +139,7 @@ TEST(MuscleDeformation, PhantomIdentityAndHipFlexion) {
       const auto f = pushing.deform(current_lines(model, muscle, motions, q), motions[o], motions[in], bones);
       pen_on = std::max(pen_on, f.penetrating_vertices);
       EXPECT_LE(std::abs(f.volume_error_percent), 0.05) << muscle.name << " at " << deg << " deg (push-out)";
+      EXPECT_NEAR(measured_volume_error_percent(f, mesh), f.volume_error_percent, 1e-6) << muscle.name;
     }
     std::printf("phantom %-12s %5ld vertices: max |volume error| %.2e %%, max drift %.2e mm, inverted %d, "
                 "identity error %.1e m, %.2f ms/frame, max penetrating off %d / on %d\n",
@@ -183,6 +195,8 @@ TEST(MuscleDeformation, LhdlHipFlexionSweep) {
       for (const auto* x : {&f, &g}) {
         const char* mode = x == &f ? "off" : "on";
         EXPECT_LE(std::abs(x->volume_error_percent), 0.05) << name << " at " << deg << " deg, impenetrability " << mode;
+        EXPECT_NEAR(measured_volume_error_percent(*x, mesh), x->volume_error_percent, 1e-6)
+            << name << " at " << deg << " deg, impenetrability " << mode;
         EXPECT_LE(x->attachment_drift_m, 1e-4) << name << " at " << deg << " deg, impenetrability " << mode;
         // Inverted triangles are not asserted on LHDL (issue 6 states it): after untangling,
         // one triangle next to an attached vertex stays turned just past 90° (91-93°) in a
@@ -244,6 +258,7 @@ TEST(MuscleDeformation, LhdlNeighbouringMusclesKeepOutOfEachOther) {
   EXPECT_GT(off.penetrating_vertices, 0) << "the case must have an overlap to remove";
   EXPECT_LE(on.penetrating_vertices, 0.005 * n);
   EXPECT_LE(std::abs(on.volume_error_percent), 0.05);
+  EXPECT_NEAR(measured_volume_error_percent(on, model.find_mesh(psoas.mesh_part)->mesh), on.volume_error_percent, 1e-6);
 }
 
 using msk::test_data::expect_invalid;

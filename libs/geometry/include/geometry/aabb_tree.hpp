@@ -67,6 +67,11 @@ class AabbTree {
   /// a positive volume; for any other closed mesh the sign comes from side() (slower).
   /// Throws as closest_point() and, for the fallback, as side().
   SignedDistance signed_distance(const Eigen::Vector3d& p) const;
+  /// signed_distance(p) for a p whose signed distance is known to lie in [lower, upper] (m),
+  /// e.g. from a DistanceGrid: where that interval holds only one of ±distance, it gives the
+  /// sign and no side test is made. Precondition: lower ≤ signed_distance(p).value ≤ upper (an
+  /// interval that does not hold it gives a wrong sign). Throws as signed_distance(p).
+  SignedDistance signed_distance(const Eigen::Vector3d& p, double lower, double upper) const;
   /// side(p) == Side::inside; same preconditions and exceptions.
   bool inside(const Eigen::Vector3d& p) const { return side(p) == Side::inside; }
 
