@@ -160,6 +160,21 @@ TEST(AabbTree, CubesTouchingAtACornerGetTheRightSign) {
   EXPECT_GT(tree.signed_distance({0.9, 1.1, 0.9}).value, 0);
 }
 
+TEST(AabbTree, KnownBoundsGiveTheSignWhereTheyHoldOnlyOneSide) {
+  const AabbTree tree(cube());
+  // 0.2 outside the face x = 1: bounds that exclude −0.2 give +0.2, bounds that exclude +0.2
+  // (wrong ones, against the precondition) give −0.2, which shows no side test was made.
+  const Eigen::Vector3d outside(1.2, 0.5, 0.5);
+  EXPECT_NEAR(tree.signed_distance(outside, 0.1, 0.5).value, 0.2, 1e-12);
+  EXPECT_NEAR(tree.signed_distance(outside, -0.5, -0.1).value, -0.2, 1e-12);
+  // Bounds holding both signs leave it to the side test.
+  EXPECT_NEAR(tree.signed_distance(outside, -0.5, 0.5).value, 0.2, 1e-12);
+  const Eigen::Vector3d inside(0.9, 0.5, 0.5);
+  EXPECT_NEAR(tree.signed_distance(inside, -0.5, 0.5).value, -0.1, 1e-12);
+  EXPECT_EQ(tree.signed_distance(inside, -0.5, 0.5).closest.point, tree.signed_distance(inside).closest.point);
+  EXPECT_EQ(tree.signed_distance({1, 0.5, 0.5}, 0.1, 0.5).value, 0);  // on the surface
+}
+
 TEST(AabbTree, BadQueriesAndEmptyTree) {
   const AabbTree tree(cube());
   const double nan = std::numeric_limits<double>::quiet_NaN();
