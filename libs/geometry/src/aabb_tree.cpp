@@ -95,15 +95,15 @@ Eigen::Index AabbTree::size() const noexcept { return static_cast<Eigen::Index>(
 
 bool AabbTree::closed() const noexcept { return impl_->closed; }
 
-ClosestPoint AabbTree::closest_point(const Eigen::Vector3d& p) const {
+ClosestPoint AabbTree::closest_point(const Eigen::Vector3d& p, Eigen::Index near_triangle) const {
   require_finite(p, "closest_point");
   if (!impl_->bvh || impl_->bvh->empty()) throw std::logic_error("AabbTree::closest_point: the tree has no triangles");
-  const auto nearest = impl_->bvh->nearest(p);
+  const auto nearest = impl_->bvh->nearest(p, near_triangle);
   return {.point = nearest.point, .triangle = nearest.row, .distance = nearest.distance};
 }
 
-SignedDistance AabbTree::signed_distance(const Eigen::Vector3d& p) const {
-  SignedDistance out{closest_point(p), 0};
+SignedDistance AabbTree::with_sign(const Eigen::Vector3d& p, const ClosestPoint& closest) const {
+  SignedDistance out{closest, 0};
   const Impl& m = *impl_;
   if (out.closest.distance == 0) return out;
   if (!m.normals) {
@@ -115,18 +115,18 @@ SignedDistance AabbTree::signed_distance(const Eigen::Vector3d& p) const {
   return out;
 }
 
-SignedDistance AabbTree::signed_distance(const Eigen::Vector3d& p, double lower, double upper) const {
-  SignedDistance out{closest_point(p), 0};
-  const double d = out.closest.distance;
-  if (d == 0) return out;
-  if (-d < lower) {
-    out.value = d;
-  } else if (d > upper) {
-    out.value = -d;
-  } else {
-    out = signed_distance(p);
-  }
-  return out;
+SignedDistance AabbTree::signed_distance(const Eigen::Vector3d& p, Eigen::Index near_triangle) const {
+  return with_sign(p, closest_point(p, near_triangle));
+}
+
+SignedDistance AabbTree::signed_distance(const Eigen::Vector3d& p, double lower, double upper,
+                                         Eigen::Index near_triangle) const {
+  const ClosestPoint closest = closest_point(p, near_triangle);
+  const double d = closest.distance;
+  if (d == 0) return {closest, 0};
+  if (-d < lower) return {closest, d};
+  if (d > upper) return {closest, -d};
+  return with_sign(p, closest);
 }
 
 Side AabbTree::side(const Eigen::Vector3d& p) const {

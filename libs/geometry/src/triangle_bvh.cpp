@@ -74,10 +74,13 @@ TriangleBvh::TriangleBvh(const TriangleMesh& mesh) {
   nodes_.resize(1);
   build(mesh, 0, items, 0, static_cast<int32_t>(items.size()));
   stored_.reserve(items.size());
-  for (const auto& [code, r] : items)
+  stored_of_row_.assign(static_cast<size_t>(mesh.triangle_count()), -1);
+  for (const auto& [code, r] : items) {
+    stored_of_row_[static_cast<size_t>(r)] = static_cast<int32_t>(stored_.size());
     stored_.push_back({mesh.vertices.row(mesh.triangles(r, 0)).transpose(),
                        mesh.vertices.row(mesh.triangles(r, 1)).transpose(),
                        mesh.vertices.row(mesh.triangles(r, 2)).transpose(), r});
+  }
 }
 
 void TriangleBvh::build(const TriangleMesh& mesh, int32_t slot, const std::vector<Item>& items, int32_t first,
@@ -113,10 +116,17 @@ void TriangleBvh::build(const TriangleMesh& mesh, int32_t slot, const std::vecto
       .lo = l.lo.cwiseMin(r.lo), .hi = l.hi.cwiseMax(r.hi), .first = 0, .count = 0, .left = left};
 }
 
-TriangleBvh::Nearest TriangleBvh::nearest(const Eigen::Vector3d& p) const {
+TriangleBvh::Nearest TriangleBvh::nearest(const Eigen::Vector3d& p, Eigen::Index near_row) const {
   double best = std::numeric_limits<double>::infinity();
   TriangleNearest found{Vector::Zero(), face};
   int32_t row = -1;
+  if (near_row >= 0 && near_row < static_cast<Eigen::Index>(stored_of_row_.size()))
+    if (const int32_t s = stored_of_row_[static_cast<size_t>(near_row)]; s >= 0) {
+      const Stored& t = stored_[static_cast<size_t>(s)];
+      found = nearest_on_triangle(p, t.a, t.b, t.c);
+      best = (found.point - p).squaredNorm();
+      row = t.row;
+    }
   // The depth is at most 30 code bits plus log2 of a run of equal codes, well below 128.
   std::array<int32_t, 128> stack;
   size_t top = 0;

@@ -31,15 +31,16 @@ std::optional<geometry::SignedDistance> distance_from(const geometry::AabbTree& 
       return std::nullopt;
     }
     if (bound.upper < 0) {
-      if (exact) d.closest = tree.closest_point(p);
+      if (exact) d.closest = tree.closest_point(p, known.triangle[vertex]);
       d.value = exact ? -d.closest.distance : bound.upper;
     } else {
-      d = tree.signed_distance(p, bound.lower, bound.upper);
+      d = tree.signed_distance(p, bound.lower, bound.upper, known.triangle[vertex]);
     }
   } else {
-    d = tree.signed_distance(p);
+    d = tree.signed_distance(p, known.triangle[vertex]);
   }
   known.value[vertex] = d.value;
+  if (d.closest.triangle >= 0) known.triangle[vertex] = d.closest.triangle;
   return d;
 }
 
@@ -82,6 +83,7 @@ void seed_memory(std::vector<detail::BoneMemory>& memory, std::span<const BoneOb
     known.point.resize(nv);
     for (size_t i = 0; i < nv; ++i) known.point[i] = rest.row(static_cast<Eigen::Index>(i)).transpose();
     known.value.assign(nv, 0.0);
+    known.triangle.assign(nv, -1);
     if (!bones[b].clearance_m.empty()) known.value.assign(bones[b].clearance_m.begin(), bones[b].clearance_m.end());
   }
 }

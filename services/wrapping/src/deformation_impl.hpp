@@ -33,6 +33,7 @@ struct BoneMemory {
   std::unique_ptr<geometry::DistanceGrid> grid;  ///< of a bone kept from frame to frame, or none
   std::vector<Eigen::Vector3d> point;
   std::vector<double> value;
+  std::vector<Eigen::Index> triangle;  ///< the nearest bone triangle last found, or -1: where the next search starts
 };
 }  // namespace detail
 

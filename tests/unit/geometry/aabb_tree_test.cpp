@@ -75,6 +75,23 @@ TEST(AabbTree, InsideTorus) {
   EXPECT_NEAR(c.distance, 2.0, 1e-12);  // the outer equator vertex (3, 0, 0)
 }
 
+TEST(AabbTree, ASearchFromAnyTriangleFindsTheSameNearestPoint) {
+  const TriangleMesh torus = test::torus(2.0, 1.0, 32, 16);
+  const AabbTree tree(torus);
+  std::mt19937 random(7);
+  std::uniform_real_distribution<double> u(-3.5, 3.5);
+  std::uniform_int_distribution<Eigen::Index> row(-1, torus.triangle_count());  // both ends: not a row
+  for (int i = 0; i < 500; ++i) {
+    const Eigen::Vector3d p(u(random), u(random), u(random) / 2);
+    const ClosestPoint plain = tree.closest_point(p);
+    const Eigen::Index hint = row(random);
+    const ClosestPoint from = tree.closest_point(p, hint);
+    ASSERT_EQ(from.distance, plain.distance) << "from triangle " << hint;
+    EXPECT_LE((from.point - plain.point).norm(), 1e-12) << "from triangle " << hint;
+    EXPECT_EQ(tree.signed_distance(p, hint).value, tree.signed_distance(p).value);
+  }
+}
+
 // The pseudo-normal sign agrees with exact ray parity, near the surface (where closest points
 // fall on edges and vertices) and far from it, on a convex and a non-convex genus-1 surface;
 // with the orientation flipped the mesh is not outward and the sign falls back to parity.

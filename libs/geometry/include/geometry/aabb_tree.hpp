@@ -51,9 +51,12 @@ class AabbTree {
   /// triangles (a closed surface, non-manifold edges allowed) and there is at least one triangle.
   bool closed() const noexcept;
 
-  /// The nearest point of the mesh to `p` (metres). Throws std::logic_error if the tree is
-  /// empty and std::invalid_argument if `p` is not finite.
-  ClosestPoint closest_point(const Eigen::Vector3d& p) const;
+  /// The nearest point of the mesh to `p` (metres). `near_triangle`, when a row of the mesh
+  /// (e.g. the last answer for a point that has moved little), is where the search starts: it
+  /// bounds the distance from the outset, so far fewer of the tree's boxes are opened; the
+  /// answer is the same (on a tie in distance, that triangle). Throws std::logic_error if the
+  /// tree is empty and std::invalid_argument if `p` is not finite.
+  ClosestPoint closest_point(const Eigen::Vector3d& p, Eigen::Index near_triangle = -1) const;
 
   /// Whether `p` (metres) is inside, outside or exactly on the surface, by the parity of exact
   /// ray crossings (rays that graze an edge, a vertex or a triangle's plane are re-cast in
@@ -66,16 +69,22 @@ class AabbTree {
   /// (Bærentzen & Aanæs 2005), exact for a closed, consistently oriented 2-manifold enclosing
   /// a positive volume; for any other closed mesh the sign comes from side() (slower).
   /// Throws as closest_point() and, for the fallback, as side().
-  SignedDistance signed_distance(const Eigen::Vector3d& p) const;
+  SignedDistance signed_distance(const Eigen::Vector3d& p, Eigen::Index near_triangle = -1) const;
   /// signed_distance(p) for a p whose signed distance is known to lie in [lower, upper] (m),
   /// e.g. from a DistanceGrid: where that interval holds only one of ±distance, it gives the
   /// sign and no side test is made. Precondition: lower ≤ signed_distance(p).value ≤ upper (an
-  /// interval that does not hold it gives a wrong sign). Throws as signed_distance(p).
-  SignedDistance signed_distance(const Eigen::Vector3d& p, double lower, double upper) const;
+  /// interval that does not hold it gives a wrong sign). `near_triangle` as for
+  /// closest_point(). Throws as signed_distance(p).
+  SignedDistance signed_distance(const Eigen::Vector3d& p, double lower, double upper,
+                                 Eigen::Index near_triangle = -1) const;
   /// side(p) == Side::inside; same preconditions and exceptions.
   bool inside(const Eigen::Vector3d& p) const { return side(p) == Side::inside; }
 
  private:
+  /// The signed distance of p whose nearest point is `closest`: its sign from the
+  /// pseudo-normal there, or from side() for a mesh without pseudo-normals.
+  SignedDistance with_sign(const Eigen::Vector3d& p, const ClosestPoint& closest) const;
+
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -32,9 +32,11 @@ class TriangleBvh {
   /// Triangles kept.
   Eigen::Index size() const noexcept { return static_cast<Eigen::Index>(stored_.size()); }
 
-  /// The nearest point of the kept triangles to `p` (ties: the first found).
+  /// The nearest point of the kept triangles to `p` (ties: the first found). The search starts
+  /// from the triangle of mesh row `near_row` when it is a kept one (ties: that triangle), so
+  /// a good guess prunes most boxes from the outset; any other value starts from nothing.
   /// Preconditions: !empty() and p is finite (unchecked: the callers check once).
-  Nearest nearest(const Eigen::Vector3d& p) const;
+  Nearest nearest(const Eigen::Vector3d& p, Eigen::Index near_row = -1) const;
 
  private:
   struct Node {
@@ -56,6 +58,7 @@ class TriangleBvh {
 
   std::vector<Node> nodes_;
   std::vector<Stored> stored_;
+  std::vector<int32_t> stored_of_row_;  ///< per mesh row: its index in stored_, or -1
 };
 
 }  // namespace msk::geometry
