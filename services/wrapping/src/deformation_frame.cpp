@@ -44,14 +44,32 @@ std::optional<geometry::SignedDistance> distance_from(const geometry::AabbTree& 
   return d;
 }
 
+/// A bone as a frame sees it: the map into its rest frame, its rest box there and that box
+/// as it lies in the world now, so that a vertex outside it is passed over untransformed.
+struct PlacedBone {
+  Eigen::Matrix3d to_rest_rotation;
+  Eigen::Vector3d to_rest_translation;
+  Eigen::AlignedBox3d rest_box, world_box;
+
+  explicit PlacedBone(const BoneObstacle& bone) : rest_box(bone.tree->bounds()) {
+    const model::Pose inverse = bone.motion.inverse();
+    to_rest_rotation = inverse.rotation.toRotationMatrix();
+    to_rest_translation = inverse.translation;
+    for (int corner = 0; corner < 8; ++corner)
+      world_box.extend(bone.motion * rest_box.corner(static_cast<Eigen::AlignedBox3d::CornerType>(corner)));
+  }
+};
+
 /// The bone containing vertex `vertex` at x (its index) and the pushed-out target, or -1;
-/// what each query finds is remembered. `to_bone[b]` is bones[b].motion's inverse.
+/// what each query finds is remembered.
 int inside_bone(const Eigen::Vector3d& x, size_t vertex, std::span<const BoneObstacle> bones,
-                const std::vector<Eigen::Isometry3d>& to_bone, std::vector<detail::BoneMemory>& memory, double margin,
+                const std::vector<PlacedBone>& placed, std::vector<detail::BoneMemory>& memory, double margin,
                 Eigen::Vector3d* target) {
   for (size_t b = 0; b < bones.size(); ++b) {
-    const Eigen::Vector3d p = to_bone[b] * x;
-    if (!bones[b].tree->bounds().contains(p)) continue;
+    const PlacedBone& bone = placed[b];
+    if (!bone.world_box.contains(x)) continue;  // holds the rest box's image
+    const Eigen::Vector3d p = bone.to_rest_rotation * x + bone.to_rest_translation;
+    if (!bone.rest_box.contains(p)) continue;
     auto& known = memory[b];
     if (const double v = known.value[vertex]; v > 0 && (p - known.point[vertex]).squaredNorm() < v * v) continue;
     const auto d = distance_from(*bones[b].tree, known, vertex, p, target != nullptr);
@@ -157,20 +175,17 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
   std::unique_lock memory_lock(m.memory_mutex, std::try_to_lock);
   std::vector<detail::BoneMemory> own_memory;
   auto& memory = memory_lock.owns_lock() ? m.memory : own_memory;
-  std::vector<Eigen::Isometry3d> to_bone;  // as matrices: applied to every vertex, often
+  std::vector<PlacedBone> placed;
   if (!bones.empty()) {
     push.slot.assign(nv, -1);
     seed_memory(memory, bones, m.rest, o.obstacle_grid_m);
-    for (const auto& b : bones) {
-      const model::Pose inverse = b.motion.inverse();
-      to_bone.push_back(Eigen::Translation3d(inverse.translation) * inverse.rotation);
-    }
+    for (const auto& b : bones) placed.emplace_back(b);
   }
   const auto count_inside = [&](const VertexMatrix& v) {
     int count = 0;
     for (size_t i = 0; i < nv; ++i)
       if (m.attachment[i] < 0 &&
-          inside_bone(v.row(static_cast<Eigen::Index>(i)).transpose(), i, bones, to_bone, memory, 0, nullptr) >= 0)
+          inside_bone(v.row(static_cast<Eigen::Index>(i)).transpose(), i, bones, placed, memory, 0, nullptr) >= 0)
         ++count;
     return count;
   };
@@ -181,7 +196,7 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
       Eigen::Vector3d t;
       const auto row = static_cast<Eigen::Index>(i);
       if (m.attachment[i] >= 0 ||
-          inside_bone(x.row(row).transpose(), i, bones, to_bone, memory, o.collision_margin_m, resolve ? &t : nullptr) < 0)
+          inside_bone(x.row(row).transpose(), i, bones, placed, memory, o.collision_margin_m, resolve ? &t : nullptr) < 0)
         continue;
       ++inside;
       if (!resolve) continue;
