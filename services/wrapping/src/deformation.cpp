@@ -131,6 +131,13 @@ MuscleDeformer::MuscleDeformer(const geometry::TriangleMesh& rest,
     }
   for (const auto& [a, b] : m.edges) m.edge_vector.push_back((m.rest.row(a) - m.rest.row(b)).transpose());
   m.rest_normals = detail::triangle_normals(m.rest, m.triangles);
+  m.fan_start.assign(nv + 1, 0);
+  for (Eigen::Index f = 0; f < m.triangles.size(); ++f) ++m.fan_start[static_cast<size_t>(m.triangles.data()[f]) + 1];
+  for (size_t i = 0; i < nv; ++i) m.fan_start[i + 1] += m.fan_start[i];
+  m.fan.resize(static_cast<size_t>(m.fan_start[nv]));
+  std::vector<int32_t> fill(m.fan_start.begin(), m.fan_start.end() - 1);
+  for (Eigen::Index f = 0; f < m.triangles.rows(); ++f)
+    for (int k = 0; k < 3; ++k) m.fan[static_cast<size_t>(fill[static_cast<size_t>(m.triangles(f, k))]++)] = static_cast<int32_t>(f);
   m.neighbours.resize(nv);
   for (const auto& [a, b] : m.edges) {
     m.neighbours[static_cast<size_t>(a)].push_back(b);

@@ -59,6 +59,8 @@ struct MuscleDeformer::Impl {
   std::optional<geometry::SparseLdlt> system;  ///< the energy's matrix, factorised once
 
   std::vector<std::vector<Eigen::Index>> neighbours;  ///< one-ring per vertex
+  /// The triangles around each vertex, compressed: vertex v's at [fan_start[v], fan_start[v+1]).
+  std::vector<int32_t> fan_start, fan;
 
   /// The soft push-out constraints of a frame: vertices and their targets outside the bones.
   struct PushOut {
