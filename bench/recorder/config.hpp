@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 namespace bench {
 
@@ -23,6 +24,7 @@ struct RecorderBenchConfig {
   size_t mesh_vertices = 45000;   ///< 3 floats each: ~540 KB of CDR
   size_t frame_markers = 75;      ///< 3 floats and a flag each: ~1 KB of CDR
   double replay_rate_hz = 200;    ///< recorded rate of the replayed frames
+  std::vector<std::string> only;  ///< the recording cases to run (e.g. "bus_frame_zstd"); empty: all
   Endpoint writer;                ///< the publishing side (writer, player)
   Endpoint recorder;              ///< the recording side (recorder, replay reader)
 };

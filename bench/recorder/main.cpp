@@ -142,6 +142,7 @@ int main(int argc, char** argv) {
   app.add_option("--recorder-vendor", recorder_vendor, "vendor of the recording side (default: --vendor)");
   app.add_option("--domain", domain, "DDS domain (default: 200 + pid % 30)")->check(CLI::Range(0, 232));
   app.add_option("--deploy-dir", deploy_dir, "directory with the loopback configs")->capture_default_str();
+  app.add_option("--only", c.only, "recording cases to run (bag|bus _ mesh|frame _ none|zstd, e.g. bus_frame_zstd)");
   app.add_flag("--no-disk", no_disk, "skip the disk probe (the ratios are then null)");
   app.add_flag("--no-record", no_record, "skip the recording throughputs");
   app.add_flag("--no-replay", no_replay, "skip the replay timing");

@@ -37,12 +37,26 @@ void guarded(const std::string& what, bool& ok, F&& part) {
   }
 }
 
+/// Whether the case `name` runs (--only).
+bool selected(const RecorderBenchConfig& c, const std::string& name) {
+  return c.only.empty() || std::find(c.only.begin(), c.only.end(), name) != c.only.end();
+}
+
+/// Whether any case of workload `kind` runs.
+bool any_selected(const RecorderBenchConfig& c, const std::string& kind) {
+  for (const char* path : {"bag_", "bus_"})
+    for (const char* z : {"_none", "_zstd"})
+      if (selected(c, path + kind + z)) return true;
+  return false;
+}
+
 /// The BagWriter and bus cases of one workload, none then zstd.
 template <class T>
 void run_workload(const RecorderBenchConfig& c, Rig& rig, const Workload<T>& w, double disk, bool& ok) {
   const std::string type = bus::type_support<T>().type_name;
   for (const auto z : {mcap::Compression::none, mcap::Compression::zstd}) {
     const std::string name = std::string("bag_") + w.kind + "_" + compression_label(z);
+    if (!selected(c, name)) continue;
     guarded(name, ok, [&] {
       const auto f =
           record_with_bag_writer(w.cdr, w.count, bench_stream("bench/recorder/" + name, type), bag_options(c, name, z));
@@ -51,6 +65,7 @@ void run_workload(const RecorderBenchConfig& c, Rig& rig, const Workload<T>& w, 
   }
   for (const auto z : {mcap::Compression::none, mcap::Compression::zstd}) {
     const std::string name = std::string("bus_") + w.kind + "_" + compression_label(z);
+    if (!selected(c, name)) continue;
     guarded(name, ok, [&] {
       const auto f = record_through_bus(rig, w, "bench/recorder/" + name, bag_options(c, name, z));
       emit_record_line(c, "bus", w.kind, z, w.sample_bytes(), f, disk);
@@ -119,6 +134,7 @@ void emit_record_line(const RecorderBenchConfig& c, const std::string& path, con
     j.add("writer", bus::to_string(c.writer.vendor)).add("reader", bus::to_string(c.recorder.vendor));
     j.add("received", f.counters->received).add("written", f.counters->written);
     j.add("dropped", f.counters->dropped).add("queue_peak_bytes", f.queue_peak_bytes);
+    j.add("write_seconds", f.write_seconds);
     j.add("note",
           "bus::Writer (reliable keep-all) -> Recorder in another participant of this process; first "
           "write to Recorder::stop (file closed) plus fdatasync; payload = CDR with its 4-byte header");
@@ -132,12 +148,14 @@ void emit_record_line(const RecorderBenchConfig& c, const std::string& path, con
 
 void run_record_bench(const RecorderBenchConfig& c, Rig& rig, double disk_mb_per_s, bool& ok) {
   guarded("mesh cases", ok, [&] {
+    if (!any_selected(c, "mesh")) return;
     // 4 x 540 KB: a sample's repeat lies beyond zstd level 1's window.
     const auto w = make_workload<msk::wire::DeformedMesh>(rig, "mesh", 4, c.mesh_count,
                                                           [&](size_t k) { return mesh_sample(k, c.mesh_vertices); });
     run_workload(c, rig, w, disk_mb_per_s, ok);
   });
   guarded("frame cases", ok, [&] {
+    if (!any_selected(c, "frame")) return;
     // 4 MB of distinct frames: more than zstd level 1's window (512 KB), so cycling through
     // them does not compress as repeats would.
     const auto distinct = static_cast<size_t>(std::min<uint64_t>(c.frame_count, 4096));

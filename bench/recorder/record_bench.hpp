@@ -25,6 +25,7 @@ struct RecordFigures {
   uint64_t file_bytes = 0;     ///< the MCAP files' size
   double unsynced_seconds = 0;
   double seconds = 0;
+  double write_seconds = 0;  ///< through the bus: the writer's loop alone (the rest is the recorder catching up)
   std::optional<msk::recorder::RecorderCounters> counters;  ///< through the bus only
   uint64_t queue_peak_bytes = 0;                            ///< through the bus: the recorder's queue at its fullest
 };

@@ -65,6 +65,7 @@ RecordFigures record_through_bus(Rig& rig, const Workload<T>& w, const std::stri
     writer.write(s);
     f.payload_bytes += w.cdr[i % w.cdr.size()].size();
   }
+  f.write_seconds = since(start);
   f.queue_peak_bytes = wait_written(recorder, w.count, std::chrono::seconds(15));
   recorder.stop();
   f.unsynced_seconds = since(start);

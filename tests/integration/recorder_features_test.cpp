@@ -8,6 +8,7 @@
 
 #include <node/player.hpp>
 #include <node/recorder_node.hpp>
+#include <node/topic_readers.hpp>
 
 #include <support/temp_dir.hpp>
 
@@ -17,7 +18,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <optional>
+#include <set>
 #include <thread>
 
 namespace {
@@ -147,6 +150,53 @@ TEST_P(RecorderFeatures, ReusedBuffersKeepEachSampleItsOwnBytes) {
   });
   EXPECT_EQ(recorded.total(), kSamples);
   EXPECT_TRUE(recorded.same_streams_as(tap.log())) << recorded.difference(tap.log());
+}
+
+// A backlog longer than one take is taken a bounded share at a time (so the disk thread gets
+// samples and gives buffers back meanwhile): every sample once, in its writer's order.
+TEST_P(RecorderFeatures, ABacklogIsTakenInBoundedSharesInOrder) {
+  bus::Writer<MarkerFrame> w(writer_side(), "backlog/frames", kStream);
+  bus::Participant recorder_side(test_options(GetParam().reader, partition()));
+  TopicReaders readers(recorder_side, TopicSelection({.topics = {"backlog/frames"}}), {});
+  ASSERT_TRUE(wait_until(
+      [&] {
+        readers.discover(nullptr);
+        return readers.topics() == 1;
+      },
+      kWait));
+  ASSERT_TRUE(w.wait_for_matched(1, kWait));
+  ASSERT_TRUE(wait_until([&] { return readers.matched_writers() >= 1; }, kWait));
+  constexpr uint32_t kSamples = 10000;  // past two takes' worth
+  MarkerFrame frame = msk::wire::testing::make_sample<MarkerFrame>(1, 3);
+  for (uint32_t i = 0; i < kSamples; ++i) {
+    frame.header.frame_index = i;
+    w.write(frame);
+  }
+  ASSERT_TRUE(w.wait_for_acknowledgments(kWait));  // the whole backlog is in the reader
+  // Each frame's bytes are its own (the frame index); the writer's order is its source stamps.
+  std::set<std::vector<std::byte>> distinct;
+  std::vector<int64_t> stamps;
+  std::vector<SpareBuffer> spares;
+  size_t bounded_takes = 0;
+  ASSERT_TRUE(wait_until(
+      [&] {
+        const size_t n = readers.take_all(spares, [&](std::vector<RecordedSample>& batch) {
+          for (RecordedSample& s : batch) {
+            distinct.insert(s.cdr);
+            stamps.push_back(s.source_ns);
+            spares.emplace_back(s.stream, std::move(s.cdr));  // taken into again, as the disk thread does
+          }
+        });
+        EXPECT_LE(n, 4096u);
+        if (readers.more_waiting()) ++bounded_takes;
+        return stamps.size() >= kSamples;
+      },
+      kWait))
+      << stamps.size();
+  EXPECT_GE(bounded_takes, 2u);
+  EXPECT_EQ(stamps.size(), kSamples);
+  EXPECT_EQ(distinct.size(), kSamples);
+  EXPECT_TRUE(std::is_sorted(stamps.begin(), stamps.end()));
 }
 
 TEST_P(RecorderFeatures, ReadyOnlyOnceTheNamedTopicsHaveAWriter) {

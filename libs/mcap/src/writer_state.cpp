@@ -3,6 +3,7 @@
 
 #include "codec.hpp"
 
+#include <fcntl.h>
 #include <unistd.h>
 
 #include <array>
@@ -153,7 +154,21 @@ int Writer::State::write_pending(std::string& what) {
     what = "a chunk (fdatasync)";
     return errno;
   }
+  if (options.start_writeback && !options.fsync_chunks) start_writeback();
   return 0;
+}
+
+void Writer::State::start_writeback() {
+  // Whole pages only: the partial last page is written again by the next chunk, and a page
+  // under writeback that is written to may make that write wait for the disk.
+  constexpr uint64_t kPage = 4096;
+  const uint64_t end = offset / kPage * kPage;
+  if (end <= writeback_from) return;
+  // Advisory: a file system without it still gets everything written by the close's sync,
+  // which reports any error.
+  ::sync_file_range(fd.get(), static_cast<off_t>(writeback_from), static_cast<off_t>(end - writeback_from),
+                    SYNC_FILE_RANGE_WRITE);
+  writeback_from = end;
 }
 
 Bytes Writer::State::tail() const {

@@ -42,7 +42,8 @@ struct Writer::State {
   /// End of the last complete record in the file. Atomic: bytes_written() reads it while
   /// the background thread writes; everything else reads it only with that thread idle.
   std::atomic<uint64_t> offset{0};
-  uint32_t data_crc = 0;  ///< crc32 of the bytes [0, offset) (when options.data_section_crc)
+  uint32_t data_crc = 0;        ///< crc32 of the bytes [0, offset) (when options.data_section_crc)
+  uint64_t writeback_from = 0;  ///< where the pages not yet handed to the disk begin (start_writeback)
 
   // In the file.
   std::vector<Schema> schemas;    ///< id i + 1 at index i
@@ -94,6 +95,8 @@ struct Writer::State {
   /// Compresses and writes `pending` with its message indexes; 0 or the errno of the failed
   /// write (with `what` set).
   int write_pending(std::string& what);
+  /// Starts the disk writing the whole pages written since the last call (start_writeback).
+  void start_writeback();
 };
 
 }  // namespace mcap

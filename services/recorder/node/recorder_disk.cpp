@@ -97,7 +97,7 @@ void Recorder::State::act(const DiskCommand& c) {
 void Recorder::State::disk_loop() {
   auto next_flush = std::chrono::steady_clock::now() + options.flush_period;
   try {
-    std::deque<QueueItem> items;
+    std::vector<QueueItem> items;
     std::vector<SpareBuffer> spares;
     for (;;) {
       // Read before the pop: once the bus thread has ended, an empty pop means nothing is left.

@@ -4,8 +4,15 @@
 
 #include <malloc.h>
 
+#include <chrono>
+#include <thread>
+
 namespace msk::recorder {
 namespace {
+
+/// How long samples gather in the readers between takes while they come in: a millisecond
+/// of a fast stream is a batch worth a wake-up (the keep-all readers hold them meanwhile).
+constexpr auto kTakePeriod = std::chrono::milliseconds(1);
 
 std::optional<DiskCommand::Kind> command_kind(const std::string& c) {
   using K = DiskCommand::Kind;
@@ -38,8 +45,11 @@ void Recorder::State::bus_loop() {
       readers.discover(note);
       next_discovery = now + options.discovery_period;
     }
-    readers.wait(std::chrono::milliseconds(20));
-    take();
+    if (!readers.more_waiting()) readers.wait(std::chrono::milliseconds(20));
+    // Samples that came in are taken, then left to gather for a while: woken per sample,
+    // this thread and the disk thread it hands each sample to would switch in and out three
+    // times per 1 KB frame (more than the frame costs), in turns with the writers.
+    if (take() > 0 && !readers.more_waiting()) std::this_thread::sleep_for(kTakePeriod);
     if (control) handle_commands();
     if (status) publish_status();
   }

@@ -6,7 +6,6 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstddef>
-#include <deque>
 #include <mutex>
 #include <string>
 #include <utility>
@@ -62,8 +61,9 @@ class SampleQueue {
     ready_.notify_one();
   }
   /// Moves every queued item to `out` (empty on entry), waiting up to `timeout` for one;
-  /// false on timeout.
-  bool pop_all(std::deque<QueueItem>& out, std::chrono::milliseconds timeout) {
+  /// false on timeout. The two vectors swap, so each keeps the other's capacity: no
+  /// allocation per item under the malloc arena the bus thread and the writers share.
+  bool pop_all(std::vector<QueueItem>& out, std::chrono::milliseconds timeout) {
     std::unique_lock lock(mutex_);
     if (!ready_.wait_for(lock, timeout, [&] { return !items_.empty(); })) return false;
     out.swap(items_);
@@ -99,7 +99,7 @@ class SampleQueue {
   static constexpr uint64_t kMaxSpareBytes = 64ull << 20;
   mutable std::mutex mutex_;
   std::condition_variable ready_;
-  std::deque<QueueItem> items_;
+  std::vector<QueueItem> items_;
   uint64_t bytes_ = 0;
   uint64_t max_bytes_;
   std::vector<SpareBuffer> spares_;

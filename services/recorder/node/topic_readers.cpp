@@ -6,6 +6,13 @@
 #include <algorithm>
 
 namespace msk::recorder {
+namespace {
+
+/// The most one take holds of a reader's backlog (take_reader says why).
+constexpr size_t kMaxTakeSamples = 4096;
+constexpr uint64_t kMaxTakeBytes = 16u << 20;
+
+}  // namespace
 
 TopicReaders::TopicReaders(const bus::Participant& participant, TopicSelection selection, std::set<std::string> never,
                            std::set<std::array<uint8_t, 12>> own)
@@ -97,16 +104,29 @@ uint32_t TopicReaders::add_stream_locked(const TopicReader& r, const bus::Sample
 }
 
 size_t TopicReaders::take_reader(TopicReader& r) {
+  // A backlog is taken a bounded share at a time: taken whole while the writers go on, its
+  // samples would reach the disk thread only once they pause (tenths of a second of 1 KB
+  // frames), each in a newly allocated buffer since none comes back meanwhile. One writer's
+  // samples stay in order (a later take holds later ones), except across the instances of a
+  // keyed topic whose backlog is longer than the bound.
   size_t n = 0;
+  uint64_t bytes = 0;
   for (;;) {
+    if (n >= kMaxTakeSamples || bytes >= kMaxTakeBytes) {
+      more_waiting_ = true;
+      break;
+    }
     if (r.taken.size() == n) r.taken.emplace_back();
     Taken& t = r.taken[n];
     if (t.cdr.capacity() == 0 && !r.spares.empty()) {
+      r.spare_bytes -= r.spares.back().capacity();
       t.cdr = std::move(r.spares.back());
       r.spares.pop_back();
     }
     if (!r.reader->try_take_into(t.cdr, t.info)) break;
-    if (!is_own(t.info.writer)) ++n;  // else its slot (and buffer) is taken into again
+    if (is_own(t.info.writer)) continue;  // its slot (and buffer) is taken into again
+    bytes += t.cdr.size();
+    ++n;
   }
   // A take hands out a keyed topic's samples instance by instance; each writer's own order
   // is its sequence numbers (or, where the vendor does not tell them, its source stamps).
@@ -128,14 +148,19 @@ size_t TopicReaders::take_all(std::vector<SpareBuffer>& spares,
   constexpr size_t kBatch = 256;
   {
     std::lock_guard lock(streams_mutex_);
+    // As many as one bounded take needs (a buffer freed here is allocated again in the next
+    // take, both under the one malloc arena the writers' threads use too).
     for (SpareBuffer& b : spares) {
-      auto& pool = readers_[reader_of_stream_.at(b.first)]->spares;
-      if (pool.size() < kBatch) pool.push_back(std::move(b.second));
+      TopicReader& r = *readers_[reader_of_stream_.at(b.first)];
+      if (r.spares.size() >= kMaxTakeSamples || r.spare_bytes + b.second.capacity() > 2 * kMaxTakeBytes) continue;
+      r.spare_bytes += b.second.capacity();
+      r.spares.push_back(std::move(b.second));
     }
   }
   spares.clear();
+  more_waiting_ = false;
   size_t total = 0;
-  std::vector<RecordedSample> batch;
+  std::vector<RecordedSample>& batch = batch_;
   for (auto& r : readers_) {
     const size_t n = take_reader(*r);
     for (size_t i = 0; i < n;) {

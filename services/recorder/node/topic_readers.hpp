@@ -37,12 +37,16 @@ class TopicReaders {
   /// Creates readers for selected topics whose writers appeared since the last call. A
   /// topic whose type is not in the wire contract is reported once through `on_note`.
   void discover(const std::function<void(const std::string&)>& on_note);
-  /// Takes every waiting sample of every reader, reader by reader, each reader's in its
+  /// Takes the waiting samples of every reader, reader by reader, each reader's in its
   /// writers' order, handing them to `on_batch` a few at a time (cleared after each call);
-  /// returns how many. A sample's sequence is the writer's DDS sequence number when the vendor
-  /// tells it, else the stream's own count from 1. `spares` (consumed) are written samples'
-  /// buffers: taken into again, so a sample's bytes land in memory already faulted in.
+  /// returns how many. A reader's backlog is taken a few thousand samples (or megabytes) at a
+  /// time; more_waiting() then tells that it was left for the next call. A sample's sequence
+  /// is the writer's DDS sequence number when the vendor tells it, else the stream's own count
+  /// from 1. `spares` (consumed) are written samples' buffers: taken into again, so a sample's
+  /// bytes land in memory already faulted in.
   size_t take_all(std::vector<SpareBuffer>& spares, const std::function<void(std::vector<RecordedSample>&)>& on_batch);
+  /// Whether the last take_all left samples of a backlog in a reader.
+  bool more_waiting() const noexcept { return more_waiting_; }
   /// Waits until a reader may have data or `timeout` passes.
   bool wait(std::chrono::milliseconds timeout) { return waitset_.wait(timeout); }
 
@@ -70,6 +74,7 @@ class TopicReaders {
     std::unique_ptr<bus::UntypedReader> reader;
     std::vector<std::pair<std::array<uint8_t, 16>, uint32_t>> stream_of_writer;  // bus thread's cache
     std::vector<std::vector<std::byte>> spares;                                  // buffers to take into
+    uint64_t spare_bytes = 0;                                                    // their capacity
     std::vector<Taken> taken;                                                    // kept for its capacity
   };
   /// The sample's stream (made on its writer's first sample) and the sample's count in it;
@@ -90,6 +95,8 @@ class TopicReaders {
   std::set<std::string> handled_;                         // topics with a reader or reported unrecordable
   std::map<std::string, bus::DiscoveredWriter> writers_;  // by GUID text, as last discovered
   bus::WaitSet waitset_;
+  bool more_waiting_ = false;          // bus thread
+  std::vector<RecordedSample> batch_;  // bus thread; kept for its capacity
   mutable std::mutex streams_mutex_;
   std::vector<StreamInfo> streams_;
   std::vector<uint32_t> counts_;            // samples per stream (under streams_mutex_)

@@ -123,6 +123,20 @@ TEST_P(mcap_roundtrip, BackgroundChunksMakeTheSameFile) {
   EXPECT_TRUE(mcap_test::read_bytes(background) == mcap_test::read_bytes(inline_));
 }
 
+// Handing each chunk's pages to the disk early changes when they are written, not what: the
+// file is the same with and without, chunk ends in the middle of a page included.
+TEST_P(mcap_roundtrip, EarlyWritebackMakesTheSameFile) {
+  msk::test_data::TempDir dir("msk-mcap-");
+  const std::vector<Sample> samples = mcap_test::make_samples(2000, 3, 17, 3000);
+  const auto early = dir / "early.mcap", late = dir / "late.mcap";
+  mcap_test::write_samples(early, {.compression = GetParam(), .chunk_size = 10'007}, samples, 3);
+  mcap_test::write_samples(late, {.compression = GetParam(), .chunk_size = 10'007, .start_writeback = false}, samples,
+                           3);
+  EXPECT_EQ(mcap_test::read_all(early), samples);
+  EXPECT_GT(mcap::Reader(early).summary().chunk_indexes.size(), 50u);
+  EXPECT_TRUE(mcap_test::read_bytes(early) == mcap_test::read_bytes(late));
+}
+
 INSTANTIATE_TEST_SUITE_P(compressions, mcap_roundtrip,
                          ::testing::Values(Compression::none, Compression::lz4, Compression::zstd),
                          [](const auto& info) { return mcap_test::name_of(info.param); });

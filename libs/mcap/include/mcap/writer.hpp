@@ -32,7 +32,11 @@ struct WriterOptions {
   uint64_t chunk_size = 4u << 20;  ///< a chunk is closed once its uncompressed records reach this (bytes)
   bool fsync_chunks = false;       ///< fdatasync after every chunk (survives power loss, not just a crash)
   bool sync_on_close = true;       ///< fdatasync once when the file is closed (a closed recording is on the disk)
-  bool data_section_crc = true;    ///< compute the Data End record's CRC of the data section
+  /// Start the disk writing each chunk's pages as soon as the chunk is written
+  /// (sync_file_range, without waiting): the page cache would otherwise hold the whole
+  /// recording until the close's sync, which then waits for all of it at the disk's speed.
+  bool start_writeback = true;
+  bool data_section_crc = true;  ///< compute the Data End record's CRC of the data section
   /// Compress and write each full chunk on a thread of the writer's own while the caller
   /// fills the next (false: in the calling thread, inside write()).
   bool background_chunks = true;
