@@ -1,8 +1,13 @@
-// SparseLdlt: Eigen's simplicial LDLᵀ for the ordering and the numbers, its factor copied
-// into flat arrays, by columns and by rows, that the vertex-block solve walks.
+// SparseLdlt: Eigen's approximate minimum degree ordering, the up-looking factorisation of
+// ldlt_factor.cpp into flat arrays (by columns and by rows) and the vertex-block solves.
 #include <geometry/sparse_ldlt.hpp>
 
-#include <Eigen/SparseCholesky>
+#include "ldlt_factor.hpp"
+
+#include <Eigen/OrderingMethods>
+
+#include <algorithm>
+#include <utility>
 
 #include <stdexcept>
 #include <string>
@@ -11,64 +16,58 @@ namespace msk::geometry {
 
 namespace {
 
-/// Eigen's simplicial LDLᵀ of `a` with the ordering `Order`, handed to `take`. \throws as
-/// SparseLdlt's constructor.
-template <typename Order, typename Take>
-void factorise(const Eigen::SparseMatrix<double>& a, Take&& take) {
-  if (a.rows() != a.cols())
-    throw std::invalid_argument("SparseLdlt: the matrix is " + std::to_string(a.rows()) + " x " +
-                                std::to_string(a.cols()) + ", not square");
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Order> ldlt(a);
-  if (ldlt.info() != Eigen::Success)
-    throw std::runtime_error("SparseLdlt: the factorisation of the " + std::to_string(a.rows()) +
-                             "-row system failed (not positive definite)");
-  take(ldlt);
+/// Where each row of `a` goes in its approximate minimum degree order, found as Eigen's
+/// simplicial factorisations find it (on the full symmetric pattern of a's lower triangle).
+std::vector<int32_t> amd_positions(const Eigen::SparseMatrix<double>& a) {
+  Eigen::SparseMatrix<double> full;
+  full = a.selfadjointView<Eigen::Lower>();
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> inverse;
+  Eigen::AMDOrdering<int>()(full, inverse);  // the ordering's inverse: position -> row
+  std::vector<int32_t> position(static_cast<size_t>(a.rows()));
+  for (Eigen::Index k = 0; k < a.rows(); ++k) position[static_cast<size_t>(inverse.indices()[k])] = static_cast<int32_t>(k);
+  return position;
+}
+
+/// The lower triangle of P a Pᵀ by rows, P taking row i to position[i]; a's lower triangle is read.
+detail::LowerRows permuted_lower_rows(const Eigen::SparseMatrix<double>& a, const std::vector<int32_t>& position) {
+  const auto n = static_cast<size_t>(a.rows());
+  detail::LowerRows c;
+  c.start.assign(n + 1, 0);
+  const auto place = [&](Eigen::Index i, Eigen::Index j) {
+    const int32_t pi = position[static_cast<size_t>(i)], pj = position[static_cast<size_t>(j)];
+    return std::pair{std::max(pi, pj), std::min(pi, pj)};
+  };
+  for (Eigen::Index j = 0; j < a.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(a, j); it; ++it)
+      if (it.row() >= j) ++c.start[static_cast<size_t>(place(it.row(), j).first) + 1];
+  for (size_t i = 0; i < n; ++i) c.start[i + 1] += c.start[i];
+  c.column.resize(static_cast<size_t>(c.start[n]));
+  c.value.resize(c.column.size());
+  std::vector<int32_t> next(c.start.begin(), c.start.end() - 1);
+  for (Eigen::Index j = 0; j < a.outerSize(); ++j)
+    for (Eigen::SparseMatrix<double>::InnerIterator it(a, j); it; ++it)
+      if (it.row() >= j) {
+        const auto [r, col] = place(it.row(), j);
+        const auto at = static_cast<size_t>(next[static_cast<size_t>(r)]++);
+        c.column[at] = col;
+        c.value[at] = it.value();
+      }
+  return c;
 }
 
 }  // namespace
 
 SparseLdlt::SparseLdlt(const Eigen::SparseMatrix<double>& a, Ordering ordering) {
-  const auto keep = [this](const auto& ldlt) { take(ldlt); };
-  if (ordering == Ordering::amd)
-    factorise<Eigen::AMDOrdering<int>>(a, keep);
-  else
-    factorise<Eigen::NaturalOrdering<int>>(a, keep);
-}
-
-template <typename Ldlt>
-void SparseLdlt::take(const Ldlt& ldlt) {
-  const auto n = static_cast<size_t>(ldlt.rows());
-  const auto& p = ldlt.permutationP().indices();
-  permuted_.resize(n);
-  for (size_t i = 0; i < n; ++i) permuted_[i] = p.size() == 0 ? static_cast<int32_t>(i) : p[static_cast<Eigen::Index>(i)];
-  const Eigen::SparseMatrix<double>& l = ldlt.matrixL().nestedExpression();
-  Factor& f = factor_;
-  f.column_start.reserve(n + 1);
-  f.column_start.push_back(0);
-  f.row_start.assign(n + 1, 0);
-  for (Eigen::Index j = 0; j < l.outerSize(); ++j) {
-    for (Eigen::SparseMatrix<double>::InnerIterator it(l, j); it; ++it)
-      if (it.row() > j) {  // the unit diagonal is implicit
-        f.row.push_back(static_cast<int32_t>(it.row()));
-        f.column_value.push_back(it.value());
-        ++f.row_start[static_cast<size_t>(it.row()) + 1];
-      }
-    f.column_start.push_back(static_cast<int32_t>(f.row.size()));
+  if (a.rows() != a.cols())
+    throw std::invalid_argument("SparseLdlt: the matrix is " + std::to_string(a.rows()) + " x " +
+                                std::to_string(a.cols()) + ", not square");
+  if (ordering == Ordering::amd) {
+    permuted_ = amd_positions(a);
+  } else {
+    permuted_.resize(static_cast<size_t>(a.rows()));
+    for (size_t i = 0; i < permuted_.size(); ++i) permuted_[i] = static_cast<int32_t>(i);
   }
-  // The same entries by rows: walking the columns in order fills each row's columns ascending.
-  for (size_t i = 0; i < n; ++i) f.row_start[i + 1] += f.row_start[i];
-  std::vector<int32_t> fill(f.row_start.begin(), f.row_start.end() - 1);
-  f.column.resize(f.row.size());
-  f.row_value.resize(f.row.size());
-  for (size_t j = 0; j < n; ++j)
-    for (int32_t k = f.column_start[j]; k < f.column_start[j + 1]; ++k) {
-      const auto at = static_cast<size_t>(fill[static_cast<size_t>(f.row[static_cast<size_t>(k)])]++);
-      f.column[at] = static_cast<int32_t>(j);
-      f.row_value[at] = f.column_value[static_cast<size_t>(k)];
-    }
-  const auto& d = ldlt.vectorD();
-  f.inverse_diagonal.resize(n);
-  for (size_t i = 0; i < n; ++i) f.inverse_diagonal[i] = 1 / d[static_cast<Eigen::Index>(i)];
+  detail::factorise_up_looking(permuted_lower_rows(a, permuted_), factor_);
 }
 
 namespace {

@@ -56,9 +56,6 @@ class SparseLdlt {
  private:
   /// \throws std::invalid_argument unless b.rows() == size().
   void check_rows(const VertexMatrix& b) const;
-  /// Copies the ordering and the factor of Eigen's `ldlt`.
-  template <typename Ldlt>
-  void take(const Ldlt& ldlt);
 
   std::vector<int32_t> permuted_;  ///< position in the factor's order of each row of b
   Factor factor_;
