@@ -132,7 +132,10 @@ TemplateKind parse_template_kind(std::string_view name) {
 Eigen::Vector3d RationalQuadratic::point(double t) const {
   const double s = 1 - t;
   const double b0 = s * s, b1 = 2 * weight * s * t, b2 = t * t;
-  return (b0 * control[0] + b1 * control[1] + b2 * control[2]) / (b0 + b1 + b2);
+  // The same point as (b0·c0 + b1·c1 + b2·c2) / (b0 + b1 + b2), written as c0 plus weighted
+  // differences so that a coordinate the control points share comes out exactly: the sections
+  // of a straight fibre are then equal bit for bit and share one set of mean value weights.
+  return control[0] + (b1 * (control[1] - control[0]) + b2 * (control[2] - control[0])) / (b0 + b1 + b2);
 }
 
 double RationalQuadratic::parameter_at_z(double z) const {
