@@ -35,10 +35,21 @@ TEST(DistanceGrid, BoundsHoldTheExactDistance) {
       const auto b = grid.bounds(p);
       EXPECT_LE(b.lower, exact + 1e-12) << p.transpose();
       EXPECT_GE(b.upper, exact - 1e-12) << p.transpose();
-      EXPECT_LE(b.upper - b.lower, 2 * 0.002 * std::sqrt(3.0) / 2 + 1e-12);
+      EXPECT_LE(b.upper - b.lower, 2 * 0.002 * std::sqrt(3.0) / 2 + 1e-11);
       if (b.lower > 0 || b.upper < 0) ++certain;
     }
     EXPECT_GT(certain, 2000);  // most of these points lie more than a node's reach from the surface
+    // Dense walks through the surfaces, so that each new node has computed neighbours whose
+    // values give its side: the bounds hold there too.
+    for (const double y : {0.001, 0.02, 0.039, 0.041}) {
+      for (double x = -0.08; x <= 0.08; x += 0.0004) {
+        const Eigen::Vector3d p(x, y, 0.01 + 0.1 * x);
+        const double exact = tree.signed_distance(p).value;
+        const auto b = grid.bounds(p);
+        EXPECT_LE(b.lower, exact + 1e-12) << p.transpose();
+        EXPECT_GE(b.upper, exact - 1e-12) << p.transpose();
+      }
+    }
     // The same points again compute no new node.
     const size_t nodes = grid.nodes();
     std::mt19937 again(7);

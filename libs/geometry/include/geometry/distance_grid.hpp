@@ -35,10 +35,21 @@ class DistanceGrid {
   size_t nodes() const noexcept { return value_.size(); }
 
  private:
+  /// A node's exact signed distance (m) and the mesh row of its nearest triangle.
+  struct Node {
+    double value;
+    int32_t triangle;
+  };
+  /// Added to every Lipschitz reach: a point on a face and a node exactly a spacing from it
+  /// meet the bound with equality, which rounding can tip either way.
+  double slack() const noexcept { return 1e-9 * spacing_; }
+  /// The node at `node`, grid coordinates (i, j, k), from the tree, helped by its known neighbours.
+  Node computed(const Eigen::Vector3d& node, int64_t i, int64_t j, int64_t k) const;
+
   const AabbTree* tree_;
   double spacing_;
   Eigen::Vector3d origin_;
-  std::unordered_map<uint64_t, double> value_;  ///< signed distance per node key
+  std::unordered_map<uint64_t, Node> value_;  ///< per node key
 };
 
 }  // namespace msk::geometry
