@@ -6,6 +6,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <stdexcept>
@@ -51,34 +52,45 @@ Writer::State::~State() {
     quit = true;
   }
   changed.notify_all();
-  if (worker.joinable()) worker.join();
+  for (ChunkSlot& slot : slots)
+    if (slot.thread.joinable()) slot.thread.join();
 }
 
 void Writer::State::hand_off() {
   if (chunk.messages.empty()) return;
-  settle();
+  if (slots.empty()) slots = std::vector<ChunkSlot>(std::max(1u, options.chunk_threads));
+  ChunkSlot& slot = slots[next_seq % slots.size()];
+  {
+    std::unique_lock lock(mutex);
+    changed.wait(lock, [&] { return !slot.busy; });
+  }
+  if (failed.load(std::memory_order_relaxed)) settle();  // throws
   ++live.chunk_count;
   chunk.stats = live;
-  std::swap(chunk, pending);
+  std::swap(chunk, slot.chunk);
   chunk.records.bytes().clear();
   chunk.messages.clear();
-  pending_bytes = pending.records.size();
+  slot.seq = next_seq++;
+  pending_bytes += slot.chunk.records.size();
   if (!options.background_chunks) {
+    compress(slot);
     std::string what;
-    if (const int err = write_pending(what)) fail(err, what);
+    const int err = write_compressed(slot, what);
+    ++written_seq;
+    if (err != 0) fail(err, what);
     return;
   }
-  if (!worker.joinable()) worker = std::thread([this] { worker_loop(); });
+  if (!slot.thread.joinable()) slot.thread = std::thread([this, &slot] { slot_loop(slot); });
   {
     std::lock_guard lock(mutex);
-    busy = true;
+    slot.busy = true;
   }
   changed.notify_all();
 }
 
 void Writer::State::settle() {
   std::unique_lock lock(mutex);
-  changed.wait(lock, [&] { return !busy; });
+  changed.wait(lock, [&] { return written_seq == next_seq; });
   if (!failed) return;
   failed = false;
   const int err = failed_errno;
@@ -87,47 +99,66 @@ void Writer::State::settle() {
   fail(err, what);
 }
 
-void Writer::State::worker_loop() {
+void Writer::State::slot_loop(ChunkSlot& slot) {
   std::unique_lock lock(mutex);
   for (;;) {
-    changed.wait(lock, [&] { return busy || quit; });
-    if (!busy) return;
+    changed.wait(lock, [&] { return slot.busy || quit; });
+    if (!slot.busy) return;
     lock.unlock();
     int err = 0;
     std::string what;
     try {
-      err = write_pending(what);
+      compress(slot);
     } catch (const std::exception& e) {  // the codec: out of memory; closed as after a write error
       err = EIO;
       what = std::string("a chunk (") + e.what() + ")";
     }
     lock.lock();
-    if (err != 0) {
+    // Chunks go into the file in the order they were handed off; after a failure the ones
+    // behind it are dropped (the file ends at the last complete chunk).
+    changed.wait(lock, [&] { return written_seq == slot.seq; });
+    if (err == 0 && !failed) {
+      lock.unlock();
+      err = write_compressed(slot, what);
+      lock.lock();
+    }
+    if (err != 0 && !failed) {
       failed_errno = err;
       failed_what = std::move(what);
       failed = true;
     }
-    busy = false;
+    ++written_seq;
+    slot.busy = false;
     changed.notify_all();
   }
 }
 
-int Writer::State::write_pending(std::string& what) {
-  const Bytes& records = pending.records.bytes();
-  if (!compressor) compressor = std::make_unique<detail::Compressor>(options.compression, options.compression_level);
+void Writer::State::compress(ChunkSlot& slot) {
+  const Bytes& records = slot.chunk.records.bytes();
+  if (!slot.compressor)
+    slot.compressor = std::make_unique<detail::Compressor>(options.compression, options.compression_level);
+  slot.body = slot.compressor->compress(records);
+  slot.records_crc = detail::crc32(records);
+  // Uncompressed, the body is the records, whose CRC is known: not read a second time.
+  if (options.data_section_crc)
+    slot.body_crc = options.compression == Compression::none ? slot.records_crc : detail::crc32(slot.body);
+}
+
+int Writer::State::write_compressed(ChunkSlot& slot, std::string& what) {
+  const PendingChunk& pending = slot.chunk;
+  const uint64_t records_size = pending.records.size();
+  const detail::ByteSpan body = slot.body;
   // The body goes out from where it lies (the records themselves when uncompressed), between
   // a head and the message indexes: one writev, no copy of the megabytes behind a header.
-  const detail::ByteSpan body = compressor->compress(records);
-  const uint32_t records_crc = detail::crc32(records);
-  Builder& head = chunk_head;
+  Builder& head = slot.head;
   head.bytes().clear();
-  detail::put_chunk_head(head, {pending.start_time, pending.end_time, records.size(), records_crc,
+  detail::put_chunk_head(head, {pending.start_time, pending.end_time, records_size, slot.records_crc,
                                 compression_name(options.compression), body});
   const uint64_t at = offset;
   const uint64_t chunk_length = head.size() + body.size();
   ChunkIndex index{pending.start_time, pending.end_time, at, chunk_length, {}, 0, compression_name(options.compression),
-                   body.size(),        records.size()};
-  Builder& out = chunk_tail;
+                   body.size(),        records_size};
+  Builder& out = slot.tail;
   out.bytes().clear();
   for (const auto& [channel, entries] : pending.messages) {
     index.message_index_offsets[channel] = at + chunk_length + out.size();
@@ -140,16 +171,14 @@ int Writer::State::write_pending(std::string& what) {
     return err;
   }
   if (options.data_section_crc) {
-    uint32_t crc = detail::crc32_update(data_crc, head.bytes());
-    // Uncompressed, the body is the records, whose CRC is known: not read a second time.
-    crc = options.compression == Compression::none ? detail::crc32_combine(crc, records_crc, records.size())
-                                                   : detail::crc32_update(crc, body);
+    const uint32_t crc =
+        detail::crc32_combine(detail::crc32_update(data_crc, head.bytes()), slot.body_crc, body.size());
     data_crc = detail::crc32_update(crc, out.bytes());
   }
   offset += chunk_length + out.size();
   chunk_indexes.push_back(std::move(index));
   committed = pending.stats;  // the chunk's messages are in the file now
-  pending_bytes = 0;
+  pending_bytes -= records_size;
   if (options.fsync_chunks && ::fdatasync(fd.get()) != 0) {
     what = "a chunk (fdatasync)";
     return errno;

@@ -20,13 +20,27 @@
 namespace mcap {
 
 /// A chunk's uncompressed records and per-channel message indexes. The open chunk and the
-/// one being written swap, so each keeps the other's grown buffers.
+/// ones being written swap, so each keeps the others' grown buffers.
 struct PendingChunk {
   detail::Builder records;
   std::map<uint16_t, detail::MessageIndexEntries> messages;
   uint64_t start_time = 0;
   uint64_t end_time = 0;
   Statistics stats;  ///< the file's statistics once this chunk is in it
+};
+
+/// A full chunk on its way to the file, with the thread that compresses it. Chunks are
+/// compressed side by side, one per slot, and written in the order they were handed off.
+struct ChunkSlot {
+  PendingChunk chunk;
+  std::unique_ptr<detail::Compressor> compressor;
+  detail::Builder head, tail;  ///< around the chunk's records; kept so their pages are reused
+  detail::ByteSpan body;       ///< the compressed records (the records themselves uncompressed)
+  uint32_t records_crc = 0;
+  uint32_t body_crc = 0;  ///< of `body` (with options.data_section_crc)
+  uint64_t seq = 0;       ///< its place among the chunks handed off
+  bool busy = false;      ///< holds a chunk not yet in the file (State::mutex)
+  std::thread thread;
 };
 
 struct Writer::State {
@@ -54,16 +68,15 @@ struct Writer::State {
   Statistics live;       ///< committed plus the open and the pending chunk
 
   PendingChunk chunk;  ///< the open chunk (the caller's)
-  // ---- the chunk being compressed and written (the background thread's while busy) ----
-  PendingChunk pending;
-  std::atomic<uint64_t> pending_bytes{0};  ///< its uncompressed size, until it is in the file
-  std::unique_ptr<detail::Compressor> compressor;
-  detail::Builder chunk_head, chunk_tail;  ///< around the chunk's records; kept so their pages are reused
-  std::thread worker;
-  std::mutex mutex;  // busy, quit, the failure below
+  // ---- the chunks being compressed and written (each its slot thread's while busy) ----
+  std::vector<ChunkSlot> slots;            ///< options.chunk_threads of them
+  std::atomic<uint64_t> pending_bytes{0};  ///< their uncompressed size, until they are in the file
+  uint64_t next_seq = 0;                   ///< the caller's: the place of the next chunk handed off
+  std::mutex mutex;                        // the slots' busy, written_seq, quit, the failure below
   std::condition_variable changed;
-  bool busy = false, quit = false;
-  std::atomic<bool> failed{false};  ///< the pending chunk could not be written (checked without the lock)
+  uint64_t written_seq = 0;  ///< chunks [0, written_seq) are in the file (or dropped after a failure)
+  bool quit = false;
+  std::atomic<bool> failed{false};  ///< a chunk could not be written (checked without the lock)
   int failed_errno = 0;
   std::string failed_what;
 
@@ -74,11 +87,11 @@ struct Writer::State {
   void append(const detail::Bytes& bytes, const std::string& what);
   /// Writes `bytes` without updating data_crc (the caller does).
   void write_out(const detail::Bytes& bytes, const std::string& what);
-  /// Hands the open chunk, if it holds any message, to the background thread (first waiting
-  /// for the one before); with options.background_chunks false, writes it at once.
+  /// Hands the open chunk, if it holds any message, to a slot's thread (first waiting for
+  /// the slot's chunk before); with options.background_chunks false, writes it at once.
   void hand_off();
-  /// Waits until the pending chunk is in the file; throws as fail() when it could not be
-  /// written (the file is then closed, valid up to the chunk before).
+  /// Waits until every chunk handed off is in the file; throws as fail() when one could not
+  /// be written (the file is then closed, valid up to the chunk before).
   void settle();
   /// The Data End record, summary, summary offsets, footer and magic for the committed state
   /// (the file is `offset` bytes long).
@@ -91,10 +104,12 @@ struct Writer::State {
   void ensure_open() const;
 
  private:
-  void worker_loop();
-  /// Compresses and writes `pending` with its message indexes; 0 or the errno of the failed
-  /// write (with `what` set).
-  int write_pending(std::string& what);
+  void slot_loop(ChunkSlot& slot);
+  /// Compresses the slot's chunk and computes its records' CRC (slots do so side by side).
+  void compress(ChunkSlot& slot);
+  /// Writes the compressed chunk of `slot` with its message indexes, in its turn; 0 or the
+  /// errno of the failed write (with `what` set).
+  int write_compressed(ChunkSlot& slot, std::string& what);
   /// Starts the disk writing the whole pages written since the last call (start_writeback).
   void start_writeback();
 };

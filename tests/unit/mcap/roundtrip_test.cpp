@@ -123,6 +123,21 @@ TEST_P(mcap_roundtrip, BackgroundChunksMakeTheSameFile) {
   EXPECT_TRUE(mcap_test::read_bytes(background) == mcap_test::read_bytes(inline_));
 }
 
+// Chunks compressed side by side still go into the file in order, each where it would be.
+TEST_P(mcap_roundtrip, ChunksCompressedSideBySideMakeTheSameFile) {
+  msk::test_data::TempDir dir("msk-mcap-");
+  const std::vector<Sample> samples = mcap_test::make_samples(3000, 3, 17, 2000);
+  const auto one = dir / "one.mcap";
+  mcap_test::write_samples(one, {.compression = GetParam(), .chunk_size = 4096, .chunk_threads = 1}, samples, 3);
+  for (const unsigned threads : {2u, 3u}) {
+    const auto many = dir / ("threads" + std::to_string(threads) + ".mcap");
+    mcap_test::write_samples(many, {.compression = GetParam(), .chunk_size = 4096, .chunk_threads = threads}, samples,
+                             3);
+    EXPECT_EQ(mcap_test::read_all(many), samples) << threads;
+    EXPECT_TRUE(mcap_test::read_bytes(many) == mcap_test::read_bytes(one)) << threads;
+  }
+}
+
 // Handing each chunk's pages to the disk early changes when they are written, not what: the
 // file is the same with and without, chunk ends in the middle of a page included.
 TEST_P(mcap_roundtrip, EarlyWritebackMakesTheSameFile) {

@@ -8,9 +8,10 @@
 /// writev(2) call as soon as it is full and compressed, so a process killed at any moment
 /// leaves every completed chunk on disk, readable by mcap::scan and mcap::recover.
 ///
-/// A full chunk is compressed and written on the writer's background thread while the
-/// caller fills the next one (at most one chunk waits; write() then waits for it). A write
-/// error of that chunk is thrown by the next call (write, flush, close, add_*).
+/// Full chunks are compressed on the writer's background threads, side by side, and written
+/// in order while the caller fills the next one (at most chunk_threads chunks wait; write()
+/// then waits for the oldest). A write error of such a chunk is thrown by the next call
+/// (write, flush, close, add_*).
 #include <mcap/errors.hpp>
 #include <mcap/records.hpp>
 
@@ -40,6 +41,9 @@ struct WriterOptions {
   /// Compress and write each full chunk on a thread of the writer's own while the caller
   /// fills the next (false: in the calling thread, inside write()).
   bool background_chunks = true;
+  /// Full chunks compressed at once, each on a thread of its own (written in order): one
+  /// core's zstd is slower than a recorder's input on a 2-core machine.
+  unsigned chunk_threads = 2;
 };
 
 /// An MCAP file being written. Valid once constructed; close() (or the destructor) writes
