@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -61,25 +62,45 @@ struct PlacedBone {
 };
 
 /// The bone containing vertex `vertex` at x (its index) and the pushed-out target, or -1;
-/// what each query finds is remembered.
+/// what each query finds is remembered. `clearance`, when given, gets a lower bound of the
+/// distance from x to every bone (0 when x is inside one): within the frame, while the vertex
+/// stays nearer than that to x, it is outside every bone without another look.
 int inside_bone(const Eigen::Vector3d& x, size_t vertex, std::span<const BoneObstacle> bones,
                 const std::vector<PlacedBone>& placed, std::vector<detail::BoneMemory>& memory, double margin,
-                Eigen::Vector3d* target) {
+                Eigen::Vector3d* target, double* clearance = nullptr) {
+  double least = std::numeric_limits<double>::infinity();
+  const auto clear_by = [&](double c) { least = std::min(least, c); };
   for (size_t b = 0; b < bones.size(); ++b) {
     const PlacedBone& bone = placed[b];
-    if (!bone.world_box.contains(x)) continue;  // holds the rest box's image
+    if (!bone.world_box.contains(x)) {  // the box holds the rest box's image
+      if (clearance != nullptr) clear_by(bone.world_box.exteriorDistance(x));
+      continue;
+    }
     const Eigen::Vector3d p = bone.to_rest_rotation * x + bone.to_rest_translation;
-    if (!bone.rest_box.contains(p)) continue;
+    if (!bone.rest_box.contains(p)) {
+      if (clearance != nullptr) clear_by(bone.rest_box.exteriorDistance(p));
+      continue;
+    }
     auto& known = memory[b];
-    if (const double v = known.value[vertex]; v > 0 && (p - known.point[vertex]).squaredNorm() < v * v) continue;
+    if (const double v = known.value[vertex]; v > 0) {
+      if (const double moved2 = (p - known.point[vertex]).squaredNorm(); moved2 < v * v) {
+        if (clearance != nullptr) clear_by(v - std::sqrt(moved2));
+        continue;
+      }
+    }
     const auto d = distance_from(*bones[b].tree, known, vertex, p, target != nullptr);
-    if (!d || !(d->value < 0)) continue;
+    if (!d || !(d->value < 0)) {
+      clear_by(std::max(known.value[vertex], 0.0));  // what was found at p itself
+      continue;
+    }
     if (target != nullptr) {
       const Eigen::Vector3d out = (d->closest.point - p) / d->closest.distance;
       *target = bones[b].motion * Eigen::Vector3d(d->closest.point + margin * out);
     }
+    if (clearance != nullptr) *clearance = 0;
     return static_cast<int>(b);
   }
+  if (clearance != nullptr) *clearance = least;
   return -1;
 }
 
@@ -181,12 +202,22 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
     seed_memory(memory, bones, m.rest, o.obstacle_grid_m);
     for (const auto& b : bones) placed.emplace_back(b);
   }
+  // Per vertex: where it was last looked at this frame and its clearance from every bone
+  // there; a vertex that has since moved less than that is still outside them all.
+  std::vector<Eigen::Vector3d> looked_at(bones.empty() ? 0 : nv);
+  std::vector<double> clear(bones.empty() ? 0 : nv, 0.0);
+  const auto still_clear = [&](const VertexMatrix& v, size_t i) {
+    const double c = clear[i];
+    return c > 0 && (v.row(static_cast<Eigen::Index>(i)).transpose() - looked_at[i]).squaredNorm() < c * c;
+  };
+  const auto look = [&](const VertexMatrix& v, size_t i, double margin, Eigen::Vector3d* target) {
+    looked_at[i] = v.row(static_cast<Eigen::Index>(i)).transpose();
+    return inside_bone(looked_at[i], i, bones, placed, memory, margin, target, &clear[i]);
+  };
   const auto count_inside = [&](const VertexMatrix& v) {
     int count = 0;
     for (size_t i = 0; i < nv; ++i)
-      if (m.attachment[i] < 0 &&
-          inside_bone(v.row(static_cast<Eigen::Index>(i)).transpose(), i, bones, placed, memory, 0, nullptr) >= 0)
-        ++count;
+      if (m.attachment[i] < 0 && !still_clear(v, i) && look(v, i, 0, nullptr) >= 0) ++count;
     return count;
   };
   for (int pass = 0; !bones.empty(); ++pass) {
@@ -195,8 +226,7 @@ DeformationFrame MuscleDeformer::deform(const std::vector<std::vector<Eigen::Vec
     for (size_t i = 0; i < nv; ++i) {
       Eigen::Vector3d t;
       const auto row = static_cast<Eigen::Index>(i);
-      if (m.attachment[i] >= 0 ||
-          inside_bone(x.row(row).transpose(), i, bones, placed, memory, o.collision_margin_m, resolve ? &t : nullptr) < 0)
+      if (m.attachment[i] >= 0 || still_clear(x, i) || look(x, i, o.collision_margin_m, resolve ? &t : nullptr) < 0)
         continue;
       ++inside;
       if (!resolve) continue;
