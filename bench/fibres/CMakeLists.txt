@@ -15,7 +15,7 @@ add_executable(msk-bench-fibres
   ${MSK_BENCH_BUS_DIR}/common.cpp)
 target_include_directories(msk-bench-fibres PRIVATE ${MSK_BENCH_BUS_DIR} ${MSK_BENCH_WRAPPING_DIR})
 target_link_libraries(msk-bench-fibres PRIVATE msk::fibres msk::wrapping msk::atlas msk::geometry msk::io msk::bus
-                      CLI11::CLI11 msk_warnings)
+                      msk::runtime CLI11::CLI11 msk_warnings)
 target_compile_definitions(msk-bench-fibres PRIVATE MSK_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 if(BUILD_TESTING OR MSK_BUILD_TESTS)

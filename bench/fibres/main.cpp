@@ -15,6 +15,7 @@
 #include "per_frame_bench.hpp"
 
 #include <atlas/manifest.hpp>
+#include <runtime/memory_policy.hpp>
 
 #include <CLI/CLI.hpp>
 
@@ -63,6 +64,8 @@ void run_decompositions(const fs::path& data, const fs::path& repo, const std::s
 }  // namespace
 
 int main(int argc, char** argv) {
+  // The allocator policy of msk-fibres, so the figures are the service's.
+  msk::runtime::keep_freed_memory();
   const fs::path repo = MSK_BENCH_SOURCE_DIR;
   CLI::App app{"msk-bench-fibres: fibre decomposition time and the per-frame fibre updates"};
   bool quick = false;

@@ -7,6 +7,7 @@
 #include <cli/bus_flags.hpp>
 #include <cli/replica_flags.hpp>
 #include <cli/share_flags.hpp>
+#include <runtime/memory_policy.hpp>
 #include <runtime/run_loop.hpp>
 
 #include <CLI/CLI.hpp>
@@ -142,6 +143,8 @@ int run(msk::fibres::FibresNode& node, const msk::fibres::FibresNodeOptions& o, 
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Each decomposition on a muscle's worker would otherwise fault its whole heap in afresh.
+  msk::runtime::keep_freed_memory();
   CLI::App app{"msk-fibres: muscle surfaces or region poses in, fibres (points, lengths) per muscle per frame out"};
   msk::cli::BusFlags b;
   msk::cli::ShareFlags share;
