@@ -1,5 +1,5 @@
-// The per-surface part of a decomposition: the signed distance and the isoline tracer are built
-// on a second thread while the areas are projected and the field is solved on this one.
+// The per-surface part of a decomposition: the areas are projected, the signed distance and the
+// isoline tracer built on a second thread while the field is solved on this one.
 #include <fibres/decomposition_basis.hpp>
 
 #include <fibres/attachment.hpp>
@@ -7,10 +7,14 @@
 
 #include "parallel.hpp"
 
+#include <chrono>
 #include <cmath>
+#include <exception>
+#include <future>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <tuple>
 #include <utility>
 
 namespace msk::fibres {
@@ -41,15 +45,34 @@ DecompositionBasis::DecompositionBasis(const geometry::TriangleMesh& muscle,
                                        const std::vector<model::Landmark>& insertion_area, double attachment_radius_m)
     : DecompositionBasis([&] {
         muscle.check();
-        Parts p{.mesh = muscle, .origin_area = origin_area, .insertion_area = insertion_area,
+        Parts p{.mesh = muscle,
+                .origin_area = origin_area,
+                .insertion_area = insertion_area,
                 .radius = attachment_radius_m};
-        // Neither needs the field: both are built beside it, off its critical path.
-        auto beside = detail::start_beside([&] { return std::pair{SurfaceDistance(p.mesh), IsolineTracer(p.mesh)}; });
+        // The mesh's half of the field (edge weights, elimination order) needs no attachment
+        // vertices, and the signed distance and the isoline tracer need no field. The Laplacian,
+        // the longest part, is built here while the attachment vertices are found beside it and
+        // handed over as soon as they are ready; the distance and the tracer follow them there.
+        using Attachments = std::pair<std::vector<Eigen::Index>, std::vector<Eigen::Index>>;
+        std::promise<Attachments> attachments_promise;
+        auto attachments = attachments_promise.get_future();
+        auto beside = detail::start_beside([&] {
+          try {
+            auto origin = attachment_vertices(p.mesh, origin_area, attachment_radius_m);
+            auto insertion = attachment_vertices(p.mesh, insertion_area, attachment_radius_m);
+            check_attachments_disjoint(origin, insertion);
+            attachments_promise.set_value({std::move(origin), std::move(insertion)});
+          } catch (...) {
+            attachments_promise.set_exception(std::current_exception());
+          }
+          return std::pair{SurfaceDistance(p.mesh), IsolineTracer(p.mesh)};
+        });
         try {
-          p.origin = attachment_vertices(p.mesh, origin_area, attachment_radius_m);
-          p.insertion = attachment_vertices(p.mesh, insertion_area, attachment_radius_m);
-          check_attachments_disjoint(p.origin, p.insertion);
-          p.field = harmonic_field(p.mesh, p.origin, p.insertion);
+          const CotangentLaplacian laplacian(p.mesh);
+          // On one core the beside work was deferred: it runs here, before its attachments are read.
+          if (beside.wait_for(std::chrono::seconds(0)) == std::future_status::deferred) beside.wait();
+          std::tie(p.origin, p.insertion) = attachments.get();
+          p.field = HarmonicFieldSolver(laplacian, p.origin, p.insertion).solve();
         } catch (...) {
           beside.wait();
           throw;

@@ -1,9 +1,11 @@
-// The harmonic field: clamped cotangent weights per edge, the Laplacian restricted to the free
-// vertices, its coupling to the two fixed sets, one sparse LDLᵀ factorisation.
+// The harmonic field: clamped cotangent weights per edge and an AMD order of the vertex graph
+// (the mesh's half), then the Laplacian restricted to the free vertices, numbered in that order,
+// its coupling to the two fixed sets and one sparse LDLᵀ factorisation.
 #include <fibres/harmonic_field.hpp>
 
 #include <fibres/attachment.hpp>
 
+#include <Eigen/OrderingMethods>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
 
@@ -138,47 +140,90 @@ void check_reachable(Index n, const std::vector<Edge>& edges, const std::vector<
 
 }  // namespace
 
+struct CotangentLaplacian::Impl {
+  Index vertices = 0;
+  std::vector<Edge> edges;  ///< merged and clamped, sorted by (a, b)
+  Index clamped = 0;
+  std::vector<int> order;  ///< the vertices in elimination order
+};
+
+CotangentLaplacian::CotangentLaplacian(const geometry::TriangleMesh& mesh) : impl_(std::make_unique<Impl>()) {
+  mesh.check();
+  Impl& m = *impl_;
+  m.vertices = mesh.vertex_count();
+  m.edges = cotangent_edges(mesh, m.clamped);
+  // The diagonal and the edges sorted by (a, b), a < b, are the lower triangle's pattern column
+  // by column. Eigen's AMD orders a pattern without its diagonal far worse (the LHDL gluteus
+  // maximus's factorisation took three times as long).
+  const auto n = static_cast<size_t>(m.vertices);
+  Eigen::SparseMatrix<double> lower(m.vertices, m.vertices);
+  lower.resizeNonZeros(static_cast<Index>(n + m.edges.size()));
+  int* outer = lower.outerIndexPtr();
+  std::fill(outer, outer + n + 1, 1);
+  outer[0] = 0;
+  for (const Edge& e : m.edges) ++outer[e.a + 1];
+  for (size_t j = 0; j < n; ++j) outer[j + 1] += outer[j];
+  std::fill(lower.valuePtr(), lower.valuePtr() + lower.nonZeros(), 1.0);
+  std::vector<int> at(outer, outer + n);
+  for (size_t j = 0; j < n; ++j) lower.innerIndexPtr()[at[j]++] = static_cast<int>(j);
+  for (const Edge& e : m.edges) lower.innerIndexPtr()[at[static_cast<size_t>(e.a)]++] = static_cast<int>(e.b);
+  Eigen::PermutationMatrix<Eigen::Dynamic, Eigen::Dynamic, int> elimination;
+  Eigen::AMDOrdering<int>()(lower.selfadjointView<Eigen::Lower>(), elimination);
+  m.order.assign(elimination.indices().data(), elimination.indices().data() + elimination.size());
+}
+
+CotangentLaplacian::~CotangentLaplacian() = default;
+CotangentLaplacian::CotangentLaplacian(CotangentLaplacian&&) noexcept = default;
+CotangentLaplacian& CotangentLaplacian::operator=(CotangentLaplacian&&) noexcept = default;
+Eigen::Index CotangentLaplacian::vertex_count() const noexcept { return impl_->vertices; }
+
 struct HarmonicFieldSolver::Impl {
   std::vector<int> role;         ///< per vertex: 0 origin, 1 insertion, -1 free
   std::vector<Index> unknown;    ///< per vertex: its row among the unknowns, -1 if fixed
   Eigen::VectorXd to_origin;     ///< per unknown: summed weight of its edges to origin vertices
   Eigen::VectorXd to_insertion;  ///< per unknown: summed weight of its edges to insertion vertices
-  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> ldlt;
+  // The unknowns are numbered in the Laplacian's elimination order already.
+  Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>, Eigen::Lower, Eigen::NaturalOrdering<int>> ldlt;
   Index clamped = 0;
 };
 
 HarmonicFieldSolver::HarmonicFieldSolver(const geometry::TriangleMesh& mesh, const std::vector<Index>& origin,
                                          const std::vector<Index>& insertion)
+    : HarmonicFieldSolver(CotangentLaplacian(mesh), origin, insertion) {}
+
+HarmonicFieldSolver::HarmonicFieldSolver(const CotangentLaplacian& laplacian, const std::vector<Index>& origin,
+                                         const std::vector<Index>& insertion)
     : impl_(std::make_unique<Impl>()) {
-  mesh.check();
-  const Index n = mesh.vertex_count();
+  const CotangentLaplacian::Impl& l = *laplacian.impl_;
+  const Index n = l.vertices;
+  const auto& edges = l.edges;
   Impl& m = *impl_;
+  m.clamped = l.clamped;
   m.role = vertex_roles(n, origin, insertion);
-  const auto edges = cotangent_edges(mesh, m.clamped);
   check_reachable(n, edges, m.role);
   m.unknown.assign(static_cast<size_t>(n), -1);
   Index free = 0;
-  for (size_t v = 0; v < m.role.size(); ++v)
-    if (m.role[v] < 0) m.unknown[v] = free++;
+  for (const int v : l.order)
+    if (m.role[static_cast<size_t>(v)] < 0) m.unknown[static_cast<size_t>(v)] = free++;
   m.to_origin = m.to_insertion = Eigen::VectorXd::Zero(free);
   std::vector<Eigen::Triplet<double>> t;
-  t.reserve(4 * edges.size());
+  t.reserve(3 * edges.size());
   for (const Edge& e : edges) {
     const Index ia = m.unknown[static_cast<size_t>(e.a)], ib = m.unknown[static_cast<size_t>(e.b)];
     if (ia >= 0) t.emplace_back(ia, ia, e.weight);
     if (ib >= 0) t.emplace_back(ib, ib, e.weight);
     if (ia >= 0 && ib >= 0) {
-      t.emplace_back(ia, ib, -e.weight);
-      t.emplace_back(ib, ia, -e.weight);
+      t.emplace_back(std::max(ia, ib), std::min(ia, ib), -e.weight);
     } else if (ia >= 0 || ib >= 0) {
       const Index row = ia >= 0 ? ia : ib;
       (m.role[static_cast<size_t>(ia >= 0 ? e.b : e.a)] == 0 ? m.to_origin : m.to_insertion)(row) += e.weight;
     }
   }
   if (free == 0) return;
-  Eigen::SparseMatrix<double> laplacian(free, free);
-  laplacian.setFromTriplets(t.begin(), t.end());
-  m.ldlt.compute(laplacian);
+  // The lower triangle only: the factorisation reads no more.
+  Eigen::SparseMatrix<double> laplacian_matrix(free, free);
+  laplacian_matrix.setFromTriplets(t.begin(), t.end());
+  m.ldlt.compute(laplacian_matrix);
   if (m.ldlt.info() != Eigen::Success)
     throw std::runtime_error("harmonic field: the factorisation of the " + std::to_string(free) + "x" +
                              std::to_string(free) + " Laplacian failed");

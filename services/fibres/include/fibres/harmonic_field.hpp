@@ -26,15 +26,42 @@ inline constexpr double kMinimumEdgeWeight = 1e-3;
 /// The bound on the magnitude of one corner's cotangent.
 inline constexpr double kMaximumCotangent = 1e4;
 
-/// The harmonic field of one mesh and one pair of fixed vertex sets, factorised once (sparse
-/// LDLᵀ, Eigen's SimplicialLDLT with AMD ordering) so further solves with other fixed values
-/// cost back-substitutions only. Immutable after construction; solve() may run concurrently. A
-/// moved-from solver may only be destroyed or assigned to.
-class HarmonicFieldSolver {
+/// The surface's half of a harmonic field, which needs no fixed vertex sets: every edge's
+/// clamped cotangent weight and a fill-reducing elimination order of the vertices (AMD on the
+/// whole vertex graph; a solver eliminates its free vertices in that order). Built while the
+/// attachment vertices are found, it takes the ordering, as costly as the numeric
+/// factorisation, off their path. Immutable after construction. A moved-from object may only
+/// be destroyed or assigned to.
+class CotangentLaplacian {
  public:
-  /// Builds and factorises the Laplacian of `mesh` restricted to the free vertices.
   /// \param mesh a closed surface (every edge shared by at least two triangles; triangles with a
   ///   repeated index are ignored), vertices in metres. The mesh is not kept.
+  /// \throws std::invalid_argument when `mesh` fails check() or is open (naming the number of
+  ///   boundary edges and the first).
+  explicit CotangentLaplacian(const geometry::TriangleMesh& mesh);
+  ~CotangentLaplacian();
+  CotangentLaplacian(CotangentLaplacian&&) noexcept;
+  CotangentLaplacian& operator=(CotangentLaplacian&&) noexcept;
+  CotangentLaplacian(const CotangentLaplacian&) = delete;
+  CotangentLaplacian& operator=(const CotangentLaplacian&) = delete;
+
+  Eigen::Index vertex_count() const noexcept;
+
+ private:
+  friend class HarmonicFieldSolver;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The harmonic field of one mesh and one pair of fixed vertex sets, factorised once (sparse
+/// LDLᵀ, Eigen's SimplicialLDLT in the CotangentLaplacian's AMD order) so further solves with
+/// other fixed values cost back-substitutions only. Immutable after construction; solve() may
+/// run concurrently. A moved-from solver may only be destroyed or assigned to.
+class HarmonicFieldSolver {
+ public:
+  /// Builds and factorises the Laplacian of `mesh` restricted to the free vertices:
+  /// HarmonicFieldSolver(CotangentLaplacian(mesh), origin, insertion).
+  /// \param mesh as CotangentLaplacian takes it.
   /// \param origin, insertion fixed vertex indices (any order, duplicates allowed), e.g. from
   ///   attachment_vertices().
   /// \throws std::invalid_argument naming the problem: `mesh` fails check() or is open (the
@@ -43,6 +70,10 @@ class HarmonicFieldSolver {
   ///   vertices included), where the field is undefined (the first such vertex is named).
   /// \throws std::runtime_error when the factorisation fails.
   HarmonicFieldSolver(const geometry::TriangleMesh& mesh, const std::vector<Eigen::Index>& origin,
+                      const std::vector<Eigen::Index>& insertion);
+  /// The same from a mesh's Laplacian built beforehand (or on another thread).
+  /// \throws as above, but for the mesh's own problems, which the CotangentLaplacian threw.
+  HarmonicFieldSolver(const CotangentLaplacian& laplacian, const std::vector<Eigen::Index>& origin,
                       const std::vector<Eigen::Index>& insertion);
   ~HarmonicFieldSolver();
   HarmonicFieldSolver(HarmonicFieldSolver&&) noexcept;
