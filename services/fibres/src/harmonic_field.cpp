@@ -206,23 +206,42 @@ HarmonicFieldSolver::HarmonicFieldSolver(const CotangentLaplacian& laplacian, co
   for (const int v : l.order)
     if (m.role[static_cast<size_t>(v)] < 0) m.unknown[static_cast<size_t>(v)] = free++;
   m.to_origin = m.to_insertion = Eigen::VectorXd::Zero(free);
-  std::vector<Eigen::Triplet<double>> t;
-  t.reserve(3 * edges.size());
+  if (free == 0) return;
+  // The lower triangle only (the factorisation reads no more), compressed by column directly:
+  // each column's diagonal, then the later unknowns it shares an edge with.
+  Eigen::SparseMatrix<double> laplacian_matrix(free, free);
+  int* outer = laplacian_matrix.outerIndexPtr();
+  std::fill(outer, outer + free + 1, 1);
+  outer[0] = 0;
   for (const Edge& e : edges) {
     const Index ia = m.unknown[static_cast<size_t>(e.a)], ib = m.unknown[static_cast<size_t>(e.b)];
-    if (ia >= 0) t.emplace_back(ia, ia, e.weight);
-    if (ib >= 0) t.emplace_back(ib, ib, e.weight);
+    if (ia >= 0 && ib >= 0) ++outer[std::min(ia, ib) + 1];
+  }
+  for (Index j = 0; j < free; ++j) outer[j + 1] += outer[j];
+  laplacian_matrix.resizeNonZeros(outer[free]);
+  int* row = laplacian_matrix.innerIndexPtr();
+  double* value = laplacian_matrix.valuePtr();
+  std::vector<int> at(outer, outer + free);
+  for (Index j = 0; j < free; ++j)
+    row[at[static_cast<size_t>(j)]] = static_cast<int>(j), value[at[static_cast<size_t>(j)]++] = 0;
+  for (const Edge& e : edges) {
+    const Index ia = m.unknown[static_cast<size_t>(e.a)], ib = m.unknown[static_cast<size_t>(e.b)];
+    if (ia >= 0) value[outer[ia]] += e.weight;
+    if (ib >= 0) value[outer[ib]] += e.weight;
     if (ia >= 0 && ib >= 0) {
-      t.emplace_back(std::max(ia, ib), std::min(ia, ib), -e.weight);
+      const auto k = static_cast<size_t>(at[static_cast<size_t>(std::min(ia, ib))]++);
+      row[k] = static_cast<int>(std::max(ia, ib)), value[k] = -e.weight;
     } else if (ia >= 0 || ib >= 0) {
-      const Index row = ia >= 0 ? ia : ib;
-      (m.role[static_cast<size_t>(ia >= 0 ? e.b : e.a)] == 0 ? m.to_origin : m.to_insertion)(row) += e.weight;
+      const Index unknown = ia >= 0 ? ia : ib;
+      (m.role[static_cast<size_t>(ia >= 0 ? e.b : e.a)] == 0 ? m.to_origin : m.to_insertion)(unknown) += e.weight;
     }
   }
-  if (free == 0) return;
-  // The lower triangle only: the factorisation reads no more.
-  Eigen::SparseMatrix<double> laplacian_matrix(free, free);
-  laplacian_matrix.setFromTriplets(t.begin(), t.end());
+  // Rows ascending within each column, as a compressed matrix must have them.
+  for (Index j = 0; j < free; ++j) {
+    for (int k = outer[j] + 2; k < outer[j + 1]; ++k)
+      for (int i = k; i > outer[j] + 1 && row[i - 1] > row[i]; --i)
+        std::swap(row[i - 1], row[i]), std::swap(value[i - 1], value[i]);
+  }
   m.ldlt.compute(laplacian_matrix);
   if (m.ldlt.info() != Eigen::Success)
     throw std::runtime_error("harmonic field: the factorisation of the " + std::to_string(free) + "x" +
