@@ -18,6 +18,6 @@ if(BUILD_TESTING OR MSK_BUILD_TESTS)
   # Checks that the bench runs and prints valid JSON lines; no timing thresholds.
   add_test(NAME bench_bus_quick
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json_lines.py
-                   $<TARGET_FILE:msk-bench-bus> --quick --secure)
+                   $<TARGET_FILE:msk-bench-bus> --quick --secure --rounds 2)
   set_tests_properties(bench_bus_quick PROPERTIES TIMEOUT 120 LABELS bench)
 endif()

@@ -100,6 +100,10 @@ int main(int argc, char** argv) {
   app.add_option("--ddsperf", c.ddsperf.program, "the ddsperf executable")->capture_default_str();
   app.add_option("--ddsperf-seconds", c.ddsperf.seconds, "duration of each ddsperf run")->capture_default_str();
   app.add_flag("--ddsperf-small-only", ddsperf_small_only, "run ddsperf for the smallest size only");
+  app.add_option("--rounds", c.rounds,
+                 "ddsperf's round trips and ours this many times, alternating, with the spread of the ratio")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_flag("--no-rtt", no_rtt, "skip the round trips");
   app.add_flag("--no-throughput", no_tp, "skip the throughput runs");
   app.add_flag("--no-ddsperf", no_ddsperf, "skip the ddsperf reference");

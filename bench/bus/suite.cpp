@@ -15,6 +15,8 @@
 #include <exception>
 #include <map>
 #include <optional>
+#include <tuple>
+#include <vector>
 
 namespace bench {
 namespace {
@@ -108,9 +110,15 @@ void make_security(const SuiteConfig& c, const std::string& dir) {
   for (const char* v : {"cyclone", "fastdds"}) ds::issue(d, dir, {std::string("bench-") + v, v, {{"bench/*"}, {"bench/*"}}});
 }
 
-/// Round trips of one vendor pair; prints median and p99 per size. `security`: the run's
-/// security folder (empty: plain).
-void rtt_pair(const SuiteConfig& c, bus::Vendor w, bus::Vendor r, const PeerTable& peers, const std::string& security) {
+/// Per requested size: our median round trip over ddsperf's, for the rounds' spread.
+using Ratios = std::map<size_t, double>;
+
+/// Round trips of one vendor pair; prints median and p99 per size and returns the medians'
+/// ratios to ddsperf's. `security`: the run's security folder (empty: plain); `round`: 1-based,
+/// printed when the suite has more than one.
+Ratios rtt_pair(const SuiteConfig& c, bus::Vendor w, bus::Vendor r, const PeerTable& peers,
+                const std::string& security, int round) {
+  Ratios ratios;
   const std::string part = partition(security.empty() ? "rtt" : "rtt-secured", w, r);
   const Endpoint ping{w, c.domain, part, c.deploy_dir, identity(security, w)};
   const Endpoint pong{r, c.domain, part, c.deploy_dir, identity(security, r)};
@@ -123,12 +131,32 @@ void rtt_pair(const SuiteConfig& c, bus::Vendor w, bus::Vendor r, const PeerTabl
       j.add("stat", is_median ? "median" : "p99").add("size_bytes", static_cast<uint64_t>(res.size_bytes));
       j.add("value", v).add("unit", "us");
       j.add("samples", static_cast<uint64_t>(res.rtt_us.size())).add("retries", res.retries);
+      if (c.rounds > 1) j.add("round", static_cast<uint64_t>(round));
       const auto pv = peer_stat(peers.listener, res.requested_bytes, is_median);
       j.add("peer", "ddsperf").add("peer_value", pv).add("ratio", ratio(v, pv));
+      if (is_median && pv) ratios[res.requested_bytes] = v / *pv;
       if (const auto wv = peer_stat(peers.waitset, res.requested_bytes, is_median))
         j.add("peer_waitset_value", wv).add("ratio_waitset", ratio(v, wv));
       j.emit();
     }
+  }
+  return ratios;
+}
+
+/// Per pair and size, the median, least and greatest of the rounds' ratios.
+void emit_ratio_spread(const SuiteConfig& c, bus::Vendor w, bus::Vendor r, bool secured,
+                       const std::vector<Ratios>& rounds) {
+  std::map<size_t, std::vector<double>> by_size;
+  for (const Ratios& round : rounds)
+    for (const auto& [size, q] : round) by_size[size].push_back(q);
+  for (const auto& [size, qs] : by_size) {
+    JsonLine j = pair_line(c, "bus_rtt_ratio", w, r, secured);
+    j.add("stat", "median over rounds").add("size_bytes", static_cast<uint64_t>(size));
+    j.add("value", median(qs)).add("unit", "ratio");
+    j.add("min", *std::min_element(qs.begin(), qs.end())).add("max", *std::max_element(qs.begin(), qs.end()));
+    j.add("rounds", static_cast<uint64_t>(qs.size())).add("peer", "ddsperf");
+    j.add("note", "each round: ddsperf, then our round trips; the ratio of the two medians of the same round");
+    j.emit();
   }
 }
 
@@ -177,21 +205,28 @@ uint32_t default_domain() { return 200 + 5 * (static_cast<uint32_t>(getpid()) % 
 
 int run_suite(const SuiteConfig& c) {
   bool ok = true;
-  PeerTable peers;
-  if (c.run_ddsperf && !c.rtt.sizes.empty() && !ddsperf_part(c, peers)) ok = false;
   std::vector<std::string> modes{""};  // plain, then (--secure) secured with the material made here
   const std::string dir = (std::filesystem::temp_directory_path() / ("msk-bench-security-" + std::to_string(getpid()))).string();
   if (c.secure) {
     guarded("security material", ok, [&] { make_security(c, dir); });
     modes.push_back(dir);
   }
-  // Each pair plain and secured one after the other, so both meet the same machine load.
-  for (bus::Vendor w : c.vendors)
-    for (bus::Vendor r : c.vendors)
-      for (const auto& security : modes) {
-        if (c.run_rtt && !c.rtt.sizes.empty()) guarded("round trips", ok, [&] { rtt_pair(c, w, r, peers, security); });
-        if (c.run_throughput) guarded("throughput", ok, [&] { throughput_pair(c, w, r, security); });
-      }
+  std::map<std::tuple<bus::Vendor, bus::Vendor, std::string>, std::vector<Ratios>> ratios;
+  for (int round = 1; round <= std::max(c.rounds, 1); ++round) {
+    PeerTable peers;
+    if (c.run_ddsperf && !c.rtt.sizes.empty() && !ddsperf_part(c, peers)) ok = false;
+    // Each pair plain and secured one after the other, so both meet the same machine load.
+    for (bus::Vendor w : c.vendors)
+      for (bus::Vendor r : c.vendors)
+        for (const auto& security : modes) {
+          if (c.run_rtt && !c.rtt.sizes.empty())
+            guarded("round trips", ok, [&] { ratios[{w, r, security}].push_back(rtt_pair(c, w, r, peers, security, round)); });
+          if (c.run_throughput && round == 1) guarded("throughput", ok, [&] { throughput_pair(c, w, r, security); });
+        }
+  }
+  if (c.rounds > 1)
+    for (const auto& [pair, rounds] : ratios)
+      emit_ratio_spread(c, std::get<0>(pair), std::get<1>(pair), !std::get<2>(pair).empty(), rounds);
   if (c.secure) std::filesystem::remove_all(dir);
   return ok ? 0 : 1;
 }

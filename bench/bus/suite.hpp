@@ -26,6 +26,10 @@ struct SuiteConfig {
   bool malloc_retain = false;         ///< retain_freed_memory() is in effect (noted in the lines)
   /// Also measure every pair secured (the lines say "security":"secured", the others "plain").
   bool secure = false;
+  /// ddsperf's round trips and ours, one after the other, this many times (the lines say which
+  /// "round"); then per pair and size the spread of the median's ratio to ddsperf's over the
+  /// rounds. The throughput runs once.
+  int rounds = 1;
   RttOptions rtt;
   ThroughputOptions throughput;
   DdsperfOptions ddsperf;
