@@ -15,6 +15,7 @@
 #include <bus/reader.hpp>
 #include <bus/untyped.hpp>
 #include <bus/writer.hpp>
+#include <mcap/reader.hpp>
 
 #include <gtest/gtest.h>
 
@@ -150,6 +151,48 @@ TEST_P(RecorderFeatures, ReusedBuffersKeepEachSampleItsOwnBytes) {
   });
   EXPECT_EQ(recorded.total(), kSamples);
   EXPECT_TRUE(recorded.same_streams_as(tap.log())) << recorded.difference(tap.log());
+}
+
+// Uncompressed, a large sample's buffer goes into the file as it is (laid into the chunk's
+// writev) and back to the bus thread once on disk: samples above and below that size, through
+// reused buffers, still come out byte for byte, each with its own bytes.
+TEST_P(RecorderFeatures, LargeSamplesLaidIntoTheFileFromTheirOwnBuffers) {
+  msk::test_data::TempDir dir("recorder-gather");
+  using msk::wire::DeformedMesh;
+  const TestTopic topic{.topic = "gather/meshes", .type_name = bus::type_support<DeformedMesh>().type_name};
+  bus::Writer<DeformedMesh> w(writer_side(), topic.topic, kStream);
+  Tap tap(reader_side(), {topic});
+  bus::Participant recorder_side(test_options(GetParam().reader, partition()));
+  Recorder recorder(recorder_side, RecorderOptions{.name = "gather",
+                                                   .bag = {.path = dir / "gather.mcap",
+                                                           .compression = mcap::Compression::none,
+                                                           .chunk_size = 1u << 20},
+                                                   .discovery_period = std::chrono::milliseconds(20),
+                                                   .publish_status = false});
+  ASSERT_TRUE(wait_until([&] { return recorder.counters().matched_writers >= 1; }, kWait));
+  ASSERT_TRUE(w.wait_for_matched(2, kWait));
+  ASSERT_TRUE(tap.wait_for_writers(1, kWait));
+  constexpr uint32_t kSamples = 240;
+  for (uint32_t i = 0; i < kSamples; ++i) {
+    // 30 KB to 200 KB: copied and kept samples interleave in one chunk.
+    w.write(msk::wire::testing::make_sample<DeformedMesh>(i, 2000 + (i * 3571) % 9000));
+    if (i % 60 == 59) {
+      ASSERT_TRUE(recorder.wait_for_written(i + 1, kWait)) << recorder.counters().written;
+    }
+  }
+  ASSERT_TRUE(tap.wait_for(kSamples, kWait)) << tap.count();
+  ASSERT_TRUE(recorder.wait_for_written(kSamples, kWait)) << recorder.counters().written;
+  recorder.stop();
+  EXPECT_FALSE(recorder.error().has_value());
+  msk::recorder::testing::ByteLog recorded;
+  read_recording(recorder.files(), [&](const PlaybackSample& s) {
+    recorded.add(s.stream->topic, s.stream->writer, s.message->data, static_cast<int64_t>(s.message->log_time), false,
+                 static_cast<int64_t>(s.message->publish_time));
+    return true;
+  });
+  EXPECT_EQ(recorded.total(), kSamples);
+  EXPECT_TRUE(recorded.same_streams_as(tap.log())) << recorded.difference(tap.log());
+  EXPECT_EQ(mcap::scan(recorder.files().front(), [](const mcap::Channel&, const mcap::Message&) {}).messages, kSamples);
 }
 
 // A backlog longer than one take is taken a bounded share at a time (so the disk thread gets

@@ -100,8 +100,8 @@ int write_all(const Fd& fd, ByteSpan data) noexcept {
 }
 
 int write_all(const Fd& fd, std::span<const ByteSpan> pieces) noexcept {
-  std::array<iovec, 8> iov{};
-  size_t first = 0, skip = 0;  // the first piece not yet written whole, and its bytes written
+  std::array<iovec, 64> iov{};  // a chunk of gathered payloads is a few dozen pieces
+  size_t first = 0, skip = 0;   // the first piece not yet written whole, and its bytes written
   while (first < pieces.size()) {
     size_t n = 0;
     for (size_t i = first; i < pieces.size() && n < iov.size(); ++i) {

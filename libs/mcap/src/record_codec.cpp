@@ -70,17 +70,27 @@ void put_message(Builder& b, const MessageView& m) {
   b.end_record(r);
 }
 
-void put_chunk_head(Builder& b, const ChunkRecord& c) {
+void put_message_head(Builder& b, const MessageView& m, uint64_t data_size) {
+  const size_t r = b.begin_record(Op::message);
+  b.u16(m.channel_id);
+  b.u32(m.sequence);
+  b.u64(m.log_time);
+  b.u64(m.publish_time);
+  const uint64_t length = b.size() - r - kRecordPrefix + data_size;
+  for (int i = 0; i < 8; ++i) b.bytes()[r + 1 + i] = std::byte(static_cast<uint8_t>(length >> (8 * i)));
+}
+
+void put_chunk_head(Builder& b, const ChunkRecord& c, uint64_t records_size) {
   const size_t r = b.begin_record(Op::chunk);
   b.u64(c.message_start_time);
   b.u64(c.message_end_time);
   b.u64(c.uncompressed_size);
   b.u32(c.uncompressed_crc);
   b.string(c.compression);
-  b.u64(c.records.size());
+  b.u64(records_size);
   b.end_record(r);
   // The length covers the records that follow in the file, not in `b`.
-  const uint64_t length = b.size() - r - kRecordPrefix + c.records.size();
+  const uint64_t length = b.size() - r - kRecordPrefix + records_size;
   for (int i = 0; i < 8; ++i) b.bytes()[r + 1 + i] = std::byte(static_cast<uint8_t>(length >> (8 * i)));
 }
 

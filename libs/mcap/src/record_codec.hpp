@@ -63,9 +63,13 @@ void put_footer(Builder& b, const Footer& f);
 void put_schema(Builder& b, const Schema& s);
 void put_channel(Builder& b, const Channel& c);
 void put_message(Builder& b, const MessageView& m);
-/// A Chunk record up to its (already compressed) `records`, which the caller writes right
-/// after it: a chunk is megabytes, and copying it behind its header would cost a pass.
-void put_chunk_head(Builder& b, const ChunkRecord& c);
+/// A Message record of `m` without its data, whose length counts `data_size` bytes of data
+/// that follow it in the file (laid there from elsewhere).
+void put_message_head(Builder& b, const MessageView& m, uint64_t data_size);
+/// A Chunk record up to its (already compressed) records, `records_size` bytes which the
+/// caller writes right after it (c.records is not read): a chunk is megabytes, and copying it
+/// behind its header would cost a pass.
+void put_chunk_head(Builder& b, const ChunkRecord& c, uint64_t records_size);
 void put_message_index(Builder& b, uint16_t channel_id, const MessageIndexEntries& entries);
 void put_chunk_index(Builder& b, const ChunkIndex& c);
 void put_statistics(Builder& b, const Statistics& s);

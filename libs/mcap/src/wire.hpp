@@ -73,6 +73,7 @@ class Malformed : public std::runtime_error {
 class Builder {
  public:
   Bytes& bytes() noexcept { return buf_; }
+  const Bytes& bytes() const noexcept { return buf_; }
   size_t size() const noexcept { return buf_.size(); }
   void u8(uint8_t v) { buf_.push_back(std::byte{v}); }
   void u16(uint16_t v) { le(v, 2); }

@@ -69,26 +69,28 @@ uint16_t Writer::add_channel(uint16_t schema_id, const std::string& topic, const
 
 void Writer::write(const MessageView& message) {
   if (!s_) throw std::logic_error("mcap::Writer: moved from");
-  State& s = *s_;
-  s.ensure_open();
-  if (message.channel_id >= s.channels.size()) {
-    throw std::invalid_argument("mcap::Writer: unknown channel id " + std::to_string(message.channel_id));
+  s_->add_message(message, nullptr);
+}
+
+void Writer::write_payload(const MessageView& message, Payload&& payload) {
+  if (!s_) throw std::logic_error("mcap::Writer: moved from");
+  MessageView m = message;
+  m.data = payload.bytes;
+  // Compressed, the codec reads the records from one buffer: the bytes are copied there.
+  if (s_->options.compression != Compression::none) {
+    s_->add_message(m, nullptr);
+    std::lock_guard lock(s_->mutex);
+    s_->released.push_back(std::move(payload));
+    return;
   }
-  // A failure of the chunk before this one is reported now (the file is then closed).
-  if (s.failed.load(std::memory_order_relaxed)) s.settle();
-  PendingChunk& c = s.chunk;
-  const uint64_t at = c.records.size();
-  detail::put_message(c.records, message);
-  const bool first_in_chunk = c.messages.empty();
-  c.messages[message.channel_id].emplace_back(message.log_time, at);
-  if (first_in_chunk || message.log_time < c.start_time) c.start_time = message.log_time;
-  if (first_in_chunk || message.log_time > c.end_time) c.end_time = message.log_time;
-  Statistics& st = s.live;
-  if (st.message_count == 0 || message.log_time < st.message_start_time) st.message_start_time = message.log_time;
-  if (st.message_count == 0 || message.log_time > st.message_end_time) st.message_end_time = message.log_time;
-  ++st.message_count;
-  ++st.channel_message_counts[message.channel_id];
-  if (c.records.size() >= s.options.chunk_size) s.hand_off();
+  s_->add_message(m, &payload);
+}
+
+void Writer::take_released(std::vector<Payload>& out) {
+  if (!s_) return;
+  std::lock_guard lock(s_->mutex);
+  for (Payload& p : s_->released) out.push_back(std::move(p));
+  s_->released.clear();
 }
 
 void Writer::write_metadata(const Metadata& metadata) {
@@ -130,7 +132,7 @@ bool Writer::is_open() const noexcept { return s_ && s_->open; }
 
 uint64_t Writer::bytes_written() const noexcept { return s_ ? s_->offset.load() : 0; }
 
-uint64_t Writer::open_chunk_bytes() const noexcept { return s_ ? s_->chunk.records.size() + s_->pending_bytes : 0; }
+uint64_t Writer::open_chunk_bytes() const noexcept { return s_ ? s_->chunk.size() + s_->pending_bytes : 0; }
 
 const Statistics& Writer::statistics() const noexcept {
   static const Statistics kNone;

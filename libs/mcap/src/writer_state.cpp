@@ -46,6 +46,59 @@ void Writer::State::append(const Bytes& bytes, const std::string& what) {
   if (options.data_section_crc) data_crc = detail::crc32_update(data_crc, bytes);
 }
 
+void PendingChunk::pieces(std::vector<detail::ByteSpan>& out) const {
+  const detail::ByteSpan all(records.bytes().data(), records.size());
+  uint64_t from = 0;
+  for (const auto& [at, payload] : gathered) {
+    out.push_back(all.subspan(from, at - from));
+    out.emplace_back(payload.bytes);
+    from = at;
+  }
+  out.push_back(all.subspan(from));
+}
+
+void PendingChunk::clear() {
+  records.bytes().clear();
+  gathered.clear();
+  gathered_bytes = 0;
+  messages.clear();
+}
+
+void Writer::State::release_gathered(PendingChunk& c) {
+  if (c.gathered.empty()) return;
+  std::lock_guard lock(mutex);
+  for (auto& [at, payload] : c.gathered) released.push_back(std::move(payload));
+  c.gathered.clear();
+}
+
+void Writer::State::add_message(const MessageView& message, Payload* payload) {
+  ensure_open();
+  if (message.channel_id >= channels.size()) {
+    throw std::invalid_argument("mcap::Writer: unknown channel id " + std::to_string(message.channel_id));
+  }
+  // A failure of the chunk before this one is reported now (the file is then closed).
+  if (failed.load(std::memory_order_relaxed)) settle();
+  PendingChunk& c = chunk;
+  const uint64_t at = c.size();
+  if (payload != nullptr) {
+    detail::put_message_head(c.records, message, payload->bytes.size());
+    c.gathered_bytes += payload->bytes.size();
+    c.gathered.emplace_back(c.records.size(), std::move(*payload));
+  } else {
+    detail::put_message(c.records, message);
+  }
+  const bool first_in_chunk = c.messages.empty();
+  c.messages[message.channel_id].emplace_back(message.log_time, at);
+  if (first_in_chunk || message.log_time < c.start_time) c.start_time = message.log_time;
+  if (first_in_chunk || message.log_time > c.end_time) c.end_time = message.log_time;
+  Statistics& st = live;
+  if (st.message_count == 0 || message.log_time < st.message_start_time) st.message_start_time = message.log_time;
+  if (st.message_count == 0 || message.log_time > st.message_end_time) st.message_end_time = message.log_time;
+  ++st.message_count;
+  ++st.channel_message_counts[message.channel_id];
+  if (c.size() >= options.chunk_size) hand_off();
+}
+
 Writer::State::~State() {
   {
     std::lock_guard lock(mutex);
@@ -68,10 +121,9 @@ void Writer::State::hand_off() {
   ++live.chunk_count;
   chunk.stats = live;
   std::swap(chunk, slot.chunk);
-  chunk.records.bytes().clear();
-  chunk.messages.clear();
+  chunk.clear();
   slot.seq = next_seq++;
-  pending_bytes += slot.chunk.records.size();
+  pending_bytes += slot.chunk.size();
   if (!options.background_chunks) {
     compress(slot);
     std::string what;
@@ -134,30 +186,44 @@ void Writer::State::slot_loop(ChunkSlot& slot) {
 }
 
 void Writer::State::compress(ChunkSlot& slot) {
-  const Bytes& records = slot.chunk.records.bytes();
+  slot.pieces.clear();
+  slot.pieces.emplace_back();  // the head, once the body's size is known
+  if (options.compression == Compression::none) {
+    // The body is the records where they lie, gathered payloads included: no copy of them,
+    // and their CRC, once computed, serves the chunk and the data section.
+    slot.chunk.pieces(slot.pieces);
+    uint32_t crc = 0;
+    for (size_t i = 1; i < slot.pieces.size(); ++i) crc = detail::crc32_update(crc, slot.pieces[i]);
+    slot.records_crc = slot.body_crc = crc;
+    slot.body = {};
+    return;
+  }
+  const Bytes& records = slot.chunk.records.bytes();  // nothing gathered: write_payload copies
   if (!slot.compressor)
     slot.compressor = std::make_unique<detail::Compressor>(options.compression, options.compression_level);
   slot.body = slot.compressor->compress(records);
+  slot.pieces.push_back(slot.body);
   slot.records_crc = detail::crc32(records);
-  // Uncompressed, the body is the records, whose CRC is known: not read a second time.
-  if (options.data_section_crc)
-    slot.body_crc = options.compression == Compression::none ? slot.records_crc : detail::crc32(slot.body);
+  if (options.data_section_crc) slot.body_crc = detail::crc32(slot.body);
 }
 
 int Writer::State::write_compressed(ChunkSlot& slot, std::string& what) {
-  const PendingChunk& pending = slot.chunk;
-  const uint64_t records_size = pending.records.size();
-  const detail::ByteSpan body = slot.body;
-  // The body goes out from where it lies (the records themselves when uncompressed), between
-  // a head and the message indexes: one writev, no copy of the megabytes behind a header.
+  PendingChunk& pending = slot.chunk;
+  const uint64_t records_size = pending.size();
+  const uint64_t body_size = options.compression == Compression::none ? records_size : slot.body.size();
+  // The body goes out from where it lies (the records themselves when uncompressed, large
+  // payloads from their own buffers), between a head and the message indexes: one writev,
+  // no copy of the megabytes behind a header.
   Builder& head = slot.head;
   head.bytes().clear();
-  detail::put_chunk_head(head, {pending.start_time, pending.end_time, records_size, slot.records_crc,
-                                compression_name(options.compression), body});
+  detail::put_chunk_head(
+      head,
+      {pending.start_time, pending.end_time, records_size, slot.records_crc, compression_name(options.compression), {}},
+      body_size);
   const uint64_t at = offset;
-  const uint64_t chunk_length = head.size() + body.size();
+  const uint64_t chunk_length = head.size() + body_size;
   ChunkIndex index{pending.start_time, pending.end_time, at, chunk_length, {}, 0, compression_name(options.compression),
-                   body.size(),        records_size};
+                   body_size,          records_size};
   Builder& out = slot.tail;
   out.bytes().clear();
   for (const auto& [channel, entries] : pending.messages) {
@@ -165,20 +231,23 @@ int Writer::State::write_compressed(ChunkSlot& slot, std::string& what) {
     detail::put_message_index(out, channel, entries);
   }
   index.message_index_length = out.size();
-  const std::array<detail::ByteSpan, 3> pieces{head.bytes(), body, out.bytes()};
-  if (const int err = detail::write_all(fd, pieces)) {
+  slot.pieces.front() = head.bytes();
+  slot.pieces.emplace_back(out.bytes());
+  const int err = detail::write_all(fd, slot.pieces);
+  slot.pieces.pop_back();
+  if (err != 0) {
     what = "a chunk";
     return err;
   }
   if (options.data_section_crc) {
-    const uint32_t crc =
-        detail::crc32_combine(detail::crc32_update(data_crc, head.bytes()), slot.body_crc, body.size());
+    const uint32_t crc = detail::crc32_combine(detail::crc32_update(data_crc, head.bytes()), slot.body_crc, body_size);
     data_crc = detail::crc32_update(crc, out.bytes());
   }
   offset += chunk_length + out.size();
   chunk_indexes.push_back(std::move(index));
   committed = pending.stats;  // the chunk's messages are in the file now
   pending_bytes -= records_size;
+  release_gathered(pending);
   if (options.fsync_chunks && ::fdatasync(fd.get()) != 0) {
     what = "a chunk (fdatasync)";
     return errno;
@@ -237,8 +306,7 @@ Bytes Writer::State::tail() const {
 
 void Writer::State::fail(int err, const std::string& what) {
   open = false;
-  chunk.records.bytes().clear();
-  chunk.messages.clear();
+  chunk.clear();
   pending_bytes = 0;
   live = committed;
   std::string outcome;

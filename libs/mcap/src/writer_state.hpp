@@ -22,11 +22,21 @@ namespace mcap {
 /// A chunk's uncompressed records and per-channel message indexes. The open chunk and the
 /// ones being written swap, so each keeps the others' grown buffers.
 struct PendingChunk {
+  /// The records, but for the data of gathered payloads, which goes between them.
   detail::Builder records;
+  /// Payloads whose bytes go into the records at `at` (an offset in `records`), in order.
+  std::vector<std::pair<uint64_t, Payload>> gathered;
+  uint64_t gathered_bytes = 0;
   std::map<uint16_t, detail::MessageIndexEntries> messages;
   uint64_t start_time = 0;
   uint64_t end_time = 0;
   Statistics stats;  ///< the file's statistics once this chunk is in it
+
+  /// The records' size, gathered data included.
+  uint64_t size() const noexcept { return records.size() + gathered_bytes; }
+  /// The records in file order: pieces of `records` and the gathered payloads between them.
+  void pieces(std::vector<detail::ByteSpan>& out) const;
+  void clear();
 };
 
 /// A full chunk on its way to the file, with the thread that compresses it. Chunks are
@@ -34,8 +44,9 @@ struct PendingChunk {
 struct ChunkSlot {
   PendingChunk chunk;
   std::unique_ptr<detail::Compressor> compressor;
-  detail::Builder head, tail;  ///< around the chunk's records; kept so their pages are reused
-  detail::ByteSpan body;       ///< the compressed records (the records themselves uncompressed)
+  detail::Builder head, tail;            ///< around the chunk's records; kept so their pages are reused
+  detail::ByteSpan body;                 ///< the compressed records (empty when uncompressed: `pieces` are the records)
+  std::vector<detail::ByteSpan> pieces;  ///< for the writev: head, the records or body, message indexes
   uint32_t records_crc = 0;
   uint32_t body_crc = 0;  ///< of `body` (with options.data_section_crc)
   uint64_t seq = 0;       ///< its place among the chunks handed off
@@ -76,6 +87,7 @@ struct Writer::State {
   std::condition_variable changed;
   uint64_t written_seq = 0;  ///< chunks [0, written_seq) are in the file (or dropped after a failure)
   bool quit = false;
+  std::vector<Payload> released;    ///< gathered payloads whose chunks are done with (mutex)
   std::atomic<bool> failed{false};  ///< a chunk could not be written (checked without the lock)
   int failed_errno = 0;
   std::string failed_what;
@@ -87,6 +99,9 @@ struct Writer::State {
   void append(const detail::Bytes& bytes, const std::string& what);
   /// Writes `bytes` without updating data_crc (the caller does).
   void write_out(const detail::Bytes& bytes, const std::string& what);
+  /// Appends `m` to the open chunk, its data taken from `payload` (kept until the chunk is
+  /// written) when given; hands the chunk off when it reaches chunk_size.
+  void add_message(const MessageView& m, Payload* payload);
   /// Hands the open chunk, if it holds any message, to a slot's thread (first waiting for
   /// the slot's chunk before); with options.background_chunks false, writes it at once.
   void hand_off();
@@ -105,6 +120,8 @@ struct Writer::State {
 
  private:
   void slot_loop(ChunkSlot& slot);
+  /// Moves the gathered payloads of `c` to `released` (its chunk is done with).
+  void release_gathered(PendingChunk& c);
   /// Compresses the slot's chunk and computes its records' CRC (slots do so side by side).
   void compress(ChunkSlot& slot);
   /// Writes the compressed chunk of `slot` with its message indexes, in its turn; 0 or the

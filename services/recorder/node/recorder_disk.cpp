@@ -33,14 +33,22 @@ void Recorder::State::write_sample(RecordedSample&& s, std::vector<SpareBuffer>&
     window->push(std::move(s));
   } else if (bag) {
     if (s.stream >= bag->streams()) add_new_streams(*bag);
-    bag->write(s);
+    const uint32_t stream = s.stream;
+    bag->write_owned(s);  // may keep a large sample's buffer, which comes back once on disk
     if (bag->scene_failures() > 0 && scene_failures.exchange(bag->scene_failures()) == 0)
       spdlog::warn("msk-bag: {} (further such samples are counted)", bag->first_scene_error());
-    spares.emplace_back(s.stream, std::move(s.cdr));
+    if (s.cdr.capacity() > 0) spares.emplace_back(stream, std::move(s.cdr));
   } else {
     return;
   }
   ++written;
+}
+
+void Recorder::State::collect_released(std::vector<SpareBuffer>& spares) {
+  if (!bag) return;
+  released.clear();
+  bag->take_released(released);
+  for (mcap::Payload& p : released) spares.emplace_back(p.tag, std::move(p.bytes));
 }
 
 void Recorder::State::notify_progress() {
@@ -115,12 +123,14 @@ void Recorder::State::disk_loop() {
             act(std::get<DiskCommand>(item));
           }
           if (++n % 256 == 0) {
+            collect_released(spares);
             queue.release(bytes, spares);
             bytes = 0;
             notify_progress();
           }
         }
         items.clear();
+        collect_released(spares);
         queue.release(bytes, spares);
         notify_progress();
       } else if (bus_ended) {

@@ -59,6 +59,8 @@ struct Recorder::State {
   void disk_loop();
   /// Writes `s` (to the file or the window); a buffer the file is done with goes to `spares`.
   void write_sample(RecordedSample&& s, std::vector<SpareBuffer>& spares);
+  /// Adds the buffers the file is done with (BagWriter::write_owned) to `spares`.
+  void collect_released(std::vector<SpareBuffer>& spares);
   /// Publishes the disk figures and wakes the waiters on `written`.
   void notify_progress();
   void act(const DiskCommand& c);
@@ -75,6 +77,7 @@ struct Recorder::State {
   std::unique_ptr<BagWriter> bag;          // disk thread (after construction)
   std::unique_ptr<SnapshotBuffer> window;  // disk thread
   size_t snapshot_count = 0;               // disk thread
+  std::vector<mcap::Payload> released;     // disk thread; kept for its capacity
 
   std::atomic<bool> stopping{false};
   std::atomic<bool> bus_done{false};  // the bus thread has pushed its last sample

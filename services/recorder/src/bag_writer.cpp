@@ -119,7 +119,7 @@ void BagWriter::write_scene(const RecordedSample& sample) {
   }
 }
 
-void BagWriter::write(const RecordedSample& sample) {
+uint16_t BagWriter::prepare(const RecordedSample& sample) {
   if (!file_) throw RecorderError("the recording is closed");
   if (sample.stream >= streams_.size()) throw RecorderError("unknown stream id " + std::to_string(sample.stream));
   const bool too_big =
@@ -129,9 +129,45 @@ void BagWriter::write(const RecordedSample& sample) {
   if (too_big || too_long) split();
   const uint16_t channel = channel_in_file(sample.stream);
   if (file_first_ns_ < 0) file_first_ns_ = sample.receive_ns;
+  return channel;
+}
+
+void BagWriter::write(const RecordedSample& sample) {
+  const uint16_t channel = prepare(sample);
   write_message(channel, sample, sample.sequence, sample.cdr);
   ++messages_;
   if (scene_) write_scene(sample);
+}
+
+void BagWriter::write_owned(RecordedSample& sample) {
+  // Below this a copy costs less than a piece of its own in the chunk's writev.
+  constexpr size_t kKeptBytes = 64 * 1024;
+  if (scene_ || options_.compression != mcap::Compression::none || sample.cdr.size() < kKeptBytes) {
+    write(sample);
+    return;
+  }
+  const uint16_t channel = prepare(sample);
+  try {
+    file_->write_payload(
+        mcap::MessageView{
+            .channel_id = channel,
+            .sequence = sample.sequence,
+            .log_time = static_cast<uint64_t>(sample.receive_ns),
+            .publish_time = static_cast<uint64_t>(sample.source_ns),
+        },
+        mcap::Payload{.bytes = std::move(sample.cdr), .tag = sample.stream});
+  } catch (const mcap::IoError&) {
+    closed_bytes_ += file_->bytes_written();
+    file_.reset();  // the writer closed itself as far as it could
+    throw;
+  }
+  ++messages_;
+}
+
+void BagWriter::take_released(std::vector<mcap::Payload>& out) {
+  for (mcap::Payload& p : released_) out.push_back(std::move(p));
+  released_.clear();
+  if (file_) file_->take_released(out);
 }
 
 void BagWriter::split() {
@@ -148,6 +184,7 @@ void BagWriter::close() {
   if (!file_) return;
   std::unique_ptr<mcap::Writer> f = std::move(file_);
   f->close();
+  f->take_released(released_);
   closed_bytes_ += f->bytes_written();
 }
 

@@ -9,6 +9,7 @@
 #include "support/temp_dir.hpp"
 
 #include <algorithm>
+#include <set>
 #include <stdexcept>
 
 namespace {
@@ -150,6 +151,42 @@ TEST_P(mcap_roundtrip, EarlyWritebackMakesTheSameFile) {
   EXPECT_EQ(mcap_test::read_all(early), samples);
   EXPECT_GT(mcap::Reader(early).summary().chunk_indexes.size(), 50u);
   EXPECT_TRUE(mcap_test::read_bytes(early) == mcap_test::read_bytes(late));
+}
+
+// Payloads handed over (write_payload) are laid into the file from their own buffers when
+// uncompressed: the same file as written by copy, CRCs included; each comes back once with
+// its tag when its chunk is in the file.
+TEST_P(mcap_roundtrip, GatheredPayloadsMakeTheSameFile) {
+  msk::test_data::TempDir dir("msk-mcap-");
+  std::vector<Sample> samples = mcap_test::make_samples(400, 3, 29, 70'000);
+  const auto copied = dir / "copied.mcap", gathered = dir / "gathered.mcap";
+  const mcap::WriterOptions options{.compression = GetParam(), .chunk_size = 300'000};
+  mcap_test::write_samples(copied, options, samples, 3);
+  mcap::Writer w = mcap_test::write_samples(gathered, options, {}, 3, false);
+  std::vector<mcap::Payload> back;
+  for (size_t i = 0; i < samples.size(); ++i) {
+    const Sample& s = samples[i];
+    // Small payloads copied, large ones handed over, mixed in one chunk.
+    if (i % 3 == 0) {
+      w.write({s.channel_id, s.sequence, s.log_time, s.publish_time, s.data});
+    } else {
+      w.write_payload({s.channel_id, s.sequence, s.log_time, s.publish_time, {}},
+                      mcap::Payload{.bytes = s.data, .tag = static_cast<uint32_t>(i)});
+    }
+    w.take_released(back);
+  }
+  w.close();
+  w.take_released(back);
+  EXPECT_EQ(mcap_test::read_all(gathered), samples);
+  EXPECT_TRUE(mcap_test::read_bytes(gathered) == mcap_test::read_bytes(copied));
+  EXPECT_EQ(mcap::scan(gathered, [](const mcap::Channel&, const mcap::Message&) {}).messages, samples.size());
+  std::set<uint32_t> tags;
+  for (const mcap::Payload& p : back) {
+    EXPECT_TRUE(p.bytes == samples[p.tag].data) << p.tag;
+    tags.insert(p.tag);
+  }
+  EXPECT_EQ(back.size(), samples.size() - (samples.size() + 2) / 3);
+  EXPECT_EQ(tags.size(), back.size());
 }
 
 INSTANTIATE_TEST_SUITE_P(compressions, mcap_roundtrip,

@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -196,6 +197,52 @@ TEST(recorder_bag_writer, FlushPutsTheOpenChunkOnDisk) {
   EXPECT_GT(bag.bytes_written(), before + 5 * 500);
   // The unclosed file already holds the five messages, read by a scan.
   EXPECT_EQ(mcap::scan(path).messages, 5u);
+}
+
+// write_owned keeps large samples' buffers (uncompressed) and copies the rest: the files,
+// split ones included, are those write() makes, and every kept buffer comes back once with
+// its stream, the last ones when the recording closes.
+TEST(recorder_bag_writer, OwnedSamplesMakeTheSameFilesAndTheirBuffersComeBack) {
+  msk::test_data::TempDir dir("msk-recorder-");
+  const auto streams = three_streams();
+  std::vector<RecordedSample> samples;
+  for (size_t i = 0; i < 40; ++i) {
+    const size_t n = i % 4 == 0 ? 500 : 70'000 + i * 1000;  // kept from 64 KB on
+    samples.push_back(recorder_test::sample(static_cast<uint32_t>(i % 3), 1'000'000'000 + static_cast<int64_t>(i),
+                                            static_cast<uint32_t>(i + 1), n));
+  }
+  const auto record = [&](const std::filesystem::path& path, bool owned, std::vector<mcap::Payload>* back) {
+    BagWriter bag(
+        {.path = path, .compression = mcap::Compression::none, .chunk_size = 300'000, .split_bytes = 1u << 20});
+    for (const auto& s : streams) bag.add_stream(s);
+    for (RecordedSample s : samples) {
+      if (!owned) {
+        bag.write(s);
+        continue;
+      }
+      const bool copied = s.cdr.size() < 64 * 1024;
+      bag.write_owned(s);
+      EXPECT_EQ(s.cdr.empty(), !copied);
+      bag.take_released(*back);
+    }
+    bag.close();
+    if (back != nullptr) bag.take_released(*back);
+    return bag.files();
+  };
+  std::vector<mcap::Payload> back;
+  const auto copied = record(dir / "copied.mcap", false, nullptr);
+  const auto owned = record(dir / "owned.mcap", true, &back);
+  ASSERT_EQ(copied.size(), owned.size());
+  EXPECT_GT(owned.size(), 1u);
+  for (size_t f = 0; f < owned.size(); ++f)
+    EXPECT_TRUE(recorder_test::read_bytes(owned[f]) == recorder_test::read_bytes(copied[f])) << owned[f];
+  EXPECT_EQ(back.size(), 30u);
+  for (const mcap::Payload& p : back) {
+    const auto same =
+        std::find_if(samples.begin(), samples.end(), [&](const RecordedSample& s) { return s.cdr == p.bytes; });
+    ASSERT_NE(same, samples.end());
+    EXPECT_EQ(same->stream, p.tag);
+  }
 }
 
 }  // namespace

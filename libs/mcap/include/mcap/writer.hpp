@@ -21,6 +21,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <vector>
 
 namespace mcap {
 
@@ -44,6 +45,13 @@ struct WriterOptions {
   /// Full chunks compressed at once, each on a thread of its own (written in order): one
   /// core's zstd is slower than a recorder's input on a 2-core machine.
   unsigned chunk_threads = 2;
+};
+
+/// A message's data handed to the writer to keep (Writer::write_payload), with a tag of the
+/// caller's that comes back with it.
+struct Payload {
+  std::vector<std::byte> bytes;
+  uint32_t tag = 0;
 };
 
 /// An MCAP file being written. Valid once constructed; close() (or the destructor) writes
@@ -71,6 +79,14 @@ class Writer {
   /// \throws std::invalid_argument for an unknown channel; IoError, DiskFullError (the file
   /// is then closed, valid up to the last complete chunk; further calls throw std::logic_error).
   void write(const MessageView& message);
+  /// As write(), with `payload` as the message's data (message.data is not read). Uncompressed,
+  /// the chunk's writev takes the bytes from the payload itself instead of a copy in the
+  /// chunk; the payload then comes back through take_released() once its chunk is in the file
+  /// (compressed: at once, the bytes copied as by write()).
+  void write_payload(const MessageView& message, Payload&& payload);
+  /// The payloads of write_payload() done with, moved to `out` (appended). Thread-safe
+  /// against the writer's own threads; call from the writing thread.
+  void take_released(std::vector<Payload>& out);
   /// Adds a Metadata record (written at once, indexed in the summary).
   void write_metadata(const Metadata& metadata);
   /// Writes the open chunk now (e.g. on a timer, so a crash loses at most that much time).

@@ -58,6 +58,13 @@ class BagWriter {
   /// \throws mcap::IoError, mcap::DiskFullError (the recording is then closed, valid up to its
   /// last complete chunk); RecorderError after close().
   void write(const RecordedSample& sample);
+  /// As write(), but a large sample's bytes may be kept instead of copied (uncompressed
+  /// files without the scene: the file takes them from the buffer itself, moved out of
+  /// `sample.cdr`); the buffer then comes back through take_released() once on disk, tagged
+  /// with the sample's stream. A sample whose `cdr` still has its buffer was copied.
+  void write_owned(RecordedSample& sample);
+  /// The buffers write_owned() kept and the files are done with, moved to `out` (appended).
+  void take_released(std::vector<mcap::Payload>& out);
   /// Closes the current file (summary and footer) and opens the next.
   void split();
   /// Writes the open chunk to disk.
@@ -83,12 +90,15 @@ class BagWriter {
   uint16_t schema_in_file(const std::string& type_name);
   void write_message(uint16_t channel, const RecordedSample& sample, uint32_t sequence,
                      std::span<const std::byte> data);
+  /// Splits when a limit is passed; the sample's channel in the open file.
+  uint16_t prepare(const RecordedSample& sample);
   void write_scene(const RecordedSample& sample);
 
   BagOptions options_;
   std::vector<StreamInfo> streams_;
   std::vector<std::filesystem::path> files_;
   std::unique_ptr<mcap::Writer> file_;
+  std::vector<mcap::Payload> released_;             // from files closed since the last take_released()
   std::vector<int32_t> channel_of_stream_;          // in the open file, -1 when not written yet
   std::map<std::string, uint16_t> schema_of_type_;  // in the open file
   uint64_t closed_bytes_ = 0;
