@@ -63,13 +63,35 @@ TEST_P(Untyped, RecordedBytesReplayIntoTypedReader) {
   EXPECT_EQ(back->info.source_stamp_ns, 42'000'000'000);
 }
 
+// try_take_into takes into the caller's buffer where it is large enough (a recorder's
+// buffers go round): the same memory holds each sample's own bytes, on either vendor.
+TEST_P(Untyped, TakeIntoReusesTheCallersBuffer) {
+  const auto qos = bus::keep_all(bus::qos_for(bus::QosProfile::stream));
+  bus::Writer<MuscleDefinition> writer(writer_side(), "reuse/muscles", qos);
+  bus::UntypedReader reused(reader_side(), "reuse/muscles", "msk::MuscleDefinition", qos);
+  bus::UntypedReader fresh(reader_side(), "reuse/muscles", "msk::MuscleDefinition", qos);
+  ASSERT_TRUE(writer.wait_for_matched(2, kWait));
+  std::vector<std::byte> buffer;
+  buffer.reserve(1 << 20);
+  const std::byte* const memory = buffer.data();
+  for (uint32_t i = 0; i < 5; ++i) {
+    writer.write(msk::wire::testing::make_sample<MuscleDefinition>(i, 2 + 3 * i));
+    bus::SampleInfo info;
+    ASSERT_TRUE(wait_until([&] { return reused.try_take_into(buffer, info); }, kWait)) << "sample " << i;
+    const auto expected = fresh.take(kWait);
+    ASSERT_TRUE(expected.has_value()) << "sample " << i;
+    EXPECT_EQ(buffer.data(), memory) << "sample " << i;
+    EXPECT_TRUE(buffer == expected->cdr) << "sample " << i;
+  }
+}
+
 TEST_P(Untyped, GarbageBytesAreRejectedAndWriterKeepsWorking) {
   const auto qos = bus::qos_for(bus::QosProfile::model);
   bus::UntypedWriter replay(writer_side(), "model/info", "msk::ModelInfo", qos);
   bus::Reader<msk::wire::ModelInfo> reader(reader_side(), "model/info", qos);
   ASSERT_TRUE(replay.wait_for_matched(1, kWait));
   // A string length pointing far past the end of the buffer.
-  const std::vector<std::byte> garbage{std::byte{0}, std::byte{1}, std::byte{0}, std::byte{0},
+  const std::vector<std::byte> garbage{std::byte{0},    std::byte{1},    std::byte{0},    std::byte{0},
                                        std::byte{0xff}, std::byte{0xff}, std::byte{0xff}, std::byte{0x7f}};
   EXPECT_THROW(replay.write(garbage, bus::now_ns()), bus::SampleError);
   EXPECT_THROW(replay.write(std::span<const std::byte>(garbage.data(), 2), bus::now_ns()), bus::SampleError);

@@ -58,10 +58,20 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
   }
 
   bool take_serialized(std::vector<std::byte>& cdr, SampleInfo& info) override {
-    Taken t;
-    if (!take_one(t, info)) return false;
-    cdr = std::move(std::get<RawSample>(t).cdr);
-    return true;
+    std::unique_lock lock(spill_mutex_, std::defer_lock);
+    if (!lock_for_take(lock)) return false;
+    if (!spilled_.empty()) {
+      cdr = std::move(std::get<RawSample>(spilled_.front().sample).cdr);
+      info = spilled_.front().info;
+      spilled_.pop_front();
+      return true;
+    }
+    // Deserialized into the caller's buffer (RawPubSubType assigns into it), so a recorder's
+    // buffers are reused instead of one allocated, faulted in and freed per sample.
+    RawSample raw{std::move(cdr)};
+    const bool taken = take_into(&raw, info);
+    cdr = std::move(raw.cdr);
+    return taken;
   }
 
   size_t matched_count() const override {
@@ -97,16 +107,21 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
     }
   }
 
-  /// The oldest sample: spilled ones were taken from the history before anything still in it.
-  bool take_one(Taken& out, SampleInfo& info) {
-    std::unique_lock lock(spill_mutex_, std::defer_lock);
+  /// Locks `lock` (on spill_mutex_) for a take; false when that would risk a deadlock.
+  bool lock_for_take(std::unique_lock<std::mutex>& lock) {
     if (t_listening == this) {
       // An inline callback holds the reader lock: waiting here could deadlock with a
       // consumer on another thread that holds spill_mutex_ and waits for that lock.
-      if (!lock.try_lock()) return false;
-    } else {
-      lock.lock();
+      return lock.try_lock();
     }
+    lock.lock();
+    return true;
+  }
+
+  /// The oldest sample: spilled ones were taken from the history before anything still in it.
+  bool take_one(Taken& out, SampleInfo& info) {
+    std::unique_lock lock(spill_mutex_, std::defer_lock);
+    if (!lock_for_take(lock)) return false;
     if (!spilled_.empty()) {
       out = std::move(spilled_.front().sample);
       info = spilled_.front().info;
