@@ -18,6 +18,11 @@ if(BUILD_TESTING OR MSK_BUILD_TESTS)
   # Checks that the bench runs and prints valid JSON lines; no timing thresholds.
   add_test(NAME bench_bus_quick
            COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json_lines.py
-                   $<TARGET_FILE:msk-bench-bus> --quick --secure --rounds 2)
+                   $<TARGET_FILE:msk-bench-bus> --quick --secure)
   set_tests_properties(bench_bus_quick PROPERTIES TIMEOUT 120 LABELS bench)
+  # Two rounds of ddsperf and our round trips, with the ratio's spread (Cyclone's pair only).
+  add_test(NAME bench_bus_rounds
+           COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_json_lines.py
+                   $<TARGET_FILE:msk-bench-bus> --quick --rounds 2 --vendors cyclonedds --no-throughput)
+  set_tests_properties(bench_bus_rounds PROPERTIES TIMEOUT 120 LABELS bench)
 endif()
