@@ -2,7 +2,7 @@ cmake_minimum_required(VERSION 3.25)
 project(msk_pipeline VERSION 0.1.0 LANGUAGES C CXX)
 
 # Patient-specific fibre-based muscle modelling pipeline on a DDS bus.
-# See ../shared/DESIGN.md for the architecture and README.md for the commands.
+# See docs/architecture.md for the architecture and README.md for the commands.
 
 option(MSK_WITH_CYCLONE "Build the Eclipse Cyclone DDS backend" ON)
 option(MSK_WITH_FASTDDS "Build the eProsima Fast DDS backend" ON)

@@ -1,4 +1,4 @@
-# Benchmarks: one JSON object per line on stdout (DESIGN.md "Performance").
+# Benchmarks: one JSON object per line on stdout (docs/benchmarks.md).
 # Run them with scripts/bench <suite>; CI runs each in --quick mode as a correctness test.
 add_subdirectory(bus)
 add_subdirectory(mesh_io)

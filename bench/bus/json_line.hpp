@@ -1,5 +1,5 @@
 #pragma once
-/// \file One benchmark result as a single-line JSON object (DESIGN.md "Performance").
+/// \file One benchmark result as a single-line JSON object (docs/benchmarks.md).
 #include <cstdint>
 #include <optional>
 #include <string>

@@ -150,7 +150,7 @@ link_packets() {  # link_packets NS IFACE rx|tx
 }
 
 # Fast DDS writer -> volatile Cyclone reader: start-up loss of the first frame (vendor
-# behaviour, see shared/notes/dds-interop.md "Start-up loss"). The demo publisher writes as soon
+# behaviour, see docs/interop.md, "Start-up loss"). The demo publisher writes as soon
 # as *its* side has matched the reader; if frame 0 reaches Cyclone before Cyclone has processed
 # the Fast DDS writer's SEDP publication, Cyclone drops it (data from an unknown writer), and
 # when it then matches the writer its volatile reader starts the stream at the next sample it

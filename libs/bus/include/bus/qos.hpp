@@ -1,5 +1,5 @@
 #pragma once
-/// \file The QoS of every topic role, kept in one place (DESIGN.md "QoS by role").
+/// \file The QoS of every topic role, kept in one place (docs/topics.md, "QoS profiles").
 #include <chrono>
 #include <cstdint>
 
@@ -18,7 +18,7 @@ enum class Durability { volatile_, transient_local };
 enum class Ownership { shared, exclusive };
 
 /// The resolved policies both backends apply. Durability is always set explicitly
-/// because the vendors' defaults differ (see shared/notes/dds-interop.md).
+/// because the vendors' defaults differ (see docs/interop.md).
 struct QosSettings {
   Reliability reliability = Reliability::reliable;
   Durability durability = Durability::volatile_;

@@ -1,5 +1,5 @@
 #pragma once
-/// \file The product's topic names, in one place (DESIGN.md, "Data flow and topics"); each
+/// \file The product's topic names, in one place (docs/topics.md); each
 /// node names the ones it uses in its own `topics` namespace. The model's parts (model/*) are
 /// in model/model_bus.hpp, beside their assembly.
 

@@ -27,7 +27,7 @@ std::vector<Vendor> available_vendors();
 
 /// The Cyclone DDS XML fragment every Cyclone participant of the bus runs with (large
 /// socket receive buffers, a deep writer history cache: what 540 KB - 4 MB samples to and
-/// from Fast DDS need, see shared/notes/dds-interop.md). Tools that run Cyclone outside
+/// from Fast DDS need, see docs/interop.md). Tools that run Cyclone outside
 /// the bus (the ddsperf reference in bench/) use it to measure under the same settings.
 std::string_view cyclone_interop_tuning_xml() noexcept;
 
