@@ -1,7 +1,7 @@
 #pragma once
 /// \file Hot standby by DDS exclusive ownership (docs/architecture.md, "Several hosts, shards
-/// and failover"). The replicas of a failover group (a fusion, a wrapping shard, a fibres shard on several hosts) all process
-/// every frame and publish it; each writes with its participant's ownership strength and
+/// and failover"). The replicas of a failover group (a fusion, a wrapping shard, a fibres
+/// shard on several hosts) all process every frame and publish it; each writes with its participant's ownership strength and
 /// liveliness lease (bus::StreamSettings), so readers take each instance from the strongest
 /// live replica. Readers move to the standby only once the dead primary's lease has run out,
 /// and drop what the standby wrote before that; so each replica keeps what it wrote for a
