@@ -1,14 +1,14 @@
 #pragma once
 /// \file Hot standby by DDS exclusive ownership (docs/architecture.md, "Several hosts, shards
-/// and failover"). The replicas of a failover group (a fusion, a wrapping shard, a fibres
-/// shard on several hosts) all process every frame and publish it; each writes with its
-/// participant's ownership strength and liveliness lease (bus::StreamSettings), so readers
-/// take each instance from the strongest live replica. Readers move to the standby only once the dead primary's lease has run out,
-/// and drop what the standby wrote before that; so each replica keeps what it wrote for a
-/// while, and a replica that takes the group over resends what came after the previous
-/// owner's last claimed frame. Each replica claims (status/failover) its strength and newest
-/// frame every 50 ms; a peer whose claims stop for a lease is gone, as its data writers are
-/// for the data readers, so every replica names the same owner as the readers do: the
+/// and failover"). The replicas of a failover group (a fusion, a wrapping shard, a fibres shard
+/// on several hosts) all process every frame and publish it; each writes with its participant's
+/// ownership strength and liveliness lease (bus::StreamSettings), so readers take each instance
+/// from the strongest live replica. Readers move to the standby only once the dead primary's
+/// lease has run out, and drop what the standby wrote before that; so each replica keeps what
+/// it wrote for a while, and a replica that takes the group over resends what came after the
+/// previous owner's last claimed frame. Each replica claims (status/failover) its strength and
+/// newest frame every 50 ms; a peer whose claims stop for a lease is gone, as its data writers
+/// are for the data readers, so every replica names the same owner as the readers do: the
 /// strongest live one. (The claims go with shared ownership: a Fast DDS reader does not apply
 /// ownership between a local and a remote writer.)
 #include <runtime/frame_gaps.hpp>
