@@ -143,12 +143,7 @@ TEST_P(RecorderFeatures, ReusedBuffersKeepEachSampleItsOwnBytes) {
   ASSERT_TRUE(tap.wait_for(kSamples, kWait)) << tap.count();
   ASSERT_TRUE(recorder.wait_for_written(kSamples, kWait)) << recorder.counters().written;
   recorder.stop();
-  msk::recorder::testing::ByteLog recorded;
-  read_recording(recorder.files(), [&](const PlaybackSample& s) {
-    recorded.add(s.stream->topic, s.stream->writer, s.message->data, static_cast<int64_t>(s.message->log_time), false,
-                 static_cast<int64_t>(s.message->publish_time));
-    return true;
-  });
+  const auto recorded = msk::recorder::testing::recorded_log(recorder.files());
   EXPECT_EQ(recorded.total(), kSamples);
   EXPECT_TRUE(recorded.same_streams_as(tap.log())) << recorded.difference(tap.log());
 }
@@ -184,12 +179,7 @@ TEST_P(RecorderFeatures, LargeSamplesLaidIntoTheFileFromTheirOwnBuffers) {
   ASSERT_TRUE(recorder.wait_for_written(kSamples, kWait)) << recorder.counters().written;
   recorder.stop();
   EXPECT_FALSE(recorder.error().has_value());
-  msk::recorder::testing::ByteLog recorded;
-  read_recording(recorder.files(), [&](const PlaybackSample& s) {
-    recorded.add(s.stream->topic, s.stream->writer, s.message->data, static_cast<int64_t>(s.message->log_time), false,
-                 static_cast<int64_t>(s.message->publish_time));
-    return true;
-  });
+  const auto recorded = msk::recorder::testing::recorded_log(recorder.files());
   EXPECT_EQ(recorded.total(), kSamples);
   EXPECT_TRUE(recorded.same_streams_as(tap.log())) << recorded.difference(tap.log());
   EXPECT_EQ(mcap::scan(recorder.files().front(), [](const mcap::Channel&, const mcap::Message&) {}).messages, kSamples);

@@ -22,24 +22,12 @@ using namespace msk::testing;
 using namespace msk::recorder;
 using msk::recorder::testing::ByteLog;
 using msk::recorder::testing::Publishers;
+using msk::recorder::testing::recorded_log;
 using msk::recorder::testing::Tap;
 
 using RecorderOnBus = BusPairTest;
 
 constexpr int kRounds = 12;
-
-/// The recorded messages per (topic, writer), from the file.
-ByteLog recorded_log(const std::vector<std::filesystem::path>& files, std::vector<int64_t>* log_times = nullptr) {
-  ByteLog log;
-  read_recording(files, [&](const PlaybackSample& s) {
-    log.add(s.stream->topic, s.stream->writer, s.message->data, static_cast<int64_t>(s.message->log_time),
-            s.stream->qos.durability == bus::Durability::transient_local,
-            static_cast<int64_t>(s.message->publish_time));
-    if (log_times) log_times->push_back(static_cast<int64_t>(s.message->log_time));
-    return true;
-  });
-  return log;
-}
 
 TEST_P(RecorderOnBus, EveryTypeRecordedAndReplayedByteForByte) {
   msk::test_data::TempDir dir("recorder");

@@ -4,6 +4,7 @@
 #include <harness/bus_fixture.hpp>
 
 #include <bus/untyped.hpp>
+#include <recorder/recording.hpp>
 #include <bus/waitset.hpp>
 #include <bus/writer.hpp>
 #include <wire/testing.hpp>
@@ -11,6 +12,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -258,5 +260,19 @@ class Tap {
   std::atomic<bool> stop_{false};
   std::thread thread_;
 };
+
+/// The recorded messages per (topic, writer), read back from the files; their log times in
+/// file order into `log_times` when given.
+inline ByteLog recorded_log(const std::vector<std::filesystem::path>& files, std::vector<int64_t>* log_times = nullptr) {
+  ByteLog log;
+  read_recording(files, [&](const PlaybackSample& s) {
+    log.add(s.stream->topic, s.stream->writer, s.message->data, static_cast<int64_t>(s.message->log_time),
+            s.stream->qos.durability == bus::Durability::transient_local,
+            static_cast<int64_t>(s.message->publish_time));
+    if (log_times) log_times->push_back(static_cast<int64_t>(s.message->log_time));
+    return true;
+  });
+  return log;
+}
 
 }  // namespace msk::recorder::testing

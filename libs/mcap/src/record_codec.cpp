@@ -60,24 +60,28 @@ void put_channel(Builder& b, const Channel& c) {
   b.end_record(r);
 }
 
-void put_message(Builder& b, const MessageView& m) {
+namespace {
+
+/// A Message record's fields before its data; returns the record's handle.
+size_t begin_message(Builder& b, const MessageView& m) {
   const size_t r = b.begin_record(Op::message);
   b.u16(m.channel_id);
   b.u32(m.sequence);
   b.u64(m.log_time);
   b.u64(m.publish_time);
+  return r;
+}
+
+}  // namespace
+
+void put_message(Builder& b, const MessageView& m) {
+  const size_t r = begin_message(b, m);
   b.raw(m.data);
   b.end_record(r);
 }
 
 void put_message_head(Builder& b, const MessageView& m, uint64_t data_size) {
-  const size_t r = b.begin_record(Op::message);
-  b.u16(m.channel_id);
-  b.u32(m.sequence);
-  b.u64(m.log_time);
-  b.u64(m.publish_time);
-  const uint64_t length = b.size() - r - kRecordPrefix + data_size;
-  for (int i = 0; i < 8; ++i) b.bytes()[r + 1 + i] = std::byte(static_cast<uint8_t>(length >> (8 * i)));
+  b.end_record(begin_message(b, m), data_size);
 }
 
 void put_chunk_head(Builder& b, const ChunkRecord& c, uint64_t records_size) {
@@ -88,10 +92,7 @@ void put_chunk_head(Builder& b, const ChunkRecord& c, uint64_t records_size) {
   b.u32(c.uncompressed_crc);
   b.string(c.compression);
   b.u64(records_size);
-  b.end_record(r);
-  // The length covers the records that follow in the file, not in `b`.
-  const uint64_t length = b.size() - r - kRecordPrefix + records_size;
-  for (int i = 0; i < 8; ++i) b.bytes()[r + 1 + i] = std::byte(static_cast<uint8_t>(length >> (8 * i)));
+  b.end_record(r, records_size);  // the records follow in the file, not in `b`
 }
 
 void put_message_index(Builder& b, uint16_t channel_id, const MessageIndexEntries& entries) {

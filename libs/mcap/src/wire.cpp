@@ -67,8 +67,8 @@ size_t Builder::begin_record(Op op) {
   return at;
 }
 
-void Builder::end_record(size_t handle) {
-  const uint64_t length = buf_.size() - handle - kRecordPrefix;
+void Builder::end_record(size_t handle, uint64_t trailing) {
+  const uint64_t length = buf_.size() - handle - kRecordPrefix + trailing;
   for (int i = 0; i < 8; ++i) buf_[handle + 1 + i] = std::byte(static_cast<uint8_t>(length >> (8 * i)));
 }
 

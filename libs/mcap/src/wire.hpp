@@ -84,8 +84,9 @@ class Builder {
   void string_map(const std::map<std::string, std::string>& m);
   /// Starts a record; returns the handle end_record() takes.
   size_t begin_record(Op op);
-  /// Patches the content length of the record begun at `handle`.
-  void end_record(size_t handle);
+  /// Patches the content length of the record begun at `handle`: what this builder holds
+  /// after it, plus `trailing` bytes of the record that follow in the file, not here.
+  void end_record(size_t handle, uint64_t trailing = 0);
 
  private:
   void le(uint64_t v, int n) {
