@@ -3,10 +3,7 @@
 # domain and every test its own partition.
 include(GoogleTest)
 
-add_library(msk_test_harness STATIC harness/src/bus_fixture.cpp)
-target_include_directories(msk_test_harness PUBLIC harness/include)
-target_link_libraries(msk_test_harness PUBLIC msk::bus msk::process GTest::gtest PRIVATE msk_warnings)
-target_compile_definitions(msk_test_harness PRIVATE MSK_DEPLOY_DIR="${PROJECT_SOURCE_DIR}/deploy")
+add_subdirectory(harness)
 
 add_executable(msk-wire-echo tools/wire_echo.cpp)
 target_link_libraries(msk-wire-echo PRIVATE msk::bus msk_warnings)
@@ -47,6 +44,7 @@ target_include_directories(recorder_features_test PRIVATE ${CMAKE_CURRENT_SOURCE
 msk_integration_test(viewer_bridge_test msk_viewer_node msk::model)
 msk_integration_test(runtime_status_test msk::runtime)
 msk_integration_test(security_test msk::deploy_security msk::process)
+msk_integration_test(bus_ownership_test msk::deploy_security)
 add_executable(msk-secure-peer tools/secure_peer.cpp)
 target_link_libraries(msk-secure-peer PRIVATE msk::bus msk_warnings)
 target_compile_definitions(security_test PRIVATE MSK_SECURE_PEER="$<TARGET_FILE:msk-secure-peer>")

@@ -50,6 +50,12 @@ class TakeBuffer {
   void* sample_;
 };
 
+/// Drops the reference a serdata holds (and with the last one, the sertype it keeps alive).
+struct SerdataUnref {
+  void operator()(ddsi_serdata* sd) const noexcept { ddsi_serdata_unref(sd); }
+};
+using SerdataRef = std::unique_ptr<ddsi_serdata, SerdataUnref>;
+
 Entity make_topic(dds_entity_t participant, const TypeSupport& type, const std::string& name) {
   return Entity(dds_create_topic(participant, ops_of(type).descriptor, name.c_str(), nullptr, nullptr),
                 "create topic '" + name + "' of type " + type.type_name);
@@ -93,11 +99,6 @@ class CycloneWriter final : public detail::WriterBackend {
     check(dds_forwardcdr(writer_.get(), sd), "write serialized on", topic_name_);
   }
 
-  ~CycloneWriter() override {
-    writer_.reset();
-    if (sertype_ != nullptr) ddsi_serdata_unref(sertype_);
-  }
-
   size_t matched_count() const override {
     dds_publication_matched_status_t st{};
     check(dds_get_publication_matched_status(writer_.get(), &st), "publication matched status");
@@ -106,7 +107,7 @@ class CycloneWriter final : public detail::WriterBackend {
 
   /// Finds the sertype serialized writes wrap their bytes in (once).
   void prepare_serialized() {
-    if (sertype_ == nullptr) sertype_ = probe_sertype();
+    if (!sertype_) sertype_ = probe_sertype();
   }
 
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
@@ -134,7 +135,7 @@ class CycloneWriter final : public detail::WriterBackend {
   /// foreign bytes in a serdata needs. A private probe topic of the same type (same
   /// descriptor, so the domain shares one sertype) yields one serdata whose type is it;
   /// holding that serdata keeps the sertype alive.
-  ddsi_serdata* probe_sertype() {
+  SerdataRef probe_sertype() {
     const std::string name = "msk_sertype_probe_" + std::to_string(reinterpret_cast<uintptr_t>(this));
     dds_entity_t participant = dds_get_participant(writer_.get());
     Entity topic(dds_create_topic(participant, ops_of(type_).descriptor, name.c_str(), nullptr, nullptr),
@@ -151,7 +152,7 @@ class CycloneWriter final : public detail::WriterBackend {
     dds_sample_info_t si;
     if (check(dds_takecdr(reader.get(), &sd, 1, &si, 0), "take sertype probe") != 1 || sd == nullptr)
       throw VendorError("Cyclone DDS: sertype probe for " + std::string(type_.type_name) + " returned no sample", -1);
-    return sd;
+    return SerdataRef(sd);
   }
 
   const TypeSupport& type_;
@@ -159,7 +160,7 @@ class CycloneWriter final : public detail::WriterBackend {
   Entity topic_;
   std::mutex scratch_mutex_;
   CSample scratch_;                  // the C sample of a write, reused so a write allocates nothing for it
-  ddsi_serdata* sertype_ = nullptr;  // a serdata of this type, held for its sertype
+  SerdataRef sertype_;  // a serdata of this type, held for its sertype; released after writer_
   Entity writer_;
 };
 

@@ -1,6 +1,7 @@
 #pragma once
 // Fast DDS implementation of the backend interface.
 #include "check.hpp"
+#include "handles.hpp"
 #include "type_ops.hpp"
 
 #include <bus/detail/backend.hpp>
@@ -60,12 +61,13 @@ class FastddsParticipant final : public detail::ParticipantBackend {
   /// Registers the type (generated or raw) once and returns the topic, created once.
   dds::Topic* topic_for(const TypeSupport& type, const std::string& name, detail::EndpointMode mode);
 
-  DiscoveryListener listener_;
-  dds::DomainParticipant* participant_ = nullptr;
-  dds::Publisher* publisher_ = nullptr;
-  dds::Subscriber* subscriber_ = nullptr;
+  DiscoveryListener listener_;  // before participant_: outlives it
+  ParticipantHandle participant_;
+  Child<dds::DomainParticipant, dds::Publisher> publisher_;
+  Child<dds::DomainParticipant, dds::Subscriber> subscriber_;  // creates its readers disabled
   std::mutex mutex_;
   std::map<std::string, detail::EndpointMode> registered_;  // type name -> how it was registered
+  std::map<std::string, Child<dds::DomainParticipant, dds::Topic>> topics_;  // by name, under mutex_
 };
 
 /// The bus QoS `s` on the publisher's default writer QoS, with the interop settings.

@@ -121,17 +121,15 @@ class FastddsWriter final : public detail::WriterBackend {
  public:
   FastddsWriter(dds::Publisher* publisher, dds::Topic* topic, const TypeSupport& type, const QosSettings& qos,
                 detail::EndpointMode mode)
-      : publisher_(publisher),
-        type_(type),
+      : type_(type),
         topic_name_(topic->get_name()),
         scratch_(*type.fastdds),
         pacer_(paced(qos)) {
-    writer_ =
-        check_created(publisher->create_datawriter(topic, writer_qos(publisher, qos)), "create writer on", topic_name_);
+    writer_ = own(publisher, publisher->create_datawriter(topic, writer_qos(publisher, qos)), "create writer on",
+                  topic_name_);
     type_support_ = writer_->get_type();
     if (mode == detail::EndpointMode::serialized) validator_ = std::make_unique<RawPubSubType>(*type.fastdds);
   }
-  ~FastddsWriter() override { publisher_->delete_datawriter(writer_); }
 
   void write(const void* sample, int64_t stamp) override {
     std::lock_guard lock(mutex_);
@@ -162,20 +160,22 @@ class FastddsWriter final : public detail::WriterBackend {
     const auto ms = timeout.count();
     const ReturnCode_t rc = writer_->wait_for_acknowledgments(
         eprosima::fastrtps::Duration_t(static_cast<int32_t>(ms / 1000), static_cast<uint32_t>(ms % 1000) * 1'000'000u));
-    if (rc == ReturnCode_t::RETCODE_TIMEOUT) return false;
+    // Fast DDS 2.9 answers a wait that ran out with RETCODE_ERROR, not RETCODE_TIMEOUT (its
+    // DataWriterImpl returns ERROR whenever the RTPS writer's wait for all acknowledgements
+    // fails); the writer itself is unharmed, so both mean "not all acknowledged in time".
+    if (rc == ReturnCode_t::RETCODE_TIMEOUT || rc == ReturnCode_t::RETCODE_ERROR) return false;
     check(rc, "wait for acknowledgments");
     return true;
   }
 
  private:
-  dds::Publisher* publisher_;
   const TypeSupport& type_;
   std::string topic_name_;
   std::mutex mutex_;
   FdSample scratch_;  // reused per write so vectors keep their capacity
   Pacer pacer_;       // under mutex_
   std::unique_ptr<RawPubSubType> validator_;
-  dds::DataWriter* writer_ = nullptr;
+  Child<dds::Publisher, dds::DataWriter> writer_;
   dds::TypeSupport type_support_;  // the registered type: sizes samples for the pacer
 };
 

@@ -134,9 +134,9 @@ std::vector<DiscoveredTopic> DiscoveryListener::topics() const {
 
 FastddsParticipant::FastddsParticipant(const ParticipantOptions& options) {
   auto* factory = dds::DomainParticipantFactory::get_instance();
-  participant_ = check_created(
+  participant_.reset(check_created(
       factory->create_participant(options.domain, participant_qos(options), &listener_, dds::StatusMask::none()),
-      "create participant on domain " + std::to_string(options.domain));
+      "create participant on domain " + std::to_string(options.domain)));
   listener_.set_own_prefix(participant_->guid().guidPrefix);
   dds::PublisherQos pub = dds::PUBLISHER_QOS_DEFAULT;
   dds::SubscriberQos sub = dds::SUBSCRIBER_QOS_DEFAULT;
@@ -144,8 +144,11 @@ FastddsParticipant::FastddsParticipant(const ParticipantOptions& options) {
     pub.partition().push_back(options.partition.c_str());
     sub.partition().push_back(options.partition.c_str());
   }
-  publisher_ = check_created(participant_->create_publisher(pub), "create publisher");
-  subscriber_ = check_created(participant_->create_subscriber(sub), "create subscriber");
+  // A reader's listener may be called as soon as the reader is enabled, before
+  // create_datareader has returned it: each reader enables itself once it is whole.
+  sub.entity_factory().autoenable_created_entities = false;
+  publisher_ = own(participant_.get(), participant_->create_publisher(pub), "create publisher");
+  subscriber_ = own(participant_.get(), participant_->create_subscriber(sub), "create subscriber");
 }
 
 std::array<uint8_t, 12> FastddsParticipant::guid_prefix() const {
@@ -155,10 +158,7 @@ std::array<uint8_t, 12> FastddsParticipant::guid_prefix() const {
   return p;
 }
 
-FastddsParticipant::~FastddsParticipant() {
-  participant_->delete_contained_entities();
-  dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
-}
+FastddsParticipant::~FastddsParticipant() = default;
 
 dds::Topic* FastddsParticipant::topic_for(const TypeSupport& type, const std::string& name, detail::EndpointMode mode) {
   if (type.fastdds == nullptr) throw ConfigError(std::string("type ") + type.type_name + " has no Fast DDS support");
@@ -168,36 +168,38 @@ dds::Topic* FastddsParticipant::topic_for(const TypeSupport& type, const std::st
     dds::TypeSupport ts(mode == detail::EndpointMode::typed
                             ? type.fastdds->make_type()
                             : static_cast<dds::TopicDataType*>(new RawPubSubType(*type.fastdds)));
-    check(ts.register_type(participant_), std::string("register type ") + type.type_name);
+    check(ts.register_type(participant_.get()), std::string("register type ") + type.type_name);
     registered_.emplace(type.type_name, mode);
   } else if (reg->second != mode) {
     throw ConfigError(std::string("type ") + type.type_name +
                       " is already used by this Fast DDS participant in the other (typed/serialized) mode; use a "
                       "separate participant");
   }
-  if (auto* existing = participant_->lookup_topicdescription(name)) {
-    if (existing->get_type_name() != type.type_name)
-      throw TypeMismatchError("topic '" + name + "' already has type '" + existing->get_type_name() + "', not '" +
-                              type.type_name + "'");
-    return static_cast<dds::Topic*>(existing);
+  if (auto existing = topics_.find(name); existing != topics_.end()) {
+    const std::string& type_name = existing->second->get_type_name();
+    if (type_name != type.type_name)
+      throw TypeMismatchError("topic '" + name + "' already has type '" + type_name + "', not '" + type.type_name +
+                              "'");
+    return existing->second.get();
   }
+  auto topic = own(participant_.get(), participant_->create_topic(name, type.type_name, dds::TOPIC_QOS_DEFAULT),
+                   "create topic", name);
   listener_.add_local(name, type.type_name);
-  return check_created(participant_->create_topic(name, type.type_name, dds::TOPIC_QOS_DEFAULT),
-                       "create topic '" + name + "'");
+  return topics_.emplace(name, std::move(topic)).first->second.get();
 }
 
 std::unique_ptr<detail::WriterBackend> FastddsParticipant::create_writer(const TypeSupport& type,
                                                                          const std::string& topic,
                                                                          const QosSettings& qos,
                                                                          detail::EndpointMode mode) {
-  return make_writer(publisher_, topic_for(type, topic, mode), type, qos, mode);
+  return make_writer(publisher_.get(), topic_for(type, topic, mode), type, qos, mode);
 }
 
 std::unique_ptr<detail::ReaderBackend> FastddsParticipant::create_reader(const TypeSupport& type,
                                                                          const std::string& topic,
                                                                          const QosSettings& qos,
                                                                          detail::EndpointMode mode) {
-  return make_reader(subscriber_, topic_for(type, topic, mode), type, qos, mode);
+  return make_reader(subscriber_.get(), topic_for(type, topic, mode), type, qos, mode);
 }
 
 }  // namespace bus::fastdds

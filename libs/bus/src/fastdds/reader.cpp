@@ -41,13 +41,10 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
  public:
   FastddsReader(dds::Subscriber* subscriber, dds::Topic* topic, const TypeSupport& type, const dds::DataReaderQos& qos,
                 bool keep_all, detail::EndpointMode mode)
-      : subscriber_(subscriber), type_(type), topic_name_(topic->get_name()), spills_(keep_all), mode_(mode) {
-    reader_ = check_created(subscriber->create_datareader(topic, qos, this, dds::StatusMask::data_available()),
-                            "create reader on", topic_name_);
-  }
-  ~FastddsReader() override {
-    reader_->set_listener(nullptr);
-    subscriber_->delete_datareader(reader_);
+      : type_(type), topic_name_(topic->get_name()), spills_(keep_all), mode_(mode) {
+    reader_ = own(subscriber, subscriber->create_datareader(topic, qos, this, dds::StatusMask::data_available()),
+                  "create reader on", topic_name_);
+    check(reader_->enable(), "enable reader on", topic_name_);
   }
 
   bool take(void* sample, SampleInfo& info) override {
@@ -157,14 +154,13 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
     }
   }
 
-  dds::Subscriber* subscriber_;
   const TypeSupport& type_;
   std::string topic_name_;
   const bool spills_;  // keep-all only: a keep-last history must keep dropping its oldest
   const detail::EndpointMode mode_;
   std::mutex spill_mutex_;  // orders takes from spilled_ and from the history
   std::deque<Spilled> spilled_;
-  dds::DataReader* reader_ = nullptr;
+  Child<dds::Subscriber, dds::DataReader> reader_;  // last: deleted first, so no listener call outlives the rest
 };
 
 }  // namespace
