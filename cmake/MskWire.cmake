@@ -10,6 +10,7 @@ set(MSK_IDLGEN ${PROJECT_SOURCE_DIR}/tools/idlgen/msk_idlgen.py)
 
 set(MSK_WIRE_OUTPUTS
   ${MSK_WIRE_GEN_DIR}/wire/wire/types.hpp
+  ${MSK_WIRE_GEN_DIR}/wire/wire/type_supports.hpp
   ${MSK_WIRE_GEN_DIR}/wire/wire/testing.hpp
   ${MSK_WIRE_GEN_DIR}/wire/wire/cdr.hpp
   ${MSK_WIRE_GEN_DIR}/wire/wire_cdr.cpp
@@ -67,3 +68,10 @@ endif()
 
 # One target that owns all generated files, so anything linking msk::bus compiles after them.
 add_custom_target(msk_wire_gen DEPENDS ${MSK_WIRE_OUTPUTS} ${MSK_VENDOR_GEN_OUTPUTS})
+
+# The wire types alone (wire/types.hpp, wire/testing.hpp): plain structs, no bus and no DDS,
+# for the libraries that convert to and from them. msk::bus puts them on the wire.
+add_library(msk_wire INTERFACE)
+add_library(msk::wire ALIAS msk_wire)
+target_include_directories(msk_wire INTERFACE ${MSK_WIRE_GEN_DIR}/wire)
+add_dependencies(msk_wire msk_wire_gen)

@@ -3,7 +3,7 @@
 #include "pipeline.hpp"
 
 #include <fusion/inverse_kinematics_mode.hpp>
-#include <node/fusion_node.hpp>
+#include <fusion_node/fusion_node.hpp>
 #include <scaling/patient_landmarks.hpp>
 
 #include <algorithm>

@@ -8,8 +8,8 @@
 #include <bus/reader.hpp>
 #include <bus/sample_info.hpp>
 #include <fusion/source/motion_source.hpp>
-#include <model/model_bus.hpp>
-#include <node/fusion_node.hpp>
+#include <model_bus/model_bus.hpp>
+#include <fusion_node/fusion_node.hpp>
 #include <process/child_process.hpp>
 #include <wire/types.hpp>
 

@@ -5,7 +5,7 @@
 #include "config.hpp"
 #include "payloads.hpp"
 
-#include <node/recorder_node.hpp>
+#include <recorder_node/recorder_node.hpp>
 #include <recorder/bag_writer.hpp>
 
 #include <mcap/records.hpp>

@@ -6,7 +6,7 @@
 #include "record_bench.hpp"
 #include "stats.hpp"
 
-#include <node/player.hpp>
+#include <recorder_node/player.hpp>
 
 #include <bus/reader.hpp>
 

@@ -2,7 +2,7 @@
 #include "frame_feed.hpp"
 
 #include <bus/sample_info.hpp>
-#include <node/viewer_bridge.hpp>
+#include <viewer_node/viewer_bridge.hpp>
 
 #include <cmath>
 

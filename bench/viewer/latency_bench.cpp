@@ -8,11 +8,11 @@
 
 #include <bus/participant.hpp>
 #include <bus/reader.hpp>
-#include <model/model_bus.hpp>
-#include <node/foxglove_channels.hpp>
-#include <node/viewer_bridge.hpp>
-#include <node/viewer_client.hpp>
-#include <node/viewer_server.hpp>
+#include <model_bus/model_bus.hpp>
+#include <viewer_node/foxglove_channels.hpp>
+#include <viewer_node/viewer_bridge.hpp>
+#include <viewer_node/viewer_client.hpp>
+#include <viewer_node/viewer_server.hpp>
 #include <viewer/message.hpp>
 
 #include <atomic>

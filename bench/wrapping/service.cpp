@@ -10,8 +10,8 @@
 
 #include <bus/sample_info.hpp>
 #include <bus/writer.hpp>
-#include <model/model_bus.hpp>
-#include <node/wrapping_node.hpp>
+#include <model_bus/model_bus.hpp>
+#include <wrapping_node/wrapping_node.hpp>
 
 #include <unistd.h>
 

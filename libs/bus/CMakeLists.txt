@@ -8,10 +8,8 @@ add_library(msk_bus
   ${MSK_WIRE_GEN_DIR}/wire/wire_types.cpp)
 add_library(msk::bus ALIAS msk_bus)
 add_dependencies(msk_bus msk_wire_gen)
-target_include_directories(msk_bus
-  PUBLIC include ${MSK_WIRE_GEN_DIR}/wire
-  PRIVATE src)
-target_link_libraries(msk_bus PUBLIC Threads::Threads msk::security PRIVATE msk_warnings)
+target_include_directories(msk_bus PUBLIC include PRIVATE src)
+target_link_libraries(msk_bus PUBLIC Threads::Threads msk::security msk::wire PRIVATE msk_warnings)
 
 if(MSK_WITH_CYCLONE)
   # Generated C is compiled in its own object library so our warnings do not apply to it.
@@ -54,7 +52,8 @@ endif()
 
 # Fast DDS 2.9.1 itself trips ASan's new-delete-type-mismatch when a DataReader is deleted
 # (the RTPSReader destructor frees a block StatisticsReaderImpl allocated); that check is
-# turned off by default in every binary linking the bus under ASan. Nothing else is.
-if(MSK_SANITIZE MATCHES "address")
+# turned off by default in every binary linking the bus under ASan (the fuzz build is one).
+# Nothing else is.
+if(MSK_FUZZ OR MSK_SANITIZE MATCHES "address")
   target_sources(msk_bus PRIVATE src/asan_defaults.cpp)
 endif()

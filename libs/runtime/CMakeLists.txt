@@ -7,4 +7,4 @@ add_library(msk_runtime src/status.cpp src/run_loop.cpp src/notify.cpp src/frame
   src/worker_priority.cpp src/memory_policy.cpp)
 add_library(msk::runtime ALIAS msk_runtime)
 target_include_directories(msk_runtime PUBLIC include)
-target_link_libraries(msk_runtime PUBLIC msk::bus CLI11::CLI11 PRIVATE msk_warnings)
+target_link_libraries(msk_runtime PUBLIC msk::bus msk::timing CLI11::CLI11 PRIVATE msk_warnings)

@@ -2,7 +2,7 @@
 // into fibres once per model revision, and publishes every muscle's fibres (points, lengths,
 // rest lengths) per frame on muscle/fibres: embedded in the deformed surfaces of muscle/mesh,
 // or (--mode kinematic) blended between the bones of motion/regions.
-#include "node/fibres_node.hpp"
+#include <fibres_node/fibres_node.hpp>
 
 #include <cli/bus_flags.hpp>
 #include <cli/replica_flags.hpp>

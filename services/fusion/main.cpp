@@ -2,8 +2,8 @@
 // publishes region poses and joint centres for every frame; optionally writes the joint
 // coordinates of the run to an OpenSim .mot at exit.
 #include "ik_outputs.hpp"
-#include "node/fusion_flags.hpp"
-#include "node/fusion_node.hpp"
+#include <fusion_node/fusion_flags.hpp>
+#include <fusion_node/fusion_node.hpp>
 
 #include <bus/errors.hpp>
 #include <cli/bus_flags.hpp>

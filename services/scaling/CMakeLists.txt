@@ -25,8 +25,8 @@ target_link_libraries(msk_scaling PUBLIC msk::scaling_inputs msk::model msk::io 
 
 # The node: the library on the bus.
 add_library(msk_scaling_node node/scaling_node.cpp)
-target_include_directories(msk_scaling_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(msk_scaling_node PUBLIC msk::scaling msk::bus msk::model msk::runtime PRIVATE msk_warnings)
+target_include_directories(msk_scaling_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/node/include)
+target_link_libraries(msk_scaling_node PUBLIC msk::scaling msk::bus msk::model_bus msk::runtime PRIVATE msk_warnings)
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-scaling main.cpp cli_inputs.cpp)

@@ -1,7 +1,7 @@
 // msk-scaling: scales an atlas to a patient, writes the model (bundle, VTP) and prints the
 // report; with --publish it stays on the bus as the scaling service.
 #include "cli_inputs.hpp"
-#include "node/scaling_node.hpp"
+#include <scaling_node/scaling_node.hpp>
 
 #include <atlas/bundle.hpp>
 #include <bus/errors.hpp>

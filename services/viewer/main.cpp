@@ -2,8 +2,8 @@
 // on the bus and serves the muscle view to browsers: the page over HTTP, the scene over a
 // WebSocket (PROTOCOL.md). Prints the page's address, then a progress line per second; bad
 // input is logged to stderr and ignored.
-#include "node/viewer_bridge.hpp"
-#include "node/viewer_server.hpp"
+#include <viewer_node/viewer_bridge.hpp>
+#include <viewer_node/viewer_server.hpp>
 
 #include <cli/bus_flags.hpp>
 #include <process/child_process.hpp>

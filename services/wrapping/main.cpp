@@ -1,8 +1,8 @@
 // msk-wrapping: the wrapping service. Follows the patient model and the region poses on the
 // bus, publishes every muscle's wrapped lines of action and deformed surface per frame;
 // optionally writes the deformed surfaces as a VTP series with one .pvd per muscle.
-#include "node/series_writer.hpp"
-#include "node/wrapping_node.hpp"
+#include <wrapping_node/series_writer.hpp>
+#include <wrapping_node/wrapping_node.hpp>
 
 #include <cli/bus_flags.hpp>
 #include <cli/replica_flags.hpp>

@@ -16,19 +16,8 @@ bag="$1" source="$2" repo="$3" domain="$4" validate="${5:-}"
 if [ ! -d "$(dirname "$validate")/node_modules/@mcap/core" ]; then
   npm ci --prefix "$(dirname "$validate")" --no-audit --no-fund
 fi
-work="$(mktemp -d)"
-pids=()
-cleanup() {
-  for p in "${pids[@]}"; do kill -9 "$p" 2>/dev/null || true; done
-  for p in "${pids[@]}"; do wait "$p" 2>/dev/null || true; done
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "msk-bag cli: $*" >&2
-  for f in "$work"/*.out "$work"/*.err; do [ -s "$f" ] && { echo "--- $(basename "$f")" >&2; tail -30 "$f" >&2; }; done
-  exit 1
-}
+test_name="msk-bag cli"
+source "$repo/tests/cli/lib.sh"
 # validate FILE [ARGS]: @mcap/core on FILE (a node hang, seen once in CI, is retried once).
 validate_file() {
   local status=0
@@ -38,8 +27,6 @@ validate_file() {
 }
 cfg="$repo/deploy/cyclonedds/loopback.xml"
 bus=(--vendor cyclone --domain "$domain" --config "$cfg")
-# wait_for COMMAND...: polls the condition for up to 60 s.
-wait_for() { for _ in $(seq 600); do "$@" && return 0; sleep 0.1; done; return 1; }
 messages_of() { sed -n 's/^messages: *\([0-9]*\) in.*/\1/p' "$1"; }
 file_size() { stat -c %s "$1" 2>/dev/null || echo 0; }
 larger_than() { [ "$(file_size "$1")" -gt "$2" ]; }

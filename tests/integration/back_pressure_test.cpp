@@ -12,7 +12,7 @@
 #include <bus/reader.hpp>
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <model/phantom.hpp>
 #include <process/child_process.hpp>
 #include <wire/types.hpp>

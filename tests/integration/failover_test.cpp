@@ -12,7 +12,7 @@
 #include <bus/topics.hpp>
 #include <fusion/source/inputs.hpp>
 #include <fusion/source/motion_source.hpp>
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <model/phantom.hpp>
 #include <process/child_process.hpp>
 #include <wire/types.hpp>

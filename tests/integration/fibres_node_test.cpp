@@ -13,10 +13,10 @@
 
 #include <fibres/decomposition.hpp>
 #include <io/vtp.hpp>
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <model/muscle_share.hpp>
 #include <model/phantom.hpp>
-#include <node/fibres_node.hpp>
+#include <fibres_node/fibres_node.hpp>
 
 #include <gtest/gtest.h>
 

@@ -5,9 +5,9 @@
 // up from transient-local data; bad samples are reported and the stream keeps flowing.
 #include <harness/bus_fixture.hpp>
 
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <model/phantom.hpp>
-#include <node/fusion_node.hpp>
+#include <fusion_node/fusion_node.hpp>
 
 #include <gtest/gtest.h>
 

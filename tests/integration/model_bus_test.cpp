@@ -2,7 +2,7 @@
 // only when complete, across vendors; malformed parts are rejected and reported.
 #include <harness/bus_fixture.hpp>
 
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <model/phantom.hpp>
 #include <model/wire_conversion.hpp>
 

@@ -6,9 +6,9 @@
 #include <recorder/bag_writer.hpp>
 #include <recorder/recording.hpp>
 
-#include <node/player.hpp>
-#include <node/recorder_node.hpp>
-#include <node/topic_readers.hpp>
+#include <recorder_node/player.hpp>
+#include <recorder_node/recorder_node.hpp>
+#include <recorder_node/topic_readers.hpp>
 
 #include <support/temp_dir.hpp>
 

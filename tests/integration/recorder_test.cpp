@@ -5,8 +5,8 @@
 
 #include <recorder/recording.hpp>
 
-#include <node/player.hpp>
-#include <node/recorder_node.hpp>
+#include <recorder_node/player.hpp>
+#include <recorder_node/recorder_node.hpp>
 
 #include <support/temp_dir.hpp>
 

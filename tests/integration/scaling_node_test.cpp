@@ -4,9 +4,9 @@
 // watches status/services. Bad samples are reported, and the node keeps working.
 #include <harness/bus_fixture.hpp>
 
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <model/phantom.hpp>
-#include <node/scaling_node.hpp>
+#include <scaling_node/scaling_node.hpp>
 #include <scaling/phantom_patient.hpp>
 #include <scaling/scaling.hpp>
 

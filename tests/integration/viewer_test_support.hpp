@@ -4,11 +4,11 @@
 // model and of per-frame samples on the writer side's.
 #include <harness/bus_fixture.hpp>
 
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <model/phantom.hpp>
-#include <node/viewer_bridge.hpp>
-#include <node/viewer_client.hpp>
-#include <node/viewer_server.hpp>
+#include <viewer_node/viewer_bridge.hpp>
+#include <viewer_node/viewer_client.hpp>
+#include <viewer_node/viewer_server.hpp>
 #include <viewer/message.hpp>
 
 #include <gtest/gtest.h>

@@ -10,11 +10,11 @@
 #include <io/vtp.hpp>
 #include <model/joint_angles.hpp>
 #include <model/kinematics.hpp>
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <model/muscle_share.hpp>
 #include <model/phantom.hpp>
-#include <node/series_writer.hpp>
-#include <node/wrapping_node.hpp>
+#include <wrapping_node/series_writer.hpp>
+#include <wrapping_node/wrapping_node.hpp>
 #include <wrapping/moment_arms.hpp>
 
 #include <gtest/gtest.h>

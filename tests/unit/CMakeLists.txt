@@ -75,3 +75,16 @@ target_link_libraries(fibres_export_lhdl_test PRIVATE msk::atlas tinyxml2::tinyx
 target_link_libraries(fibres_joint_sweep_lhdl_test PRIVATE msk::atlas msk::io)
 # The LHDL embedded-mode test deforms the muscles with the wrapping service's deformer.
 target_link_libraries(fibres_embedded_lhdl_test PRIVATE msk::atlas msk::io msk::wrapping)
+# The algorithm libraries link no DDS: their unit test binaries, and the fibres' sweep tool,
+# are checked with ldd against a control that links the bus (tests/tools/no_dds_in_link.sh).
+set(MSK_NO_DDS_BINARIES $<TARGET_FILE:msk-fibres-sweep>)
+foreach(lib geometry io security model atlas scaling fusion wrapping fibres kinematics deploy process)
+  file(GLOB tests CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${lib}/*_test.cpp)
+  foreach(src ${tests})
+    get_filename_component(name ${src} NAME_WE)
+    list(APPEND MSK_NO_DDS_BINARIES $<TARGET_FILE:${lib}_${name}>)
+  endforeach()
+endforeach()
+add_test(NAME layers_algorithm_tests_link_no_dds
+         COMMAND bash ${PROJECT_SOURCE_DIR}/tests/tools/no_dds_in_link.sh $<TARGET_FILE:model_bus_test>
+                 ${MSK_NO_DDS_BINARIES})

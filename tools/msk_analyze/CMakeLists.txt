@@ -10,7 +10,7 @@ target_link_libraries(msk_analysis PUBLIC msk::io PRIVATE msk::recorder msk::wir
 find_package(CLI11 REQUIRED)
 add_executable(msk-analyze main.cpp run_summary.cpp analysis_deployment.cpp pipeline_run.cpp in_process_run.cpp)
 find_package(nlohmann_json 3 REQUIRED)
-target_link_libraries(msk-analyze PRIVATE msk_analysis msk::recorder msk::cli msk_launch_node msk_deploy_proto msk::model msk::process msk::motion_source msk::wire_cdr
+target_link_libraries(msk-analyze PRIVATE msk_analysis msk::recorder msk::cli msk_launch_node msk_deploy_proto msk::model_bus msk::process msk::motion_source msk::wire_cdr
   msk::io msk_fusion_flags msk_fusion_node msk_wrapping_node msk_fibres_node msk_recorder_node msk_scaling_node msk_model_sources
   nlohmann_json::nlohmann_json msk_warnings)
 msk_program(msk-analyze)

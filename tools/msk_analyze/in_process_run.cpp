@@ -2,15 +2,15 @@
 
 #include <fusion/source/inputs.hpp>
 #include <fusion/source/motion_source.hpp>
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <model/phantom.hpp>
 #include <model_sources/model_source.hpp>
-#include <node/fibres_node.hpp>
-#include <node/fusion_flags.hpp>
-#include <node/fusion_node.hpp>
-#include <node/recorder_node.hpp>
-#include <node/scaling_node.hpp>
-#include <node/wrapping_node.hpp>
+#include <fibres_node/fibres_node.hpp>
+#include <fusion_node/fusion_flags.hpp>
+#include <fusion_node/fusion_node.hpp>
+#include <recorder_node/recorder_node.hpp>
+#include <scaling_node/scaling_node.hpp>
+#include <wrapping_node/wrapping_node.hpp>
 #include <scaling/phantom_patient.hpp>
 
 #include <CLI/CLI.hpp>

@@ -4,7 +4,7 @@
 
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <process/child_process.hpp>
 
 #include <algorithm>

@@ -3,7 +3,7 @@
 add_library(msk_launch src/supervisor.cpp src/table.cpp)
 add_library(msk::launch ALIAS msk_launch)
 target_include_directories(msk_launch PUBLIC include)
-target_link_libraries(msk_launch PUBLIC msk::deploy PRIVATE msk_warnings)
+target_link_libraries(msk_launch PUBLIC msk::deploy msk::timing PRIVATE msk_warnings)
 
 add_library(msk_launch_node node/status_monitor.cpp)
 target_include_directories(msk_launch_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,6 +6,6 @@ target_link_libraries(msk_model_sources PUBLIC msk::model PRIVATE msk::atlas msk
 
 find_package(CLI11 REQUIRED)
 add_executable(msk-model main.cpp inspect.cpp publish.cpp receive.cpp)
-target_link_libraries(msk-model PRIVATE msk_model_sources msk::atlas msk::model msk::io msk::geometry msk::bus msk::cli msk::runtime msk_warnings)
+target_link_libraries(msk-model PRIVATE msk_model_sources msk::atlas msk::model_bus msk::io msk::geometry msk::bus msk::cli msk::runtime msk_warnings)
 
 msk_program(msk-model)

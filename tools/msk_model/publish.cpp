@@ -1,6 +1,6 @@
 #include "publish.hpp"
 
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <runtime/run_loop.hpp>
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #include "receive.hpp"
 
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 
 #include <chrono>
 #include <cstdio>

@@ -54,15 +54,15 @@ void check_keys(const TypeSupport& type, const void* sample, const std::string& 
                       " characters; the wire allows at most " + std::to_string(type.max_key_length));
 }
 
-bool wait_for_count(const std::function<size_t()>& count, size_t n, std::chrono::milliseconds timeout) {
-  // Matched counts change on vendor discovery threads; a short poll is cheaper than
-  // wiring a listener per endpoint and is only used while setting up.
+bool wait_for_count(const Signal& changed, const std::function<size_t()>& count, size_t n,
+                    std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
-  while (count() < n) {
-    if (std::chrono::steady_clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  for (;;) {
+    // The generation is read before the count, so a change between the two wakes the wait.
+    const uint64_t seen = changed.generation();
+    if (count() >= n) return true;
+    if (!changed.wait_past(seen, deadline)) return count() >= n;
   }
-  return true;
 }
 
 }  // namespace detail
@@ -163,7 +163,7 @@ std::vector<std::string> Participant::wait_for_topic(const std::string& topic,
       if (t.topic == topic) types.push_back(t.type_name);
     return types.empty() ? size_t{0} : size_t{1};
   };
-  detail::wait_for_count(found, 1, timeout);
+  detail::wait_for_count(*backend_->discovery_signal(), found, 1, timeout);
   return types;
 }
 

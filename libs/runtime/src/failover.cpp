@@ -38,7 +38,7 @@ const char* to_string(FailoverState state) noexcept {
 
 FailoverRole::FailoverRole(const bus::Participant& participant, FailoverOptions options, Clock clock)
     : options_(std::move(options)),
-      clock_(clock ? std::move(clock) : Clock([] { return std::chrono::steady_clock::now(); })),
+      clock_(timing::or_steady(std::move(clock))),
       service_(instance_name(options_.group.empty() ? "service" : options_.group)),
       host_(bus::host_name()),
       strength_(participant.options().streams.ownership_strength) {

@@ -89,7 +89,10 @@ void LastFrameFile::store(uint64_t frame, size_t readers) noexcept {
 }
 
 ResumeGate::ResumeGate(std::optional<size_t> readers, std::chrono::milliseconds limit, Clock clock)
-    : readers_(readers.value_or(0)), deadline_(clock() + limit), clock_(std::move(clock)), open_(readers_ == 0) {}
+    : readers_(readers.value_or(0)),
+      clock_(timing::or_steady(std::move(clock))),
+      deadline_(clock_() + limit),
+      open_(readers_ == 0) {}
 
 bool ResumeGate::open(size_t matched) {
   if (!open_ && (matched >= readers_ || clock_() >= deadline_)) open_ = true;

@@ -62,7 +62,7 @@ StatusPublisher::StatusPublisher(const bus::Participant& participant, const std:
     : service_(instance_name(service)),
       host_(bus::host_name()),
       period_(period),
-      clock_(clock ? std::move(clock) : Clock([] { return std::chrono::steady_clock::now(); })),
+      clock_(timing::or_steady(std::move(clock))),
       writer_(participant, bus::topics::status, bus::QosProfile::status) {}
 
 bool StatusPublisher::update(const StatusReport& report) {

@@ -1,4 +1,4 @@
-#include "basis_cache.hpp"
+#include <fibres_node/basis_cache.hpp>
 
 #include <iterator>
 #include <utility>

@@ -1,4 +1,4 @@
-#include "fibre_series_writer.hpp"
+#include <fibres_node/fibre_series_writer.hpp>
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "fibre_worker.hpp"
+#include <fibres_node/fibre_worker.hpp>
 
 #include <runtime/worker_priority.hpp>
 

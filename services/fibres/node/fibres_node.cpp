@@ -1,4 +1,4 @@
-#include "fibres_node.hpp"
+#include <fibres_node/fibres_node.hpp>
 
 #include <model/joint_angles.hpp>
 #include <runtime/drain.hpp>

@@ -1,4 +1,4 @@
-#include "fibres_options.hpp"
+#include <fibres_node/fibres_options.hpp>
 
 #include <limits>
 #include <stdexcept>

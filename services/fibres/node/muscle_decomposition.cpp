@@ -1,4 +1,4 @@
-#include "muscle_decomposition.hpp"
+#include <fibres_node/muscle_decomposition.hpp>
 
 #include <algorithm>
 #include <array>

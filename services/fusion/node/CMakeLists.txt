@@ -1,7 +1,7 @@
 # The fusion node (the library on the bus) and the thin main.
 add_library(msk_fusion_node fusion_node.cpp fusion_wire.cpp)
-target_include_directories(msk_fusion_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(msk_fusion_node PUBLIC msk::fusion msk::bus msk::model msk::runtime PRIVATE msk_warnings)
+target_include_directories(msk_fusion_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(msk_fusion_node PUBLIC msk::fusion msk::bus msk::model_bus msk::runtime PRIVATE msk_warnings)
 
 # msk-fusion's options, for its main and for programs that run the node in their own process.
 find_package(CLI11 REQUIRED)

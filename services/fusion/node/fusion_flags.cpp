@@ -1,4 +1,4 @@
-#include "fusion_flags.hpp"
+#include <fusion_node/fusion_flags.hpp>
 
 #include <io/marker_file.hpp>
 #include <scaling/patient_landmarks.hpp>

@@ -1,4 +1,4 @@
-#include "fusion_node.hpp"
+#include <fusion_node/fusion_node.hpp>
 
 #include <runtime/drain.hpp>
 

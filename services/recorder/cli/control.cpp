@@ -1,7 +1,7 @@
 // msk-bag control: sends one command on recorder/control.
 #include "verbs.hpp"
 
-#include "node/recorder_node.hpp"
+#include <recorder_node/recorder_node.hpp>
 
 #include <bus/writer.hpp>
 #include <wire/types.hpp>

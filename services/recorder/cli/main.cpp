@@ -2,7 +2,7 @@
 // and filter recording files. `msk-bag <verb> --help` lists each verb's options.
 #include "verbs.hpp"
 
-#include <node/recorder_node.hpp>
+#include <recorder_node/recorder_node.hpp>
 
 #include <csignal>
 #include <cstdio>

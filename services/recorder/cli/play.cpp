@@ -1,7 +1,7 @@
 // msk-bag play: a recording back onto a domain.
 #include "verbs.hpp"
 
-#include "node/player.hpp"
+#include <recorder_node/player.hpp>
 
 #include <recorder/recording.hpp>
 

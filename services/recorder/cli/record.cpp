@@ -1,7 +1,7 @@
 // msk-bag record: the recorder until SIGINT/SIGTERM, --seconds, --max-messages or a "stop" command.
 #include "verbs.hpp"
 
-#include "node/recorder_node.hpp"
+#include <recorder_node/recorder_node.hpp>
 
 #include <mcap/records.hpp>
 

@@ -1,4 +1,4 @@
-#include "player.hpp"
+#include <recorder_node/player.hpp>
 
 #include <recorder/scene.hpp>
 

@@ -218,12 +218,8 @@ bool Recorder::wait_for_written(uint64_t n, std::chrono::milliseconds timeout) c
 }
 
 bool Recorder::wait_for_topics(uint64_t n, std::chrono::milliseconds timeout) const {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (s_->readers.topics() < n) {
-    if (std::chrono::steady_clock::now() >= until) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return true;
+  std::unique_lock lock(s_->mutex);
+  return s_->progress.wait_for(lock, timeout, [&] { return s_->readers.topics() >= n; });
 }
 
 }  // namespace msk::recorder

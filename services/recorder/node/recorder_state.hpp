@@ -1,9 +1,9 @@
 #pragma once
 /// \file The recorder's private state: the bus thread (discovery, taking, control, status)
 /// and the disk thread (file or snapshot window), joined by the sample queue.
-#include "recorder_node.hpp"
-#include "sample_queue.hpp"
-#include "topic_readers.hpp"
+#include <recorder_node/recorder_node.hpp>
+#include <recorder_node/sample_queue.hpp>
+#include <recorder_node/topic_readers.hpp>
 
 #include <recorder/snapshot_buffer.hpp>
 

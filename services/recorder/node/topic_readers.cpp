@@ -1,4 +1,4 @@
-#include "topic_readers.hpp"
+#include <recorder_node/topic_readers.hpp>
 
 #include <bus/errors.hpp>
 #include <bus/type_support.hpp>

@@ -1,4 +1,4 @@
-#include "scaling_node.hpp"
+#include <scaling_node/scaling_node.hpp>
 
 #include <chrono>
 #include <cmath>

@@ -3,8 +3,8 @@
 find_package(Boost 1.74 REQUIRED)
 add_library(msk_viewer_node viewer_bridge.cpp viewer_server.cpp websocket_session.cpp static_files.cpp
   viewer_client.cpp foxglove_channels.cpp foxglove_session.cpp)
-target_include_directories(msk_viewer_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(msk_viewer_node PUBLIC msk::viewer msk::bus msk::model msk::runtime msk::recorder msk::wire_cdr
+target_include_directories(msk_viewer_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(msk_viewer_node PUBLIC msk::viewer msk::bus msk::model_bus msk::runtime msk::recorder msk::wire_cdr
   Boost::headers Threads::Threads PRIVATE msk_warnings)
 
 find_package(CLI11 REQUIRED)

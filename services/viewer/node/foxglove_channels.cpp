@@ -1,9 +1,9 @@
-#include "foxglove_channels.hpp"
+#include <viewer_node/foxglove_channels.hpp>
 
 #include <bus/topics.hpp>
 #include <bus/type_support.hpp>
 #include <cdr/stream.hpp>
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <recorder/stream.hpp>
 
 #include <array>

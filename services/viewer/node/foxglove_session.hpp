@@ -6,8 +6,8 @@
 // and the newest message of each is sent next, so a slow client gets newer frames and nothing
 // queues up. A client message that is not JSON or not a known operation is answered with a
 // status message, logged and counted; the connection stays. Private to the server.
-#include "foxglove_channels.hpp"
-#include "server_state.hpp"
+#include <viewer_node/foxglove_channels.hpp>
+#include <viewer_node/server_state.hpp>
 
 #include <boost/beast/core/flat_buffer.hpp>
 #include <boost/beast/core/tcp_stream.hpp>

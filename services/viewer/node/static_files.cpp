@@ -1,5 +1,5 @@
 // The page's files: request targets resolved inside the web root, with their content types.
-#include "server_state.hpp"
+#include <viewer_node/server_state.hpp>
 
 #include <fstream>
 #include <map>

@@ -1,5 +1,5 @@
 // The bridge's bus side: model, marker set and per-frame topics into the scene.
-#include "viewer_bridge.hpp"
+#include <viewer_node/viewer_bridge.hpp>
 
 #include <bus/sample_info.hpp>
 #include <model/wire_conversion.hpp>

@@ -1,5 +1,5 @@
 // The bridge's WebSocket client (Boost.Beast) with a reading thread.
-#include "viewer_client.hpp"
+#include <viewer_node/viewer_client.hpp>
 
 #include <bus/sample_info.hpp>
 

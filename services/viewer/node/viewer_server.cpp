@@ -1,5 +1,5 @@
 // The server: the listener, HTTP requests (files, /status.json, the upgrade to /ws) and notify.
-#include "viewer_server.hpp"
+#include <viewer_node/viewer_server.hpp>
 
 #include "foxglove_session.hpp"
 #include "websocket_session.hpp"

@@ -3,7 +3,7 @@
 // each composed from the newest scene when the previous write completed; its text commands
 // (pause, resume, model, rate N) read meanwhile; frames at most at the browser's rate, the
 // items that change meanwhile gathered into the next one. Private to the server.
-#include "server_state.hpp"
+#include <viewer_node/server_state.hpp>
 
 #include <boost/asio/steady_timer.hpp>
 #include <boost/beast/core/flat_buffer.hpp>

@@ -12,7 +12,7 @@ void ProblemLog::report(const std::string& kind, const std::string& message) {
   auto& k = kinds_[kind];
   ++k.count;
   last_ = message;
-  const auto now = std::chrono::steady_clock::now();
+  const auto now = clock_();
   if (now - k.window > std::chrono::seconds(1)) {
     k.window = now;
     k.in_window = 0;
@@ -28,7 +28,7 @@ std::vector<std::string> ProblemLog::take() {
   std::lock_guard lock(mutex_);
   std::vector<std::string> out(lines_.begin(), lines_.end());
   lines_.clear();
-  const auto now = std::chrono::steady_clock::now();
+  const auto now = clock_();
   for (auto& [name, k] : kinds_) {
     // Once per window of the kind, so a steady stream of bad samples gives a line a second.
     if (k.unlogged == 0 || now - k.window < std::chrono::seconds(1)) continue;

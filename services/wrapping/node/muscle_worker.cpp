@@ -1,4 +1,4 @@
-#include "muscle_worker.hpp"
+#include <wrapping_node/muscle_worker.hpp>
 
 #include <runtime/worker_priority.hpp>
 

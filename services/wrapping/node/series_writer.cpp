@@ -1,4 +1,4 @@
-#include "series_writer.hpp"
+#include <wrapping_node/series_writer.hpp>
 
 #include <runtime/worker_priority.hpp>
 

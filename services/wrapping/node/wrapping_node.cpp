@@ -1,4 +1,4 @@
-#include "wrapping_node.hpp"
+#include <wrapping_node/wrapping_node.hpp>
 
 #include <wrapping/neighbours.hpp>
 

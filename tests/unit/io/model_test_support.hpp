@@ -15,6 +15,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 
 namespace msk::io::model_test {
 
@@ -84,5 +85,40 @@ inline std::string expect_parse_error(const std::function<void()>& fn, const std
   ADD_FAILURE() << "expected ParseError for " << file << ", nothing was thrown";
   return {};
 }
+
+/// A malformed-input corpus of one reader: `parse` reads bytes as the file `name`.
+class MalformedCorpus {
+ public:
+  using Parse = std::function<void(std::span<const std::byte>, const std::string&)>;
+  MalformedCorpus(Parse parse, std::string name) : parse_(std::move(parse)), name_(std::move(name)) {}
+  const std::string& name() const { return name_; }
+  /// Expects `text` to be refused with a ParseError naming the file, at `line` when nonzero,
+  /// with `contains` in its message when given.
+  void expect_error_at(const std::string& text, uint64_t line = 0, const char* contains = nullptr) const {
+    const std::string message = expect_parse_error([&] { parse_(bytes_of(text), name_); }, name_, line);
+    if (contains != nullptr) {
+      EXPECT_NE(message.find(contains), std::string::npos) << message;
+    }
+  }
+
+ private:
+  Parse parse_;
+  std::string name_;
+};
+
+/// A fixture holding the text of one dataset file, read in SetUp; fails when it is absent.
+class DatasetText : public ::testing::Test {
+ protected:
+  explicit DatasetText(std::string relative) : relative_(std::move(relative)) {}
+  void SetUp() override {
+    const auto path = data_file(relative_);
+    if (path.empty()) GTEST_FAIL() << "MSK_DATA_ROOT unset or " << relative_ << " missing";
+    text_ = slurp(path);
+  }
+  std::string text_;
+
+ private:
+  std::string relative_;
+};
 
 }  // namespace msk::io::model_test

@@ -16,21 +16,16 @@ using model_test::replace_first;
 
 constexpr const char* kName = "corpus.osim";
 
+const model_test::MalformedCorpus kCorpus([](std::span<const std::byte> b, const std::string& n) { (void)parse_osim(b, n); },
+                                         kName);
+
 void expect_error_at(const std::string& text, uint64_t line, const char* contains = nullptr) {
-  const std::string message = expect_parse_error([&] { (void)parse_osim(bytes_of(text), kName); }, kName, line);
-  if (contains != nullptr) {
-    EXPECT_NE(message.find(contains), std::string::npos) << message;
-  }
+  kCorpus.expect_error_at(text, line, contains);
 }
 
-class OsimMalformedLhdl : public ::testing::Test {
+class OsimMalformedLhdl : public model_test::DatasetText {
  protected:
-  void SetUp() override {
-    const auto path = model_test::data_file("lhdl-hip/LHDL_hip_r.osim");
-    if (path.empty()) GTEST_FAIL() << "MSK_DATA_ROOT unset";
-    text_ = model_test::slurp(path);
-  }
-  std::string text_;
+  OsimMalformedLhdl() : DatasetText("lhdl-hip/LHDL_hip_r.osim") {}
 };
 
 TEST_F(OsimMalformedLhdl, Truncated) {

@@ -3,6 +3,8 @@
 // line once the kind's window is over; last() is the newest message whether kept or not.
 #include <viewer/problem_log.hpp>
 
+#include <timing/clock.hpp>
+
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -15,7 +17,8 @@ namespace {
 
 using msk::viewer::ProblemLog;
 
-void wait_out_the_window() { std::this_thread::sleep_for(std::chrono::milliseconds(1100)); }
+// The windows are timed by a manual clock: the test moves it past a window, never sleeps.
+void wait_out_the_window(msk::timing::ManualClock& clock) { clock.advance(std::chrono::milliseconds(1100)); }
 
 bool is_summary(const std::string& line) { return line.rfind("... and ", 0) == 0; }
 
@@ -27,7 +30,8 @@ TEST(viewer_problem_log, EmptyAtFirst) {
 }
 
 TEST(viewer_problem_log, CountsEveryReportAndKeepsABurstPerKind) {
-  ProblemLog log(3);
+  msk::timing::ManualClock clock;
+  ProblemLog log(3, clock.clock());
   for (int i = 0; i < 10; ++i) log.report("bad sample", "bad " + std::to_string(i));
   log.report("browser message", "garbage 0");
   log.report("browser message", "garbage 1");
@@ -44,13 +48,14 @@ TEST(viewer_problem_log, CountsEveryReportAndKeepsABurstPerKind) {
   EXPECT_TRUE(log.take().empty()) << "take() empties the log";
 
   // Still within the same second: the burst is spent, so new reports are only counted.
+  clock.advance(std::chrono::milliseconds(900));
   log.report("bad sample", "bad 10");
   log.report("bad sample", "bad 11");
   EXPECT_EQ(log.last(), "bad 11") << "last() is the newest message even when not kept";
   EXPECT_TRUE(log.take().empty());
   EXPECT_EQ(log.counts().at("bad sample"), 12u);
 
-  wait_out_the_window();
+  wait_out_the_window(clock);
   const auto summary = log.take();
   ASSERT_EQ(summary.size(), 1u) << ::testing::PrintToString(summary);
   EXPECT_EQ(summary[0].rfind("... and 9 more", 0), 0u) << summary[0];
@@ -66,14 +71,15 @@ TEST(viewer_problem_log, CountsEveryReportAndKeepsABurstPerKind) {
 }
 
 TEST(viewer_problem_log, DefaultBurstIsFiveAndZeroKeepsNothing) {
-  ProblemLog five, zero(0);
+  msk::timing::ManualClock clock;
+  ProblemLog five(5, clock.clock()), zero(0, clock.clock());
   for (int i = 0; i < 8; ++i) five.report("k", std::to_string(i));
   zero.report("k", "x");
   zero.report("k", "y");
   EXPECT_EQ(zero.last(), "y");
   EXPECT_EQ(five.take(), (std::vector<std::string>{"0", "1", "2", "3", "4"}));
   EXPECT_TRUE(zero.take().empty());
-  wait_out_the_window();
+  wait_out_the_window(clock);
   auto lines = five.take();
   ASSERT_EQ(lines.size(), 1u) << ::testing::PrintToString(lines);
   EXPECT_EQ(lines[0].rfind("... and 3 more", 0), 0u) << lines[0];
@@ -83,7 +89,8 @@ TEST(viewer_problem_log, DefaultBurstIsFiveAndZeroKeepsNothing) {
 }
 
 TEST(viewer_problem_log, ReportsFromManyThreadsAreAllCounted) {
-  ProblemLog log(1);
+  msk::timing::ManualClock clock;
+  ProblemLog log(1, clock.clock());
   std::vector<std::thread> threads;
   for (int t = 0; t < 4; ++t)
     threads.emplace_back([&log, t] {
@@ -94,7 +101,7 @@ TEST(viewer_problem_log, ReportsFromManyThreadsAreAllCounted) {
   EXPECT_EQ(log.counts().at("even"), 2000u);
   // Every report is either a kept line or, once the windows are over, in a summary.
   auto lines = log.take();
-  wait_out_the_window();
+  wait_out_the_window(clock);
   const auto later = log.take();
   lines.insert(lines.end(), later.begin(), later.end());
   uint64_t kept = 0, summed = 0;

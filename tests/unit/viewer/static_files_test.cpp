@@ -2,7 +2,7 @@
 // "/dir/" as index.html, the query string and fragment stripped, the content type from the
 // extension; targets with "..", a backslash or a NUL, without a leading slash, or naming a
 // missing file or a directory serve nothing.
-#include <node/server_state.hpp>
+#include <viewer_node/server_state.hpp>
 
 #include <gtest/gtest.h>
 

@@ -38,7 +38,7 @@ const char* to_string(ProcessState state) noexcept {
 }
 
 Supervisor::Supervisor(std::vector<const deploy::ServiceSpec*> services, Clock clock)
-    : clock_(clock ? std::move(clock) : Clock([] { return std::chrono::steady_clock::now(); })) {
+    : clock_(timing::or_steady(std::move(clock))) {
   const auto now = clock_();
   for (const auto* spec : services)
     services_.push_back({.spec = spec, .message = "waiting for its dependencies", .since = now});

@@ -125,8 +125,11 @@ namespace detail {
 void check_topic_type(const Participant& participant, const std::string& topic, const std::string& type_name);
 /// Throws SampleError naming the topic when a string key of `sample` is longer than the wire allows.
 void check_keys(const TypeSupport& type, const void* sample, const std::string& topic);
-/// Polls `count()` until it reaches `n` or the timeout passes.
-bool wait_for_count(const std::function<size_t()>& count, size_t n, std::chrono::milliseconds timeout);
+class Signal;
+/// Waits until `count()` reaches `n` or the timeout passes, looking again each time `changed`
+/// is raised (the vendor's matched or discovery listener); true if it reached `n`.
+bool wait_for_count(const Signal& changed, const std::function<size_t()>& count, size_t n,
+                    std::chrono::milliseconds timeout);
 }  // namespace detail
 
 }  // namespace bus

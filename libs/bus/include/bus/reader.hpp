@@ -83,7 +83,7 @@ class Reader {
   size_t matched() const { return impl_->matched_count(); }
   /// Waits until at least `n` writers are matched; false on timeout.
   bool wait_for_matched(size_t n, std::chrono::milliseconds timeout) const {
-    return detail::wait_for_count([this] { return impl_->matched_count(); }, n, timeout);
+    return detail::wait_for_count(*impl_->matched_signal(), [this] { return impl_->matched_count(); }, n, timeout);
   }
   const std::string& topic() const noexcept { return topic_; }
   /// The signal raised when data arrives (for WaitSet).

@@ -1,7 +1,7 @@
 #pragma once
 /// \file The product's topic names, in one place (docs/topics.md); each
 /// node names the ones it uses in its own `topics` namespace. The model's parts (model/*) are
-/// in model/model_bus.hpp, beside their assembly.
+/// in model_bus/model_bus.hpp, beside their assembly.
 
 namespace bus::topics {
 

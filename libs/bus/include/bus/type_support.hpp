@@ -39,3 +39,7 @@ std::string_view idl_file_text(std::string_view file) noexcept;
 const TypeSupport* find_type_support(std::string_view type_name) noexcept;
 
 }  // namespace bus
+
+// The specialisations for the contract's topic types, declared before any use instantiates
+// type_support<T>() (the wire types themselves, wire/types.hpp, know nothing of the bus).
+#include <wire/type_supports.hpp>

@@ -63,7 +63,7 @@ class Writer {
   size_t matched() const { return impl_->matched_count(); }
   /// Waits until at least `n` readers are matched; false on timeout.
   bool wait_for_matched(size_t n, std::chrono::milliseconds timeout) const {
-    return detail::wait_for_count([this] { return impl_->matched_count(); }, n, timeout);
+    return detail::wait_for_count(*impl_->matched_signal(), [this] { return impl_->matched_count(); }, n, timeout);
   }
   /// Waits until every matched reliable reader acknowledged every sample written (before a
   /// short-lived writer goes away); false on timeout. \throws VendorError.

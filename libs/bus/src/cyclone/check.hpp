@@ -36,6 +36,20 @@ class Entity {
   dds_entity_t handle_ = 0;
 };
 
+/// An owned listener; Cyclone copies it into each entity it is given to.
+class Listener {
+ public:
+  /// A listener whose callbacks get `arg`.
+  explicit Listener(void* arg) : listener_(dds_create_listener(arg)) {}
+  ~Listener() { dds_delete_listener(listener_); }
+  Listener(const Listener&) = delete;
+  Listener& operator=(const Listener&) = delete;
+  dds_listener_t* get() const noexcept { return listener_; }
+
+ private:
+  dds_listener_t* listener_;
+};
+
 /// An owned QoS object.
 class Qos {
  public:

@@ -71,8 +71,12 @@ class CycloneWriter final : public detail::WriterBackend {
         scratch_(ops_of(type).c_sample_size) {
     Qos qos;
     apply_endpoint_qos(qos.get(), settings);
-    writer_ =
-        Entity(dds_create_writer(publisher, topic_.get(), qos.get(), nullptr), "create writer on '" + topic + "'");
+    Listener listener(static_cast<detail::WriterBackend*>(this));
+    dds_lset_publication_matched(listener.get(), [](dds_entity_t, const dds_publication_matched_status_t, void* arg) {
+      static_cast<detail::WriterBackend*>(arg)->matched_signal()->notify();
+    });
+    writer_ = Entity(dds_create_writer(publisher, topic_.get(), qos.get(), listener.get()),
+                     "create writer on '" + topic + "'");
   }
 
   void write(const void* sample, int64_t stamp) override {
@@ -171,11 +175,16 @@ class CycloneReader final : public detail::ReaderBackend {
       : type_(type), topic_name_(topic), topic_(make_topic(participant, type, topic)), take_buffer_(type) {
     Qos qos;
     apply_endpoint_qos(qos.get(), settings);
-    dds_listener_t* listener = dds_create_listener(signal_.get());
-    dds_lset_data_available(listener, [](dds_entity_t, void* arg) { static_cast<detail::Signal*>(arg)->notify(); });
-    const dds_entity_t r = dds_create_reader(subscriber, topic_.get(), qos.get(), listener);
-    dds_delete_listener(listener);
-    reader_ = Entity(r, "create reader on '" + topic + "'");
+    // The listener's argument is this backend's base, whole before the reader exists.
+    Listener listener(static_cast<detail::ReaderBackend*>(this));
+    dds_lset_data_available(listener.get(), [](dds_entity_t, void* arg) {
+      static_cast<detail::ReaderBackend*>(arg)->signal()->notify();
+    });
+    dds_lset_subscription_matched(listener.get(), [](dds_entity_t, const dds_subscription_matched_status_t, void* arg) {
+      static_cast<detail::ReaderBackend*>(arg)->matched_signal()->notify();
+    });
+    reader_ = Entity(dds_create_reader(subscriber, topic_.get(), qos.get(), listener.get()),
+                     "create reader on '" + topic + "'");
   }
 
   bool take(void* sample, SampleInfo& info) override {

@@ -88,11 +88,14 @@ CycloneParticipant::CycloneParticipant(const ParticipantOptions& options)
   publisher_ = Entity(dds_create_publisher(participant_.get(), group.get(), nullptr), "create publisher");
   subscriber_ = Entity(dds_create_subscriber(participant_.get(), group.get(), nullptr), "create subscriber");
   check(dds_get_guid(participant_.get(), &own_guid_), "participant GUID");
+  // Discovery data raises the discovery signal; the samples are taken when asked for.
+  Listener listener(discovery_.get());
+  dds_lset_data_available(listener.get(), [](dds_entity_t, void* arg) { static_cast<detail::Signal*>(arg)->notify(); });
   builtin_publications_ =
-      Entity(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, nullptr),
+      Entity(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSPUBLICATION, nullptr, listener.get()),
              "create DCPSPublication reader");
   builtin_subscriptions_ =
-      Entity(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, nullptr),
+      Entity(dds_create_reader(participant_.get(), DDS_BUILTIN_TOPIC_DCPSSUBSCRIPTION, nullptr, listener.get()),
              "create DCPSSubscription reader");
 }
 

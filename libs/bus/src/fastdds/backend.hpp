@@ -9,6 +9,7 @@
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -27,6 +28,8 @@ namespace dds = eprosima::fastdds::dds;
 /// Records the topics of every writer and reader discovered on the domain.
 class DiscoveryListener final : public dds::DomainParticipantListener {
  public:
+  /// `changed` is raised after every discovery callback.
+  explicit DiscoveryListener(std::shared_ptr<detail::Signal> changed) : changed_(std::move(changed)) {}
   void on_publisher_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override;
   void on_subscriber_discovery(dds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override;
   std::vector<DiscoveredTopic> topics() const;
@@ -36,6 +39,8 @@ class DiscoveryListener final : public dds::DomainParticipantListener {
   void add_local(const std::string& topic, const std::string& type);
 
  private:
+  void record_writer(eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info);
+  std::shared_ptr<detail::Signal> changed_;
   mutable std::mutex mutex_;
   std::map<std::string, DiscoveredTopic> endpoints_;  // by endpoint GUID text
   std::vector<DiscoveredTopic> local_;
@@ -61,7 +66,7 @@ class FastddsParticipant final : public detail::ParticipantBackend {
   /// Registers the type (generated or raw) once and returns the topic, created once.
   dds::Topic* topic_for(const TypeSupport& type, const std::string& name, detail::EndpointMode mode);
 
-  DiscoveryListener listener_;  // before participant_: outlives it
+  DiscoveryListener listener_{discovery_};  // before participant_: outlives it
   ParticipantHandle participant_;
   Child<dds::DomainParticipant, dds::Publisher> publisher_;
   Child<dds::DomainParticipant, dds::Subscriber> subscriber_;  // creates its readers disabled

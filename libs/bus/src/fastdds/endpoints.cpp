@@ -117,7 +117,7 @@ eprosima::fastrtps::Time_t to_time(int64_t ns) {
                                     static_cast<uint32_t>(ns % 1'000'000'000));
 }
 
-class FastddsWriter final : public detail::WriterBackend {
+class FastddsWriter final : public detail::WriterBackend, private dds::DataWriterListener {
  public:
   FastddsWriter(dds::Publisher* publisher, dds::Topic* topic, const TypeSupport& type, const QosSettings& qos,
                 detail::EndpointMode mode)
@@ -125,8 +125,10 @@ class FastddsWriter final : public detail::WriterBackend {
         topic_name_(topic->get_name()),
         scratch_(*type.fastdds),
         pacer_(paced(qos)) {
-    writer_ = own(publisher, publisher->create_datawriter(topic, writer_qos(publisher, qos)), "create writer on",
-                  topic_name_);
+    writer_ = own(publisher,
+                  publisher->create_datawriter(topic, writer_qos(publisher, qos), this,
+                                               dds::StatusMask::publication_matched()),
+                  "create writer on", topic_name_);
     type_support_ = writer_->get_type();
     if (mode == detail::EndpointMode::serialized) validator_ = std::make_unique<RawPubSubType>(*type.fastdds);
   }
@@ -169,6 +171,8 @@ class FastddsWriter final : public detail::WriterBackend {
   }
 
  private:
+  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus&) override { matched_->notify(); }
+
   const TypeSupport& type_;
   std::string topic_name_;
   std::mutex mutex_;

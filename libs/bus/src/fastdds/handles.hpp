@@ -24,7 +24,10 @@ namespace dds = eprosima::fastdds::dds;
 inline void release(dds::DomainParticipant* parent, dds::Publisher* e) noexcept { parent->delete_publisher(e); }
 inline void release(dds::DomainParticipant* parent, dds::Subscriber* e) noexcept { parent->delete_subscriber(e); }
 inline void release(dds::DomainParticipant* parent, dds::Topic* e) noexcept { parent->delete_topic(e); }
-inline void release(dds::Publisher* parent, dds::DataWriter* e) noexcept { parent->delete_datawriter(e); }
+inline void release(dds::Publisher* parent, dds::DataWriter* e) noexcept {
+  e->set_listener(nullptr);
+  parent->delete_datawriter(e);
+}
 inline void release(dds::Subscriber* parent, dds::DataReader* e) noexcept {
   // No listener call may start on an entity that is being deleted.
   e->set_listener(nullptr);

@@ -71,6 +71,11 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
 
 void DiscoveryListener::on_publisher_discovery(dds::DomainParticipant*,
                                                eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
+  record_writer(std::move(info));
+  changed_->notify();
+}
+
+void DiscoveryListener::record_writer(eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
   using S = eprosima::fastrtps::rtps::WriterDiscoveryInfo::DISCOVERY_STATUS;
   std::lock_guard lock(mutex_);
   const std::string key = guid_text(info.info.guid());
@@ -111,17 +116,23 @@ std::vector<DiscoveredWriter> DiscoveryListener::writers() const {
 void DiscoveryListener::on_subscriber_discovery(dds::DomainParticipant*,
                                                 eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) {
   using S = eprosima::fastrtps::rtps::ReaderDiscoveryInfo::DISCOVERY_STATUS;
-  std::lock_guard lock(mutex_);
-  const std::string key = guid_text(info.info.guid());
-  if (info.status == S::REMOVED_READER)
-    endpoints_.erase(key);
-  else
-    endpoints_[key] = {info.info.topicName().to_string(), info.info.typeName().to_string()};
+  {
+    std::lock_guard lock(mutex_);
+    const std::string key = guid_text(info.info.guid());
+    if (info.status == S::REMOVED_READER)
+      endpoints_.erase(key);
+    else
+      endpoints_[key] = {info.info.topicName().to_string(), info.info.typeName().to_string()};
+  }
+  changed_->notify();
 }
 
 void DiscoveryListener::add_local(const std::string& topic, const std::string& type) {
-  std::lock_guard lock(mutex_);
-  local_.push_back({topic, type});
+  {
+    std::lock_guard lock(mutex_);
+    local_.push_back({topic, type});
+  }
+  changed_->notify();
 }
 
 std::vector<DiscoveredTopic> DiscoveryListener::topics() const {

@@ -42,7 +42,9 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
   FastddsReader(dds::Subscriber* subscriber, dds::Topic* topic, const TypeSupport& type, const dds::DataReaderQos& qos,
                 bool keep_all, detail::EndpointMode mode)
       : type_(type), topic_name_(topic->get_name()), spills_(keep_all), mode_(mode) {
-    reader_ = own(subscriber, subscriber->create_datareader(topic, qos, this, dds::StatusMask::data_available()),
+    reader_ = own(subscriber,
+                  subscriber->create_datareader(
+                      topic, qos, this, dds::StatusMask::data_available() << dds::StatusMask::subscription_matched()),
                   "create reader on", topic_name_);
     check(reader_->enable(), "enable reader on", topic_name_);
   }
@@ -84,6 +86,10 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
     Taken sample;
     SampleInfo info;
   };
+
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus&) override {
+    matched_->notify();
+  }
 
   void on_data_available(dds::DataReader*) override {
     t_listening = this;

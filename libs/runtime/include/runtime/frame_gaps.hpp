@@ -2,6 +2,8 @@
 /// \file The frames an input stream never delivered, counted from its frame indices: what a
 /// live reader lost (dropped upstream, on a lossy link, or for this reader when it was too
 /// slow), and what a restarted process missed while it was down.
+#include <timing/clock.hpp>
+
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
@@ -74,11 +76,11 @@ class LastFrameFile {
 /// keep-last history may drop the oldest, and the stage then counts those as missed too).
 class ResumeGate {
  public:
-  using Clock = std::function<std::chrono::steady_clock::time_point()>;
-  /// `readers`: LastFrameFile::previous_readers() (none or 0: open from the start).
-  explicit ResumeGate(
-      std::optional<size_t> readers, std::chrono::milliseconds limit = std::chrono::seconds(1),
-      Clock clock = [] { return std::chrono::steady_clock::now(); });
+  using Clock = timing::Clock;
+  /// `readers`: LastFrameFile::previous_readers() (none or 0: open from the start). An empty
+  /// `clock` is the steady clock.
+  explicit ResumeGate(std::optional<size_t> readers, std::chrono::milliseconds limit = std::chrono::seconds(1),
+                      Clock clock = {});
   /// True once `matched` readers reach the previous process's count or the limit has passed
   /// since construction; stays true from then on.
   bool open(size_t matched);
@@ -87,8 +89,8 @@ class ResumeGate {
 
  private:
   size_t readers_ = 0;
-  std::chrono::steady_clock::time_point deadline_;
   Clock clock_;
+  std::chrono::steady_clock::time_point deadline_;
   bool open_ = false;
 };
 

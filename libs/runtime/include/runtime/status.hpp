@@ -4,6 +4,7 @@
 /// supervisor (msk-launch) and monitors can tell readiness and health from the bus alone.
 #include <bus/participant.hpp>
 #include <bus/writer.hpp>
+#include <timing/clock.hpp>
 #include <wire/types.hpp>
 
 #include <chrono>
@@ -55,8 +56,8 @@ struct StatusReport {
 /// instance of a deployment so), else `program_service`.
 std::string instance_name(const std::string& program_service);
 
-/// The monotonic clock the publisher paces itself with; injectable for tests.
-using Clock = std::function<std::chrono::steady_clock::time_point()>;
+/// The monotonic clock the runtime paces itself with (status, failover leases, frame gates).
+using Clock = timing::Clock;
 
 /// Publishes one service instance's StatusReport on status/services. Thread-safe. Under
 /// systemd (a unit of Type=notify) it also tells systemd when the service is first ready and

@@ -23,11 +23,6 @@ bus::QosSettings markers_qos(const SourceOptions& o) {
   return q;
 }
 
-int64_t system_now_ns() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
-      .count();
-}
-
 // The message changes only with the stream's phase (a status goes out on every change).
 runtime::StatusReport report_status(const StreamReport& r, const std::string& what) {
   return {.state = runtime::State::ready, .frames_out = r.frames_sent, .message = what};
@@ -52,7 +47,7 @@ bool MotionSource::wait_for_subscribers(size_t n, std::chrono::milliseconds time
 }
 
 FrameCounts MotionSource::send(int64_t row, uint64_t frame_index) {
-  const int64_t stamp = system_now_ns();
+  const int64_t stamp = bus::now_ns();
   const FrameCounts counts = fill_marker_frame(trial_, row, options_.subject, frame_index, stamp, scratch_);
   try {
     markers_.write(scratch_, stamp);

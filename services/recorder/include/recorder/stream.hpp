@@ -35,8 +35,8 @@ struct StreamInfo {
 inline constexpr const char* schema_encoding = "omgidl";
 inline constexpr const char* message_encoding = "cdr";
 
-/// The channel metadata that stores a stream's writer and QoS ("dds.writer", "dds.reliability",
-/// "dds.durability", "dds.history", "dds.ownership", "dds.sequence").
+/// The channel metadata that stores a stream's type, writer and QoS ("dds.type", "dds.writer",
+/// "dds.reliability", "dds.durability", "dds.history", "dds.ownership", "dds.sequence").
 std::map<std::string, std::string> channel_metadata(const StreamInfo& stream);
 
 /// The stream a recorded channel describes. `type_name` is its schema's name.

@@ -2,6 +2,8 @@
 /// \file Bad input the bridge ignored, for its log: every problem is counted by kind, and its
 /// message kept for printing, at most `burst` lines of a kind per second so that a stream of
 /// bad samples cannot flood the log. Thread-safe.
+#include <timing/clock.hpp>
+
 #include <chrono>
 #include <cstdint>
 #include <deque>
@@ -14,8 +16,10 @@ namespace msk::viewer {
 
 class ProblemLog {
  public:
-  /// `burst`: lines of one kind kept per second (the rest are only counted).
-  explicit ProblemLog(size_t burst = 5) : burst_(burst) {}
+  /// `burst`: lines of one kind kept per second (the rest are only counted). The windows are
+  /// timed by `clock` (empty: the steady clock).
+  explicit ProblemLog(size_t burst = 5, timing::Clock clock = {})
+      : burst_(burst), clock_(timing::or_steady(std::move(clock))) {}
 
   /// Counts a problem of `kind` and keeps `message` unless the kind's burst is spent.
   void report(const std::string& kind, const std::string& message);
@@ -36,6 +40,7 @@ class ProblemLog {
   };
   mutable std::mutex mutex_;
   size_t burst_;
+  timing::Clock clock_;
   std::map<std::string, Kind> kinds_;
   std::deque<std::string> lines_;
   std::string last_;

@@ -3,6 +3,8 @@
 /// when (after the services it waits for are up), what an exit means under the restart
 /// policy (restart after a growing delay, done, failed), and when a service that does not
 /// become ready is stopped. Time comes from an injectable clock.
+#include <timing/clock.hpp>
+
 #include <deploy/deployment.hpp>
 
 #include <chrono>
@@ -13,9 +15,9 @@
 
 namespace msk::launch {
 
-using TimePoint = std::chrono::steady_clock::time_point;
-/// The supervisor's clock; injectable for tests.
-using Clock = std::function<TimePoint()>;
+using TimePoint = timing::TimePoint;
+/// The supervisor's clock; injectable for tests (timing::ManualClock).
+using Clock = timing::Clock;
 
 /// What the supervisor did with one service (wire::ProcessState, plus done).
 enum class ProcessState {

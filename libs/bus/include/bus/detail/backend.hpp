@@ -54,6 +54,11 @@ class WriterBackend {
   virtual size_t matched_count() const = 0;
   /// Waits until every matched reliable reader acknowledged every sample; false on timeout.
   virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) = 0;
+  /// Raised whenever matched_count() may have changed (from the vendor's listener).
+  const std::shared_ptr<Signal>& matched_signal() const { return matched_; }
+
+ protected:
+  std::shared_ptr<Signal> matched_ = std::make_shared<Signal>();
 };
 
 class ReaderBackend {
@@ -66,9 +71,12 @@ class ReaderBackend {
   virtual size_t matched_count() const = 0;
   /// Raised whenever data may be available.
   const std::shared_ptr<Signal>& signal() const { return signal_; }
+  /// Raised whenever matched_count() may have changed (from the vendor's listener).
+  const std::shared_ptr<Signal>& matched_signal() const { return matched_; }
 
  protected:
   std::shared_ptr<Signal> signal_ = std::make_shared<Signal>();
+  std::shared_ptr<Signal> matched_ = std::make_shared<Signal>();
 };
 
 class ParticipantBackend {
@@ -85,6 +93,11 @@ class ParticipantBackend {
   virtual Vendor vendor() const noexcept = 0;
   /// The 12-byte GUID prefix every entity of this participant shares.
   virtual std::array<uint8_t, 12> guid_prefix() const = 0;
+  /// Raised whenever discovered_topics() or discovered_writers() may have changed.
+  const std::shared_ptr<Signal>& discovery_signal() const { return discovery_; }
+
+ protected:
+  std::shared_ptr<Signal> discovery_ = std::make_shared<Signal>();
 };
 
 }  // namespace detail

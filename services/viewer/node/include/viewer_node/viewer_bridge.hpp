@@ -4,7 +4,7 @@
 // action, deformed surfaces, fibres) into the scene, and tells the server when it changed. A
 // sample the scene refuses (unknown muscle, arrays that do not fit the model, a stale
 // revision) and a model part the assembler rejects are logged and counted; the rest flows.
-#include "foxglove_channels.hpp"
+#include <viewer_node/foxglove_channels.hpp>
 
 #include <viewer/problem_log.hpp>
 #include <viewer/scene.hpp>
@@ -14,7 +14,7 @@
 #include <bus/topics.hpp>
 #include <bus/waitset.hpp>
 #include <bus/writer.hpp>
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <runtime/status.hpp>
 #include <wire/types.hpp>
 

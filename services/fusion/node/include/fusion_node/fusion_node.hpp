@@ -11,7 +11,7 @@
 #include <bus/reader.hpp>
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <runtime/failover.hpp>
 #include <runtime/status.hpp>
 #include <wire/types.hpp>

@@ -1,7 +1,7 @@
 #pragma once
 // Every muscle's published fibres as a VTP polyline series for ParaView (fibres::FibreSeries per
 // muscle): DIR/<muscle>/<frame>.vtp as the frames finish, DIR/<muscle>.pvd on finish().
-#include "fibre_worker.hpp"
+#include <fibres_node/fibre_worker.hpp>
 
 #include <fibres/export.hpp>
 

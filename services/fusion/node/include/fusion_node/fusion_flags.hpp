@@ -1,7 +1,7 @@
 #pragma once
 // msk-fusion's command-line options as FusionNodeOptions: one definition for the service's main
 // and for a program that runs the fusion node in its own process (msk-analyze --in-process).
-#include "fusion_node.hpp"
+#include <fusion_node/fusion_node.hpp>
 
 #include <CLI/CLI.hpp>
 

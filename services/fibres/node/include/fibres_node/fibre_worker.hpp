@@ -4,7 +4,7 @@
 // into its mailbox (runtime::FrameMailbox): live, a frame the worker has not started yet is
 // replaced by a newer one (counted as dropped), so a slow muscle never delays another and never
 // queues up; lossless, frames queue in order and posting waits for room.
-#include "muscle_decomposition.hpp"
+#include <fibres_node/muscle_decomposition.hpp>
 
 #include <model/patient_model.hpp>
 #include <runtime/frame_mailbox.hpp>

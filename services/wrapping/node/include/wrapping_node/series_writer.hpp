@@ -3,7 +3,7 @@
 // A file write takes longer than a muscle's deformation, and a worker writing it could not take
 // its next frame (live, that frame would be superseded): the workers hand each surface over and
 // go on, and every surface handed over is written, in order.
-#include "muscle_worker.hpp"
+#include <wrapping_node/muscle_worker.hpp>
 
 #include <io/vtp.hpp>
 #include <model/patient_model.hpp>

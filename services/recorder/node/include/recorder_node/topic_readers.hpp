@@ -1,7 +1,7 @@
 #pragma once
 /// \file The recorder's side of the bus: one untyped keep-all reader per selected topic,
 /// created as the topic's writers are discovered, and the streams (topic, writer) seen.
-#include "sample_queue.hpp"
+#include <recorder_node/sample_queue.hpp>
 
 #include <recorder/bag_writer.hpp>
 #include <recorder/stream.hpp>

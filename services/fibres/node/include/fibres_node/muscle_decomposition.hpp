@@ -1,8 +1,8 @@
 #pragma once
 // One muscle of one model revision decomposed into fibres once, and its fibres at any frame in
 // either mode: embedded in the deformed surface, or by two-bone blending of the region motions.
-#include "basis_cache.hpp"
-#include "fibres_options.hpp"
+#include <fibres_node/basis_cache.hpp>
+#include <fibres_node/fibres_options.hpp>
 
 #include <fibres/decomposition.hpp>
 #include <fibres/fibre_frame.hpp>

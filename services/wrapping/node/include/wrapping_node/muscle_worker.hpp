@@ -3,8 +3,8 @@
 // (runtime::FrameMailbox): live, a frame the worker has not started yet is replaced (and
 // counted as dropped), so a slow muscle never delays another one and never falls behind the
 // stream; lossless, frames queue in order and posting waits for room.
-#include "fair_slots.hpp"
-#include "latest_surfaces.hpp"
+#include <wrapping_node/fair_slots.hpp>
+#include <wrapping_node/latest_surfaces.hpp>
 
 #include <wrapping/deformation.hpp>
 

@@ -7,17 +7,17 @@
 // the deformed surfaces on muscle/mesh (as the wrapping service publishes them), in the
 // kinematic mode from the region poses on motion/regions. A bad sample is reported by name
 // (status/services and last_error) and the next frames flow; status carries the counters.
-#include "fibre_series_writer.hpp"
-#include "fibre_worker.hpp"
+#include <fibres_node/fibre_series_writer.hpp>
+#include <fibres_node/fibre_worker.hpp>
 
 #include <wrapping/moment_arms.hpp>
-#include "fibres_options.hpp"
+#include <fibres_node/fibres_options.hpp>
 
 #include <bus/participant.hpp>
 #include <bus/reader.hpp>
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <runtime/status.hpp>
 #include <wire/types.hpp>
 

@@ -6,11 +6,13 @@
 
 #include <bus/participant.hpp>
 #include <bus/reader.hpp>
+#include <bus/waitset.hpp>
 #include <bus/writer.hpp>
 #include <wire/types.hpp>
 
 #include <chrono>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -52,7 +54,7 @@ class ModelAssembler {
 
   /// Takes what has arrived; returns the newest complete model not returned before.
   std::optional<PatientModel> poll();
-  /// Polls until a complete model arrives or `timeout` passes.
+  /// Waits until a complete model arrives or `timeout` passes, taking parts as they arrive.
   std::optional<PatientModel> wait(std::chrono::milliseconds timeout);
   /// The parts still missing for the newest announced revision, e.g. "mesh femur_r
   /// (revision 2)"; empty when complete or when no ModelInfo has arrived (then "model/info").
@@ -71,6 +73,7 @@ class ModelAssembler {
   bus::Reader<msk::wire::BodyRegion> region_reader_;
   bus::Reader<msk::wire::JointDefinition> joint_reader_;
   bus::Reader<msk::wire::MuscleDefinition> muscle_reader_;
+  std::unique_ptr<bus::WaitSet> arrivals_;  // the five readers; after them, so it goes first
   std::optional<msk::wire::ModelInfo> info_;
   std::map<std::string, MeshPart> meshes_;
   std::map<std::string, Region> regions_;

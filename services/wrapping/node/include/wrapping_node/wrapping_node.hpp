@@ -4,7 +4,7 @@
 // (muscle/lines) and, from one worker thread per muscle, its deformed surface with
 // diagnostics (muscle/mesh). A muscle's error is reported for that muscle and frame; the
 // others keep flowing. Status on status/services carries the drop and error counters.
-#include "muscle_worker.hpp"
+#include <wrapping_node/muscle_worker.hpp>
 
 #include <wrapping/lines.hpp>
 #include <wrapping/moment_arms.hpp>
@@ -13,7 +13,7 @@
 #include <bus/reader.hpp>
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <model/muscle_share.hpp>
 #include <runtime/failover.hpp>
 #include <runtime/status.hpp>

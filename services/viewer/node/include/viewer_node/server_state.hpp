@@ -1,7 +1,7 @@
 #pragma once
 // What the server's sessions share: the scene, the options, the counters and the registry of
 // WebSocket sessions to notify. Private to the server.
-#include "viewer_server.hpp"
+#include <viewer_node/viewer_server.hpp>
 
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>

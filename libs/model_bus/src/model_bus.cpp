@@ -1,4 +1,4 @@
-#include <model/model_bus.hpp>
+#include <model_bus/model_bus.hpp>
 #include <model/wire_conversion.hpp>
 
 #include <thread>
@@ -40,7 +40,14 @@ ModelAssembler::ModelAssembler(const bus::Participant& p, std::string subject)
       mesh_reader_(p, topics::meshes, bus::QosProfile::model),
       region_reader_(p, topics::regions, bus::QosProfile::model),
       joint_reader_(p, topics::joints, bus::QosProfile::model),
-      muscle_reader_(p, topics::muscles, bus::QosProfile::model) {}
+      muscle_reader_(p, topics::muscles, bus::QosProfile::model),
+      arrivals_(std::make_unique<bus::WaitSet>()) {
+  arrivals_->attach(info_reader_);
+  arrivals_->attach(mesh_reader_);
+  arrivals_->attach(region_reader_);
+  arrivals_->attach(joint_reader_);
+  arrivals_->attach(muscle_reader_);
+}
 
 template <class Wire, class Part>
 void ModelAssembler::drain(bus::Reader<Wire>& reader, std::map<std::string, Part>& parts,
@@ -82,9 +89,11 @@ std::optional<PatientModel> ModelAssembler::poll() {
 std::optional<PatientModel> ModelAssembler::wait(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
+    // The waitset counts arrivals since its last wait, so parts that come during poll() wake it.
     if (auto m = poll()) return m;
-    if (std::chrono::steady_clock::now() >= deadline) return std::nullopt;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) return std::nullopt;
+    arrivals_->wait(left);
   }
 }
 
