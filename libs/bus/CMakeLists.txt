@@ -55,5 +55,7 @@ endif()
 # turned off by default in every binary linking the bus under ASan (the fuzz build is one).
 # Nothing else is.
 if(MSK_FUZZ OR MSK_SANITIZE MATCHES "address")
-  target_sources(msk_bus PRIVATE src/asan_defaults.cpp)
+  # An interface source, so each program compiles it in: in the static archive nothing would
+  # pull it over the ASan runtime's own weak default.
+  target_sources(msk_bus INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src/asan_defaults.cpp)
 endif()

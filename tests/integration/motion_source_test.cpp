@@ -53,8 +53,9 @@ bus::QosSettings keep_all_stream() {
   return q;
 }
 
-// Takes frames until `n` arrived or the wait passes (then waits a little for extras).
-std::vector<wire::MarkerFrame> collect(bus::Reader<wire::MarkerFrame>& reader, size_t n) {
+// Takes frames until `n` arrived or the wait passes; then, once every reader acknowledged
+// every frame the source wrote, whatever else it sent (extras the test must see) is here too.
+std::vector<wire::MarkerFrame> collect(bus::Reader<wire::MarkerFrame>& reader, size_t n, src::MotionSource& source) {
   std::vector<wire::MarkerFrame> got;
   auto drain = [&] {
     while (auto r = reader.try_take()) got.push_back(std::move(r->data));
@@ -65,7 +66,7 @@ std::vector<wire::MarkerFrame> collect(bus::Reader<wire::MarkerFrame>& reader, s
         return got.size() >= n;
       },
       kWait);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  EXPECT_TRUE(source.wait_for_acknowledgments(kWait)) << "the reader never acknowledged the frames";
   drain();
   return got;
 }
@@ -322,7 +323,7 @@ TEST_P(MotionSourceOnBus, PhantomFastStreamsEveryFrameInOrderWithGaps) {
   EXPECT_EQ(r.sanitised, 0u);
   EXPECT_EQ(r.gaps, 120u / 5);  // frame 0, 5, 10, ...: one marker each
 
-  const auto got = collect(frames, 120);
+  const auto got = collect(frames, 120, source);
   ASSERT_EQ(got.size(), 120u);
   uint64_t gaps = 0;
   const int64_t before_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(before.time_since_epoch()).count();
@@ -351,7 +352,8 @@ TEST_P(MotionSourceOnBus, PhantomFastStreamsEveryFrameInOrderWithGaps) {
   auto late = late_set.take(kWait);
   ASSERT_TRUE(late.has_value()) << "a late joiner did not get the marker set";
   EXPECT_EQ(late->data, source.marker_set());
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Once both readers acknowledged all the source wrote, a second marker set would be here.
+  ASSERT_TRUE(source.wait_for_acknowledgments(kWait));
   EXPECT_FALSE(early_set.try_take().has_value()) << "marker set sent more than once";
   EXPECT_FALSE(late_set.try_take().has_value()) << "marker set sent more than once";
 }
@@ -371,7 +373,7 @@ TEST_P(MotionSourceOnBus, TrcRangeLoopAndLimit) {
   const auto r = source.stream({.schedule = {.start_frame = 140, .end_frame = 151, .loop = true, .max_frames = 25}});
   EXPECT_EQ(r.frames_sent, 25u);
   EXPECT_EQ(r.loops, 2u);
-  const auto got = collect(frames, 25);
+  const auto got = collect(frames, 25, source);
   ASSERT_EQ(got.size(), 25u);
   for (size_t i = 0; i < got.size(); ++i) {
     EXPECT_EQ(got[i].subject, "subject01_walk1");
@@ -382,7 +384,7 @@ TEST_P(MotionSourceOnBus, TrcRangeLoopAndLimit) {
   // An end frame before the trial's end is respected (exclusive).
   const auto r2 = source.stream({.schedule = {.start_frame = 3, .end_frame = 9}});
   EXPECT_EQ(r2.frames_sent, 6u);
-  const auto got2 = collect(frames, 6);
+  const auto got2 = collect(frames, 6, source);
   ASSERT_EQ(got2.size(), 6u);
   for (size_t i = 0; i < got2.size(); ++i) {
     EXPECT_EQ(got2[i].header.frame_index, 3 + i);
@@ -402,7 +404,7 @@ TEST_P(MotionSourceOnBus, PacedStreamTakesTheTrialsTime) {
   EXPECT_EQ(r.frames_sent, 31u);
   EXPECT_GE(r.elapsed_s, 0.150);
   EXPECT_LT(r.elapsed_s, 1.0);
-  const auto got = collect(frames, 31);
+  const auto got = collect(frames, 31, source);
   ASSERT_EQ(got.size(), 31u);
   for (size_t i = 0; i < got.size(); ++i) EXPECT_EQ(got[i].header.frame_index, i);
   // Stamps follow the pacing: first to last about 150 ms.
@@ -422,7 +424,7 @@ TEST_P(MotionSourceOnBus, NonFiniteValidMarkersArriveAsGaps) {
   EXPECT_EQ(r.frames_sent, 3u);
   EXPECT_EQ(r.sanitised, 3u);
   EXPECT_EQ(r.gaps, 4u);
-  const auto got = collect(frames, 3);
+  const auto got = collect(frames, 3, source);
   ASSERT_EQ(got.size(), 3u);
   EXPECT_EQ(got[0].valid, (std::vector<bool>{true, false, true}));
   EXPECT_EQ(got[1].valid, (std::vector<bool>{false, false, true}));
@@ -448,7 +450,7 @@ TEST_P(MotionSourceOnBus, MotSweepDrivesTheLandmarksThroughTheHip) {
   // Both sides: a volatile Cyclone reader drops a Fast DDS writer's frames sent before it matched.
   ASSERT_TRUE(frames.wait_for_matched(1, kWait));
   EXPECT_EQ(source.stream({}).frames_sent, 21u);
-  const auto got = collect(frames, 21);
+  const auto got = collect(frames, 21, source);
   ASSERT_EQ(got.size(), 21u);
   for (size_t i = 0; i < got.size(); ++i) {
     EXPECT_EQ(got[i].header.frame_index, i);

@@ -46,6 +46,11 @@ bool MotionSource::wait_for_subscribers(size_t n, std::chrono::milliseconds time
   return markers_.wait_for_matched(n, timeout);
 }
 
+bool MotionSource::wait_for_acknowledgments(std::chrono::milliseconds timeout) {
+  const bool frames = markers_.wait_for_acknowledgments(timeout);
+  return set_writer_.wait_for_acknowledgments(timeout) && frames;
+}
+
 FrameCounts MotionSource::send(int64_t row, uint64_t frame_index) {
   const int64_t stamp = bus::now_ns();
   const FrameCounts counts = fill_marker_frame(trial_, row, options_.subject, frame_index, stamp, scratch_);

@@ -66,6 +66,9 @@ class MotionSource {
 
   /// Waits until at least `n` readers are matched on motion/markers; false on timeout.
   bool wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const;
+  /// Waits until every matched reader acknowledged everything both writers wrote (the
+  /// marker set and every frame); false on timeout. \throws bus::VendorError.
+  bool wait_for_acknowledgments(std::chrono::milliseconds timeout);
   /// Readers matched on motion/markers now.
   size_t subscribers() const { return markers_.matched(); }
 
