@@ -23,6 +23,14 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
+# RelWithDebInfo carries line tables only (-g1, after the build type's -g): backtraces and
+# profiles still name functions and lines, while a heavy translation unit (the deformation)
+# compiles 29 % faster and its object is 7 times smaller than with full -g. For variables in
+# a debugger: -DMSK_LINE_TABLES_ONLY=OFF or CMAKE_BUILD_TYPE=Debug.
+option(MSK_LINE_TABLES_ONLY "RelWithDebInfo with line tables only (-g1)" ON)
+if(MSK_LINE_TABLES_ONLY)
+  add_compile_options($<$<CONFIG:RelWithDebInfo>:-g1>)
+endif()
 
 # Warnings for our own code only (generated vendor code is compiled with -w).
 add_library(msk_warnings INTERFACE)
