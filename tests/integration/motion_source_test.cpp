@@ -23,7 +23,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
-#include <numbers>
 #include <string>
 #include <thread>
 #include <vector>
@@ -36,7 +35,6 @@ namespace src = msk::fusion::source;
 
 using MotionSourceOnBus = BusPairTest;
 
-constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kFloatTol = 1e-6;  // m: positions go as float
 
 std::filesystem::path data_root() {

@@ -239,10 +239,10 @@ TEST_P(WrappingNodeOnBus, TwoShardsTogetherPublishWhatOneNodeDoes) {
   std::map<std::pair<std::string, uint64_t>, int> published;  // by either shard
   std::map<std::string, int> shard_of;
   for (auto [node, index] : {std::pair{&first, 1}, std::pair{&second, 2}})
-    node->on_mesh([&, index](const wrapping::MuscleResult& r) {
+    node->on_mesh([&, shard = index](const wrapping::MuscleResult& r) {
       std::lock_guard lock(mutex);
       ++published[{r.muscle, r.frame_index}];
-      shard_of[r.muscle] = index;
+      shard_of[r.muscle] = shard;
     });
   client.models.publish(m);
   ASSERT_TRUE(client.poses.wait_for_matched(2, kWait));

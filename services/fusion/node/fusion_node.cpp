@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <utility>
 
 namespace msk::fusion {
 
@@ -159,7 +160,7 @@ int FusionNode::spin_once(std::chrono::milliseconds timeout) {
       pending_.pop_front();
     }
   if (first) handle(std::move(first->data));
-  runtime::drain_within(frames_, [&](auto&& frame) { handle(std::move(frame)); });
+  runtime::drain_within(frames_, [&](auto&& frame) { handle(std::forward<decltype(frame)>(frame)); });
   frame_file_.store(last_frame_, runtime::matched_readers(regions_, joints_));
   if (const auto from = failover_.poll(runtime::newest_frame_of(regions_, joints_))) {
     regions_.resend_from(*from);
