@@ -101,6 +101,16 @@ TEST_P(LargeSample, KeepAllStreamOfSeveralInstancesLosesNothing) {
   const std::vector<std::string> parts{"gluteus_maximus", "gluteus_medius", "iliacus"};
   constexpr uint32_t kRevisions = 30;
   auto mesh = big_mesh(540u << 10);
+  // A Cyclone reader may drop a Fast DDS writer's first samples even once both sides have
+  // matched (docs/interop.md, "Start-up loss"): that is not this test's subject. Primers go
+  // out until one arrives; the counted stream starts after.
+  mesh.part = "primer";
+  ASSERT_TRUE(wait_until(
+      [&] {
+        writer.write(mesh);
+        return reader.take(std::chrono::milliseconds(20)).has_value();
+      },
+      kWait));
   std::thread write([&] {
     for (uint32_t r = 0; r < kRevisions; ++r)
       for (const auto& p : parts) {
@@ -114,6 +124,7 @@ TEST_P(LargeSample, KeepAllStreamOfSeveralInstancesLosesNothing) {
   while (n < parts.size() * kRevisions) {
     auto r = reader.take(std::chrono::seconds(30));
     if (!r) break;
+    if (r->data.part == "primer") continue;
     EXPECT_EQ(r->data.vertices.size(), mesh.vertices.size());
     got[r->data.part].push_back(r->data.revision);
     ++n;
