@@ -144,10 +144,20 @@ TEST_P(LargeSample, KeepAllBacklogIsTakenWholeAndInOrder) {
   ASSERT_TRUE(writer.wait_for_matched(1, kWait));
   ASSERT_TRUE(reader.wait_for_matched(1, kWait));
   constexpr uint64_t kFrames = 2000;
+  // As above: primers (frame kFrames) until one arrives, so the start-up loss stays out.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        writer.write(marker_frame(kFrames));
+        return reader.take(std::chrono::milliseconds(20)).has_value();
+      },
+      kWait));
+  while (reader.try_take()) {
+  }
   for (uint64_t i = 0; i < kFrames; ++i) writer.write(marker_frame(i));
   ASSERT_TRUE(writer.wait_for_acknowledgments(std::chrono::seconds(30)));
   std::vector<uint64_t> frames;
   while (auto r = reader.take(std::chrono::seconds(5))) {
+    if (r->data.header.frame_index == kFrames) continue;  // a late primer
     EXPECT_EQ(r->data.positions.front(), static_cast<float>(r->data.header.frame_index));
     frames.push_back(r->data.header.frame_index);
     if (frames.size() == kFrames) break;
