@@ -56,6 +56,10 @@ void Recorder::State::notify_progress() {
     disk_bytes = bag->bytes_written();
     scene_messages = bag->scene_messages();
   }
+  wake_waiters();
+}
+
+void Recorder::State::wake_waiters() {
   { std::lock_guard lock(mutex); }  // so a waiter between its check and its wait sees the notification
   progress.notify_all();
 }

@@ -44,10 +44,7 @@ void Recorder::State::bus_loop() {
     if (now >= next_discovery) {
       const size_t topics_before = readers.topics();
       readers.discover(note);
-      if (readers.topics() != topics_before) {
-        { std::lock_guard lock(mutex); }  // so a waiter between its check and its wait sees it
-        progress.notify_all();            // wait_for_topics
-      }
+      if (readers.topics() != topics_before) wake_waiters();  // wait_for_topics
       next_discovery = now + options.discovery_period;
     }
     if (!readers.more_waiting()) readers.wait(std::chrono::milliseconds(20));

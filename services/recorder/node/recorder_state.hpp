@@ -63,6 +63,8 @@ struct Recorder::State {
   void collect_released(std::vector<SpareBuffer>& spares);
   /// Publishes the disk figures and wakes the waiters on `written`.
   void notify_progress();
+  /// Wakes the waiters on `progress` (wait_for_written, wait_for_topics); from any thread.
+  void wake_waiters();
   void act(const DiskCommand& c);
   void add_new_streams(BagWriter& b);
   void fail(const std::string& message);
