@@ -5,6 +5,7 @@
 #include <fibres_node/fibres_node.hpp>
 
 #include <cli/bus_flags.hpp>
+#include <cli/main_failure.hpp>
 #include <cli/replica_flags.hpp>
 #include <cli/share_flags.hpp>
 #include <runtime/memory_policy.hpp>
@@ -142,7 +143,7 @@ int run(msk::fibres::FibresNode& node, const msk::fibres::FibresNodeOptions& o, 
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   // Each decomposition on a muscle's worker would otherwise fault its whole heap in afresh.
   msk::runtime::keep_freed_memory();
   CLI::App app{"msk-fibres: muscle surfaces or region poses in, fibres (points, lengths) per muscle per frame out"};
@@ -155,23 +156,20 @@ int main(int argc, char** argv) {
   add_options(app, b, share, replica, o, r, mode, kind);
   CLI11_PARSE(app, argc, argv);
   msk::runtime::install_stop_signals();
-  try {
-    o.mode = msk::fibres::parse_fibre_mode(mode);
-    if (!kind.empty()) o.template_kind = msk::fibres::parse_template_kind(kind);
-    o.share = share.share();
-    o.replica = replica.options();
-    const bus::ParticipantOptions po = b.participant("msk-fibres");
-    bus::Participant participant(po);
-    msk::fibres::FibresNode node(participant, o);
-    LengthRanges ranges;
-    node.on_fibres([&](const msk::fibres::FibreResult& result) { ranges.add(result); });
-    std::printf("msk-fibres: waiting for a model and %s on domain %u\n",
-                o.mode == msk::fibres::FibreMode::embedded ? msk::fibres::topics::meshes : msk::fibres::topics::regions,
-                po.domain);
-    std::fflush(stdout);
-    return run(node, o, r, ranges);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "msk-fibres: %s\n", e.what());
-    return 1;
-  }
+  o.mode = msk::fibres::parse_fibre_mode(mode);
+  if (!kind.empty()) o.template_kind = msk::fibres::parse_template_kind(kind);
+  o.share = share.share();
+  o.replica = replica.options();
+  const bus::ParticipantOptions po = b.participant("msk-fibres");
+  bus::Participant participant(po);
+  msk::fibres::FibresNode node(participant, o);
+  LengthRanges ranges;
+  node.on_fibres([&](const msk::fibres::FibreResult& result) { ranges.add(result); });
+  std::printf("msk-fibres: waiting for a model and %s on domain %u\n",
+              o.mode == msk::fibres::FibreMode::embedded ? msk::fibres::topics::meshes : msk::fibres::topics::regions,
+              po.domain);
+  std::fflush(stdout);
+  return run(node, o, r, ranges);
+} catch (const std::exception& e) {
+  return msk::cli::report_failure("msk-fibres", e);
 }

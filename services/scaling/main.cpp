@@ -6,6 +6,7 @@
 #include <atlas/bundle.hpp>
 #include <bus/errors.hpp>
 #include <cli/bus_flags.hpp>
+#include <cli/main_failure.hpp>
 #include <io/error.hpp>
 #include <io/vtp.hpp>
 #include <model/errors.hpp>
@@ -73,7 +74,7 @@ int serve(const msk::model::PatientModel& atlas, const msk::scaling::PatientLand
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{"msk-scaling: scale an atlas to a patient (marker-pair, Laplacian or thin-plate spline)"};
   msk::scaling::cli::AtlasSource atlas_src;
   msk::scaling::cli::PatientSource patient_src;
@@ -117,35 +118,32 @@ int main(int argc, char** argv) {
   app.add_flag("--quiet", quiet, "no progress bar");
   CLI11_PARSE(app, argc, argv);
   msk::runtime::install_stop_signals();
-  try {
-    const auto atlas = msk::scaling::cli::load_atlas(atlas_src);
-    if (!prepare_low_res.empty()) {
-      msk::atlas::write_bundle(prepare_low_res, msk::scaling::decimate_atlas(atlas, decimation));
-      std::printf("msk-scaling: wrote the low-resolution atlas %s\n", prepare_low_res.c_str());
-      return 0;
-    }
-    std::optional<msk::model::PatientModel> low;
-    if (!low_res.empty()) low = msk::atlas::read_bundle(low_res);
-    const auto patient = msk::scaling::cli::load_patient(patient_src, atlas);
-    msk::scaling::ScalingOptions options{.method = msk::scaling::parse_method(method)};
-    options.laplacian.multi_resolution = multi;
-    options.laplacian.decimation_ratio = decimation;
-    options.laplacian.inter_surface = !no_inter;
-    if (low) options.laplacian.low_resolution = &*low;
-    if (!quiet) options.progress = progress_bar;
-    options.cancelled = [] { return msk::runtime::stop_requested(); };
-    if (b.publish) return serve(atlas, patient, options, b);
-    const auto result = msk::scaling::scale_model(atlas, patient, options);
-    if (!quiet) progress_bar("done", 1.0);
-    std::printf("%s", msk::scaling::to_text(result.report).c_str());
-    if (!bundle.empty()) msk::atlas::write_bundle(bundle, result.model);
-    if (!vtp_dir.empty()) write_vtp_dir(result.model, vtp_dir);
+  const auto atlas = msk::scaling::cli::load_atlas(atlas_src);
+  if (!prepare_low_res.empty()) {
+    msk::atlas::write_bundle(prepare_low_res, msk::scaling::decimate_atlas(atlas, decimation));
+    std::printf("msk-scaling: wrote the low-resolution atlas %s\n", prepare_low_res.c_str());
     return 0;
-  } catch (const msk::scaling::ScalingCancelled&) {
-    std::fprintf(stderr, "\nmsk-scaling: stopped (Ctrl-C)\n");
-    return 130;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "msk-scaling: %s\n", e.what());
-    return 2;
   }
+  std::optional<msk::model::PatientModel> low;
+  if (!low_res.empty()) low = msk::atlas::read_bundle(low_res);
+  const auto patient = msk::scaling::cli::load_patient(patient_src, atlas);
+  msk::scaling::ScalingOptions options{.method = msk::scaling::parse_method(method)};
+  options.laplacian.multi_resolution = multi;
+  options.laplacian.decimation_ratio = decimation;
+  options.laplacian.inter_surface = !no_inter;
+  if (low) options.laplacian.low_resolution = &*low;
+  if (!quiet) options.progress = progress_bar;
+  options.cancelled = [] { return msk::runtime::stop_requested(); };
+  if (b.publish) return serve(atlas, patient, options, b);
+  const auto result = msk::scaling::scale_model(atlas, patient, options);
+  if (!quiet) progress_bar("done", 1.0);
+  std::printf("%s", msk::scaling::to_text(result.report).c_str());
+  if (!bundle.empty()) msk::atlas::write_bundle(bundle, result.model);
+  if (!vtp_dir.empty()) write_vtp_dir(result.model, vtp_dir);
+  return 0;
+} catch (const msk::scaling::ScalingCancelled&) {
+  std::fprintf(stderr, "\nmsk-scaling: stopped (Ctrl-C)\n");
+  return 130;
+} catch (const std::exception& e) {
+  return msk::cli::report_failure("msk-scaling", e, 2);
 }

@@ -6,6 +6,7 @@
 #include <viewer_node/viewer_server.hpp>
 
 #include <cli/bus_flags.hpp>
+#include <cli/main_failure.hpp>
 #include <process/child_process.hpp>
 #include <runtime/run_loop.hpp>
 
@@ -52,7 +53,7 @@ std::string progress(const msk::viewer::ViewerBridge& bridge, const msk::viewer:
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{"msk-viewer: the pipeline in a browser (HTTP + WebSocket bridge of the bus)"};
   Options o;
   msk::viewer::ViewerBridgeOptions bo;
@@ -72,50 +73,47 @@ int main(int argc, char** argv) {
   o.run.add_to(app, "stop after taking this many samples");
   CLI11_PARSE(app, argc, argv);
   msk::runtime::install_stop_signals();
-  try {
-    if (web_root.empty() || !std::filesystem::is_regular_file(std::filesystem::path(web_root) / "index.html"))
-      throw std::runtime_error("no page at '" + web_root +
-                               "' (index.html); build the msk_viewer_web target or pass --web-root");
-    so.web_root = web_root;
-    const bus::ParticipantOptions po = o.bus.participant("msk-viewer");
-    bus::Participant participant(po);
-    msk::viewer::Scene scene;
-    msk::viewer::ProblemLog problems;
-    msk::viewer::ViewerBridge bridge(participant, scene, problems, bo);
-    so.status = [&bridge] {
-      const auto c = bridge.counters();
-      return nlohmann::json{{"samples_in", c.samples_in},
-                            {"refused", c.refused},
-                            {"rejected_parts", c.rejected_parts},
-                            {"mean_latency_ms", c.mean_bus_latency_s * 1e3}};
-    };
-    msk::viewer::FoxgloveChannels foxglove;
-    if (!no_foxglove) bridge.feed(foxglove);
-    msk::viewer::ViewerServer server(scene, problems, so, no_foxglove ? nullptr : &foxglove);
-    bridge.on_change([&server] { server.notify(); });
-    foxglove.on_change([&server](uint32_t channel, const std::string& key) { server.notify_foxglove(channel, key); });
-    std::printf("msk-viewer: serving %s on domain %u (web root %s)%s\n", server.url().c_str(), po.domain,
-                web_root.c_str(), no_foxglove ? "" : "; Foxglove: ws:// on the same port");
-    std::fflush(stdout);
-    uint32_t revision = 0;
-    msk::runtime::run_loop("msk-viewer", o.run,
-                           {.spin =
-                                [&](std::chrono::milliseconds timeout) {
-                                  const auto n = static_cast<uint64_t>(bridge.spin_once(timeout));
-                                  for (const auto& line : problems.take())
-                                    std::fprintf(stderr, "msk-viewer: %s\n", line.c_str());
-                                  if (scene.revision() != revision) {
-                                    revision = scene.revision();
-                                    std::printf("msk-viewer: following model revision %u\n", revision);
-                                  }
-                                  return n;
-                                },
-                            .progress = [&] { return progress(bridge, server); },
-                            .status = &bridge.status()});
-    std::printf("msk-viewer: done: %s\n", progress(bridge, server).c_str());
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "msk-viewer: %s\n", e.what());
-    return 1;
-  }
+  if (web_root.empty() || !std::filesystem::is_regular_file(std::filesystem::path(web_root) / "index.html"))
+    throw std::runtime_error("no page at '" + web_root +
+                             "' (index.html); build the msk_viewer_web target or pass --web-root");
+  so.web_root = web_root;
+  const bus::ParticipantOptions po = o.bus.participant("msk-viewer");
+  bus::Participant participant(po);
+  msk::viewer::Scene scene;
+  msk::viewer::ProblemLog problems;
+  msk::viewer::ViewerBridge bridge(participant, scene, problems, bo);
+  so.status = [&bridge] {
+    const auto c = bridge.counters();
+    return nlohmann::json{{"samples_in", c.samples_in},
+                          {"refused", c.refused},
+                          {"rejected_parts", c.rejected_parts},
+                          {"mean_latency_ms", c.mean_bus_latency_s * 1e3}};
+  };
+  msk::viewer::FoxgloveChannels foxglove;
+  if (!no_foxglove) bridge.feed(foxglove);
+  msk::viewer::ViewerServer server(scene, problems, so, no_foxglove ? nullptr : &foxglove);
+  bridge.on_change([&server] { server.notify(); });
+  foxglove.on_change([&server](uint32_t channel, const std::string& key) { server.notify_foxglove(channel, key); });
+  std::printf("msk-viewer: serving %s on domain %u (web root %s)%s\n", server.url().c_str(), po.domain,
+              web_root.c_str(), no_foxglove ? "" : "; Foxglove: ws:// on the same port");
+  std::fflush(stdout);
+  uint32_t revision = 0;
+  msk::runtime::run_loop("msk-viewer", o.run,
+                         {.spin =
+                              [&](std::chrono::milliseconds timeout) {
+                                const auto n = static_cast<uint64_t>(bridge.spin_once(timeout));
+                                for (const auto& line : problems.take())
+                                  std::fprintf(stderr, "msk-viewer: %s\n", line.c_str());
+                                if (scene.revision() != revision) {
+                                  revision = scene.revision();
+                                  std::printf("msk-viewer: following model revision %u\n", revision);
+                                }
+                                return n;
+                              },
+                          .progress = [&] { return progress(bridge, server); },
+                          .status = &bridge.status()});
+  std::printf("msk-viewer: done: %s\n", progress(bridge, server).c_str());
+  return 0;
+} catch (const std::exception& e) {
+  return msk::cli::report_failure("msk-viewer", e);
 }

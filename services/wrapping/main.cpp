@@ -5,6 +5,7 @@
 #include <wrapping_node/wrapping_node.hpp>
 
 #include <cli/bus_flags.hpp>
+#include <cli/main_failure.hpp>
 #include <cli/replica_flags.hpp>
 #include <cli/share_flags.hpp>
 #include <runtime/run_loop.hpp>
@@ -61,7 +62,7 @@ std::string counters_text(const msk::wrapping::WrappingCounters& c) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{"msk-wrapping: region poses in, wrapped lines of action and volume-preserving deformed muscles out"};
   msk::cli::BusFlags b;
   msk::cli::ShareFlags share;
@@ -89,53 +90,50 @@ int main(int argc, char** argv) {
   app.add_option("--parallel", parallel, "muscles deformed at once (0: hardware threads - 1, at least 2)");
   CLI11_PARSE(app, argc, argv);
   msk::runtime::install_stop_signals();
-  try {
-    const bus::ParticipantOptions po = b.participant("msk-wrapping");
-    bus::Participant participant(po);
-    msk::wrapping::WrappingNodeOptions o{
-        .model_subject = subject, .deform = !no_deform, .surface_derivatives = derivatives && !no_deform};
-    o.deformation.bone_impenetrability = impenetrable;
-    o.muscle_impenetrability = impenetrable_muscles;
-    o.parallel_muscles = parallel;
-    o.share = share.share();
-    o.replica = replica.options();
-    msk::wrapping::WrappingNode node(participant, o);
-    std::optional<msk::wrapping::SeriesWriter> series;
-    if (!vtp_dir.empty()) series.emplace(vtp_dir, rate_hz);
-    WorstFigures worst;
-    node.on_mesh([&](const msk::wrapping::MuscleResult& r) {
-      if (!r.frame) return;
-      worst.add(r);
-      if (series) series->add(r, node.model());
-    });
-    std::printf("msk-wrapping: waiting for a model and region poses on domain %u\n", po.domain);
-    std::fflush(stdout);
-    std::shared_ptr<const msk::model::PatientModel> announced;
-    msk::runtime::run_loop("msk-wrapping", run,
-                           {.spin =
-                                [&](std::chrono::milliseconds timeout) {
-                                  const auto n = static_cast<uint64_t>(node.spin_once(timeout));
-                                  if (node.model() && node.model() != announced) {
-                                    announced = node.model();
-                                    std::printf("msk-wrapping: %s\n", node.report().message.c_str());
-                                    std::fflush(stdout);
-                                  }
-                                  return n;
-                                },
-                            .progress = [&] { return counters_text(node.counters()); },
-                            .last_error = [&] { return node.last_error(); },
-                            .status = &node.status()});
-    node.wait_idle(std::chrono::seconds(30));
-    std::printf("msk-wrapping: done: %s\n", counters_text(node.counters()).c_str());
-    worst.print();
-    if (series) {
-      series->finish();
-      if (const auto e = series->last_error(); !e.empty())
-        std::fprintf(stderr, "msk-wrapping: VTP series: %s\n", e.c_str());
-    }
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "msk-wrapping: %s\n", e.what());
-    return 1;
+  const bus::ParticipantOptions po = b.participant("msk-wrapping");
+  bus::Participant participant(po);
+  msk::wrapping::WrappingNodeOptions o{
+      .model_subject = subject, .deform = !no_deform, .surface_derivatives = derivatives && !no_deform};
+  o.deformation.bone_impenetrability = impenetrable;
+  o.muscle_impenetrability = impenetrable_muscles;
+  o.parallel_muscles = parallel;
+  o.share = share.share();
+  o.replica = replica.options();
+  msk::wrapping::WrappingNode node(participant, o);
+  std::optional<msk::wrapping::SeriesWriter> series;
+  if (!vtp_dir.empty()) series.emplace(vtp_dir, rate_hz);
+  WorstFigures worst;
+  node.on_mesh([&](const msk::wrapping::MuscleResult& r) {
+    if (!r.frame) return;
+    worst.add(r);
+    if (series) series->add(r, node.model());
+  });
+  std::printf("msk-wrapping: waiting for a model and region poses on domain %u\n", po.domain);
+  std::fflush(stdout);
+  std::shared_ptr<const msk::model::PatientModel> announced;
+  msk::runtime::run_loop("msk-wrapping", run,
+                         {.spin =
+                              [&](std::chrono::milliseconds timeout) {
+                                const auto n = static_cast<uint64_t>(node.spin_once(timeout));
+                                if (node.model() && node.model() != announced) {
+                                  announced = node.model();
+                                  std::printf("msk-wrapping: %s\n", node.report().message.c_str());
+                                  std::fflush(stdout);
+                                }
+                                return n;
+                              },
+                          .progress = [&] { return counters_text(node.counters()); },
+                          .last_error = [&] { return node.last_error(); },
+                          .status = &node.status()});
+  node.wait_idle(std::chrono::seconds(30));
+  std::printf("msk-wrapping: done: %s\n", counters_text(node.counters()).c_str());
+  worst.print();
+  if (series) {
+    series->finish();
+    if (const auto e = series->last_error(); !e.empty())
+      std::fprintf(stderr, "msk-wrapping: VTP series: %s\n", e.c_str());
   }
+  return 0;
+} catch (const std::exception& e) {
+  return msk::cli::report_failure("msk-wrapping", e);
 }

@@ -2,6 +2,7 @@
 // and filter recording files. `msk-bag <verb> --help` lists each verb's options.
 #include "verbs.hpp"
 
+#include <cli/main_failure.hpp>
 #include <recorder_node/recorder_node.hpp>
 
 #include <csignal>
@@ -9,7 +10,7 @@
 #include <exception>
 #include <vector>
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   using namespace msk::recorder::cli;
   CLI::App app{"msk-bag: record topics to MCAP and play them back"};
   app.require_subcommand(1);
@@ -24,12 +25,9 @@ int main(int argc, char** argv) {
   // Past a file-size limit (ulimit -f) writes fail with EFBIG, which ends the recording like
   // a full disk, instead of the signal killing the process mid-chunk.
   std::signal(SIGXFSZ, SIG_IGN);
-  try {
-    for (const Verb& v : verbs)
-      if (v.command->parsed()) return v.run();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "msk-bag: error: %s\n", e.what());
-    return 1;
-  }
+  for (const Verb& v : verbs)
+    if (v.command->parsed()) return v.run();
   return 2;
+} catch (const std::exception& e) {
+  return msk::cli::report_failure("msk-bag", e);
 }
