@@ -83,7 +83,7 @@ class Announcer {
                   m->muscles.size(), msk::fibres::to_string(mode));
     }
     for (const auto& muscle : m->muscles) {
-      const auto d = done_.count(muscle.name) ? nullptr : node.decomposition(muscle.name);
+      const auto d = done_.contains(muscle.name) ? nullptr : node.decomposition(muscle.name);
       if (!d) continue;
       done_.insert(muscle.name);
       std::printf("msk-fibres: decomposed %s: %d fibres x %d segments in %.1f ms\n", muscle.name.c_str(),

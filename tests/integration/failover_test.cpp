@@ -82,7 +82,7 @@ ChildProcess start_replica(bus::Vendor vendor, const std::string& partition, con
 std::vector<uint64_t> missing_frames(const std::set<uint64_t>& got) {
   std::vector<uint64_t> missing;
   for (uint64_t f = 0; f < kFrames; ++f)
-    if (!got.count(f)) missing.push_back(f);
+    if (!got.contains(f)) missing.push_back(f);
   return missing;
 }
 

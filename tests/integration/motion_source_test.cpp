@@ -160,7 +160,8 @@ io::MarkerTrial hostile_trial() {
   t.frame_rate_hz = 50;
   t.source = "hostile";
   for (Eigen::Index f = 0; f < 3; ++f)
-    for (Eigen::Index m = 0; m < 3; ++m) t.set_position(f, m, Eigen::Vector3d(0.1 * f, 0.2 * m, 1.0));
+    for (Eigen::Index m = 0; m < 3; ++m)
+      t.set_position(f, m, Eigen::Vector3d(0.1 * static_cast<double>(f), 0.2 * static_cast<double>(m), 1.0));
   t.set_gap(0, 1);
   // Flagged valid but not a measurement: NaN, infinite, too large for a float.
   t.positions_m(1, 0) = std::numeric_limits<double>::quiet_NaN();
@@ -455,7 +456,7 @@ TEST_P(MotionSourceOnBus, MotSweepDrivesTheLandmarksThroughTheHip) {
     expect_markers_follow_the_hip(got[i], c, static_cast<int64_t>(i), markers);
   }
   // The femur really moved: RFCL at the end of the sweep (50 degrees of flexion) is anterior.
-  EXPECT_GT(got.back().positions[3 * 6], got.front().positions[3 * 6] + 0.1);
+  EXPECT_GT(got.back().positions[size_t{3} * 6], got.front().positions[size_t{3} * 6] + 0.1);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, MotionSourceOnBus, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);

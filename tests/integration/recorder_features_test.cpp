@@ -125,10 +125,11 @@ TEST_P(RecorderFeatures, ReusedBuffersKeepEachSampleItsOwnBytes) {
   bus::Writer<MarkerFrame> w(writer_side(), topic.topic, kStream);
   Tap tap(reader_side(), {topic});
   bus::Participant recorder_side(test_options(GetParam().reader, partition()));
-  Recorder recorder(recorder_side, RecorderOptions{.name = "reuse",
-                                                   .bag = {.path = dir / "reuse.mcap", .chunk_size = 8 * 1024},
-                                                   .discovery_period = std::chrono::milliseconds(20),
-                                                   .publish_status = false});
+  Recorder recorder(recorder_side,
+                    RecorderOptions{.name = "reuse",
+                                    .bag = {.path = dir / "reuse.mcap", .chunk_size = uint64_t{8} * 1024},
+                                    .discovery_period = std::chrono::milliseconds(20),
+                                    .publish_status = false});
   ASSERT_TRUE(wait_until([&] { return recorder.counters().matched_writers >= 1; }, kWait));
   ASSERT_TRUE(w.wait_for_matched(2, kWait));
   ASSERT_TRUE(tap.wait_for_writers(1, kWait));
@@ -301,7 +302,7 @@ std::vector<std::vector<std::byte>> serialized_frames(bus::Vendor vendor, int n)
 /// A 40-sample recording, 5 ms apart, every 4th sample on rec/y, the others on rec/x, after
 /// two samples of a transient-local stream (written with a BagWriter, no recorder).
 std::filesystem::path make_recording(const msk::test_data::TempDir& dir, bus::Vendor vendor) {
-  const auto path = dir / "play.mcap";
+  auto path = dir / "play.mcap";
   const auto cdr = serialized_frames(vendor, 40);
   BagWriter bag(BagOptions{.path = path});
   StreamInfo s{.topic = "rec/x", .type_name = "msk::MarkerFrame", .qos = kStream};

@@ -38,7 +38,7 @@ TEST_P(RecorderOnBus, EveryTypeRecordedAndReplayedByteForByte) {
   Tap tap(reader_side(), pubs.topics());
 
   bus::Participant recorder_side(test_options(GetParam().reader, partition()));
-  Recorder recorder(recorder_side, RecorderOptions{.bag = {.path = file, .chunk_size = 16 * 1024},
+  Recorder recorder(recorder_side, RecorderOptions{.bag = {.path = file, .chunk_size = uint64_t{16} * 1024},
                                                    .discovery_period = std::chrono::milliseconds(20),
                                                    .publish_status = false});
   ASSERT_TRUE(recorder.wait_for_topics(pubs.topics().size(), kWait)) << recorder.counters().topics << " topics";

@@ -313,7 +313,7 @@ TEST_P(WrappingNodeOnBus, NeighbouringMusclesKeepOutOfEachOther) {
   for (const char* name : {"psoas_r", "iliacus_r"}) {
     const auto &first = results.at({name, 0}), second = results.at({name, 1});
     ASSERT_TRUE(first.error.empty() && second.error.empty()) << first.error << second.error;
-    const double n = double(second.frame->vertices.rows());
+    const auto n = double(second.frame->vertices.rows());
     EXPECT_LE(second.frame->penetrating_vertices, 0.005 * n) << name;
     EXPECT_LT(std::abs(second.frame->volume_error_percent), 0.05) << name;
     if (std::string(name) == "psoas_r") {

@@ -11,6 +11,7 @@
 #include <map>
 #include <stdexcept>
 #include <thread>
+#include <utility>
 
 namespace msk::analysis::cli {
 namespace {
@@ -43,10 +44,10 @@ Totals totals(const std::vector<launch::Row>& rows, const std::string& service) 
 }
 
 std::filesystem::path launcher_program() {
-  const auto beside = std::filesystem::path(process::self_executable()).parent_path() / "msk-launch";
+  auto beside = std::filesystem::path(process::self_executable()).parent_path() / "msk-launch";
   if (std::filesystem::exists(beside)) return beside;
 #ifdef MSK_BUILD_BIN_DIR
-  if (const auto built = std::filesystem::path(MSK_BUILD_BIN_DIR) / "msk-launch"; std::filesystem::exists(built))
+  if (auto built = std::filesystem::path(MSK_BUILD_BIN_DIR) / "msk-launch"; std::filesystem::exists(built))
     return built;
 #endif
   if (auto found = process::find_program("msk-launch")) return *found;
@@ -152,7 +153,8 @@ PipelineCounts run_pipeline(const PipelineRun& run) {
   const auto recorder_deadline = Clock::now() + std::chrono::seconds(120);
   for (std::string short_of; !(short_of = recording_short_of(recorded_samples(monitor.rows()), written)).empty();) {
     if (Clock::now() > recorder_deadline)
-      throw std::runtime_error("the analysis recorder did not receive every sample written (" + short_of + ")" + logs);
+      throw std::runtime_error("the analysis recorder did not receive every sample written (" + std::move(short_of) +
+                               ")" + logs);
     monitor.spin(std::chrono::milliseconds(200));
   }
   stop_recorder(participant);

@@ -4,11 +4,13 @@
 #include <bus/participant.hpp>
 #include <security/check.hpp>
 
+#include <algorithm>
 #include <charconv>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <thread>
+#include <utility>
 
 namespace bus {
 namespace {
@@ -40,10 +42,18 @@ void require_readable_file(const std::string& path, const char* what) {
 }
 
 void check_topic_type(const Participant& participant, const std::string& topic, const std::string& type_name) {
-  for (const auto& t : participant.discovered_topics())
-    if (t.topic == topic && t.type_name != type_name)
-      throw TypeMismatchError("topic '" + topic + "' is on the domain with type '" + t.type_name + "', not '" +
-                              type_name + "'");
+  const auto topics = participant.discovered_topics();
+  const auto other =
+      std::ranges::find_if(topics, [&](const auto& t) { return t.topic == topic && t.type_name != type_name; });
+  if (other != topics.end())
+    throw TypeMismatchError("topic '" + topic + "' is on the domain with type '" + other->type_name + "', not '" +
+                            type_name + "'");
+}
+
+const std::shared_ptr<ParticipantBackend>& checked_backend(const Participant& participant, const std::string& topic,
+                                                           const std::string& type_name) {
+  check_topic_type(participant, topic, type_name);
+  return participant.backend();
 }
 
 void check_keys(const TypeSupport& type, const void* sample, const std::string& topic) {
@@ -131,7 +141,7 @@ QosSettings Participant::endpoint_qos(QosSettings qos, bool writer) const noexce
   return qos;
 }
 
-Participant::Participant(const ParticipantOptions& options) : options_(options) {
+Participant::Participant(ParticipantOptions options) : options_(std::move(options)) {
   if (options_.domain > 232) throw ConfigError("domain id " + std::to_string(options_.domain) + " is out of 0..232");
   if (!vendor_available(options_.vendor))
     throw ConfigError("DDS vendor '" + std::string(to_string(options_.vendor)) + "' is not built into this binary");

@@ -104,7 +104,8 @@ std::vector<std::string> ModelAssembler::missing() const {
   auto check = [&](const char* what, const std::vector<std::string>& names, const std::map<std::string, uint32_t>& revs) {
     for (const auto& n : names) {
       auto it = revs.find(n);
-      if (it == revs.end() || it->second != info_->revision) out.push_back(std::string(what) + " " + n + rev);
+      if (it == revs.end() || it->second != info_->revision)
+        out.push_back(std::string(what).append(" ").append(n).append(rev));
     }
   };
   check("region", info_->regions, region_rev_);

@@ -52,8 +52,8 @@ void put_digits(char* out, size_t n, uint64_t v) {
 }
 }  // namespace
 
-LastFrameFile::LastFrameFile(const std::filesystem::path& path) {
-  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+LastFrameFile::LastFrameFile(const std::filesystem::path& path)
+    : fd_(::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644)) {
   if (fd_ < 0) throw std::runtime_error("cannot open the frame file '" + path.string() + "': " + std::strerror(errno));
   char text[kText] = {};
   const ssize_t n = ::pread(fd_, text, kText, 0);
@@ -79,6 +79,7 @@ LastFrameFile& LastFrameFile::operator=(LastFrameFile&& other) noexcept {
   return *this;
 }
 
+// NOLINTNEXTLINE(readability-make-member-function-const): it changes no member but rewrites the file it owns.
 void LastFrameFile::store(uint64_t frame, size_t readers) noexcept {
   if (fd_ < 0) return;
   char text[kText];

@@ -32,7 +32,7 @@ void BasisCache::store(const std::string& muscle, std::shared_ptr<const Decompos
 void BasisCache::keep_only(const std::set<std::string>& muscles) {
   std::lock_guard lock(mutex_);
   for (auto it = bases_.begin(); it != bases_.end();)
-    it = muscles.count(it->first) != 0 ? std::next(it) : bases_.erase(it);
+    it = muscles.contains(it->first) ? std::next(it) : bases_.erase(it);
 }
 
 uint64_t BasisCache::reuses() const {

@@ -19,7 +19,7 @@ FibreSeriesWriter::Series& FibreSeriesWriter::series_for(const FibreResult& r) {
   auto& slot = series_[name];
   if (!slot) {
     const auto& rest = r.decomposition->rest().lengths;
-    slot.reset(new Series{.files = FibreSeries(dir_, name, rest)});
+    slot = std::make_unique<Series>(FibreSeries(dir_, name, rest));
   }
   return *slot;
 }

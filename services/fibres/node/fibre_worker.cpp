@@ -15,7 +15,7 @@ FibreWorker::FibreWorker(std::shared_ptr<const model::PatientModel> model, size_
       done_(std::move(done)),
       bases_(std::move(bases)),
       mailbox_(queue),
-      thread_([this](std::stop_token stop) { run(stop); }) {}
+      thread_([this](const std::stop_token& stop) { run(stop); }) {}
 
 FibreWorker::~FibreWorker() {
   // The join must come before any member the thread uses goes away.
@@ -50,7 +50,7 @@ std::string FibreWorker::decomposition_error() const {
   return error_;
 }
 
-void FibreWorker::run(std::stop_token stop) {
+void FibreWorker::run(const std::stop_token& stop) {
   runtime::lower_worker_priority();
   decompose();
   while (mailbox_.wait(stop)) {

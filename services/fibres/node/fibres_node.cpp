@@ -121,7 +121,7 @@ void FibresNode::rebuild(model::PatientModel m) {
 FibreWorker* FibresNode::worker_for(const std::string& muscle, const std::string& sample) {
   const auto it = muscle_index_.find(muscle);
   if (it != muscle_index_.end()) return workers_[it->second].get();
-  if (other_shares_.count(muscle)) return nullptr;
+  if (other_shares_.contains(muscle)) return nullptr;
   fail(sample + ": muscle " + muscle + " is not in model '" + model_->subject + "'", false);
   return nullptr;
 }

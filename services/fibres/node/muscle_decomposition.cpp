@@ -83,7 +83,7 @@ std::vector<float> MuscleDecomposition::embedded_moment_arms(std::span<const flo
       surface_.resize(n, 3);
       for (Eigen::Index v = 0; v < n; ++v)
         for (int c = 0; c < 3; ++c) {
-          const size_t i = static_cast<size_t>(3 * v + c);
+          const auto i = static_cast<size_t>(3 * v + c);
           surface_(v, c) = vertices[i] + s * derivatives[k * static_cast<size_t>(3 * n) + i];
         }
       if (!surface_.allFinite()) throw std::invalid_argument("a surface derivative is not finite");

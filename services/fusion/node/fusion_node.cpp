@@ -110,10 +110,10 @@ int FusionNode::fuse(const wire::MarkerFrame& frame, bool held) {
     from_wire(frame, engine_->marker_names().size(), positions_, valid_, non_finite);
     const FusionFrame& f = engine_->process(frame.header.frame_index, positions_, valid_);
     regions_.write(to_wire_poses(f, engine_->model(), frame.header.source_stamp_ns));
-    wire::JointCentres joints =
+    const wire::JointCentres joints =
         to_wire_joints(f, engine_->model(), frame.header.source_stamp_ns, engine_->inverse_kinematics());
     if (f.inverse_kinematics) ik_errors_ = joints.marker_errors;
-    joints_.write(std::move(joints));
+    joints_.write(joints);
     last_frame_ = std::max(last_frame_, frame.header.frame_index);
     if (observer_) observer_(f, *engine_);
   } catch (const std::exception& e) {

@@ -42,7 +42,7 @@ class PlayerStatus {
   explicit PlayerStatus(const bus::ParticipantOptions& options)
       : participant_(with_name(options)), status_(participant_, "player") {
     set({.state = runtime::State::ready, .message = "playing"});
-    ticker_ = std::jthread([this](std::stop_token stop) {
+    ticker_ = std::jthread([this](const std::stop_token& stop) {
       while (!stop.stop_requested()) {
         status_.update(current());
         std::this_thread::sleep_for(std::chrono::milliseconds(200));

@@ -84,7 +84,8 @@ struct Player::State {
   uint64_t play_window(const std::atomic<bool>* stop, uint64_t skip_before, std::vector<double>& errors);
 };
 
-Player::Player(const bus::Participant& participant, std::vector<std::filesystem::path> files, PlayOptions options)
+Player::Player(const bus::Participant& participant, std::vector<std::filesystem::path> files,
+               const PlayOptions& options)
     : s_(std::make_unique<State>(State{.participant = participant,
                                        .files = std::move(files),
                                        .options = options,

@@ -7,7 +7,7 @@
 
 namespace msk::recorder {
 
-void Recorder::State::add_new_streams(BagWriter& b) {
+void Recorder::State::add_new_streams(BagWriter& b) const {
   // Streams are numbered in the order the bus thread saw them, so every bag registers them
   // in that order and a stream's id is the same in the recorder, the window and every file.
   while (b.streams() < readers.streams()) b.add_stream(readers.stream(static_cast<uint32_t>(b.streams())));

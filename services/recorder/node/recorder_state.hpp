@@ -66,7 +66,7 @@ struct Recorder::State {
   /// Wakes the waiters on `progress` (wait_for_written, wait_for_topics); from any thread.
   void wake_waiters();
   void act(const DiskCommand& c);
-  void add_new_streams(BagWriter& b);
+  void add_new_streams(BagWriter& b) const;
   void fail(const std::string& message);
 
   const bus::Participant& participant;

@@ -36,8 +36,12 @@ void TopicReaders::discover(const std::function<void(const std::string&)>& on_no
     handled_.insert(topic);
     const std::string& type = writers.front().type_name;
     if (bus::find_type_support(type) == nullptr) {
-      if (on_note)
-        on_note("topic '" + topic + "' has type '" + type + "', which is not in the wire contract: not recorded");
+      if (on_note) {
+        std::string note = "topic '" + topic + "' has type '";
+        note += type;
+        note += "', which is not in the wire contract: not recorded";
+        on_note(note);
+      }
       continue;
     }
     // The reader must match every writer: reliable only if all are, transient-local only if

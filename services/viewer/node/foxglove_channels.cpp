@@ -32,12 +32,12 @@ bool is_model_topic(std::string_view topic) { return topic.starts_with("model/")
 
 }  // namespace
 
-FoxgloveChannels::FoxgloveChannels() {
+// The bus channels come first, one per kTopics entry; the scene channels follow.
+FoxgloveChannels::FoxgloveChannels() : first_scene_channel_(static_cast<uint32_t>(kTopics.size())) {
   for (const auto& [topic, type] : kTopics) {
     const auto id = static_cast<uint32_t>(channels_.size() + 1);  // 0 is not a channel id for some clients
     channels_.push_back({id, topic, type, recorder::self_contained_idl(*bus::find_type_support(type))});
   }
-  first_scene_channel_ = static_cast<uint32_t>(channels_.size());
   for (const auto& c : recorder::scene_channels())
     channels_.push_back({static_cast<uint32_t>(channels_.size() + 1), c.topic, c.type_name, std::string(c.schema)});
   slots_.resize(channels_.size());

@@ -85,7 +85,7 @@ nlohmann::json status_of(ViewerServer::State& state) {
   return j;
 }
 
-Response plain(unsigned version, http::status status, std::string body, std::string type = "text/plain") {
+Response plain(unsigned version, http::status status, std::string body, const std::string& type = "text/plain") {
   Response r{status, version};
   r.set(http::field::content_type, type);
   r.set(http::field::cache_control, "no-cache");
@@ -116,7 +116,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
 
   void read() {
     parser_.emplace();
-    parser_->body_limit(64 * 1024);
+    parser_->body_limit(std::uint64_t{64} * 1024);
     stream_.expires_after(std::chrono::seconds(60));
     http::async_read(stream_, buffer_, *parser_,
                      [self = shared_from_this()](beast::error_code ec, size_t) { self->on_read(ec); });
@@ -162,7 +162,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       state_.count([](ServerCounters& c) { ++c.http_errors; });
       return plain(request.version(), http::status::not_found, "not found\n");
     }
-    return plain(request.version(), http::status::ok, std::move(file->body), std::move(file->content_type));
+    return plain(request.version(), http::status::ok, std::move(file->body), file->content_type);
   }
 
   void respond(Response response, bool keep_alive) {

@@ -27,7 +27,7 @@ MuscleWorker::MuscleWorker(std::shared_ptr<const model::PatientModel> model, siz
       slots_(std::move(slots)),
       keep_out_(std::move(keep_out)),
       mailbox_(queue),
-      thread_([this](std::stop_token stop) { run(stop); }) {}
+      thread_([this](const std::stop_token& stop) { run(stop); }) {}
 
 MuscleWorker::~MuscleWorker() {
   // The stop token wakes both waits (frame and CPU slot); the join must come before any
@@ -41,7 +41,7 @@ void MuscleWorker::post(MuscleJob job) { mailbox_.post(std::move(job)); }
 
 bool MuscleWorker::wait_idle(std::chrono::milliseconds timeout) { return mailbox_.wait_idle(timeout); }
 
-void MuscleWorker::run(std::stop_token stop) {
+void MuscleWorker::run(const std::stop_token& stop) {
   runtime::lower_worker_priority();
   setup();
   while (mailbox_.wait(stop)) {
@@ -73,7 +73,7 @@ void MuscleWorker::setup() {
   }
 }
 
-std::optional<MuscleResult> MuscleWorker::deform_next(std::stop_token stop) {
+std::optional<MuscleResult> MuscleWorker::deform_next(const std::stop_token& stop) {
   // The frame stays in the mailbox until a CPU slot is granted: live, frames posted meanwhile
   // replace it (counted as dropped), so the frame deformed is the newest at that moment.
   FairSlots::Lease cpu(*slots_, stop);
@@ -98,7 +98,7 @@ MuscleResult MuscleWorker::deform(const MuscleJob& job) {
     for (const auto& v : job.variations) {
       const auto plus = surface(v.motions[0], v.lines[0]), minus = surface(v.motions[1], v.lines[1]);
       r.derivative_coordinates.push_back(v.coordinate);
-      r.derivatives.push_back((plus.vertices - minus.vertices) / (2 * v.step));
+      r.derivatives.emplace_back((plus.vertices - minus.vertices) / (2 * v.step));
     }
   } catch (const std::exception& e) {
     r.error = "muscle " + r.muscle + " frame " + std::to_string(job.frame_index) + ": " + e.what();

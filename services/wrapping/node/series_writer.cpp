@@ -16,7 +16,7 @@ SeriesWriter::SeriesWriter(std::filesystem::path dir, double rate_hz)
     : rate_hz_(rate_hz),
       series_(std::move(dir)),
       queue_(kQueuedSurfaces),
-      thread_([this](std::stop_token stop) { run(stop); }) {}
+      thread_([this](const std::stop_token& stop) { run(stop); }) {}
 
 SeriesWriter::~SeriesWriter() {
   queue_.close();
@@ -36,7 +36,7 @@ void SeriesWriter::add(const MuscleResult& r, std::shared_ptr<const model::Patie
   queue_.post(std::move(s));
 }
 
-void SeriesWriter::run(std::stop_token stop) {
+void SeriesWriter::run(const std::stop_token& stop) {
   // Bulk output: it shares the workers' priority rather than taking the CPU from them.
   runtime::lower_worker_priority();
   while (queue_.wait(stop)) {

@@ -28,13 +28,14 @@ inline std::filesystem::path data_file(const std::string& relative) {
 }
 
 /// Declares `var`, the dataset file `relative`; fails the test when it is absent.
+// NOLINTNEXTLINE(cppcoreguidelines-macro-usage): GTEST_FAIL returns from the test body, which declares `var`.
 #define MSK_REQUIRE_DATA(var, relative)                                         \
   const auto var = ::msk::io::model_test::data_file(relative);                  \
-  if (var.empty()) GTEST_FAIL() << "MSK_DATA_ROOT unset or " << (relative) << " missing"
+  if ((var).empty()) GTEST_FAIL() << "MSK_DATA_ROOT unset or " << (relative) << " missing"
 
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
 inline std::span<const std::byte> bytes_of(const std::string& text) {

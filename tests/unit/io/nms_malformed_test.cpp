@@ -52,13 +52,13 @@ TEST_F(NmsMalformedLhdl, BadMatrices) {
 
 TEST_F(NmsMalformedLhdl, BadNodesTagsAndCounts) {
   uint64_t line = 0;
-  std::string t = replace_first(text_, "Name=\"HJC\" Type=\"albaVMELandmark\"", "Type=\"albaVMELandmark\"", &line);
+  std::string t = replace_first(text_, R"(Name="HJC" Type="albaVMELandmark")", R"(Type="albaVMELandmark")", &line);
   expect_error_at(t, line, "missing attribute Name");
   t = replace_first(text_, "Id=\"1301\"", "Id=\"13x1\"", &line);
   expect_error_at(t, line, "not an integer");
   t = replace_first(text_, "<TC>245719.1866853262</TC>", "<TC>inf</TC>", &line);
   expect_error_at(t, line, "non-finite");
-  t = replace_first(text_, "<TItem Mult=\"1\" Name=\"SURFACE_MASS\"", "<TItem Mult=\"2\" Name=\"SURFACE_MASS\"", &line);
+  t = replace_first(text_, R"(<TItem Mult="1" Name="SURFACE_MASS")", R"(<TItem Mult="2" Name="SURFACE_MASS")", &line);
   expect_error_at(t, line, "Mult is 2");
   t = replace_first(text_, "<Children NumberOfItems=\"4\">", "<Children NumberOfItems=\"5\">", &line);
   expect_error_at(t, line, "NumberOfItems is 5");
@@ -75,14 +75,14 @@ TEST(NmsMalformed, SyntheticDocuments) {
   expect_error_at("<MSF>\n<Root Name=\"root\" Id=\"-1\"/></MSF>", 2, "missing attribute Type");
   expect_error_at("<MSF><Root Name=\"r\" Type=\"albaVMERoot\" Id=\"-1\">\n<Transform>1 0 0 0</Transform></Root></MSF>", 2,
                   "expected 16");
-  expect_error_at("<MSF><Root Name=\"r\" Type=\"albaVMERoot\" Id=\"99999999999999999999\"/></MSF>", 1, "not an integer");
+  expect_error_at(R"(<MSF><Root Name="r" Type="albaVMERoot" Id="99999999999999999999"/></MSF>)", 1, "not an integer");
   expect_error_at("<MSF><Root Name=\"r\" Type=\"t\" Id=\"1\"><Links NumberOfLinks=\"1\">\n<Link Name=\"x\"/></Links></Root></MSF>",
                   2, "missing attribute NodeId");
-  std::string deep = "<MSF><Root Name=\"r\" Type=\"t\" Id=\"0\">";
-  for (int i = 0; i < 3000; ++i) deep += "<Children><Node Name=\"n\" Type=\"t\" Id=\"1\">";
+  std::string deep = R"(<MSF><Root Name="r" Type="t" Id="0">)";
+  for (int i = 0; i < 3000; ++i) deep += R"(<Children><Node Name="n" Type="t" Id="1">)";
   expect_parse_error([&] { (void)parse_nms(bytes_of(deep), kName); }, kName);
-  std::string nested = "<MSF><Root Name=\"r\" Type=\"t\" Id=\"0\">";
-  for (int i = 0; i < 40; ++i) nested += "<Children><Node Name=\"n\" Type=\"t\" Id=\"1\">";
+  std::string nested = R"(<MSF><Root Name="r" Type="t" Id="0">)";
+  for (int i = 0; i < 40; ++i) nested += R"(<Children><Node Name="n" Type="t" Id="1">)";
   for (int i = 0; i < 40; ++i) nested += "</Node></Children>";
   nested += "</Root></MSF>";
   EXPECT_NO_THROW((void)parse_nms(bytes_of(nested), kName));

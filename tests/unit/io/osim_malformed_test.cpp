@@ -99,7 +99,7 @@ TEST_F(OsimMalformedLhdl, BadXml) {
 }
 
 TEST(OsimMalformed, SyntheticDocuments) {
-  const std::string head = "<OpenSimDocument Version=\"40000\"><Model name=\"m\"><BodySet><objects>";
+  const std::string head = R"(<OpenSimDocument Version="40000"><Model name="m"><BodySet><objects>)";
   const std::string body = "<Body name=\"a\"><mass>1</mass></Body>";
   const std::string tail = "</objects></BodySet></Model></OpenSimDocument>";
   expect_error_at("<NotOpenSim/>", 1, "not an OpenSim document");
@@ -132,7 +132,8 @@ TEST(OsimMalformed, SyntheticDocuments) {
                             "</socket_child_frame><coordinates><Coordinate name=\"q\"/></coordinates><SpatialTransform>";
   std::string axes;
   for (const char* n : {"rotation1", "rotation2", "rotation3", "translation1", "translation2"}) {
-    axes += std::string("<TransformAxis name=\"") + n + "\"><axis>1 0 0</axis><Constant name=\"function\"><value>0</value></Constant></TransformAxis>";
+    axes += std::string(R"(<TransformAxis name=")") + n +
+            R"("><axis>1 0 0</axis><Constant name="function"><value>0</value></Constant></TransformAxis>)";
   }
   expect_error_at(head + body + joint + axes + "\n<TransformAxis name=\"translation3\"><axis>1 0 0</axis>"
                   "<SimmSpline name=\"function\"><x>0 1</x><y>0</y></SimmSpline></TransformAxis></SpatialTransform>"

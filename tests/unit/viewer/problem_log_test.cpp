@@ -92,6 +92,7 @@ TEST(viewer_problem_log, ReportsFromManyThreadsAreAllCounted) {
   msk::timing::ManualClock clock;
   ProblemLog log(1, clock.clock());
   std::vector<std::thread> threads;
+  threads.reserve(4);
   for (int t = 0; t < 4; ++t)
     threads.emplace_back([&log, t] {
       for (int i = 0; i < 1000; ++i) log.report(t % 2 ? "odd" : "even", "m");

@@ -37,7 +37,7 @@ const char* to_string(ProcessState state) noexcept {
   return "unknown";
 }
 
-Supervisor::Supervisor(std::vector<const deploy::ServiceSpec*> services, Clock clock)
+Supervisor::Supervisor(const std::vector<const deploy::ServiceSpec*>& services, Clock clock)
     : clock_(timing::or_steady(std::move(clock))) {
   const auto now = clock_();
   for (const auto* spec : services)
@@ -52,16 +52,12 @@ size_t Supervisor::index_of(const std::string& name) const {
 
 bool Supervisor::dependencies_up(const Supervised& s,
                                  const std::function<bool(const std::string&)>& up_elsewhere) const {
-  for (const auto& dep : s.spec->after) {
+  return std::ranges::all_of(s.spec->after, [&](const std::string& dep) {
     const size_t k = index_of(dep);
-    if (k < services_.size()) {
-      const auto state = services_[k].state;
-      if (state != ProcessState::ready && state != ProcessState::done) return false;
-    } else if (!up_elsewhere || !up_elsewhere(dep)) {
-      return false;
-    }
-  }
-  return true;
+    if (k >= services_.size()) return up_elsewhere && up_elsewhere(dep);
+    const auto state = services_[k].state;
+    return state == ProcessState::ready || state == ProcessState::done;
+  });
 }
 
 std::vector<Decision> Supervisor::decide(const std::function<bool(const std::string&)>& up_elsewhere) {

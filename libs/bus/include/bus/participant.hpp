@@ -89,7 +89,7 @@ class Participant {
   /// Joins the domain. \throws ConfigError (unknown/unbuilt vendor, unreadable or invalid
   /// config file; security files missing, expired, not signed by their CA or not matching
   /// each other, naming the file), VendorError (the vendor refused).
-  explicit Participant(const ParticipantOptions& options);
+  explicit Participant(ParticipantOptions options);
 
   Vendor vendor() const noexcept { return backend_->vendor(); }
   const ParticipantOptions& options() const noexcept { return options_; }
@@ -123,6 +123,10 @@ class Participant {
 namespace detail {
 /// Throws TypeMismatchError if `topic` is known on the domain with a type other than `type_name`.
 void check_topic_type(const Participant& participant, const std::string& topic, const std::string& type_name);
+/// participant.backend() once check_topic_type() has passed: what a typed endpoint's member
+/// initialisers start from, so the type is checked before the endpoint is created.
+const std::shared_ptr<ParticipantBackend>& checked_backend(const Participant& participant, const std::string& topic,
+                                                           const std::string& type_name);
 /// Throws SampleError naming the topic when a string key of `sample` is longer than the wire allows.
 void check_keys(const TypeSupport& type, const void* sample, const std::string& topic);
 class Signal;

@@ -32,11 +32,10 @@ class Reader {
 
   /// Creates the reader with explicit QoS settings.
   Reader(const Participant& participant, const std::string& topic, const QosSettings& qos)
-      : participant_(participant.backend()), topic_(topic) {
-    detail::check_topic_type(participant, topic, type_support<T>().type_name);
-    impl_ = participant_->create_reader(type_support<T>(), topic, participant.endpoint_qos(qos, false),
-                                        detail::EndpointMode::typed);
-  }
+      : participant_(detail::checked_backend(participant, topic, type_support<T>().type_name)),
+        topic_(topic),
+        impl_(participant_->create_reader(type_support<T>(), topic, participant.endpoint_qos(qos, false),
+                                          detail::EndpointMode::typed)) {}
 
   ~Reader() {
     // Stop callbacks (thread or inline) before the endpoint goes.

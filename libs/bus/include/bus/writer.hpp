@@ -74,15 +74,13 @@ class Writer {
   enum class OnFull { fail, drop, wait };
   struct Resolved {};
   Writer(const Participant& participant, const std::string& topic, const QosSettings& qos, Resolved)
-      : participant_(participant.backend()),
+      : participant_(detail::checked_backend(participant, topic, type_support<T>().type_name)),
         topic_(topic),
         // A keep-all stream is asked to lose nothing (lossless mode, a fast source): it waits.
         on_full_(!qos.frame_stream        ? OnFull::fail
                  : qos.history_depth == 0 ? OnFull::wait
-                                          : OnFull::drop) {
-    detail::check_topic_type(participant, topic, type_support<T>().type_name);
-    impl_ = participant_->create_writer(type_support<T>(), topic, qos, detail::EndpointMode::typed);
-  }
+                                          : OnFull::drop),
+        impl_(participant_->create_writer(type_support<T>(), topic, qos, detail::EndpointMode::typed)) {}
 
   std::shared_ptr<detail::ParticipantBackend> participant_;  // outlives impl_
   std::string topic_;

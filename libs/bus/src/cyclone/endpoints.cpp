@@ -57,8 +57,8 @@ struct SerdataUnref {
 using SerdataRef = std::unique_ptr<ddsi_serdata, SerdataUnref>;
 
 Entity make_topic(dds_entity_t participant, const TypeSupport& type, const std::string& name) {
-  return Entity(dds_create_topic(participant, ops_of(type).descriptor, name.c_str(), nullptr, nullptr),
-                "create topic '" + name + "' of type " + type.type_name);
+  return {dds_create_topic(participant, ops_of(type).descriptor, name.c_str(), nullptr, nullptr),
+          "create topic '" + name + "' of type " + type.type_name};
 }
 
 class CycloneWriter final : public detail::WriterBackend {

@@ -113,8 +113,7 @@ dds::DataReaderQos reader_qos(dds::Subscriber* subscriber, const QosSettings& s)
 namespace {
 
 eprosima::fastrtps::Time_t to_time(int64_t ns) {
-  return eprosima::fastrtps::Time_t(static_cast<int32_t>(ns / 1'000'000'000),
-                                    static_cast<uint32_t>(ns % 1'000'000'000));
+  return {static_cast<int32_t>(ns / 1'000'000'000), static_cast<uint32_t>(ns % 1'000'000'000)};
 }
 
 class FastddsWriter final : public detail::WriterBackend, private dds::DataWriterListener {

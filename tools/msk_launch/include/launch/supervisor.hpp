@@ -59,7 +59,7 @@ class Supervisor {
  public:
   /// `services` are the ones this supervisor runs, in start order (they must outlive the
   /// supervisor).
-  explicit Supervisor(std::vector<const deploy::ServiceSpec*> services, Clock clock = {});
+  explicit Supervisor(const std::vector<const deploy::ServiceSpec*>& services, Clock clock = {});
 
   /// What is due now: starts of waiting services whose dependencies are up (ours ready or
   /// done; another host's when `up_elsewhere` says so) and of services whose backoff passed;

@@ -10,6 +10,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace msk::fibres {
@@ -34,6 +35,7 @@ class FibreSeriesWriter {
 
  private:
   struct Series {
+    explicit Series(FibreSeries series) : files(std::move(series)) {}
     std::mutex mutex;  ///< one muscle's frames are written one at a time
     FibreSeries files;
   };

@@ -96,7 +96,7 @@ class FibreWorker {
   std::string decomposition_error() const;
 
  private:
-  void run(std::stop_token stop);
+  void run(const std::stop_token& stop);
   /// Decomposes the muscle; keeps the result or the error.
   void decompose();
   /// Evaluates one frame and hands the result to `done_`.

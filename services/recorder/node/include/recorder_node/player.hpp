@@ -54,7 +54,7 @@ class Player {
  public:
   /// Reads the recording's streams and creates a writer for each selected one.
   /// \throws RecorderError (bad option, nothing to play), mcap::IoError, mcap::FormatError, bus errors.
-  Player(const bus::Participant& participant, std::vector<std::filesystem::path> files, PlayOptions options);
+  Player(const bus::Participant& participant, std::vector<std::filesystem::path> files, const PlayOptions& options);
   ~Player();
   Player(const Player&) = delete;
   Player& operator=(const Player&) = delete;

@@ -27,7 +27,7 @@ class FairSlots {
     std::unique_lock lock(mutex_);
     const uint64_t ticket = next_ticket_++;
     queue_.push_back(ticket);
-    const bool granted = changed_.wait(lock, stop, [&] { return free_ > 0 && queue_.front() == ticket; });
+    const bool granted = changed_.wait(lock, std::move(stop), [&] { return free_ > 0 && queue_.front() == ticket; });
     erase(ticket);
     if (granted) --free_;
     // Either way the front of the queue may have changed: let the next ticket check.

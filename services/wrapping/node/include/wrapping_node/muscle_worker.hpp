@@ -85,12 +85,12 @@ class MuscleWorker {
   bool wait_idle(std::chrono::milliseconds timeout);
 
  private:
-  void run(std::stop_token stop);
+  void run(const std::stop_token& stop);
   /// Builds the deformer and the bone trees; a failure is kept in setup_error_.
   void setup();
   /// Waits for a CPU slot, then deforms the next frame (live: the newest posted); nullopt when
   /// stopped first. Precondition: a frame is waiting.
-  std::optional<MuscleResult> deform_next(std::stop_token stop);
+  std::optional<MuscleResult> deform_next(const std::stop_token& stop);
   MuscleResult deform(const MuscleJob& job);
   /// The surface at `motions` and `lines` (the obstacles moved with the bones).
   DeformationFrame surface(const std::vector<model::Pose>& motions,

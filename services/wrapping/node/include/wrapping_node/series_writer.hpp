@@ -46,7 +46,7 @@ class SeriesWriter {
     std::shared_ptr<const model::PatientModel> model;  ///< keeps the triangles alive
     const geometry::TriangleMatrix* triangles = nullptr;
   };
-  void run(std::stop_token stop);
+  void run(const std::stop_token& stop);
 
   const double rate_hz_;
   io::PvdSeries series_;  ///< used by the writing thread only, and by finish() once it is idle

@@ -105,7 +105,7 @@ class WrappingNode {
   /// derivatives. \throws std::invalid_argument when the lines cannot be solved there.
   std::vector<CoordinateVariation> variations(size_t muscle, const MuscleLines& lines,
                                               const std::vector<model::Pose>& motions);
-  void handle(const wire::RegionPoses& poses);
+  void handle(const wire::RegionPoses& sample);
   void finished(MuscleResult&& r);
   void fail(const std::string& what, bool muscle);
   bool awaiting_source() const;
