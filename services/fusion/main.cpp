@@ -16,7 +16,6 @@
 
 #include <cstdio>
 #include <iostream>
-#include <thread>
 
 namespace {
 
@@ -122,7 +121,8 @@ int main(int argc, char** argv) {
                  ".sto at exit (OpenSim's _ik_marker_errors.sto)");
   size_t wait_subscribers = 0;
   app.add_option("--wait-subscribers", wait_subscribers,
-                 "before fusing, wait (up to 60 s) for this many readers of motion/regions; frames queue meanwhile");
+                 "before fusing, wait (up to 60 s) until this many readers of motion/regions have matched this "
+                 "writer, as each tells on status/matches; frames queue meanwhile");
   CLI11_PARSE(app, argc, argv);
   msk::runtime::install_stop_signals();
 
@@ -149,11 +149,10 @@ int main(int argc, char** argv) {
     std::printf("msk-fusion: waiting for a model and a marker set on domain %u\n", po.domain);
     std::fflush(stdout);
     if (wait_subscribers > 0) {
-      if (!node.wait_for_subscribers(wait_subscribers, std::chrono::seconds(60)))
+      if (!node.wait_for_readers_matched(wait_subscribers, std::chrono::seconds(60)))
         throw std::runtime_error("fewer than " + std::to_string(wait_subscribers) +
-                                 " readers of motion/regions after 60 s");
-      // A volatile reader drops what arrives before it has matched this writer in turn.
-      std::this_thread::sleep_for(std::chrono::milliseconds(500));
+                                 " readers of motion/regions had matched this writer after 60 s (a reader "
+                                 "tells so on status/matches)");
     }
 
     msk::runtime::run_loop(

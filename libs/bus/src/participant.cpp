@@ -75,6 +75,10 @@ bool wait_for_count(const Signal& changed, const std::function<size_t()>& count,
   }
 }
 
+bool wait_for_matched(const EndpointBackend& endpoint, size_t n, std::chrono::milliseconds timeout) {
+  return wait_for_count(*endpoint.matched_signal(), [&endpoint] { return endpoint.matched_count(); }, n, timeout);
+}
+
 }  // namespace detail
 
 ParticipantOptions options_from_environment(ParticipantOptions defaults) {

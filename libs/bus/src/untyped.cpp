@@ -34,7 +34,7 @@ void UntypedWriter::write(std::span<const std::byte> cdr, int64_t source_stamp_n
 }
 
 bool UntypedWriter::wait_for_matched(size_t n, std::chrono::milliseconds timeout) const {
-  return detail::wait_for_count(*impl_->matched_signal(), [this] { return impl_->matched_count(); }, n, timeout);
+  return detail::wait_for_matched(*impl_, n, timeout);
 }
 
 UntypedReader::UntypedReader(const Participant& participant, const std::string& topic, const std::string& type_name,
@@ -57,7 +57,7 @@ std::optional<SerializedSample> UntypedReader::take(std::chrono::milliseconds ti
 }
 
 bool UntypedReader::wait_for_matched(size_t n, std::chrono::milliseconds timeout) const {
-  return detail::wait_for_count(*impl_->matched_signal(), [this] { return impl_->matched_count(); }, n, timeout);
+  return detail::wait_for_matched(*impl_, n, timeout);
 }
 
 }  // namespace bus

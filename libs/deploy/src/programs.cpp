@@ -30,7 +30,8 @@ TopicAccess program_access(const std::string& program) {
   if (program == "msk-model") return {{kModel}, {}};
   if (program == "msk-motion-source") return {{"motion/marker_set", "motion/markers"}, {}};
   if (program == "msk-fusion")
-    return {{"motion/regions", "motion/joints"}, {kModel, "motion/marker_set", "motion/markers", "fusion/retargeting"}};
+    return {{"motion/regions", "motion/joints"},
+            {kModel, "motion/marker_set", "motion/markers", "fusion/retargeting", "status/matches"}};
   if (program == "msk-wrapping") return {{"muscle/lines", "muscle/mesh"}, {kModel, "motion/regions"}};
   if (program == "msk-fibres") return {{"muscle/fibres"}, {kModel, "motion/regions", "muscle/mesh"}};
   if (program == "msk-viewer") return {{}, {kModel, "motion/*", "muscle/*", "status/*"}};
@@ -46,9 +47,11 @@ bool replicated(const ServiceSpec& s) {
   return std::any_of(s.env.begin(), s.env.end(), [](const std::string& e) { return e.starts_with("MSK_FAILOVER_GROUP="); });
 }
 
+bool plays(const ServiceSpec& s) { return s.program == "msk-bag" && !s.args.empty() && s.args.front() == "play"; }
+
 // The recorder and player of a deployment: what its other services write (record) or read (play).
 TopicAccess bag_access(const Deployment& d, const ServiceSpec& bag) {
-  const bool play = !bag.args.empty() && bag.args.front() == "play";
+  const bool play = plays(bag);
   TopicAccess union_of;
   for (const auto& s : d.services) {
     if (s.program == "msk-bag") continue;
@@ -68,6 +71,12 @@ TopicAccess bag_access(const Deployment& d, const ServiceSpec& bag) {
 TopicAccess topic_access(const Deployment& deployment, const ServiceSpec& service) {
   TopicAccess a = service.program == "msk-bag" ? bag_access(deployment, service) : program_access(service.program);
   add_unique(a.publish, {"status/services"});
+  // A service with stream readers tells what they have matched (a writer that holds its first
+  // frame until its readers have matched it reads that): all but the model's and the
+  // source's writers, and the player's.
+  if (service.program != "msk-scaling" && service.program != "msk-model" && service.program != "msk-motion-source" &&
+      !plays(service))
+    add_unique(a.publish, {"status/matches"});
   if (service.program == "msk-bag") add_unique(a.subscribe, {"recorder/control"});
   if (replicated(service)) {
     add_unique(a.publish, {"status/failover"});

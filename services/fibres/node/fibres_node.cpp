@@ -29,11 +29,12 @@ FibresNode::FibresNode(const bus::Participant& participant, FibresNodeOptions op
       frame_file_(options_.replica.frame_file(status_.service())),
       gaps_(frame_file_.previous()),
       resume_(frame_file_.previous_readers()),
+      matches_(participant, status_.service()),
       lossless_(participant.options().streams.mode == bus::StreamMode::lossless) {
   if (options_.mode == FibreMode::embedded)
-    meshes_.emplace(participant, topics::meshes, bus::QosProfile::stream, options_.stream_depth);
+    matches_.watch(meshes_.emplace(participant, topics::meshes, bus::QosProfile::stream, options_.stream_depth));
   else
-    poses_.emplace(participant, topics::regions, bus::QosProfile::stream, options_.stream_depth);
+    matches_.watch(poses_.emplace(participant, topics::regions, bus::QosProfile::stream, options_.stream_depth));
   if (options_.vtp_dir) series_.emplace(*options_.vtp_dir, options_.series_rate_hz);
 }
 

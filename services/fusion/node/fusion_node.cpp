@@ -12,7 +12,8 @@
 namespace msk::fusion {
 
 FusionNode::FusionNode(const bus::Participant& participant, FusionNodeOptions options)
-    : options_(std::move(options)),
+    : participant_(participant),
+      options_(std::move(options)),
       assembler_(participant, options_.model_subject),
       marker_set_reader_(participant, topics::marker_set, bus::QosProfile::model),
       frames_(participant, topics::markers, bus::QosProfile::stream, options_.stream_depth),
@@ -25,10 +26,21 @@ FusionNode::FusionNode(const bus::Participant& participant, FusionNodeOptions op
       status_(participant, "fusion"),
       frame_file_(options_.replica.frame_file(status_.service())),
       gaps_(frame_file_.previous()),
-      resume_(frame_file_.previous_readers()) {}
+      resume_(frame_file_.previous_readers()),
+      matches_(participant, status_.service()) {
+  matches_.watch(frames_);
+}
 
 bool FusionNode::wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const {
   return regions_.writer().wait_for_matched(n, timeout);
+}
+
+bool FusionNode::wait_for_readers_matched(size_t n, std::chrono::milliseconds timeout) const {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  if (!regions_.writer().wait_for_matched(n, timeout)) return false;
+  const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+  return runtime::wait_for_readers_matched(participant_, topics::regions, regions_.writer().guid(), n,
+                                           std::max(left, std::chrono::milliseconds(0))) >= n;
 }
 
 bool FusionNode::flush(std::chrono::milliseconds timeout) {

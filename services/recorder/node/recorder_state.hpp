@@ -9,6 +9,7 @@
 
 #include <bus/reader.hpp>
 #include <bus/writer.hpp>
+#include <runtime/reader_matches.hpp>
 #include <runtime/status.hpp>
 #include <wire/types.hpp>
 
@@ -34,7 +35,11 @@ struct Recorder::State {
     if (options.control)
       control = std::make_unique<bus::Reader<wire::RecorderCommand>>(
           *control_participant, topics::control, bus::keep_all(bus::qos_for(bus::QosProfile::stream)));
-    if (options.publish_status) status = std::make_unique<runtime::StatusPublisher>(*control_participant, "recorder");
+    if (options.publish_status) {
+      status = std::make_unique<runtime::StatusPublisher>(*control_participant, "recorder");
+      matches = std::make_unique<runtime::ReaderMatchReporter>(*control_participant, status->service());
+      readers.report_matches_to(matches.get());
+    }
   }
 
   /// Control and status go through a participant of their own: a Fast DDS participant
@@ -76,6 +81,7 @@ struct Recorder::State {
   TopicReaders readers;
   std::unique_ptr<bus::Reader<wire::RecorderCommand>> control;
   std::unique_ptr<runtime::StatusPublisher> status;
+  std::unique_ptr<runtime::ReaderMatchReporter> matches;  // after readers: gone before them
   std::unique_ptr<BagWriter> bag;          // disk thread (after construction)
   std::unique_ptr<SnapshotBuffer> window;  // disk thread
   size_t snapshot_count = 0;               // disk thread

@@ -2,6 +2,7 @@
 
 #include <bus/errors.hpp>
 #include <bus/type_support.hpp>
+#include <runtime/reader_matches.hpp>
 
 #include <algorithm>
 
@@ -59,6 +60,7 @@ void TopicReaders::discover(const std::function<void(const std::string&)>& on_no
       auto r = std::make_unique<TopicReader>(TopicReader{.topic = topic, .type_name = type, .qos = qos});
       r->reader = std::make_unique<bus::UntypedReader>(participant_, topic, type, qos);
       waitset_.attach(*r->reader);
+      if (matches_) matches_->watch(*r->reader);
       std::lock_guard lock(readers_mutex_);
       readers_.push_back(std::move(r));
       topic_count_ = readers_.size();

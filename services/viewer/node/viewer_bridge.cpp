@@ -47,7 +47,14 @@ ViewerBridge::ViewerBridge(const bus::Participant& participant, Scene& scene, Pr
       lines_(participant, topics::lines, stream_qos(options_.stream_depth)),
       meshes_(participant, topics::meshes, stream_qos(options_.stream_depth)),
       fibres_(participant, topics::fibres, stream_qos(options_.stream_depth)),
-      status_(participant, "viewer") {
+      status_(participant, "viewer"),
+      matches_(participant, status_.service()) {
+  matches_.watch(markers_);
+  matches_.watch(regions_);
+  matches_.watch(joints_);
+  matches_.watch(lines_);
+  matches_.watch(meshes_);
+  matches_.watch(fibres_);
   waitset_.attach(marker_set_);
   waitset_.attach(markers_);
   waitset_.attach(regions_);

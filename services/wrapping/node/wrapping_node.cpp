@@ -46,7 +46,10 @@ WrappingNode::WrappingNode(const bus::Participant& participant, WrappingNodeOpti
       frame_file_(options_.replica.frame_file(status_.service())),
       gaps_(frame_file_.previous()),
       resume_(frame_file_.previous_readers()),
-      lossless_(participant.options().streams.mode == bus::StreamMode::lossless) {}
+      matches_(participant, status_.service()),
+      lossless_(participant.options().streams.mode == bus::StreamMode::lossless) {
+  matches_.watch(poses_);
+}
 
 WrappingNode::~WrappingNode() { workers_.clear(); }
 

@@ -71,9 +71,12 @@ TEST(DeploymentSecurity, EachServiceMayReadAndWriteOnlyWhatItsProgramDoes) {
   EXPECT_TRUE(has(fusion.publish, "motion/regions"));
   EXPECT_TRUE(has(fusion.subscribe, "motion/markers"));
   const auto viewer = topic_access(d, service(d, "viewer"));
-  EXPECT_EQ(viewer.publish, std::vector<std::string>{"status/services"});
+  // What its stream readers have matched, for the writers that wait for it (fusion reads it).
+  EXPECT_EQ(viewer.publish, (std::vector<std::string>{"status/services", "status/matches"}));
+  EXPECT_TRUE(has(fusion.subscribe, "status/matches"));
   const auto scaling = topic_access(d, service(d, "scaling"));
   EXPECT_TRUE(has(scaling.publish, "model/*"));
+  EXPECT_FALSE(has(scaling.publish, "status/matches"));
   const auto monitor = msk::deploy::monitor_access();
   EXPECT_TRUE(monitor.publish.empty());
   EXPECT_EQ(monitor.subscribe, std::vector<std::string>{"status/*"});
@@ -83,10 +86,11 @@ TEST(DeploymentSecurity, TheRecorderReadsWhatTheServicesWriteAndThePlayerWritesW
   const auto d = parse_deployment(kSecured, "/x/lab.textproto", {.check_files = false});
   const auto recorder = topic_access(d, service(d, "recorder"));
   for (const char* t : {"model/*", "motion/regions", "muscle/mesh", "status/services"}) EXPECT_TRUE(has(recorder.subscribe, t)) << t;
-  EXPECT_EQ(recorder.publish, std::vector<std::string>{"status/services"});
+  EXPECT_EQ(recorder.publish, (std::vector<std::string>{"status/services", "status/matches"}));
   const auto player = topic_access(d, service(d, "player"));
   for (const char* t : {"model/*", "motion/markers", "motion/regions"}) EXPECT_TRUE(has(player.publish, t)) << t;
   EXPECT_FALSE(has(player.publish, "status/failover"));
+  EXPECT_FALSE(has(player.publish, "status/matches"));
 }
 
 }  // namespace

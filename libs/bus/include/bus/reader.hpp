@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace bus {
 
@@ -82,8 +83,13 @@ class Reader {
   size_t matched() const { return impl_->matched_count(); }
   /// Waits until at least `n` writers are matched; false on timeout.
   bool wait_for_matched(size_t n, std::chrono::milliseconds timeout) const {
-    return detail::wait_for_count(*impl_->matched_signal(), [this] { return impl_->matched_count(); }, n, timeout);
+    return detail::wait_for_matched(*impl_, n, timeout);
   }
+  /// The GUIDs of the writers this reader has matched now. A volatile reader drops what a
+  /// writer sent before this reader matched it, whatever the writer's own matched count says.
+  std::vector<WriterGuid> matched_writers() const { return impl_->matched_writers(); }
+  /// The signal raised when the matched writers may have changed (for WaitSet::attach_matched).
+  const std::shared_ptr<detail::Signal>& matched_signal() const noexcept { return impl_->matched_signal(); }
   const std::string& topic() const noexcept { return topic_; }
   /// The signal raised when data arrives (for WaitSet).
   const std::shared_ptr<detail::Signal>& signal() const noexcept { return impl_->signal(); }

@@ -26,5 +26,6 @@ inline constexpr const char* recorder_control = "recorder/control";  ///< Record
 inline constexpr const char* status = "status/services";             ///< ServiceStatus of every service
 inline constexpr const char* launch = "status/launch";               ///< SupervisedService of every supervised process
 inline constexpr const char* failover = "status/failover";           ///< FailoverClaim of every failover replica
+inline constexpr const char* matches = "status/matches";             ///< ReaderMatches of every stream reader of a service
 
 }  // namespace bus::topics

@@ -55,6 +55,10 @@ class UntypedReader {
   std::optional<SerializedSample> take(std::chrono::milliseconds timeout);
   size_t matched() const { return impl_->matched_count(); }
   bool wait_for_matched(size_t n, std::chrono::milliseconds timeout) const;
+  /// As Reader::matched_writers and Reader::matched_signal.
+  std::vector<WriterGuid> matched_writers() const { return impl_->matched_writers(); }
+  const std::shared_ptr<detail::Signal>& matched_signal() const noexcept { return impl_->matched_signal(); }
+  const std::string& topic() const noexcept { return topic_; }
   const std::shared_ptr<detail::Signal>& signal() const noexcept { return impl_->signal(); }
 
  private:

@@ -22,6 +22,12 @@ class WaitSet {
   void attach(const R& reader) {
     attach_signal(reader.signal());
   }
+  /// Attaches a reader's matched signal: the wait also wakes when the writers it has matched
+  /// may have changed. The reader must outlive the waitset.
+  template <class R>
+  void attach_matched(const R& reader) {
+    attach_signal(reader.matched_signal());
+  }
   /// Waits until any attached reader was notified since the last wait; false on timeout.
   bool wait(std::chrono::milliseconds timeout);
 

@@ -63,8 +63,11 @@ class Writer {
   size_t matched() const { return impl_->matched_count(); }
   /// Waits until at least `n` readers are matched; false on timeout.
   bool wait_for_matched(size_t n, std::chrono::milliseconds timeout) const {
-    return detail::wait_for_count(*impl_->matched_signal(), [this] { return impl_->matched_count(); }, n, timeout);
+    return detail::wait_for_matched(*impl_, n, timeout);
   }
+  /// This writer's RTPS GUID: what a reader lists among its matched writers
+  /// (Reader::matched_writers) once it has matched this writer.
+  WriterGuid guid() const { return impl_->guid(); }
   /// Waits until every matched reliable reader acknowledged every sample written (before a
   /// short-lived writer goes away); false on timeout. \throws VendorError.
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) { return impl_->wait_for_acknowledgments(timeout); }

@@ -109,6 +109,14 @@ class CycloneWriter final : public detail::WriterBackend {
     return st.current_count;
   }
 
+  WriterGuid guid() const override {
+    dds_guid_t g{};
+    check(dds_get_guid(writer_.get(), &g), "writer GUID");
+    WriterGuid out;
+    std::memcpy(out.bytes.data(), g.v, 16);
+    return out;
+  }
+
   /// Finds the sertype serialized writes wrap their bytes in (once).
   void prepare_serialized() {
     if (!sertype_) sertype_ = probe_sertype();
@@ -242,6 +250,29 @@ class CycloneReader final : public detail::ReaderBackend {
     dds_subscription_matched_status_t st{};
     check(dds_get_subscription_matched_status(reader_.get(), &st), "subscription matched status");
     return st.current_count;
+  }
+
+  std::vector<WriterGuid> matched_writers() const override {
+    std::vector<dds_instance_handle_t> handles(16);
+    for (;;) {
+      // Asked with room for n, Cyclone answers how many there are, which may be more.
+      const auto n = static_cast<size_t>(
+          check(dds_get_matched_publications(reader_.get(), handles.data(), handles.size()), "matched publications"));
+      if (n <= handles.size()) {
+        handles.resize(n);
+        break;
+      }
+      handles.resize(n);
+    }
+    std::vector<WriterGuid> out;
+    for (const dds_instance_handle_t h : handles)
+      if (dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader_.get(), h)) {
+        WriterGuid g;
+        std::memcpy(g.bytes.data(), ep->key.v, 16);
+        dds_builtintopic_free_endpoint(ep);
+        out.push_back(g);
+      }
+    return out;
   }
 
  private:

@@ -25,6 +25,9 @@ namespace bus::fastdds {
 
 namespace dds = eprosima::fastdds::dds;
 
+/// The bus's form of a Fast DDS GUID (prefix, then entity id).
+WriterGuid to_writer_guid(const eprosima::fastrtps::rtps::GUID_t& guid);
+
 /// Records the topics of every writer and reader discovered on the domain.
 class DiscoveryListener final : public dds::DomainParticipantListener {
  public:

@@ -157,6 +157,8 @@ class FastddsWriter final : public detail::WriterBackend, private dds::DataWrite
     return static_cast<size_t>(st.current_count);
   }
 
+  WriterGuid guid() const override { return to_writer_guid(writer_->guid()); }
+
   bool wait_for_acknowledgments(std::chrono::milliseconds timeout) override {
     const auto ms = timeout.count();
     const ReturnCode_t rc = writer_->wait_for_acknowledgments(

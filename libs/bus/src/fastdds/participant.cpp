@@ -69,6 +69,13 @@ dds::DomainParticipantQos participant_qos(const ParticipantOptions& options) {
 
 }  // namespace
 
+WriterGuid to_writer_guid(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  WriterGuid out;
+  std::memcpy(out.bytes.data(), guid.guidPrefix.value, 12);
+  std::memcpy(out.bytes.data() + 12, guid.entityId.value, 4);
+  return out;
+}
+
 void DiscoveryListener::on_publisher_discovery(dds::DomainParticipant*,
                                                eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) {
   record_writer(std::move(info));
@@ -88,8 +95,7 @@ void DiscoveryListener::record_writer(eprosima::fastrtps::rtps::WriterDiscoveryI
   const auto& guid = info.info.guid();
   if (guid.guidPrefix == own_prefix_) return;
   DiscoveredWriter w{.topic = info.info.topicName().to_string(), .type_name = info.info.typeName().to_string()};
-  std::memcpy(w.guid.bytes.data(), guid.guidPrefix.value, 12);
-  std::memcpy(w.guid.bytes.data() + 12, guid.entityId.value, 4);
+  w.guid = to_writer_guid(guid);
   const auto& qos = info.info.m_qos;
   w.reliability =
       qos.m_reliability.kind == dds::RELIABLE_RELIABILITY_QOS ? Reliability::reliable : Reliability::best_effort;

@@ -11,6 +11,7 @@
 #include <deque>
 #include <mutex>
 #include <variant>
+#include <vector>
 
 namespace bus::fastdds {
 namespace {
@@ -31,9 +32,7 @@ void fill_info(const dds::SampleInfo& si, SampleInfo& info) {
   info.source_stamp_ns =
       static_cast<int64_t>(si.source_timestamp.seconds()) * 1000000000 + si.source_timestamp.nanosec();
   info.receive_stamp_ns = now_ns();
-  const auto& guid = si.sample_identity.writer_guid();
-  std::memcpy(info.writer.bytes.data(), guid.guidPrefix.value, 12);
-  std::memcpy(info.writer.bytes.data() + 12, guid.entityId.value, 4);
+  info.writer = to_writer_guid(si.sample_identity.writer_guid());
   info.sequence_number = static_cast<uint64_t>(si.sample_identity.sequence_number().to64long());
 }
 
@@ -79,6 +78,11 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
     return static_cast<size_t>(st.current_count);
   }
 
+  std::vector<WriterGuid> matched_writers() const override {
+    std::lock_guard lock(writers_mutex_);
+    return writers_;
+  }
+
  private:
   /// A sample as the reader's mode takes it: a generated sample, or CDR bytes.
   using Taken = std::variant<std::unique_ptr<FdSample>, RawSample>;
@@ -87,7 +91,17 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
     SampleInfo info;
   };
 
-  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus&) override {
+  void on_subscription_matched(dds::DataReader*, const dds::SubscriptionMatchedStatus& status) override {
+    {
+      // Fast DDS 2.9 does not implement get_matched_publications, so the reader keeps the set
+      // itself: each callback names the one writer matched or lost (its handle is its GUID).
+      eprosima::fastrtps::rtps::GUID_t guid;
+      eprosima::fastrtps::rtps::iHandle2GUID(guid, status.last_publication_handle);
+      const WriterGuid writer = to_writer_guid(guid);
+      std::lock_guard lock(writers_mutex_);
+      std::erase(writers_, writer);
+      if (status.current_count_change > 0) writers_.push_back(writer);
+    }
     matched_->notify();
   }
 
@@ -164,6 +178,8 @@ class FastddsReader final : public detail::ReaderBackend, private dds::DataReade
   std::string topic_name_;
   const bool spills_;  // keep-all only: a keep-last history must keep dropping its oldest
   const detail::EndpointMode mode_;
+  mutable std::mutex writers_mutex_;
+  std::vector<WriterGuid> writers_;  // matched, in the order they matched
   std::mutex spill_mutex_;  // orders takes from spilled_ and from the history
   std::deque<Spilled> spilled_;
   Child<dds::Subscriber, dds::DataReader> reader_;  // last: deleted first, so no listener call outlives the rest

@@ -28,7 +28,7 @@ struct Deployment;
 
 /// What service `service` of `deployment` reads and writes, from its program (and, for msk-bag,
 /// its verb: record reads whatever the deployment's services publish, play writes whatever
-/// they read). Every service writes status/services; failover replicas also read and write
+/// they read). Every service writes status/services, each with stream readers status/matches; failover replicas read and write
 /// status/failover. \throws std::invalid_argument for a program not in programs().
 TopicAccess topic_access(const Deployment& deployment, const ServiceSpec& service);
 

@@ -44,16 +44,12 @@ namespace detail {
 /// How an endpoint exchanges samples: through the generated type (typed) or as CDR bytes.
 enum class EndpointMode { typed, serialized };
 
-class WriterBackend {
+/// What writers and readers share: how many endpoints of the other side are matched, and a
+/// signal raised when that may have changed.
+class EndpointBackend {
  public:
-  virtual ~WriterBackend() = default;
-  /// Writes an application sample (its TypeSupport matches the writer).
-  virtual void write(const void* sample, int64_t source_stamp_ns) = 0;
-  /// Writes CDR bytes including the 4-byte encapsulation header (serialized mode).
-  virtual void write_serialized(std::span<const std::byte> cdr, int64_t source_stamp_ns) = 0;
+  virtual ~EndpointBackend() = default;
   virtual size_t matched_count() const = 0;
-  /// Waits until every matched reliable reader acknowledged every sample; false on timeout.
-  virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) = 0;
   /// Raised whenever matched_count() may have changed (from the vendor's listener).
   const std::shared_ptr<Signal>& matched_signal() const { return matched_; }
 
@@ -61,22 +57,34 @@ class WriterBackend {
   std::shared_ptr<Signal> matched_ = std::make_shared<Signal>();
 };
 
-class ReaderBackend {
+/// Waits until `endpoint` has at least `n` matched endpoints or `timeout` passes; true if it has.
+bool wait_for_matched(const EndpointBackend& endpoint, size_t n, std::chrono::milliseconds timeout);
+
+class WriterBackend : public EndpointBackend {
  public:
-  virtual ~ReaderBackend() = default;
+  /// Writes an application sample (its TypeSupport matches the writer).
+  virtual void write(const void* sample, int64_t source_stamp_ns) = 0;
+  /// Writes CDR bytes including the 4-byte encapsulation header (serialized mode).
+  virtual void write_serialized(std::span<const std::byte> cdr, int64_t source_stamp_ns) = 0;
+  /// Waits until every matched reliable reader acknowledged every sample; false on timeout.
+  virtual bool wait_for_acknowledgments(std::chrono::milliseconds timeout) = 0;
+  /// This writer's RTPS GUID, as the readers that matched it see it.
+  virtual WriterGuid guid() const = 0;
+};
+
+class ReaderBackend : public EndpointBackend {
+ public:
   /// Takes one valid sample into `sample`; false when none is waiting. Never blocks.
   virtual bool take(void* sample, SampleInfo& info) = 0;
   /// Takes one sample's CDR bytes (with encapsulation header); false when none waits.
   virtual bool take_serialized(std::vector<std::byte>& cdr, SampleInfo& info) = 0;
-  virtual size_t matched_count() const = 0;
+  /// The GUIDs of the writers this reader has matched now (its side of the match).
+  virtual std::vector<WriterGuid> matched_writers() const = 0;
   /// Raised whenever data may be available.
   const std::shared_ptr<Signal>& signal() const { return signal_; }
-  /// Raised whenever matched_count() may have changed (from the vendor's listener).
-  const std::shared_ptr<Signal>& matched_signal() const { return matched_; }
 
  protected:
   std::shared_ptr<Signal> signal_ = std::make_shared<Signal>();
-  std::shared_ptr<Signal> matched_ = std::make_shared<Signal>();
 };
 
 class ParticipantBackend {

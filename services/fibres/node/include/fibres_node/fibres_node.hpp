@@ -18,6 +18,7 @@
 #include <bus/topics.hpp>
 #include <bus/writer.hpp>
 #include <model_bus/model_bus.hpp>
+#include <runtime/reader_matches.hpp>
 #include <runtime/status.hpp>
 #include <wire/types.hpp>
 
@@ -135,6 +136,7 @@ class FibresNode {
   runtime::LastFrameFile frame_file_;
   runtime::FrameGaps gaps_;
   runtime::ResumeGate resume_;           ///< after a restart: output held until the readers are back
+  runtime::ReaderMatchReporter matches_;  ///< tells the input's writers that its reader has matched them
   /// Lossless streams: starting until the input reader has matched a writer, so a supervisor
   /// starts the source only when no frame can come before this stage listens.
   bool lossless_ = false;

@@ -13,6 +13,7 @@
 #include <bus/writer.hpp>
 #include <model_bus/model_bus.hpp>
 #include <runtime/failover.hpp>
+#include <runtime/reader_matches.hpp>
 #include <runtime/status.hpp>
 #include <wire/types.hpp>
 
@@ -76,8 +77,13 @@ class FusionNode {
   }
   /// This replica's failover role (not enabled unless options.replica names a group).
   const runtime::FailoverRole& failover() const { return failover_; }
-  /// Waits until `n` readers of motion/regions are matched.
+  /// Waits until `n` readers of motion/regions are matched (this writer's side of the match).
   bool wait_for_subscribers(size_t n, std::chrono::milliseconds timeout) const;
+  /// Waits until `n` readers of motion/regions are matched and each has told on
+  /// status/matches that it has matched this writer in turn (a volatile reader drops frames
+  /// written before that); false when that has not happened within `timeout`.
+  /// \throws bus::BusError when the reader of status/matches cannot be created.
+  bool wait_for_readers_matched(size_t n, std::chrono::milliseconds timeout) const;
   /// Waits up to `timeout` until every matched reader acknowledged every region-pose and
   /// joint-centre frame written, so a finite run that exits next loses none still in flight
   /// to a slower reader (a recorder). False on timeout.
@@ -100,6 +106,7 @@ class FusionNode {
   void fail(const std::string& what);
   runtime::StatusReport report(runtime::State state, std::string message) const;
 
+  bus::Participant participant_;  ///< shares the caller's; for the start-up handshake
   FusionNodeOptions options_;
   model::ModelAssembler assembler_;
   bus::Reader<wire::MarkerSet> marker_set_reader_;
@@ -112,6 +119,7 @@ class FusionNode {
   runtime::LastFrameFile frame_file_;
   runtime::FrameGaps gaps_;
   runtime::ResumeGate resume_;  ///< after a restart: output held until the readers are back
+  runtime::ReaderMatchReporter matches_;  ///< tells the markers' writers that frames_ has matched them
   uint64_t last_frame_ = 0;
   std::optional<model::PatientModel> model_;
   std::optional<wire::MarkerSet> marker_set_;

@@ -23,6 +23,10 @@
 #include <utility>
 #include <vector>
 
+namespace msk::runtime {
+class ReaderMatchReporter;
+}
+
 namespace msk::recorder {
 
 /// Readers of the selected topics. Used from one thread (the recorder's bus thread),
@@ -37,6 +41,9 @@ class TopicReaders {
   /// Creates readers for selected topics whose writers appeared since the last call. A
   /// topic whose type is not in the wire contract is reported once through `on_note`.
   void discover(const std::function<void(const std::string&)>& on_note);
+  /// Has `reporter` tell on status/matches which writers each reader created from now on has
+  /// matched (null: none). The reporter must be destroyed before these readers.
+  void report_matches_to(runtime::ReaderMatchReporter* reporter) noexcept { matches_ = reporter; }
   /// Takes the waiting samples of every reader, reader by reader, each reader's in its
   /// writers' order, handing them to `on_batch` a few at a time (cleared after each call);
   /// returns how many. A reader's backlog is taken a few thousand samples (or megabytes) at a
@@ -95,6 +102,7 @@ class TopicReaders {
   std::set<std::string> handled_;                         // topics with a reader or reported unrecordable
   std::map<std::string, bus::DiscoveredWriter> writers_;  // by GUID text, as last discovered
   bus::WaitSet waitset_;
+  runtime::ReaderMatchReporter* matches_ = nullptr;
   bool more_waiting_ = false;          // bus thread
   std::vector<RecordedSample> batch_;  // bus thread; kept for its capacity
   mutable std::mutex streams_mutex_;

@@ -15,6 +15,7 @@
 #include <bus/waitset.hpp>
 #include <bus/writer.hpp>
 #include <model_bus/model_bus.hpp>
+#include <runtime/reader_matches.hpp>
 #include <runtime/status.hpp>
 #include <wire/types.hpp>
 
@@ -100,6 +101,7 @@ class ViewerBridge {
   bus::Reader<msk::wire::DeformedMesh> meshes_;
   bus::Reader<msk::wire::FibreSet> fibres_;
   runtime::StatusPublisher status_;
+  runtime::ReaderMatchReporter matches_;  ///< tells the frame streams' writers that the readers matched them
   bus::WaitSet waitset_;
   std::function<void()> on_change_;
   FoxgloveChannels* foxglove_ = nullptr;

@@ -16,6 +16,7 @@
 #include <model_bus/model_bus.hpp>
 #include <model/muscle_share.hpp>
 #include <runtime/failover.hpp>
+#include <runtime/reader_matches.hpp>
 #include <runtime/status.hpp>
 #include <wire/types.hpp>
 
@@ -125,6 +126,7 @@ class WrappingNode {
   runtime::LastFrameFile frame_file_;
   runtime::FrameGaps gaps_;
   runtime::ResumeGate resume_;  ///< after a restart: output held until the readers are back
+  runtime::ReaderMatchReporter matches_;  ///< tells the poses' writers that poses_ has matched them
   /// Lossless streams: starting until the poses reader has matched a writer, so a supervisor
   /// starts the source only when no frame can come before this stage listens.
   bool lossless_ = false;
