@@ -7,6 +7,7 @@
 
 #include <bus/errors.hpp>
 #include <cli/bus_flags.hpp>
+#include <cli/main_failure.hpp>
 #include <cli/replica_flags.hpp>
 #include <io/error.hpp>
 #include <io/mot.hpp>
@@ -100,7 +101,7 @@ struct RegionSummary {
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int main(int argc, char** argv) try {
   CLI::App app{
       "msk-fusion: markers in, region poses and joint centres out (registration, calibration, "
       "functional joint centres, Kalman retargeting)"};
@@ -126,67 +127,64 @@ int main(int argc, char** argv) {
   CLI11_PARSE(app, argc, argv);
   msk::runtime::install_stop_signals();
 
-  try {
-    msk::fusion::FusionNodeOptions o = fusion.node_options();
-    o.replica = replica.options();
-    if (!marker_errors.empty() && !o.fusion.inverse_kinematics)
-      throw std::invalid_argument("--write-marker-errors needs an OpenSim model (--ik-setup or --osim)");
-    std::optional<msk::fusion::cli::IkFiles> ik_files;
-    if (o.fusion.inverse_kinematics) ik_files.emplace(o.fusion.inverse_kinematics);
+  msk::fusion::FusionNodeOptions o = fusion.node_options();
+  o.replica = replica.options();
+  if (!marker_errors.empty() && !o.fusion.inverse_kinematics)
+    throw std::invalid_argument("--write-marker-errors needs an OpenSim model (--ik-setup or --osim)");
+  std::optional<msk::fusion::cli::IkFiles> ik_files;
+  if (o.fusion.inverse_kinematics) ik_files.emplace(o.fusion.inverse_kinematics);
 
-    const bus::ParticipantOptions po = b.participant("msk-fusion");
-    bus::Participant participant(po);
-    msk::fusion::FusionNode node(participant, std::move(o));
-    CoordinateLog log;
-    RegionSummary summary;
-    node.on_frame([&](const msk::fusion::FusionFrame& f, const msk::fusion::FusionEngine& e) {
-      summary.add(f);
-      if (ik_files)
-        ik_files->add(f, e.frame_rate_hz());
-      else if (!write_mot.empty())
-        log.add(f, e, e.frame_rate_hz());
-    });
-    std::printf("msk-fusion: waiting for a model and a marker set on domain %u\n", po.domain);
-    std::fflush(stdout);
-    if (wait_subscribers > 0) {
-      if (!node.wait_for_readers_matched(wait_subscribers, std::chrono::seconds(60)))
-        throw std::runtime_error("fewer than " + std::to_string(wait_subscribers) +
-                                 " readers of motion/regions had matched this writer after 60 s (a reader "
-                                 "tells so on status/matches)");
-    }
-
-    msk::runtime::run_loop(
-        "msk-fusion", run,
-        {.spin = [&](std::chrono::milliseconds timeout) { return static_cast<uint64_t>(node.spin_once(timeout)); },
-         .progress =
-             [&] {
-               const auto& c = node.counters();
-               char line[200];
-               std::snprintf(line, sizeof line, "%llu frames in, %llu fused, %llu bad, mean latency %.3f ms",
-                             static_cast<unsigned long long>(c.frames_in),
-                             static_cast<unsigned long long>(c.frames_out),
-                             static_cast<unsigned long long>(c.bad_samples), c.mean_latency_s * 1e3);
-               return std::string(line);
-             },
-         .last_error = [&] { return node.last_error(); },
-         .status = &node.status()});
-    if (!node.flush(std::chrono::seconds(5)))
-      std::fprintf(stderr, "msk-fusion: some reader had not acknowledged every frame after 5 s\n");
-    const auto& c = node.counters();
-    std::printf("msk-fusion: done: %llu frames fused, %llu dropped, %llu bad samples, mean latency %.3f ms\n",
-                static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(c.frames_dropped),
-                static_cast<unsigned long long>(c.bad_samples), c.mean_latency_s * 1e3);
-    summary.print(node.engine());
-    if (ik_files) {
-      ik_files->write(write_mot, marker_errors);
-    } else if (!write_mot.empty()) {
-      log.write(write_mot);
-      std::printf("msk-fusion: wrote %zu frames of %zu coordinates to %s\n", log.rows.size(), log.names.size(),
-                  write_mot.c_str());
-    }
-    return 0;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "msk-fusion: %s\n", e.what());
-    return 1;
+  const bus::ParticipantOptions po = b.participant("msk-fusion");
+  bus::Participant participant(po);
+  msk::fusion::FusionNode node(participant, std::move(o));
+  CoordinateLog log;
+  RegionSummary summary;
+  node.on_frame([&](const msk::fusion::FusionFrame& f, const msk::fusion::FusionEngine& e) {
+    summary.add(f);
+    if (ik_files)
+      ik_files->add(f, e.frame_rate_hz());
+    else if (!write_mot.empty())
+      log.add(f, e, e.frame_rate_hz());
+  });
+  std::printf("msk-fusion: waiting for a model and a marker set on domain %u\n", po.domain);
+  std::fflush(stdout);
+  if (wait_subscribers > 0) {
+    if (!node.wait_for_readers_matched(wait_subscribers, std::chrono::seconds(60)))
+      throw std::runtime_error("fewer than " + std::to_string(wait_subscribers) +
+                               " readers of motion/regions had matched this writer after 60 s (a reader "
+                               "tells so on status/matches)");
   }
+
+  msk::runtime::run_loop(
+      "msk-fusion", run,
+      {.spin = [&](std::chrono::milliseconds timeout) { return static_cast<uint64_t>(node.spin_once(timeout)); },
+       .progress =
+           [&] {
+             const auto& c = node.counters();
+             char line[200];
+             std::snprintf(line, sizeof line, "%llu frames in, %llu fused, %llu bad, mean latency %.3f ms",
+                           static_cast<unsigned long long>(c.frames_in),
+                           static_cast<unsigned long long>(c.frames_out),
+                           static_cast<unsigned long long>(c.bad_samples), c.mean_latency_s * 1e3);
+             return std::string(line);
+           },
+       .last_error = [&] { return node.last_error(); },
+       .status = &node.status()});
+  if (!node.flush(std::chrono::seconds(5)))
+    std::fprintf(stderr, "msk-fusion: some reader had not acknowledged every frame after 5 s\n");
+  const auto& c = node.counters();
+  std::printf("msk-fusion: done: %llu frames fused, %llu dropped, %llu bad samples, mean latency %.3f ms\n",
+              static_cast<unsigned long long>(c.frames_out), static_cast<unsigned long long>(c.frames_dropped),
+              static_cast<unsigned long long>(c.bad_samples), c.mean_latency_s * 1e3);
+  summary.print(node.engine());
+  if (ik_files) {
+    ik_files->write(write_mot, marker_errors);
+  } else if (!write_mot.empty()) {
+    log.write(write_mot);
+    std::printf("msk-fusion: wrote %zu frames of %zu coordinates to %s\n", log.rows.size(), log.names.size(),
+                write_mot.c_str());
+  }
+  return 0;
+} catch (const std::exception& e) {
+  return msk::cli::report_failure("msk-fusion", e);
 }

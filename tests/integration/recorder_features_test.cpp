@@ -22,6 +22,8 @@
 #include <algorithm>
 #include <optional>
 #include <set>
+#include <atomic>
+#include <memory>
 #include <thread>
 
 namespace {
@@ -263,17 +265,20 @@ TEST_P(RecorderFeatures, SnapshotKeepsTheNewestWindow) {
   msk::test_data::TempDir dir("recorder-snapshot");
   bus::Writer<MarkerFrame> w(writer_side(), "rec/snap", kStream);
   bus::Participant recorder_side(test_options(GetParam().reader, partition()));
+  // The log time the window ages samples by, moved by the test.
+  auto log_now = std::make_shared<std::atomic<int64_t>>(1'700'000'000'000'000'000);
   Recorder recorder(recorder_side, RecorderOptions{.bag = {.path = dir / "snap.mcap"},
                                                    .snapshot_window = std::chrono::milliseconds(300),
                                                    .discovery_period = std::chrono::milliseconds(20),
                                                    .control = false,
-                                                   .publish_status = false});
+                                                   .publish_status = false,
+                                                   .log_clock = [log_now] { return log_now->load(); }});
   ASSERT_TRUE(w.wait_for_matched(1, kWait));
   ASSERT_TRUE(wait_until([&] { return recorder.counters().matched_writers >= 1; }, kWait));
   write_frames(w, 4, 1);
   ASSERT_TRUE(recorder.wait_for_written(4, kWait));
   EXPECT_TRUE(recorder.files().empty());                        // nothing on disk until asked
-  std::this_thread::sleep_for(std::chrono::milliseconds(600));  // the first batch ages out of the window
+  log_now->fetch_add(600'000'000);  // the first batch ages out of the window
   write_frames(w, 7, 50);
   ASSERT_TRUE(recorder.wait_for_written(11, kWait));
   recorder.snapshot((dir / "window.mcap").string());

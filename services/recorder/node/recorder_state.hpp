@@ -26,7 +26,7 @@ struct Recorder::State {
         options(std::move(o)),
         queue(options.max_queue_bytes),
         control_participant(own_participant(p, options)),
-        readers(p, TopicSelection(options.topics), {topics::control}, own_prefixes()),
+        readers(p, TopicSelection(options.topics), {topics::control}, own_prefixes(), options.log_clock),
         paused(options.start_paused) {
     if (options.snapshot_window.count() > 0)
       window = std::make_unique<SnapshotBuffer>(options.snapshot_window);

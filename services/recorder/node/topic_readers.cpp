@@ -16,8 +16,12 @@ constexpr uint64_t kMaxTakeBytes = 16u << 20;
 }  // namespace
 
 TopicReaders::TopicReaders(const bus::Participant& participant, TopicSelection selection, std::set<std::string> never,
-                           std::set<std::array<uint8_t, 12>> own)
-    : participant_(participant), selection_(std::move(selection)), never_(std::move(never)), own_(std::move(own)) {}
+                           std::set<std::array<uint8_t, 12>> own, std::function<int64_t()> log_clock)
+    : participant_(participant),
+      selection_(std::move(selection)),
+      never_(std::move(never)),
+      own_(std::move(own)),
+      log_clock_(log_clock ? std::move(log_clock) : std::function<int64_t()>(&bus::now_ns)) {}
 
 bool TopicReaders::is_own(const bus::WriterGuid& w) const {
   std::array<uint8_t, 12> prefix{};
@@ -178,7 +182,7 @@ size_t TopicReaders::take_all(std::vector<SpareBuffer>& spares,
           const auto [id, count] = count_sample_locked(*r, t.info);
           batch.push_back(
               {.stream = id,
-               .receive_ns = t.info.receive_stamp_ns,
+               .receive_ns = log_clock_(),
                .source_ns = t.info.source_stamp_ns,
                .sequence = t.info.sequence_number != 0 ? static_cast<uint32_t>(t.info.sequence_number) : count,
                .cdr = std::move(t.cdr)});

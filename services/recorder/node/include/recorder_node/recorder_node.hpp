@@ -8,6 +8,7 @@
 #include <bus/topics.hpp>
 
 #include <chrono>
+#include <functional>
 #include <cstdint>
 #include <filesystem>
 #include <map>
@@ -42,6 +43,10 @@ struct RecorderOptions {
   std::vector<std::string> ready_when_matched;
   bool control = true;                    ///< obey recorder/control
   bool publish_status = true;             ///< publish status/services once a second
+  /// Stamps each sample's log time (MCAP log_time; the snapshot window ages samples by it),
+  /// in ns since the Unix epoch, when the recorder takes it from the bus. Empty: the system
+  /// clock (bus::now_ns). A test gives a clock it moves to age a window without sleeping.
+  std::function<int64_t()> log_clock;
 };
 
 /// What a recorder has done so far.

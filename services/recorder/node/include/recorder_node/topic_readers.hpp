@@ -35,8 +35,10 @@ class TopicReaders {
  public:
   /// `never` lists topics that are not recorded whatever the selection says (the control topic);
   /// `own` the GUID prefixes of participants whose writers are not recorded (the recorder's own).
+  /// `log_clock` stamps each sample's log time when it is taken (ns since the Unix epoch;
+  /// empty: bus::now_ns).
   TopicReaders(const bus::Participant& participant, TopicSelection selection, std::set<std::string> never,
-               std::set<std::array<uint8_t, 12>> own = {});
+               std::set<std::array<uint8_t, 12>> own = {}, std::function<int64_t()> log_clock = {});
 
   /// Creates readers for selected topics whose writers appeared since the last call. A
   /// topic whose type is not in the wire contract is reported once through `on_note`.
@@ -95,6 +97,7 @@ class TopicReaders {
   TopicSelection selection_;
   std::set<std::string> never_;
   std::set<std::array<uint8_t, 12>> own_;
+  std::function<int64_t()> log_clock_;
   bool is_own(const bus::WriterGuid& w) const;
   mutable std::mutex readers_mutex_;  // readers_ is appended by the bus thread, polled by others
   std::vector<std::unique_ptr<TopicReader>> readers_;
