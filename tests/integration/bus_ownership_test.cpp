@@ -19,6 +19,7 @@
 #include <atomic>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <thread>
 
 namespace {
@@ -69,10 +70,11 @@ TEST_P(Ownership, AWriterRefusedHalfWayLeavesTheParticipantWorking) {
   bus::Participant fusion(secured(GetParam().writer, "fusion"));
   bus::Writer<msk::wire::ServiceStatus> writer(fusion, bus::topics::status, bus::QosProfile::status);
   bus::Reader<msk::wire::ServiceStatus> reader(viewer, bus::topics::status, bus::QosProfile::status);
-  ASSERT_TRUE(writer.wait_for_matched(1, kWait));
-  writer.write(status(7));
-  const auto got = reader.take(kWait);
-  ASSERT_TRUE(got.has_value());
+  ASSERT_TRUE(writer.wait_for_matched(1, kWait) && reader.wait_for_matched(1, kWait));
+  // Best effort: written until one arrives.
+  std::optional<bus::Received<msk::wire::ServiceStatus>> got;
+  ASSERT_TRUE(wait_until(
+      [&] { return writer.write(status(7)), (got = reader.take(std::chrono::milliseconds(200))).has_value(); }, kWait));
   EXPECT_EQ(got->data.frames_out, 7u);
 }
 
@@ -98,8 +100,11 @@ INSTANTIATE_TEST_SUITE_P(AllVendorPairs, Ownership, ::testing::ValuesIn(all_vend
 // arrive while each reader is still being created, and every reader must come up whole and
 // take what it gets (a listener run on a half-made reader crashed the recorder).
 TEST_P(BusPairTest, ReadersCreatedIntoARunningStreamAreWholeBeforeTheirListenerRuns) {
+  // Keep-all readers (a Fast DDS one moves its backlog out of the history from its listener);
+  // a keep-last writer, which the readers deleted before it never hold up: a Fast DDS writer
+  // may not notice a Cyclone reader deleted inside a participant that lives on.
   const auto qos = bus::keep_all(bus::qos_for(bus::QosProfile::stream));
-  bus::Writer<msk::wire::ServiceStatus> writer(writer_side(), "ownership/stream", qos);
+  bus::Writer<msk::wire::ServiceStatus> writer(writer_side(), "ownership/stream", bus::qos_for(bus::QosProfile::stream));
   std::atomic<bool> stop{false};
   std::atomic<int> write_errors{0};
   std::thread stream([&] {
@@ -119,7 +124,8 @@ TEST_P(BusPairTest, ReadersCreatedIntoARunningStreamAreWholeBeforeTheirListenerR
   for (int i = 0; i < 20; ++i) {
     bus::UntypedReader reader(reader_side(), "ownership/stream", "msk::ServiceStatus", qos);
     bus::SampleInfo info;
-    if (wait_until([&] { return reader.try_take_into(cdr, info); }, kWait)) ++taking;
+    if (reader.wait_for_matched(1, kWait) && wait_until([&] { return reader.try_take_into(cdr, info); }, kWait))
+      ++taking;
   }
   stop = true;
   stream.join();

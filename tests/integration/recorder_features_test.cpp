@@ -17,6 +17,8 @@
 #include <bus/writer.hpp>
 #include <mcap/reader.hpp>
 
+#include <timing/clock.hpp>
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -331,6 +333,32 @@ std::filesystem::path make_recording(const msk::test_data::TempDir& dir, bus::Ve
                .cdr = i == 7 ? std::vector<std::byte>(cdr[i].begin(), cdr[i].begin() + 6) : cdr[i]});
   bag.close();
   return path;
+}
+
+TEST_P(RecorderFeatures, ThePlayerKeepsTheRecordedTimingScaledByTheRate) {
+  msk::test_data::TempDir dir("recorder-timing");
+  const auto file = make_recording(dir, GetParam().writer);
+  // A clock that jumps to each due time: the schedule, checked to the nanosecond, without
+  // waiting it out (its accuracy in real time is bench/recorder/replay_bench.cpp's).
+  msk::timing::ManualClock clock;
+  std::vector<msk::timing::TimePoint> dues;
+  Player player(writer_side(), {file},
+                PlayOptions{.rate = 2,
+                            .topics = {.topics = {"rec/x"}},
+                            .remap = {{"rec/x", "unread/x"}},
+                            .clock = {.now = clock.clock(), .wait_until = [&](msk::timing::TimePoint due) {
+                                        dues.push_back(due);
+                                        if (due > clock.now()) clock.advance(due - clock.now());
+                                      }}});
+  const PlayReport report = player.play();
+  // rec/x holds samples 1..39 but every fourth, recorded 5 ms apart: at rate 2, 2.5 ms apart.
+  std::vector<std::chrono::nanoseconds> expected, got;
+  for (int64_t i = 1; i < 40; ++i)
+    if (i % 4 != 0) expected.emplace_back((i - 1) * 2'500'000);
+  for (const auto& due : dues) got.push_back(due - dues.front());
+  EXPECT_EQ(got, expected);
+  EXPECT_EQ(report.published + report.bad_samples, 30u);
+  EXPECT_EQ(report.timing_error_max_ns, 0.0) << "a sample went out after its due time on the manual clock";
 }
 
 TEST_P(RecorderFeatures, PlayerWindowFilterRemapAndLoop) {

@@ -1,6 +1,6 @@
 // The recorder end to end on the bus: every wire type recorded from one vendor's writers by
-// the other vendor's recorder, then played back; the bytes, counts, order per writer and the
-// inter-sample timing of the replay checked against the originals.
+// the other vendor's recorder, then played back; the bytes, counts and order per writer
+// checked against the originals, and the replay's inter-sample timing shown.
 #include "recorder_test_support.hpp"
 
 #include <recorder/recording.hpp>
@@ -96,10 +96,9 @@ TEST_P(RecorderOnBus, EveryTypeRecordedAndReplayedByteForByte) {
   const double p50 = sorted[sorted.size() / 2], p90 = sorted[sorted.size() * 9 / 10];
   std::printf("replay gap error over %zu gaps: p50 %.3f ms, p90 %.3f ms, max %.3f ms; player p99 %.3f ms\n",
               sorted.size(), p50 * 1e-6, p90 * 1e-6, sorted.back() * 1e-6, report.timing_error_p99_ns * 1e-6);
-  // 90 % are asserted; the far tail depends on the machine's load (scripts/bench recorder
-  // reports the p99 on a quiet machine).
-  EXPECT_LT(p90, 1e6) << "the replayed inter-sample gaps within 1 ms of the recorded ones (p50 " << p50 * 1e-6
-                      << " ms)";
+  // Shown, not asserted: real-time accuracy depends on the machine's load, so it is measured
+  // by bench/recorder/replay_bench.cpp; the schedule itself is checked on a manual clock
+  // (recorder_features_test, ThePlayerKeepsTheRecordedTimingScaledByTheRate).
 }
 
 INSTANTIATE_TEST_SUITE_P(AllVendorPairs, RecorderOnBus, ::testing::ValuesIn(all_vendor_pairs()), vendor_pair_name);

@@ -71,6 +71,9 @@ TEST_P(Untyped, TakeIntoReusesTheCallersBuffer) {
   bus::UntypedReader reused(reader_side(), "reuse/muscles", "msk::MuscleDefinition", qos);
   bus::UntypedReader fresh(reader_side(), "reuse/muscles", "msk::MuscleDefinition", qos);
   ASSERT_TRUE(writer.wait_for_matched(2, kWait));
+  // And the readers' side: a volatile Cyclone reader drops what a Fast DDS writer sends before
+  // the reader has matched it (docs/interop.md, "Start-up loss").
+  ASSERT_TRUE(reused.wait_for_matched(1, kWait) && fresh.wait_for_matched(1, kWait));
   std::vector<std::byte> buffer;
   buffer.reserve(1 << 20);
   const std::byte* const memory = buffer.data();

@@ -22,7 +22,7 @@ StreamKey key_of(const StreamInfo& s) { return {s.topic, s.type_name, s.writer.b
 
 /// Sleeps until shortly before `due`, then spins: sleep alone overshoots by the scheduler's
 /// slack (50 us and more), spinning alone burns a core for the whole recording.
-void wait_until(Clock::time_point due) {
+void sleep_then_spin_until(Clock::time_point due) {
   constexpr auto spin = std::chrono::microseconds(300);
   if (Clock::now() + spin < due) std::this_thread::sleep_until(due - spin);
   while (Clock::now() < due) {
@@ -134,6 +134,8 @@ uint64_t Player::State::publish_transient_local_first(uint64_t& published) {
 
 uint64_t Player::State::play_window(const std::atomic<bool>* stop, uint64_t skip_before, std::vector<double>& errors) {
   const int64_t from = window_start(), to = window_end();
+  const timing::Clock now = timing::or_steady(options.clock.now);
+  const auto& wait = options.clock.wait_until;
   std::optional<Clock::time_point> start;  // set at the first timed sample, after the files are open
   uint64_t index = 0, published = 0;
   std::vector<long> cache;
@@ -145,14 +147,17 @@ uint64_t Player::State::play_window(const std::atomic<bool>* stop, uint64_t skip
     if (w < 0 || t < from) return true;
     if (t > to) return true;  // later files may still hold earlier samples of other streams
     if (transient_local[static_cast<size_t>(w)] && i < skip_before) return true;
-    Clock::time_point due = Clock::now();
+    Clock::time_point due = now();
     if (!options.as_fast_as_possible) {
       const auto offset = std::chrono::nanoseconds(static_cast<int64_t>(static_cast<double>(t - from) / options.rate));
-      if (!start) start = Clock::now() - offset;
+      if (!start) start = due - offset;
       due = *start + offset;
-      wait_until(due);
+      if (wait)
+        wait(due);
+      else
+        sleep_then_spin_until(due);
     }
-    const auto sent = Clock::now();
+    const auto sent = now();
     if (!publish(static_cast<size_t>(w), s)) return true;
     if (!options.as_fast_as_possible) errors.push_back(static_cast<double>((sent - due).count()));
     ++published;

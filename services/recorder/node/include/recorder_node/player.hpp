@@ -5,10 +5,12 @@
 #include <recorder/topic_selection.hpp>
 
 #include <bus/participant.hpp>
+#include <timing/clock.hpp>
 
 #include <atomic>
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -16,6 +18,15 @@
 #include <vector>
 
 namespace msk::recorder {
+
+/// The time the timed samples go out by: what time it is, and a wait until a time point.
+struct PlaybackClock {
+  timing::Clock now;  ///< empty: the steady clock
+  /// Returns at `due` or just after it. Empty: sleeps until shortly before `due` and spins the
+  /// rest (a sleep alone overshoots by the scheduler's slack, 50 us and more). A test gives a
+  /// clock that jumps to `due`, to check the schedule without waiting it out.
+  std::function<void(timing::TimePoint due)> wait_until;
+};
 
 /// How a recording is played. Built with designated initialisers.
 struct PlayOptions {
@@ -33,6 +44,9 @@ struct PlayOptions {
   /// Then wait this long more, so the stages downstream of those readers match each other too
   /// (a volatile reader misses what was written before it matched).
   std::chrono::milliseconds settle{0};
+  /// Paces the timed samples: sample i goes out at first + (log_time_i - window start) / rate,
+  /// `first` being the time of the first one.
+  PlaybackClock clock;
 };
 
 /// What a playback did. Timing errors are (actual write time - scheduled time) of the timed
