@@ -39,6 +39,8 @@ struct Recorder::State {
       status = std::make_unique<runtime::StatusPublisher>(*control_participant, "recorder");
       matches = std::make_unique<runtime::ReaderMatchReporter>(*control_participant, status->service());
       readers.report_matches_to(matches.get());
+      // msk-bag control sends its command once this reader has matched it.
+      if (control) matches->watch(*control);
     }
   }
 

@@ -58,6 +58,8 @@ security::Governance governance_for(const deploy::Deployment& d) {
   g.topics.push_back({.expression = "msk_sertype_probe_*", .access_controlled = false});
   for (const char* patient : {"model/*", "motion/*", "muscle/*"})
     g.topics.push_back({.expression = patient, .data = Protection::encrypt, .metadata = Protection::encrypt});
+  // status/matches names the patient topics its readers read (its key): their protection.
+  g.topics.push_back({.expression = "status/matches", .data = Protection::encrypt, .metadata = Protection::encrypt});
   g.topics.push_back({.expression = "status/*", .data = Protection::encrypt, .metadata = Protection::sign});
   g.topics.push_back({.expression = "*", .data = Protection::encrypt, .metadata = Protection::encrypt});
   return g;
