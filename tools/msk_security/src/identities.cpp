@@ -9,7 +9,13 @@ std::string subject_for(const std::string& name, const std::string& vendor) {
   if (vendor != "cyclone" && vendor != "fastdds") throw std::invalid_argument("unknown vendor '" + vendor + "'");
   const bool high = vendor == "fastdds";
   for (int n = 0;; ++n) {
-    const std::string subject = "CN=" + name + ",OU=" + vendor + "-" + std::to_string(n) + ",O=MSK,C=DE";
+    std::string subject = "CN=";
+    subject += name;
+    subject += ",OU=";
+    subject += vendor;
+    subject += "-";
+    subject += std::to_string(n);
+    subject += ",O=MSK,C=DE";
     const bool first_bit = (security::subject_digest(subject)[0] & 0x80) != 0;
     if (first_bit == high) return subject;
   }
