@@ -5,8 +5,7 @@
 #include <bus/topics.hpp>
 
 #include <algorithm>
-#include <map>
-#include <tuple>
+#include <set>
 #include <utility>
 
 namespace msk::runtime {
@@ -85,20 +84,20 @@ size_t wait_for_readers_matched(const bus::Participant& participant, const std::
                                 const bus::WriterGuid& writer, size_t n, std::chrono::milliseconds timeout) {
   bus::Reader<wire::ReaderMatches> reader(participant, bus::topics::matches, matches_qos());
   const std::string guid = writer.to_string();
-  std::map<std::tuple<std::string, std::string, std::string>, bool> named;  // by (service, host, topic)
-  auto count = [&] {
-    return static_cast<size_t>(std::count_if(named.begin(), named.end(), [](const auto& e) { return e.second; }));
-  };
+  std::set<std::pair<std::string, std::string>> listing;  // (service, host) of the readers naming it
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   for (;;) {
     const uint64_t seen = reader.signal()->generation();
     while (auto m = reader.try_take()) {
       if (m->data.topic != topic) continue;
-      named[{m->data.service, m->data.host, m->data.topic}] =
-          std::find(m->data.writers.begin(), m->data.writers.end(), guid) != m->data.writers.end();
+      auto key = std::make_pair(m->data.service, m->data.host);
+      if (std::find(m->data.writers.begin(), m->data.writers.end(), guid) != m->data.writers.end())
+        listing.insert(std::move(key));
+      else
+        listing.erase(key);
     }
-    if (count() >= n) return count();
-    if (!reader.signal()->wait_past(seen, deadline)) return count();
+    if (listing.size() >= n) return listing.size();
+    if (!reader.signal()->wait_past(seen, deadline)) return listing.size();
   }
 }
 

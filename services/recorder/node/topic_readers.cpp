@@ -21,7 +21,7 @@ TopicReaders::TopicReaders(const bus::Participant& participant, TopicSelection s
       selection_(std::move(selection)),
       never_(std::move(never)),
       own_(std::move(own)),
-      log_clock_(log_clock ? std::move(log_clock) : std::function<int64_t()>(&bus::now_ns)) {}
+      log_clock_(std::move(log_clock)) {}
 
 bool TopicReaders::is_own(const bus::WriterGuid& w) const {
   std::array<uint8_t, 12> prefix{};
@@ -182,7 +182,8 @@ size_t TopicReaders::take_all(std::vector<SpareBuffer>& spares,
           const auto [id, count] = count_sample_locked(*r, t.info);
           batch.push_back(
               {.stream = id,
-               .receive_ns = log_clock_(),
+               // The bus stamped it when taken; a given clock stamps it instead.
+               .receive_ns = log_clock_ ? log_clock_() : t.info.receive_stamp_ns,
                .source_ns = t.info.source_stamp_ns,
                .sequence = t.info.sequence_number != 0 ? static_cast<uint32_t>(t.info.sequence_number) : count,
                .cdr = std::move(t.cdr)});
